@@ -1,0 +1,1 @@
+# app: prismcad and prismcad-train

@@ -1,0 +1,5 @@
+add_library(pc_common STATIC
+  atomic_file.cpp
+)
+target_include_directories(pc_common PUBLIC ${PRISMCAD_SOURCE_DIR})
+target_link_libraries(pc_common PUBLIC Threads::Threads)

@@ -1,0 +1,1 @@
+# render: GL contexts, mesh renderer, camera (see DESIGN.md)

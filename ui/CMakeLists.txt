@@ -1,0 +1,1 @@
+# ui: Dear ImGui panels
