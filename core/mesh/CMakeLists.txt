@@ -1,0 +1,9 @@
+# pc_mesh: TriMesh, mesh io (STL/OBJ/PLY), marching cubes and .vti io (VTK), mesh -> SDF voxelization.
+add_library(pc_mesh STATIC
+  tri_mesh.cpp
+  mesh_io.cpp
+  stl_io.cpp
+  obj_io.cpp
+  ply_io.cpp
+)
+target_link_libraries(pc_mesh PUBLIC pc_common)

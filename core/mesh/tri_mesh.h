@@ -1,0 +1,67 @@
+#pragma once
+// TriMesh: an indexed triangle mesh, the common currency of mesh io, marching cubes, STEP
+// tessellation, voxelization and rendering.
+//
+// Vertices are world positions (double precision, the units of the file or of the grid they came
+// from). Triangles index `vertices` (0-based) counter-clockwise seen from outside, so the right-hand
+// normal (v1 - v0) x (v2 - v0) points out of the solid and a closed, outward-oriented mesh has a
+// positive signed volume.
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/common/vec.h"
+
+namespace prismcad {
+
+struct TriMesh {
+  std::vector<Vec3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+
+  size_t vertex_count() const { return vertices.size(); }
+  size_t triangle_count() const { return triangles.size(); }
+  bool empty() const { return triangles.empty(); }
+};
+
+/// Axis-aligned bounds of the vertices that triangles use (all vertices if `used_only` is false).
+Box3d mesh_bounds(const TriMesh& mesh, bool used_only = true);
+
+/// Sum of the triangle areas (world units²).
+double surface_area(const TriMesh& mesh);
+
+/// Signed volume enclosed by the mesh (divergence theorem, world units³): positive for a closed mesh
+/// whose triangles face outward, negative if they all face inward. Meaningless for an open mesh.
+double signed_volume(const TriMesh& mesh);
+
+/// Edge topology of a mesh, by vertex index (weld duplicate vertices first for STL-like input).
+struct EdgeReport {
+  size_t edges = 0;               ///< distinct undirected edges
+  size_t boundary_edges = 0;      ///< used by exactly one triangle
+  size_t non_manifold_edges = 0;  ///< used by three or more triangles
+  size_t misoriented_edges = 0;   ///< used by two triangles that traverse it in the same direction
+  size_t degenerate_triangles = 0;///< triangles with a repeated vertex index
+  /// Closed: every edge is shared by exactly two triangles with opposite orientation.
+  bool closed() const {
+    return edges > 0 && boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0 &&
+           degenerate_triangles == 0;
+  }
+  std::string summary() const;  ///< e.g. "12 boundary edges, 0 non-manifold edges, ..."
+};
+EdgeReport edge_report(const TriMesh& mesh);
+inline bool is_closed(const TriMesh& mesh) { return edge_report(mesh).closed(); }
+
+/// Merges vertices closer than `tolerance` (world units; 0 merges exact duplicates only), remaps the
+/// triangles, drops vertices no triangle uses and triangles that collapse to a repeated index.
+/// Returns the number of vertices removed. STL files store each triangle's corners separately, so
+/// weld after reading them before checking closedness.
+size_t weld_vertices(TriMesh& mesh, double tolerance = 0.0);
+
+/// Reverses the orientation of every triangle.
+void flip_orientation(TriMesh& mesh);
+
+/// Appends `b` to `a` (indices shifted).
+void append_mesh(TriMesh& a, const TriMesh& b);
+
+}  // namespace prismcad
