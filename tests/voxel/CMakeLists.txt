@@ -1,5 +1,8 @@
 prismcad_add_test(test_voxel
   SOURCES
     test_distance_transform.cpp
+    test_npy_io.cpp
+    test_binvox_io.cpp
+    test_voxel_format.cpp
   LIBS pc_voxel)
 prismcad_add_bench(bench_voxel SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_voxel.cpp LIBS pc_voxel)
