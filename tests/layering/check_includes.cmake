@@ -1,0 +1,38 @@
+# Layering check (run by ctest): core/ must not include GL, GLFW or ImGui headers; heavy third-party
+# headers stay in the adapter folders that wrap them (DESIGN.md sections 3 and 4).
+#   torch      only in core/net
+#   slvs.h     only in core/sketch/solver_slvs.cpp
+#   OCCT       only in core/cad
+#   VTK        only in core/mesh
+# Invoked as: cmake -DSRC=<source dir> -P check_includes.cmake
+file(GLOB_RECURSE core_files "${SRC}/core/*.h" "${SRC}/core/*.hpp" "${SRC}/core/*.cpp" "${SRC}/core/*.cc")
+set(failures "")
+foreach(f ${core_files})
+  file(RELATIVE_PATH rel "${SRC}" "${f}")
+  file(STRINGS "${f}" lines REGEX "^[ \t]*#[ \t]*include")
+  foreach(line ${lines})
+    if(line MATCHES "[<\"](GL/|GLES|GLFW/|glad/|imgui|EGL/|epoxy/)")
+      string(APPEND failures "  ${rel}: GUI header in core: ${line}\n")
+    endif()
+    if(line MATCHES "[<\"](torch/|ATen/|c10/)" AND NOT rel MATCHES "^core/net/")
+      string(APPEND failures "  ${rel}: torch header outside core/net: ${line}\n")
+    endif()
+    if(line MATCHES "[<\"]slvs\\.h[>\"]" AND NOT rel STREQUAL "core/sketch/solver_slvs.cpp")
+      string(APPEND failures "  ${rel}: slvs.h outside core/sketch/solver_slvs.cpp: ${line}\n")
+    endif()
+    if(line MATCHES "[<\"](Standard_|BRep|TopoDS|TopExp|TopAbs|gp_|Geom|GC_|STEPControl|IFSelect|BOPAlgo|GProp|Poly_|TopLoc|ShapeFix|ShapeAnalysis|TColgp|Interface_|XSControl|StlAPI|BRepMesh|Precision|TopTools|BRepBuilderAPI|BRepPrimAPI|BRepAlgoAPI|BRepCheck|BRepGProp|Bnd_)" AND NOT rel MATCHES "^core/cad/")
+      string(APPEND failures "  ${rel}: OCCT header outside core/cad: ${line}\n")
+    endif()
+    if(line MATCHES "[<\"]vtk[A-Z]" AND NOT rel MATCHES "^core/mesh/")
+      string(APPEND failures "  ${rel}: VTK header outside core/mesh: ${line}\n")
+    endif()
+    if(rel MATCHES "\\.(h|hpp)$" AND line MATCHES "[<\"](torch/|slvs\\.h|vtk[A-Z]|Standard_|TopoDS|nlohmann/json\\.hpp)")
+      string(APPEND failures "  ${rel}: heavy header in a public header: ${line}\n")
+    endif()
+  endforeach()
+endforeach()
+if(failures)
+  message(FATAL_ERROR "Layering violations:\n${failures}")
+endif()
+list(LENGTH core_files n)
+message(STATUS "layering: ${n} core files checked, no violations")
