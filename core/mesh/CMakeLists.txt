@@ -5,5 +5,10 @@ add_library(pc_mesh STATIC
   stl_io.cpp
   obj_io.cpp
   ply_io.cpp
+  marching_cubes.cpp
+  vti_io.cpp
+  triangle_bvh.cpp
+  voxelize.cpp
 )
-target_link_libraries(pc_mesh PUBLIC pc_common)
+target_link_libraries(pc_mesh PUBLIC pc_common pc_voxel PRIVATE
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOCore VTK::IOXML)

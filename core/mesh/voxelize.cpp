@@ -1,0 +1,292 @@
+// Mesh -> signed distance voxelization: BVH distance, three-axis ray parity with watertight tests,
+// winding number fallback. See voxelize.h.
+
+#include "core/mesh/voxelize.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "core/mesh/triangle_bvh.h"
+
+namespace prismcad {
+
+Expected<VoxelFrame> frame_from_bounds(const Box3d& b, int res, bool cubic) {
+  if (res < 2 || res > 1024) return Error(ErrorKind::InvalidValue, "voxelize: resolution " + std::to_string(res) + " outside [2, 1024]");
+  if (b.empty()) return Error(ErrorKind::InvalidValue, "voxelize: bounds are empty (min > max)");
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(b.lo[a]) || !std::isfinite(b.hi[a])) return Error(ErrorKind::InvalidValue, "voxelize: bounds are not finite");
+  const Vec3d s = b.size();
+  VoxelFrame f;
+  f.dims = {res, res, res};
+  if (cubic) {
+    const double side = std::max({s.x, s.y, s.z});
+    if (!(side > 0)) return Error(ErrorKind::InvalidValue, "voxelize: bounds have zero size");
+    const double h = side / res;
+    f.spacing = {h, h, h};
+    f.origin = b.center() - Vec3d(h, h, h) * (res * 0.5);
+  } else {
+    for (int a = 0; a < 3; ++a)
+      if (!(s[a] > 0))
+        return Error(ErrorKind::InvalidValue, std::string("voxelize: bounds have zero extent along ") + "xyz"[a] +
+                                                  " (use cubic voxels or widen the box)");
+    f.spacing = {s.x / res, s.y / res, s.z / res};
+    f.origin = b.lo;
+  }
+  return f;
+}
+
+Expected<CanonicalFrame> canonical_frame(const Box3d& b, int res, double margin) {
+  if (res < 2 || res > 1024) return Error(ErrorKind::InvalidValue, "canonical frame: resolution " + std::to_string(res) + " outside [2, 1024]");
+  if (!(margin >= 0) || 2 * margin >= res) return Error(ErrorKind::InvalidValue, "canonical frame: margin " + std::to_string(margin) + " too large for resolution " + std::to_string(res));
+  if (b.empty()) return Error(ErrorKind::InvalidValue, "canonical frame: the part's bounding box is empty");
+  const Vec3d s = b.size();
+  const double longest = std::max({s.x, s.y, s.z});
+  if (!(longest > 0) || !std::isfinite(longest)) return Error(ErrorKind::InvalidValue, "canonical frame: the part has zero or non-finite size");
+  CanonicalFrame c;
+  c.scale = longest / (res - 2 * margin);
+  c.offset = b.center() - Vec3d(1, 1, 1) * (c.scale * res * 0.5);
+  c.world.dims = {res, res, res};
+  c.world.origin = c.offset;
+  c.world.spacing = {c.scale, c.scale, c.scale};
+  return c;
+}
+
+namespace {
+
+struct P2 { double u, v; };
+
+/// Sign of the 2D edge function of directed edge p0 -> p1 at q, perturbed symbolically to
+/// q + (eps, eps²) when exactly zero; `val` gets the (unperturbed) value. Exactly antisymmetric in
+/// (p0, p1): the endpoints are put in canonical order before evaluating.
+inline int edge_sign(const P2& p0, const P2& p1, const P2& q, double& val) {
+  const bool swap = p0.u > p1.u || (p0.u == p1.u && p0.v > p1.v);
+  const P2& s = swap ? p1 : p0;
+  const P2& e = swap ? p0 : p1;
+  const double du = e.u - s.u, dv = e.v - s.v;
+  double x = du * (q.v - s.v) - dv * (q.u - s.u);
+  int sg;
+  if (x > 0) sg = 1;
+  else if (x < 0) sg = -1;
+  else if (dv != 0) sg = dv < 0 ? 1 : -1;  // d/dq.u of the edge function is -dv
+  else sg = du > 0 ? 1 : (du < 0 ? -1 : 0);
+  if (swap) { sg = -sg; x = -x; }
+  val = x;
+  return sg;
+}
+
+/// Crossings of the scanlines along `axis` with the mesh: per column (iu, iv), the coordinates
+/// along `axis` where the line through the voxel centres crosses a triangle.
+void scanline_crossings(const TriMesh& m, const VoxelFrame& f, int axis, std::vector<std::vector<double>>& cols) {
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const int nu = f.dims[u], nv = f.dims[v];
+  cols.assign(size_t(nu) * nv, {});
+  const double ou = f.origin[u], ov = f.origin[v], su = f.spacing[u], sv = f.spacing[v];
+  for (const auto& t : m.triangles) {
+    const Vec3d& A = m.vertices[t[0]];
+    const Vec3d& B = m.vertices[t[1]];
+    const Vec3d& C = m.vertices[t[2]];
+    const P2 a{A[u], A[v]}, b{B[u], B[v]}, c{C[u], C[v]};
+    const double umin = std::min({a.u, b.u, c.u}), umax = std::max({a.u, b.u, c.u});
+    const double vmin = std::min({a.v, b.v, c.v}), vmax = std::max({a.v, b.v, c.v});
+    // Column centres u_i = ou + (i + 0.5) su within [umin, umax] (inclusive: the perturbation decides).
+    int i0 = std::max(0, int(std::ceil((umin - ou) / su - 0.5)));
+    int i1 = std::min(nu - 1, int(std::floor((umax - ou) / su - 0.5)));
+    int j0 = std::max(0, int(std::ceil((vmin - ov) / sv - 0.5)));
+    int j1 = std::min(nv - 1, int(std::floor((vmax - ov) / sv - 0.5)));
+    // Widen by one column against rounding in the range computation (a column centre exactly on the
+    // box edge may still contain the perturbed ray); the exact test decides.
+    i0 = std::max(0, i0 - 1); j0 = std::max(0, j0 - 1);
+    i1 = std::min(nu - 1, i1 + 1); j1 = std::min(nv - 1, j1 + 1);
+    if (i0 > i1 || j0 > j1) continue;
+    for (int i = i0; i <= i1; ++i) {
+      const double qu = ou + (i + 0.5) * su;
+      if (qu < umin - su || qu > umax + su) continue;
+      for (int j = j0; j <= j1; ++j) {
+        const P2 q{qu, ov + (j + 0.5) * sv};
+        double w0, w1, w2;
+        const int s0 = edge_sign(b, c, q, w0);
+        if (s0 == 0) continue;
+        const int s1 = edge_sign(c, a, q, w1);
+        if (s1 != s0) continue;
+        const int s2 = edge_sign(a, b, q, w2);
+        if (s2 != s0) continue;
+        const double sum = w0 + w1 + w2;
+        if (sum == 0) continue;  // degenerate in projection (parallel to the ray)
+        double x = (w0 * A[axis] + w1 * B[axis] + w2 * C[axis]) / sum;
+        x = std::clamp(x, std::min({A[axis], B[axis], C[axis]}), std::max({A[axis], B[axis], C[axis]}));
+        cols[size_t(i) * nv + j].push_back(x);
+      }
+    }
+  }
+}
+
+template <typename Fn>
+void parallel_for(int n, int threads, Fn fn) {
+  if (threads <= 1 || n < 2) {
+    for (int i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&]() {
+      for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) fn(i);
+    });
+  for (auto& th : pool) th.join();
+}
+
+}  // namespace
+
+Expected<VoxelizeResult> voxelize(const TriMesh& mesh, const VoxelFrame& f, const VoxelizeOptions& opts) {
+  if (mesh.triangles.empty()) return Error(ErrorKind::InvalidValue, "voxelize: the mesh has no triangles");
+  const int nvtx = int(mesh.vertices.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c)
+      if (mesh.triangles[t][c] < 0 || mesh.triangles[t][c] >= nvtx)
+        return Error(ErrorKind::InvalidValue, "voxelize: triangle " + std::to_string(t) + " has an index out of range");
+  for (const Vec3d& p : mesh.vertices)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      return Error(ErrorKind::InvalidValue, "voxelize: the mesh has a NaN or infinite coordinate");
+  for (int a = 0; a < 3; ++a) {
+    if (f.dims[a] < 1 || f.dims[a] > 4096) return Error(ErrorKind::InvalidValue, "voxelize: grid dims must be in [1, 4096]");
+    if (!(f.spacing[a] > 0) || !std::isfinite(f.spacing[a]) || !std::isfinite(f.origin[a]))
+      return Error(ErrorKind::InvalidValue, "voxelize: grid spacing must be positive and finite");
+  }
+  const int nx = f.dims[0], ny = f.dims[1], nz = f.dims[2];
+  VoxelizeResult res;
+  {
+    TriMesh welded = mesh;
+    weld_vertices(welded, 0.0);
+    res.edges = edge_report(welded);
+  }
+  res.sdf = Grid3f(nx, ny, nz);
+  res.sdf.set_origin(f.origin);
+  res.sdf.set_spacing(f.spacing);
+  Grid3f& g = res.sdf;
+  const unsigned hw = std::thread::hardware_concurrency();
+  const int threads = opts.threads > 0 ? opts.threads : int(hw ? hw : 1);
+  auto cancelled = [&]() { return opts.progress && opts.progress->cancelled(); };
+
+  // 1. Unsigned distance.
+  TriangleBvhOptions bo;
+  bo.leaf_size = opts.bvh_leaf_size;
+  bo.winding_beta = opts.winding_beta;
+  const TriangleBvh bvh(mesh, bo);
+  const double hz = f.spacing.z;
+  std::atomic<int> done{0};
+  parallel_for(nx, threads, [&](int i) {
+    if (cancelled()) return;
+    for (int j = 0; j < ny; ++j) {
+      int hint = -1;
+      double prev = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < nz; ++k) {
+        const Vec3d q = g.voxel_center(i, j, k);
+        // Lipschitz bound from the previous sample along z (slightly padded for rounding).
+        const double b = prev + hz;
+        const double bound2 = std::isfinite(b) ? b * b * (1 + 1e-9) + 1e-300 : std::numeric_limits<double>::infinity();
+        TriangleBvh::Closest c = bvh.closest(q, bound2, hint);
+        if (c.triangle < 0) c = bvh.closest(q, std::numeric_limits<double>::infinity(), -1);
+        prev = std::sqrt(c.distance2);
+        hint = c.triangle;
+        g(i, j, k) = float(prev);
+      }
+    }
+    int d = done.fetch_add(1) + 1;
+    if (opts.progress && (d % 8 == 0 || d == nx)) opts.progress->report(0.8 * d / nx, "voxelize: distance");
+  });
+  if (cancelled()) return Error(ErrorKind::Cancelled, "voxelize: cancelled");
+
+  // 2. Inside votes from scanlines along each axis.
+  std::vector<uint8_t> vin(g.size(), 0), vout(g.size(), 0);
+  std::vector<std::vector<double>> cols;
+  for (int axis = 0; axis < 3; ++axis) {
+    scanline_crossings(mesh, f, axis, cols);
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const int nu = f.dims[u], nv = f.dims[v], na = f.dims[axis];
+    for (int iu = 0; iu < nu; ++iu)
+      for (int iv = 0; iv < nv; ++iv) {
+        std::vector<double>& xs = cols[size_t(iu) * nv + iv];
+        if (xs.size() % 2 == 1) { ++res.odd_scanlines; continue; }  // passed through a hole: abstain
+        std::sort(xs.begin(), xs.end());
+        size_t p = 0;
+        int idx[3];
+        idx[u] = iu;
+        idx[v] = iv;
+        for (int ia = 0; ia < na; ++ia) {
+          idx[axis] = ia;
+          const double x = f.origin[axis] + (ia + 0.5) * f.spacing[axis];
+          while (p < xs.size() && xs[p] < x) ++p;
+          const size_t at = g.index(idx[0], idx[1], idx[2]);
+          if (p % 2 == 1) ++vin[at]; else ++vout[at];
+        }
+      }
+    if (opts.progress) opts.progress->report(0.8 + 0.05 * (axis + 1), "voxelize: inside test");
+    if (cancelled()) return Error(ErrorKind::Cancelled, "voxelize: cancelled");
+  }
+
+  // 3. Decide; ambiguous voxels by winding number.
+  std::vector<size_t> ambiguous;
+  for (size_t at = 0; at < g.size(); ++at) {
+    const int a = vin[at], b = vout[at];
+    if (a + b >= 2 && a != b) {
+      if (a > b) g[at] = -g[at];
+    } else {
+      ambiguous.push_back(at);
+    }
+  }
+  if (!ambiguous.empty()) {
+    if (opts.winding_fallback) {
+      parallel_for(int((ambiguous.size() + 255) / 256), threads, [&](int chunk) {
+        const size_t end = std::min(ambiguous.size(), size_t(chunk + 1) * 256);
+        for (size_t n = size_t(chunk) * 256; n < end; ++n) {
+          const size_t at = ambiguous[n];
+          const int k = int(at % nz), j = int((at / nz) % ny), i = int(at / (size_t(nz) * ny));
+          if (bvh.winding_number(g.voxel_center(i, j, k)) > 0.5) g[at] = -g[at];
+        }
+      });
+    } else {
+      for (size_t at : ambiguous)
+        if (vin[at] > vout[at]) g[at] = -g[at];
+    }
+    res.winding_voxels = opts.winding_fallback ? ambiguous.size() : 0;
+  }
+  for (size_t at = 0; at < g.size(); ++at) res.inside_voxels += g[at] < 0;
+
+  if (!res.edges.closed())
+    res.warnings.push_back("mesh is not closed (" + res.edges.summary() + "): inside/outside may be approximate");
+  if (res.odd_scanlines > 0)
+    res.warnings.push_back(std::to_string(res.odd_scanlines) + " scanlines crossed the surface an odd number of times (holes)");
+  if (res.winding_voxels > 0)
+    res.warnings.push_back(std::to_string(res.winding_voxels) + " voxels had no clear ray majority and were decided by winding number");
+  if (res.inside_voxels == 0) res.warnings.push_back("no voxel is inside the mesh");
+  if (opts.progress) opts.progress->report(1.0, "voxelize: done");
+  return res;
+}
+
+Expected<VoxelizeResult> voxelize_in_bounds(const TriMesh& mesh, const Box3d& bounds, int r, bool cubic,
+                                            const VoxelizeOptions& opts) {
+  Expected<VoxelFrame> f = frame_from_bounds(bounds, r, cubic);
+  if (!f) return f.error();
+  return voxelize(mesh, *f, opts);
+}
+
+Expected<VoxelizeResult> voxelize_canonical(const TriMesh& mesh, int r, double margin, const VoxelizeOptions& opts) {
+  if (mesh.triangles.empty()) return Error(ErrorKind::InvalidValue, "voxelize: the mesh has no triangles");
+  Expected<CanonicalFrame> c = canonical_frame(mesh_bounds(mesh), r, margin);
+  if (!c) return c.error();
+  Expected<VoxelizeResult> res = voxelize(mesh, c->world, opts);
+  if (!res) return res;
+  // World units -> voxel units, frame -> canonical (origin 0, spacing 1).
+  const float inv = float(1.0 / c->scale);
+  for (float& v : res->sdf.values()) v *= inv;
+  res->sdf.set_origin({0, 0, 0});
+  res->sdf.set_spacing(1.0);
+  res->offset = c->offset;
+  res->scale = c->scale;
+  return res;
+}
+
+}  // namespace prismcad

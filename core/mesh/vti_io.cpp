@@ -1,0 +1,220 @@
+// .vti io through VTK's XML image data reader and writer. See vti_io.h.
+
+#include "core/mesh/vti_io.h"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkMatrix3x3.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkCellData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkXMLImageDataReader.h>
+#include <vtkXMLImageDataWriter.h>
+#include <vtkZLibDataCompressor.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "core/common/atomic_file.h"
+#include "core/voxel/distance_transform.h"
+
+namespace prismcad {
+
+namespace {
+
+/// Collects VTK error/warning messages of one object instead of printing them.
+struct VtkMessages {
+  std::string text;
+  static void on_event(vtkObject*, unsigned long, void* client, void* call) {
+    auto* self = static_cast<VtkMessages*>(client);
+    if (call && self->text.size() < 2000) {
+      std::string m = static_cast<const char*>(call);
+      while (!m.empty() && (m.back() == '\n' || m.back() == '\r')) m.pop_back();
+      if (!self->text.empty()) self->text += "; ";
+      self->text += m;
+    }
+  }
+  void attach(vtkObject* obj) {
+    vtkNew<vtkCallbackCommand> cb;
+    cb->SetCallback(&VtkMessages::on_event);
+    cb->SetClientData(this);
+    obj->AddObserver(vtkCommand::ErrorEvent, cb);
+    obj->AddObserver(vtkCommand::WarningEvent, cb);
+  }
+};
+
+Error fmt(const std::string& path, const std::string& msg, ErrorKind k = ErrorKind::Format) {
+  return Error(k, path + ": " + msg);
+}
+
+}  // namespace
+
+Expected<VtiGrid3> read_vti(const std::string& path, const VtiReadOptions& opts) {
+  // Check the head of the file ourselves: VTK's XML parser reports a non-XML file only on stderr.
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fmt(path, "cannot open for reading", ErrorKind::Io);
+  std::string head(4096, '\0');
+  in.read(&head[0], std::streamsize(head.size()));
+  head.resize(size_t(in.gcount()));
+  in.close();
+  if (head.empty()) return fmt(path, "empty file (0 bytes), not a .vti file");
+  size_t first = head.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
+  if (first == std::string::npos || head[first] != '<') return fmt(path, "not an XML file, so not a VTK .vti image");
+  size_t vf = head.find("<VTKFile");
+  if (vf == std::string::npos) return fmt(path, "XML but not a VTK file (no <VTKFile> element)");
+  size_t type = head.find("type=\"", vf);
+  if (type == std::string::npos) return fmt(path, "VTK XML file without a type attribute");
+  std::string file_type = head.substr(type + 6, head.find('"', type + 6) - (type + 6));
+  if (file_type != "ImageData")
+    return fmt(path, "a VTK " + file_type + " file, not ImageData (.vti): not a voxel grid", ErrorKind::Unsupported);
+
+  vtkNew<vtkXMLImageDataReader> reader;
+  VtkMessages msgs;
+  msgs.attach(reader);
+  reader->SetFileName(path.c_str());
+  reader->UpdateInformation();
+  int whole[6] = {0, -1, 0, -1, 0, -1};
+  vtkInformation* info = reader->GetOutputInformation(0);
+  if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  uint64_t dims_hdr[3] = {uint64_t(std::max(0, whole[1] - whole[0] + 1)), uint64_t(std::max(0, whole[3] - whole[2] + 1)),
+                          uint64_t(std::max(0, whole[5] - whole[4] + 1))};
+  if (!msgs.text.empty() && dims_hdr[0] * dims_hdr[1] * dims_hdr[2] == 0)
+    return fmt(path, "VTK cannot read it: " + msgs.text);
+  Status dims_ok = validate_dims(dims_hdr, 3, opts.max_voxels, path);
+  if (!dims_ok) return dims_ok.error();
+
+  reader->Update();
+  vtkImageData* img = reader->GetOutput();
+  if (reader->GetErrorCode() != 0 || !img)
+    return fmt(path, "VTK failed to read it" + (msgs.text.empty() ? std::string() : ": " + msgs.text));
+  int dims[3];
+  img->GetDimensions(dims);
+  if (uint64_t(dims[0]) != dims_hdr[0] || uint64_t(dims[1]) != dims_hdr[1] || uint64_t(dims[2]) != dims_hdr[2])
+    return fmt(path, "truncated or inconsistent image data" + (msgs.text.empty() ? std::string() : ": " + msgs.text));
+  vtkMatrix3x3* dir = img->GetDirectionMatrix();
+  if (dir && !dir->IsIdentity())
+    return fmt(path, "image has a non-identity direction matrix (rotated grid), not supported", ErrorKind::Unsupported);
+
+  vtkPointData* pd = img->GetPointData();
+  vtkDataArray* arr = pd ? pd->GetScalars() : nullptr;
+  if (!arr && pd)
+    for (int a = 0; a < pd->GetNumberOfArrays() && !arr; ++a) arr = pd->GetArray(a);
+  if (!arr) {
+    bool cells = img->GetCellData() && img->GetCellData()->GetNumberOfArrays() > 0;
+    return fmt(path, std::string("no point data array (a voxel grid needs one scalar per sample)") +
+                         (cells ? "; the file has cell data only" : ""));
+  }
+  if (arr->GetNumberOfComponents() != 1)
+    return fmt(path, "point data array '" + std::string(arr->GetName() ? arr->GetName() : "") + "' has " +
+                         std::to_string(arr->GetNumberOfComponents()) + " components, expected 1",
+               ErrorKind::Unsupported);
+  const size_t n = size_t(dims[0]) * dims[1] * dims[2];
+  if (size_t(arr->GetNumberOfTuples()) != n)
+    return fmt(path, "point data has " + std::to_string(arr->GetNumberOfTuples()) + " values for " +
+                         std::to_string(n) + " samples");
+  const int dtype = arr->GetDataType();
+  const bool occ = dtype == VTK_UNSIGNED_CHAR || dtype == VTK_SIGNED_CHAR || dtype == VTK_CHAR;
+  if (!occ && dtype != VTK_FLOAT && dtype != VTK_DOUBLE)
+    return fmt(path, std::string("point data type ") + arr->GetDataTypeAsString() +
+                         " not supported (float32/float64 distance or uint8 occupancy)", ErrorKind::Unsupported);
+
+  double sp[3], org[3];
+  img->GetSpacing(sp);
+  img->GetOrigin(org);
+  int ext[6];
+  img->GetExtent(ext);
+  for (int a = 0; a < 3; ++a)
+    if (!(sp[a] > 0) || !std::isfinite(sp[a]) || !std::isfinite(org[a]))
+      return fmt(path, "spacing must be positive and finite, origin finite", ErrorKind::InvalidValue);
+  const Vec3d spacing(sp[0], sp[1], sp[2]);
+  const Vec3d origin(org[0] + (ext[0] - 0.5) * sp[0], org[1] + (ext[2] - 0.5) * sp[1], org[2] + (ext[4] - 0.5) * sp[2]);
+
+  VtiGrid3 out;
+  out.array_name = arr->GetName() ? arr->GetName() : "";
+  const int nx = dims[0], ny = dims[1], nz = dims[2];
+  if (occ) {
+    Grid3u8 o(nx, ny, nz);
+    o.set_origin(origin);
+    o.set_spacing(spacing);
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i)
+          o(i, j, k) = arr->GetComponent(vtkIdType((size_t(k) * ny + j) * nx + i), 0) != 0 ? 1 : 0;
+    if (opts.validate) {
+      Status ok = validate_occupancy(o, path, opts.validate_options);
+      if (!ok) return ok.error();
+    }
+    out.sdf = signed_distance_from_occupancy(o);
+    out.from_occupancy = true;
+  } else {
+    Grid3f g(nx, ny, nz);
+    g.set_origin(origin);
+    g.set_spacing(spacing);
+    if (dtype == VTK_FLOAT) {
+      const float* src = static_cast<const float*>(arr->GetVoidPointer(0));
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) g(i, j, k) = src[(size_t(k) * ny + j) * nx + i];
+    } else {
+      const double* src = static_cast<const double*>(arr->GetVoidPointer(0));
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) g(i, j, k) = float(src[(size_t(k) * ny + j) * nx + i]);
+    }
+    out.sdf = std::move(g);
+  }
+  if (opts.validate) {
+    Status ok = validate_sdf(out.sdf, path, opts.validate_options);
+    if (!ok) return ok.error();
+  }
+  return out;
+}
+
+Status write_vti(const std::string& path, const Grid3f& grid, const VtiWriteOptions& opts) {
+  if (grid.empty()) return fmt(path, "cannot write an empty grid", ErrorKind::InvalidValue);
+  const Vec3d& sp = grid.spacing();
+  if (!(sp.x > 0 && sp.y > 0 && sp.z > 0)) return fmt(path, "grid spacing must be positive", ErrorKind::InvalidValue);
+  const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(nx, ny, nz);
+  img->SetSpacing(sp.x, sp.y, sp.z);
+  const Vec3d& o = grid.origin();
+  img->SetOrigin(o.x + 0.5 * sp.x, o.y + 0.5 * sp.y, o.z + 0.5 * sp.z);  // first sample = voxel centre
+  vtkNew<vtkFloatArray> arr;
+  arr->SetName(opts.array_name.c_str());
+  arr->SetNumberOfComponents(1);
+  arr->SetNumberOfTuples(vtkIdType(grid.size()));
+  float* dst = arr->GetPointer(0);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) dst[(size_t(k) * ny + j) * nx + i] = grid(i, j, k);
+  img->GetPointData()->SetScalars(arr);
+
+  return write_file_atomic_via_path(path, [&](const std::string& tmp) -> Status {
+    vtkNew<vtkXMLImageDataWriter> w;
+    VtkMessages msgs;
+    msgs.attach(w);
+    w->SetInputData(img);
+    w->SetFileName(tmp.c_str());
+    w->SetDataModeToAppended();
+    w->EncodeAppendedDataOff();
+    if (opts.compress) {
+      vtkNew<vtkZLibDataCompressor> z;
+      w->SetCompressor(z);
+    } else {
+      w->SetCompressor(nullptr);
+    }
+    if (w->Write() != 1 || w->GetErrorCode() != 0)
+      return fmt(path, "VTK failed to write the image" + (msgs.text.empty() ? std::string() : ": " + msgs.text), ErrorKind::Io);
+    return {};
+  });
+}
+
+}  // namespace prismcad

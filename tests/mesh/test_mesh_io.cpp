@@ -1,0 +1,195 @@
+// Mesh io: round trips for every format, format detection, and every class of bad file.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/common/atomic_file.h"
+#include "core/mesh/mesh_io.h"
+#include "tests/mesh/mesh_fixtures.h"
+
+using namespace prismcad;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kData = std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/mesh/";
+
+struct TempDir {
+  fs::path dir;
+  TempDir() {
+    dir = fs::temp_directory_path() / ("prismcad_mesh_io_" + std::to_string(::getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~TempDir() { fs::remove_all(dir); }
+  std::string file(const std::string& n) const { return (dir / n).string(); }
+  size_t count() const { return size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator())); }
+};
+
+void expect_same_mesh(const TriMesh& a, const TriMesh& b, double tol) {
+  ASSERT_EQ(a.triangles.size(), b.triangles.size());
+  // Compare triangle by triangle through positions (STL welding may renumber vertices).
+  for (size_t t = 0; t < a.triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      const Vec3d& p = a.vertices[a.triangles[t][c]];
+      const Vec3d& q = b.vertices[b.triangles[t][c]];
+      ASSERT_NEAR(p.x, q.x, tol);
+      ASSERT_NEAR(p.y, q.y, tol);
+      ASSERT_NEAR(p.z, q.z, tol);
+    }
+}
+
+std::string error_of(const std::string& path) {
+  Expected<TriMesh> m = read_mesh(path);
+  EXPECT_FALSE(m.has_value()) << path << " should not read";
+  return m ? std::string() : m.error().message;
+}
+
+}  // namespace
+
+TEST(MeshIo, RoundTripEveryFormat) {
+  TempDir tmp;
+  TriMesh s = test::make_icosphere({1.25, -3.5, 100.0}, 7.3, 2);
+  struct Case { MeshFormat f; const char* name; double tol; };
+  const Case cases[] = {
+      {MeshFormat::StlBinary, "a.stl", 1e-4},  {MeshFormat::StlAscii, "b.stl", 0.0},
+      {MeshFormat::Obj, "c.obj", 0.0},          {MeshFormat::PlyAscii, "d.ply", 1e-4},
+      {MeshFormat::PlyBinaryLittleEndian, "e.ply", 1e-4}, {MeshFormat::PlyBinaryBigEndian, "f.ply", 1e-4},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(mesh_format_name(c.f));
+    MeshWriteOptions wo;
+    wo.format = c.f;
+    ASSERT_TRUE(write_mesh(tmp.file(c.name), s, wo));
+    Expected<std::string> bytes = read_file_bytes(tmp.file(c.name));
+    ASSERT_TRUE(bytes);
+    EXPECT_EQ(detect_mesh_format(*bytes, "noext"), c.f);
+    Expected<TriMesh> back = read_mesh(tmp.file(c.name));
+    ASSERT_TRUE(back) << back.error().message;
+    expect_same_mesh(s, *back, c.tol);
+    EXPECT_TRUE(is_closed(*back));
+    if (c.f != MeshFormat::StlBinary && c.f != MeshFormat::StlAscii) EXPECT_EQ(back->vertices.size(), s.vertices.size());
+    else EXPECT_EQ(back->vertices.size(), s.vertices.size());  // welded back to shared vertices
+  }
+  // Double-precision PLY is exact.
+  MeshWriteOptions wo;
+  wo.ply_double = true;
+  ASSERT_TRUE(write_mesh(tmp.file("g.ply"), s, wo));
+  Expected<TriMesh> back = read_mesh(tmp.file("g.ply"));
+  ASSERT_TRUE(back);
+  expect_same_mesh(s, *back, 0.0);
+  // Default formats from the extension; only the written files remain (no temporaries).
+  EXPECT_EQ(tmp.count(), 7u);
+}
+
+TEST(MeshIo, ReadsFixtures) {
+  Expected<TriMesh> t = read_mesh(kData + "ascii_tetra.stl");
+  ASSERT_TRUE(t) << t.error().message;
+  EXPECT_EQ(t->triangles.size(), 4u);
+  EXPECT_EQ(t->vertices.size(), 4u);
+  EXPECT_TRUE(is_closed(*t));
+  EXPECT_NEAR(signed_volume(*t), 1.0 / 6.0, 1e-12);
+
+  // A binary STL whose 80-byte header starts with "solid" is still binary.
+  Expected<TriMesh> b = read_mesh(kData + "solid_header_binary.stl");
+  ASSERT_TRUE(b) << b.error().message;
+  EXPECT_EQ(b->triangles.size(), 4u);
+  EXPECT_TRUE(is_closed(*b));
+  EXPECT_NEAR(signed_volume(*b), 1.0 / 6.0, 1e-7);
+
+  // Quad with negative indices, vt/vn/groups ignored: fan-triangulated into two triangles.
+  Expected<TriMesh> q = read_mesh(kData + "quad_negative.obj");
+  ASSERT_TRUE(q) << q.error().message;
+  ASSERT_EQ(q->triangles.size(), 2u);
+  EXPECT_NEAR(surface_area(*q), 1.0, 1e-12);
+  EXPECT_EQ(q->triangles[0], (std::array<int, 3>{0, 1, 2}));
+  EXPECT_EQ(q->triangles[1], (std::array<int, 3>{0, 2, 3}));
+}
+
+TEST(MeshIo, BadFilesGiveClearErrors) {
+  struct Case { const char* file; const char* needle; };
+  const Case cases[] = {
+      {"truncated_binary.stl", "truncated binary STL: header says 10 triangles"},
+      {"truncated_ascii.stl", "truncated ASCII STL"},
+      {"garbage.bin", "not a mesh file"},
+      {"empty.stl", "empty file"},
+      {"bad_face_index.obj", "bad face index 9"},
+      {"zero_index.obj", "bad face index 0"},
+      {"nan_vertex.obj", "NaN or infinite"},
+      {"no_faces.obj", "no triangles"},
+      {"wrong_header.ply", "unknown property type 'flaot'"},
+      {"no_end_header.ply", "no 'end_header'"},
+      {"absurd_count.ply", "truncated PLY"},
+      {"over_limit.ply", "4000000000 faces, over the limit"},
+      {"bad_index.ply", "bad vertex index 7"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = kData + c.file;
+    std::string msg = error_of(path);
+    EXPECT_NE(msg.find(path), std::string::npos) << "message must name the file: " << msg;
+    EXPECT_NE(msg.find(c.needle), std::string::npos) << c.file << ": " << msg;
+  }
+  std::string missing = error_of(kData + "does_not_exist.stl");
+  EXPECT_NE(missing.find("does_not_exist.stl"), std::string::npos);
+  EXPECT_EQ(read_mesh(kData + "does_not_exist.stl").error().kind, ErrorKind::Io);
+  EXPECT_EQ(read_mesh(kData + "garbage.bin").error().kind, ErrorKind::Format);
+}
+
+TEST(MeshIo, TruncatingAValidFileIsDetected) {
+  TempDir tmp;
+  TriMesh s = test::make_icosphere({0, 0, 0}, 1.0, 1);
+  for (MeshFormat f : {MeshFormat::StlBinary, MeshFormat::PlyBinaryLittleEndian, MeshFormat::PlyBinaryBigEndian,
+                       MeshFormat::PlyAscii, MeshFormat::StlAscii}) {
+    SCOPED_TRACE(mesh_format_name(f));
+    Expected<std::string> bytes = serialize_mesh(s, f);
+    ASSERT_TRUE(bytes);
+    for (size_t cut : {bytes->size() - 1, bytes->size() / 2, size_t(90)}) {
+      std::string part = bytes->substr(0, cut);
+      Expected<TriMesh> m = parse_mesh(part, "cut.stl");
+      // A text file cut at a record boundary can still be a valid (smaller) mesh; binary never.
+      if (f == MeshFormat::StlBinary || f == MeshFormat::PlyBinaryLittleEndian || f == MeshFormat::PlyBinaryBigEndian) {
+        EXPECT_FALSE(m.has_value()) << cut;
+      }
+      if (!m) {
+        EXPECT_NE(m.error().message.find("cut.stl"), std::string::npos);
+      }
+    }
+  }
+}
+
+TEST(MeshIo, FailedWritesLeaveNoFile) {
+  TempDir tmp;
+  TriMesh s = test::make_box({0, 0, 0}, {1, 1, 1});
+  // Directory does not exist.
+  Status st = write_mesh(tmp.file("nodir/x.stl"), s);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("x.stl"), std::string::npos);
+  // Empty mesh, bad index, NaN, unknown extension.
+  TriMesh empty;
+  st = write_mesh(tmp.file("empty.stl"), empty);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("no triangles"), std::string::npos);
+  TriMesh bad = s;
+  bad.triangles[3][1] = 42;
+  st = write_mesh(tmp.file("bad.obj"), bad);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("out of range"), std::string::npos);
+  TriMesh nan = s;
+  nan.vertices[2].y = std::nan("");
+  st = write_mesh(tmp.file("nan.ply"), nan);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("NaN"), std::string::npos);
+  st = write_mesh(tmp.file("x.xyz"), s);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("unknown mesh extension"), std::string::npos);
+  EXPECT_EQ(tmp.count(), 0u);
+  // A failed write does not disturb an existing file.
+  ASSERT_TRUE(write_mesh(tmp.file("keep.stl"), s));
+  Expected<std::string> before = read_file_bytes(tmp.file("keep.stl"));
+  ASSERT_FALSE(write_mesh(tmp.file("keep.stl"), bad));
+  EXPECT_EQ(*read_file_bytes(tmp.file("keep.stl")), *before);
+  EXPECT_EQ(tmp.count(), 1u);
+}

@@ -1,0 +1,89 @@
+// TriMesh measures and topology checks.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/mesh/tri_mesh.h"
+#include "tests/mesh/mesh_fixtures.h"
+
+using namespace prismcad;
+
+TEST(TriMesh, BoxMeasures) {
+  TriMesh box = test::make_box({1, 2, 3}, {3, 5, 7});
+  EXPECT_NEAR(surface_area(box), 2 * (2 * 3 + 2 * 4 + 3 * 4), 1e-12);
+  EXPECT_NEAR(signed_volume(box), 24.0, 1e-12);
+  Box3d b = mesh_bounds(box);
+  EXPECT_EQ(b.lo, Vec3d(1, 2, 3));
+  EXPECT_EQ(b.hi, Vec3d(3, 5, 7));
+  EdgeReport r = edge_report(box);
+  EXPECT_TRUE(r.closed()) << r.summary();
+  EXPECT_EQ(r.edges, 18u);
+  flip_orientation(box);
+  EXPECT_NEAR(signed_volume(box), -24.0, 1e-12);
+  EXPECT_TRUE(is_closed(box));
+}
+
+TEST(TriMesh, IcosphereIsClosedAndOutward) {
+  TriMesh s = test::make_icosphere({0, 0, 0}, 2.0, 3);
+  EXPECT_EQ(s.triangles.size(), 20u * 64);
+  EXPECT_TRUE(is_closed(s));
+  EXPECT_GT(signed_volume(s), 0.98 * 4.0 / 3.0 * M_PI * 8);
+  EXPECT_LT(signed_volume(s), 4.0 / 3.0 * M_PI * 8);
+}
+
+TEST(TriMesh, BoundaryMisorientedNonManifoldAndDegenerate) {
+  TriMesh box = test::make_box({0, 0, 0}, {1, 1, 1});
+  TriMesh open = box;
+  open.triangles.pop_back();
+  EdgeReport r = edge_report(open);
+  EXPECT_FALSE(r.closed());
+  EXPECT_EQ(r.boundary_edges, 3u);
+
+  TriMesh flipped = box;
+  std::swap(flipped.triangles[0][1], flipped.triangles[0][2]);
+  r = edge_report(flipped);
+  EXPECT_FALSE(r.closed());
+  EXPECT_EQ(r.misoriented_edges, 3u);
+  EXPECT_EQ(r.boundary_edges, 0u);
+
+  TriMesh fin = box;
+  fin.vertices.push_back({0.5, 0.5, 2});
+  fin.triangles.push_back({0, 1, 8});  // a third triangle on edge (0, 1)
+  r = edge_report(fin);
+  EXPECT_EQ(r.non_manifold_edges, 1u);
+
+  TriMesh deg = box;
+  deg.triangles.push_back({0, 0, 1});
+  EXPECT_EQ(edge_report(deg).degenerate_triangles, 1u);
+}
+
+TEST(TriMesh, WeldMergesDuplicatesExactAndWithTolerance) {
+  TriMesh box = test::make_box({0, 0, 0}, {1, 1, 1});
+  // Unshare every corner, as STL stores it.
+  TriMesh soup;
+  for (const auto& t : box.triangles) {
+    int b = int(soup.vertices.size());
+    for (int c = 0; c < 3; ++c) soup.vertices.push_back(box.vertices[t[c]]);
+    soup.triangles.push_back({b, b + 1, b + 2});
+  }
+  EXPECT_FALSE(is_closed(soup));
+  TriMesh exact = soup;
+  EXPECT_EQ(weld_vertices(exact), 36u - 8u);
+  EXPECT_TRUE(is_closed(exact));
+
+  TriMesh noisy = soup;
+  for (size_t i = 0; i < noisy.vertices.size(); ++i) noisy.vertices[i].x += (i % 3) * 1e-9;
+  TriMesh noisy0 = noisy;
+  weld_vertices(noisy0);
+  EXPECT_FALSE(is_closed(noisy0));
+  EXPECT_EQ(weld_vertices(noisy, 1e-6), 36u - 8u);
+  EXPECT_TRUE(is_closed(noisy));
+  EXPECT_NEAR(signed_volume(noisy), 1.0, 1e-6);
+
+  TriMesh a = box, b = test::make_box({2, 0, 0}, {3, 1, 1});
+  append_mesh(a, b);
+  EXPECT_EQ(a.triangles.size(), 24u);
+  EXPECT_NEAR(signed_volume(a), 2.0, 1e-12);
+  EXPECT_TRUE(is_closed(a));
+}
