@@ -1,0 +1,5 @@
+if(TARGET pc_net)
+  prismcad_add_test(test_net SOURCES test_net.cpp LIBS pc_net pc_recipe pc_voxel)
+  prismcad_add_test(test_profile_ae SOURCES test_profile_ae.cpp LIBS pc_net pc_voxel)
+  prismcad_add_bench(bench_net SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_net.cpp LIBS pc_net pc_recipe pc_voxel)
+endif()
