@@ -6,5 +6,6 @@ add_library(pc_voxel STATIC
   npy_io.cpp
   binvox_io.cpp
   voxel_format.cpp
+  rounding.cpp
 )
 target_link_libraries(pc_voxel PUBLIC pc_common PRIVATE nlohmann_json::nlohmann_json)

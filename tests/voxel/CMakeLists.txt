@@ -4,5 +4,6 @@ prismcad_add_test(test_voxel
     test_npy_io.cpp
     test_binvox_io.cpp
     test_voxel_format.cpp
+    test_rounding.cpp
   LIBS pc_voxel)
 prismcad_add_bench(bench_voxel SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_voxel.cpp LIBS pc_voxel)
