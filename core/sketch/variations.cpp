@@ -44,6 +44,20 @@ std::vector<double> normalized_descriptor(const Profile& p) {
   return d;
 }
 
+Status check_design_intent(const Sketch& tmpl, const Sketch& solved, const ProfileCheckOptions& opt) {
+  auto ctx = [&](const Error& e) { return e.context("template '" + tmpl.name + "'"); };
+  auto p = sketch_profile(solved);
+  if (!p) return ctx(p.error());
+  if (auto st = check_profile(*p, opt); !st) return ctx(st.error());
+  auto p0 = sketch_profile(tmpl);
+  if (!p0) return ctx(p0.error());
+  if (junction_signature(*p) != junction_signature(*p0))
+    return Error(ErrorKind::Geometry, "template '" + tmpl.name +
+                                          "': these values change the shape's corners or tangent joints (a corner flips or "
+                                          "a tangent joint breaks), so the sketch no longer keeps its design intent");
+  return {};
+}
+
 namespace {
 struct Node {
   double priority;

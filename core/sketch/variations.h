@@ -24,7 +24,7 @@ struct VariationOptions {
   int default_count = -1;               ///< >= 0: replaces the library's default count (30)
   std::map<std::string, int> counts;    ///< per template name: overrides everything else
   int max_visits = 100000;              ///< per template: stop after this many solves
-  double duplicate_tolerance = 2e-3;    ///< normalised (longest side 1) max coordinate difference
+  double duplicate_tolerance = 1e-4;    ///< normalised (longest side 1) max coordinate difference
   double min_curve_length = 5e-3;       ///< reject curves shorter than this (relative to bbox diagonal)
   ProfileCheckOptions check;            ///< self-intersection / touching tolerances
 };
@@ -37,6 +37,11 @@ std::string junction_signature(const Profile& p);
 /// the coordinates of every curve, in order. Two profiles of one template are duplicates when their
 /// descriptors differ by less than a tolerance everywhere.
 std::vector<double> normalized_descriptor(const Profile& p);
+
+/// Checks that a solved instance of `tmpl` is a valid profile with the template's design intent: loops
+/// build and close, no self-intersection or touching loops, the same junction pattern as the template at
+/// its defaults. Error (Geometry) names the template and the failed check.
+Status check_design_intent(const Sketch& tmpl, const Sketch& solved, const ProfileCheckOptions& opt = {});
 
 /// Up to `count` variations of `tmpl` (index 0 is the template itself when it is valid).
 /// Error when the template itself cannot be solved.

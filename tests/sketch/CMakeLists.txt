@@ -9,3 +9,13 @@ if(NOT PRISMCAD_TRAIN_ONLY)
     SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_sketch.cpp
     LIBS pc_sketch)
 endif()
+if(NOT PRISMCAD_TRAIN_ONLY)
+  # The `templates` subcommand on a bare CLI11 app (app/main.cpp registers the same function).
+  add_executable(prismcad-templates-cli templates_cli_main.cpp ${PRISMCAD_SOURCE_DIR}/app/cmd_templates.cpp)
+  target_link_libraries(prismcad-templates-cli PRIVATE pc_sketch CLI11::CLI11)
+  target_include_directories(prismcad-templates-cli SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+  target_compile_definitions(prismcad-templates-cli PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
+  prismcad_add_test(test_templates_cli SOURCES test_templates_cli.cpp LIBS pc_sketch)
+  target_compile_definitions(test_templates_cli PRIVATE PRISMCAD_TEMPLATES_CLI="$<TARGET_FILE:prismcad-templates-cli>")
+  add_dependencies(test_templates_cli prismcad-templates-cli)
+endif()
