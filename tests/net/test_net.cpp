@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <random>
 
+#include "core/common/atomic_file.h"
 #include "core/net/extrusion_net.h"
 #include "core/net/trainer.h"
 #include "net_fixtures.h"
@@ -237,3 +238,29 @@ TEST(SampleDir, RoundTripAndSource) {
   EXPECT_FALSE(SampleDirSource::open(dir + "/none", 1, true));
   fs::remove_all(dir);
 }
+
+#ifdef PRISMCAD_TRAIN_BIN
+TEST(TrainTool, TrainsValidatesCheckpointsAndResumes) {
+  std::string dir = temp_dir("tool");
+  auto batch = tiny_batch();
+  for (size_t i = 0; i < batch.size(); ++i) ASSERT_TRUE(write_sample_dir(dir + "/data/s" + std::to_string(i), batch[i]));
+  ASSERT_TRUE(write_sample_dir(dir + "/val/v0", batch[1]));
+  const std::string base = std::string(PRISMCAD_TRAIN_BIN) + " 3d --data " + dir + "/data --val " + dir +
+                           "/val --batch 2 --val-every 2 --checkpoint-every 2 --checkpoint " + dir + "/ck.pt --weights-out " +
+                           dir + "/w.pt --log " + dir + "/log.csv --device cpu";
+  ASSERT_EQ(std::system((base + " --steps 2 2>/dev/null").c_str()), 0);
+  ASSERT_TRUE(fs::exists(dir + "/ck.pt"));
+  ASSERT_EQ(std::system((base + " --steps 4 --resume 2>/dev/null").c_str()), 0);
+  auto log = read_file_bytes(dir + "/log.csv");
+  ASSERT_TRUE(log);
+  EXPECT_NE(log->find("\n2,"), std::string::npos) << *log;
+  EXPECT_NE(log->find("\n4,"), std::string::npos) << *log;
+  std::string state;
+  auto re = ExtrusionTrainer::resume(dir + "/ck.pt", TrainerOptions{}, &state);
+  ASSERT_TRUE(re);
+  EXPECT_EQ(re->step(), 4);
+  EXPECT_TRUE(ExtrusionNet::load(dir + "/w.pt"));
+  EXPECT_NE(std::system((std::string(PRISMCAD_TRAIN_BIN) + " 3d --bogus 2>/dev/null").c_str()), 0);
+  fs::remove_all(dir);
+}
+#endif

@@ -1,0 +1,262 @@
+// prismcad-train: trains the extrusion network ("3d") or the 2D profile autoencoder ("2d") from sample
+// directories (core/net/sample.h; written by `prismcad synth`). Adam, progress line with loss and ETA,
+// validation loss every K steps, checkpoints with exact resume, fp16 weights at the end.
+//
+//   prismcad-train 3d --data DIR [--val DIR] [--preset light|paper] [--steps N] [--batch B] ...
+//   prismcad-train 2d --data DIR [--val DIR] ...
+// Links LibTorch through pc_net only (no OCCT, VTK, GL, CLI11).
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "app/train/args.h"
+#include "core/common/atomic_file.h"
+#include "core/net/profile_autoencoder.h"
+#include "core/net/trainer.h"
+
+using namespace prismcad;
+
+namespace {
+
+// Set by SIGINT/SIGTERM: the loop stops after the current step and writes a checkpoint.
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+std::string hms(double s) {
+  if (s < 0 || s > 1e7) return "--:--:--";
+  long t = long(s);
+  char b[32];
+  std::snprintf(b, sizeof b, "%02ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  return b;
+}
+
+void declare(train::Args& a, bool is3d) {
+  a.option("data", "", "training sample directory (required)");
+  a.option("val", "", "validation sample directory (never trained on)");
+  a.option("val-samples", "64", "number of validation samples used");
+  a.option("preset", "light", is3d ? "network preset: light or paper" : "autoencoder preset: light or paper");
+  a.option("steps", "1000", "total optimiser steps (a resumed run continues to this count)");
+  a.option("batch", is3d ? "8" : "32", "batch size");
+  a.option("lr", "2e-4", "Adam learning rate (paper 2e-4)");
+  a.option("threads", "2", "torch intra-op threads on CPU");
+  a.option("device", "auto", "cpu, cuda, or auto (cuda when available)");
+  a.option("seed", "1", "weight initialisation and data order seed");
+  a.option("val-every", "100", "validation loss every K steps (0: never)");
+  a.option("checkpoint-every", "200", "checkpoint every K steps (0: only at the end)");
+  a.option("checkpoint", is3d ? "train3d.ckpt" : "train2d.ckpt", "checkpoint path");
+  a.flag("resume", "continue from --checkpoint when it exists");
+  a.option("weights-out", is3d ? "extrusion_net.pt" : "profile_ae.pt", "final fp16 weights (no optimiser)");
+  a.option("log", is3d ? "train3d_log.csv" : "train2d_log.csv", "CSV of step, train loss, validation loss, seconds");
+  a.flag("help", "show this help");
+}
+
+// The loop shared by both subcommands. Trainer: train_step/evaluate/save_checkpoint/step;
+// Source: next/state/restore/describe; save_weights(trainer, path) writes the final weights.
+template <typename Trainer, typename Src, typename SampleT, typename SaveFn>
+int run_loop(const train::Args& a, Trainer& tr, Src& src, const std::vector<SampleT>& val, SaveFn save_weights,
+             std::string log_text) {
+  const long long steps = *a.integer("steps"), batch = *a.integer("batch");
+  const long long val_every = *a.integer("val-every"), ck_every = *a.integer("checkpoint-every");
+  const std::string ck = a.str("checkpoint"), log = a.str("log");
+  if (log_text.empty()) log_text = "step,train_loss,val_loss,seconds\n";
+  auto t0 = std::chrono::steady_clock::now();
+  const long long first = tr.step();
+  double ema = -1, last_val = -1;
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto validate = [&]() -> double {
+    if (val.empty()) return -1;
+    double sum = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < val.size(); i += size_t(batch)) {
+      std::vector<SampleT> b(val.begin() + i, val.begin() + std::min(val.size(), i + size_t(batch)));
+      auto l = tr.evaluate(b);
+      if (!l) {
+        std::fprintf(stderr, "\nvalidation failed: %s\n", l.error().message.c_str());
+        return -1;
+      }
+      sum += l->total * double(b.size());
+      n += b.size();
+    }
+    return sum / double(n);
+  };
+  auto checkpoint = [&]() -> bool {
+    Status st = tr.save_checkpoint(ck, src.state());
+    if (!st) std::fprintf(stderr, "\ncheckpoint failed: %s\n", st.error().message.c_str());
+    return bool(st);
+  };
+  while (tr.step() < steps && !g_stop) {
+    auto b = src.next(int(batch));
+    if (!b) {
+      std::fprintf(stderr, "\nreading samples: %s\n", b.error().message.c_str());
+      checkpoint();
+      return 1;
+    }
+    auto l = tr.train_step(*b);
+    if (!l) {
+      std::fprintf(stderr, "\ntraining: %s\n", l.error().message.c_str());
+      return 1;
+    }
+    ema = ema < 0 ? l->total : 0.95 * ema + 0.05 * l->total;
+    const long long s = tr.step();
+    const double t = elapsed(), rate = double(s - first) / std::max(t, 1e-9);
+    std::fprintf(stderr, "\rstep %lld/%lld  loss %.4f (avg %.4f; vox %.3f prof %.3f start %.3f end %.3f)  %.2f samples/s  ETA %s ",
+                 s, steps, l->total, ema, l->vox, l->profile, l->start, l->end, rate * double(batch),
+                 hms(double(steps - s) / std::max(rate, 1e-9)).c_str());
+    const bool do_val = val_every > 0 && s % val_every == 0;
+    if (do_val) {
+      last_val = validate();
+      std::fprintf(stderr, "\nstep %lld  validation loss %.4f  elapsed %s\n", s, last_val, hms(t).c_str());
+    }
+    if (do_val || s == steps) {
+      char row[128];
+      std::snprintf(row, sizeof row, "%lld,%.6f,%.6f,%.1f\n", s, ema, do_val ? last_val : -1.0, t);
+      log_text += row;
+      if (Status st = write_file_atomic(log, log_text); !st) std::fprintf(stderr, "log: %s\n", st.error().message.c_str());
+    }
+    if (ck_every > 0 && s % ck_every == 0 && !checkpoint()) return 1;
+  }
+  std::fprintf(stderr, "\n%s at step %lld after %s\n", g_stop ? "stopped" : "done", (long long)tr.step(), hms(elapsed()).c_str());
+  if (!checkpoint()) return 1;
+  Status w = save_weights(tr, a.str("weights-out"));
+  if (!w) {
+    std::fprintf(stderr, "weights: %s\n", w.error().message.c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "wrote %s and %s\n", ck.c_str(), a.str("weights-out").c_str());
+  return 0;
+}
+
+Expected<TrainerOptions> trainer_options(const train::Args& a) {
+  TrainerOptions to;
+  auto lr = a.number("lr");
+  auto th = a.integer("threads");
+  auto seed = a.integer("seed");
+  for (const char* k : {"steps", "batch", "val-every", "checkpoint-every", "val-samples"})
+    if (auto v = a.integer(k); !v) return v.error();
+  if (*a.integer("batch") < 1) return Error(ErrorKind::InvalidValue, "--batch must be at least 1");
+  if (!lr) return lr.error();
+  if (!th) return th.error();
+  if (!seed) return seed.error();
+  to.learning_rate = *lr;
+  to.device.threads = int(*th);
+  to.seed = uint64_t(*seed);
+  std::string dev = a.str("device");
+  if (dev == "auto") dev = cuda_available() ? "cuda" : "cpu";
+  to.device.device = dev;
+  return to;
+}
+
+std::string existing_log(const train::Args& a, bool resumed) {
+  if (!resumed) return "";
+  auto t = read_file_bytes(a.str("log"));
+  return t ? *t : "";
+}
+
+int cmd3d(const train::Args& a) {
+  auto to = trainer_options(a);
+  if (!to) return std::fprintf(stderr, "%s\n", to.error().message.c_str()), 2;
+  auto src = SampleDirSource::open(a.str("data"), to->seed, true);
+  if (!src) return std::fprintf(stderr, "%s\n", src.error().message.c_str()), 1;
+  std::vector<Sample> val;
+  if (!a.str("val").empty()) {
+    auto vs = SampleDirSource::open(a.str("val"), 0, false);
+    if (!vs) return std::fprintf(stderr, "%s\n", vs.error().message.c_str()), 1;
+    auto v = (*vs)->next(int(*a.integer("val-samples")));
+    if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 1;
+    val = std::move(*v);
+  }
+  const std::string ck = a.str("checkpoint");
+  const bool resumed = a.on("resume") && std::filesystem::exists(ck);
+  Expected<ExtrusionTrainer> tr = Error("unset");
+  if (resumed) {
+    std::string state;
+    tr = ExtrusionTrainer::resume(ck, *to, &state);
+    if (tr) {
+      if (Status st = (*src)->restore(state); !st) return std::fprintf(stderr, "%s\n", st.error().message.c_str()), 1;
+    }
+  } else {
+    auto preset = ExtrusionNetOptions::preset(a.str("preset"));
+    if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
+    tr = ExtrusionTrainer::create(*preset, *to);
+  }
+  if (!tr) return std::fprintf(stderr, "%s\n", tr.error().message.c_str()), 1;
+  std::fprintf(stderr, "prismcad-train 3d: %s preset, %lld parameters, device %s, data %s, %zu validation samples%s\n",
+               tr->net().options().name.c_str(), (long long)tr->net().parameter_count(), to->device.device.c_str(),
+               (*src)->describe().c_str(), val.size(), resumed ? (", resumed at step " + std::to_string(tr->step())).c_str() : "");
+  return run_loop(a, *tr, **src, val, [](ExtrusionTrainer& t, const std::string& p) { return t.net().save(p, true); },
+                  existing_log(a, resumed));
+}
+
+int cmd2d(const train::Args& a) {
+  auto to = trainer_options(a);
+  if (!to) return std::fprintf(stderr, "%s\n", to.error().message.c_str()), 2;
+  auto src = ProfileDirSource::open(a.str("data"), to->seed, true);
+  if (!src) return std::fprintf(stderr, "%s\n", src.error().message.c_str()), 1;
+  std::vector<ProfileSample> val;
+  if (!a.str("val").empty()) {
+    auto vs = ProfileDirSource::open(a.str("val"), 0, false);
+    if (!vs) return std::fprintf(stderr, "%s\n", vs.error().message.c_str()), 1;
+    auto v = (*vs)->next(int(*a.integer("val-samples")));
+    if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 1;
+    val = std::move(*v);
+  }
+  const std::string ck = a.str("checkpoint");
+  const bool resumed = a.on("resume") && std::filesystem::exists(ck);
+  Expected<ProfileTrainer> tr = Error("unset");
+  if (resumed) {
+    std::string state;
+    tr = ProfileTrainer::resume(ck, *to, &state);
+    if (tr) {
+      if (Status st = (*src)->restore(state); !st) return std::fprintf(stderr, "%s\n", st.error().message.c_str()), 1;
+    }
+  } else {
+    auto preset = ProfileAutoencoderOptions::preset(a.str("preset"));
+    if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
+    tr = ProfileTrainer::create(*preset, *to);
+  }
+  if (!tr) return std::fprintf(stderr, "%s\n", tr.error().message.c_str()), 1;
+  std::fprintf(stderr, "prismcad-train 2d: %s preset, %lld parameters, device %s, data %s, %zu validation samples\n",
+               tr->autoencoder().options().name.c_str(), (long long)tr->autoencoder().parameter_count(),
+               to->device.device.c_str(), (*src)->describe().c_str(), val.size());
+  return run_loop(a, *tr, **src, val, [](ProfileTrainer& t, const std::string& p) { return t.autoencoder().save(p, true); },
+                  existing_log(a, resumed));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string usage =
+      "usage: prismcad-train 3d|2d --data DIR [options]\n"
+      "  3d: the extrusion network (voxel encoder + 18 recipe heads) from synthetic sample directories\n"
+      "  2d: the profile autoencoder from profile sample directories (sdf.npy + mask.npy)\n";
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::fprintf(stdout, "%s", usage.c_str());
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string cmd = argv[1];
+  if (cmd != "3d" && cmd != "2d") {
+    std::fprintf(stderr, "unknown subcommand '%s'\n%s", cmd.c_str(), usage.c_str());
+    return 2;
+  }
+  train::Args a;
+  declare(a, cmd == "3d");
+  if (Status st = a.parse(argc, argv, 2); !st) {
+    std::fprintf(stderr, "%s\n", st.error().message.c_str());
+    return 2;
+  }
+  if (a.on("help")) {
+    std::fprintf(stdout, "%sprismcad-train %s options:\n%s", usage.c_str(), cmd.c_str(), a.help().c_str());
+    return 0;
+  }
+  if (a.str("data").empty()) {
+    std::fprintf(stderr, "--data DIR is required (see --help)\n");
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return cmd == "3d" ? cmd3d(a) : cmd2d(a);
+}
