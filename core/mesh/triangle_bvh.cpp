@@ -84,7 +84,12 @@ TriangleBvh::TriangleBvh(const TriMesh& mesh, const TriangleBvhOptions& opts) : 
   tris_.reserve(mesh.triangles.size());
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& ix = mesh.triangles[t];
-    tris_.push_back({mesh.vertices[ix[0]], mesh.vertices[ix[1]], mesh.vertices[ix[2]], int(t)});
+    const Vec3d& a = mesh.vertices[ix[0]];
+    const Vec3d& b = mesh.vertices[ix[1]];
+    const Vec3d& c = mesh.vertices[ix[2]];
+    const Vec3d n = cross(b - a, c - a);
+    const double len = norm(n);
+    tris_.push_back({a, b, c, len > 0 && std::isfinite(len) ? n / len : Vec3d(), int(t)});
   }
   if (tris_.empty()) return;
   nodes_.reserve(2 * tris_.size() / opts_.leaf_size + 2);
@@ -171,6 +176,8 @@ TriangleBvh::Closest TriangleBvh::closest(const Vec3d& q, double bound2, int hin
     if (n.left < 0) {
       for (int i = n.first; i < n.first + n.count; ++i) {
         const Tri& t = tris_[i];
+        const double plane = dot(t.n, q - t.a);  // the triangle is no closer than its plane
+        if (plane * plane >= best.distance2) continue;
         Vec3d p;
         double d2 = point_triangle_distance2(q, t.a, t.b, t.c, &p);
         if (d2 < best.distance2) { best.distance2 = d2; best.triangle = t.id; best.point = p; }
@@ -214,6 +221,18 @@ double TriangleBvh::winding_number(const Vec3d& q) const {
     stack[sp++] = n.right;
   }
   return w;
+}
+
+std::vector<Box3d> TriangleBvh::leaf_bounds() const {
+  std::vector<Box3d> out;
+  for (const Node& n : nodes_)
+    if (n.left < 0) {
+      Box3d b;
+      b.lo = n.lo;
+      b.hi = n.hi;
+      out.push_back(b);
+    }
+  return out;
 }
 
 double TriangleBvh::winding_number_exact(const Vec3d& q) const {

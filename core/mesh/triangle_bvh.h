@@ -45,12 +45,15 @@ class TriangleBvh {
 
   size_t triangle_count() const { return tris_.size(); }
   size_t node_count() const { return nodes_.size(); }
+  /// Bounds of every leaf (a cover of the mesh by small boxes).
+  std::vector<Box3d> leaf_bounds() const;
   bool empty() const { return tris_.empty(); }
 
  private:
   struct Tri {
     Vec3d a, b, c;
-    int id;  ///< index in the source mesh
+    Vec3d n;  ///< unit normal (zero for a degenerate triangle): plane distance rejects early
+    int id;   ///< index in the source mesh
   };
   struct Node {
     Vec3d lo, hi;          ///< bounds

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <thread>
 
@@ -123,6 +124,47 @@ void scanline_crossings(const TriMesh& m, const VoxelFrame& f, int axis, std::ve
   }
 }
 
+/// Edge adjacency: for triangle t, the (up to) three triangles sharing an edge with it, by vertex
+/// position (so unwelded meshes work too); -1 where none.
+std::vector<std::array<int, 3>> edge_adjacency(const TriMesh& m) {
+  // Canonical vertex ids by exact position (weld_vertices would drop degenerate triangles and shift
+  // indices, so do the position map here).
+  std::vector<int> canon(m.vertices.size());
+  {
+    std::vector<int> order(m.vertices.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+    auto less = [&](int a, int b) {
+      const Vec3d &p = m.vertices[a], &q = m.vertices[b];
+      return p.x != q.x ? p.x < q.x : p.y != q.y ? p.y < q.y : p.z < q.z;
+    };
+    std::sort(order.begin(), order.end(), less);
+    for (size_t i = 0; i < order.size(); ++i)
+      canon[order[i]] = (i > 0 && !less(order[i - 1], order[i])) ? canon[order[i - 1]] : order[i];
+  }
+  struct E { uint64_t key; int tri; int slot; };
+  std::vector<E> edges;
+  edges.reserve(m.triangles.size() * 3);
+  for (size_t t = 0; t < m.triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      uint32_t a = uint32_t(canon[m.triangles[t][c]]), b = uint32_t(canon[m.triangles[t][(c + 1) % 3]]);
+      if (a == b) continue;
+      if (a > b) std::swap(a, b);
+      edges.push_back({uint64_t(a) << 32 | b, int(t), c});
+    }
+  std::sort(edges.begin(), edges.end(), [](const E& x, const E& y) { return x.key < y.key; });
+  std::vector<std::array<int, 3>> adj(m.triangles.size(), {-1, -1, -1});
+  for (size_t i = 0; i + 1 < edges.size();) {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+    if (j - i == 2) {  // manifold edge; non-manifold ones are left out (the sweep still covers them)
+      adj[edges[i].tri][edges[i].slot] = edges[i + 1].tri;
+      adj[edges[i + 1].tri][edges[i + 1].slot] = edges[i].tri;
+    }
+    i = j;
+  }
+  return adj;
+}
+
 template <typename Fn>
 void parallel_for(int n, int threads, Fn fn) {
   if (threads <= 1 || n < 2) {
@@ -136,6 +178,84 @@ void parallel_for(int n, int threads, Fn fn) {
       for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) fn(i);
     });
   for (auto& th : pool) th.join();
+}
+
+/// Fast sweeping of nearest triangles (after Bridson's makelevelset3): eight directional sweeps in
+/// which each voxel outside the exact band tries the nearest triangles of its seven already-visited
+/// neighbours (exact point-triangle distance) and keeps the closest. Band voxels (nearest >= 0 before
+/// the sweep) are exact and stay fixed. The eight sweeps run independently from the band (split over
+/// `threads`) and are merged by taking the closest: the segment from a voxel to its nearest surface
+/// point is monotone in every coordinate, so one of the eight octant sweeps follows it. The result is
+/// the distance to a real triangle, so it is never below the true distance.
+void sweep_nearest(const TriMesh& m, Grid3f& g, std::vector<int>& nearest, int threads) {
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const size_t n = g.size();
+  std::vector<std::array<Vec3d, 3>> tri(m.triangles.size());
+  for (size_t t = 0; t < tri.size(); ++t)
+    for (int c = 0; c < 3; ++c) tri[t][c] = m.vertices[m.triangles[t][c]];
+  const int dirs[8][3] = {{1, 1, 1}, {-1, -1, -1}, {1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {-1, 1, -1}, {1, -1, -1}, {-1, 1, 1}};
+  const int workers = std::max(1, std::min(threads, 8));
+  struct Local { std::vector<int> id; std::vector<float> d; };
+  std::vector<Local> local(static_cast<size_t>(workers));
+  const std::vector<int> band_id = nearest;
+  parallel_for(workers, workers, [&](int w) {
+    Local& L = local[size_t(w)];
+    L.id = band_id;
+    L.d.assign(g.values().begin(), g.values().end());
+    for (int di = w; di < 8; di += workers) {
+      const auto& d = dirs[di];
+      const int i0 = d[0] > 0 ? 0 : nx - 1, i1 = d[0] > 0 ? nx : -1;
+      const int j0 = d[1] > 0 ? 0 : ny - 1, j1 = d[1] > 0 ? ny : -1;
+      const int k0 = d[2] > 0 ? 0 : nz - 1, k1 = d[2] > 0 ? nz : -1;
+      const ptrdiff_t si = ptrdiff_t(ny) * nz * d[0], sj = ptrdiff_t(nz) * d[1], sk = d[2];
+      for (int i = i0; i != i1; i += d[0]) {
+        const bool oi = i != i0;
+        for (int j = j0; j != j1; j += d[1]) {
+          const bool oj = j != j0;
+          for (int k = k0; k != k1; k += d[2]) {
+            const size_t at = g.index(i, j, k);
+            if (band_id[at] >= 0) continue;
+            const bool ok = k != k0;
+            int cand[7];
+            int nc = 0;
+            const int* id = L.id.data();
+            if (oi) cand[nc++] = id[at - si];
+            if (oj) cand[nc++] = id[at - sj];
+            if (ok) cand[nc++] = id[at - sk];
+            if (oi && oj) cand[nc++] = id[at - si - sj];
+            if (oi && ok) cand[nc++] = id[at - si - sk];
+            if (oj && ok) cand[nc++] = id[at - sj - sk];
+            if (oi && oj && ok) cand[nc++] = id[at - si - sj - sk];
+            int cur = id[at];
+            double best2 = cur >= 0 ? double(L.d[at]) * double(L.d[at]) : std::numeric_limits<double>::infinity();
+            const Vec3d q = g.voxel_center(i, j, k);
+            bool changed = false;
+            for (int c = 0; c < nc; ++c) {
+              const int t = cand[c];
+              if (t < 0 || t == cur) continue;
+              bool seen = false;
+              for (int e = 0; e < c; ++e) seen |= cand[e] == t;
+              if (seen) continue;
+              const double dd = point_triangle_distance2(q, tri[t][0], tri[t][1], tri[t][2], nullptr);
+              if (dd < best2) { best2 = dd; cur = t; changed = true; }
+            }
+            if (changed) {
+              L.id[at] = cur;
+              L.d[at] = float(std::sqrt(best2));
+            }
+          }
+        }
+      }
+    }
+  });
+  for (size_t at = 0; at < n; ++at) {
+    if (band_id[at] >= 0) continue;
+    for (const Local& L : local)
+      if (L.id[at] >= 0 && (nearest[at] < 0 || L.d[at] < g[at])) {
+        nearest[at] = L.id[at];
+        g[at] = L.d[at];
+      }
+  }
 }
 
 }  // namespace
@@ -170,34 +290,109 @@ Expected<VoxelizeResult> voxelize(const TriMesh& mesh, const VoxelFrame& f, cons
   const int threads = opts.threads > 0 ? opts.threads : int(hw ? hw : 1);
   auto cancelled = [&]() { return opts.progress && opts.progress->cancelled(); };
 
-  // 1. Unsigned distance.
+  // 1. Unsigned distance. Within the exact band: BVH queries bounded by the band (cheap: only nearby
+  // triangles are visited). Beyond it: nearest triangles transported from neighbours by fast sweeping.
   TriangleBvhOptions bo;
   bo.leaf_size = opts.bvh_leaf_size;
   bo.winding_beta = opts.winding_beta;
   const TriangleBvh bvh(mesh, bo);
+  const double hmax = std::max({f.spacing.x, f.spacing.y, f.spacing.z});
+  const double diag = norm(Vec3d(nx * f.spacing.x, ny * f.spacing.y, nz * f.spacing.z));
+  const double band = opts.exact_band_voxels * hmax;
+  const bool all_exact = !(band < diag + norm(mesh_bounds(mesh).size()));  // also true for inf / NaN
+  const double inf = std::numeric_limits<double>::infinity();
+  const double band2 = all_exact ? inf : band * band;
   const double hz = f.spacing.z;
+  std::vector<int> nearest(g.size(), -1);
+  // Voxels that may lie within the band: those within `band` of some BVH leaf box. The others need
+  // no query at all.
+  std::vector<uint8_t> near_mask;
+  if (!all_exact) {
+    near_mask.assign(g.size(), 0);
+    for (const Box3d& lb : bvh.leaf_bounds()) {
+      int lo[3], hi[3];
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::max(0, int(std::floor((lb.lo[a] - band - f.origin[a]) / f.spacing[a] - 0.5)));
+        hi[a] = std::min(f.dims[a] - 1, int(std::ceil((lb.hi[a] + band - f.origin[a]) / f.spacing[a] - 0.5)));
+      }
+      if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) continue;
+      for (int i = lo[0]; i <= hi[0]; ++i)
+        for (int j = lo[1]; j <= hi[1]; ++j) std::memset(&near_mask[g.index(i, j, lo[2])], 1, size_t(hi[2] - lo[2] + 1));
+    }
+  }
   std::atomic<int> done{0};
   parallel_for(nx, threads, [&](int i) {
     if (cancelled()) return;
     for (int j = 0; j < ny; ++j) {
       int hint = -1;
-      double prev = std::numeric_limits<double>::infinity();
+      double prev = inf;
       for (int k = 0; k < nz; ++k) {
+        const size_t at = g.index(i, j, k);
+        if (!all_exact && !near_mask[at]) {
+          prev = inf;
+          g[at] = std::numeric_limits<float>::infinity();
+          continue;
+        }
         const Vec3d q = g.voxel_center(i, j, k);
         // Lipschitz bound from the previous sample along z (slightly padded for rounding).
         const double b = prev + hz;
-        const double bound2 = std::isfinite(b) ? b * b * (1 + 1e-9) + 1e-300 : std::numeric_limits<double>::infinity();
+        const double bound2 = std::min(band2, std::isfinite(b) ? b * b * (1 + 1e-9) + 1e-300 : inf);
         TriangleBvh::Closest c = bvh.closest(q, bound2, hint);
-        if (c.triangle < 0) c = bvh.closest(q, std::numeric_limits<double>::infinity(), -1);
-        prev = std::sqrt(c.distance2);
-        hint = c.triangle;
-        g(i, j, k) = float(prev);
+        if (c.triangle < 0 && bound2 < band2) c = bvh.closest(q, band2, -1);
+        if (c.triangle >= 0) {
+          prev = std::sqrt(c.distance2);
+          hint = c.triangle;
+          nearest[at] = c.triangle;
+          g[at] = float(prev);
+        } else {
+          prev = inf;
+          g[at] = std::numeric_limits<float>::infinity();
+        }
       }
     }
     int d = done.fetch_add(1) + 1;
-    if (opts.progress && (d % 8 == 0 || d == nx)) opts.progress->report(0.8 * d / nx, "voxelize: distance");
+    if (opts.progress && (d % 8 == 0 || d == nx)) opts.progress->report(0.7 * d / nx, "voxelize: distance");
   });
   if (cancelled()) return Error(ErrorKind::Cancelled, "voxelize: cancelled");
+  if (!all_exact) {
+    sweep_nearest(mesh, g, nearest, threads);
+    // Local refinement: walk from each transported nearest triangle to edge-adjacent triangles while
+    // that gets closer (the sweep misses a nearest triangle whose far-field region is thinner than a
+    // voxel; it is then almost always adjacent to the one found).
+    const std::vector<std::array<int, 3>> adj = edge_adjacency(mesh);
+    parallel_for(nx, threads, [&](int i) {
+      for (int j = 0; j < ny; ++j)
+        for (int k = 0; k < nz; ++k) {
+          const size_t at = g.index(i, j, k);
+          int cur = nearest[at];
+          if (cur < 0 || double(g[at]) <= band) continue;
+          const Vec3d q = g.voxel_center(i, j, k);
+          double best = g[at];
+          for (int step = 0; step < 32; ++step) {
+            int next = -1;
+            for (int n : adj[cur]) {
+              if (n < 0) continue;
+              const auto& ix = mesh.triangles[n];
+              const double d = std::sqrt(point_triangle_distance2(q, mesh.vertices[ix[0]], mesh.vertices[ix[1]], mesh.vertices[ix[2]], nullptr));
+              if (d < best) { best = d; next = n; }
+            }
+            if (next < 0) break;
+            cur = next;
+          }
+          nearest[at] = cur;
+          g[at] = float(best);
+        }
+    });
+    // Voxels no sweep reached (no band voxel at all: the mesh lies far outside the grid): exact queries.
+    for (size_t at = 0; at < g.size(); ++at)
+      if (nearest[at] < 0) {
+        const int k = int(at % nz), j = int((at / nz) % ny), i = int(at / (size_t(nz) * ny));
+        TriangleBvh::Closest c = bvh.closest(g.voxel_center(i, j, k), inf, at > 0 ? nearest[at - 1] : -1);
+        nearest[at] = c.triangle;
+        g[at] = float(std::sqrt(c.distance2));
+      }
+  }
+  if (opts.progress) opts.progress->report(0.8, "voxelize: distance");
 
   // 2. Inside votes from scanlines along each axis.
   std::vector<uint8_t> vin(g.size(), 0), vout(g.size(), 0);
@@ -253,6 +448,7 @@ Expected<VoxelizeResult> voxelize(const TriMesh& mesh, const VoxelFrame& f, cons
     }
     res.winding_voxels = opts.winding_fallback ? ambiguous.size() : 0;
   }
+
   for (size_t at = 0; at < g.size(); ++at) res.inside_voxels += g[at] < 0;
 
   if (!res.edges.closed())

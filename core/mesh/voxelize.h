@@ -2,9 +2,11 @@
 // Voxelization: a triangle mesh (a mesh file or a tessellated STEP solid) to a signed distance grid,
 // negative inside, sampled at voxel centres of an explicit frame.
 //
-// Distance: exact Euclidean distance from each voxel centre to the nearest triangle (TriangleBvh,
-// branch and bound; each query starts from the previous voxel's nearest triangle, so the bound is
-// tight from the start). Multi-threaded over x slabs.
+// Distance: exact Euclidean distance from each voxel centre to the nearest triangle within a band
+// around the surface (TriangleBvh branch and bound, pruned by the band and by the previous voxel's
+// distance, starting from its nearest triangle; multi-threaded over x slabs). Beyond the band the
+// nearest triangle is carried outward by fast sweeping and its exact distance evaluated; set
+// VoxelizeOptions::exact_band_voxels to infinity for BVH-exact distances everywhere.
 //
 // Inside/outside: ray parity along three axis-aligned scanlines per voxel (one ray along each of x,
 // y and z through the voxel centres), with majority vote. Each ray/triangle test is "watertight": the
@@ -63,6 +65,12 @@ Expected<CanonicalFrame> canonical_frame(const Box3d& bounds, int res = 64, doub
 
 struct VoxelizeOptions {
   int threads = 0;                  ///< worker threads for the distance pass; 0 = hardware concurrency
+  /// Distances up to this many voxels (of the largest spacing) from the surface are exact (BVH).
+  /// Beyond, each voxel's nearest triangle is transported from its neighbours by fast sweeping: the
+  /// distance to a real triangle, never below the true distance and in practice within a few
+  /// thousandths of a voxel of it (measured in the tests). +infinity: exact everywhere (slower on
+  /// shapes with many near-equidistant triangles, e.g. the centre of a finely tessellated sphere).
+  double exact_band_voxels = 4.0;
   bool winding_fallback = true;     ///< decide ambiguous voxels by winding number (else: outside)
   double winding_beta = 2.0;        ///< far-field accuracy of the hierarchical winding number
   int bvh_leaf_size = 4;            ///< triangles per BVH leaf

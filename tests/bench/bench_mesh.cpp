@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <unistd.h>
 
 #include "core/mesh/marching_cubes.h"
@@ -25,10 +26,10 @@ Grid3f sphere_grid() {
   return g;
 }
 
-/// A CAD-like 20k-triangle part: a plate with a boss, as the marching-cubes surface of a rounded
-/// box union, decimated by resolution choice (about 20k triangles).
+/// A CAD-like part of about 20k triangles: a rounded plate with a cylindrical boss and a through hole,
+/// as the marching-cubes surface of its SDF sampled on 72³.
 TriMesh cad_like_mesh() {
-  const int n = 44;
+  const int n = 72;
   Grid3f g(n, n, n);
   g.set_spacing(64.0 / n);
   for (int i = 0; i < n; ++i)
@@ -66,22 +67,32 @@ void BM_VoxelizeIcosphere20k(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(voxelize(s, VoxelFrame{})->inside_voxels);
   st.counters["triangles"] = double(s.triangles.size());
 }
-BENCHMARK(BM_VoxelizeIcosphere20k)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoxelizeIcosphere20k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_VoxelizeCadLike20k(benchmark::State& st) {
   TriMesh s = cad_like_mesh();
   for (auto _ : st) benchmark::DoNotOptimize(voxelize_canonical(s)->inside_voxels);
   st.counters["triangles"] = double(s.triangles.size());
 }
-BENCHMARK(BM_VoxelizeCadLike20k)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoxelizeCadLike20k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+void BM_VoxelizeCadLike20kOneThread(benchmark::State& st) {
+  TriMesh s = cad_like_mesh();
+  VoxelizeOptions o;
+  o.threads = 1;
+  for (auto _ : st) benchmark::DoNotOptimize(voxelize_canonical(s, 64, 2.0, o)->inside_voxels);
+}
+BENCHMARK(BM_VoxelizeCadLike20kOneThread)->Unit(benchmark::kMillisecond);
+
+// One thread; argument = exact band in voxels (0 = exact everywhere).
 void BM_VoxelizeIcosphere20kOneThread(benchmark::State& st) {
   TriMesh s = test::make_icosphere({32, 32, 32}, 24, 5);
   VoxelizeOptions o;
   o.threads = 1;
+  o.exact_band_voxels = st.range(0) > 0 ? double(st.range(0)) : std::numeric_limits<double>::infinity();
   for (auto _ : st) benchmark::DoNotOptimize(voxelize(s, VoxelFrame{}, o)->inside_voxels);
 }
-BENCHMARK(BM_VoxelizeIcosphere20kOneThread)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoxelizeIcosphere20kOneThread)->Arg(2)->Arg(3)->Arg(4)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void BM_ReadBinaryStl20k(benchmark::State& st) {
   TriMesh s = test::make_icosphere({0, 0, 0}, 1, 5);

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 #include "core/mesh/triangle_bvh.h"
 #include "core/mesh/voxelize.h"
@@ -235,4 +237,29 @@ TEST(Voxelize, Errors) {
   Expected<VoxelizeResult> r = voxelize(box, VoxelFrame{}, o);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, ErrorKind::Cancelled);
+}
+
+TEST(Voxelize, BandedDistanceMatchesExactEverywhere) {
+  // A sphere (many near-equidistant triangles inside) and two boxes (flat faces, edges, a gap).
+  TriMesh m = test::make_icosphere({24.3, 30.1, 33.7}, 14.0, 3);
+  append_mesh(m, test::make_box({42.2, 8.7, 10.1}, {58.9, 55.3, 20.4}));
+  append_mesh(m, test::make_box({5.5, 50.2, 44.0}, {30.3, 60.1, 61.7}));
+  VoxelizeOptions exact;
+  exact.exact_band_voxels = std::numeric_limits<double>::infinity();
+  Expected<VoxelizeResult> a = voxelize(m, VoxelFrame{}, exact);
+  Expected<VoxelizeResult> b = voxelize(m, VoxelFrame{});
+  ASSERT_TRUE(a && b);
+  double max_diff = 0;
+  size_t differ = 0;
+  for (size_t at = 0; at < a->sdf.size(); ++at) {
+    const double ea = std::abs(a->sdf[at]), eb = std::abs(b->sdf[at]);
+    ASSERT_EQ(a->sdf[at] < 0, b->sdf[at] < 0);
+    ASSERT_GE(eb, ea - 1e-5) << "a transported distance is a distance to a real triangle";
+    max_diff = std::max(max_diff, eb - ea);
+    differ += eb - ea > 1e-5;
+    if (ea <= 4.0) ASSERT_NEAR(ea, eb, 1e-6) << "inside the exact band";
+  }
+  EXPECT_LT(max_diff, 0.01);
+  std::printf("banded vs exact: max excess %.5f voxels, %zu of %zu voxels differ by > 1e-5\n", max_diff, differ,
+              a->sdf.size());
 }
