@@ -133,6 +133,13 @@ double curve_distance(const Curve2& a, const Curve2& b) {
     for (Vec2d p : pts)
       if (angle_in_arc(c, p)) d = std::min(d, point_curve_distance(p, other));
   };
+  if (is_round(a) && is_round(b) && norm(a.center - b.center) == 0.0) {
+    // Concentric: the gap is the radius difference wherever the angular ranges overlap.
+    bool overlap = a.kind == CurveKind::Circle || b.kind == CurveKind::Circle || angle_in_arc(a, b.start()) ||
+                   angle_in_arc(a, b.end()) || angle_in_arc(b, a.start()) || angle_in_arc(b, a.end());
+    if (overlap) d = std::min(d, std::fabs(a.radius - b.radius));
+    return d;
+  }
   if (is_round(a)) candidates_round_vs(a, b);
   if (is_round(b)) candidates_round_vs(b, a);
   return d;
