@@ -7,5 +7,8 @@ add_library(pc_voxel STATIC
   binvox_io.cpp
   voxel_format.cpp
   rounding.cpp
+  normalize.cpp
+  axis_permutation.cpp
+  occupancy.cpp
 )
 target_link_libraries(pc_voxel PUBLIC pc_common PRIVATE nlohmann_json::nlohmann_json)

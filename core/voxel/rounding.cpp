@@ -63,19 +63,22 @@ bool project_to_surface(const Grid3f& g, const Vec3d& x, double hmin, double rea
 
 
 /// Where the values change sign on the edge from sample 0 (value f0) to sample 1 (f1), as a fraction t
-/// in [0, 1]; fm1 and f2 are the samples before 0 and after 1 (NaN at the grid's border). Linear
+/// in [0, 1]; fm2, fm1 and f2, f3 are the samples before 0 and after 1 (NaN beyond the grid's border).
+/// `sharp` tells whether the edge crosses a sharp kink between two planar pieces. Linear
 /// interpolation is right where the values are linear along the edge; at a kink (an edge or corner of
 /// the surface, where another face's distance takes over, as after the inward offset of rounding) it is
 /// not. There the values are one linear piece on each side, so the zero lies on the piece that reaches
 /// it first: for a convex kink (slope increasing towards the outside) the tangent lines of both sides
 /// cross zero at or after the true zero and the smaller is exact; for a concave kink the larger one.
-double edge_crossing(double fm1, double f0, double f1, double f2, bool* kink) {
-  *kink = false;
+double edge_crossing(double fm2, double fm1, double f0, double f1, double f2, double f3, bool* sharp) {
+  *sharp = false;
   if (f0 >= 0) {  // orient so that the values increase from inside (sample 0) to outside
+    fm2 = -fm2;
     fm1 = -fm1;
     f0 = -f0;
     f1 = -f1;
     f2 = -f2;
+    f3 = -f3;
   }
   const double chord = f1 - f0;
   if (!(chord > 0)) return 0.0;
@@ -89,8 +92,11 @@ double edge_crossing(double fm1, double f0, double f1, double f2, bool* kink) {
   // curvature of a smooth surface bends the values between neighbouring samples.
   const bool know_a = !std::isnan(a), know_b = !std::isnan(b);
   if (!know_a || !know_b) return tc;
-  const double tol = 0.3 * std::max({std::fabs(a), std::fabs(b), chord});
-  *kink = std::fabs(b - a) > tol;
+  const double scale = std::max({std::fabs(a), std::fabs(b), chord});
+  const double tol = 0.3 * scale;
+  *sharp = std::fabs(b - a) > tol;
+  (void)fm2;
+  (void)f3;
   if (b > a + tol) return std::clamp(std::min(t_in, t_out), tc, 1.0);  // convex kink
   if (b < a - tol) {                                                    // concave kink
     double t = -inf;
@@ -109,13 +115,13 @@ bool consistent_with_samples(const Grid3f& g, const Vec3d& p, double hmin) {
   const Vec3d o = g.origin(), h = g.spacing();
   const int ci = int(std::floor((p.x - o.x) / h.x)), cj = int(std::floor((p.y - o.y) / h.y)),
             ck = int(std::floor((p.z - o.z) / h.z));
-  const double tol = 0.005 * hmin;
+  const double tol0 = 0.005 * hmin;
   for (int i = ci - 2; i <= ci + 2; ++i)
     for (int j = cj - 2; j <= cj + 2; ++j)
       for (int k = ck - 2; k <= ck + 2; ++k) {
         if (!g.in_bounds(i, j, k)) continue;
         double f = std::fabs(double(g(i, j, k)));
-        if (!(f > tol)) continue;
+        if (!(f > tol0)) continue;
         double g2 = 0;  // central-difference gradient length
         for (int a = 0; a < 3; ++a) {
           int lo[3] = {i, j, k}, hi[3] = {i, j, k};
@@ -126,7 +132,10 @@ bool consistent_with_samples(const Grid3f& g, const Vec3d& p, double hmin) {
           g2 += d * d;
         }
         if (g2 > 1) f /= std::sqrt(g2);
-        if (norm(g.voxel_center(i, j, k) - p) < f - tol) return false;
+        // Sampled (e.g. resampled) distances near an edge overestimate by up to about h² / (8 D).
+        const double dist = norm(g.voxel_center(i, j, k) - p);
+        const double tol = tol0 + 0.125 * hmin * hmin / std::max(dist, 0.5 * hmin);
+        if (dist < f - tol) return false;
       }
   return true;
 }
@@ -232,12 +241,12 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
             const double sn = sdf(ii, jj, kk);
             if ((sn < 0) == in) continue;
             interface = true;
-            auto value = [&](int m) -> double {  // sample m steps along the edge (m = -1 or 2), or NaN
+            auto value = [&](int m) -> double {  // sample m steps along the edge (-2, -1, 2, 3), or NaN
               const int i3 = i + m * dir * step[a][0], j3 = j + m * dir * step[a][1], k3 = k + m * dir * step[a][2];
               return sdf.in_bounds(i3, j3, k3) ? double(sdf(i3, j3, k3)) : std::nan("");
             };
             bool kink = false;
-            const double t = edge_crossing(value(-1), s, sn, value(2), &kink);
+            const double t = edge_crossing(value(-2), value(-1), s, sn, value(2), value(3), &kink);
             Vec3d p = x;
             p[a] += dir * t * h[a];
             cs.c.push_back({p, 0.0});

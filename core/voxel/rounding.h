@@ -15,8 +15,9 @@
 //       point of axis-aligned faces);
 //     - the Newton projection of the voxel centre onto the zero set of the trilinear interpolant.
 //     Combined and projected points are kept only if no sample within two voxels is nearer to them than
-//     its own distance value (a surface point cannot be), which rejects them where they would cut an
-//     edge or float off a curved surface.
+//     its own distance value (a surface point cannot be; a tolerance of about h² / 8D allows for
+//     interpolated values), which rejects them where they would cut an edge or float off a curved
+//     surface.
 //  3. Every voxel gets the cheapest candidate among those of the interface voxels that an exact
 //     feature transform (feature_transform.h) finds nearest to it and to its 26 neighbours; two rounds
 //     of raster sweeps then let a voxel take a neighbour's closest point when nearer (Danielsson-style).
@@ -24,7 +25,8 @@
 //     (a tangent step, then Newton back onto the surface) while that reduces the distance.
 // Sign: the input's. All distances in world units (anisotropic spacing handled). Measured on 64³
 // (tests/voxel/test_rounding.cpp): planar faces exact (< 0.005 voxel), a sphere of radius 17 within
-// 0.04 voxel everywhere, a rounded cube within 0.2 voxel everywhere and 0.05% in volume.
+// 0.1 voxel everywhere, a rounded cube within 0.2 voxel everywhere and 0.05% in volume. Sharp corners
+// of a grid that was itself resampled (normalize.h) come within about half a voxel.
 
 #include "core/voxel/grid.h"
 

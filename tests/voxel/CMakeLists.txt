@@ -5,5 +5,8 @@ prismcad_add_test(test_voxel
     test_binvox_io.cpp
     test_voxel_format.cpp
     test_rounding.cpp
+    test_normalize.cpp
+    test_axis_permutation.cpp
+    test_occupancy.cpp
   LIBS pc_voxel)
 prismcad_add_bench(bench_voxel SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_voxel.cpp LIBS pc_voxel)
