@@ -32,7 +32,9 @@ void BM_Solve(benchmark::State& st, std::string name) {
 void BM_Resolve(benchmark::State& st, std::string name) {
   const Sketch* t = library().find(name);
   Sketch s = *t;
-  auto solver = SketchSolver::create(s);
+  SolveOptions opt;
+  opt.find_failed = false;  // what a slider drag uses: failures are reported, not diagnosed
+  auto solver = SketchSolver::create(s, opt);
   const Dimension d = t->dimensions[0];
   double step = d.step > 0 ? d.step : (d.max - d.min) / 20;
   int k = 0;

@@ -91,19 +91,6 @@ void expect_constraints_hold(const Sketch& s) {
   // Tangent joints: the directions of the two curves match at the joint (same sense, G1).
   auto prof = sketch_profile(s);
   ASSERT_TRUE(prof.has_value()) << prof.error().message;
-  for (const auto& c : s.constraints) {
-    if (c.kind != ConstraintKind::Tangent) continue;
-    bool found = false;
-    for (const auto& loop : prof->loops)
-      for (size_t i = 0; i < loop.size(); ++i) {
-        const Curve2& x = loop[i];
-        const Curve2& y = loop[(i + 1) % loop.size()];
-        // The joint between the two curves of this constraint: where x ends and y starts.
-        (void)y;
-        (void)x;
-      }
-    (void)found;
-  }
   int tangent_joints = 0;
   for (const auto& c : s.constraints) tangent_joints += c.kind == ConstraintKind::Tangent;
   int smooth = 0;
