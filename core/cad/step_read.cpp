@@ -1,0 +1,156 @@
+// STEP reading and triangulation with OpenCASCADE. See step_read.h.
+
+#include "core/cad/step_read.h"
+
+#include <BRepBndLib.hxx>
+#include <BRepGProp.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
+#include <GProp_GProps.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <Poly_Triangulation.hxx>
+#include <STEPControl_Reader.hxx>
+#include <Standard_Failure.hxx>
+#include <TopAbs_Orientation.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopLoc_Location.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Shape.hxx>
+#include <TopoDS_Solid.hxx>
+
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+
+namespace prismcad {
+
+namespace {
+
+const char* status_name(IFSelect_ReturnStatus s) {
+  switch (s) {
+    case IFSelect_RetVoid: return "nothing read (empty or not STEP)";
+    case IFSelect_RetDone: return "done";
+    case IFSelect_RetError: return "error in the data";
+    case IFSelect_RetFail: return "read failed";
+    case IFSelect_RetStop: return "read stopped";
+  }
+  return "unknown status";
+}
+
+int count(const TopoDS_Shape& s, TopAbs_ShapeEnum what) {
+  int n = 0;
+  for (TopExp_Explorer e(s, what); e.More(); e.Next()) ++n;
+  return n;
+}
+
+Expected<StepModel> read_step_impl(const std::string& path, const StepReadOptions& opts) {
+  auto err = [&](ErrorKind k, const std::string& m) { return Error(k, path + ": " + m); };
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return err(ErrorKind::Io, "cannot open: no such file");
+  if (std::filesystem::is_directory(path, ec)) return err(ErrorKind::Io, "is a directory, not a file");
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return err(ErrorKind::Io, "cannot open for reading");
+    char head[16] = {0};
+    in.read(head, sizeof(head));
+    const std::string h(head, size_t(in.gcount()));
+    if (h.empty()) return err(ErrorKind::Format, "empty file (0 bytes), not a STEP file");
+    if (h.find("ISO-10303-21") == std::string::npos)
+      return err(ErrorKind::Format, "not a STEP file (it does not begin with ISO-10303-21)");
+  }
+
+  STEPControl_Reader reader;
+  const IFSelect_ReturnStatus st = reader.ReadFile(path.c_str());
+  if (st != IFSelect_RetDone) return err(ErrorKind::Format, std::string("STEP reader: ") + status_name(st));
+  const int roots = reader.NbRootsForTransfer();
+  if (roots <= 0) return err(ErrorKind::Format, "the STEP file has no transferable roots (no shape)");
+  const int transferred = reader.TransferRoots();
+  if (transferred <= 0) return err(ErrorKind::Geometry, "none of the " + std::to_string(roots) + " STEP roots could be transferred to a shape");
+  const TopoDS_Shape shape = reader.OneShape();
+  if (shape.IsNull()) return err(ErrorKind::Geometry, "the STEP transfer produced an empty shape");
+
+  StepModel model;
+  BRep_Builder builder;
+  TopoDS_Compound solids;
+  builder.MakeCompound(solids);
+  for (TopExp_Explorer e(shape, TopAbs_SOLID); e.More(); e.Next()) {
+    builder.Add(solids, e.Current());
+    ++model.solid_count;
+  }
+  if (model.solid_count == 0)
+    return err(ErrorKind::Geometry, "contains no solid (" + std::to_string(count(shape, TopAbs_SHELL)) + " shells, " +
+                                        std::to_string(count(shape, TopAbs_FACE)) + " faces): a closed solid is needed");
+
+  Bnd_Box box;
+  BRepBndLib::AddOptimal(solids, box, /*useTriangulation=*/false, /*useShapeTolerance=*/false);
+  if (box.IsVoid()) return err(ErrorKind::Geometry, "the solids have an empty bounding box");
+  double x0, y0, z0, x1, y1, z1;
+  box.Get(x0, y0, z0, x1, y1, z1);
+  model.bounds.add({x0, y0, z0});
+  model.bounds.add({x1, y1, z1});
+  const double diag = norm(model.bounds.size());
+  if (!(diag > 0) || !std::isfinite(diag)) return err(ErrorKind::Geometry, "the solids have zero or non-finite size");
+
+  GProp_GProps vprops, sprops;
+  BRepGProp::VolumeProperties(solids, vprops);
+  BRepGProp::SurfaceProperties(solids, sprops);
+  model.volume = vprops.Mass();
+  model.area = sprops.Mass();
+
+  const double deflection = std::max(1e-9, opts.relative_deflection) * diag;
+  BRepMesh_IncrementalMesh mesher(solids, deflection, /*isRelative=*/false, opts.angular_deflection, opts.parallel);
+  if (!mesher.IsDone()) return err(ErrorKind::Geometry, "triangulation (BRepMesh) failed");
+
+  int untriangulated = 0;
+  for (TopExp_Explorer e(solids, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(e.Current());
+    ++model.face_count;
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+    if (tri.IsNull() || tri->NbTriangles() == 0) { ++untriangulated; continue; }
+    const gp_Trsf trsf = loc.Transformation();
+    const int base = int(model.mesh.vertices.size());
+    for (int i = 1; i <= tri->NbNodes(); ++i) {
+      const gp_Pnt p = tri->Node(i).Transformed(trsf);
+      model.mesh.vertices.push_back({p.X(), p.Y(), p.Z()});
+    }
+    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    for (int i = 1; i <= tri->NbTriangles(); ++i) {
+      int a, b, c;
+      tri->Triangle(i).Get(a, b, c);
+      if (reversed) std::swap(b, c);
+      model.mesh.triangles.push_back({base + a - 1, base + b - 1, base + c - 1});
+    }
+  }
+  if (model.mesh.triangles.empty()) return err(ErrorKind::Geometry, "triangulation produced no triangles");
+  if (untriangulated > 0)
+    model.warnings.push_back(std::to_string(untriangulated) + " of " + std::to_string(model.face_count) +
+                             " faces have no triangulation");
+  weld_vertices(model.mesh, opts.relative_weld_tolerance * diag);
+  model.edges = edge_report(model.mesh);
+  if (!model.edges.closed()) model.warnings.push_back("triangulated mesh is not closed: " + model.edges.summary());
+  return model;
+}
+
+}  // namespace
+
+Expected<StepModel> read_step(const std::string& path, const StepReadOptions& opts) {
+  try {
+    return read_step_impl(path, opts);
+  } catch (const Standard_Failure& e) {
+    const char* m = e.GetMessageString();
+    return Error(ErrorKind::Geometry, path + ": OpenCASCADE error: " + e.DynamicType()->Name() +
+                                          (m && *m ? std::string(": ") + m : std::string()));
+  } catch (const std::exception& e) {
+    return Error(ErrorKind::Generic, path + ": error while reading STEP: " + e.what());
+  } catch (...) {
+    return Error(ErrorKind::Generic, path + ": unknown error while reading STEP");
+  }
+}
+
+}  // namespace prismcad
