@@ -1,0 +1,11 @@
+# core/document: the document the GUI edits (model, edit state, cached stage results, undo, errors),
+# the commands that change it, script parsing, and the worker thread for long work. No GL.
+add_library(pc_document STATIC
+  command.cpp
+  command_json.cpp
+  document.cpp
+  model.cpp
+  worker.cpp
+)
+target_link_libraries(pc_document PUBLIC pc_input pc_mesh pc_voxel pc_common Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,59 @@
+#include "core/document/command.h"
+
+namespace prismcad {
+
+CommandKind kind_of(const Command& c) {
+  struct V {
+    CommandKind operator()(const cmd::Open&) const { return CommandKind::Open; }
+    CommandKind operator()(const cmd::Frames&) const { return CommandKind::Frames; }
+    CommandKind operator()(const cmd::SetRoundingPreview&) const { return CommandKind::SetRoundingPreview; }
+    CommandKind operator()(const cmd::Panel&) const { return CommandKind::Panel; }
+    CommandKind operator()(const cmd::View&) const { return CommandKind::View; }
+    CommandKind operator()(const cmd::SetWireframe&) const { return CommandKind::SetWireframe; }
+    CommandKind operator()(const cmd::SetTransparency&) const { return CommandKind::SetTransparency; }
+    CommandKind operator()(const cmd::Undo&) const { return CommandKind::Undo; }
+    CommandKind operator()(const cmd::Redo&) const { return CommandKind::Redo; }
+    CommandKind operator()(const cmd::Cancel&) const { return CommandKind::Cancel; }
+    CommandKind operator()(const cmd::DismissError&) const { return CommandKind::DismissError; }
+  };
+  return std::visit(V{}, c);
+}
+
+const char* command_name(CommandKind k) {
+  switch (k) {
+    case CommandKind::Open: return "open";
+    case CommandKind::Frames: return "frames";
+    case CommandKind::SetRoundingPreview: return "rounding_preview";
+    case CommandKind::Panel: return "panel";
+    case CommandKind::View: return "view";
+    case CommandKind::SetWireframe: return "wireframe";
+    case CommandKind::SetTransparency: return "transparency";
+    case CommandKind::Undo: return "undo";
+    case CommandKind::Redo: return "redo";
+    case CommandKind::Cancel: return "cancel";
+    case CommandKind::DismissError: return "dismiss_error";
+  }
+  return "?";
+}
+
+const char* panel_name(PanelId p) {
+  switch (p) {
+    case PanelId::FileBrowser: return "file_browser";
+    case PanelId::HelpKeys: return "help_keys";
+    case PanelId::Viewer: return "viewer";
+  }
+  return "?";
+}
+
+const char* view_preset_name(ViewPreset v) {
+  switch (v) {
+    case ViewPreset::Top: return "top";
+    case ViewPreset::Front: return "front";
+    case ViewPreset::Side: return "side";
+    case ViewPreset::Iso: return "iso";
+    case ViewPreset::Fit: return "fit";
+  }
+  return "?";
+}
+
+}  // namespace prismcad

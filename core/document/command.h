@@ -1,0 +1,60 @@
+#pragma once
+// Commands: every change to a Document, from a click, a shortcut, a script line or a test, is one of
+// these values passed to Document::apply. The UI never changes the document another way, so a scripted
+// run exercises exactly what a user does. Each command has a kind with a stable value (scripts and logs
+// name it); pipeline stages append their commands (select head, swap sketch, set parameter,
+// interpolate, export) as new alternatives and new kinds, never reusing a value.
+
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace prismcad {
+
+/// Stable ids (written in logs and scripts): never reuse a value.
+enum class CommandKind : int {
+  Open = 0,
+  Frames = 1,
+  SetRoundingPreview = 2,
+  Panel = 3,
+  View = 4,
+  SetWireframe = 5,
+  SetTransparency = 6,
+  Undo = 7,
+  Redo = 8,
+  Cancel = 9,
+  DismissError = 10,
+};
+
+/// Panels the UI can show. Stable values; later stages add theirs.
+enum class PanelId : int { FileBrowser = 0, HelpKeys = 1, Viewer = 2 };
+
+/// Camera presets. Top looks down -z, front looks along +y, side along -x; iso from (+x, -y, +z).
+enum class ViewPreset : int { Top = 0, Front = 1, Side = 2, Iso = 3, Fit = 4 };
+
+namespace cmd {
+struct Open { std::string path; };                ///< load a model file (worker thread)
+struct Frames { int count = 1; };                 ///< scripts: render this many frames (no edit)
+struct SetRoundingPreview { double radius = 0; }; ///< voxels; 0 = off. Edit (undoable)
+struct Panel { PanelId id = PanelId::FileBrowser; bool open = true; };
+struct View { ViewPreset preset = ViewPreset::Iso; };
+struct SetWireframe { bool on = true; };          ///< edit (undoable)
+struct SetTransparency { bool on = true; };       ///< edit (undoable)
+struct Undo {};
+struct Redo {};
+struct Cancel {};                                 ///< cancel the running background job
+struct DismissError {};
+}  // namespace cmd
+
+using Command = std::variant<cmd::Open, cmd::Frames, cmd::SetRoundingPreview, cmd::Panel, cmd::View,
+                             cmd::SetWireframe, cmd::SetTransparency, cmd::Undo, cmd::Redo, cmd::Cancel,
+                             cmd::DismissError>;
+
+CommandKind kind_of(const Command& c);
+/// Script name of a kind: "open", "frames", "rounding_preview", "panel", "view", "wireframe",
+/// "transparency", "undo", "redo", "cancel", "dismiss_error".
+const char* command_name(CommandKind k);
+const char* panel_name(PanelId p);      ///< "file_browser", "help_keys", "viewer"
+const char* view_preset_name(ViewPreset v);  ///< "top", "front", "side", "iso", "fit"
+
+}  // namespace prismcad

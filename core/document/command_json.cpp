@@ -1,0 +1,126 @@
+#include "core/document/command_json.h"
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/atomic_file.h"
+
+namespace prismcad {
+namespace {
+
+using nlohmann::json;
+
+Expected<PanelId> panel_from(const std::string& s) {
+  for (PanelId p : {PanelId::FileBrowser, PanelId::HelpKeys, PanelId::Viewer})
+    if (s == panel_name(p)) return p;
+  return Error(ErrorKind::InvalidValue, "unknown panel '" + s + "' (file_browser, help_keys, viewer)");
+}
+
+Expected<ViewPreset> view_from(const std::string& s) {
+  for (ViewPreset v : {ViewPreset::Top, ViewPreset::Front, ViewPreset::Side, ViewPreset::Iso, ViewPreset::Fit})
+    if (s == view_preset_name(v)) return v;
+  return Error(ErrorKind::InvalidValue, "unknown view '" + s + "' (top, front, side, iso, fit)");
+}
+
+Expected<Command> parse_one(const json& e) {
+  if (!e.is_object() || e.size() != 1)
+    return Error(ErrorKind::Format, "each command must be an object with exactly one key");
+  const std::string key = e.begin().key();
+  const json& v = e.begin().value();
+  auto want = [&](bool ok, const char* what) -> Status {
+    if (ok) return {};
+    return Error(ErrorKind::Format, "\"" + key + "\" expects " + what);
+  };
+  if (key == "open") {
+    if (auto s = want(v.is_string(), "a file path"); !s) return s.error();
+    return Command{cmd::Open{v.get<std::string>()}};
+  }
+  if (key == "frames") {
+    if (auto s = want(v.is_number_integer() && v.get<long long>() >= 0 && v.get<long long>() <= 100000,
+                      "a frame count in [0, 100000]"); !s)
+      return s.error();
+    return Command{cmd::Frames{v.get<int>()}};
+  }
+  if (key == "rounding_preview") {
+    if (auto s = want(v.is_number(), "a radius in voxels"); !s) return s.error();
+    return Command{cmd::SetRoundingPreview{v.get<double>()}};
+  }
+  if (key == "panel") {
+    std::string name;
+    bool open = true;
+    if (v.is_string()) {
+      name = v.get<std::string>();
+    } else if (v.is_object() && v.contains("name") && v["name"].is_string()) {
+      name = v["name"].get<std::string>();
+      if (v.contains("open")) {
+        if (!v["open"].is_boolean()) return Error(ErrorKind::Format, "\"panel\": \"open\" must be true or false");
+        open = v["open"].get<bool>();
+      }
+    } else {
+      return Error(ErrorKind::Format, "\"panel\" expects a panel name or {\"name\": ..., \"open\": bool}");
+    }
+    auto p = panel_from(name);
+    if (!p) return p.error();
+    return Command{cmd::Panel{*p, open}};
+  }
+  if (key == "view") {
+    if (auto s = want(v.is_string(), "top, front, side, iso or fit"); !s) return s.error();
+    auto p = view_from(v.get<std::string>());
+    if (!p) return p.error();
+    return Command{cmd::View{*p}};
+  }
+  if (key == "wireframe" || key == "transparency") {
+    if (auto s = want(v.is_boolean(), "true or false"); !s) return s.error();
+    if (key == "wireframe") return Command{cmd::SetWireframe{v.get<bool>()}};
+    return Command{cmd::SetTransparency{v.get<bool>()}};
+  }
+  if (key == "undo") return Command{cmd::Undo{}};
+  if (key == "redo") return Command{cmd::Redo{}};
+  if (key == "cancel") return Command{cmd::Cancel{}};
+  if (key == "dismiss_error") return Command{cmd::DismissError{}};
+  return Error(ErrorKind::Format, "unknown command \"" + key + "\"");
+}
+
+}  // namespace
+
+Expected<std::vector<Command>> parse_script(const std::string& text) {
+  json j = json::parse(text, nullptr, false);
+  if (j.is_discarded()) return Error(ErrorKind::Format, "script is not valid JSON");
+  if (!j.is_array()) return Error(ErrorKind::Format, "script must be a JSON list of commands");
+  std::vector<Command> out;
+  for (size_t i = 0; i < j.size(); ++i) {
+    auto c = parse_one(j[i]);
+    if (!c) return c.error().context("script entry " + std::to_string(i));
+    out.push_back(std::move(*c));
+  }
+  return out;
+}
+
+Expected<std::vector<Command>> read_script(const std::string& path) {
+  auto bytes = read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  auto r = parse_script(*bytes);
+  if (!r) return r.error().context(path);
+  return r;
+}
+
+std::string command_to_json(const Command& c) {
+  json j;
+  const char* name = command_name(kind_of(c));
+  struct V {
+    json operator()(const cmd::Open& o) const { return o.path; }
+    json operator()(const cmd::Frames& f) const { return f.count; }
+    json operator()(const cmd::SetRoundingPreview& r) const { return r.radius; }
+    json operator()(const cmd::Panel& p) const { return json{{"name", panel_name(p.id)}, {"open", p.open}}; }
+    json operator()(const cmd::View& v) const { return view_preset_name(v.preset); }
+    json operator()(const cmd::SetWireframe& w) const { return w.on; }
+    json operator()(const cmd::SetTransparency& t) const { return t.on; }
+    json operator()(const cmd::Undo&) const { return nullptr; }
+    json operator()(const cmd::Redo&) const { return nullptr; }
+    json operator()(const cmd::Cancel&) const { return nullptr; }
+    json operator()(const cmd::DismissError&) const { return nullptr; }
+  };
+  j[name] = std::visit(V{}, c);
+  return j.dump();
+}
+
+}  // namespace prismcad

@@ -1,0 +1,131 @@
+#pragma once
+// Document: what the GUI shows and edits. It holds the opened Model, the edit state (rounding preview
+// radius, display toggles), cached stage results computed from them, the error to show, the open
+// panels, recent files and undo/redo stacks. It changes only through apply(Command) (core/document/
+// command.h) and poll(); the UI reads it through const accessors and never blocks on it.
+//
+// Long work (opening, rounding; later the network, fitting, CAD) runs on the Worker. apply() validates
+// and queues; poll(), called once per frame on the UI thread, applies finished work. A stage result is
+// cached under a key made of its inputs (model id, parameters): when an edit changes the key the stage is
+// recomputed, and a result that arrives for a stale key is dropped. Pipeline stages add their
+// StageResult fields to Stages and their inputs to EditState.
+//
+// Undo: every edit command (open, rounding preview, wireframe, transparency) pushes the EditState it
+// replaces; models are shared, so a snapshot is cheap. A failed command (a file that cannot be read, a
+// value out of range) sets error() and leaves the document as it was.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/document/command.h"
+#include "core/document/model.h"
+#include "core/document/worker.h"
+#include "core/mesh/tri_mesh.h"
+
+namespace prismcad {
+
+struct DocumentOptions {
+  double max_rounding_radius = 8.0;  ///< voxels; set_rounding_preview above this is rejected
+  size_t max_undo = 100;             ///< undo states kept (oldest dropped)
+  size_t max_recent = 10;            ///< recent files kept
+};
+
+/// Everything an undo restores.
+struct EditState {
+  std::shared_ptr<const Model> model;  ///< null: nothing opened
+  double rounding_radius = 0.0;        ///< voxels; 0 = preview off
+  bool wireframe = false;
+  bool transparent = false;
+};
+
+/// A cached result of one stage: valid when `key` matches the current inputs' key.
+template <typename T>
+struct StageResult {
+  uint64_t key = 0;                   ///< inputs it was (or is being) computed for; 0 = none
+  std::shared_ptr<const T> value;     ///< null while pending or after an error
+  std::optional<Error> error;
+  bool pending = false;
+};
+
+/// The target rounded with the preview radius (paper's rounding augmentation) and its surface.
+struct RoundedSurface {
+  double radius = 0.0;  ///< voxels
+  TriMesh surface;      ///< model frame
+};
+
+/// Stage results, filled by the worker. Later stages (heads, profiles, sketches, CAD) add fields.
+struct Stages {
+  StageResult<RoundedSurface> rounding;
+};
+
+/// The last camera preset asked for; `serial` grows on each request so the UI sees repeats.
+struct ViewRequest {
+  ViewPreset preset = ViewPreset::Iso;
+  uint64_t serial = 0;
+};
+
+class Document {
+ public:
+  explicit Document(DocumentOptions opts = {});
+  ~Document();
+  Document(const Document&) = delete;
+  Document& operator=(const Document&) = delete;
+
+  /// Applies a command. Errors (also kept in error() for the UI): a missing file, a value out of
+  /// range, nothing to undo. Long work is queued: its own failure arrives through poll().
+  Status apply(const Command& c);
+  /// Applies finished background work (UI thread, once per frame). True when anything changed.
+  bool poll();
+  /// Waits for all background work, polling, until none is left (scripts, tests).
+  void wait_idle();
+
+  const EditState& state() const { return state_; }
+  const Model* model() const { return state_.model.get(); }
+  const Stages& stages() const { return stages_; }
+  /// The rounded surface for the current radius, or null (off, pending or failed).
+  const RoundedSurface* rounded_preview() const;
+  const std::optional<Error>& error() const { return error_; }
+  /// A short line for the status bar ("opened bracket.npy", "cancelled").
+  const std::string& message() const { return message_; }
+  const ViewRequest& view_request() const { return view_; }
+  bool panel_open(PanelId p) const;
+  const std::vector<std::string>& recent_files() const { return recent_; }
+  void set_recent_files(std::vector<std::string> files);
+  bool can_undo() const { return !undo_.empty(); }
+  bool can_redo() const { return !redo_.empty(); }
+  bool busy() const { return worker_.busy() || opening_; }
+  Worker::Status job_status() const { return worker_.status(); }
+  /// Grows on every change of the edit state or a stage (the UI re-uploads meshes when it changes).
+  uint64_t revision() const { return revision_; }
+  const DocumentOptions& options() const { return opts_; }
+
+ private:
+  Status fail(Error e);
+  void push_undo();
+  void set_state(EditState s);  ///< replaces the edit state and refreshes stages
+  void refresh_stages();
+  void add_recent(const std::string& path);
+  Status open(const std::string& path);
+  Status set_rounding(double r);
+
+  DocumentOptions opts_;
+  EditState state_;
+  Stages stages_;
+  std::vector<EditState> undo_, redo_;
+  std::optional<Error> error_;
+  std::string message_;
+  ViewRequest view_;
+  std::map<PanelId, bool> panels_;
+  std::vector<std::string> recent_;
+  uint64_t next_model_id_ = 1;
+  uint64_t revision_ = 0;
+  bool opening_ = false;
+  Worker worker_;  // last: destroyed (joined) first, before the state its completions touch
+};
+
+}  // namespace prismcad

@@ -1,0 +1,35 @@
+#pragma once
+// Model: one opened input as the document holds it — the signed distance grid read (or voxelized) from
+// the file and its marching-cubes surface, immutable once loaded (shared between undo states).
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/common/progress.h"
+#include "core/common/vec.h"
+#include "core/mesh/tri_mesh.h"
+#include "core/voxel/grid.h"
+
+namespace prismcad {
+
+struct Model {
+  uint64_t id = 0;               ///< unique per load within a Document (cache keys)
+  std::string path;
+  std::string format;            ///< "npy", "binvox", "vti", "stl", "obj", "ply", "step"
+  Grid3f sdf;                    ///< signed distance, the grid's world frame, negative inside
+  TriMesh surface;               ///< marching cubes of sdf at 0, same frame
+  Box3d bounds;                  ///< of the grid (what "fit" frames)
+  std::vector<std::string> warnings;
+};
+
+/// Reads `path` with the input loader (core/input) and extracts its surface. Reports to and polls
+/// `progress`; errors name the file (ErrorKind::Cancelled when cancelled).
+Expected<std::shared_ptr<const Model>> load_model(const std::string& path, uint64_t id, const Progress& progress);
+
+/// Extensions the loader opens (lower case, with the dot): .npy .binvox .vti .stl .obj .ply .step .stp .json
+const std::vector<std::string>& supported_extensions();
+
+}  // namespace prismcad

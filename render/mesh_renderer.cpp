@@ -1,0 +1,144 @@
+#include "render/mesh_renderer.h"
+
+#include <vector>
+
+#include "render/gl.h"
+
+namespace prismcad::render {
+namespace {
+
+const char* kVertex = R"(#version 330 core
+layout(location = 0) in vec3 pos;
+layout(location = 1) in vec3 nrm;
+uniform mat4 view;
+uniform mat4 proj;
+out vec3 n_view;
+out vec3 p_view;
+void main() {
+  vec4 p = view * vec4(pos, 1.0);
+  p_view = p.xyz;
+  n_view = mat3(view) * nrm;
+  gl_Position = proj * p;
+}
+)";
+
+const char* kFragment = R"(#version 330 core
+in vec3 n_view;
+in vec3 p_view;
+uniform vec4 color;
+out vec4 frag;
+void main() {
+  vec3 n = normalize(n_view);
+  if (!gl_FrontFacing) n = -n;
+  vec3 v = normalize(-p_view);
+  vec3 l1 = normalize(vec3(0.4, 0.7, 1.0));
+  vec3 l2 = normalize(vec3(-0.6, -0.3, 0.4));
+  float d = 0.25 + 0.6 * max(dot(n, l1), 0.0) + 0.25 * max(dot(n, l2), 0.0);
+  vec3 h = normalize(l1 + v);
+  float s = 0.25 * pow(max(dot(n, h), 0.0), 40.0);
+  frag = vec4(color.rgb * d + vec3(s), color.a);
+}
+)";
+
+Expected<unsigned> compile(GLenum type, const char* src) {
+  GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    glDeleteShader(s);
+    return Error(ErrorKind::Generic, std::string("shader compile failed: ") + log);
+  }
+  return s;
+}
+
+}  // namespace
+
+MeshRenderer::~MeshRenderer() {
+  if (vbo_) glDeleteBuffers(1, &vbo_);
+  if (vao_) glDeleteVertexArrays(1, &vao_);
+  if (program_) glDeleteProgram(program_);
+}
+
+Status MeshRenderer::init() {
+  auto vs = compile(GL_VERTEX_SHADER, kVertex);
+  if (!vs) return vs.error();
+  auto fs = compile(GL_FRAGMENT_SHADER, kFragment);
+  if (!fs) { glDeleteShader(*vs); return fs.error(); }
+  program_ = glCreateProgram();
+  glAttachShader(program_, *vs);
+  glAttachShader(program_, *fs);
+  glLinkProgram(program_);
+  glDeleteShader(*vs);
+  glDeleteShader(*fs);
+  GLint ok = 0;
+  glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetProgramInfoLog(program_, sizeof log, nullptr, log);
+    return Error(ErrorKind::Generic, std::string("shader link failed: ") + log);
+  }
+  loc_view_ = glGetUniformLocation(program_, "view");
+  loc_proj_ = glGetUniformLocation(program_, "proj");
+  loc_color_ = glGetUniformLocation(program_, "color");
+  glGenVertexArrays(1, &vao_);
+  glGenBuffers(1, &vbo_);
+  return {};
+}
+
+void MeshRenderer::upload(const TriMesh& mesh) {
+  // Area-weighted vertex normals (the cross product's length is twice the area).
+  std::vector<Vec3d> normals(mesh.vertices.size(), Vec3d{0, 0, 0});
+  for (const auto& t : mesh.triangles) {
+    Vec3d a = mesh.vertices[t[0]], b = mesh.vertices[t[1]], c = mesh.vertices[t[2]];
+    Vec3d n = cross(b - a, c - a);
+    for (int k = 0; k < 3; ++k) normals[t[k]] += n;
+  }
+  std::vector<float> buf;
+  buf.reserve(mesh.triangles.size() * 18);
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec3d& p = mesh.vertices[t[k]];
+      Vec3d n = normalized(normals[t[k]]);
+      buf.insert(buf.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z)});
+    }
+  }
+  count_ = buf.size() / 6;
+  glBindVertexArray(vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(buf.size() * sizeof(float)), buf.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glBindVertexArray(0);
+}
+
+void MeshRenderer::draw(const Mat4& view, const Mat4& proj, const DrawStyle& style) const {
+  if (!program_ || count_ == 0) return;
+  glUseProgram(program_);
+  glUniformMatrix4fv(loc_view_, 1, GL_FALSE, view.data());
+  glUniformMatrix4fv(loc_proj_, 1, GL_FALSE, proj.data());
+  glUniform4fv(loc_color_, 1, style.color.data());
+  bool blend = style.color[3] < 1.0f;
+  if (blend) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+  }
+  glPolygonMode(GL_FRONT_AND_BACK, style.wireframe ? GL_LINE : GL_FILL);
+  glBindVertexArray(vao_);
+  glDrawArrays(GL_TRIANGLES, 0, GLsizei(count_));
+  glBindVertexArray(0);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  if (blend) {
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+  }
+  glUseProgram(0);
+}
+
+}  // namespace prismcad::render

@@ -1,0 +1,39 @@
+#pragma once
+// MeshRenderer: draws a TriMesh with per-vertex normals and simple two-light shading in an OpenGL 3.3
+// core context (the caller makes the context current). Upload once, draw every frame.
+
+#include <array>
+#include <string>
+
+#include "core/common/expected.h"
+#include "core/mesh/tri_mesh.h"
+#include "render/math.h"
+
+namespace prismcad::render {
+
+struct DrawStyle {
+  std::array<float, 4> color{0.62f, 0.72f, 0.84f, 1.0f};  ///< RGBA; alpha < 1 draws transparent
+  bool wireframe = false;
+};
+
+class MeshRenderer {
+ public:
+  MeshRenderer() = default;
+  ~MeshRenderer();
+  MeshRenderer(const MeshRenderer&) = delete;
+  MeshRenderer& operator=(const MeshRenderer&) = delete;
+
+  /// Compiles the shaders; needs a current GL context. Error carries the compiler log.
+  Status init();
+  /// Uploads the mesh (replacing any previous one); normals are area-weighted vertex normals.
+  void upload(const TriMesh& mesh);
+  void draw(const Mat4& view, const Mat4& proj, const DrawStyle& style) const;
+  size_t triangle_count() const { return count_ / 3; }
+
+ private:
+  unsigned program_ = 0, vao_ = 0, vbo_ = 0;
+  size_t count_ = 0;
+  int loc_view_ = -1, loc_proj_ = -1, loc_color_ = -1;
+};
+
+}  // namespace prismcad::render
