@@ -94,6 +94,16 @@ TriangleBvh::TriangleBvh(const TriMesh& mesh, const TriangleBvhOptions& opts) : 
   if (tris_.empty()) return;
   nodes_.reserve(2 * tris_.size() / opts_.leaf_size + 2);
   build(0, int(tris_.size()), 0);
+  boxes_.resize(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& n = nodes_[i];
+    Box& b = boxes_[i];
+    for (int a = 0; a < 3; ++a) { b.lo[a] = n.lo[a]; b.hi[a] = n.hi[a]; }
+    b.left = n.left;
+    b.right = n.right;
+    b.first = n.first;
+    b.count = n.count;
+  }
   leaf_of_tri_.assign(mesh.triangles.size(), -1);
   for (size_t i = 0; i < tris_.size(); ++i) leaf_of_tri_[tris_[i].id] = int(i);
 }
@@ -145,10 +155,10 @@ int TriangleBvh::build(int first, int count, int depth) {
 }
 
 namespace {
-inline double box_distance2(const Vec3d& q, const Vec3d& lo, const Vec3d& hi) {
+inline double box_distance2(const double q[3], const double lo[3], const double hi[3]) {
   double d = 0;
   for (int a = 0; a < 3; ++a) {
-    double v = q[a] < lo[a] ? lo[a] - q[a] : (q[a] > hi[a] ? q[a] - hi[a] : 0.0);
+    const double v = std::max(std::max(lo[a] - q[a], q[a] - hi[a]), 0.0);
     d += v * v;
   }
   return d;
@@ -158,21 +168,22 @@ inline double box_distance2(const Vec3d& q, const Vec3d& lo, const Vec3d& hi) {
 TriangleBvh::Closest TriangleBvh::closest(const Vec3d& q, double bound2, int hint) const {
   Closest best;
   best.distance2 = bound2;
-  if (nodes_.empty()) return best;
+  if (boxes_.empty()) return best;
   if (hint >= 0 && size_t(hint) < leaf_of_tri_.size() && leaf_of_tri_[hint] >= 0) {
     const Tri& t = tris_[leaf_of_tri_[hint]];
     Vec3d p;
     double d2 = point_triangle_distance2(q, t.a, t.b, t.c, &p);
     if (d2 < best.distance2) { best.distance2 = d2; best.triangle = t.id; best.point = p; }
   }
+  const double qa[3] = {q.x, q.y, q.z};
   struct Entry { int node; double d2; };
   Entry stack[128];
   int sp = 0;
-  stack[sp++] = {0, box_distance2(q, nodes_[0].lo, nodes_[0].hi)};
+  stack[sp++] = {0, box_distance2(qa, boxes_[0].lo, boxes_[0].hi)};
   while (sp > 0) {
     const Entry e = stack[--sp];
     if (e.d2 >= best.distance2) continue;
-    const Node& n = nodes_[e.node];
+    const Box& n = boxes_[e.node];
     if (n.left < 0) {
       for (int i = n.first; i < n.first + n.count; ++i) {
         const Tri& t = tris_[i];
@@ -184,8 +195,10 @@ TriangleBvh::Closest TriangleBvh::closest(const Vec3d& q, double bound2, int hin
       }
       continue;
     }
-    const double dl = box_distance2(q, nodes_[n.left].lo, nodes_[n.left].hi);
-    const double dr = box_distance2(q, nodes_[n.right].lo, nodes_[n.right].hi);
+    const Box& L = boxes_[n.left];
+    const Box& R = boxes_[n.right];
+    const double dl = box_distance2(qa, L.lo, L.hi);
+    const double dr = box_distance2(qa, R.lo, R.hi);
     // Push the farther first so the nearer is popped first.
     if (dl < dr) {
       if (dr < best.distance2) stack[sp++] = {n.right, dr};

@@ -63,8 +63,14 @@ class TriangleBvh {
     int first = 0, count = 0;  ///< leaf: triangle range in tris_
     int left = -1, right = -1; ///< inner: children (left = this + 1)
   };
+  /// Traversal copy of a node's bounds and links, one cache line, for the closest-point query.
+  struct alignas(64) Box {
+    double lo[3], hi[3];
+    int left, right, first, count;
+  };
   int build(int first, int count, int depth);
   std::vector<Tri> tris_;
+  std::vector<Box> boxes_;
   std::vector<int> leaf_of_tri_;  ///< mesh triangle id -> position in tris_
   std::vector<Node> nodes_;
   TriangleBvhOptions opts_;
