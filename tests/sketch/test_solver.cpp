@@ -170,3 +170,62 @@ TEST(Solver, InvalidSketchIsAnError) {
   ASSERT_FALSE(rep.has_value());
   EXPECT_EQ(rep.error().kind, ErrorKind::Format);
 }
+
+// Kinds the bundled templates do not use: symmetric, coincident, perpendicular, point on line,
+// arc-arc tangent. Solved from rough geometry, each must hold afterwards.
+TEST(Solver, SymmetricCoincidentPerpendicularPointOnLine) {
+  Sketch s;
+  s.name = "symmetric_triangle";
+  PointId l = s.add_point({0, 0}), r = s.add_point({9, 0.4}), a = s.add_point({4.3, 7.7}), m = s.add_point({4.6, 0.1});
+  PointId q = s.add_point({4.0, 7.0}), t = s.add_point({0.3, 3.1});
+  LineId base = s.add_line(l, r), s1 = s.add_line(r, a), s2 = s.add_line(a, l);
+  LineId axis = s.add_line(m, a);
+  s.lines.back().construction = true;
+  LineId stick = s.add_line(l, t);
+  s.lines.back().construction = true;
+  s.constraints.push_back({ConstraintKind::Horizontal, {base}, "", 0});
+  s.constraints.push_back({ConstraintKind::Symmetric, {l, r, axis}, "", 0});
+  s.constraints.push_back({ConstraintKind::PointOnLine, {m, base}, "", 0});
+  s.constraints.push_back({ConstraintKind::Distance, {base}, "", 10});
+  s.constraints.push_back({ConstraintKind::Distance, {a, base}, "", 8});
+  s.constraints.push_back({ConstraintKind::Coincident, {q, a}, "", 0});
+  s.constraints.push_back({ConstraintKind::Perpendicular, {stick, base}, "", 0});
+  s.constraints.push_back({ConstraintKind::Distance, {l, t}, "", 3});
+  s.loops.push_back({{base, s1, s2}});
+  SolveOptions free;
+  free.anchor = false;
+  Sketch f = s;
+  auto rep = solve_sketch(f, free);
+  ASSERT_TRUE(rep.has_value()) << rep.error().message;
+  ASSERT_EQ(rep->status, SolveStatus::Ok) << rep->describe(f);
+  EXPECT_EQ(rep->dof, 2);
+  EXPECT_LT(max_relative_residual(f), 1e-7);
+  Vec2d L = f.pos(l), R = f.pos(r), A = f.pos(a), Q = f.pos(q), T = f.pos(t);
+  EXPECT_NEAR(A.x, (L.x + R.x) / 2, 1e-7);  // apex over the middle: L and R mirror about the axis
+  EXPECT_NEAR(norm(A - L), norm(A - R), 1e-7);
+  EXPECT_NEAR(norm(Q - A), 0, 1e-7);
+  EXPECT_NEAR(T.x, L.x, 1e-7);  // the stick is perpendicular to the horizontal base
+  EXPECT_NEAR(std::fabs(T.y - L.y), 3, 1e-7);
+}
+
+TEST(Solver, ArcArcTangent) {
+  // An S curve: two arcs meeting tangentially at j, curving opposite ways, closed by a line.
+  Sketch s;
+  s.name = "s_curve";
+  PointId c0 = s.add_point({0, 0}), st = s.add_point({-5, 0}), j = s.add_point({0.2, 5.1});
+  PointId c1 = s.add_point({0.1, 10.3}), e = s.add_point({5.2, 10});
+  ArcId a0 = s.add_arc(c0, j, st);  // CCW from j to st (left quarter, upper)
+  ArcId a1 = s.add_arc(c1, e, j);   // CCW from e to j
+  LineId l = s.add_line(st, e);
+  s.constraints.push_back({ConstraintKind::Tangent, {a0, a1}, "", 0});
+  s.constraints.push_back({ConstraintKind::Radius, {a0}, "", 5});
+  s.constraints.push_back({ConstraintKind::Radius, {a1}, "", 5});
+  s.loops.push_back({{a0, a1, l}});
+  auto rep = solve_sketch(s);
+  ASSERT_TRUE(rep.has_value()) << rep.error().message;
+  ASSERT_EQ(rep->status, SolveStatus::Ok) << rep->describe(s);
+  EXPECT_LT(max_relative_residual(s), 1e-7);
+  // Tangent at j: both radii through j are collinear (the centres and j on one line).
+  Vec2d u = s.pos(j) - s.pos(c0), w = s.pos(c1) - s.pos(j);
+  EXPECT_NEAR(cross(normalized(u), normalized(w)), 0, 1e-7);
+}
