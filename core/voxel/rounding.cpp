@@ -107,22 +107,15 @@ double edge_crossing(double fm2, double fm1, double f0, double f1, double f2, do
   return tc;
 }
 
-/// A point claimed to lie on the surface must be no nearer to any sample than that sample's distance:
-/// |y - p| >= |f(y)| for the 5 x 5 x 5 samples y around p (values normalised by their local gradient length when
-/// it exceeds 1, so a field steeper than a distance does not reject everything). Rejects points of the
-/// interpolated surface that cut an edge, and combined crossings on curved surfaces.
-bool consistent_with_samples(const Grid3f& g, const Vec3d& p, double hmin) {
-  const Vec3d o = g.origin(), h = g.spacing();
-  const int ci = int(std::floor((p.x - o.x) / h.x)), cj = int(std::floor((p.y - o.y) / h.y)),
-            ck = int(std::floor((p.z - o.z) / h.z));
-  const double tol0 = 0.005 * hmin;
-  for (int i = ci - 2; i <= ci + 2; ++i)
-    for (int j = cj - 2; j <= cj + 2; ++j)
-      for (int k = ck - 2; k <= ck + 2; ++k) {
-        if (!g.in_bounds(i, j, k)) continue;
-        double f = std::fabs(double(g(i, j, k)));
-        if (!(f > tol0)) continue;
-        double g2 = 0;  // central-difference gradient length
+/// |f| / max(1, |grad f|) per sample (central differences): the sample's distance value, normalised
+/// so that a field steeper than a distance does not reject every candidate in consistent_with_samples.
+Grid3f normalised_magnitude(const Grid3f& g) {
+  Grid3f out = Grid3f::like(g);
+  const Vec3d h = g.spacing();
+  for (int i = 0; i < g.nx(); ++i)
+    for (int j = 0; j < g.ny(); ++j)
+      for (int k = 0; k < g.nz(); ++k) {
+        double g2 = 0;
         for (int a = 0; a < 3; ++a) {
           int lo[3] = {i, j, k}, hi[3] = {i, j, k};
           lo[a] = std::max(lo[a] - 1, 0);
@@ -131,19 +124,38 @@ bool consistent_with_samples(const Grid3f& g, const Vec3d& p, double hmin) {
           const double d = (double(g(hi[0], hi[1], hi[2])) - double(g(lo[0], lo[1], lo[2]))) / ((hi[a] - lo[a]) * h[a]);
           g2 += d * d;
         }
-        if (g2 > 1) f /= std::sqrt(g2);
+        const double f = std::fabs(double(g(i, j, k)));
+        out(i, j, k) = static_cast<float>(g2 > 1 ? f / std::sqrt(g2) : f);
+      }
+  return out;
+}
+
+/// A point claimed to lie on the surface must be no nearer to any sample than that sample's distance:
+/// |y - p| >= |f(y)| for the 5 x 5 x 5 samples y around p (`mag` from normalised_magnitude), up to a
+/// tolerance for interpolated values. Rejects points of the interpolated surface that cut an edge, and
+/// combined crossings on curved surfaces.
+bool consistent_with_samples(const Grid3f& mag, const Vec3d& p, double hmin) {
+  const Vec3d o = mag.origin(), h = mag.spacing();
+  const int ci = int(std::floor((p.x - o.x) / h.x)), cj = int(std::floor((p.y - o.y) / h.y)),
+            ck = int(std::floor((p.z - o.z) / h.z));
+  const double tol0 = 0.005 * hmin;
+  for (int i = std::max(ci - 2, 0); i <= std::min(ci + 2, mag.nx() - 1); ++i)
+    for (int j = std::max(cj - 2, 0); j <= std::min(cj + 2, mag.ny() - 1); ++j)
+      for (int k = std::max(ck - 2, 0); k <= std::min(ck + 2, mag.nz() - 1); ++k) {
+        const double f = mag(i, j, k);
+        if (!(f > tol0)) continue;
         // Sampled (e.g. resampled) distances near an edge overestimate by up to about h² / (8 D).
-        const double dist = norm(g.voxel_center(i, j, k) - p);
+        const double dist = norm(mag.voxel_center(i, j, k) - p);
+        if (dist >= f) continue;
         const double tol = tol0 + 0.125 * hmin * hmin / std::max(dist, 0.5 * hmin);
         if (dist < f - tol) return false;
       }
   return true;
 }
 
-/// Candidate points carried by seed voxels; the cost of candidate c at x is |x - c.p| + c.offset.
+/// Candidate surface points carried by interface voxels.
 struct Candidate {
   Vec3d p;
-  double offset;
 };
 struct CandidateSet {
   Grid3u8 seed;                // voxels that carry at least one candidate
@@ -151,10 +163,10 @@ struct CandidateSet {
   std::vector<Candidate> c;
 };
 
-/// Lowest candidate cost at every voxel, with the index of that candidate (-1: none). The exact
-/// feature transform gives each voxel the seeds nearest to it and to its 26 neighbours; then two rounds
-/// of Gauss-Seidel sweeps in both raster orders let a voxel take a neighbour's candidate when cheaper
-/// (closest-point propagation, as in Danielsson's vector distance transform).
+/// Squared distance to the nearest candidate at every voxel (`cost`), with the index of that
+/// candidate (-1: none). The exact feature transform gives each voxel the interface voxels nearest to
+/// it and to its 6 face neighbours; then two rounds of raster sweeps let a voxel take a neighbour's
+/// candidate when nearer (closest-point propagation, as in Danielsson's vector distance transform).
 std::vector<int32_t> propagate(const Grid3f& frame, const CandidateSet& cs, std::vector<double>& cost) {
   const int nx = frame.nx(), ny = frame.ny(), nz = frame.nz();
   const double inf = std::numeric_limits<double>::infinity();
@@ -162,7 +174,20 @@ std::vector<int32_t> propagate(const Grid3f& frame, const CandidateSet& cs, std:
   cost.assign(frame.size(), inf);
   Grid3<int32_t> nearest;
   squared_distance_transform(cs.seed, &nearest);
-  auto eval = [&](const Vec3d& x, int32_t c) { return norm(x - cs.c[size_t(c)].p) + cs.c[size_t(c)].offset; };
+  auto eval = [&](const Vec3d& x, int32_t c) {
+    const Vec3d d = x - cs.c[size_t(c)].p;
+    return dot(d, d);
+  };
+  // Start: the candidates of the interface voxels nearest to the voxel and to its six face neighbours.
+  int face[27][3], nf = 0;
+  for (int di = -1; di <= 1; ++di)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int dk = -1; dk <= 1; ++dk) {
+        face[nf][0] = di;
+        face[nf][1] = dj;
+        face[nf][2] = dk;
+        ++nf;
+      }
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j)
       for (int k = 0; k < nz; ++k) {
@@ -170,22 +195,32 @@ std::vector<int32_t> propagate(const Grid3f& frame, const CandidateSet& cs, std:
         const Vec3d x = frame.voxel_center(i, j, k);
         int32_t seen[27];
         int nseen = 0;
-        for (int di = -1; di <= 1; ++di)
-          for (int dj = -1; dj <= 1; ++dj)
-            for (int dk = -1; dk <= 1; ++dk) {
-              if (!frame.in_bounds(i + di, j + dj, k + dk)) continue;
-              const int32_t f = nearest(i + di, j + dj, k + dk);
-              if (f < 0 || std::find(seen, seen + nseen, f) != seen + nseen) continue;
-              seen[nseen++] = f;
-              for (uint32_t c = cs.first[size_t(f)]; c < cs.first[size_t(f) + 1]; ++c) {
-                const double v = eval(x, int32_t(c));
-                if (v < cost[idx]) {
-                  cost[idx] = v;
-                  best[idx] = int32_t(c);
-                }
-              }
+        for (const auto& d : face) {
+          if (!frame.in_bounds(i + d[0], j + d[1], k + d[2])) continue;
+          const int32_t f = nearest(i + d[0], j + d[1], k + d[2]);
+          if (f < 0 || std::find(seen, seen + nseen, f) != seen + nseen) continue;
+          seen[nseen++] = f;
+          for (uint32_t c = cs.first[size_t(f)]; c < cs.first[size_t(f) + 1]; ++c) {
+            const double v = eval(x, int32_t(c));
+            if (v < cost[idx]) {
+              cost[idx] = v;
+              best[idx] = int32_t(c);
             }
+          }
+        }
       }
+  // Sweeps: forward raster order looking at the 13 neighbours already visited, then backward with
+  // the other 13 (Danielsson's two-pass scheme), twice.
+  int fwd[13][3], n13 = 0;
+  for (int di = -1; di <= 1; ++di)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int dk = -1; dk <= 1; ++dk)
+        if (di < 0 || (di == 0 && (dj < 0 || (dj == 0 && dk < 0)))) {
+          fwd[n13][0] = di;
+          fwd[n13][1] = dj;
+          fwd[n13][2] = dk;
+          ++n13;
+        }
   for (int round = 0; round < 2; ++round)
     for (int dir = 1; dir >= -1; dir -= 2)
       for (int ci = 0; ci < nx; ++ci)
@@ -194,30 +229,32 @@ std::vector<int32_t> propagate(const Grid3f& frame, const CandidateSet& cs, std:
             const int i = dir > 0 ? ci : nx - 1 - ci, j = dir > 0 ? cj : ny - 1 - cj, k = dir > 0 ? ck : nz - 1 - ck;
             const size_t idx = frame.index(i, j, k);
             const Vec3d x = frame.voxel_center(i, j, k);
-            for (int di = -1; di <= 1; ++di)
-              for (int dj = -1; dj <= 1; ++dj)
-                for (int dk = -1; dk <= 1; ++dk) {
-                  if (!frame.in_bounds(i + di, j + dj, k + dk)) continue;
-                  const int32_t c = best[frame.index(i + di, j + dj, k + dk)];
-                  if (c < 0 || c == best[idx]) continue;
-                  const double v = eval(x, c);
-                  if (v < cost[idx]) {
-                    cost[idx] = v;
-                    best[idx] = c;
-                  }
-                }
+            for (const auto& d : fwd) {
+              const int ii = i + dir * d[0], jj = j + dir * d[1], kk = k + dir * d[2];
+              if (!frame.in_bounds(ii, jj, kk)) continue;
+              const int32_t c = best[frame.index(ii, jj, kk)];
+              if (c < 0 || c == best[idx]) continue;
+              const double v = eval(x, c);
+              if (v < cost[idx]) {
+                cost[idx] = v;
+                best[idx] = c;
+              }
+            }
           }
   return best;
 }
 
 /// Unsigned distance to the zero level set of `sdf` (see the header for the method); +inf where the
 /// grid has no sign change.
+constexpr double kRefineReach = 12.0;  // voxels: refine closest points up to this distance
+
 std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
   const int nx = sdf.nx(), ny = sdf.ny(), nz = sdf.nz();
   const Vec3d h = sdf.spacing();
   const double hmin = std::min({h.x, h.y, h.z});
   const double reach = 2 * std::max({h.x, h.y, h.z});  // Newton may move this far
   const double inf = std::numeric_limits<double>::infinity();
+  const Grid3f mag = normalised_magnitude(sdf);
   CandidateSet cs;
   cs.seed = Grid3u8::like(sdf);
   cs.first.assign(sdf.size() + 1, 0);
@@ -249,7 +286,7 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
             const double t = edge_crossing(value(-2), value(-1), s, sn, value(2), value(3), &kink);
             Vec3d p = x;
             p[a] += dir * t * h[a];
-            cs.c.push_back({p, 0.0});
+            cs.c.push_back({p});
             if (kink && t * h[a] < nearest_cross[a]) {
               nearest_cross[a] = t * h[a];
               cross_dir[a] = dir;
@@ -268,7 +305,7 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
             Vec3d p = x;
             for (int m = 0; m < na; ++m)
               if (mask & (1 << m)) p[axes[m]] += cross_dir[axes[m]] * nearest_cross[axes[m]];
-            if (consistent_with_samples(sdf, p, hmin)) cs.c.push_back({p, 0.0});
+            if (consistent_with_samples(mag, p, hmin)) cs.c.push_back({p});
           }
         }
         if (!interface) {  // a sign change towards a diagonal neighbour also makes an interface voxel
@@ -279,7 +316,7 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
         }
         if (!interface) continue;
         Vec3d p;
-        if (project_to_surface(sdf, x, hmin, reach, p) && consistent_with_samples(sdf, p, hmin)) cs.c.push_back({p, 0.0});
+        if (project_to_surface(sdf, x, hmin, reach, p) && consistent_with_samples(mag, p, hmin)) cs.c.push_back({p});
         if (cs.c.size() > cs.first[idx]) cs.seed[idx] = 1;
       }
   cs.first[sdf.size()] = uint32_t(cs.c.size());
@@ -300,7 +337,9 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
         if (best[idx] < 0) continue;
         const Vec3d x = sdf.voxel_center(i, j, k);
         Vec3d p = cs.c[size_t(best[idx])].p;
-        double d = dist[idx];
+        double d = std::sqrt(dist[idx]);
+        dist[idx] = d;
+        if (d > kRefineReach * hmin) continue;  // far away a voxel-spaced candidate is already close
         for (int it = 0; it < 3; ++it) {
           Vec3d gr;
           trilinear(sdf, p, &gr);

@@ -1,9 +1,12 @@
 // Benchmarks of the voxel tools (run by hand: build-voxel/bin/bench_voxel).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/voxel/distance_transform.h"
+#include "core/voxel/normalize.h"
+#include "core/voxel/rounding.h"
 
 using namespace prismcad;
 
@@ -36,6 +39,48 @@ void BM_SignedDistance_64(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(signed_distance_from_occupancy(g));
 }
 BENCHMARK(BM_SignedDistance_64)->Unit(benchmark::kMillisecond);
+
+/// Exact signed distance of a box [12.3, 51.7] x [16.1, 47.9] x [20.4, 43.6] on 64³.
+Grid3f box_sdf_64() {
+  Grid3f g(64, 64, 64);
+  const Vec3d lo{12.3, 16.1, 20.4}, hi{51.7, 47.9, 43.6};
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const Vec3d p = g.voxel_center(i, j, k), c = (lo + hi) * 0.5, e = (hi - lo) * 0.5;
+        const Vec3d q{std::fabs(p.x - c.x) - e.x, std::fabs(p.y - c.y) - e.y, std::fabs(p.z - c.z) - e.z};
+        const Vec3d qp{std::max(q.x, 0.0), std::max(q.y, 0.0), std::max(q.z, 0.0)};
+        g(i, j, k) = float(norm(qp) + std::min(std::max({q.x, q.y, q.z}), 0.0));
+      }
+  return g;
+}
+
+void BM_Redistance_64(benchmark::State& st) {
+  Grid3f g = box_sdf_64();
+  for (auto _ : st) benchmark::DoNotOptimize(redistance(g));
+}
+BENCHMARK(BM_Redistance_64)->Unit(benchmark::kMillisecond);
+
+void BM_Round_64_r3_7(benchmark::State& st) {
+  Grid3f g = box_sdf_64();
+  for (auto _ : st) benchmark::DoNotOptimize(round_sdf(g, 3.7));
+}
+BENCHMARK(BM_Round_64_r3_7)->Unit(benchmark::kMillisecond);
+
+void BM_ToCanonical_64(benchmark::State& st) {
+  Grid3f g = box_sdf_64();
+  g.set_spacing(0.37);
+  for (auto _ : st) benchmark::DoNotOptimize(to_canonical(g));
+}
+BENCHMARK(BM_ToCanonical_64)->Unit(benchmark::kMillisecond);
+
+void BM_ToCanonical_64_NoRedistance(benchmark::State& st) {
+  Grid3f g = box_sdf_64();
+  NormalizeOptions o;
+  o.redistance = false;
+  for (auto _ : st) benchmark::DoNotOptimize(to_canonical(g, o));
+}
+BENCHMARK(BM_ToCanonical_64_NoRedistance)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
