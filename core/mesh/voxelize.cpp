@@ -47,11 +47,11 @@ Expected<CanonicalFrame> canonical_frame(const Box3d& b, int res, double margin)
   const double longest = std::max({s.x, s.y, s.z});
   if (!(longest > 0) || !std::isfinite(longest)) return Error(ErrorKind::InvalidValue, "canonical frame: the part has zero or non-finite size");
   CanonicalFrame c;
-  c.scale = longest / (res - 2 * margin);
-  c.offset = b.center() - Vec3d(1, 1, 1) * (c.scale * res * 0.5);
+  c.transform.scale = longest / (res - 2 * margin);
+  c.transform.offset = b.center() - Vec3d(1, 1, 1) * (c.transform.scale * res * 0.5);
   c.world.dims = {res, res, res};
-  c.world.origin = c.offset;
-  c.world.spacing = {c.scale, c.scale, c.scale};
+  c.world.origin = c.transform.offset;
+  c.world.spacing = {c.transform.scale, c.transform.scale, c.transform.scale};
   return c;
 }
 
@@ -476,12 +476,11 @@ Expected<VoxelizeResult> voxelize_canonical(const TriMesh& mesh, int r, double m
   Expected<VoxelizeResult> res = voxelize(mesh, c->world, opts);
   if (!res) return res;
   // World units -> voxel units, frame -> canonical (origin 0, spacing 1).
-  const float inv = float(1.0 / c->scale);
+  const float inv = float(1.0 / c->transform.scale);
   for (float& v : res->sdf.values()) v *= inv;
   res->sdf.set_origin({0, 0, 0});
   res->sdf.set_spacing(1.0);
-  res->offset = c->offset;
-  res->scale = c->scale;
+  res->transform = c->transform;
   return res;
 }
 

@@ -37,6 +37,7 @@
 #include "core/common/expected.h"
 #include "core/common/progress.h"
 #include "core/mesh/tri_mesh.h"
+#include "core/voxel/canonical_transform.h"
 #include "core/voxel/grid.h"
 
 namespace prismcad {
@@ -53,13 +54,12 @@ struct VoxelFrame {
 /// Errors: res < 2 or > 1024, an empty or non-finite box, a zero extent along an axis (without cubic).
 Expected<VoxelFrame> frame_from_bounds(const Box3d& bounds, int res = 64, bool cubic_voxels = false);
 
-/// The canonical frame for a part with bounding box `bounds`: world-unit spacing `scale` and origin
-/// `offset` such that x_world = offset + scale * x_canonical, the box centred in [0, res]³ and its longest
-/// side spanning res - 2 * margin voxels. Errors: empty box, zero size, margin too large.
+/// The canonical frame for a part with bounding box `bounds` (as core/voxel/normalize.h computes it):
+/// x_world = transform.offset + transform.scale * x_canonical, the box centred in [0, res]³ and its
+/// longest side spanning res - 2 * margin voxels. Errors: empty box, zero size, margin too large.
 struct CanonicalFrame {
-  VoxelFrame world;   ///< the same grid in world units (origin = offset, spacing = scale)
-  Vec3d offset;       ///< x_world = offset + scale * x_canonical
-  double scale = 1;   ///< world units per voxel
+  VoxelFrame world;              ///< the same grid in world units (origin = offset, spacing = scale)
+  CanonicalTransform transform;  ///< canonical -> world
 };
 Expected<CanonicalFrame> canonical_frame(const Box3d& bounds, int res = 64, double margin = 2.0);
 
@@ -79,8 +79,9 @@ struct VoxelizeOptions {
 
 struct VoxelizeResult {
   Grid3f sdf;            ///< signed distance, negative inside; world units (canonical: voxel units)
-  Vec3d offset{0, 0, 0}; ///< canonical transform x_world = offset + scale * x_grid (identity for world frames)
-  double scale = 1.0;
+  /// Grid frame -> mesh frame: x_world = offset + scale * x_grid, d_world = scale * d_grid. Identity
+  /// when voxelizing into a world frame; the canonical-to-world map for voxelize_canonical.
+  CanonicalTransform transform;
   EdgeReport edges;      ///< topology of the input mesh after welding bit-identical vertices
   size_t odd_scanlines = 0;      ///< scanlines with an odd number of crossings (holes); they abstained
   size_t winding_voxels = 0;     ///< voxels whose sign came from the winding number fallback
@@ -98,7 +99,7 @@ Expected<VoxelizeResult> voxelize_in_bounds(const TriMesh& mesh, const Box3d& bo
                                             bool cubic_voxels = false, const VoxelizeOptions& opts = {});
 
 /// Voxelizes into the canonical frame: the grid has origin 0 and spacing 1, values in voxel units,
-/// and result.offset / result.scale map it back to the mesh's frame.
+/// and result.transform maps it back to the mesh's frame.
 Expected<VoxelizeResult> voxelize_canonical(const TriMesh& mesh, int res = 64, double margin = 2.0,
                                             const VoxelizeOptions& opts = {});
 

@@ -76,10 +76,10 @@ TEST(StepRead, PlateVoxelizedInsideFractionMatchesVolume) {
   // count partial voxels from the SDF (a voxel at signed distance d holds clamp(0.5 - d, 0, 1)).
   Expected<VoxelizeResult> c = voxelize_canonical(m->mesh);
   ASSERT_TRUE(c) << c.error().message;
-  EXPECT_DOUBLE_EQ(c->scale, 180.0 / 60.0);
+  EXPECT_DOUBLE_EQ(c->transform.scale, 180.0 / 60.0);
   double partial = 0;
   for (float d : c->sdf.values()) partial += std::clamp(0.5 - double(d), 0.0, 1.0);
-  const double canon_volume = partial * c->scale * c->scale * c->scale;
+  const double canon_volume = partial * c->transform.scale * c->transform.scale * c->transform.scale;
   std::printf("plate canonical: %zu inside voxels, sub-voxel volume %.1f mm3\n", c->inside_voxels, canon_volume);
   EXPECT_NEAR(canon_volume / m->volume, 1.0, 0.02);
 }

@@ -102,14 +102,14 @@ TEST(Voxelize, CanonicalFrameCentresAndScales) {
   TriMesh box = test::make_box(lo, hi);
   Expected<VoxelizeResult> r = voxelize_canonical(box);
   ASSERT_TRUE(r) << r.error().message;
-  EXPECT_DOUBLE_EQ(r->scale, 1.0);  // 60 world units over 64 - 2 * 2 voxels
+  EXPECT_DOUBLE_EQ(r->transform.scale, 1.0);  // 60 world units over 64 - 2 * 2 voxels
   EXPECT_EQ(r->sdf.origin(), Vec3d(0, 0, 0));
   EXPECT_EQ(r->sdf.spacing(), Vec3d(1, 1, 1));
   // The canonical box is centred: [17, 47] x [17, 47] x [2, 62].
   const Vec3d clo(17, 17, 2), chi(47, 47, 62);
   for (int a = 0; a < 3; ++a) {
-    EXPECT_NEAR(r->offset[a] + r->scale * clo[a], lo[a], 1e-9);
-    EXPECT_NEAR(r->offset[a] + r->scale * chi[a], hi[a], 1e-9);
+    EXPECT_NEAR(r->transform.offset[a] + r->transform.scale * clo[a], lo[a], 1e-9);
+    EXPECT_NEAR(r->transform.offset[a] + r->transform.scale * chi[a], hi[a], 1e-9);
   }
   for (int i = 0; i < 64; i += 3)
     for (int j = 0; j < 64; j += 5)
@@ -120,7 +120,7 @@ TEST(Voxelize, CanonicalFrameCentresAndScales) {
   TriMesh big = test::make_box(lo * 2.0, hi * 2.0);
   Expected<VoxelizeResult> r2 = voxelize_canonical(big);
   ASSERT_TRUE(r2);
-  EXPECT_DOUBLE_EQ(r2->scale, 2.0);
+  EXPECT_DOUBLE_EQ(r2->transform.scale, 2.0);
   EXPECT_NEAR(r2->sdf(32, 32, 32), r->sdf(32, 32, 32), 1e-4);
 }
 
