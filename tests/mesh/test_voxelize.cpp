@@ -257,9 +257,28 @@ TEST(Voxelize, BandedDistanceMatchesExactEverywhere) {
     ASSERT_GE(eb, ea - 1e-5) << "a transported distance is a distance to a real triangle";
     max_diff = std::max(max_diff, eb - ea);
     differ += eb - ea > 1e-5;
-    if (ea <= 4.0) ASSERT_NEAR(ea, eb, 1e-6) << "inside the exact band";
+    if (ea <= 4.0) {
+      ASSERT_NEAR(ea, eb, 1e-6) << "inside the exact band";
+    }
   }
   EXPECT_LT(max_diff, 0.01);
   std::printf("banded vs exact: max excess %.5f voxels, %zu of %zu voxels differ by > 1e-5\n", max_diff, differ,
               a->sdf.size());
+}
+
+TEST(Voxelize, MeshPartlyOrWhollyOutsideTheGrid) {
+  // Half of a box sticks out of the grid: the inside voxels are the part within the grid.
+  TriMesh box = test::make_box({-20.2, 10.3, 10.1}, {30.4, 50.6, 40.2});
+  Expected<VoxelizeResult> r = voxelize(box, VoxelFrame{});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->winding_voxels, 0u);
+  EXPECT_EQ(r->inside_voxels, size_t(30 * 41 * 30));  // centres 0.5..29.5, 10.5..50.5, 10.5..39.5
+  // Far outside (beyond the exact band everywhere): distances still right, nothing inside.
+  TriMesh far = test::make_box({200, 200, 200}, {210, 210, 210});
+  r = voxelize(far, VoxelFrame{});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->inside_voxels, 0u);
+  EXPECT_NEAR(r->sdf(0, 0, 0), norm(Vec3d(199.5, 199.5, 199.5)), 1e-3);
+  EXPECT_NEAR(r->sdf(63, 63, 63), norm(Vec3d(136.5, 136.5, 136.5)), 1e-3);
+  ASSERT_FALSE(r->warnings.empty());
 }
