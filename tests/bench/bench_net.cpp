@@ -1,5 +1,6 @@
 // Timings of the extrusion network on this machine (OPENBLAS_NUM_THREADS=1, torch threads 2 unless
-// PRISMCAD_TORCH_THREADS says otherwise): forward loss per sample, training step per sample (forward +
+// PRISMCAD_TORCH_THREADS says otherwise; every case runs once untimed first, since oneDNN creates its
+// kernels on the first call of each shape): forward loss per sample, training step per sample (forward +
 // backward + Adam), and inference of all 18 heads for 12 and 3 orientations, paper and light presets.
 //   OPENBLAS_NUM_THREADS=1 build-net/bin/bench_net --benchmark_min_time=2
 #include <benchmark/benchmark.h>
@@ -36,6 +37,7 @@ void BM_ForwardLoss(benchmark::State& st) {
   to.device = device();
   auto tr = ExtrusionTrainer::create(preset(int(st.range(0))), to);
   auto b = batch_of(1);
+  (void)tr->evaluate(b);  // warm-up: oneDNN creates its kernels on the first call of each shape
   for (auto _ : st) benchmark::DoNotOptimize(tr->evaluate(b));
   st.SetLabel(st.range(0) == 0 ? "paper" : "light");
 }
@@ -46,6 +48,7 @@ void BM_TrainStep(benchmark::State& st) {
   to.device = device();
   auto tr = ExtrusionTrainer::create(preset(int(st.range(0))), to);
   auto b = batch_of(int(st.range(1)));
+  (void)tr->train_step(b);  // warm-up (kernel creation)
   for (auto _ : st) benchmark::DoNotOptimize(tr->train_step(b));
   st.counters["samples/s"] = benchmark::Counter(double(st.iterations()) * double(b.size()), benchmark::Counter::kIsRate);
   st.SetLabel(st.range(0) == 0 ? "paper" : "light");
@@ -58,6 +61,7 @@ void BM_InferAllHeads(benchmark::State& st) {
   std::vector<Orientation> o = st.range(1) == 12 ? all_orientations() : paper_orientations();
   EvaluateOptions eo;
   eo.keep_phi = st.range(2) != 0;
+  (void)net->evaluate(input, o, eo);  // warm-up (kernel creation; a cold first call costs seconds more)
   for (auto _ : st) benchmark::DoNotOptimize(net->evaluate(input, o, eo));
   st.SetLabel(std::string(st.range(0) == 0 ? "paper" : "light") + (eo.keep_phi ? ", keep phi" : ", no phi"));
 }
@@ -77,6 +81,7 @@ void BM_ProfileTrainStep(benchmark::State& st) {
     s.sdf = signed_distance_from_occupancy(in);
     b.push_back(s);
   }
+  (void)tr->train_step(b);  // warm-up
   for (auto _ : st) benchmark::DoNotOptimize(tr->train_step(b));
   st.counters["samples/s"] = benchmark::Counter(double(st.iterations()) * 16, benchmark::Counter::kIsRate);
   st.SetLabel(st.range(0) == 0 ? "paper" : "light");
