@@ -56,6 +56,13 @@ const std::vector<Orientation>& all_orientations() {
   return table;
 }
 
+std::vector<Orientation> permutation_orientations() {
+  std::vector<Orientation> out;
+  for (const Orientation& o : all_orientations())
+    if (!o.flip[2]) out.push_back(o);
+  return out;
+}
+
 std::vector<Orientation> paper_orientations() {
   return {make(2, false, 0),   // identity
           make(1, false, 0),   // 90° about x: recipe z = input +y, recipe x = input x

@@ -35,6 +35,9 @@ struct Orientation {
 
 /// The 12 orientations, identity first. Order is fixed (index 0..11 is written to files).
 const std::vector<Orientation>& all_orientations();
+/// The 6 axis permutations (which input axis is recipe z, which is recipe x; z not reversed): the
+/// orientations of all_orientations() with flip[2] false, in the same order.
+std::vector<Orientation> permutation_orientations();
 /// The paper's 3: identity, 90° about x (recipe z = input +y), 90° about y (recipe z = input -x).
 std::vector<Orientation> paper_orientations();
 /// Index of `o` in all_orientations(), or -1.

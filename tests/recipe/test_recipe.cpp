@@ -104,6 +104,11 @@ TEST(Orientation, TwelveProperRotations) {
     EXPECT_EQ(parse_orientation(o.name()).value(), o);
   }
   EXPECT_EQ(names.size(), 12u);
+  auto perms = permutation_orientations();
+  ASSERT_EQ(perms.size(), 6u);
+  std::set<std::pair<int, int>> zx;
+  for (const auto& o : perms) zx.insert({o.src[2], o.src[0]});
+  EXPECT_EQ(zx.size(), 6u);
   auto paper = paper_orientations();
   ASSERT_EQ(paper.size(), 3u);
   for (const auto& o : paper) EXPECT_GE(orientation_index(o), 0) << o.name();
