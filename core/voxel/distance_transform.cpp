@@ -170,13 +170,29 @@ double half_step(double dx, double dy, double dz, const Vec3d& h) {
 Grid3f signed_distance_from_occupancy(const Grid3u8& inside) {
   Grid3u8 outside = Grid3u8::like(inside);
   for (size_t i = 0; i < inside.size(); ++i) outside[i] = inside[i] ? 0 : 1;
+  Grid3f sdf = Grid3f::like(inside);
+  const float inf = std::numeric_limits<float>::infinity();
+  if (inside.isotropic()) {  // the correction is h / 2 whatever the direction: no feature transform needed
+    const Grid3f d_to_inside = squared_distance_transform(inside, nullptr);
+    const Grid3f d_to_outside = squared_distance_transform(outside, nullptr);
+    const double c = 0.5 * inside.spacing().x;
+    for (size_t idx = 0; idx < inside.size(); ++idx) {
+      const bool in = inside[idx] != 0;
+      const float d2 = in ? d_to_outside[idx] : d_to_inside[idx];
+      if (!(d2 < inf)) {
+        sdf[idx] = in ? -inf : inf;
+        continue;
+      }
+      const double d = std::sqrt(double(d2)) - c;
+      sdf[idx] = static_cast<float>(in ? -d : d);
+    }
+    return sdf;
+  }
   Grid3<int32_t> ft_in, ft_out;
   Grid3f d_to_inside = squared_distance_transform(inside, &ft_in);
   Grid3f d_to_outside = squared_distance_transform(outside, &ft_out);
-  Grid3f sdf = Grid3f::like(inside);
   const int ny = inside.ny(), nz = inside.nz();
   const Vec3d h = inside.spacing();
-  const float inf = std::numeric_limits<float>::infinity();
   for (size_t idx = 0; idx < inside.size(); ++idx) {
     const bool in = inside[idx] != 0;
     const int32_t f = in ? ft_out[idx] : ft_in[idx];
