@@ -5,8 +5,12 @@
 // Distance: exact Euclidean distance from each voxel centre to the nearest triangle within a band
 // around the surface (TriangleBvh branch and bound, pruned by the band and by the previous voxel's
 // distance, starting from its nearest triangle; multi-threaded over x slabs). Beyond the band the
-// nearest triangle is carried outward by fast sweeping and its exact distance evaluated; set
-// VoxelizeOptions::exact_band_voxels to infinity for BVH-exact distances everywhere.
+// nearest triangle is carried outward by eight octant sweeps from the band, then improved by walking
+// to edge-adjacent triangles while that gets closer; each value is the exact distance to a real
+// triangle, so never below the true distance, and measured within 0.002 voxels of it (tests). This
+// avoids the BVH's worst case, a voxel with many near-equidistant triangles (the centre of a finely
+// tessellated sphere costs a query over most of the mesh). Set VoxelizeOptions::exact_band_voxels to
+// infinity for BVH-exact distances everywhere (about 3x slower on such meshes).
 //
 // Inside/outside: ray parity along three axis-aligned scanlines per voxel (one ray along each of x,
 // y and z through the voxel centres), with majority vote. Each ray/triangle test is "watertight": the
@@ -28,7 +32,8 @@
 //     instead uses cubic voxels of the longest side / res, centred on the box;
 //   - canonical: the 64³ voxel-unit frame of the network (origin 0, spacing 1, the grid covers
 //     [0, 64]³): the mesh's bounding box centred, its longest side spanning res - 2 * margin voxels.
-//     The result's SDF is in voxel units and x_world = offset + scale * x_canonical.
+//     The result's SDF is in voxel units and x_world = transform.offset + transform.scale * x_canonical
+//     (the same centring and scaling as core/voxel/normalize.h).
 
 #include <array>
 #include <string>
@@ -70,7 +75,7 @@ struct VoxelizeOptions {
   /// distance to a real triangle, never below the true distance and in practice within a few
   /// thousandths of a voxel of it (measured in the tests). +infinity: exact everywhere (slower on
   /// shapes with many near-equidistant triangles, e.g. the centre of a finely tessellated sphere).
-  double exact_band_voxels = 4.0;
+  double exact_band_voxels = 3.0;
   bool winding_fallback = true;     ///< decide ambiguous voxels by winding number (else: outside)
   double winding_beta = 2.0;        ///< far-field accuracy of the hierarchical winding number
   int bvh_leaf_size = 4;            ///< triangles per BVH leaf

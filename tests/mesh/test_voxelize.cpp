@@ -257,7 +257,7 @@ TEST(Voxelize, BandedDistanceMatchesExactEverywhere) {
     ASSERT_GE(eb, ea - 1e-5) << "a transported distance is a distance to a real triangle";
     max_diff = std::max(max_diff, eb - ea);
     differ += eb - ea > 1e-5;
-    if (ea <= 4.0) {
+    if (ea <= VoxelizeOptions{}.exact_band_voxels) {
       ASSERT_NEAR(ea, eb, 1e-6) << "inside the exact band";
     }
   }
