@@ -13,6 +13,7 @@
 #include <cstring>  // slvs.h uses memset without including it
 #include <slvs.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 
@@ -45,8 +46,27 @@ struct SketchSolver::Impl {
   std::vector<size_t> circle_param;  // index into params of each circle's radius
   std::vector<Slvs_hEntity> point_h, line_h, arc_h, circle_h;
   // For each constraint: how valA is computed from the sketch at solve time.
-  enum class ValueRule { None, Plain, Diameter, SignedLineDistance };
+  enum class ValueRule { None, Plain, Diameter, SignedLineDistance, AngleChord };
   std::vector<ValueRule> rules;
+  std::vector<int> owner;  // for each Slvs constraint: index of the sketch constraint it comes from
+  // Line-arc tangency written with workplane-only constraints (see below): per hidden point, the index
+  // of its u parameter and the points it mirrors: far end `a` of the line about the spoke t -> centre.
+  struct Mirror {
+    size_t param;
+    PointId a, t, centre;
+  };
+  std::vector<Mirror> mirrors;
+  // Angle between two lines sharing a vertex v, written with workplane-only constraints: hidden points
+  // h0, h1 on the two lines at distance rho from v; |h0 - h1| = 2 rho sin(phi / 2), phi the angle between
+  // the rays from v (the dimension, or 180 degrees minus it when one line points into v).
+  struct AngleRays {
+    size_t param0, param1;  // u parameter of h0 and of h1
+    PointId v, far0, far1;
+    double rho;
+    bool supplementary;
+  };
+  std::vector<AngleRays> angles;
+  std::vector<int> angle_of;  // for each Slvs constraint with rule AngleChord: index into `angles`
   size_t n_points = 0, n_lines = 0, n_arcs = 0, n_circles = 0, n_constraints = 0;
 };
 
@@ -114,8 +134,7 @@ Expected<SketchSolver> SketchSolver::create(const Sketch& s, const SolveOptions&
   for (size_t ci = 0; ci < s.constraints.size(); ++ci) {
     const Constraint& c = s.constraints[ci];
     const auto& r = c.refs;
-    Slvs_hConstraint h = Slvs_hConstraint(ci + 1);
-    Slvs_Constraint sc = Slvs_MakeConstraint(h, kSolved, 0, kWorkplane, 0.0, 0, 0, 0, 0);
+    Slvs_Constraint sc = Slvs_MakeConstraint(0, kSolved, 0, kWorkplane, 0.0, 0, 0, 0, 0);
     Impl::ValueRule rule = Impl::ValueRule::None;
     switch (c.kind) {
       case ConstraintKind::Coincident:
@@ -144,11 +163,31 @@ Expected<SketchSolver> SketchSolver::create(const Sketch& s, const SolveOptions&
           sc.other = a_end ? 1 : 0;
           sc.other2 = b_end ? 1 : 0;
         } else {
+          // Line-arc tangency at the shared point t: the radius t -> centre is perpendicular to the line.
+          // libslvs's ARC_LINE_TANGENT states this with 3D point expressions through the workplane's
+          // quaternion, which libslvs rebuilds and differentiates symbolically at every solve (tens of
+          // milliseconds for a rounded rectangle). The same condition with workplane-only constraints:
+          // m, the mirror image of the line's far end a about the radius line, lies on the line (one
+          // equation net: m adds 2 unknowns, SYMMETRIC_LINE 2 equations, PT_ON_LINE 1).
           bool arc_first = r[0].kind == EntityKind::Arc;
-          sc.type = SLVS_C_ARC_LINE_TANGENT;
-          sc.entityA = ent(arc_first ? r[0] : r[1]);
-          sc.entityB = ent(arc_first ? r[1] : r[0]);
-          sc.other = (arc_first ? a_end : b_end) ? 1 : 0;
+          EntityRef line = arc_first ? r[1] : r[0], arc = arc_first ? r[0] : r[1];
+          const SketchLine& ln = s.line(LineId(line.index));
+          const bool t_is_b = arc_first ? b_end : a_end;
+          PointId t = t_is_b ? ln.b : ln.a, a = t_is_b ? ln.a : ln.b;
+          PointId centre = s.arc(ArcId(arc.index)).center;
+          Impl::Mirror mir{m.params.size(), a, t, centre};
+          Slvs_hParam mu = add_param(kSolved, 0.0), mv = add_param(kSolved, 0.0);
+          m.mirrors.push_back(mir);
+          Slvs_hEntity mh = next_entity++;
+          m.entities.push_back(Slvs_MakePoint2d(mh, kSolved, kWorkplane, mu, mv));
+          Slvs_hEntity spoke = next_entity++;
+          m.entities.push_back(Slvs_MakeLineSegment(spoke, kSolved, kWorkplane, m.point_h[size_t(t.v)], m.point_h[size_t(centre.v)]));
+          Slvs_Constraint sym = Slvs_MakeConstraint(0, kSolved, SLVS_C_SYMMETRIC_LINE, kWorkplane, 0.0,
+                                                    m.point_h[size_t(a.v)], mh, spoke, 0);
+          m.constraints.push_back(sym);
+          m.rules.push_back(Impl::ValueRule::None);
+          m.owner.push_back(int(ci));
+          sc.type = SLVS_C_PT_ON_LINE, sc.ptA = mh, sc.entityA = ent(line);
         }
         break;
       }
@@ -175,11 +214,49 @@ Expected<SketchSolver> SketchSolver::create(const Sketch& s, const SolveOptions&
         break;
       case ConstraintKind::Diameter: sc.type = SLVS_C_DIAMETER, sc.entityA = ent(r[0]), rule = Impl::ValueRule::Plain; break;
       case ConstraintKind::Radius: sc.type = SLVS_C_DIAMETER, sc.entityA = ent(r[0]), rule = Impl::ValueRule::Diameter; break;
-      case ConstraintKind::Angle: sc.type = SLVS_C_ANGLE, sc.entityA = ent(r[0]), sc.entityB = ent(r[1]), rule = Impl::ValueRule::Plain; break;
+      case ConstraintKind::Angle: {
+        const SketchLine& l0 = s.line(LineId(r[0].index));
+        const SketchLine& l1 = s.line(LineId(r[1].index));
+        PointId v;
+        if (l0.a == l1.a || l0.a == l1.b) v = l0.a;
+        else if (l0.b == l1.a || l0.b == l1.b) v = l0.b;
+        if (!v.valid()) {  // no shared vertex: libslvs's own (slower) angle constraint
+          sc.type = SLVS_C_ANGLE, sc.entityA = ent(r[0]), sc.entityB = ent(r[1]), rule = Impl::ValueRule::Plain;
+          break;
+        }
+        PointId far0 = l0.a == v ? l0.b : l0.a, far1 = l1.a == v ? l1.b : l1.a;
+        // Directions a -> b of both lines against the rays from v: one reversed ray turns the angle
+        // between directions into its supplement.
+        bool supplementary = (l0.a == v) != (l1.a == v);
+        double rho = 0.5 * std::min(norm(s.pos(far0) - s.pos(v)), norm(s.pos(far1) - s.pos(v)));
+        if (!(rho > 0)) rho = 1.0;
+        Impl::AngleRays ar{m.params.size(), m.params.size() + 2, v, far0, far1, rho, supplementary};
+        add_param(kSolved, 0.0), add_param(kSolved, 0.0);
+        Slvs_hParam u1 = add_param(kSolved, 0.0), v1 = add_param(kSolved, 0.0);
+        Slvs_hEntity h0 = next_entity++, h1 = next_entity++;
+        m.entities.push_back(Slvs_MakePoint2d(h0, kSolved, kWorkplane, m.params[ar.param0].h, m.params[ar.param0 + 1].h));
+        m.entities.push_back(Slvs_MakePoint2d(h1, kSolved, kWorkplane, u1, v1));
+        auto hidden = [&](int type, double val, Slvs_hEntity pa, Slvs_hEntity pb, Slvs_hEntity ea) {
+          m.constraints.push_back(Slvs_MakeConstraint(0, kSolved, type, kWorkplane, val, pa, pb, ea, 0));
+          m.rules.push_back(Impl::ValueRule::None);
+          m.owner.push_back(int(ci));
+        };
+        hidden(SLVS_C_PT_ON_LINE, 0.0, h0, 0, ent(r[0]));
+        hidden(SLVS_C_PT_ON_LINE, 0.0, h1, 0, ent(r[1]));
+        hidden(SLVS_C_PT_PT_DISTANCE, rho, m.point_h[size_t(v.v)], h0, 0);
+        hidden(SLVS_C_PT_PT_DISTANCE, rho, m.point_h[size_t(v.v)], h1, 0);
+        m.angles.push_back(ar);
+        sc.type = SLVS_C_PT_PT_DISTANCE, sc.ptA = h0, sc.ptB = h1, rule = Impl::ValueRule::AngleChord;
+        break;
+      }
     }
     m.constraints.push_back(sc);
     m.rules.push_back(rule);
+    m.owner.push_back(int(ci));
+    m.angle_of.resize(m.constraints.size(), -1);
+    if (rule == Impl::ValueRule::AngleChord) m.angle_of.back() = int(m.angles.size()) - 1;
   }
+  for (size_t i = 0; i < m.constraints.size(); ++i) m.constraints[i].h = Slvs_hConstraint(i + 1);
   m.failed.resize(m.constraints.size() + 1);
   m.n_points = s.points.size();
   m.n_lines = s.lines.size();
@@ -203,22 +280,43 @@ SolveReport SketchSolver::solve(Sketch& s) {
     m.params[m.point_param[i] + 1].val = s.points[i].p.y;
   }
   for (size_t i = 0; i < m.n_circles; ++i) m.params[m.circle_param[i]].val = s.circles[i].radius;
-  for (size_t ci = 0; ci < m.n_constraints; ++ci) {
-    const Constraint& c = s.constraints[ci];
+  for (size_t k = 0; k < m.constraints.size(); ++k) {
+    const Constraint& c = s.constraints[size_t(m.owner[k])];
     double v = s.constraint_value(c);
-    switch (m.rules[ci]) {
+    switch (m.rules[k]) {
       case Impl::ValueRule::None: break;
-      case Impl::ValueRule::Plain: m.constraints[ci].valA = v; break;
-      case Impl::ValueRule::Diameter: m.constraints[ci].valA = 2.0 * v; break;
+      case Impl::ValueRule::Plain: m.constraints[k].valA = v; break;
+      case Impl::ValueRule::Diameter: m.constraints[k].valA = 2.0 * v; break;
       case Impl::ValueRule::SignedLineDistance: {
         // libslvs measures the distance to a line with a sign (negative of cross(b - a, p - a) / |b - a|);
         // keep the side the point is on now.
         const auto& l = s.line(LineId(c.refs[1].index));
         double d = signed_line_distance(s.pos(PointId(c.refs[0].index)), s.pos(l.a), s.pos(l.b));
-        m.constraints[ci].valA = d >= 0 ? -v : v;
+        m.constraints[k].valA = d >= 0 ? -v : v;
+        break;
+      }
+      case Impl::ValueRule::AngleChord: {
+        const Impl::AngleRays& ar = m.angles[size_t(m.angle_of[k])];
+        double phi = (ar.supplementary ? 180.0 - v : v) * M_PI / 180.0;
+        m.constraints[k].valA = 2.0 * ar.rho * std::sin(0.5 * phi);
         break;
       }
     }
+  }
+  for (const auto& ar : m.angles) {
+    Vec2d v = s.pos(ar.v);
+    Vec2d h0 = v + normalized(s.pos(ar.far0) - v) * ar.rho, h1 = v + normalized(s.pos(ar.far1) - v) * ar.rho;
+    m.params[ar.param0].val = h0.x, m.params[ar.param0 + 1].val = h0.y;
+    m.params[ar.param1].val = h1.x, m.params[ar.param1 + 1].val = h1.y;
+  }
+  for (const auto& mir : m.mirrors) {
+    // Start the hidden point at the mirror image of a about the line t -> centre.
+    Vec2d a = s.pos(mir.a), t = s.pos(mir.t), c = s.pos(mir.centre);
+    Vec2d u = normalized(c - t);
+    Vec2d foot = t + u * dot(a - t, u);
+    Vec2d mirror = foot * 2.0 - a;
+    m.params[mir.param].val = mirror.x;
+    m.params[mir.param + 1].val = mirror.y;
   }
   std::vector<Slvs_Param> params = m.params;  // solved copy; m.params keeps the layout
   Slvs_System sys;
@@ -243,8 +341,12 @@ SolveReport SketchSolver::solve(Sketch& s) {
     case SLVS_RESULT_DIDNT_CONVERGE: rep.status = SolveStatus::DidNotConverge; break;
     default: rep.status = SolveStatus::TooManyUnknowns; break;
   }
-  for (int i = 0; i < sys.faileds && rep.status != SolveStatus::Ok; ++i)
-    rep.failed.push_back(ConstraintId(int32_t(m.failed[size_t(i)]) - 1));
+  for (int i = 0; i < sys.faileds && rep.status != SolveStatus::Ok; ++i) {
+    size_t k = size_t(m.failed[size_t(i)]) - 1;
+    if (k >= m.owner.size()) continue;
+    ConstraintId id(m.owner[k]);
+    if (std::find(rep.failed.begin(), rep.failed.end(), id) == rep.failed.end()) rep.failed.push_back(id);
+  }
 
   Sketch trial = s;
   for (size_t i = 0; i < m.n_points; ++i)
