@@ -5,6 +5,7 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
+#include <vtkExecutive.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
@@ -17,7 +18,10 @@
 #include <vtkXMLImageDataWriter.h>
 #include <vtkZLibDataCompressor.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -28,11 +32,13 @@ namespace prismcad {
 
 namespace {
 
-/// Collects VTK error/warning messages of one object instead of printing them.
+/// Collects VTK error messages of the objects it is attached to instead of printing them.
 struct VtkMessages {
   std::string text;
-  static void on_event(vtkObject*, unsigned long, void* client, void* call) {
+  bool error = false;
+  static void on_event(vtkObject*, unsigned long event, void* client, void* call) {
     auto* self = static_cast<VtkMessages*>(client);
+    if (event == vtkCommand::ErrorEvent) self->error = true;
     if (call && self->text.size() < 2000) {
       std::string m = static_cast<const char*>(call);
       while (!m.empty() && (m.back() == '\n' || m.back() == '\r')) m.pop_back();
@@ -40,10 +46,14 @@ struct VtkMessages {
       self->text += m;
     }
   }
-  void attach(vtkObject* obj) {
+  vtkNew<vtkCallbackCommand> command() {
     vtkNew<vtkCallbackCommand> cb;
     cb->SetCallback(&VtkMessages::on_event);
     cb->SetClientData(this);
+    return cb;
+  }
+  void attach(vtkObject* obj) {
+    vtkNew<vtkCallbackCommand> cb = command();
     obj->AddObserver(vtkCommand::ErrorEvent, cb);
     obj->AddObserver(vtkCommand::WarningEvent, cb);
   }
@@ -51,6 +61,63 @@ struct VtkMessages {
 
 Error fmt(const std::string& path, const std::string& msg, ErrorKind k = ErrorKind::Format) {
   return Error(k, path + ": " + msg);
+}
+
+/// VTK reads raw appended data past the end of a truncated file without complaint, so check that
+/// every appended array's bytes (by its block header) lie inside the file. Returns an error message,
+/// or empty when all fit (or the data is not raw appended, where VTK's own checks apply).
+std::string check_appended_sizes(const std::string& path) {
+  std::error_code ec;
+  const uint64_t file_size = std::filesystem::file_size(path, ec);
+  if (ec) return {};
+  std::ifstream in(path, std::ios::binary);
+  std::string head(size_t(std::min<uint64_t>(file_size, 1 << 20)), '\0');
+  in.read(&head[0], std::streamsize(head.size()));
+  const size_t app = head.find("<AppendedData");
+  if (app == std::string::npos) return {};
+  const size_t tag_end = head.find('>', app);
+  if (tag_end == std::string::npos || head.substr(app, tag_end - app).find("\"raw\"") == std::string::npos) return {};
+  const size_t mark = head.find('_', tag_end);
+  if (mark == std::string::npos) return "appended data section without its '_' start marker";
+  const uint64_t data_start = mark + 1;
+  const size_t vtk = head.find("<VTKFile");
+  const std::string vtk_tag = head.substr(vtk, head.find('>', vtk) - vtk);
+  const int hsize = vtk_tag.find("header_type=\"UInt64\"") != std::string::npos ? 8 : 4;
+  const bool compressed = vtk_tag.find("compressor=") != std::string::npos;
+  const bool big = vtk_tag.find("BigEndian") != std::string::npos;
+  auto read_uint = [&](uint64_t at, uint64_t& v) -> bool {
+    if (at + uint64_t(hsize) > file_size) return false;
+    unsigned char b[8] = {0};
+    in.clear();
+    in.seekg(std::streamoff(at));
+    in.read(reinterpret_cast<char*>(b), hsize);
+    if (!in) return false;
+    v = 0;
+    for (int i = 0; i < hsize; ++i) v |= uint64_t(b[big ? hsize - 1 - i : i]) << (8 * i);
+    return true;
+  };
+  for (size_t pos = head.find("<DataArray"); pos != std::string::npos && pos < app; pos = head.find("<DataArray", pos + 1)) {
+    const std::string tag = head.substr(pos, head.find('>', pos) - pos);
+    const size_t off = tag.find("offset=\"");
+    if (tag.find("format=\"appended\"") == std::string::npos || off == std::string::npos) continue;
+    const uint64_t offset = std::strtoull(tag.c_str() + off + 8, nullptr, 10);
+    uint64_t at = data_start + offset, v = 0;
+    if (!compressed) {
+      if (!read_uint(at, v) || at + hsize + v > file_size)
+        return "truncated appended data: an array needs bytes up to " + std::to_string(at + hsize + v) + ", the file has " + std::to_string(file_size);
+      continue;
+    }
+    uint64_t blocks = 0;
+    if (!read_uint(at, blocks) || blocks > (file_size / uint64_t(hsize))) return "truncated compressed data header";
+    uint64_t total = 0;
+    for (uint64_t b = 0; b < blocks; ++b) {
+      if (!read_uint(at + uint64_t(hsize) * (3 + b), v)) return "truncated compressed data header";
+      total += v;
+    }
+    if (at + uint64_t(hsize) * (3 + blocks) + total > file_size)
+      return "truncated compressed data: an array needs bytes up to " + std::to_string(at + hsize * (3 + blocks) + total) + ", the file has " + std::to_string(file_size);
+  }
+  return {};
 }
 
 }  // namespace
@@ -74,9 +141,16 @@ Expected<VtiGrid3> read_vti(const std::string& path, const VtiReadOptions& opts)
   if (file_type != "ImageData")
     return fmt(path, "a VTK " + file_type + " file, not ImageData (.vti): not a voxel grid", ErrorKind::Unsupported);
 
+  const std::string size_problem = check_appended_sizes(path);
+  if (!size_problem.empty()) return fmt(path, size_problem);
+
   vtkNew<vtkXMLImageDataReader> reader;
   VtkMessages msgs;
   msgs.attach(reader);
+  msgs.attach(reader->GetExecutive());
+  vtkNew<vtkCallbackCommand> parser_cb = msgs.command();
+  reader->SetParserErrorObserver(parser_cb);
+  reader->SetReaderErrorObserver(parser_cb);
   reader->SetFileName(path.c_str());
   reader->UpdateInformation();
   int whole[6] = {0, -1, 0, -1, 0, -1};
@@ -85,15 +159,15 @@ Expected<VtiGrid3> read_vti(const std::string& path, const VtiReadOptions& opts)
     info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
   uint64_t dims_hdr[3] = {uint64_t(std::max(0, whole[1] - whole[0] + 1)), uint64_t(std::max(0, whole[3] - whole[2] + 1)),
                           uint64_t(std::max(0, whole[5] - whole[4] + 1))};
-  if (!msgs.text.empty() && dims_hdr[0] * dims_hdr[1] * dims_hdr[2] == 0)
-    return fmt(path, "VTK cannot read it: " + msgs.text);
+  if (msgs.error) return fmt(path, "VTK cannot read it (malformed or truncated XML): " + msgs.text.substr(0, 300));
   Status dims_ok = validate_dims(dims_hdr, 3, opts.max_voxels, path);
   if (!dims_ok) return dims_ok.error();
 
   reader->Update();
   vtkImageData* img = reader->GetOutput();
-  if (reader->GetErrorCode() != 0 || !img)
-    return fmt(path, "VTK failed to read it" + (msgs.text.empty() ? std::string() : ": " + msgs.text));
+  if (msgs.error || reader->GetErrorCode() != 0 || !img)
+    return fmt(path, "VTK failed to read the data (truncated or corrupt)" +
+                         (msgs.text.empty() ? std::string() : ": " + msgs.text.substr(0, 300)));
   int dims[3];
   img->GetDimensions(dims);
   if (uint64_t(dims[0]) != dims_hdr[0] || uint64_t(dims[1]) != dims_hdr[1] || uint64_t(dims[2]) != dims_hdr[2])

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "core/mesh/vti_io.h"
 
@@ -119,4 +120,24 @@ TEST(VtiIo, FailedWriteLeavesNoFile) {
   bad.set_spacing(Vec3d(1, 0, 1));
   EXPECT_FALSE(write_vti(tmp.file("bad.vti"), bad));
   EXPECT_EQ(tmp.count(), 0u);
+}
+
+TEST(VtiIo, TruncatedFileIsAnError) {
+  TempDir tmp;
+  Grid3f g(8, 8, 8, 1.0f);
+  g(3, 3, 3) = -1.0f;
+  for (bool compress : {true, false}) {
+    VtiWriteOptions wo;
+    wo.compress = compress;
+    ASSERT_TRUE(write_vti(tmp.file("full.vti"), g, wo));
+    std::ifstream in(tmp.file("full.vti"), std::ios::binary);
+    std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (size_t cut : {all.size() / 3, all.size() - 40}) {
+      const std::string path = tmp.file("cut.vti");
+      { std::ofstream(path, std::ios::binary) << all.substr(0, cut); }
+      Expected<VtiGrid3> r = read_vti(path);
+      ASSERT_FALSE(r) << "cut at " << cut << " of " << all.size() << (compress ? " (compressed)" : " (raw)");
+      EXPECT_NE(r.error().message.find(path), std::string::npos);
+    }
+  }
 }
