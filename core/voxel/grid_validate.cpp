@@ -1,5 +1,6 @@
 #include "core/voxel/grid_validate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -28,7 +29,10 @@ Status validate_dims(const uint64_t* dims, int count, uint64_t max_voxels, const
     if (total > std::numeric_limits<uint64_t>::max() / dims[i]) overflow = true;
     else total *= dims[i];
   }
-  if (overflow || total > max_voxels) {
+  // Grid3 holds dims as int and the distance transforms use 32-bit voxel indices.
+  const uint64_t hard_limit = uint64_t(std::numeric_limits<int32_t>::max());
+  if (overflow || total > max_voxels || total > hard_limit) {
+    max_voxels = std::min(max_voxels, hard_limit);
     std::ostringstream s;
     s << name << ": grid too large: shape " << format_shape(dims, count) << " has ";
     if (overflow) s << "more than 2^64";

@@ -25,7 +25,8 @@ struct GridValidateOptions {
 constexpr uint64_t kDefaultMaxVoxels = uint64_t(512) * 512 * 512;
 
 /// Checks a shape read from a header: exactly as many axes as expected is the caller's job; this checks
-/// that no axis is zero (empty grid), and that the product is at most `max_voxels` (absurd dims).
+/// that no axis is zero (empty grid), and that the product is at most `max_voxels` (absurd dims) and
+/// below 2^31 whatever `max_voxels` says (Grid3 dims are int; the transforms index with 32 bits).
 /// Errors: InvalidValue for empty, Unsupported for too large; the message prints the shape.
 Status validate_dims(const uint64_t* dims, int count, uint64_t max_voxels, const std::string& name);
 

@@ -254,3 +254,11 @@ TEST(NpyIo, SidecarPath) {
   EXPECT_EQ(npy_sidecar_path("a/part.NPY"), "a/part.json");
   EXPECT_EQ(npy_sidecar_path("a/part"), "a/part.json");
 }
+
+TEST(NpyIo, HardLimitHoldsWhateverTheOption) {
+  NpyReadOptions o;
+  o.max_voxels = ~uint64_t(0);
+  auto r = read_npy_grid3(voxel_data("bad_absurd_dims.npy"), o);
+  ASSERT_FALSE(r);
+  EXPECT_TRUE(names_file_and_problem(r.error().message, "bad_absurd_dims.npy", "grid too large"));
+}
