@@ -3,6 +3,7 @@
 // `vertex` element's x, y, z (any scalar type) and the `face` element's `vertex_indices` (or
 // `vertex_index`) list, with polygons fan-triangulated. See mesh_io.h.
 
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -245,14 +246,16 @@ Expected<TriMesh> parse_ply(const std::string& bytes, const std::string& name, c
         if (int(e) == face_el && int(i) == pf) {
           if (cnt < 3)
             return format_error(name, "face " + std::to_string(r) + " has " + std::to_string(cnt) + " vertices, needs at least 3");
+          const double nv = double(m.vertices.size());
+          for (uint64_t c = 0; c < cnt; ++c) {
+            const double v = list_vals[c];
+            if (!(v >= 0 && v < nv) || v != std::floor(v))
+              return format_error(name, "face " + std::to_string(r) + ": bad vertex index " +
+                                            (std::isfinite(v) && std::abs(v) < 1e18 ? std::to_string(int64_t(v)) : std::string("(not a number)")) +
+                                            ", the file has " + std::to_string(m.vertices.size()) + " vertices");
+          }
           for (uint64_t c = 1; c + 1 < cnt; ++c)
             m.triangles.push_back({int(list_vals[0]), int(list_vals[c]), int(list_vals[c + 1])});
-          const double nv = double(m.vertices.size());
-          for (uint64_t c = 0; c < cnt; ++c)
-            if (list_vals[c] < 0 || list_vals[c] >= nv || list_vals[c] != double(int64_t(list_vals[c])))
-              return format_error(name, "face " + std::to_string(r) + ": bad vertex index " +
-                                            std::to_string(int64_t(list_vals[c])) + ", the file has " +
-                                            std::to_string(m.vertices.size()) + " vertices");
         }
       }
       if (int(e) == vert_el) {

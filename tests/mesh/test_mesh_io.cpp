@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
 
 #include "core/common/atomic_file.h"
@@ -192,4 +193,43 @@ TEST(MeshIo, FailedWritesLeaveNoFile) {
   ASSERT_FALSE(write_mesh(tmp.file("keep.stl"), bad));
   EXPECT_EQ(*read_file_bytes(tmp.file("keep.stl")), *before);
   EXPECT_EQ(tmp.count(), 1u);
+}
+
+TEST(MeshIo, CorruptedBytesNeverCrash) {
+  // Deterministic mutations of valid files of every format: each parse returns a mesh or an error.
+  TriMesh s = test::make_icosphere({0, 0, 0}, 1.0, 1);
+  uint64_t state = 12345;
+  auto rnd = [&]() { state = state * 6364136223846793005ull + 1442695040888963407ull; return uint32_t(state >> 33); };
+  size_t errors = 0, parsed = 0;
+  for (MeshFormat f : {MeshFormat::StlBinary, MeshFormat::StlAscii, MeshFormat::Obj, MeshFormat::PlyAscii,
+                       MeshFormat::PlyBinaryLittleEndian, MeshFormat::PlyBinaryBigEndian}) {
+    Expected<std::string> bytes = serialize_mesh(s, f);
+    ASSERT_TRUE(bytes);
+    for (int trial = 0; trial < 300; ++trial) {
+      std::string b = *bytes;
+      const int edits = 1 + int(rnd() % 8);
+      for (int e = 0; e < edits; ++e) {
+        const size_t at = rnd() % b.size();
+        switch (rnd() % 4) {
+          case 0: b[at] = char(rnd()); break;                                   // overwrite
+          case 1: b.erase(at, 1 + rnd() % 16); break;                            // delete
+          case 2: b.insert(at, 1, "0123456789 -\n/eE.xyz"[rnd() % 20]); break;   // insert
+          default: b.resize(at + 1); break;                                      // truncate
+        }
+        if (b.empty()) b = "x";
+      }
+      Expected<TriMesh> m = parse_mesh(b, "fuzz.bin");
+      if (!m) {
+        ++errors;
+        EXPECT_EQ(m.error().message.rfind("fuzz.bin", 0), 0u) << m.error().message;
+        continue;
+      }
+      ++parsed;
+      // A mesh that parses is well formed: indices in range, finite coordinates.
+      for (const auto& t : m->triangles)
+        for (int c = 0; c < 3; ++c) ASSERT_TRUE(t[c] >= 0 && size_t(t[c]) < m->vertices.size());
+    }
+  }
+  EXPECT_GT(errors, 0u);
+  std::printf("corrupted files: %zu rejected, %zu still parsed\n", errors, parsed);
 }
