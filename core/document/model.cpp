@@ -27,9 +27,13 @@ Expected<std::shared_ptr<const Model>> load_model(const std::string& path, uint6
   m->format = in->format;
   m->sdf = std::move(in->sdf);
   m->surface = std::move(*surface);
-  const Grid3f& g = m->sdf;
-  m->bounds.add(g.origin());
-  m->bounds.add(g.origin() + Vec3d{g.nx() * g.spacing().x, g.ny() * g.spacing().y, g.nz() * g.spacing().z});
+  // Fit frames the part (its surface), or the whole grid when the surface is empty.
+  m->bounds = mesh_bounds(m->surface);
+  if (m->bounds.empty()) {
+    const Grid3f& g = m->sdf;
+    m->bounds.add(g.origin());
+    m->bounds.add(g.origin() + Vec3d{g.nx() * g.spacing().x, g.ny() * g.spacing().y, g.nz() * g.spacing().z});
+  }
   m->warnings = std::move(in->warnings);
   progress.report(1.0, "done");
   return std::shared_ptr<const Model>(std::move(m));

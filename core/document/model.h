@@ -21,7 +21,7 @@ struct Model {
   std::string format;            ///< "npy", "binvox", "vti", "stl", "obj", "ply", "step"
   Grid3f sdf;                    ///< signed distance, the grid's world frame, negative inside
   TriMesh surface;               ///< marching cubes of sdf at 0, same frame
-  Box3d bounds;                  ///< of the grid (what "fit" frames)
+  Box3d bounds;                  ///< of the surface (of the grid when empty): what "fit" frames
   std::vector<std::string> warnings;
 };
 

@@ -1,0 +1,64 @@
+#include "app/gui/gui_session.h"
+
+#include <imgui.h>
+#include <imgui_impl_opengl3.h>
+
+#include "render/gl.h"
+#include "ui/frame.h"
+
+namespace prismcad::app {
+
+GuiSession::GuiSession(ui::UiOptions opts) : ui_(std::move(opts)) {}
+
+GuiSession::~GuiSession() {
+  ui_.release_gl();
+  if (imgui_) {
+    ImGui::SetCurrentContext(imgui_);
+    if (renderer_) ImGui_ImplOpenGL3_Shutdown();
+    ImGui::DestroyContext(imgui_);
+  }
+}
+
+Status GuiSession::init(render::GlContext& ctx) {
+  IMGUI_CHECKVERSION();
+  imgui_ = ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // settings go through atomic writes (windowed) or nowhere (headless)
+  io.LogFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().WindowRounding = 4.0f;
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core"))
+    return Error(ErrorKind::Unsupported, "ImGui OpenGL3 backend failed to initialise on " + ctx.name());
+  renderer_ = true;
+  return ui_.init_gl();
+}
+
+Status GuiSession::apply(const Command& c) { return doc_.apply(c); }
+
+std::vector<Command> GuiSession::frame(const FrameInput& in) {
+  ImGui::SetCurrentContext(imgui_);
+  doc_.poll();
+  ImGuiIO& io = ImGui::GetIO();
+  if (in.set_display) {
+    io.DisplaySize = ImVec2(float(in.width), float(in.height));
+    io.DisplayFramebufferScale = ImVec2(1, 1);
+    io.DeltaTime = in.dt;
+  }
+  ImGui_ImplOpenGL3_NewFrame();
+  if (in.platform_new_frame) in.platform_new_frame();
+  ImGui::NewFrame();
+  std::vector<Command> cmds = ui::frame(doc_, ui_);
+  ImGui::Render();
+  if (in.target) in.target->bind();
+  else {
+    render::Framebuffer::unbind();
+    glViewport(0, 0, in.width, in.height);
+  }
+  glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  for (const auto& c : cmds) (void)doc_.apply(c);
+  return cmds;
+}
+
+}  // namespace prismcad::app

@@ -1,0 +1,6 @@
+# app/gui is added by app/CMakeLists.txt; until it is, add it here so the UI tests build.
+if(NOT TARGET pc_gui)
+  add_subdirectory(${PRISMCAD_SOURCE_DIR}/app/gui ${CMAKE_BINARY_DIR}/app/gui)
+endif()
+prismcad_add_test(test_ui SOURCES test_ui.cpp LIBS pc_gui_cmd pc_gui pc_render_glvnd)
+target_compile_options(test_ui PRIVATE -Wno-maybe-uninitialized)

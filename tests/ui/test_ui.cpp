@@ -1,0 +1,179 @@
+// UI tests: the real UI code runs headless (EGL) on a Document; commands are driven as a script or a
+// user would issue them, and the Document is asserted afterwards.
+#include <gtest/gtest.h>
+
+#include <CLI/CLI.hpp>
+#include <imgui.h>
+#include <imgui_internal.h>
+
+#include <filesystem>
+
+#include "app/cmd_gui.h"
+#include "app/gui/gui_session.h"
+#include "app/gui/run_headless.h"
+#include "core/document/command_json.h"
+#include "render/gl_context.h"
+#include "render/image.h"
+#include "ui/frame.h"
+
+using namespace prismcad;
+using namespace prismcad::app;
+
+namespace {
+
+const std::string kSample = std::string(PRISMCAD_ASSETS_DIR) + "/samples/bracket.npy";
+const std::string kBad = std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/voxel/bad_magic.npy";
+
+struct Headless {
+  std::unique_ptr<render::GlContext> ctx;
+  std::unique_ptr<GuiSession> session;
+  render::Framebuffer fb;
+  bool ok = false;
+  Headless(int w = 640, int h = 400) {
+    render::ContextOptions o;
+    o.width = w;
+    o.height = h;
+    auto c = render::create_context(default_headless_backend(), o);
+    if (!c) return;
+    ctx = std::move(*c);
+    ui::UiOptions uo;
+    uo.headless = true;
+    session = std::make_unique<GuiSession>(uo);
+    ok = bool(session->init(*ctx)) && bool(fb.resize(w, h));
+  }
+  std::vector<Command> frame() {
+    GuiSession::FrameInput in;
+    in.width = fb.width();
+    in.height = fb.height();
+    in.target = &fb;
+    return session->frame(in);
+  }
+  ~Headless() { session.reset(); }
+};
+
+#define REQUIRE_GL(h) \
+  if (!(h).ok) GTEST_SKIP() << "no headless GL context here"
+
+}  // namespace
+
+TEST(Ui, IdleFramesIssueNoCommands) {
+  Headless h;
+  REQUIRE_GL(h);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(h.frame().empty());
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  h.session->doc().wait_idle();
+  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::FileBrowser, true}));
+  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::HelpKeys, true}));
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(h.frame().empty());
+}
+
+TEST(Ui, OpenBadFileShowsErrorAndKeepsDocument) {
+  Headless h;
+  REQUIRE_GL(h);
+  auto& doc = h.session->doc();
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  doc.wait_idle();
+  h.frame();
+  const Model* before = doc.model();
+  ASSERT_NE(before, nullptr);
+  (void)h.session->apply(cmd::Open{kBad});
+  doc.wait_idle();
+  h.frame();
+  h.frame();
+  ASSERT_TRUE(doc.error());
+  EXPECT_EQ(doc.model(), before);
+  // The error dialog is the open modal (read between frames from ImGui's popup stack).
+  ImGuiWindow* modal = ImGui::GetTopMostPopupModal();
+  ASSERT_NE(modal, nullptr);
+  EXPECT_EQ(std::string(modal->Name).rfind("Error", 0), 0u) << modal->Name;
+}
+
+TEST(Ui, UndoRestoresRoundingPreviewAndViewerUploadsIt) {
+  Headless h;
+  REQUIRE_GL(h);
+  auto& doc = h.session->doc();
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  doc.wait_idle();
+  ASSERT_TRUE(h.session->apply(cmd::SetRoundingPreview{2.5}));
+  doc.wait_idle();
+  h.frame();
+  ASSERT_NE(doc.rounded_preview(), nullptr);
+  EXPECT_EQ(h.session->ui_state().gl->rounded_ptr, doc.rounded_preview());
+  EXPECT_FLOAT_EQ(h.session->ui_state().rounding_slider, 2.5f);
+  ASSERT_TRUE(h.session->apply(cmd::Undo{}));
+  doc.wait_idle();
+  h.frame();
+  EXPECT_EQ(doc.rounded_preview(), nullptr);
+  EXPECT_FLOAT_EQ(h.session->ui_state().rounding_slider, 0.0f);
+  ASSERT_TRUE(h.session->apply(cmd::Redo{}));
+  doc.wait_idle();
+  h.frame();
+  ASSERT_NE(doc.rounded_preview(), nullptr);
+  EXPECT_DOUBLE_EQ(doc.rounded_preview()->radius, 2.5);
+}
+
+TEST(Ui, ViewPresetMovesCameraAndNewModelIsFitted) {
+  Headless h;
+  REQUIRE_GL(h);
+  auto& doc = h.session->doc();
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  doc.wait_idle();
+  h.frame();
+  const auto& cam = h.session->ui_state().camera;
+  EXPECT_NEAR(cam.target().x, doc.model()->bounds.center().x, 1e-9);
+  ASSERT_TRUE(h.session->apply(cmd::View{ViewPreset::Top}));
+  h.frame();
+  EXPECT_GT(cam.pitch(), 1.5);
+  ASSERT_TRUE(h.session->apply(cmd::View{ViewPreset::Front}));
+  h.frame();
+  EXPECT_NEAR(cam.pitch(), 0.0, 1e-12);
+}
+
+TEST(Headless, RepeatedRunsAreBitIdentical) {
+  if (default_headless_backend().empty()) GTEST_SKIP();
+  auto script = parse_script(R"([{"open": ")" + kSample + R"("}, {"frames": 2}, {"view": "iso"},
+                                 {"wireframe": true}, {"frames": 1}])");
+  ASSERT_TRUE(script);
+  GuiOptions o;
+  o.size = "320x200";
+  auto a = run_headless(o, *script);
+  if (!a) GTEST_SKIP() << a.error().message;
+  auto b = run_headless(o, *script);
+  ASSERT_TRUE(b);
+  EXPECT_EQ(a->image.width, 320);
+  EXPECT_EQ(a->image.rgba, b->image.rgba);
+  EXPECT_TRUE(a->command_errors.empty());
+}
+
+TEST(Headless, FailingCommandIsReportedAndRunGoesOn) {
+  if (default_headless_backend().empty()) GTEST_SKIP();
+  auto script = parse_script(R"([{"open": "/no/such/file.npy"}, {"frames": 1}, {"rounding_preview": 99}])");
+  ASSERT_TRUE(script);
+  GuiOptions o;
+  o.size = "320x200";
+  auto r = run_headless(o, *script);
+  if (!r) GTEST_SKIP() << r.error().message;
+  ASSERT_EQ(r->command_errors.size(), 2u);
+  EXPECT_NE(r->command_errors[0].find("/no/such/file.npy"), std::string::npos);
+  EXPECT_GE(r->frames, 4);
+}
+
+TEST(Cli, GuiSubcommandRunsHeadlessAndWritesScreenshot) {
+  if (default_headless_backend().empty()) GTEST_SKIP();
+  std::string out = (std::filesystem::temp_directory_path() / "pc_ui_cli.png").string();
+  std::filesystem::remove(out);
+  CLI::App app;
+  int rc = -1;
+  register_gui_command(app, rc);
+  std::vector<std::string> args = {"prismcad", "gui", "--headless", "--backend", "egl", "--size", "200x120",
+                                   "--screenshot", out, kSample};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  app.parse(int(argv.size()), argv.data());
+  if (rc == 1) GTEST_SKIP() << "egl unavailable";
+  EXPECT_EQ(rc, 0);
+  auto img = render::read_png(out);
+  ASSERT_TRUE(img) << img.error().message;
+  EXPECT_EQ(img->width, 200);
+  EXPECT_EQ(img->height, 120);
+}

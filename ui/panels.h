@@ -1,0 +1,27 @@
+#pragma once
+// Internal to ui/: one function per panel (one .cpp each), called by frame() in this order. Each reads
+// the Document and appends the commands its widgets issue.
+
+#include <vector>
+
+#include "core/document/command.h"
+#include "core/document/document.h"
+#include "ui/ui_state.h"
+
+namespace prismcad::ui {
+
+using Commands = std::vector<Command>;
+
+/// Heights the fixed bars take, pixels (for laying out the viewer between them).
+float main_menu_bar(const Document& doc, UiState& st, Commands& out);
+float status_bar(const Document& doc, UiState& st, Commands& out);
+void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
+void file_browser_panel(const Document& doc, UiState& st, Commands& out);
+void help_keys_panel(const Document& doc, UiState& st, Commands& out);
+void error_dialog(const Document& doc, UiState& st, Commands& out);
+void keyboard_shortcuts(const Document& doc, UiState& st, Commands& out);
+
+/// Sets the camera for a preset (fit frames `bounds`, keeping the direction).
+void apply_view_preset(render::OrbitCamera& cam, ViewPreset preset, const Box3d* bounds);
+
+}  // namespace prismcad::ui

@@ -1,0 +1,64 @@
+#pragma once
+// UiState: what the UI keeps between frames that is not part of the Document — the camera, the GL
+// resources that draw the viewport (uploaded meshes, the viewport framebuffer), the file browser's
+// directory and selection, and which document revision was last uploaded. The Document holds what
+// undo restores and what scripts set; UiState holds how it is looked at.
+// GL resources need a current context: call init_gl() once after creating it, release before it goes.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "render/camera.h"
+#include "render/framebuffer.h"
+#include "render/mesh_renderer.h"
+
+namespace prismcad::ui {
+
+struct UiOptions {
+  bool headless = false;          ///< scripted run: no input, no persistent settings
+  float rounding_slider_max = 8;  ///< voxels; the slider's range (the Document validates too)
+  std::string start_dir = ".";    ///< file browser's first directory when no model was opened
+};
+
+struct FileBrowserState {
+  std::string dir;               ///< shown directory, as the user gave it (relative stays relative)
+  int filter = 0;                ///< 0 = all supported, i = supported_extensions()[i - 1]
+  std::string selected;          ///< file name selected in `dir`
+  char path_buf[1024] = {0};     ///< the editable path field
+  bool synced = false;           ///< path_buf initialised for `dir`
+  struct Entry { std::string name; bool is_dir = false; };
+  std::vector<Entry> entries;    ///< listing of `listed_dir` (directories first, then by name)
+  std::string listed_dir;        ///< what `entries` lists; relisted when `dir` or the filter changes
+  int listed_filter = -1;
+  std::string list_error;        ///< why `dir` could not be listed
+};
+
+struct ViewerGl {
+  render::MeshRenderer target;   ///< the model's surface
+  render::MeshRenderer rounded;  ///< the rounding preview
+  render::Framebuffer viewport;  ///< the 3D view, shown with ImGui::Image
+  uint64_t target_model_id = 0;  ///< what is uploaded
+  const void* rounded_ptr = nullptr;
+};
+
+struct UiState {
+  UiOptions options;
+  render::OrbitCamera camera;
+  uint64_t seen_view_serial = 0;   ///< last ViewRequest applied to the camera
+  uint64_t framed_model_id = 0;    ///< model the camera was last fitted to
+  float rounding_slider = 0;       ///< slider value while dragging (committed on release)
+  FileBrowserState browser;
+  std::unique_ptr<ViewerGl> gl;    ///< null until init_gl()
+  float last_frame_ms = 0;         ///< shown in the status bar when not headless
+
+  explicit UiState(UiOptions opts = {});
+  /// Compiles shaders and creates GL objects (context current). Errors: shader compile or link.
+  Status init_gl();
+  /// Deletes GL objects (context current).
+  void release_gl() { gl.reset(); }
+};
+
+}  // namespace prismcad::ui
