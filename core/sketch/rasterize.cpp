@@ -60,15 +60,72 @@ Grid2u8 rasterize_mask(const Profile& p, const RasterFrame& frame, const RasterO
   return mask;
 }
 
+namespace {
+// Distance queries against one curve with everything that does not depend on the query point
+// precomputed: arcs test their angular range with two cross products instead of atan2.
+struct DistanceCurve {
+  bool line = true;
+  Vec2d a, d;        // line: start and direction (b - a); 1 / |d|^2 in inv_len2
+  double inv_len2 = 0;
+  Vec2d c, s, e;     // arc/circle: centre, start and end points
+  Vec2d us, ue;      // unit vectors centre -> start, centre -> end, in the counter-clockwise sense
+  double r = 0;
+  bool full = false, major = false;  // full circle; counter-clockwise extent above pi
+
+  explicit DistanceCurve(const Curve2& cv) {
+    if (cv.kind == CurveKind::Line) {
+      a = cv.a;
+      d = cv.b - cv.a;
+      double l2 = dot(d, d);
+      inv_len2 = l2 > 0 ? 1.0 / l2 : 0.0;
+      return;
+    }
+    line = false;
+    c = cv.center;
+    r = cv.radius;
+    full = cv.kind == CurveKind::Circle || std::fabs(cv.sweep) >= 2 * M_PI - 1e-12;
+    // Counter-clockwise from `s` to `e` whichever way the curve is traversed.
+    Curve2 ccw = cv.sweep >= 0 ? cv : cv.reversed();
+    s = ccw.start();
+    e = ccw.end();
+    us = normalized(s - c);
+    ue = normalized(e - c);
+    major = std::fabs(cv.sweep) > M_PI;
+  }
+  double distance(Vec2d q) const {
+    if (line) {
+      double t = std::clamp(dot(q - a, d) * inv_len2, 0.0, 1.0);
+      return norm(q - (a + d * t));
+    }
+    Vec2d v = q - c;
+    double rq = norm(v);
+    bool inside;
+    if (full) {
+      inside = true;
+    } else {
+      bool after_start = cross(us, v) >= 0, before_end = cross(v, ue) >= 0;
+      inside = major ? (after_start || before_end) : (after_start && before_end);
+    }
+    if (inside) return std::fabs(rq - r);
+    return std::sqrt(std::min(dot(q - s, q - s), dot(q - e, q - e)));
+  }
+};
+}  // namespace
+
 Grid2f rasterize_sdf(const Profile& p, const RasterFrame& frame, const RasterOptions& opt) {
   RasterOptions centre = opt;
   centre.supersample = 1;  // the sign follows the pixel centre
   Grid2u8 mask = rasterize_mask(p, frame, centre);
   const Profile px = to_pixels(p, frame);
+  std::vector<DistanceCurve> curves;
+  for (const auto& loop : px.loops)
+    for (const auto& c : loop) curves.emplace_back(c);
   Grid2f sdf(frame.width, frame.height, 0.0f);
   for (int i = 0; i < frame.width; ++i)
     for (int j = 0; j < frame.height; ++j) {
-      double d = profile_distance(px, {i + 0.5, j + 0.5});
+      const Vec2d q{i + 0.5, j + 0.5};
+      double d = 1e300;
+      for (const auto& c : curves) d = std::min(d, c.distance(q));
       sdf(i, j) = float(mask(i, j) ? -d : d);
     }
   return sdf;

@@ -92,3 +92,23 @@ TEST(Rasterize, GivenFrameComparesPixelForPixel) {
   for (int i = 0; i < 64; ++i)
     for (int j = 0; j < 32; ++j) EXPECT_EQ(c(i, j), a(i, j));
 }
+
+TEST(Rasterize, SdfMatchesExactDistanceOnArcs) {
+  // A disc with a wedge cut out (a major arc, counter-clockwise).
+  Profile p;
+  const double a0 = 0.3, a1 = 2 * M_PI - 0.3;
+  p.loops.push_back({Curve2::line({0, 0}, {10 * std::cos(a0), 10 * std::sin(a0)}), Curve2::arc({0, 0}, 10, a0, a1 - a0),
+                     Curve2::line({10 * std::cos(a1), 10 * std::sin(a1)}, {0, 0})});
+  Profile q;
+  // A half disc traversed clockwise: the arc's sweep is negative.
+  q.loops.push_back({Curve2::line({5, 0}, {-5, 0}), Curve2::arc({0, 0}, 5, M_PI, -M_PI)});
+  for (const Profile* prof : {&p, &q}) {
+    RasterImage img = rasterize_normalized(*prof);
+    const Profile px = transform_profile(*prof, Vec2d{0, 0} - img.frame.offset / img.frame.scale, 1.0 / img.frame.scale);
+    for (int i = 0; i < 128; i += 3)
+      for (int j = 0; j < 128; j += 3) {
+        double exact = profile_distance(px, {i + 0.5, j + 0.5});
+        EXPECT_NEAR(std::fabs(img.sdf(i, j)), exact, 1e-4) << i << " " << j;
+      }
+  }
+}
