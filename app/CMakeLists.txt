@@ -1,1 +1,22 @@
-# app: prismcad and prismcad-train
+# app: the prismcad executable (GUI when given no subcommand, CLI subcommands with CLI11) and
+# prismcad-train (LibTorch only).
+if(NOT PRISMCAD_TRAIN_ONLY)
+  add_executable(prismcad
+    main.cpp
+    cmd_info.cpp
+    cmd_voxelize.cpp
+    cmd_round.cpp
+    cmd_mesh.cpp
+    open_viewer.cpp
+    viewer.cpp
+  )
+  target_compile_definitions(prismcad PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
+  target_link_libraries(prismcad PRIVATE pc_input pc_mesh pc_voxel pc_render pc_common CLI11::CLI11 glfw OpenGL::GL)
+endif()
+# prismcad-train (app/train/) is added from core/net, the only place LibTorch is found and linked.
+
+# Rebuilds the bundled samples of assets/samples/ (run by hand; see assets/samples/README.md).
+if(NOT PRISMCAD_TRAIN_ONLY)
+  add_executable(prismcad-make-samples ${PRISMCAD_ASSETS_DIR}/samples/make_samples.cpp)
+  target_link_libraries(prismcad-make-samples PRIVATE pc_voxel pc_common)
+endif()

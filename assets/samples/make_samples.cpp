@@ -68,13 +68,14 @@ bool write(const std::string& dir, const std::string& name, const Grid3f& g) {
 int main(int argc, char** argv) {
   std::string dir = argc > 1 ? argv[1] : "assets/samples";
   // bracket: a base plate with two through holes and a bored boss on its top face (recipe B with
-  // holes), rounded by 3.7 voxels as a scanned or smoothed part would be.
-  Sdf plate = cut(cut(box({6, 14, 8}, {58, 50, 20}), cylinder(2, {15, 32, 0}, 4.5, 0, 64)),
-                  cylinder(2, {49, 32, 0}, 4.5, 0, 64));
-  Sdf bracket = cut(join(plate, cylinder(2, {32, 32, 0}, 10, 20, 42)), cylinder(2, {32, 32, 0}, 4.5, 0, 64));
-  if (!write(dir, "bracket.npy", round_sdf(sample(bracket), 3.7))) return 2;
-  // angle: an L-shaped angle bracket (orthogonal join, recipe F) with a slot-free hole in each leg,
-  // unrounded.
+  // holes), rounded by 1.6 voxels as a scanned or smoothed part would be. Every wall is thicker than
+  // twice the radius plus a voxel, so the rounding keeps the shape (an opening removes thinner
+  // walls, and on a grid a wall needs about one voxel more than 2 r to keep a sample inside).
+  Sdf plate = cut(cut(box({6, 14, 8}, {58, 50, 20}), cylinder(2, {15, 32, 0}, 3.5, 0, 64)),
+                  cylinder(2, {49, 32, 0}, 3.5, 0, 64));
+  Sdf bracket = cut(join(plate, cylinder(2, {32, 32, 0}, 10, 20, 42)), cylinder(2, {32, 32, 0}, 3.5, 0, 64));
+  if (!write(dir, "bracket.npy", round_sdf(sample(bracket), 1.6))) return 2;
+  // angle: an L-shaped angle bracket (orthogonal join, recipe F) with a hole in each leg, unrounded.
   Sdf base = cut(box({8, 10, 8}, {56, 54, 16}), cylinder(2, {36, 32, 0}, 6, 0, 64));
   Sdf wall = cut(box({8, 10, 8}, {16, 54, 52}), cylinder(0, {0, 32, 34}, 6, 0, 64));
   if (!write(dir, "angle.npy", sample(join(base, wall)))) return 2;

@@ -1,0 +1,45 @@
+// prismcad: with a subcommand, runs it; with no subcommand (or just a file), opens the viewer.
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "app/cli_common.h"
+#include "app/open_viewer.h"
+
+using namespace prismcad::app;
+
+int main(int argc, char** argv) {
+  CLI::App app{"prismcad: rounded voxel models to editable prismatic CAD"};
+  app.set_version_flag("--version", "prismcad 0.1.0");
+  app.require_subcommand(0, 1);
+  app.fallthrough(false);
+
+  int exit_code = kExitOk;
+  register_info_command(app, exit_code);
+  register_voxelize_command(app, exit_code);
+  register_round_command(app, exit_code);
+  register_mesh_command(app, exit_code);
+
+  std::string file;
+  int max_frames = -1;
+  app.add_option("file", file, "Model to open in the viewer (default: the bundled sample)");
+  app.add_option("--frames", max_frames, "Close the viewer after this many frames (for smoke tests)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  if (app.get_subcommands().empty()) return open_viewer(file, max_frames);
+  return exit_code;
+}

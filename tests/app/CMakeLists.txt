@@ -1,0 +1,11 @@
+# End-to-end tests of the prismcad command line.
+if(TARGET prismcad)
+  add_test(NAME cli_end_to_end
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:prismcad> ${PRISMCAD_SOURCE_DIR} ${PRISMCAD_SHARED_DIR})
+  # The viewer opens a real window: only where Xvfb is available (always in CI, installed by install-deps).
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME viewer_smoke
+      COMMAND ${XVFB_RUN} -a -s "-screen 0 640x480x24" $<TARGET_FILE:prismcad> --frames 5 ${PRISMCAD_ASSETS_DIR}/samples/bracket.npy)
+  endif()
+endif()

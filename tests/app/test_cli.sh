@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# End-to-end tests of the prismcad command line: real files in, real files out, exit codes, messages,
+# and no output file left behind by a failing command.
+#   test_cli.sh PRISMCAD_BINARY SOURCE_DIR SHARED_DIR
+set -u
+BIN="$1"; SRC="$2"; SHARED="$3"
+T="$(mktemp -d)"
+trap 'rm -rf "$T"' EXIT
+pass=0; fail=0
+
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
+}
+run() {  # run EXPECTED_CODE ARGS... : runs the binary, keeps stdout/stderr in $T/out $T/err
+  local want="$1"; shift
+  "$BIN" "$@" >"$T/out" 2>"$T/err"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    echo "exit code $got, expected $want: prismcad $*"; cat "$T/err"; return 1
+  fi
+}
+err_has() { grep -q -- "$1" "$T/err" || { echo "stderr lacks '$1':"; cat "$T/err"; return 1; }; }
+out_has() { grep -q -- "$1" "$T/out" || { echo "stdout lacks '$1':"; cat "$T/out"; return 1; }; }
+no_file() { [ ! -e "$1" ] || { echo "$1 exists"; return 1; }; }
+only_files() { [ "$(ls -A "$1" | wc -l)" -eq "$2" ] || { echo "$1 holds:"; ls -A "$1"; return 1; }; }
+
+SAMPLE="$SRC/assets/samples/bracket.npy"
+PLATE="$SHARED/data/step/bug3883_xr2-ct-214_plate.stp"
+
+# info
+check "info on the sample" run 0 info "$SAMPLE"
+check "info says npy" out_has "format:          npy"
+check "info dims" out_has "dims:            64 x 64 x 64"
+check "info inside fraction" out_has "inside fraction: 0.1"
+check "info on STEP" run 0 info "$PLATE"
+check "info STEP closed" out_has "closed"
+
+# mesh: marching cubes to each format, round trip through info
+for ext in stl ply obj; do
+  check "mesh to $ext" run 0 mesh "$SAMPLE" -o "$T/b.$ext"
+  check "mesh $ext exists" test -s "$T/b.$ext"
+  check "info on $ext" run 0 info "$T/b.$ext"
+  check "$ext mesh closed" out_has "closed"
+done
+
+# voxelize: canonical frame and explicit bounds; a voxelized mesh lines up with the grid it came from
+check "voxelize STEP" run 0 voxelize "$PLATE" -o "$T/plate.npy" --res 48
+check "voxelize STEP sidecar" test -s "$T/plate.json"
+check "voxelized STEP info" run 0 info "$T/plate.npy"
+check "voxelized STEP dims" out_has "dims:            48 x 48 x 48"
+check "voxelize bounds" run 0 voxelize "$T/b.stl" -o "$T/b2.npy" --bounds 0,0,0,64,64,64
+check "bare frame: no sidecar" no_file "$T/b2.json"
+check "voxelized mesh info" run 0 info "$T/b2.npy"
+check "same inside bounds as the sample" out_has "inside bounds:   \[6, 14, 8\] .. \[58, 50, 42\]"
+
+# round, to each grid format
+for ext in npy vti binvox; do
+  check "round to $ext" run 0 round "$SAMPLE" -r 1.6 -o "$T/r.$ext"
+  check "info on rounded $ext" run 0 info "$T/r.$ext"
+done
+
+# errors: exit 2, message names the file and the problem, nothing written
+check "missing file" run 2 info "$T/none.npy"
+check "missing file named" err_has "$T/none.npy: no such file"
+printf 'garbage that is no model' > "$T/garbage.bin"
+check "unknown content" run 2 mesh "$T/garbage.bin" -o "$T/g.stl"
+check "unknown content named" err_has "garbage.bin: not a supported model file"
+check "no mesh output on error" no_file "$T/g.stl"
+check "voxelize a grid" run 2 voxelize "$SAMPLE" -o "$T/v.npy"
+check "voxelize a grid says why" err_has "voxel grid already"
+check "no voxelize output" no_file "$T/v.npy"
+check "rounding that removes everything" run 2 round "$SAMPLE" -r 30 -o "$T/gone.npy"
+check "rounding error names the input" err_has "bracket.npy rounded by"
+check "no rounded output" no_file "$T/gone.npy"
+check "unwritable output" run 2 mesh "$SAMPLE" -o "$T/no/such/dir/x.stl"
+check "unwritable output named" err_has "$T/no/such/dir/x.stl"
+check "bad bounds" run 2 voxelize "$T/b.stl" -o "$T/bb.npy" --bounds 1,2,3
+check "bad bounds says why" err_has "six numbers"
+check "unknown extension" run 2 round "$SAMPLE" -r 1 -o "$T/r.xyz"
+check "unknown extension named" err_has "r.xyz"
+mkdir -p "$T/clean"
+check "failed write leaves directory clean" run 2 round "$SAMPLE" -r 30 -o "$T/clean/x.npy"
+check "clean directory" only_files "$T/clean" 0
+
+# usage errors: exit 1
+check "missing required option" run 1 mesh "$SAMPLE"
+check "unknown subcommand option" run 1 info "$SAMPLE" --bogus
+check "radius out of range" run 1 round "$SAMPLE" -r -3 -o "$T/x.npy"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,103 @@
+#include "core/input/load_input.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/mesh/mesh_io.h"
+#include "core/voxel/rounding.h"
+
+using namespace prismcad;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kSample = std::string(PRISMCAD_ASSETS_DIR) + "/samples/bracket.npy";
+const std::string kPlate = std::string(PRISMCAD_SHARED_DIR) + "/data/step/bug3883_xr2-ct-214_plate.stp";
+
+fs::path temp_dir() {
+  fs::path d = fs::temp_directory_path() / ("prismcad_input_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+}  // namespace
+
+TEST(LoadInput, DetectsFormatsFromContentNotExtension) {
+  auto d = temp_dir();
+  // An .npy saved under a misleading extension is still read as .npy.
+  fs::copy_file(kSample, d / "model.stl", fs::copy_options::overwrite_existing);
+  auto f = detect_input_format((d / "model.stl").string());
+  ASSERT_TRUE(f) << f.error().message;
+  EXPECT_EQ(f->name, "npy");
+  EXPECT_EQ(f->kind, InputKind::VoxelGrid);
+  auto s = detect_input_format(kPlate);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->kind, InputKind::Step);
+}
+
+TEST(LoadInput, VoxelGridKeepsItsFrame) {
+  auto in = load_input(kSample);
+  ASSERT_TRUE(in) << in.error().message;
+  EXPECT_EQ(in->kind, InputKind::VoxelGrid);
+  EXPECT_EQ(in->sdf.nx(), 64);
+  EXPECT_EQ(in->sdf.origin(), (Vec3d{0, 0, 0}));
+  EXPECT_EQ(in->sdf.spacing(), (Vec3d{1, 1, 1}));
+  EXPECT_TRUE(in->mesh.empty());
+}
+
+TEST(LoadInput, StepIsVoxelizedIntoTheCanonicalFrameInWorldUnits) {
+  auto in = load_input(kPlate);
+  ASSERT_TRUE(in) << in.error().message;
+  ASSERT_TRUE(in->solid_volume);
+  // The plate is 180 x 150 x 20 mm: its longest side spans 64 - 2 * 2 voxels.
+  EXPECT_NEAR(in->sdf.spacing().x, 180.0 / 60.0, 1e-6);
+  Box3d b = in->sdf.bounds();
+  EXPECT_NEAR(b.center().x, 90.0, 1e-6);
+  EXPECT_NEAR(b.center().z, 10.0, 1e-6);
+  // The signed distance is in world units (mm): its sub-voxel volume matches the solid's.
+  EXPECT_NEAR(sdf_volume(in->sdf) / *in->solid_volume, 1.0, 0.02);
+}
+
+TEST(LoadInput, ExplicitBoundsGiveTheRequestedFrame) {
+  InputOptions opt;
+  Box3d box;
+  box.add({-10, -10, -10});
+  box.add({190, 190, 190});
+  opt.bounds = box;
+  opt.resolution = 40;
+  auto in = load_input(kPlate, opt);
+  ASSERT_TRUE(in) << in.error().message;
+  EXPECT_EQ(in->sdf.nx(), 40);
+  EXPECT_NEAR(in->sdf.spacing().y, 5.0, 1e-9);
+  EXPECT_NEAR(in->sdf.origin().z, -10.0, 1e-9);
+}
+
+TEST(LoadInput, ErrorsNameTheFile) {
+  auto d = temp_dir();
+  auto empty = (d / "empty.npy").string();
+  std::ofstream(empty).close();
+  auto e = load_input(empty);
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find(empty + ": the file is empty"), std::string::npos) << e.error().message;
+  auto dir = load_input(d.string());
+  ASSERT_FALSE(dir);
+  EXPECT_NE(dir.error().message.find("is a directory"), std::string::npos);
+}
+
+TEST(LoadInput, WriteGridRoundTripsEveryFormatWithItsFrame) {
+  auto in = load_input(kPlate);
+  ASSERT_TRUE(in);
+  auto d = temp_dir();
+  for (const char* ext : {".npy", ".vti"}) {
+    auto p = (d / (std::string("plate") + ext)).string();
+    ASSERT_TRUE(write_grid(p, in->sdf)) << ext;
+    auto back = load_input(p);
+    ASSERT_TRUE(back) << back.error().message;
+    EXPECT_NEAR(back->sdf.origin().x, in->sdf.origin().x, 1e-4) << ext;
+    EXPECT_NEAR(back->sdf.spacing().x, in->sdf.spacing().x, 1e-6) << ext;
+    EXPECT_EQ(back->sdf.values(), in->sdf.values()) << ext;
+  }
+  auto bad = write_grid((d / "x.txt").string(), in->sdf);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().kind, ErrorKind::Unsupported);
+}
