@@ -9,6 +9,11 @@
 //
 // libslvs keeps global state (its entity/parameter tables), so every call into it is serialised by one
 // process-wide lock inside solver_slvs.cpp.
+//
+// Cost: libslvs rebuilds and differentiates its equations symbolically at every call, so a solve costs
+// 20 us (rectangle) to a few ms (four tangent fillets); see tests/bench/bench_sketch.cpp. The adapter
+// writes line-arc tangency and angles between lines sharing a vertex with workplane-only constraints,
+// which libslvs handles several times (angles: ~40x) faster than its 3D forms.
 
 #include <memory>
 #include <string>
@@ -45,7 +50,8 @@ struct SolveReport {
   std::string describe(const Sketch& s) const;
 };
 
-/// A sketch translated for libslvs once, solved many times. The topology (entities, constraints) of the
+/// A sketch translated for libslvs once, solved many times. One instance is not to be shared between
+/// threads (solve() updates its parameter table); separate instances may solve concurrently. The topology (entities, constraints) of the
 /// sketch passed to solve() must be the one it was created from; positions and dimension values may
 /// differ (they are read at every solve).
 class SketchSolver {
