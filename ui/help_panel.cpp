@@ -8,8 +8,9 @@ namespace prismcad::ui {
 
 void help_keys_panel(const Document& doc, UiState& st, Commands& out) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x - 440, vp->Pos.y + 60), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(420, 0), ImGuiCond_FirstUseEver);
+  // Top right corner of the viewer (the pivot keeps the auto-sized window inside the screen).
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x - 16, vp->Pos.y + 64), ImGuiCond_FirstUseEver,
+                          ImVec2(1.0f, 0.0f));
   bool open = true;
   if (ImGui::Begin("Keys", &open, ImGuiWindowFlags_AlwaysAutoResize)) {
     if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {

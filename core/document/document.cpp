@@ -117,10 +117,14 @@ void Document::refresh_stages() {
 Status Document::open(const std::string& path) {
   if (path.empty()) return fail(Error(ErrorKind::InvalidValue, "open: no file name given"));
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
+  if (!std::filesystem::exists(path, ec)) {
+    message_ = "could not open " + file_name(path);
     return fail(Error(ErrorKind::Io, path + ": no such file"));
-  if (std::filesystem::is_directory(path, ec))
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    message_ = "could not open " + file_name(path);
     return fail(Error(ErrorKind::Io, path + ": is a directory, not a model file"));
+  }
   uint64_t id = next_model_id_++;
   opening_ = true;
   worker_.submit("opening " + file_name(path), [this, path, id](const Progress& pr) -> Worker::Completion {
@@ -132,6 +136,7 @@ Status Document::open(const std::string& path) {
           message_ = "opening " + file_name(path) + " cancelled";
           ++revision_;
         } else {
+          message_ = "could not open " + file_name(path);
           (void)fail(loaded.error());
         }
         return;

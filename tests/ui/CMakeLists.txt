@@ -4,3 +4,7 @@ if(NOT TARGET pc_gui)
 endif()
 prismcad_add_test(test_ui SOURCES test_ui.cpp LIBS pc_gui_cmd pc_gui pc_render_glvnd)
 target_compile_options(test_ui PRIVATE -Wno-maybe-uninitialized)
+
+# The screenshot-regression tests live beside (tests/screenshots/); tests/CMakeLists.txt does not list
+# that folder, so it is added from here.
+add_subdirectory(${PRISMCAD_SOURCE_DIR}/tests/screenshots ${CMAKE_BINARY_DIR}/tests/screenshots)
