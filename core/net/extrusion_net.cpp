@@ -128,18 +128,21 @@ Expected<std::vector<HeadResult>> ExtrusionNet::evaluate(const Grid3f& sdf, cons
       std::copy(g.data(), g.data() + V, buf.begin() + o * int64_t(V));
     }
     auto input = net::to_tensor(buf.data(), {O, 64, 64, 64}, impl_->device);
-    auto inside = input < 0;
-    auto target = (~inside).to(torch::kFloat);
+    auto inside = (input < 0).reshape({O, int64_t(V)});
+    auto target = (~inside).to(torch::kFloat).unsqueeze(2);  // T̂, [O, V, 1]
+    auto inside_count = inside.sum(1).to(torch::kFloat);
     auto z = impl_->model->encode(input);
     std::vector<HeadResult> out(size_t(O) * heads.size());
     for (size_t hi = 0; hi < heads.size(); ++hi) {
       const int r = heads[hi];
       const int n = recipe_at(r).num_extrusions();
       net::HeadTensors h = impl_->model->head(z, r);
-      auto bce = torch::binary_cross_entropy_with_logits(h.phi, target, {}, {}, at::Reduction::None).mean({1, 2, 3});
-      auto pred = h.phi < 0;
-      auto inter = (pred & inside).sum({1, 2, 3}).to(torch::kFloat);
-      auto uni = (pred | inside).sum({1, 2, 3}).to(torch::kFloat);
+      // BCE with logits against a binary target: softplus(x) - x * y, summed with one fused pass each.
+      auto x = h.phi.reshape({O, int64_t(V)});
+      auto bce = (torch::softplus(x).sum(1) - torch::bmm(x.unsqueeze(1), target).view({O})) / double(V);
+      auto pred = x < 0;
+      auto inter = (pred & inside).sum(1).to(torch::kFloat);
+      auto uni = pred.sum(1).to(torch::kFloat) + inside_count - inter;
       auto iou = torch::where(uni > 0, inter / uni.clamp_min(1), torch::ones_like(uni));
       auto bce_c = bce.to(torch::kCPU), iou_c = iou.to(torch::kCPU);
       auto phi_c = opts.keep_phi ? h.phi.to(torch::kCPU).contiguous() : torch::Tensor();

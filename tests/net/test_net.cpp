@@ -50,8 +50,20 @@ TEST(ExtrusionNet, OutputShapesEveryHead) {
     EXPECT_GT(h.bce, 0.0f);
     EXPECT_GE(h.iou, 0.0f);
     EXPECT_LE(h.iou, 1.0f);
-    // φ is the assembly of the returned profiles and arrays
-    if (i == 19) {
+    // φ is the assembly of the returned profiles and arrays; bce and iou are those of φ vs the input
+    if (i == 19 || i == 3) {
+      Grid3f in = to_recipe_frame(s.input_sdf, orients[size_t(h.orientation)]);
+      std::vector<float> t(in.size());
+      size_t inter = 0, uni = 0;
+      for (size_t k = 0; k < in.size(); ++k) {
+        t[k] = in[k] < 0 ? 0.0f : 1.0f;
+        inter += (in[k] < 0) && (h.phi[k] < 0);
+        uni += (in[k] < 0) || (h.phi[k] < 0);
+      }
+      auto want = bce_with_logits(h.phi.values(), t);
+      ASSERT_TRUE(want);
+      EXPECT_NEAR(h.bce, *want, 1e-4 * *want);
+      EXPECT_NEAR(h.iou, double(inter) / double(uni), 1e-6);
       auto cpu = assemble_phi(recipe_at(h.recipe), h.profiles, h.starts, h.ends);
       ASSERT_TRUE(cpu);
       float md = 0;
