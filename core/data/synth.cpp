@@ -202,8 +202,10 @@ std::pair<int, int> thin_voxels(const Grid3u8& occ) {
     for (int j = 0; j < ny; ++j)
       for (int k = 0; k < nz; ++k) {
         if (!lost(i, j, k)) continue;
-        const int n = l(i - 1, j, k) + l(i + 1, j, k) + l(i, j - 1, k) + l(i, j + 1, k) + l(i, j, k - 1) + l(i, j, k + 1);
-        if (n >= 3) ++sheet;
+        // On a sheet: both neighbours lost along at least two axes.
+        const int axes = (l(i - 1, j, k) && l(i + 1, j, k)) + (l(i, j - 1, k) && l(i, j + 1, k)) +
+                         (l(i, j, k - 1) && l(i, j, k + 1));
+        if (axes >= 2) ++sheet;
       }
   return {n_lost, sheet};
 }

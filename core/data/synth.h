@@ -51,11 +51,12 @@ struct RejectOptions {
   double no_effect_min_fraction = 0.01;  ///< ... and this fraction of the part's volume
   bool disconnected = true;
   bool thin = true;
-  /// Thin features: the part is opened with a 2×2×2 cube; lost voxels that have >= 3 lost 6-neighbours
-  /// lie on sheets at most one voxel thick (walls, floors, skins) and count as thin; isolated lost
-  /// voxels and single lost columns (the staircase tips of curved or slanted faces) do not.
-  int thin_min_voxels = 40;              ///< thin voxels tolerated ...
-  double thin_fraction = 0.01;           ///< ... or this fraction of the volume, whichever is larger
+  /// Thin features: the part is opened with a 2×2×2 cube; a lost voxel whose two neighbours are both
+  /// lost along at least two axes lies on a sheet one voxel thick (a wall, a floor, a skin) and counts
+  /// as thin; isolated lost voxels and lost lines (the staircase tips of curved faces and sharp
+  /// corners, one or two voxels wide along the extrusion) do not.
+  int thin_min_voxels = 20;              ///< thin voxels tolerated ...
+  double thin_fraction = 0.002;          ///< ... or this fraction of the volume, whichever is larger
   double max_lost_fraction = 0.06;       ///< all lost voxels together must stay below this fraction
   bool short_extrusions = true;
   double min_extrusion = 2.0;            ///< voxels, along the extrusion axis

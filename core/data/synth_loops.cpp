@@ -47,10 +47,14 @@ Expected<std::shared_ptr<const LoopLibrary>> LoopLibrary::from_variations(const 
       F.templates.emplace_back();
       F.template_names.push_back(v.template_name);
     }
-    Loop2 loop = v.profile.loops[0];
-    if (loop_signed_area(loop) < 0) loop = reverse_loop(loop);
+    std::vector<Loop2> loops;
+    for (const Loop2& l : v.profile.loops) {
+      if (l.empty()) continue;
+      loops.push_back(loop_signed_area(l) < 0 ? reverse_loop(l) : l);
+      if (loops.size() == 3) break;  // at most 3 loops per profile
+    }
     F.templates[ti->second].push_back(int(lib->loops_.size()));
-    lib->loops_.push_back(std::move(loop));
+    lib->loops_.push_back(std::move(loops));
   }
   if (lib->loops_.empty()) return Error(ErrorKind::InvalidValue, "loop library: the variation set has no loops");
   for (const Family& F : lib->families_) {
@@ -113,7 +117,7 @@ int LoopLibrary::sample_family_from(const std::vector<FamilyShare>& shares, Synt
   return idx[size_t(rng.pick(w))];
 }
 
-const Loop2& LoopLibrary::sample_loop(int family, SynthRng& rng, std::string* template_name) const {
+const std::vector<Loop2>& LoopLibrary::sample_variation(int family, SynthRng& rng, std::string* template_name) const {
   const Family& F = families_[size_t(family)];
   const int t = rng.below(int(F.templates.size()));
   const auto& vars = F.templates[size_t(t)];

@@ -36,7 +36,7 @@ struct LoopLibraryOptions {
   double min_share = 0.005;     ///< floor applied to table families too (paper: D 0.25 % -> 0.5 %)
 };
 
-/// Outer loops of the variations, by family, with sampling weights.
+/// Loops of the variations (outer loop and the template's own holes), by family, with sampling weights.
 class LoopLibrary {
  public:
   /// From a variation set (the asset, or one built in a test). Error when it has no usable loop.
@@ -57,9 +57,14 @@ class LoopLibrary {
   int sample_family(SynthRng& rng) const { return rng.pick(weights_); }
   /// A family drawn from `shares` (names absent from the library are skipped); -1 when none is present.
   int sample_family_from(const std::vector<FamilyShare>& shares, SynthRng& rng) const;
-  /// A loop of family f: a template of the family uniformly, then one of its variations uniformly.
-  /// Returns the loop (outer loop of the variation, CCW, template units) and sets *template_name.
-  const Loop2& sample_loop(int family, SynthRng& rng, std::string* template_name) const;
+  /// A variation of family f: a template of the family uniformly, then one of its variations
+  /// uniformly. Returns its loops (template units): [0] the outer loop, then the template's own holes
+  /// (a plate with holes, an annulus), all stored CCW; sets *template_name.
+  const std::vector<Loop2>& sample_variation(int family, SynthRng& rng, std::string* template_name) const;
+  /// The outer loop of sample_variation.
+  const Loop2& sample_loop(int family, SynthRng& rng, std::string* template_name) const {
+    return sample_variation(family, rng, template_name).front();
+  }
   /// Number of loops (variations) in the library.
   size_t size() const { return loops_.size(); }
   /// "N loops, F families; circle 41.5% (1 template, 1 variation), ..."
@@ -73,7 +78,7 @@ class LoopLibrary {
     std::vector<std::vector<int>> templates;  ///< per template, indices into loops_
     std::vector<std::string> template_names;
   };
-  std::vector<Loop2> loops_;
+  std::vector<std::vector<Loop2>> loops_;  ///< per variation: outer loop, holes (all CCW)
   std::vector<Family> families_;
   std::vector<double> weights_;
   std::string source_;

@@ -62,17 +62,29 @@ class Designer {
  public:
   Designer(const LoopLibrary& lib, SynthRng& rng, const DesignOptions& opt) : lib_(lib), rng_(rng), opt_(opt) {}
 
-  // A loop of `family` (-1: drawn with the library weights) at a random pose, fitted into `b`.
-  SynthLoop loop_in(const Box2d& b, int family = -1) {
+  // A variation of `family` (-1: drawn with the library weights) at a random pose, its outer loop
+  // fitted into `b`; with `holes`, the template's own holes too (same transform), else the outer only.
+  std::vector<SynthLoop> loops_in(const Box2d& b, int family, bool holes) {
     if (family < 0) family = lib_.sample_family(rng_);
     SynthLoop s;
     s.family = lib_.family_name(family);
-    const Loop2& l = lib_.sample_loop(family, rng_, &s.template_name);
+    const std::vector<Loop2>& v = lib_.sample_variation(family, rng_, &s.template_name);
     const int q = rng_.below(4);
     const bool m = opt_.mirror && rng_.chance(0.5);
-    s.loop = fit_loop(pose_loop(l, q, m), b);
-    return s;
+    const Loop2 outer = pose_loop(v.front(), q, m);
+    const Box2d ob = loop_bounds(outer);
+    const double scale = std::min(b.size().x / std::max(ob.size().x, 1e-12), b.size().y / std::max(ob.size().y, 1e-12));
+    const Vec2d offset = b.center() - ob.center() * scale;
+    std::vector<SynthLoop> out;
+    for (size_t i = 0; i < (holes ? v.size() : 1); ++i) {
+      SynthLoop l = s;
+      l.hole = i > 0;
+      for (const Curve2& c : i == 0 ? outer : pose_loop(v[i], q, m)) l.loop.push_back(transform_curve(c, offset, scale));
+      out.push_back(std::move(l));
+    }
+    return out;
   }
+  SynthLoop loop_in(const Box2d& b, int family = -1) { return loops_in(b, family, false).front(); }
   int hole_family() { return lib_.sample_family_from(hole_family_shares(), rng_); }
 
   // A random point of the region of `e` (outer loops minus holes), inside `b`.
@@ -164,8 +176,8 @@ class Designer {
   // Base profile filling the xy square, with holes.
   SynthExtrusion base(double hole_chance) {
     SynthExtrusion e;
-    e.loops.push_back(loop_in(box(kLo, kLo, kHi, kHi)));
-    add_holes(e, hole_chance);
+    e.loops = loops_in(box(kLo, kLo, kHi, kHi), -1, true);
+    if (e.loops.size() == 1) add_holes(e, hole_chance);
     return e;
   }
 
@@ -192,13 +204,13 @@ class Designer {
       const double f = rng_.uniform(lo, hi);
       const double w = std::max(3.5, ub.size().x * f * rng_.uniform(0.8, 1.0));
       const double h = std::max(3.5, ub.size().y * f * rng_.uniform(0.8, 1.0));
-      SynthLoop l = loop_in(box(c.x - w / 2, c.y - h / 2, c.x + w / 2, c.y + h / 2),
-                            hole_families && rng_.chance(0.5) ? hole_family() : -1);
-      const Vec2d ls = loop_bounds(l.loop).size();
-      if (std::min(ls.x, ls.y) >= 3.0) e.loops.push_back(l);  // no sliver of a feature
+      std::vector<SynthLoop> ls = loops_in(box(c.x - w / 2, c.y - h / 2, c.x + w / 2, c.y + h / 2),
+                                           hole_families && rng_.chance(0.5) ? hole_family() : -1, hole_chance > 0);
+      const Vec2d sz = loop_bounds(ls.front().loop).size();
+      if (std::min(sz.x, sz.y) >= 3.0) e.loops = std::move(ls);  // no sliver of a feature
     }
     if (e.loops.empty()) return false;
-    add_holes(e, hole_chance);
+    if (e.loops.size() == 1) add_holes(e, hole_chance);
     add_second_outer(e, ub, second_chance);
     *out = e;
     return true;

@@ -151,17 +151,22 @@ ProfileSample SynthProfileSource::generate(uint64_t index, std::string* family) 
   const double n = N, avail = n - 2 * opt_.margin;
   const Box2d b = loop_bounds(loop);
   const double longest = std::max(b.size().x, b.size().y);
-  const double side = avail * rng.uniform(0.75, 1.0);  // pixels
+  const bool from_mask = rng.chance(opt_.mask_fraction);
+  const double coarse = rng.uniform(12, 60);  // mask mode: loop size in coarse pixels
+  double side = avail * rng.uniform(0.75, 1.0);  // pixels
+  // A coarse pixel whose centre is inside covers up to half a coarse pixel beyond the loop: keep room.
+  const double pad = from_mask ? side / coarse : 0.0;
+  side -= pad;
   const double s = side / longest;
   const Vec2d sz = b.size() * s;
   // Pixel position of the loop's bounding box: random inside the margin.
-  const Vec2d lo{opt_.margin + rng.uniform(0, avail - sz.x), opt_.margin + rng.uniform(0, avail - sz.y)};
+  const Vec2d lo{opt_.margin + pad / 2 + rng.uniform(0, avail - pad - sz.x),
+                 opt_.margin + pad / 2 + rng.uniform(0, avail - pad - sz.y)};
   Profile p;
   p.loops.push_back(loop);
   ProfileSample out;
-  if (rng.chance(opt_.mask_fraction)) {
+  if (from_mask) {
     // Coarse binary mask, zoomed to n² by nearest neighbour, distance by EDT.
-    const double coarse = rng.uniform(12, 60);
     const double k = coarse / side;  // coarse pixels per fine pixel
     const int nc = int(std::ceil(n * k));
     RasterFrame cf;
