@@ -42,6 +42,18 @@ struct ViewerGl {
   render::Framebuffer viewport;  ///< the 3D view, shown with ImGui::Image
   uint64_t target_model_id = 0;  ///< what is uploaded
   const void* rounded_ptr = nullptr;
+  /// What the viewport framebuffer shows; the scene is redrawn only when this changes (an idle frame
+  /// then costs the UI alone, which matters on a software renderer).
+  struct SceneKey {
+    uint64_t revision = ~0ull;
+    double yaw = 0, pitch = 0, distance = 0, tx = 0, ty = 0, tz = 0;
+    int w = 0, h = 0;
+    bool operator==(const SceneKey& o) const {
+      return revision == o.revision && yaw == o.yaw && pitch == o.pitch && distance == o.distance && tx == o.tx &&
+             ty == o.ty && tz == o.tz && w == o.w && h == o.h;
+    }
+  } drawn;
+  size_t scene_draws = 0;        ///< times the scene was drawn (tests, benchmarks)
 };
 
 struct UiState {

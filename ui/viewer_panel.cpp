@@ -55,7 +55,13 @@ void upload(const Document& doc, ViewerGl& gl) {
 
 void draw_scene(const Document& doc, UiState& st, int w, int h) {
   ViewerGl& gl = *st.gl;
+  const auto& c = st.camera;
+  ViewerGl::SceneKey key{doc.revision(), c.yaw(), c.pitch(), c.distance(), c.target().x, c.target().y,
+                         c.target().z, w, h};
+  if (key == gl.drawn && gl.viewport.valid()) return;
   if (!gl.viewport.resize(w, h)) return;
+  gl.drawn = key;
+  ++gl.scene_draws;
   gl.viewport.bind();
   glClearColor(0.15f, 0.16f, 0.18f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);

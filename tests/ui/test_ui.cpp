@@ -177,3 +177,21 @@ TEST(Cli, GuiSubcommandRunsHeadlessAndWritesScreenshot) {
   EXPECT_EQ(img->width, 200);
   EXPECT_EQ(img->height, 120);
 }
+
+TEST(Ui, SceneIsRedrawnOnlyWhenSomethingChanged) {
+  Headless h;
+  REQUIRE_GL(h);
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  h.session->doc().wait_idle();
+  h.frame();
+  size_t n = h.session->ui_state().gl->scene_draws;
+  h.frame();
+  h.frame();
+  EXPECT_EQ(h.session->ui_state().gl->scene_draws, n);
+  h.session->ui_state().camera.orbit(5, 0);
+  h.frame();
+  EXPECT_EQ(h.session->ui_state().gl->scene_draws, n + 1);
+  ASSERT_TRUE(h.session->apply(cmd::SetWireframe{true}));
+  h.frame();
+  EXPECT_EQ(h.session->ui_state().gl->scene_draws, n + 2);
+}

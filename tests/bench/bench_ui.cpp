@@ -1,0 +1,92 @@
+// GUI frame benchmarks on the headless backend (EGL; llvmpipe on the CI machine), 1280x800 with the
+// bundled sample loaded:
+//   BM_FrameIdle    a frame where nothing changed (the viewport image is reused);
+//   BM_FrameOrbit   a frame while orbiting (the scene is redrawn every frame);
+//   BM_FrameWireframeOrbit  the same in wireframe;
+//   BM_FrameEmpty   no model;
+//   BM_RoundingPreview  the document's rounding stage for r = 3 (worker, round_sdf + marching cubes).
+// Each frame ends with glFinish so the GPU (software) work is inside the measurement.
+#include <benchmark/benchmark.h>
+
+#include "app/gui/gui_session.h"
+#include "app/gui/run_headless.h"
+#include "render/gl.h"
+#include "render/gl_context.h"
+
+using namespace prismcad;
+using namespace prismcad::app;
+
+namespace {
+
+const std::string kSample = std::string(PRISMCAD_ASSETS_DIR) + "/samples/bracket.npy";
+
+struct Fixture {
+  std::unique_ptr<render::GlContext> ctx;
+  std::unique_ptr<GuiSession> session;
+  render::Framebuffer fb;
+  bool ok = false;
+  explicit Fixture(bool load, bool wireframe = false) {
+    render::ContextOptions o;
+    auto c = render::create_context(default_headless_backend(), o);
+    if (!c) return;
+    ctx = std::move(*c);
+    ui::UiOptions uo;
+    uo.headless = true;
+    session = std::make_unique<GuiSession>(uo);
+    if (!session->init(*ctx) || !fb.resize(o.width, o.height)) return;
+    if (load) {
+      (void)session->apply(cmd::Open{kSample});
+      session->doc().wait_idle();
+    }
+    if (wireframe) (void)session->apply(cmd::SetWireframe{true});
+    for (int i = 0; i < 3; ++i) frame();
+    ok = true;
+  }
+  ~Fixture() { session.reset(); }
+  void frame() {
+    GuiSession::FrameInput in;
+    in.width = fb.width();
+    in.height = fb.height();
+    in.target = &fb;
+    session->frame(in);
+    glFinish();
+  }
+};
+
+void run(benchmark::State& state, bool load, bool orbit, bool wireframe = false) {
+  Fixture f(load, wireframe);
+  if (!f.ok) {
+    state.SkipWithError("no headless GL context");
+    return;
+  }
+  for (auto _ : state) {
+    if (orbit) f.session->ui_state().camera.orbit(2, 0);
+    f.frame();
+  }
+}
+
+void BM_FrameIdle(benchmark::State& s) { run(s, true, false); }
+void BM_FrameOrbit(benchmark::State& s) { run(s, true, true); }
+void BM_FrameWireframeOrbit(benchmark::State& s) { run(s, true, true, true); }
+void BM_FrameEmpty(benchmark::State& s) { run(s, false, false); }
+
+void BM_RoundingPreview(benchmark::State& state) {
+  Document doc;
+  (void)doc.apply(cmd::Open{kSample});
+  doc.wait_idle();
+  double r = 3.0;
+  for (auto _ : state) {
+    (void)doc.apply(cmd::SetRoundingPreview{r});
+    doc.wait_idle();
+    r = r == 3.0 ? 3.0001 : 3.0;  // a new key each time, so the stage recomputes
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_FrameIdle)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameOrbit)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameWireframeOrbit)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameEmpty)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RoundingPreview)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_MAIN();
