@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <vector>
 
@@ -11,40 +12,60 @@ namespace prismcad {
 
 namespace {
 
+/// Flat view of a grid's samples with its frame: every loop below works on flat indices and strides.
+struct View {
+  const float* v = nullptr;
+  int n[3] = {0, 0, 0};
+  ptrdiff_t st[3] = {0, 0, 0};  // flat index strides along x, y, z
+  Vec3d o, h;
+  View(const float* values, const Grid3f& frame) : v(values), o(frame.origin()), h(frame.spacing()) {
+    for (int a = 0; a < 3; ++a) n[a] = frame.dim(a);
+    st[2] = 1;
+    st[1] = n[2];
+    st[0] = ptrdiff_t(n[1]) * n[2];
+  }
+  Vec3d center(int i, int j, int k) const {
+    return {o.x + (i + 0.5) * h.x, o.y + (j + 0.5) * h.y, o.z + (k + 0.5) * h.z};
+  }
+};
+
 /// Trilinear interpolant of the samples (world coordinates), with its gradient; clamps to the grid.
-double trilinear(const Grid3f& g, const Vec3d& p, Vec3d* grad) {
-  const Vec3d o = g.origin(), h = g.spacing();
-  double u[3] = {(p.x - o.x) / h.x - 0.5, (p.y - o.y) / h.y - 0.5, (p.z - o.z) / h.z - 0.5};
-  int i0[3];
+double trilinear(const View& g, const Vec3d& p, Vec3d* grad) {
+  const double u[3] = {(p.x - g.o.x) / g.h.x - 0.5, (p.y - g.o.y) / g.h.y - 0.5, (p.z - g.o.z) / g.h.z - 0.5};
+  ptrdiff_t base = 0, d[3];
   double t[3];
   for (int a = 0; a < 3; ++a) {
-    const int n = g.dim(a);
-    if (n == 1) { i0[a] = 0; t[a] = 0; continue; }
+    const int n = g.n[a];
+    if (n == 1) {
+      d[a] = 0;
+      t[a] = 0;
+      continue;
+    }
     const double c = std::clamp(u[a], 0.0, double(n - 1));
-    i0[a] = std::min(int(std::floor(c)), n - 2);
-    t[a] = c - i0[a];
+    const int i0 = std::min(int(c), n - 2);  // c >= 0: truncation is the floor
+    t[a] = c - i0;
+    base += i0 * g.st[a];
+    d[a] = g.st[a];
   }
-  auto at = [&](int di, int dj, int dk) {
-    return double(g(std::min(i0[0] + di, g.nx() - 1), std::min(i0[1] + dj, g.ny() - 1), std::min(i0[2] + dk, g.nz() - 1)));
-  };
-  const double c000 = at(0, 0, 0), c100 = at(1, 0, 0), c010 = at(0, 1, 0), c110 = at(1, 1, 0);
-  const double c001 = at(0, 0, 1), c101 = at(1, 0, 1), c011 = at(0, 1, 1), c111 = at(1, 1, 1);
+  const float* q = g.v + base;
+  const double c000 = q[0], c100 = q[d[0]], c010 = q[d[1]], c110 = q[d[0] + d[1]];
+  const double c001 = q[d[2]], c101 = q[d[0] + d[2]], c011 = q[d[1] + d[2]], c111 = q[d[0] + d[1] + d[2]];
   const double x = t[0], y = t[1], z = t[2];
   const double c00 = c000 + (c100 - c000) * x, c10 = c010 + (c110 - c010) * x;
   const double c01 = c001 + (c101 - c001) * x, c11 = c011 + (c111 - c011) * x;
   const double c0 = c00 + (c10 - c00) * y, c1 = c01 + (c11 - c01) * y;
   if (grad) {
     const double dx0 = (c100 - c000) * (1 - y) + (c110 - c010) * y, dx1 = (c101 - c001) * (1 - y) + (c111 - c011) * y;
-    grad->x = (dx0 * (1 - z) + dx1 * z) / h.x;
-    grad->y = ((c10 - c00) * (1 - z) + (c11 - c01) * z) / h.y;
-    grad->z = (c1 - c0) / h.z;
+    grad->x = (dx0 * (1 - z) + dx1 * z) / g.h.x;
+    grad->y = ((c10 - c00) * (1 - z) + (c11 - c01) * z) / g.h.y;
+    grad->z = (c1 - c0) / g.h.z;
   }
   return c0 + (c1 - c0) * z;
 }
 
 /// Newton projection of `x` onto the zero set of the trilinear interpolant. Returns false when it does
 /// not converge within `reach` of `x`.
-bool project_to_surface(const Grid3f& g, const Vec3d& x, double hmin, double reach, Vec3d& p) {
+bool project_to_surface(const View& g, const Vec3d& x, double hmin, double reach, Vec3d& p) {
   p = x;
   for (int it = 0; it < 12; ++it) {
     Vec3d gr;
@@ -60,7 +81,6 @@ bool project_to_surface(const Grid3f& g, const Vec3d& x, double hmin, double rea
   Vec3d gr;
   return std::fabs(trilinear(g, p, &gr)) < 1e-3 * hmin && norm(p - x) < reach;
 }
-
 
 /// Where the values change sign on the edge from sample 0 (value f0) to sample 1 (f1), as a fraction t
 /// in [0, 1]; fm2, fm1 and f2, f3 are the samples before 0 and after 1 (NaN beyond the grid's border).
@@ -107,26 +127,38 @@ double edge_crossing(double fm2, double fm1, double f0, double f1, double f2, do
   return tc;
 }
 
-/// |f| / max(1, |grad f|) per sample (central differences): the sample's distance value, normalised
-/// so that a field steeper than a distance does not reject every candidate in consistent_with_samples.
-Grid3f normalised_magnitude(const Grid3f& g) {
-  Grid3f out = Grid3f::like(g);
-  const Vec3d h = g.spacing();
-  for (int i = 0; i < g.nx(); ++i)
-    for (int j = 0; j < g.ny(); ++j)
-      for (int k = 0; k < g.nz(); ++k) {
+/// |f| / max(1, |grad f|) per sample (central differences, one-sided at the border): the sample's
+/// distance value, normalised so that a field steeper than a distance does not reject every candidate
+/// in consistent_with_samples.
+std::vector<float> normalised_magnitude(const View& g) {
+  std::vector<float> out(size_t(g.n[0]) * g.n[1] * g.n[2]);
+  for (int i = 0; i < g.n[0]; ++i)
+    for (int j = 0; j < g.n[1]; ++j) {
+      const int c2[2] = {i, j};
+      const ptrdiff_t row = i * g.st[0] + j * g.st[1];
+      // Axes x and y are fixed along the row: their offsets and spans.
+      ptrdiff_t lo[3], hi[3];
+      double span[3];
+      for (int a = 0; a < 2; ++a) {
+        lo[a] = c2[a] > 0 ? -g.st[a] : 0;
+        hi[a] = c2[a] < g.n[a] - 1 ? g.st[a] : 0;
+        span[a] = double((c2[a] > 0) + (c2[a] < g.n[a] - 1)) * g.h[a];
+      }
+      for (int k = 0; k < g.n[2]; ++k) {
+        lo[2] = k > 0 ? -1 : 0;
+        hi[2] = k < g.n[2] - 1 ? 1 : 0;
+        span[2] = double((k > 0) + (k < g.n[2] - 1)) * g.h[2];
+        const ptrdiff_t idx = row + k;
         double g2 = 0;
         for (int a = 0; a < 3; ++a) {
-          int lo[3] = {i, j, k}, hi[3] = {i, j, k};
-          lo[a] = std::max(lo[a] - 1, 0);
-          hi[a] = std::min(hi[a] + 1, g.dim(a) - 1);
           if (hi[a] == lo[a]) continue;
-          const double d = (double(g(hi[0], hi[1], hi[2])) - double(g(lo[0], lo[1], lo[2]))) / ((hi[a] - lo[a]) * h[a]);
+          const double d = (double(g.v[idx + hi[a]]) - double(g.v[idx + lo[a]])) / span[a];
           g2 += d * d;
         }
-        const double f = std::fabs(double(g(i, j, k)));
-        out(i, j, k) = static_cast<float>(g2 > 1 ? f / std::sqrt(g2) : f);
+        const double f = std::fabs(double(g.v[idx]));
+        out[size_t(idx)] = static_cast<float>(g2 > 1 ? f / std::sqrt(g2) : f);
       }
+    }
   return out;
 }
 
@@ -134,159 +166,117 @@ Grid3f normalised_magnitude(const Grid3f& g) {
 /// |y - p| >= |f(y)| for the 5 x 5 x 5 samples y around p (`mag` from normalised_magnitude), up to a
 /// tolerance for interpolated values. Rejects points of the interpolated surface that cut an edge, and
 /// combined crossings on curved surfaces.
-bool consistent_with_samples(const Grid3f& mag, const Vec3d& p, double hmin) {
-  const Vec3d o = mag.origin(), h = mag.spacing();
-  const int ci = int(std::floor((p.x - o.x) / h.x)), cj = int(std::floor((p.y - o.y) / h.y)),
-            ck = int(std::floor((p.z - o.z) / h.z));
+bool consistent_with_samples(const View& mag, const Vec3d& p, double hmin) {
+  const int c[3] = {int(std::floor((p.x - mag.o.x) / mag.h.x)), int(std::floor((p.y - mag.o.y) / mag.h.y)),
+                    int(std::floor((p.z - mag.o.z) / mag.h.z))};
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(c[a] - 2, 0);
+    hi[a] = std::min(c[a] + 2, mag.n[a] - 1);
+  }
   const double tol0 = 0.005 * hmin;
-  for (int i = std::max(ci - 2, 0); i <= std::min(ci + 2, mag.nx() - 1); ++i)
-    for (int j = std::max(cj - 2, 0); j <= std::min(cj + 2, mag.ny() - 1); ++j)
-      for (int k = std::max(ck - 2, 0); k <= std::min(ck + 2, mag.nz() - 1); ++k) {
-        const double f = mag(i, j, k);
+  for (int i = lo[0]; i <= hi[0]; ++i) {
+    const double dx = mag.o.x + (i + 0.5) * mag.h.x - p.x;
+    for (int j = lo[1]; j <= hi[1]; ++j) {
+      const double dy = mag.o.y + (j + 0.5) * mag.h.y - p.y;
+      const float* row = mag.v + i * mag.st[0] + j * mag.st[1];
+      for (int k = lo[2]; k <= hi[2]; ++k) {
+        const double f = row[k];
         if (!(f > tol0)) continue;
+        const double dz = mag.o.z + (k + 0.5) * mag.h.z - p.z;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 >= f * f) continue;
         // Sampled (e.g. resampled) distances near an edge overestimate by up to about h² / (8 D).
-        const double dist = norm(mag.voxel_center(i, j, k) - p);
-        if (dist >= f) continue;
+        const double dist = std::sqrt(d2);
         const double tol = tol0 + 0.125 * hmin * hmin / std::max(dist, 0.5 * hmin);
         if (dist < f - tol) return false;
       }
+    }
+  }
   return true;
 }
 
-/// Candidate surface points carried by interface voxels.
-struct Candidate {
-  Vec3d p;
-};
-struct CandidateSet {
-  Grid3u8 seed;                // voxels that carry at least one candidate
-  std::vector<uint32_t> first;  // CSR: candidates of voxel idx are c[first[idx] .. first[idx + 1])
-  std::vector<Candidate> c;
-};
-
-/// Squared distance to the nearest candidate at every voxel (`cost`), with the index of that
-/// candidate (-1: none). The exact feature transform gives each voxel the interface voxels nearest to
-/// it and to its 6 face neighbours; then two rounds of raster sweeps let a voxel take a neighbour's
-/// candidate when nearer (closest-point propagation, as in Danielsson's vector distance transform).
-std::vector<int32_t> propagate(const Grid3f& frame, const CandidateSet& cs, std::vector<double>& cost) {
-  const int nx = frame.nx(), ny = frame.ny(), nz = frame.nz();
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<int32_t> best(frame.size(), -1);
-  cost.assign(frame.size(), inf);
-  Grid3<int32_t> nearest;
-  squared_distance_transform(cs.seed, &nearest);
-  auto eval = [&](const Vec3d& x, int32_t c) {
-    const Vec3d d = x - cs.c[size_t(c)].p;
-    return dot(d, d);
-  };
-  // Start: the candidates of the interface voxels nearest to the voxel and to its six face neighbours.
-  int face[27][3], nf = 0;
-  for (int di = -1; di <= 1; ++di)
-    for (int dj = -1; dj <= 1; ++dj)
-      for (int dk = -1; dk <= 1; ++dk) {
-        face[nf][0] = di;
-        face[nf][1] = dj;
-        face[nf][2] = dk;
-        ++nf;
-      }
-  for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < nz; ++k) {
-        const size_t idx = frame.index(i, j, k);
-        const Vec3d x = frame.voxel_center(i, j, k);
-        int32_t seen[27];
-        int nseen = 0;
-        for (const auto& d : face) {
-          if (!frame.in_bounds(i + d[0], j + d[1], k + d[2])) continue;
-          const int32_t f = nearest(i + d[0], j + d[1], k + d[2]);
-          if (f < 0 || std::find(seen, seen + nseen, f) != seen + nseen) continue;
-          seen[nseen++] = f;
-          for (uint32_t c = cs.first[size_t(f)]; c < cs.first[size_t(f) + 1]; ++c) {
-            const double v = eval(x, int32_t(c));
-            if (v < cost[idx]) {
-              cost[idx] = v;
-              best[idx] = int32_t(c);
-            }
-          }
-        }
-      }
-  // Sweeps: forward raster order looking at the 13 neighbours already visited, then backward with
-  // the other 13 (Danielsson's two-pass scheme), twice.
-  int fwd[13][3], n13 = 0;
-  for (int di = -1; di <= 1; ++di)
-    for (int dj = -1; dj <= 1; ++dj)
-      for (int dk = -1; dk <= 1; ++dk)
-        if (di < 0 || (di == 0 && (dj < 0 || (dj == 0 && dk < 0)))) {
-          fwd[n13][0] = di;
-          fwd[n13][1] = dj;
-          fwd[n13][2] = dk;
-          ++n13;
-        }
-  for (int round = 0; round < 2; ++round)
-    for (int dir = 1; dir >= -1; dir -= 2)
-      for (int ci = 0; ci < nx; ++ci)
-        for (int cj = 0; cj < ny; ++cj)
-          for (int ck = 0; ck < nz; ++ck) {
-            const int i = dir > 0 ? ci : nx - 1 - ci, j = dir > 0 ? cj : ny - 1 - cj, k = dir > 0 ? ck : nz - 1 - ck;
-            const size_t idx = frame.index(i, j, k);
-            const Vec3d x = frame.voxel_center(i, j, k);
-            for (const auto& d : fwd) {
-              const int ii = i + dir * d[0], jj = j + dir * d[1], kk = k + dir * d[2];
-              if (!frame.in_bounds(ii, jj, kk)) continue;
-              const int32_t c = best[frame.index(ii, jj, kk)];
-              if (c < 0 || c == best[idx]) continue;
-              const double v = eval(x, c);
-              if (v < cost[idx]) {
-                cost[idx] = v;
-                best[idx] = c;
-              }
-            }
-          }
-  return best;
+/// Interface voxels: 1 where a sample's sign (inside = value < 0) differs from one of its 26
+/// neighbours'. A 3 x 3 x 3 OR-dilation of the phase bits (1 inside, 2 outside), one axis at a time.
+std::vector<uint8_t> interface_mask(const View& g) {
+  const size_t n = size_t(g.n[0]) * g.n[1] * g.n[2];
+  std::vector<uint8_t> a(n), b(n);
+  for (size_t i = 0; i < n; ++i) a[i] = g.v[i] < 0 ? 1 : 2;
+  // Along z into b, along y into a, along x into b.
+  for (size_t r = 0; r < n; r += size_t(g.n[2])) {
+    const uint8_t* s = a.data() + r;
+    uint8_t* d = b.data() + r;
+    const int nz = g.n[2];
+    for (int k = 0; k < nz; ++k) d[k] = uint8_t(s[k] | (k > 0 ? s[k - 1] : 0) | (k + 1 < nz ? s[k + 1] : 0));
+  }
+  for (int i = 0; i < g.n[0]; ++i)
+    for (int j = 0; j < g.n[1]; ++j) {
+      const size_t r = size_t(i * g.st[0] + j * g.st[1]);
+      const uint8_t* s = b.data() + r;
+      const uint8_t* sm = j > 0 ? s - g.st[1] : s;
+      const uint8_t* sp = j + 1 < g.n[1] ? s + g.st[1] : s;
+      uint8_t* d = a.data() + r;
+      for (int k = 0; k < g.n[2]; ++k) d[k] = uint8_t(s[k] | sm[k] | sp[k]);
+    }
+  for (int i = 0; i < g.n[0]; ++i) {
+    const size_t r = size_t(i * g.st[0]);
+    const uint8_t* s = a.data() + r;
+    const uint8_t* sm = i > 0 ? s - g.st[0] : s;
+    const uint8_t* sp = i + 1 < g.n[0] ? s + g.st[0] : s;
+    uint8_t* d = b.data() + r;
+    for (ptrdiff_t q = 0; q < g.st[0]; ++q) d[q] = (s[q] | sm[q] | sp[q]) == 3;
+  }
+  return b;
 }
 
-/// Unsigned distance to the zero level set of `sdf` (see the header for the method); +inf where the
-/// grid has no sign change.
-constexpr double kRefineReach = 12.0;  // voxels: refine closest points up to this distance
+/// Candidate surface points carried by interface voxels ("seeds"), grouped per seed.
+struct CandidateSet {
+  Grid3u8 seed;                    // voxels that carry at least one candidate
+  std::vector<int32_t> slot;       // per voxel: its seed number, or -1
+  std::vector<uint32_t> first;     // candidates of seed s are p[first[s] .. first[s + 1])
+  std::vector<Vec3d> p;
+};
 
-std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
-  const int nx = sdf.nx(), ny = sdf.ny(), nz = sdf.nz();
-  const Vec3d h = sdf.spacing();
+/// Step 2 of the method (header): the candidates of every interface voxel.
+CandidateSet make_candidates(const View& g, const Grid3f& frame) {
+  const Vec3d h = g.h;
   const double hmin = std::min({h.x, h.y, h.z});
   const double reach = 2 * std::max({h.x, h.y, h.z});  // Newton may move this far
   const double inf = std::numeric_limits<double>::infinity();
-  const Grid3f mag = normalised_magnitude(sdf);
+  const std::vector<float> magv = normalised_magnitude(g);
+  const View mag(magv.data(), frame);
+  const std::vector<uint8_t> iface = interface_mask(g);
   CandidateSet cs;
-  cs.seed = Grid3u8::like(sdf);
-  cs.first.assign(sdf.size() + 1, 0);
-  const int step[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < nz; ++k) {
-        const size_t idx = sdf.index(i, j, k);
-        cs.first[idx] = uint32_t(cs.c.size());
-        const double s = sdf[idx];
+  cs.seed = Grid3u8::like(frame);
+  cs.slot.assign(iface.size(), -1);
+  for (int i = 0; i < g.n[0]; ++i)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int k = 0; k < g.n[2]; ++k) {
+        const ptrdiff_t idx = i * g.st[0] + j * g.st[1] + k;
+        if (!iface[size_t(idx)]) continue;
+        const size_t begin = cs.p.size();
+        const double s = g.v[idx];
         const bool in = s < 0;
-        const Vec3d x = sdf.voxel_center(i, j, k);
-        bool interface = false;
+        const Vec3d x = g.center(i, j, k);
+        const int c[3] = {i, j, k};
         double nearest_cross[3] = {inf, inf, inf};
         int cross_dir[3] = {0, 0, 0};
         // Crossings on the six edges to the axis neighbours (edge_crossing).
         for (int a = 0; a < 3; ++a)
           for (int dir = -1; dir <= 1; dir += 2) {
-            const int ii = i + dir * step[a][0], jj = j + dir * step[a][1], kk = k + dir * step[a][2];
-            if (!sdf.in_bounds(ii, jj, kk)) continue;
-            const double sn = sdf(ii, jj, kk);
+            if (c[a] + dir < 0 || c[a] + dir >= g.n[a]) continue;
+            const ptrdiff_t step = dir * g.st[a];
+            const double sn = g.v[idx + step];
             if ((sn < 0) == in) continue;
-            interface = true;
             auto value = [&](int m) -> double {  // sample m steps along the edge (-2, -1, 2, 3), or NaN
-              const int i3 = i + m * dir * step[a][0], j3 = j + m * dir * step[a][1], k3 = k + m * dir * step[a][2];
-              return sdf.in_bounds(i3, j3, k3) ? double(sdf(i3, j3, k3)) : std::nan("");
+              const int cm = c[a] + m * dir;
+              return cm >= 0 && cm < g.n[a] ? double(g.v[idx + m * step]) : std::nan("");
             };
             bool kink = false;
             const double t = edge_crossing(value(-2), value(-1), s, sn, value(2), value(3), &kink);
             Vec3d p = x;
             p[a] += dir * t * h[a];
-            cs.c.push_back({p});
+            cs.p.push_back(p);
             if (kink && t * h[a] < nearest_cross[a]) {
               nearest_cross[a] = t * h[a];
               cross_dir[a] = dir;
@@ -296,63 +286,170 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
         // axes), the point that combines the crossings of those axes is the edge or corner point of
         // axis-aligned faces. It is kept only if consistent with the samples (consistent_with_samples),
         // which rejects it where the faces are oblique.
-        {
-          int axes[3], na = 0;
-          for (int a = 0; a < 3; ++a)
-            if (cross_dir[a] != 0) axes[na++] = a;
-          for (int mask = 1; mask < (1 << na); ++mask) {
-            if (__builtin_popcount(unsigned(mask)) < 2) continue;
-            Vec3d p = x;
-            for (int m = 0; m < na; ++m)
-              if (mask & (1 << m)) p[axes[m]] += cross_dir[axes[m]] * nearest_cross[axes[m]];
-            if (consistent_with_samples(mag, p, hmin)) cs.c.push_back({p});
+        int axes[3], na = 0;
+        for (int a = 0; a < 3; ++a)
+          if (cross_dir[a] != 0) axes[na++] = a;
+        for (int mask = 1; mask < (1 << na); ++mask) {
+          if (__builtin_popcount(unsigned(mask)) < 2) continue;
+          Vec3d p = x;
+          for (int m = 0; m < na; ++m)
+            if (mask & (1 << m)) p[axes[m]] += cross_dir[axes[m]] * nearest_cross[axes[m]];
+          if (consistent_with_samples(mag, p, hmin)) cs.p.push_back(p);
+        }
+        Vec3d p;
+        if (project_to_surface(g, x, hmin, reach, p) && consistent_with_samples(mag, p, hmin)) cs.p.push_back(p);
+        if (cs.p.size() > begin) {
+          cs.seed[size_t(idx)] = 1;
+          cs.slot[size_t(idx)] = int32_t(cs.first.size());
+          cs.first.push_back(uint32_t(begin));
+        }
+      }
+  cs.first.push_back(uint32_t(cs.p.size()));
+  return cs;
+}
+
+/// Neighbour offsets (di, dj, dk) with their flat offsets.
+struct Offsets {
+  int n = 0;
+  int d[27][3];
+  ptrdiff_t flat[27];
+};
+
+/// Steps 3 and 4 of the method: squared distance to the nearest candidate at every voxel (`cost`) with
+/// the index of that candidate (`best`, -1: none). The exact feature transform gives each voxel the
+/// seeds nearest to it and to its 26 neighbours; then two rounds of raster sweeps let a voxel take a
+/// neighbour's candidate when nearer (closest-point propagation, as in Danielsson's vector distance
+/// transform). Interior voxels skip the bounds checks.
+void propagate(const View& g, const CandidateSet& cs, std::vector<double>& cost, std::vector<int32_t>& best) {
+  const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
+  const size_t n = size_t(nx) * ny * nz;
+  const double inf = std::numeric_limits<double>::infinity();
+  best.assign(n, -1);
+  cost.assign(n, inf);
+  Grid3<int32_t> nearest;
+  squared_distance_transform(cs.seed, &nearest);
+  int32_t* near = nearest.data();
+  for (size_t q = 0; q < n; ++q) near[q] = near[q] < 0 ? -1 : cs.slot[size_t(near[q])];
+  const Vec3d* cp = cs.p.data();
+  Offsets all, fwd;
+  for (int di = -1; di <= 1; ++di)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int dk = -1; dk <= 1; ++dk) {
+        const ptrdiff_t f = di * g.st[0] + dj * g.st[1] + dk;
+        all.d[all.n][0] = di, all.d[all.n][1] = dj, all.d[all.n][2] = dk, all.flat[all.n++] = f;
+        if (di < 0 || (di == 0 && (dj < 0 || (dj == 0 && dk < 0))))
+          fwd.d[fwd.n][0] = di, fwd.d[fwd.n][1] = dj, fwd.d[fwd.n][2] = dk, fwd.flat[fwd.n++] = f;
+      }
+  auto inside = [&](int i, int j, int k, const int* d) {
+    const int a = i + d[0], b = j + d[1], c = k + d[2];
+    return a >= 0 && b >= 0 && c >= 0 && a < nx && b < ny && c < nz;
+  };
+  // Start: the candidates of the seeds nearest to the voxel and to its 26 neighbours.
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const bool row_inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
+      for (int k = 0; k < nz; ++k) {
+        const ptrdiff_t idx = i * g.st[0] + j * g.st[1] + k;
+        const bool inner = row_inner && k > 0 && k < nz - 1;
+        const Vec3d x = g.center(i, j, k);
+        double bc = inf;
+        int32_t bi = -1;
+        int32_t seen[27];
+        int nseen = 0;
+        for (int o = 0; o < 27; ++o) {
+          if (!inner && !inside(i, j, k, all.d[o])) continue;
+          const int32_t s = near[idx + all.flat[o]];
+          if (s < 0 || std::find(seen, seen + nseen, s) != seen + nseen) continue;
+          seen[nseen++] = s;
+          for (uint32_t c = cs.first[size_t(s)]; c < cs.first[size_t(s) + 1]; ++c) {
+            const Vec3d d = x - cp[c];
+            const double v = dot(d, d);
+            if (v < bc) {
+              bc = v;
+              bi = int32_t(c);
+            }
           }
         }
-        if (!interface) {  // a sign change towards a diagonal neighbour also makes an interface voxel
-          for (int di = -1; di <= 1 && !interface; ++di)
-            for (int dj = -1; dj <= 1 && !interface; ++dj)
-              for (int dk = -1; dk <= 1 && !interface; ++dk)
-                if (sdf.in_bounds(i + di, j + dj, k + dk) && (sdf(i + di, j + dj, k + dk) < 0) != in) interface = true;
-        }
-        if (!interface) continue;
-        Vec3d p;
-        if (project_to_surface(sdf, x, hmin, reach, p) && consistent_with_samples(mag, p, hmin)) cs.c.push_back({p});
-        if (cs.c.size() > cs.first[idx]) cs.seed[idx] = 1;
+        cost[size_t(idx)] = bc;
+        best[size_t(idx)] = bi;
       }
-  cs.first[sdf.size()] = uint32_t(cs.c.size());
+    }
+  // Sweeps: forward raster order looking at the 13 neighbours already visited, then backward with
+  // the other 13 (Danielsson's two-pass scheme), twice.
+  for (int round = 0; round < 2; ++round)
+    for (int dir = 1; dir >= -1; dir -= 2)
+      for (int ci = 0; ci < nx; ++ci)
+        for (int cj = 0; cj < ny; ++cj) {
+          const int i = dir > 0 ? ci : nx - 1 - ci, j = dir > 0 ? cj : ny - 1 - cj;
+          const bool row_inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
+          for (int ck = 0; ck < nz; ++ck) {
+            const int k = dir > 0 ? ck : nz - 1 - ck;
+            const ptrdiff_t idx = i * g.st[0] + j * g.st[1] + k;
+            const bool inner = row_inner && k > 0 && k < nz - 1;
+            const Vec3d x = g.center(i, j, k);
+            double bc = cost[size_t(idx)];
+            int32_t bi = best[size_t(idx)];
+            for (int o = 0; o < 13; ++o) {
+              if (!inner) {
+                const int d[3] = {dir * fwd.d[o][0], dir * fwd.d[o][1], dir * fwd.d[o][2]};
+                if (!inside(i, j, k, d)) continue;
+              }
+              const int32_t c = best[size_t(idx + dir * fwd.flat[o])];
+              if (c < 0 || c == bi) continue;
+              const Vec3d d = x - cp[c];
+              const double v = dot(d, d);
+              if (v < bc) {
+                bc = v;
+                bi = c;
+              }
+            }
+            cost[size_t(idx)] = bc;
+            best[size_t(idx)] = bi;
+          }
+        }
+}
+
+/// Unsigned distance to the zero level set of `sdf` (see the header for the method); empty where the
+/// grid has no sign change.
+constexpr double kRefineReach = 12.0;  // voxels: refine closest points up to this distance
+
+std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
+  const View g(sdf.data(), sdf);
+  const Vec3d h = g.h;
+  const double hmin = std::min({h.x, h.y, h.z});
+  const double reach = 2 * std::max({h.x, h.y, h.z});
+  const CandidateSet cs = make_candidates(g, sdf);
   std::vector<double> dist;
-  if (cs.c.empty()) {
-    dist.assign(sdf.size(), std::numeric_limits<double>::infinity());
-    return dist;
-  }
-  const std::vector<int32_t> best = propagate(sdf, cs, dist);
+  if (cs.p.empty()) return dist;
+  std::vector<int32_t> best;
+  propagate(g, cs, dist, best);
   // Sub-voxel refinement: slide each closest point along the surface towards the foot of the
   // perpendicular from the voxel centre (a step in the tangent plane, then Newton back onto the
   // surface), keeping it while the distance decreases. Removes the error of candidate points lying
   // about a voxel apart, which matters most a few voxels away from curved surfaces.
-  for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < nz; ++k) {
-        const size_t idx = sdf.index(i, j, k);
+  for (int i = 0; i < g.n[0]; ++i)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int k = 0; k < g.n[2]; ++k) {
+        const size_t idx = size_t(i * g.st[0] + j * g.st[1] + k);
         if (best[idx] < 0) continue;
-        const Vec3d x = sdf.voxel_center(i, j, k);
-        Vec3d p = cs.c[size_t(best[idx])].p;
+        const Vec3d x = g.center(i, j, k);
+        Vec3d p = cs.p[size_t(best[idx])];
         double d = std::sqrt(dist[idx]);
         dist[idx] = d;
         if (d > kRefineReach * hmin) continue;  // far away a voxel-spaced candidate is already close
         for (int it = 0; it < 3; ++it) {
           Vec3d gr;
-          trilinear(sdf, p, &gr);
+          trilinear(g, p, &gr);
           const double gn = norm(gr);
           if (!(gn > 1e-12)) break;
-          const Vec3d n = gr / gn;
+          const Vec3d nrm = gr / gn;
           const Vec3d v = x - p;
-          Vec3d vt = v - n * dot(v, n);
+          Vec3d vt = v - nrm * dot(v, nrm);
           const double len = norm(vt);
           if (len < 1e-4 * hmin) break;
           if (len > hmin) vt = vt * (hmin / len);
           Vec3d q;
-          if (!project_to_surface(sdf, p + vt, hmin, reach, q)) break;
+          if (!project_to_surface(g, p + vt, hmin, reach, q)) break;
           const double dq = norm(x - q);
           if (!(dq < d)) break;
           d = dq;
@@ -368,7 +465,7 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
 Grid3f redistance(const Grid3f& sdf) {
   if (sdf.empty()) return sdf;
   const std::vector<double> d = unsigned_distance_to_interface(sdf);
-  if (!(d[0] < std::numeric_limits<double>::infinity())) return sdf;  // no sign change anywhere
+  if (d.empty()) return sdf;  // no sign change anywhere
   Grid3f out = Grid3f::like(sdf);
   for (size_t i = 0; i < sdf.size(); ++i) out[i] = static_cast<float>(sdf[i] < 0 ? -d[i] : d[i]);
   return out;
