@@ -23,6 +23,8 @@ Status Framebuffer::resize(int width, int height) {
                  "framebuffer size " + std::to_string(width) + "x" + std::to_string(height) + " is empty");
   if (fbo_ && width == w_ && height == h_) return {};
   release();
+  GLint prev = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &prev);
   glGenFramebuffers(1, &fbo_);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glGenTextures(1, &tex_);
@@ -40,7 +42,7 @@ Status Framebuffer::resize(int width, int height) {
   GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   glBindTexture(GL_TEXTURE_2D, 0);
   glBindRenderbuffer(GL_RENDERBUFFER, 0);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev));
   if (st != GL_FRAMEBUFFER_COMPLETE) {
     release();
     return Error(ErrorKind::Unsupported, "framebuffer incomplete (status " + std::to_string(st) + ")");

@@ -15,7 +15,8 @@ class Framebuffer {
   Framebuffer(const Framebuffer&) = delete;
   Framebuffer& operator=(const Framebuffer&) = delete;
 
-  /// (Re)allocates at width x height pixels; a no-op when the size is unchanged.
+  /// (Re)allocates at width x height pixels; a no-op when the size is unchanged. Leaves the caller's
+  /// framebuffer binding as it was.
   Status resize(int width, int height);
   /// Binds for drawing and sets the viewport to the whole buffer.
   void bind() const;

@@ -12,6 +12,7 @@
 #include "render/gl_context.h"
 #include "render/image.h"
 #include "render/mesh_renderer.h"
+#include "render/thumbnail.h"
 
 using namespace prismcad;
 using namespace prismcad::render;
@@ -152,5 +153,38 @@ TEST(Context, HeadlessFramebufferDrawAndReadBack) {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   r.draw(view, perspective(0.8, 64.0 / 48.0, 0.1, 10), DrawStyle{});
   EXPECT_EQ(fb.read_rgba().rgba, img.rgba);
+  Framebuffer::unbind();
+}
+
+TEST(Context, ThumbnailFramesTheMeshAndRestoresBinding) {
+  auto ctx = headless_context(32, 32);
+  if (!ctx) GTEST_SKIP() << "no headless GL backend works here";
+  // A unit cube far from the origin: fitting must bring it into view.
+  TriMesh m;
+  for (int i = 0; i < 8; ++i) m.vertices.push_back({100.0 + (i & 1), 50.0 + ((i >> 1) & 1), 7.0 + ((i >> 2) & 1)});
+  int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                  {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (auto& t : f) m.triangles.push_back({t[0], t[1], t[2]});
+  MeshRenderer r;
+  ASSERT_TRUE(r.init());
+  Framebuffer outer;
+  ASSERT_TRUE(outer.resize(16, 16));
+  outer.bind();
+  Thumbnail th;
+  ThumbnailOptions o;
+  o.size = 64;
+  ASSERT_TRUE(th.render(r, m, o));
+  GLint bound = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &bound);
+  EXPECT_NE(bound, 0);  // the caller's framebuffer is bound again
+  Image img = th.read();
+  ASSERT_EQ(img.width, 64);
+  auto px = [&](int x, int y) { return &img.rgba[(size_t(y) * 64 + x) * 4]; };
+  int bg = int(o.background[0] * 255 + 0.5f);
+  EXPECT_NEAR(px(0, 0)[0], bg, 1);                // corner: background
+  EXPECT_GT(std::abs(int(px(32, 32)[2]) - int(o.background[2] * 255)), 30);  // centre: the cube
+  Thumbnail empty;
+  ASSERT_TRUE(empty.render(r, TriMesh{}, o));
+  EXPECT_NEAR(empty.read().rgba[(32 * 64 + 32) * 4], bg, 1);
   Framebuffer::unbind();
 }
