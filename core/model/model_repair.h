@@ -1,0 +1,72 @@
+#pragma once
+// Geometric repair and cross-loop consistency of a ParametricModel, before (or after a failed) CAD
+// build. These act on the model's numbers only; core/cad/build_repair.h drives them from build
+// failures.
+//
+// The paper's first failure mode is loops that touch or intersect (a fitted hole grazing the outer
+// loop): such a face is not a valid B-rep face. repair_sketch_loops() drops degenerate loops and shrinks
+// each touching hole about its centre in steps, within a budget, and drops a hole that cannot be
+// cleared. Its main stated limitation is the lack of consistency between loops fitted independently:
+// snap_planes() makes nearly coincident extrusion planes equal, snap_concentric_circles() makes nearly
+// concentric circles concentric. Each returns a report of every change with its size (voxel units), so
+// its effect can be measured.
+//
+// Repairs edit `ModelSketch::profile` (the geometry that is built). A change of placement (moving a
+// whole sketch) keeps the constrained sketch consistent; a change inside one loop (a shrunk or moved
+// hole) cannot be expressed by the template's constraints, so the action says so in its text and the
+// sketch keeps its fitted dimensions.
+
+#include <string>
+#include <vector>
+
+#include "core/model/parametric_model.h"
+
+namespace prismcad {
+
+/// One change made by a repair or consistency helper.
+struct RepairAction {
+  std::string what;       ///< e.g. "extrusions[0].sketches[0].loop 1: hole shrunk to 0.94 (touched loop 0)"
+  double magnitude = 0;   ///< size of the change, voxel units (distance moved, or radius change)
+};
+
+struct RepairReport {
+  std::vector<RepairAction> actions;
+  int tries = 0;          ///< shrink steps taken
+  bool clean = true;      ///< false when a problem remains (budget exhausted)
+  std::string remaining;  ///< what is still wrong when !clean
+  /// One line per action ("no change" when empty).
+  std::string describe() const;
+};
+
+struct LoopRepairOptions {
+  double clearance = 0.05;       ///< voxel units: loops closer than this count as touching
+  double min_loop_area = 0.25;   ///< voxel²: a loop with less enclosed area is degenerate and dropped
+  double shrink_step = 0.05;     ///< each try scales a touching hole by (1 - shrink_step) about its centre
+  int max_tries = 20;            ///< shrink steps per hole; beyond this the hole is dropped
+  bool drop_uncleared_holes = true;  ///< drop a hole still touching after max_tries (else report, clean=false)
+};
+
+/// Repairs the loops of one sketch (`where` prefixes the action texts). Holes are tested against the
+/// outer loop and against each other, and must lie inside the outer loop (else they are dropped).
+/// The outer loop itself is never changed; a degenerate outer loop is reported (clean = false).
+RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const LoopRepairOptions& opt = {});
+
+/// Every sketch of every extrusion.
+RepairReport repair_model_loops(ParametricModel& m, const LoopRepairOptions& opt = {});
+
+struct SnapOptions {
+  double plane_tolerance = 0.5;    ///< voxel units: planes along one axis closer than this are made equal
+  double center_tolerance = 0.75;  ///< voxel units: circle centres closer than this are made equal
+};
+
+/// Planes the recipe shares take the value of their first use (always, any distance: the recipe says
+/// they are one plane); other planes along the same axis within plane_tolerance of an earlier plane
+/// take its value. A snap that would make an extrusion empty (start >= end) is skipped.
+RepairReport snap_planes(ParametricModel& m, const SnapOptions& opt = {});
+
+/// Circles (full-circle loops) of extrusions along the same axis whose centres, in the profile plane,
+/// are within center_tolerance of an earlier circle's centre are moved onto it: an outer circle by
+/// moving its sketch's placement, a hole by moving that loop.
+RepairReport snap_concentric_circles(ParametricModel& m, const SnapOptions& opt = {});
+
+}  // namespace prismcad
