@@ -11,3 +11,10 @@ add_library(pc_data STATIC
 )
 target_link_libraries(pc_data PUBLIC pc_recipe pc_sketch_geom pc_voxel pc_common
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+
+# DeepCAD JSON and Fusion 360 Gallery reconstruction JSON importers (parsing only, no OCCT: the solid
+# is built by core/cad/sequence_build).
+target_sources(pc_data PRIVATE
+  import_loops.cpp
+  import_cad_json.cpp
+)
