@@ -316,21 +316,28 @@ struct Offsets {
 };
 
 /// Steps 3 and 4 of the method: squared distance to the nearest candidate at every voxel (`cost`) with
-/// the index of that candidate (`best`, -1: none). The exact feature transform gives each voxel the
-/// seeds nearest to it and to its 26 neighbours; then two rounds of raster sweeps let a voxel take a
-/// neighbour's candidate when nearer (closest-point propagation, as in Danielsson's vector distance
-/// transform). Interior voxels skip the bounds checks.
-void propagate(const View& g, const CandidateSet& cs, std::vector<double>& cost, std::vector<int32_t>& best) {
+/// the index of that candidate (`best`, -1: none).
+///  - Start: the exact feature transform gives each voxel its nearest seed. Within `gather_band` of
+///    the seeds a voxel also takes the candidates of the seeds nearest to its 26 neighbours.
+///  - One round of raster sweeps: forward, each voxel takes the candidate of one of the 13 neighbours
+///    already visited when nearer; backward with the other 13 (Danielsson's two-pass scheme).
+///  - Then a work list relaxes to a fixed point: a voxel whose candidate changed in the backward sweep
+///    or later offers it to its 26 neighbours, which take it when nearer (and offer it on in turn).
+///    This replaces further rounds of full sweeps, which change few voxels.
+/// Interior voxels skip the bounds checks.
+void propagate(const View& g, const CandidateSet& cs, double gather_band, std::vector<double>& cost,
+               std::vector<int32_t>& best) {
   const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
   const size_t n = size_t(nx) * ny * nz;
   const double inf = std::numeric_limits<double>::infinity();
   best.assign(n, -1);
   cost.assign(n, inf);
   Grid3<int32_t> nearest;
-  squared_distance_transform(cs.seed, &nearest);
+  const Grid3f seed_d2 = squared_distance_transform(cs.seed, &nearest);
   int32_t* near = nearest.data();
   for (size_t q = 0; q < n; ++q) near[q] = near[q] < 0 ? -1 : cs.slot[size_t(near[q])];
   const Vec3d* cp = cs.p.data();
+  const uint32_t* first = cs.first.data();
   Offsets all, fwd;
   for (int di = -1; di <= 1; ++di)
     for (int dj = -1; dj <= 1; ++dj)
@@ -340,28 +347,23 @@ void propagate(const View& g, const CandidateSet& cs, std::vector<double>& cost,
         if (di < 0 || (di == 0 && (dj < 0 || (dj == 0 && dk < 0))))
           fwd.d[fwd.n][0] = di, fwd.d[fwd.n][1] = dj, fwd.d[fwd.n][2] = dk, fwd.flat[fwd.n++] = f;
       }
-  auto inside = [&](int i, int j, int k, const int* d) {
-    const int a = i + d[0], b = j + d[1], c = k + d[2];
+  auto inside = [&](int i, int j, int k, int di, int dj, int dk) {
+    const int a = i + di, b = j + dj, c = k + dk;
     return a >= 0 && b >= 0 && c >= 0 && a < nx && b < ny && c < nz;
   };
-  // Start: the candidates of the seeds nearest to the voxel and to its 26 neighbours.
+  // Start.
+  const double hmax = std::max({g.h.x, g.h.y, g.h.z});
+  const float band2 = static_cast<float>(gather_band * gather_band * hmax * hmax);
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j) {
       const bool row_inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
       for (int k = 0; k < nz; ++k) {
         const ptrdiff_t idx = i * g.st[0] + j * g.st[1] + k;
-        const bool inner = row_inner && k > 0 && k < nz - 1;
         const Vec3d x = g.center(i, j, k);
         double bc = inf;
         int32_t bi = -1;
-        int32_t seen[27];
-        int nseen = 0;
-        for (int o = 0; o < 27; ++o) {
-          if (!inner && !inside(i, j, k, all.d[o])) continue;
-          const int32_t s = near[idx + all.flat[o]];
-          if (s < 0 || std::find(seen, seen + nseen, s) != seen + nseen) continue;
-          seen[nseen++] = s;
-          for (uint32_t c = cs.first[size_t(s)]; c < cs.first[size_t(s) + 1]; ++c) {
+        auto take = [&](int32_t s) {
+          for (uint32_t c = first[s]; c < first[s + 1]; ++c) {
             const Vec3d d = x - cp[c];
             const double v = dot(d, d);
             if (v < bc) {
@@ -369,49 +371,104 @@ void propagate(const View& g, const CandidateSet& cs, std::vector<double>& cost,
               bi = int32_t(c);
             }
           }
+        };
+        if (seed_d2[size_t(idx)] > band2) {
+          if (near[idx] >= 0) take(near[idx]);
+        } else {
+          const bool inner = row_inner && k > 0 && k < nz - 1;
+          int32_t seen[27];
+          int nseen = 0;
+          for (int o = 0; o < 27; ++o) {
+            if (!inner && !inside(i, j, k, all.d[o][0], all.d[o][1], all.d[o][2])) continue;
+            const int32_t s = near[idx + all.flat[o]];
+            if (s < 0 || (nseen > 0 && seen[nseen - 1] == s) || std::find(seen, seen + nseen, s) != seen + nseen) continue;
+            seen[nseen++] = s;
+            take(s);
+          }
         }
         cost[size_t(idx)] = bc;
         best[size_t(idx)] = bi;
       }
     }
-  // Sweeps: forward raster order looking at the 13 neighbours already visited, then backward with
-  // the other 13 (Danielsson's two-pass scheme), twice.
-  for (int round = 0; round < 2; ++round)
-    for (int dir = 1; dir >= -1; dir -= 2)
-      for (int ci = 0; ci < nx; ++ci)
-        for (int cj = 0; cj < ny; ++cj) {
-          const int i = dir > 0 ? ci : nx - 1 - ci, j = dir > 0 ? cj : ny - 1 - cj;
-          const bool row_inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
-          for (int ck = 0; ck < nz; ++ck) {
-            const int k = dir > 0 ? ck : nz - 1 - ck;
-            const ptrdiff_t idx = i * g.st[0] + j * g.st[1] + k;
-            const bool inner = row_inner && k > 0 && k < nz - 1;
-            const Vec3d x = g.center(i, j, k);
-            double bc = cost[size_t(idx)];
-            int32_t bi = best[size_t(idx)];
-            for (int o = 0; o < 13; ++o) {
-              if (!inner) {
-                const int d[3] = {dir * fwd.d[o][0], dir * fwd.d[o][1], dir * fwd.d[o][2]};
-                if (!inside(i, j, k, d)) continue;
-              }
-              const int32_t c = best[size_t(idx + dir * fwd.flat[o])];
-              if (c < 0 || c == bi) continue;
-              const Vec3d d = x - cp[c];
-              const double v = dot(d, d);
-              if (v < bc) {
-                bc = v;
-                bi = c;
-              }
+  // One round of sweeps; the backward one records the voxels it changes.
+  std::vector<int32_t> work;
+  std::vector<uint8_t> queued(n, 0);
+  int32_t* bp = best.data();
+  double* cb = cost.data();
+  for (int dir = 1; dir >= -1; dir -= 2) {
+    ptrdiff_t off[13];
+    for (int o = 0; o < 13; ++o) off[o] = dir * fwd.flat[o];
+    for (int ci = 0; ci < nx; ++ci)
+      for (int cj = 0; cj < ny; ++cj) {
+        const int i = dir > 0 ? ci : nx - 1 - ci, j = dir > 0 ? cj : ny - 1 - cj;
+        const bool row_inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
+        const ptrdiff_t row = i * g.st[0] + j * g.st[1];
+        for (int ck = 0; ck < nz; ++ck) {
+          const int k = dir > 0 ? ck : nz - 1 - ck;
+          const ptrdiff_t idx = row + k;
+          const Vec3d x = g.center(i, j, k);
+          double bc = cb[idx];
+          const int32_t b0 = bp[idx];
+          int32_t bi = b0;
+          auto offer = [&](int32_t c) {
+            if (c < 0 || c == bi) return;
+            const Vec3d d = x - cp[c];
+            const double v = dot(d, d);
+            if (v < bc) {
+              bc = v;
+              bi = c;
             }
-            cost[size_t(idx)] = bc;
-            best[size_t(idx)] = bi;
+          };
+          if (row_inner && k > 0 && k < nz - 1) {
+            for (int o = 0; o < 13; ++o) offer(bp[idx + off[o]]);
+          } else {
+            for (int o = 0; o < 13; ++o)
+              if (inside(i, j, k, dir * fwd.d[o][0], dir * fwd.d[o][1], dir * fwd.d[o][2])) offer(bp[idx + off[o]]);
+          }
+          if (bi != b0) {
+            cb[idx] = bc;
+            bp[idx] = bi;
+            if (dir < 0) {
+              work.push_back(int32_t(idx));
+              queued[size_t(idx)] = 1;
+            }
           }
         }
+      }
+  }
+  // Work list to the fixed point.
+  for (size_t w = 0; w < work.size(); ++w) {
+    const int32_t y = work[w];
+    queued[size_t(y)] = 0;
+    const int32_t c = bp[y];
+    const int i = int(y / g.st[0]), j = int((y / g.st[1]) % ny), k = int(y % nz);
+    const bool inner = i > 0 && j > 0 && k > 0 && i < nx - 1 && j < ny - 1 && k < nz - 1;
+    for (int o = 0; o < 27; ++o) {
+      if (o == 13 || (!inner && !inside(i, j, k, all.d[o][0], all.d[o][1], all.d[o][2]))) continue;
+      const ptrdiff_t xi = y + all.flat[o];
+      if (bp[xi] == c) continue;
+      const Vec3d d = g.center(i + all.d[o][0], j + all.d[o][1], k + all.d[o][2]) - cp[c];
+      const double v = dot(d, d);
+      if (v < cb[xi]) {
+        cb[xi] = v;
+        bp[xi] = c;
+        if (!queued[size_t(xi)]) {
+          queued[size_t(xi)] = 1;
+          work.push_back(int32_t(xi));
+        }
+      }
+    }
+    if (w > (size_t(1) << 20) && w * 2 > work.size()) {  // keep the list short: drop what was done
+      work.erase(work.begin(), work.begin() + ptrdiff_t(w) + 1);
+      w = size_t(-1);
+    }
+  }
 }
 
 /// Unsigned distance to the zero level set of `sdf` (see the header for the method); empty where the
 /// grid has no sign change.
 constexpr double kRefineReach = 12.0;  // voxels: refine closest points up to this distance
+constexpr double kGatherBand = 3.0;    // voxels: gather the neighbours' seeds up to this distance
 
 std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
   const View g(sdf.data(), sdf);
@@ -422,7 +479,7 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
   std::vector<double> dist;
   if (cs.p.empty()) return dist;
   std::vector<int32_t> best;
-  propagate(g, cs, dist, best);
+  propagate(g, cs, kGatherBand, dist, best);
   // Sub-voxel refinement: slide each closest point along the surface towards the foot of the
   // perpendicular from the voxel centre (a step in the tangent plane, then Newton back onto the
   // surface), keeping it while the distance decreases. Removes the error of candidate points lying
