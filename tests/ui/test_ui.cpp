@@ -6,6 +6,7 @@
 #include <imgui.h>
 #include <imgui_internal.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "app/cmd_gui.h"
@@ -194,4 +195,19 @@ TEST(Ui, SceneIsRedrawnOnlyWhenSomethingChanged) {
   ASSERT_TRUE(h.session->apply(cmd::SetWireframe{true}));
   h.frame();
   EXPECT_EQ(h.session->ui_state().gl->scene_draws, n + 2);
+}
+
+TEST(Window, OpensRunsFramesAndSavesSettingsWhenADisplayExists) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no DISPLAY (run under xvfb-run for this test)";
+  auto cfg = std::filesystem::temp_directory_path() / "pc_ui_window_cfg";
+  std::filesystem::remove_all(cfg);
+  setenv("XDG_CONFIG_HOME", cfg.c_str(), 1);
+  // PRISMCAD_TEST_WINDOW_FRAMES keeps the window up longer (to take a screenshot of it by hand).
+  const char* frames = std::getenv("PRISMCAD_TEST_WINDOW_FRAMES");
+  EXPECT_EQ(open_gui(kSample, frames ? std::atoi(frames) : 5), 0);
+  // Layout and recent files persist, written atomically into the config folder.
+  EXPECT_TRUE(std::filesystem::exists(cfg / "prismcad" / "imgui.ini"));
+  auto recent = std::filesystem::path(cfg / "prismcad" / "recent.txt");
+  ASSERT_TRUE(std::filesystem::exists(recent));
+  std::filesystem::remove_all(cfg);
 }
