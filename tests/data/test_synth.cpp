@@ -9,47 +9,8 @@
 
 namespace prismcad::test {
 
-// Loops from exact geometry: rectangles of three aspects, a circle, an L and a slot.
-std::shared_ptr<const LoopLibrary> exact_library() {
-  auto rect = [](double w, double h) {
-    Loop2 l = {Curve2::line({0, 0}, {w, 0}), Curve2::line({w, 0}, {w, h}), Curve2::line({w, h}, {0, h}),
-               Curve2::line({0, h}, {0, 0})};
-    return l;
-  };
-  Loop2 lshape = {Curve2::line({0, 0}, {30, 0}), Curve2::line({30, 0}, {30, 10}), Curve2::line({30, 10}, {10, 10}),
-                  Curve2::line({10, 10}, {10, 30}), Curve2::line({10, 30}, {0, 30}), Curve2::line({0, 30}, {0, 0})};
-  const double a = 10, r = 5;
-  Loop2 slot = {Curve2::line({-a, -r}, {a, -r}), Curve2::arc({a, 0}, r, -M_PI / 2, M_PI),
-                Curve2::line({a, r}, {-a, r}), Curve2::arc({-a, 0}, r, M_PI / 2, M_PI)};
-  VariationSet set;
-  set.templates = {{"rectangle", "rectangle", {}, {}, 3}, {"circle", "circle", {}, {}, 1},
-                   {"l_shape", "l_shape", {}, {}, 1},     {"slot", "slot", {}, {}, 1}};
-  auto add = [&](const std::string& t, int i, Loop2 l) {
-    SketchVariation v;
-    v.template_name = t;
-    v.index = i;
-    v.profile.loops.push_back(std::move(l));
-    set.variations.push_back(v);
-  };
-  add("rectangle", 0, rect(40, 20));
-  add("rectangle", 1, rect(30, 30));
-  add("rectangle", 2, rect(50, 12));
-  add("circle", 0, {Curve2::circle({0, 0}, 10)});
-  add("l_shape", 0, lshape);
-  add("slot", 0, slot);
-  auto lib = LoopLibrary::from_variations(set);
-  EXPECT_TRUE(bool(lib)) << (lib ? "" : lib.error().message);
-  return *lib;
-}
-
-std::shared_ptr<const LoopLibrary> asset_library() {
-  static auto lib = [] {
-    auto l = LoopLibrary::load(PRISMCAD_ASSETS_DIR);
-    EXPECT_TRUE(bool(l)) << (l ? "" : l.error().message);
-    return l ? *l : exact_library();
-  }();
-  return lib;
-}
+std::shared_ptr<const LoopLibrary> exact_library();  // test_synth_fixture.cpp
+std::shared_ptr<const LoopLibrary> asset_library();
 
 namespace {
 
@@ -113,10 +74,17 @@ TEST(Synth, SameSeedAndIndexGiveTheSameSample) {
 void check_sample(const SynthResult& r) {
   const Sample& s = r.sample;
   const Recipe& rec = recipe_at(s.recipe);
-#ifdef PRISMCAD_HAVE_PC_NET
-  ASSERT_TRUE(bool(validate_sample(s))) << rec.id;
-#endif
+  // Sizes (validate_sample, which lives in pc_net, is checked in test_synth_io).
+  ASSERT_EQ(s.input_sdf.dims(), (std::array<int, 3>{64, 64, 64}));
+  ASSERT_EQ(s.target.dims(), (std::array<int, 3>{64, 64, 64}));
   ASSERT_EQ(int(s.profiles.size()), rec.num_extrusions());
+  ASSERT_EQ(int(s.starts.size()), rec.num_extrusions());
+  ASSERT_EQ(int(s.ends.size()), rec.num_extrusions());
+  for (int i = 0; i < rec.num_extrusions(); ++i) {
+    ASSERT_EQ(s.profiles[size_t(i)].dims(), (std::array<int, 2>{128, 128}));
+    ASSERT_EQ(s.starts[size_t(i)].size(), 64u);
+    ASSERT_EQ(s.ends[size_t(i)].size(), 64u);
+  }
   // Target = independent per-extrusion voxelization of the exact model.
   const Grid3u8 occ = combine_occupancies(s.recipe, extrusion_occupancies(r.model, s.profiles));
   EXPECT_EQ(occ.values(), s.target.values()) << rec.id;
@@ -206,7 +174,9 @@ TEST(Synth, RoundingReducesTheVolumeMonotonically) {
     const Grid3f rounded = round_sdf(sdf, r);
     const double v = sdf_volume(rounded);
     EXPECT_LE(v, prev + 1e-6) << r;
-    if (r == 1.6) EXPECT_LT(v, prev);
+    if (r == 1.6) {
+      EXPECT_LT(v, prev);
+    }
     prev = v;
   }
   // build() with a radius is round_sdf of the unrounded input.

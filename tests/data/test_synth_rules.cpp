@@ -3,16 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 
 #include "core/data/synth.h"
 #include "core/data/synth_source.h"
-#include "core/common/atomic_file.h"
 #include "core/sketch/geometry.h"
 
 namespace prismcad::test {
 
-std::shared_ptr<const LoopLibrary> exact_library();  // test_synth.cpp
+std::shared_ptr<const LoopLibrary> exact_library();  // test_synth_fixture.cpp
 
 namespace {
 
@@ -200,29 +198,6 @@ TEST(SynthSource, ProfileSamplesAreConsistentAndDeterministic) {
   EXPECT_EQ((*x)[0].sdf.values(), (*y)[0].sdf.values());
 }
 
-#ifdef PRISMCAD_HAVE_PC_NET
-TEST(SynthSource, SampleDirectoriesRoundTrip) {
-  SynthOptions opt;
-  opt.rounding = 1.6;
-  SynthGenerator gen(exact_library(), opt);
-  auto r = gen.generate(3, 0);
-  ASSERT_TRUE(bool(r));
-  const std::string dir = testing::TempDir() + "/synth_roundtrip/sample_000000";
-  std::filesystem::remove_all(dir);
-  ASSERT_TRUE(bool(write_sample_dir(dir, r->sample, r->info.to_json())));
-  auto back = read_sample_dir(dir);
-  ASSERT_TRUE(bool(back)) << back.error().message;
-  EXPECT_EQ(back->recipe, r->sample.recipe);
-  EXPECT_EQ(back->target.values(), r->sample.target.values());
-  EXPECT_EQ(back->input_sdf.values(), r->sample.input_sdf.values());
-  EXPECT_EQ(back->starts, r->sample.starts);
-  EXPECT_EQ(back->ends, r->sample.ends);
-  auto json = read_file_bytes(dir + "/recipe.json");
-  ASSERT_TRUE(bool(json));
-  EXPECT_NE(json->find("\"rounding_radius\": 1.6"), std::string::npos);
-  EXPECT_NE(json->find("\"family\""), std::string::npos);
-}
-#endif
 
 }  // namespace
 }  // namespace prismcad::test
