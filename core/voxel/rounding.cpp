@@ -351,21 +351,24 @@ void propagate(const View& g, const CandidateSet& cs, double gather_band, std::v
     const int a = i + di, b = j + dj, c = k + dk;
     return a >= 0 && b >= 0 && c >= 0 && a < nx && b < ny && c < nz;
   };
-  // Start.
+  // Start. `stamp` marks the seeds already taken by the current voxel.
   const double hmax = std::max({g.h.x, g.h.y, g.h.z});
   const float band2 = static_cast<float>(gather_band * gather_band * hmax * hmax);
+  std::vector<int32_t> stamp(cs.first.size(), -1);
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j) {
       const bool row_inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
+      const double xx = g.o.x + (i + 0.5) * g.h.x, yy = g.o.y + (j + 0.5) * g.h.y;
+      const ptrdiff_t row = i * g.st[0] + j * g.st[1];
       for (int k = 0; k < nz; ++k) {
-        const ptrdiff_t idx = i * g.st[0] + j * g.st[1] + k;
-        const Vec3d x = g.center(i, j, k);
+        const ptrdiff_t idx = row + k;
+        const double zz = g.o.z + (k + 0.5) * g.h.z;
         double bc = inf;
         int32_t bi = -1;
         auto take = [&](int32_t s) {
-          for (uint32_t c = first[s]; c < first[s + 1]; ++c) {
-            const Vec3d d = x - cp[c];
-            const double v = dot(d, d);
+          for (uint32_t c = first[s], e = first[s + 1]; c < e; ++c) {
+            const double dx = xx - cp[c].x, dy = yy - cp[c].y, dz = zz - cp[c].z;
+            const double v = dx * dx + dy * dy + dz * dz;
             if (v < bc) {
               bc = v;
               bi = int32_t(c);
@@ -373,16 +376,14 @@ void propagate(const View& g, const CandidateSet& cs, double gather_band, std::v
           }
         };
         if (seed_d2[size_t(idx)] > band2) {
-          if (near[idx] >= 0) take(near[idx]);
+          take(near[idx]);
         } else {
           const bool inner = row_inner && k > 0 && k < nz - 1;
-          int32_t seen[27];
-          int nseen = 0;
           for (int o = 0; o < 27; ++o) {
             if (!inner && !inside(i, j, k, all.d[o][0], all.d[o][1], all.d[o][2])) continue;
             const int32_t s = near[idx + all.flat[o]];
-            if (s < 0 || (nseen > 0 && seen[nseen - 1] == s) || std::find(seen, seen + nseen, s) != seen + nseen) continue;
-            seen[nseen++] = s;
+            if (stamp[size_t(s)] == int32_t(idx)) continue;
+            stamp[size_t(s)] = int32_t(idx);
             take(s);
           }
         }
@@ -403,24 +404,26 @@ void propagate(const View& g, const CandidateSet& cs, double gather_band, std::v
         const int i = dir > 0 ? ci : nx - 1 - ci, j = dir > 0 ? cj : ny - 1 - cj;
         const bool row_inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
         const ptrdiff_t row = i * g.st[0] + j * g.st[1];
+        const double xx = g.o.x + (i + 0.5) * g.h.x, yy = g.o.y + (j + 0.5) * g.h.y;
         for (int ck = 0; ck < nz; ++ck) {
           const int k = dir > 0 ? ck : nz - 1 - ck;
           const ptrdiff_t idx = row + k;
-          const Vec3d x = g.center(i, j, k);
+          const double zz = g.o.z + (k + 0.5) * g.h.z;
           double bc = cb[idx];
           const int32_t b0 = bp[idx];
           int32_t bi = b0;
           auto offer = [&](int32_t c) {
-            if (c < 0 || c == bi) return;
-            const Vec3d d = x - cp[c];
-            const double v = dot(d, d);
+            if (c == bi) return;
+            const double dx = xx - cp[c].x, dy = yy - cp[c].y, dz = zz - cp[c].z;
+            const double v = dx * dx + dy * dy + dz * dz;
             if (v < bc) {
               bc = v;
               bi = c;
             }
           };
           if (row_inner && k > 0 && k < nz - 1) {
-            for (int o = 0; o < 13; ++o) offer(bp[idx + off[o]]);
+            const int32_t* q = bp + idx;
+            for (int o = 0; o < 13; ++o) offer(q[off[o]]);
           } else {
             for (int o = 0; o < 13; ++o)
               if (inside(i, j, k, dir * fwd.d[o][0], dir * fwd.d[o][1], dir * fwd.d[o][2])) offer(bp[idx + off[o]]);
@@ -483,7 +486,10 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
   // Sub-voxel refinement: slide each closest point along the surface towards the foot of the
   // perpendicular from the voxel centre (a step in the tangent plane, then Newton back onto the
   // surface), keeping it while the distance decreases. Removes the error of candidate points lying
-  // about a voxel apart, which matters most a few voxels away from curved surfaces.
+  // about a voxel apart, which matters most a few voxels away from curved surfaces. The surface
+  // normal at a candidate is computed once, when a voxel first needs it.
+  std::vector<Vec3d> normal(cs.p.size());
+  std::vector<uint8_t> has_normal(cs.p.size(), 0);  // 0: not yet, 1: computed, 2: zero gradient
   for (int i = 0; i < g.n[0]; ++i)
     for (int j = 0; j < g.n[1]; ++j)
       for (int k = 0; k < g.n[2]; ++k) {
@@ -495,11 +501,25 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
         dist[idx] = d;
         if (d > kRefineReach * hmin) continue;  // far away a voxel-spaced candidate is already close
         for (int it = 0; it < 3; ++it) {
-          Vec3d gr;
-          trilinear(g, p, &gr);
-          const double gn = norm(gr);
-          if (!(gn > 1e-12)) break;
-          const Vec3d nrm = gr / gn;
+          Vec3d nrm;
+          if (it == 0) {
+            const size_t c = size_t(best[idx]);
+            if (!has_normal[c]) {
+              Vec3d gr;
+              trilinear(g, p, &gr);
+              const double gn = norm(gr);
+              has_normal[c] = gn > 1e-12 ? 1 : 2;
+              if (gn > 1e-12) normal[c] = gr / gn;
+            }
+            if (has_normal[c] != 1) break;
+            nrm = normal[c];
+          } else {
+            Vec3d gr;
+            trilinear(g, p, &gr);
+            const double gn = norm(gr);
+            if (!(gn > 1e-12)) break;
+            nrm = gr / gn;
+          }
           const Vec3d v = x - p;
           Vec3d vt = v - nrm * dot(v, nrm);
           const double len = norm(vt);
