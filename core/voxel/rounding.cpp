@@ -175,17 +175,22 @@ bool consistent_with_samples(const View& mag, const Vec3d& p, double hmin) {
     hi[a] = std::min(c[a] + 2, mag.n[a] - 1);
   }
   const double tol0 = 0.005 * hmin;
+  double dz2[5];
+  for (int k = lo[2]; k <= hi[2]; ++k) {
+    const double dz = mag.o.z + (k + 0.5) * mag.h.z - p.z;
+    dz2[k - lo[2]] = dz * dz;
+  }
+  const int nk = hi[2] - lo[2] + 1;
   for (int i = lo[0]; i <= hi[0]; ++i) {
     const double dx = mag.o.x + (i + 0.5) * mag.h.x - p.x;
     for (int j = lo[1]; j <= hi[1]; ++j) {
       const double dy = mag.o.y + (j + 0.5) * mag.h.y - p.y;
-      const float* row = mag.v + i * mag.st[0] + j * mag.st[1];
-      for (int k = lo[2]; k <= hi[2]; ++k) {
+      const double dxy2 = dx * dx + dy * dy;
+      const float* row = mag.v + i * mag.st[0] + j * mag.st[1] + lo[2];
+      for (int k = 0; k < nk; ++k) {
         const double f = row[k];
-        if (!(f > tol0)) continue;
-        const double dz = mag.o.z + (k + 0.5) * mag.h.z - p.z;
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 >= f * f) continue;
+        const double d2 = dxy2 + dz2[k];
+        if (!(f > tol0) || d2 >= f * f) continue;
         // Sampled (e.g. resampled) distances near an edge overestimate by up to about h² / (8 D).
         const double dist = std::sqrt(d2);
         const double tol = tol0 + 0.125 * hmin * hmin / std::max(dist, 0.5 * hmin);
