@@ -1,5 +1,7 @@
 #include "render/mesh_renderer.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "render/gl.h"
@@ -60,6 +62,8 @@ Expected<unsigned> compile(GLenum type, const char* src) {
 MeshRenderer::~MeshRenderer() {
   if (vbo_) glDeleteBuffers(1, &vbo_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
+  if (edge_vbo_) glDeleteBuffers(1, &edge_vbo_);
+  if (edge_vao_) glDeleteVertexArrays(1, &edge_vao_);
   if (program_) glDeleteProgram(program_);
 }
 
@@ -86,6 +90,8 @@ Status MeshRenderer::init() {
   loc_color_ = glGetUniformLocation(program_, "color");
   glGenVertexArrays(1, &vao_);
   glGenBuffers(1, &vbo_);
+  glGenVertexArrays(1, &edge_vao_);
+  glGenBuffers(1, &edge_vbo_);
   return {};
 }
 
@@ -107,14 +113,38 @@ void MeshRenderer::upload(const TriMesh& mesh) {
     }
   }
   count_ = buf.size() / 6;
-  glBindVertexArray(vao_);
-  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(buf.size() * sizeof(float)), buf.data(), GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-  glBindVertexArray(0);
+  auto fill = [](unsigned vao, unsigned vbo, const std::vector<float>& data) {
+    glBindVertexArray(vao);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glBindVertexArray(0);
+  };
+  fill(vao_, vbo_, buf);
+
+  // Wireframe: each edge once (GL_LINES), not each triangle's outline (twice per shared edge).
+  std::vector<uint64_t> edges;
+  edges.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      uint64_t a = uint32_t(t[k]), b = uint32_t(t[(k + 1) % 3]);
+      edges.push_back(a < b ? (a << 32 | b) : (b << 32 | a));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<float> lines;
+  lines.reserve(edges.size() * 12);
+  for (uint64_t e : edges)
+    for (int v : {int(e >> 32), int(e & 0xffffffffu)}) {
+      const Vec3d& p = mesh.vertices[size_t(v)];
+      Vec3d n = normalized(normals[size_t(v)]);
+      lines.insert(lines.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z)});
+    }
+  edge_count_ = lines.size() / 6;
+  fill(edge_vao_, edge_vbo_, lines);
 }
 
 void MeshRenderer::draw(const Mat4& view, const Mat4& proj, const DrawStyle& style) const {
@@ -129,11 +159,14 @@ void MeshRenderer::draw(const Mat4& view, const Mat4& proj, const DrawStyle& sty
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
   }
-  glPolygonMode(GL_FRONT_AND_BACK, style.wireframe ? GL_LINE : GL_FILL);
-  glBindVertexArray(vao_);
-  glDrawArrays(GL_TRIANGLES, 0, GLsizei(count_));
+  if (style.wireframe) {
+    glBindVertexArray(edge_vao_);
+    glDrawArrays(GL_LINES, 0, GLsizei(edge_count_));
+  } else {
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_TRIANGLES, 0, GLsizei(count_));
+  }
   glBindVertexArray(0);
-  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
   if (blend) {
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);

@@ -13,7 +13,7 @@ namespace prismcad::render {
 
 struct DrawStyle {
   std::array<float, 4> color{0.62f, 0.72f, 0.84f, 1.0f};  ///< RGBA; alpha < 1 draws transparent
-  bool wireframe = false;
+  bool wireframe = false;  ///< draw each edge once as a line (shaded with its vertex normals)
 };
 
 class MeshRenderer {
@@ -32,7 +32,8 @@ class MeshRenderer {
 
  private:
   unsigned program_ = 0, vao_ = 0, vbo_ = 0;
-  size_t count_ = 0;
+  unsigned edge_vao_ = 0, edge_vbo_ = 0;  ///< unique edges as GL_LINES, for wireframe
+  size_t count_ = 0, edge_count_ = 0;
   int loc_view_ = -1, loc_proj_ = -1, loc_color_ = -1;
 };
 
