@@ -27,7 +27,7 @@ json curve_to_json(const Curve2& c) {
   } else {
     j["center"] = vec2(c.center);
     j["radius"] = c.radius;
-    if (c.kind == CurveKind::Arc) j["angle0"] = c.angle0;
+    j["angle0"] = c.angle0;  // also for circles: a reversed (clockwise) circle starts at 2 pi
     j["sweep"] = c.sweep;
   }
   return j;
@@ -97,8 +97,13 @@ Expected<Curve2> curve_from_json(const Reader& r, const json& j, const std::stri
   PC_TRY(radius, r.number(j, path, "radius"));
   PC_TRY(sweep, r.number(j, path, "sweep"));
   if (!(radius > 0)) return r.fail(path + ".radius", "must be positive");
-  if (kind == int(CurveKind::Circle)) return Curve2::circle(center, radius, sweep > 0);
   PC_TRY(angle0, r.number(j, path, "angle0"));
+  if (kind == int(CurveKind::Circle)) {
+    Curve2 c = Curve2::circle(center, radius, sweep > 0);
+    c.angle0 = angle0;
+    c.sweep = sweep;
+    return c;
+  }
   return Curve2::arc(center, radius, angle0, sweep);
 }
 

@@ -37,6 +37,16 @@ Loop2 transform_loop(const Loop2& l, Vec2d offset, double scale) {
   return out;
 }
 
+// Loops within `tol` of each other. curve_intersections with a positive tolerance is used directly:
+// loops_touch() goes through curve_distance(), whose exact (tolerance 0) crossing test can miss a
+// crossing by rounding (a circle crossing a segment at an irrational point), then reports a distance.
+bool loops_near(const Loop2& a, const Loop2& b, double tol) {
+  for (const Curve2& ca : a)
+    for (const Curve2& cb : b)
+      if (!curve_intersections(ca, cb, tol).empty()) return true;
+  return false;
+}
+
 bool inside_outer(const Loop2& outer, const Loop2& hole) {
   Profile p;
   p.loops.push_back(outer);
@@ -76,14 +86,14 @@ RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const
   }
   // Holes outside the outer loop, then touching holes.
   for (size_t l = 1; l < loops.size();) {
-    if (!loops_touch(loops[0], loops[l], tol) && !inside_outer(loops[0], loops[l])) {
+    if (!loops_near(loops[0], loops[l], tol) && !inside_outer(loops[0], loops[l])) {
       rep.actions.push_back({where + " loop " + std::to_string(l) + ": hole outside the outer loop dropped", 0.0});
       loops.erase(loops.begin() + long(l));
       continue;
     }
     auto touching = [&](const Loop2& h) -> int {
       for (size_t o = 0; o < loops.size(); ++o)
-        if (o != l && loops_touch(loops[o], h, tol)) return int(o);
+        if (o != l && loops_near(loops[o], h, tol)) return int(o);
       return -1;
     };
     int other = touching(loops[l]);

@@ -1,0 +1,142 @@
+// STEP and STL export of a CadSolid. See cad_export.h.
+
+#include "core/cad/cad_export.h"
+
+#include <BRepBuilderAPI_Copy.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRep_Tool.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Static.hxx>
+#include <Poly_Triangulation.hxx>
+#include <STEPControl_Writer.hxx>
+#include <Standard_Failure.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopLoc_Location.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Shape.hxx>
+
+#include <mutex>
+
+#include "core/cad/occt_shape.h"
+#include "core/common/atomic_file.h"
+#include "core/mesh/mesh_io.h"
+
+namespace prismcad {
+
+namespace {
+
+std::string occt_message(const Standard_Failure& e) {
+  const char* m = e.GetMessageString();
+  return std::string("OpenCASCADE ") + e.DynamicType()->Name() + (m && *m ? std::string(": ") + m : std::string());
+}
+
+const char* status_name(IFSelect_ReturnStatus s) {
+  switch (s) {
+    case IFSelect_RetVoid: return "nothing done";
+    case IFSelect_RetDone: return "done";
+    case IFSelect_RetError: return "error";
+    case IFSelect_RetFail: return "failed";
+    case IFSelect_RetStop: return "stopped";
+  }
+  return "unknown status";
+}
+
+// OCCT's STEP parameters are process-wide: one writer at a time.
+std::mutex& step_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+Status write_step_tmp(const TopoDS_Shape& shape, const std::string& tmp, const std::string& path,
+                      const StepWriteOptions& opt) {
+  std::lock_guard<std::mutex> lock(step_mutex());
+  STEPControl_Writer writer;
+  if (!Interface_Static::SetCVal("write.step.schema", opt.schema.c_str()))
+    return Error(ErrorKind::InvalidValue, path + ": STEP schema '" + opt.schema + "' is not known to OpenCASCADE");
+  Interface_Static::SetCVal("write.step.unit", "MM");
+  Interface_Static::SetCVal("write.step.product.name", opt.product_name.c_str());
+  const IFSelect_ReturnStatus t = writer.Transfer(shape, STEPControl_AsIs);
+  if (t != IFSelect_RetDone)
+    return Error(ErrorKind::Geometry, path + ": STEP transfer of the solid: " + status_name(t));
+  const IFSelect_ReturnStatus w = writer.Write(tmp.c_str());
+  if (w != IFSelect_RetDone) return Error(ErrorKind::Io, path + ": STEP write: " + status_name(w));
+  return {};
+}
+
+}  // namespace
+
+Status write_step(const CadSolid& solid, const std::string& path, const StepWriteOptions& opt) {
+  if (solid.empty()) return Error(ErrorKind::InvalidValue, path + ": no solid to write");
+  const TopoDS_Shape& shape = cad_shape(solid);
+  return write_file_atomic_via_path(path, [&](const std::string& tmp) -> Status {
+    try {
+      return write_step_tmp(shape, tmp, path, opt);
+    } catch (const Standard_Failure& e) {
+      return Error(ErrorKind::Geometry, path + ": STEP write: " + occt_message(e));
+    } catch (const std::exception& e) {
+      return Error(ErrorKind::Generic, path + ": STEP write: " + e.what());
+    }
+  });
+}
+
+namespace {
+
+Expected<TriMesh> tessellate_impl(const CadSolid& solid, const TessellateOptions& opt) {
+  const Box3d& b = solid.bounds();
+  const double diag = b.empty() ? 0.0 : norm(b.size());
+  if (!(diag > 0)) return Error(ErrorKind::Geometry, "tessellate: the solid has no extent");
+  BRepBuilderAPI_Copy copy(cad_shape(solid), /*copyGeom=*/true, /*copyMesh=*/false);
+  if (!copy.IsDone()) return Error(ErrorKind::Geometry, "tessellate: copying the shape failed");
+  const TopoDS_Shape shape = copy.Shape();
+  BRepMesh_IncrementalMesh mesher(shape, std::max(1e-9, opt.relative_deflection) * diag, false,
+                                  opt.angular_deflection, false);
+  if (!mesher.IsDone()) return Error(ErrorKind::Geometry, "tessellate: BRepMesh failed");
+  TriMesh mesh;
+  int missing = 0;
+  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(e.Current());
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+    if (tri.IsNull() || tri->NbTriangles() == 0) {
+      ++missing;
+      continue;
+    }
+    const gp_Trsf trsf = loc.Transformation();
+    const int base = int(mesh.vertices.size());
+    for (int i = 1; i <= tri->NbNodes(); ++i) {
+      const gp_Pnt p = tri->Node(i).Transformed(trsf);
+      mesh.vertices.push_back({p.X(), p.Y(), p.Z()});
+    }
+    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    for (int i = 1; i <= tri->NbTriangles(); ++i) {
+      int x, y, z;
+      tri->Triangle(i).Get(x, y, z);
+      if (reversed) std::swap(y, z);
+      mesh.triangles.push_back({base + x - 1, base + y - 1, base + z - 1});
+    }
+  }
+  if (missing > 0) return Error(ErrorKind::Geometry, "tessellate: " + std::to_string(missing) + " faces have no triangulation");
+  if (mesh.triangles.empty()) return Error(ErrorKind::Geometry, "tessellate: no triangles");
+  weld_vertices(mesh, opt.relative_weld_tolerance * diag);
+  return mesh;
+}
+
+}  // namespace
+
+Expected<TriMesh> tessellate(const CadSolid& solid, const TessellateOptions& opt) {
+  if (solid.empty()) return Error(ErrorKind::InvalidValue, "tessellate: no solid");
+  try {
+    return tessellate_impl(solid, opt);
+  } catch (const Standard_Failure& e) {
+    return Error(ErrorKind::Geometry, "tessellate: " + occt_message(e));
+  }
+}
+
+Status write_stl(const CadSolid& solid, const std::string& path, const TessellateOptions& opt) {
+  Expected<TriMesh> mesh = tessellate(solid, opt);
+  if (!mesh) return mesh.error().context(path);
+  return write_mesh(path, *mesh);
+}
+
+}  // namespace prismcad

@@ -1,0 +1,252 @@
+// ParametricModel: validation, JSON round trip, file errors, repair and snapping helpers.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/model/model_json.h"
+#include "core/model/model_repair.h"
+#include "tests/model/model_fixtures.h"
+
+namespace prismcad {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("pc_model_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d.string();
+}
+
+TEST(Model, FixturesValidate) {
+  for (const ParametricModel& m : {fixtures::plate_with_hole(), fixtures::boss_on_base(), fixtures::cut_from_top(),
+                                   fixtures::orthogonal_cut()}) {
+    Status s = validate_model(m);
+    EXPECT_TRUE(s) << (s ? "" : s.error().message);
+  }
+}
+
+TEST(Model, PlacedProfileIsInVoxelUnits) {
+  const ParametricModel m = fixtures::plate_with_hole();
+  const Box2d b = profile_bounds(m.extrusions[0].sketches[0].placed_profile());
+  EXPECT_NEAR(b.lo.x, 12, 1e-9);
+  EXPECT_NEAR(b.lo.y, 17, 1e-9);
+  EXPECT_NEAR(b.hi.x, 52, 1e-9);
+  EXPECT_NEAR(b.hi.y, 47, 1e-9);
+  EXPECT_NEAR(profile_area(m.extrusions[0].sketches[0].placed_profile()), 1200 - 25 * fixtures::kPi, 1e-9);
+}
+
+TEST(Model, ProfilePointFollowsProfileAxes) {
+  // Along x: u = y, v = z.
+  const Vec3d p = profile_point(Axis::X, {1, 2}, 3);
+  EXPECT_EQ(p, (Vec3d{3, 1, 2}));
+  const Vec3d q = profile_point(Axis::Y, {1, 2}, 3);  // u = z, v = x
+  EXPECT_EQ(q, (Vec3d{2, 3, 1}));
+}
+
+TEST(Model, ValidationNamesTheField) {
+  ParametricModel m = fixtures::boss_on_base();
+  m.extrusions[1].start = 20.5;  // S1 = E0 in recipe B
+  Status s = validate_model(m, "b.json");
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("b.json"), std::string::npos);
+  EXPECT_NE(s.error().message.find("S1=E0"), std::string::npos) << s.error().message;
+
+  m = fixtures::boss_on_base();
+  m.extrusions[1].axis = Axis::X;
+  s = validate_model(m);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("extrusions[1].axis"), std::string::npos) << s.error().message;
+
+  m = fixtures::plate_with_hole();
+  m.extrusions[0].end = 5;
+  s = validate_model(m);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("start"), std::string::npos);
+
+  m = fixtures::plate_with_hole();
+  m.orientation.flip = {true, false, false};  // a mirror
+  s = validate_model(m);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("mirror"), std::string::npos);
+
+  m = fixtures::plate_with_hole();
+  m.extrusions.push_back(m.extrusions[0]);
+  EXPECT_FALSE(validate_model(m));
+}
+
+ParametricModel rich_model() {
+  ParametricModel m = fixtures::boss_on_base();
+  m.orientation = all_orientations()[7];
+  m.transform.offset = {0.1, -2.0 / 3.0, 1e-17};
+  m.transform.scale = 0.123456789012345678;
+  m.extrusions[1].sketches[0].fitted_iou = 0.9731234567;
+  m.extrusions[0].sketches[0].translation.x += 1.0 / 3.0;
+  return m;
+}
+
+TEST(ModelJson, RoundTripIsExact) {
+  for (const ParametricModel& m : {rich_model(), fixtures::plate_with_hole(), fixtures::cut_from_top(),
+                                   fixtures::orthogonal_cut()}) {
+    const std::string text = model_to_json_text(m);
+    Expected<ParametricModel> back = model_from_json_text(text, "mem.json");
+    ASSERT_TRUE(back) << back.error().message;
+    EXPECT_TRUE(models_equal(m, *back));
+    EXPECT_EQ(model_to_json_text(*back), text);
+  }
+  // A change is seen by models_equal (the comparison can fail).
+  ParametricModel a = rich_model(), b = rich_model();
+  b.extrusions[1].sketches[0].profile.loops[0][0].radius += 1e-12;
+  EXPECT_FALSE(models_equal(a, b));
+}
+
+TEST(ModelJson, SchemaFields) {
+  const json j = model_to_json(rich_model());
+  EXPECT_EQ(j["format"], "prismcad.parametric_model");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["recipe"]["id"], "B");
+  EXPECT_EQ(j["recipe"]["index"], 1);
+  EXPECT_EQ(j["extrusions"][1]["op"], 1);    // BoolOp::Join
+  EXPECT_EQ(j["extrusions"][1]["axis"], 2);  // Axis::Z
+  EXPECT_EQ(j["extrusions"][1]["sketches"][0]["template"], "circle");
+  EXPECT_EQ(j["extrusions"][1]["sketches"][0]["profile"][0][0]["kind"], 3);  // circle
+  EXPECT_TRUE(j["orientation"]["name"].is_string());
+}
+
+TEST(ModelJson, FileRoundTripAndErrors) {
+  const std::string dir = temp_dir();
+  const std::string path = dir + "/m.json";
+  ASSERT_TRUE(write_model_file(path, rich_model()));
+  Expected<ParametricModel> back = read_model_file(path);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_TRUE(models_equal(rich_model(), *back));
+
+  auto expect_error = [&](const json& j, const std::string& needle) {
+    const std::string p = dir + "/bad.json";
+    std::ofstream(p) << j.dump();
+    Expected<ParametricModel> r = read_model_file(p);
+    ASSERT_FALSE(r) << needle;
+    EXPECT_NE(r.error().message.find(p), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find(needle), std::string::npos) << r.error().message;
+  };
+  const json good = model_to_json(rich_model());
+  json j = good;
+  j["format"] = "something.else";
+  expect_error(j, "format");
+  j = good;
+  j["version"] = 2;
+  expect_error(j, "version");
+  j = good;
+  j["extrusions"][1].erase("start");
+  expect_error(j, "extrusions[1].start: missing");
+  j = good;
+  j["extrusions"][0]["sketches"][0]["placement"]["scale"] = "big";
+  expect_error(j, "extrusions[0].sketches[0].placement.scale: expected a number");
+  j = good;
+  j["extrusions"][0]["sketches"][0]["profile"][0][1]["kind"] = 9;
+  expect_error(j, "extrusions[0].sketches[0].profile[0][1].kind");
+  j = good;
+  j["recipe"]["id"] = "C";
+  expect_error(j, "recipe.id");
+  j = good;
+  j["extrusions"][1]["op"] = 2;  // cut where recipe B joins
+  expect_error(j, "extrusions[1].op");
+  j = good;
+  j["transform"]["scale"] = -1;
+  expect_error(j, "transform.scale");
+  j = good;
+  j["extrusions"][0]["sketches"][0]["sketch"]["loops"] = json::array({json::array({"nope"})});
+  expect_error(j, "extrusions[0].sketches[0].sketch");
+
+  {
+    std::ofstream(dir + "/notjson.json") << "{ not json";
+    Expected<ParametricModel> r = read_model_file(dir + "/notjson.json");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("notjson.json"), std::string::npos);
+  }
+  Expected<ParametricModel> missing = read_model_file(dir + "/does_not_exist.json");
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message.find("does_not_exist.json"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(ModelRepair, ShrinksATouchingHole) {
+  // Hole of diameter 34 in a 80 x 30 plate: it crosses both long sides.
+  ModelSketch s = fixtures::sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 34}}, {0, 0});
+  const double r0 = s.profile.loops[1][0].radius;
+  RepairReport rep = repair_sketch_loops(s, "s");
+  EXPECT_TRUE(rep.clean);
+  ASSERT_EQ(rep.actions.size(), 1u) << rep.describe();
+  EXPECT_NE(rep.actions[0].what.find("shrunk"), std::string::npos);
+  ASSERT_EQ(s.profile.loops.size(), 2u);
+  const double r1 = s.profile.loops[1][0].radius;
+  EXPECT_LT(r1, 15.0 - 0.05 + 1e-9);
+  EXPECT_GT(r1, 15.0 * 0.9);  // shrunk no more than needed (5% steps)
+  EXPECT_GT(rep.actions[0].magnitude, r0 - 15.0);
+  // A clean sketch is left alone.
+  ModelSketch ok = fixtures::sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 10}}, {0, 0});
+  EXPECT_TRUE(repair_sketch_loops(ok, "ok").actions.empty());
+}
+
+TEST(ModelRepair, DropsDegenerateAndUnclearableHoles) {
+  ModelSketch s = fixtures::sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 0.5}}, {0, 0});
+  RepairReport rep = repair_sketch_loops(s, "s");  // area pi / 16 < 0.25 voxel²
+  ASSERT_EQ(rep.actions.size(), 1u);
+  EXPECT_NE(rep.actions[0].what.find("degenerate"), std::string::npos);
+  EXPECT_EQ(s.profile.loops.size(), 1u);
+
+  ModelSketch t = fixtures::sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 60}}, {0, 0});
+  LoopRepairOptions o;
+  o.max_tries = 2;
+  o.drop_uncleared_holes = false;
+  RepairReport r2 = repair_sketch_loops(t, "t", o);
+  EXPECT_FALSE(r2.clean);
+  EXPECT_NE(r2.remaining.find("still touches"), std::string::npos);
+  o.drop_uncleared_holes = true;
+  RepairReport r3 = repair_sketch_loops(t, "t", o);
+  EXPECT_TRUE(r3.clean);
+  EXPECT_EQ(t.profile.loops.size(), 1u);
+}
+
+TEST(ModelRepair, SnapsPlanes) {
+  ParametricModel m = fixtures::cut_from_top();
+  m.extrusions[1].end = 30.2;  // E1 = E0 in recipe C
+  m.extrusions[1].start = 10.3;  // near the base's start plane S0 = 10
+  EXPECT_FALSE(validate_model(m));
+  RepairReport rep = snap_planes(m);
+  EXPECT_TRUE(validate_model(m));
+  EXPECT_EQ(m.extrusions[1].end, 30.0);
+  EXPECT_EQ(m.extrusions[1].start, 10.0);
+  ASSERT_EQ(rep.actions.size(), 2u) << rep.describe();
+  EXPECT_NEAR(rep.actions[0].magnitude, 0.2, 1e-12);
+  EXPECT_NEAR(rep.actions[1].magnitude, 0.3, 1e-12);
+  // Far planes are left alone.
+  m.extrusions[1].start = 21;
+  EXPECT_TRUE(snap_planes(m).actions.empty());
+}
+
+TEST(ModelRepair, MakesCirclesConcentric) {
+  ParametricModel m = fixtures::boss_on_base();
+  // Base: plate with a hole centred at (32, 32); boss circle off by (0.3, -0.4).
+  m.extrusions[0].sketches[0] = fixtures::at_corner(
+      fixtures::sketch("plate_with_hole", {{"width", 40}, {"height", 30}, {"hole_diameter", 6}}, {0, 0}), 12, 17);
+  m.extrusions[1].sketches[0] = fixtures::at_center(m.extrusions[1].sketches[0], 32.3, 31.6);
+  RepairReport rep = snap_concentric_circles(m);
+  ASSERT_EQ(rep.actions.size(), 1u) << rep.describe();
+  EXPECT_NEAR(rep.actions[0].magnitude, 0.5, 1e-9);
+  const ModelSketch& boss = m.extrusions[1].sketches[0];
+  const Vec2d c = boss.translation + boss.profile.loops[0][0].center * boss.scale;
+  EXPECT_NEAR(c.x, 32, 1e-9);
+  EXPECT_NEAR(c.y, 32, 1e-9);
+  EXPECT_TRUE(snap_concentric_circles(m).actions.empty());
+}
+
+}  // namespace
+}  // namespace prismcad
