@@ -28,7 +28,7 @@ function(prismcad_add_bench name)
   endif()
 endfunction()
 
-foreach(mod layering common voxel mesh input recipe model sketch data net infer cad eval document render ui app)
+foreach(mod layering common voxel mesh input recipe model sketch data data_import net infer cad eval document render ui app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)
     add_subdirectory(${mod})
   endif()

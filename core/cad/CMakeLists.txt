@@ -4,3 +4,10 @@ add_library(pc_cad STATIC
 )
 target_link_libraries(pc_cad PUBLIC pc_mesh pc_common PRIVATE
   TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKMesh TKXSBase TKSTEP TKSTEPBase)
+
+# Imported DeepCAD / Fusion 360 Gallery sequences (core/data/cad_sequence.h, header only) built into
+# solids, written as STEP and voxelized into the canonical frame (sequence_build).
+target_sources(pc_cad PRIVATE
+  sequence_build.cpp
+)
+target_link_libraries(pc_cad PRIVATE TKPrim TKBO TKShHealing TKGeomAlgo TKSTEP TKSTEPBase TKXSBase)
