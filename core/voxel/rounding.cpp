@@ -444,14 +444,17 @@ void propagate(const View& g, const CandidateSet& cs, double gather_band, std::v
         }
       }
   }
-  // Work list to the fixed point.
+  // Work list to the fixed point. A voxel changed by the backward sweep was seen there by its
+  // neighbours of lower index: it offers its candidate to the 13 others (queued = 1); a voxel changed
+  // here offers it to all 26 (queued = 2).
   for (size_t w = 0; w < work.size(); ++w) {
     const int32_t y = work[w];
+    const int o_begin = queued[size_t(y)] == 1 ? 14 : 0;
     queued[size_t(y)] = 0;
     const int32_t c = bp[y];
     const int i = int(y / g.st[0]), j = int((y / g.st[1]) % ny), k = int(y % nz);
     const bool inner = i > 0 && j > 0 && k > 0 && i < nx - 1 && j < ny - 1 && k < nz - 1;
-    for (int o = 0; o < 27; ++o) {
+    for (int o = o_begin; o < 27; ++o) {
       if (o == 13 || (!inner && !inside(i, j, k, all.d[o][0], all.d[o][1], all.d[o][2]))) continue;
       const ptrdiff_t xi = y + all.flat[o];
       if (bp[xi] == c) continue;
@@ -460,10 +463,8 @@ void propagate(const View& g, const CandidateSet& cs, double gather_band, std::v
       if (v < cb[xi]) {
         cb[xi] = v;
         bp[xi] = c;
-        if (!queued[size_t(xi)]) {
-          queued[size_t(xi)] = 1;
-          work.push_back(int32_t(xi));
-        }
+        if (!queued[size_t(xi)]) work.push_back(int32_t(xi));
+        queued[size_t(xi)] = 2;
       }
     }
     if (w > (size_t(1) << 20) && w * 2 > work.size()) {  // keep the list short: drop what was done
