@@ -74,8 +74,38 @@ void envelope_1d(int n, double h2, LineScratch& s) {
 }
 
 /// One pass along a line family: `count` lines of length n, line l starts at base(l), step `stride`.
+/// The first pass, where every value is 0 (feature) or +infinity: the nearest feature on the line,
+/// from a scan each way; ties go to the lower index, as in envelope_1d.
+template <typename BaseFn>
+void first_pass(float* val, int32_t* ft, int n, size_t stride, size_t count, BaseFn base, double h) {
+  std::vector<int> left(n);
+  const double h2 = h * h;
+  for (size_t l = 0; l < count; ++l) {
+    const size_t b = base(l);
+    int last = -1;
+    for (int q = 0; q < n; ++q) {
+      if (val[b + q * stride] == 0.0f) last = q;
+      left[q] = last;
+    }
+    if (last < 0) continue;  // no feature on the line: stays +infinity, -1
+    int right = -1;
+    for (int q = n - 1; q >= 0; --q) {
+      const size_t idx = b + q * stride;
+      if (val[idx] == 0.0f) right = q;
+      const int lq = left[q];
+      const int p = (lq >= 0 && (right < 0 || q - lq <= right - q)) ? lq : right;
+      val[idx] = static_cast<float>(h2 * double(q - p) * (q - p));
+      if (ft) ft[idx] = int32_t(b + p * stride);
+    }
+  }
+}
+
 template <typename BaseFn>
 void pass(float* val, int32_t* ft, int n, size_t stride, size_t count, BaseFn base, double h, bool first) {
+  if (first) {
+    first_pass(val, ft, n, stride, count, base, h);
+    return;
+  }
   LineScratch s(n);
   const double h2 = h * h;
   for (size_t l = 0; l < count; ++l) {
