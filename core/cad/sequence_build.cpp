@@ -20,8 +20,13 @@
 #include <GProp_GProps.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Writer.hxx>
+#include <StepData_Protocol.hxx>
+#include <StepData_StepModel.hxx>
+#include <StepData_StepWriter.hxx>
 #include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp_Explorer.hxx>
@@ -31,6 +36,9 @@
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <TopoDS_Wire.hxx>
+#include <Transfer_FinderProcess.hxx>
+#include <XSControl_TransferWriter.hxx>
+#include <XSControl_WorkSession.hxx>
 #include <gp_Ax2.hxx>
 #include <gp_Ax3.hxx>
 #include <gp_Circ.hxx>
@@ -285,26 +293,38 @@ Expected<SequenceSolid> build_sequence(const CadSequence& seq, const SequenceBui
 
 Status write_sequence_step(const SequenceSolid& solid, const std::string& path) {
   if (!solid.shape || solid.shape->shape.IsNull()) return Error(ErrorKind::InvalidValue, path + ": no solid to write");
-  return write_file_atomic_via_path(path, [&](const std::string& tmp) -> Status {
-    try {
-      TopoDS_Shape shape = solid.shape->shape;
-      if (solid.unit != "mm") {  // STEP is written in mm (OCCT's default unit): scale to mm first
-        const double to_mm = solid.unit == "m" ? 1000.0 : solid.unit == "cm" ? 10.0 : 1.0;
-        gp_Trsf s;
-        s.SetScale(gp_Pnt(0, 0, 0), to_mm);
-        shape = BRepBuilderAPI_Transform(shape, s, true).Shape();
-      }
-      STEPControl_Writer writer;
-      if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone)
-        return Error(ErrorKind::Geometry, path + ": STEP transfer of the solid failed");
-      if (writer.Write(tmp.c_str()) != IFSelect_RetDone) return Error(ErrorKind::Io, path + ": writing STEP failed");
-      return {};
-    } catch (const Standard_Failure& e) {
-      return Error(ErrorKind::Geometry, path + ": " + occt_message(e));
-    } catch (const std::exception& e) {
-      return Error(ErrorKind::Generic, path + ": error while writing STEP: " + e.what());
+  try {
+    TopoDS_Shape shape = solid.shape->shape;
+    if (solid.unit != "mm") {  // STEP is written in mm (OCCT's default unit): scale to mm first
+      const double to_mm = solid.unit == "m" ? 1000.0 : solid.unit == "cm" ? 10.0 : 1.0;
+      gp_Trsf s;
+      s.SetScale(gp_Pnt(0, 0, 0), to_mm);
+      shape = BRepBuilderAPI_Transform(shape, s, true).Shape();
     }
-  });
+    STEPControl_Writer writer;
+    // The transfer statistics go to this writer's own silent messenger, not to stdout.
+    Handle(Message_Messenger) quiet = new Message_Messenger();
+    quiet->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+    writer.WS()->TransferWriter()->FinderProcess()->SetMessenger(quiet);
+    writer.WS()->TransferWriter()->FinderProcess()->SetTraceLevel(0);
+    if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone)
+      return Error(ErrorKind::Geometry, path + ": STEP transfer of the solid failed");
+    // Serialise the model ourselves (what STEPControl_Writer::Write does, without its console
+    // messages) into write_file_atomic's stream.
+    Handle(StepData_StepModel) model = writer.Model();
+    Handle(StepData_Protocol) protocol = Handle(StepData_Protocol)::DownCast(writer.WS()->Protocol());
+    if (model.IsNull() || protocol.IsNull()) return Error(ErrorKind::Geometry, path + ": no STEP model after the transfer");
+    StepData_StepWriter sw(model);
+    sw.SendModel(protocol);
+    return write_file_atomic(path, [&](std::ostream& out) -> Status {
+      if (!sw.Print(out) || !out) return Error(ErrorKind::Io, path + ": writing STEP failed");
+      return {};
+    });
+  } catch (const Standard_Failure& e) {
+    return Error(ErrorKind::Geometry, path + ": " + occt_message(e));
+  } catch (const std::exception& e) {
+    return Error(ErrorKind::Generic, path + ": error while writing STEP: " + e.what());
+  }
 }
 
 Expected<ImportGrids> voxelize_sequence_solid(const SequenceSolid& solid, const ImportGridOptions& o) {

@@ -65,7 +65,7 @@ struct SequenceSolid {
 /// and the stage; an invalid but built solid is not an error (valid = false, failed_check says why).
 Expected<SequenceSolid> build_sequence(const CadSequence& seq, const SequenceBuildOptions& options = {});
 
-/// Writes the solid as STEP (AP214, millimetres when built in mm) through write_file_atomic_via_path.
+/// Writes the solid as STEP (AP214, millimetres whatever the build unit) through write_file_atomic.
 Status write_sequence_step(const SequenceSolid& solid, const std::string& path);
 
 struct ImportGridOptions {
