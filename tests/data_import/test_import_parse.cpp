@@ -233,6 +233,22 @@ TEST(ImportParse, FusionSymmetricFullLengthIsHalved) {
     if (c.kind == CurveKind::Arc) EXPECT_NEAR(c.mid.y, 2.0, 1e-9);
 }
 
+TEST(ImportParse, HoleOutsideTheOuterLoopIsRejected) {
+  const std::string two_loops = R"({"entities": {"S": {"type": "Sketch", "name": "Sketch 1",
+      "transform": {"origin": {"x":0,"y":0,"z":0}, "x_axis": {"x":1,"y":0,"z":0}, "y_axis": {"x":0,"y":1,"z":0}, "z_axis": {"x":0,"y":0,"z":1}},
+      "profiles": {"P": {"loops": [
+        {"is_outer": true, "profile_curves": [{"type":"Circle3D","center_point":)" + pt(0, 0) + R"(,"radius":1.0,"curve":"C1"}]},
+        {"is_outer": true, "profile_curves": [{"type":"Circle3D","center_point":)" + pt(5, 0) + R"(,"radius":0.5,"curve":"C2"}]}]}}},
+    "E": {"type": "ExtrudeFeature", "name": "Extrude 1", "profiles": [{"sketch": "S", "profile": "P"}],
+      "operation": "NewBodyFeatureOperation", "extent_type": "OneSideFeatureExtentType",
+      "extent_one": {"type": "DistanceExtentDefinition", "distance": {"value": 1.0}}}},
+    "sequence": [{"index": 0, "type": "Sketch", "entity": "S"}, {"index": 1, "type": "ExtrudeFeature", "entity": "E"}]})";
+  auto e = parse_cad_json(two_loops, CadJsonFormat::DeepCad, "holes.json");
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("holes.json: profile 'P' of sketch 'S': loop 1"), std::string::npos) << e.error().message;
+  EXPECT_NE(e.error().message.find("is not inside the outer loop"), std::string::npos) << e.error().message;
+}
+
 TEST(ImportParse, FormatNames) {
   EXPECT_EQ(*cad_json_format_from_name("deepcad"), CadJsonFormat::DeepCad);
   EXPECT_EQ(*cad_json_format_from_name("fusion"), CadJsonFormat::Fusion360);

@@ -151,6 +151,15 @@ TEST(SequenceBuild, SymmetricTwoSidedAndTiltedExtents) {
   ASSERT_TRUE(neg) << neg.error().message;
   EXPECT_NEAR(neg->bounds.lo.z, -2.0, 1e-7);
   EXPECT_NEAR(neg->bounds.hi.z, 0.0, 1e-7);
+  // A left-handed frame (normal = -(x × y)): the extrusion follows z_axis, the solid stays valid.
+  SketchFrame left;
+  left.z_axis = {0, 0, -1};
+  auto lh = build_sequence(square_sequence(left, ExtentType::OneSide, 2.0, 0));
+  ASSERT_TRUE(lh) << lh.error().message;
+  EXPECT_TRUE(lh->valid) << lh->failed_check;
+  EXPECT_NEAR(lh->volume, 2.0, 1e-9);
+  EXPECT_NEAR(lh->bounds.lo.z, -2.0, 1e-7);
+  EXPECT_NEAR(lh->bounds.hi.z, 0.0, 1e-7);
   // A tilted plane (normal (1, 0, 1)/sqrt 2): same volume, and the far corner where the frame puts it.
   SketchFrame tilted;
   const double r = std::sqrt(0.5);
