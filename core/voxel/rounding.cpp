@@ -240,6 +240,7 @@ struct CandidateSet {
   std::vector<int32_t> slot;       // per voxel: its seed number, or -1
   std::vector<uint32_t> first;     // candidates of seed s are p[first[s] .. first[s + 1])
   std::vector<Vec3d> p;
+  std::vector<uint8_t> combined;  // per candidate: 1 for a combined crossing (an edge or corner point)
 };
 
 /// Step 2 of the method (header): the candidates of every interface voxel.
@@ -299,7 +300,11 @@ CandidateSet make_candidates(const View& g, const Grid3f& frame) {
           Vec3d p = x;
           for (int m = 0; m < na; ++m)
             if (mask & (1 << m)) p[axes[m]] += cross_dir[axes[m]] * nearest_cross[axes[m]];
-          if (consistent_with_samples(mag, p, hmin)) cs.p.push_back(p);
+          if (consistent_with_samples(mag, p, hmin)) {
+            cs.p.push_back(p);
+            cs.combined.resize(cs.p.size(), 0);
+            cs.combined.back() = 1;
+          }
         }
         Vec3d p;
         if (project_to_surface(g, x, hmin, reach, p) && consistent_with_samples(mag, p, hmin)) cs.p.push_back(p);
@@ -310,6 +315,7 @@ CandidateSet make_candidates(const View& g, const Grid3f& frame) {
         }
       }
   cs.first.push_back(uint32_t(cs.p.size()));
+  cs.combined.resize(cs.p.size(), 0);
   return cs;
 }
 
@@ -518,6 +524,7 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
               if (gn > 1e-12) normal[c] = gr / gn;
             }
             if (has_normal[c] != 1) break;
+            if (cs.combined[c]) break;  // where faces meet: already the foot of the perpendicular
             nrm = normal[c];
           } else {
             Vec3d gr;
