@@ -6,6 +6,9 @@
 #include <imgui.h>
 #include <imgui_internal.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -210,4 +213,32 @@ TEST(Window, OpensRunsFramesAndSavesSettingsWhenADisplayExists) {
   auto recent = std::filesystem::path(cfg / "prismcad" / "recent.txt");
   ASSERT_TRUE(std::filesystem::exists(recent));
   std::filesystem::remove_all(cfg);
+}
+
+TEST(Cli, OsmesaBackendRunsTheOsmesaRunnerBesideTheBinary) {
+  // prismcad-gui-osmesa is built into the same bin/ folder as this test; the gui command execs it.
+  auto runner = std::filesystem::read_symlink("/proc/self/exe").parent_path() / "prismcad-gui-osmesa";
+  if (!std::filesystem::exists(runner)) GTEST_SKIP() << "no " << runner;
+  std::string out = (std::filesystem::temp_directory_path() / "pc_ui_cli_osmesa.png").string();
+  std::filesystem::remove(out);
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    CLI::App app;
+    int rc = -1;
+    register_gui_command(app, rc);
+    std::vector<std::string> args = {"prismcad", "gui", "--headless", "--backend", "osmesa", "--size", "160x100",
+                                     "--screenshot", out, kSample};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    app.parse(int(argv.size()), argv.data());
+    _exit(rc == 0 ? 0 : 100 + rc);  // reached only if the exec failed
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  auto img = render::read_png(out);
+  ASSERT_TRUE(img) << img.error().message;
+  EXPECT_EQ(img->width, 160);
 }
