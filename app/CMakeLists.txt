@@ -8,12 +8,13 @@ if(NOT PRISMCAD_TRAIN_ONLY)
     cmd_round.cpp
     cmd_mesh.cpp
     cmd_templates.cpp
+    cmd_import.cpp
     open_viewer.cpp
     viewer.cpp
   )
   target_compile_definitions(prismcad PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
   target_include_directories(prismcad SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-  target_link_libraries(prismcad PRIVATE pc_input pc_mesh pc_voxel pc_sketch pc_render pc_common CLI11::CLI11 glfw OpenGL::GL)
+  target_link_libraries(prismcad PRIVATE pc_input pc_cad pc_data pc_mesh pc_voxel pc_sketch pc_render pc_common CLI11::CLI11 glfw OpenGL::GL)
 endif()
 # prismcad-train (app/train/) is added from core/net, the only place LibTorch is found and linked.
 

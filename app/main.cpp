@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/cli_common.h"
+#include "app/cmd_import.h"
 #include "app/cmd_templates.h"
 #include "app/open_viewer.h"
 
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   register_round_command(app, exit_code);
   register_mesh_command(app, exit_code);
   register_templates_command(app, exit_code);
+  register_import_command(app, exit_code);
 
   std::string file;
   int max_frames = -1;
