@@ -182,6 +182,7 @@ torch::Device make_device(const DeviceOptions& d) {
   if (d.threads > 0) torch::set_num_threads(d.threads);
   // Denormal floats appear in trained weights' gradients and slow x86 arithmetic by orders of magnitude.
   at::globalContext().setFlushDenormal(true);
+  at::globalContext().setUserEnabledMkldnn(d.onednn);
   if (d.device.rfind("cuda", 0) == 0) {
     if (!torch::cuda::is_available()) throw std::runtime_error("device '" + d.device + "' requested but CUDA is not available");
     return torch::Device(d.device);

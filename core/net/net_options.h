@@ -75,6 +75,10 @@ struct ProfileAutoencoderOptions {
 struct DeviceOptions {
   std::string device = "cpu";
   int threads = 2;   ///< torch intra-op threads on CPU (0 = leave torch's default)
+  /// Use oneDNN (mkldnn) for convolutions on CPU. Fast once warm, but the first call of each tensor
+  /// shape creates its kernels (seconds for the first evaluate() of a process). Off: torch's native
+  /// im2col + BLAS convolutions. Process-wide setting in torch.
+  bool onednn = true;
 };
 
 /// True when the linked LibTorch can use a CUDA device.

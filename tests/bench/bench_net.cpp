@@ -1,5 +1,5 @@
 // Timings of the extrusion network on this machine (OPENBLAS_NUM_THREADS=1, torch threads 2 unless
-// PRISMCAD_TORCH_THREADS says otherwise; every case runs once untimed first, since oneDNN creates its
+// PRISMCAD_TORCH_THREADS says otherwise; PRISMCAD_ONEDNN=0 uses torch's native convolutions; every case runs once untimed first, since oneDNN creates its
 // kernels on the first call of each shape): forward loss per sample, training step per sample (forward +
 // backward + Adam), and inference of all 18 heads for 12 and 3 orientations, paper and light presets.
 //   OPENBLAS_NUM_THREADS=1 build-net/bin/bench_net --benchmark_min_time=2
@@ -21,6 +21,7 @@ ExtrusionNetOptions preset(int i) { return i == 0 ? ExtrusionNetOptions::paper()
 DeviceOptions device() {
   DeviceOptions d;
   if (const char* t = std::getenv("PRISMCAD_TORCH_THREADS")) d.threads = std::atoi(t);
+  if (const char* t = std::getenv("PRISMCAD_ONEDNN")) d.onednn = std::atoi(t) != 0;
   return d;
 }
 
@@ -66,6 +67,17 @@ void BM_InferAllHeads(benchmark::State& st) {
   st.SetLabel(std::string(st.range(0) == 0 ? "paper" : "light") + (eo.keep_phi ? ", keep phi" : ", no phi"));
 }
 
+// The first evaluate() of a fresh network in this process (kernel creation included): all 18 heads,
+// range(0) orientations, light preset. Each iteration builds a new network of a new input shape
+// cannot be forced, so this measures the first call once per benchmark run.
+void BM_InferColdFirstCall(benchmark::State& st) {
+  for (auto _ : st) {
+    auto net = ExtrusionNet::create(ExtrusionNetOptions::light(), 1, device());
+    std::vector<Orientation> o = st.range(0) == 12 ? all_orientations() : paper_orientations();
+    benchmark::DoNotOptimize(net->evaluate(testing::tiny_batch()[1].input_sdf, o));
+  }
+}
+
 // 2D autoencoder: one Adam step on 16 loops.
 void BM_ProfileTrainStep(benchmark::State& st) {
   TrainerOptions to;
@@ -92,5 +104,6 @@ void BM_ProfileTrainStep(benchmark::State& st) {
 BENCHMARK(BM_ForwardLoss)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrainStep)->Args({0, 1})->Args({0, 8})->Args({1, 1})->Args({1, 8})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InferAllHeads)->Args({0, 12, 1})->Args({0, 3, 1})->Args({1, 12, 1})->Args({1, 12, 0})->Args({1, 3, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InferColdFirstCall)->Arg(12)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProfileTrainStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
