@@ -156,7 +156,8 @@ void MeshRenderer::draw(const Mat4& view, const Mat4& proj, const DrawStyle& sty
   bool blend = style.color[3] < 1.0f;
   if (blend) {
     glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    // Keep the destination alpha (opaque), so the image shown through ImGui stays opaque.
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
     glDepthMask(GL_FALSE);
   }
   if (style.wireframe) {

@@ -128,7 +128,8 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
   ImGui::SetNextWindowPos(ImVec2(vp->Pos.x, vp->Pos.y + top));
   ImGui::SetNextWindowSize(ImVec2(vp->Size.x, std::max(1.0f, vp->Size.y - top - bottom)));
   ImGuiWindowFlags f = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                       ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse;
+                       ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse |
+                       ImGuiWindowFlags_NoBackground;  // the image covers it: saves a full-screen blend
   ImGui::PushStyleVar(ImGuiStyleVar_WindowRounding, 0.0f);
   bool visible = ImGui::Begin("##viewer", nullptr, f);
   ImGui::PopStyleVar();
