@@ -18,14 +18,22 @@
 //     its own distance value (a surface point cannot be; a tolerance of about h² / 8D allows for
 //     interpolated values), which rejects them where they would cut an edge or float off a curved
 //     surface.
-//  3. Every voxel gets the cheapest candidate among those of the interface voxels that an exact
-//     feature transform (feature_transform.h) finds nearest to it and to its 26 neighbours; two rounds
-//     of raster sweeps then let a voxel take a neighbour's closest point when nearer (Danielsson-style).
-//  4. Each closest point is slid along the interpolated surface towards the foot of the perpendicular
-//     (a tangent step, then Newton back onto the surface) while that reduces the distance.
+//  3. Closest-point propagation: every voxel starts with the cheapest candidate of the interface voxel
+//     that an exact feature transform (feature_transform.h) finds nearest to it; within 3 voxels of
+//     the interface also those of the interface voxels nearest to its 26 neighbours. One forward and
+//     one backward raster sweep let a voxel take a neighbour's closest point when nearer (Danielsson-
+//     style, 13 neighbours each way); then a work list relaxes to the fixed point: each voxel whose
+//     closest point changed after its neighbours looked at it offers it to them again, until no voxel
+//     has a neighbour with a nearer closest point.
+//  4. Each closest point within 12 voxels is slid along the interpolated surface towards the foot of
+//     the perpendicular (a tangent step, then Newton back onto the surface) while that reduces the
+//     distance; combined points (edges, corners) are their own feet and are kept.
+// Cost: linear in the number of voxels, flat indexing without per-voxel allocation; the sub-voxel work
+// (candidates, Newton) is done only at interface voxels and for the refinement. About 0.46e9
+// instructions for a 64³ grid (a rounded cube), 4x fewer than the sweep-everything version.
 // Sign: the input's. All distances in world units (anisotropic spacing handled). Measured on 64³
 // (tests/voxel/test_rounding.cpp): planar faces exact (< 0.005 voxel), a sphere of radius 17 within
-// 0.1 voxel everywhere, a rounded cube within 0.2 voxel everywhere and 0.05% in volume. Sharp corners
+// 0.08 voxel everywhere, a rounded cube within 0.2 voxel everywhere and 0.05% in volume. Sharp corners
 // of a grid that was itself resampled (normalize.h) come within about half a voxel.
 
 #include "core/voxel/grid.h"

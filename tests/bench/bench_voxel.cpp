@@ -1,4 +1,5 @@
-// Benchmarks of the voxel tools (run by hand: build-voxel/bin/bench_voxel).
+// Benchmarks of the voxel tools (run by hand: build-voxel/bin/bench_voxel). Report the CPU column:
+// the machine is shared, wall times are noisy.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -60,6 +61,33 @@ void BM_Redistance_64(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(redistance(g));
 }
 BENCHMARK(BM_Redistance_64)->Unit(benchmark::kMillisecond);
+
+/// The redistance inside round_sdf: the cube of tests/voxel/test_rounding.cpp offset inward by 3.7.
+void BM_Redistance_64_RoundedCubeStage(benchmark::State& st) {
+  Grid3f g(64, 64, 64);
+  const double s = 44.0, r = 3.7;
+  const Vec3d lo{10.3, 9.8, 10.05}, hi = lo + Vec3d(s, s, s), c = (lo + hi) * 0.5, e = (hi - lo) * 0.5;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const Vec3d p = g.voxel_center(i, j, k);
+        const Vec3d q{std::fabs(p.x - c.x) - e.x, std::fabs(p.y - c.y) - e.y, std::fabs(p.z - c.z) - e.z};
+        const Vec3d qp{std::max(q.x, 0.0), std::max(q.y, 0.0), std::max(q.z, 0.0)};
+        g(i, j, k) = float(norm(qp) + std::min(std::max({q.x, q.y, q.z}), 0.0) + r);
+      }
+  for (auto _ : st) benchmark::DoNotOptimize(redistance(g));
+}
+BENCHMARK(BM_Redistance_64_RoundedCubeStage)->Unit(benchmark::kMillisecond);
+
+/// A sphere of radius 17.2 with values scaled by 3 (curved: every voxel refines its closest point).
+void BM_Redistance_64_Sphere(benchmark::State& st) {
+  Grid3f g(64, 64, 64);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) g(i, j, k) = float(3.0 * (norm(g.voxel_center(i, j, k) - Vec3d(31.3, 30.8, 32.45)) - 17.2));
+  for (auto _ : st) benchmark::DoNotOptimize(redistance(g));
+}
+BENCHMARK(BM_Redistance_64_Sphere)->Unit(benchmark::kMillisecond);
 
 void BM_Round_64_r3_7(benchmark::State& st) {
   Grid3f g = box_sdf_64();

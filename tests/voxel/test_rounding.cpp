@@ -165,3 +165,32 @@ TEST(SdfVolume, SphereVolume) {
   const double v = 4.0 / 3.0 * 3.14159265358979323846 * rad * rad * rad;
   EXPECT_NEAR(sdf_volume(g), v, 0.003 * v);
 }
+
+TEST(Redistance, ConcaveEdgesOfAnLShapeOutside) {
+  // An L of two boxes: outside, the distance to the union is the smaller of the two box distances
+  // (exact), including the concave edge along z where the two boxes meet. The input is that exact
+  // distance (scaled inputs lose the outer corners: no kinked crossings there to combine).
+  const Vec3d a_lo{8.2, 8.7, 12.1}, a_hi{55.3, 20.4, 50.6}, b_lo{8.2, 8.7, 12.1}, b_hi{19.9, 54.1, 50.6};
+  Grid3f g(64, 64, 64);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const Vec3d p = g.voxel_center(i, j, k);
+        g(i, j, k) = float(std::min(box_sdf(p, a_lo, a_hi), box_sdf(p, b_lo, b_hi)));
+      }
+  Grid3f r = redistance(g);
+  double worst = 0, sum = 0;
+  int outside = 0;
+  for (size_t i = 0; i < g.size(); ++i) {
+    ASSERT_EQ(r[i] < 0, g[i] < 0);
+    if (g[i] <= 0) continue;
+    ++outside;
+    const double e = std::fabs(r[i] - g[i]);
+    worst = std::max(worst, e);
+    sum += e;
+  }
+  EXPECT_GT(outside, 150000);
+  EXPECT_LT(worst, 0.25);
+  EXPECT_LT(sum / outside, 0.01);
+  std::printf("L outside: max |error| %.4f, mean %.5f voxels\n", worst, sum / outside);
+}
