@@ -16,15 +16,20 @@ using namespace prismcad;
 
 namespace {
 
-std::shared_ptr<const SynthGenerator> generator() {
-  static std::shared_ptr<const SynthGenerator> gen = [] {
-    auto lib = LoopLibrary::load(PRISMCAD_ASSETS_DIR);
-    if (!lib) {
-      std::fprintf(stderr, "bench_data: %s\n", lib.error().message.c_str());
+std::shared_ptr<const LoopLibrary> library() {
+  static std::shared_ptr<const LoopLibrary> lib = [] {
+    auto l = LoopLibrary::load(PRISMCAD_ASSETS_DIR);
+    if (!l) {
+      std::fprintf(stderr, "bench_data: %s\n", l.error().message.c_str());
       std::exit(2);
     }
-    return std::make_shared<const SynthGenerator>(*lib, SynthOptions{});
+    return *l;
   }();
+  return lib;
+}
+
+std::shared_ptr<const SynthGenerator> generator() {
+  static auto gen = std::make_shared<const SynthGenerator>(library(), SynthOptions{});
   return gen;
 }
 
@@ -42,30 +47,40 @@ void BM_SynthSamples(benchmark::State& state) {
 }
 BENCHMARK(BM_SynthSamples)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
 
+// A two-extrusion part (recipe B, a boss on a base) for the per-stage benchmarks.
+const SynthResult& boss_sample() {
+  static const SynthResult r = [] {
+    SynthOptions opt;
+    opt.force_recipe = 1;
+    opt.rounding = 0;
+    auto x = SynthGenerator(library(), opt).generate(5, 0);
+    return *x;
+  }();
+  return r;
+}
+
 void BM_ModelSdf(benchmark::State& state) {
-  auto r = generator()->generate(5, 0);
-  for (auto _ : state) benchmark::DoNotOptimize(model_sdf(r->model));
+  const SynthResult& r = boss_sample();
+  for (auto _ : state) benchmark::DoNotOptimize(model_sdf(r.model));
 }
 BENCHMARK(BM_ModelSdf)->Unit(benchmark::kMillisecond);
 
 void BM_RoundSdf(benchmark::State& state) {
-  auto r = generator()->generate(5, 0);
-  const Grid3f sdf = model_sdf(r->model);
+  const Grid3f& sdf = boss_sample().sample.input_sdf;
   for (auto _ : state) benchmark::DoNotOptimize(round_sdf(sdf, 3.7));
 }
 BENCHMARK(BM_RoundSdf)->Unit(benchmark::kMillisecond);
 
 void BM_Redistance(benchmark::State& state) {
-  auto r = generator()->generate(5, 0);
-  const Grid3f sdf = model_sdf(r->model);
+  const Grid3f& sdf = boss_sample().sample.input_sdf;
   for (auto _ : state) benchmark::DoNotOptimize(redistance(sdf));
 }
 BENCHMARK(BM_Redistance)->Unit(benchmark::kMillisecond);
 
 void BM_CheckModel(benchmark::State& state) {
-  auto r = generator()->generate(5, 0);
-  const auto images = model_profile_images(r->model);
-  for (auto _ : state) benchmark::DoNotOptimize(check_model(r->model, images, RejectOptions{}));
+  const SynthResult& r = boss_sample();
+  const auto images = model_profile_images(r.model);
+  for (auto _ : state) benchmark::DoNotOptimize(check_model(r.model, images, RejectOptions{}));
 }
 BENCHMARK(BM_CheckModel)->Unit(benchmark::kMillisecond);
 
