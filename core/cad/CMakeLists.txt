@@ -5,6 +5,17 @@ add_library(pc_cad STATIC
 target_link_libraries(pc_cad PUBLIC pc_mesh pc_common PRIVATE
   TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKMesh TKXSBase TKSTEP TKSTEPBase)
 
+# CAD solids from a parametric model (cad_solid), repair loop (build_repair), STEP/STL export
+# (cad_export) and the FreeCAD script export (freecad_export, plain C++).
+target_sources(pc_cad PRIVATE
+  cad_solid.cpp
+  cad_export.cpp
+  build_repair.cpp
+  freecad_export.cpp
+)
+target_link_libraries(pc_cad PUBLIC pc_model PRIVATE
+  TKPrim TKBO TKShHealing TKGeomAlgo)
+
 # Imported DeepCAD / Fusion 360 Gallery sequences (core/data/cad_sequence.h, header only) built into
 # solids, written as STEP and voxelized into the canonical frame (sequence_build).
 target_sources(pc_cad PRIVATE

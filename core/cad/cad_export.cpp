@@ -7,6 +7,10 @@
 #include <BRep_Tool.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_Printer.hxx>
+#include <Message_SequenceOfPrinters.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Writer.hxx>
 #include <Standard_Failure.hxx>
@@ -17,6 +21,8 @@
 #include <TopoDS_Shape.hxx>
 
 #include <mutex>
+#include <utility>
+#include <vector>
 
 #include "core/cad/occt_shape.h"
 #include "core/common/atomic_file.h"
@@ -48,9 +54,31 @@ std::mutex& step_mutex() {
   return m;
 }
 
+// Raises the trace level of OCCT's default message printers for its lifetime (the STEP writer prints
+// transfer statistics to stdout otherwise). Used under step_mutex().
+class QuietMessages {
+ public:
+  explicit QuietMessages(bool on) {
+    if (!on) return;
+    for (Message_SequenceOfPrinters::Iterator it(Message::DefaultMessenger()->Printers()); it.More(); it.Next()) {
+      saved_.emplace_back(it.Value(), it.Value()->GetTraceLevel());
+      it.Value()->SetTraceLevel(Message_Fail);
+    }
+  }
+  ~QuietMessages() {
+    for (auto& [printer, level] : saved_) printer->SetTraceLevel(level);
+  }
+  QuietMessages(const QuietMessages&) = delete;
+  QuietMessages& operator=(const QuietMessages&) = delete;
+
+ private:
+  std::vector<std::pair<Handle(Message_Printer), Message_Gravity>> saved_;
+};
+
 Status write_step_tmp(const TopoDS_Shape& shape, const std::string& tmp, const std::string& path,
                       const StepWriteOptions& opt) {
   std::lock_guard<std::mutex> lock(step_mutex());
+  QuietMessages quiet(opt.quiet);
   STEPControl_Writer writer;
   if (!Interface_Static::SetCVal("write.step.schema", opt.schema.c_str()))
     return Error(ErrorKind::InvalidValue, path + ": STEP schema '" + opt.schema + "' is not known to OpenCASCADE");

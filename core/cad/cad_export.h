@@ -18,6 +18,7 @@ namespace prismcad {
 struct StepWriteOptions {
   std::string schema = "AP214IS";  ///< "write.step.schema": AP214IS (AP214), AP203, AP242DIS
   std::string product_name = "prismcad part";  ///< name of the STEP product
+  bool quiet = true;  ///< silence OCCT's transfer statistics on stdout while writing
 };
 
 /// Writes the solid to `path` as STEP. Error names the file and the failing step (transfer, write).

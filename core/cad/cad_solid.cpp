@@ -43,6 +43,7 @@
 #include <sstream>
 
 #include "core/cad/occt_shape.h"
+#include "core/model/model_repair.h"
 
 namespace prismcad {
 
@@ -177,6 +178,10 @@ Expected<TopoDS_Face> sketch_face(const ModelSketch& s, Axis axis, double w, con
                                   const CadBuildOptions& opt) {
   const Profile placed = s.placed_profile();
   if (placed.loops.empty()) return geom(where + ": no loop");
+  if (opt.loop_contact_tolerance > 0) {
+    const std::string contact = profile_contact(placed, opt.loop_contact_tolerance);
+    if (!contact.empty()) return geom(where + ": " + contact);
+  }
   gp_Pln plane(to_pnt(profile_point(axis, {0, 0}, w)), axis_dir(axis));
   Expected<TopoDS_Wire> outer = loop_wire(placed.loops[0], axis, w, where + " loop 0");
   if (!outer) return outer.error();
@@ -191,7 +196,7 @@ Expected<TopoDS_Face> sketch_face(const ModelSketch& s, Axis axis, double w, con
   TopoDS_Face face = mf.Face();
   const double want = profile_area(placed);
   const double got = shape_area(face);
-  if (!(std::fabs(got - want) <= opt.face_area_tolerance * std::max(1.0, want)))
+  if (!(want > 0) || !(std::fabs(got - want) <= opt.face_area_tolerance * std::max(1.0, want)))
     return geom(where + ": face area " + std::to_string(got) + " differs from the profile's " + std::to_string(want) +
                 " (a loop is mis-oriented or self-intersecting)");
   return face;
@@ -290,18 +295,33 @@ void check(CadSolid::Impl& out, const CadBuildOptions& opt) {
     v.failed_check = v.valid ? std::string() : first_failure(ana, out.shape);
   };
   analyse();
+  auto volume_of = [](const TopoDS_Shape& s) {
+    GProp_GProps vp;
+    BRepGProp::VolumeProperties(s, vp);
+    return vp.Mass();
+  };
   if (!v.valid && opt.shape_fix_invalid && v.solids > 0) {
     const std::string before = v.failed_check;
+    const double vol_before = volume_of(out.shape);
     ShapeFix_Shape fix(out.shape);
     fix.Perform();
+    const TopoDS_Shape original = out.shape;
     out.shape = fix.Shape();
     v.shape_fixed = true;
     analyse();
-    if (!v.valid) v.failed_check = before + " (still invalid after ShapeFix: " + v.failed_check + ")";
+    const double vol_after = volume_of(out.shape);
+    if (!v.valid) {
+      v.failed_check = before + " (still invalid after ShapeFix: " + v.failed_check + ")";
+    } else if (!(std::fabs(vol_after - vol_before) <= opt.fix_volume_tolerance * std::fabs(vol_before))) {
+      // ShapeFix made it valid by changing what it is: keep the original and report it invalid.
+      out.shape = original;
+      v.valid = false;
+      v.shape_fixed = false;
+      v.failed_check = before + " (ShapeFix changed the volume from " + std::to_string(vol_before) + " to " +
+                       std::to_string(vol_after) + "; not accepted)";
+    }
   }
-  GProp_GProps vp;
-  BRepGProp::VolumeProperties(out.shape, vp);
-  out.volume = vp.Mass();
+  out.volume = volume_of(out.shape);
   out.area = shape_area(out.shape);
   if (v.valid && !(out.volume > 0)) {
     v.valid = false;

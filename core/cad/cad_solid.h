@@ -30,6 +30,11 @@ namespace prismcad {
 struct CadBuildOptions {
   bool unify_same_domain = true;  ///< merge coplanar faces / collinear edges (ShapeUpgrade_UnifySameDomain)
   bool shape_fix_invalid = true;  ///< run ShapeFix_Shape once on an invalid result and re-check
+  /// ShapeFix's result is accepted only if it keeps the volume within this relative tolerance.
+  double fix_volume_tolerance = 1e-6;
+  /// Voxel units: loops of one profile closer than this (touching, crossing, self-crossing, a hole
+  /// outside its outer loop) fail the "faces" stage before OCCT sees them; 0 disables the check.
+  double loop_contact_tolerance = 1e-6;
   bool parallel = false;          ///< let the Boolean operations run in parallel (TBB)
   double fuzzy_value = 0.0;       ///< Boolean fuzzy tolerance (world-independent: recipe frame, voxel units); 0: off
   /// Relative mismatch allowed between each face's area and its profile's area (a guard against a

@@ -37,16 +37,6 @@ Loop2 transform_loop(const Loop2& l, Vec2d offset, double scale) {
   return out;
 }
 
-// Loops within `tol` of each other. curve_intersections with a positive tolerance is used directly:
-// loops_touch() goes through curve_distance(), whose exact (tolerance 0) crossing test can miss a
-// crossing by rounding (a circle crossing a segment at an irrational point), then reports a distance.
-bool loops_near(const Loop2& a, const Loop2& b, double tol) {
-  for (const Curve2& ca : a)
-    for (const Curve2& cb : b)
-      if (!curve_intersections(ca, cb, tol).empty()) return true;
-  return false;
-}
-
 bool inside_outer(const Loop2& outer, const Loop2& hole) {
   Profile p;
   p.loops.push_back(outer);
@@ -63,6 +53,29 @@ void absorb(RepairReport& into, const RepairReport& r) {
 }
 
 }  // namespace
+
+// curve_intersections with a positive tolerance is used directly: loops_touch() goes through
+// curve_distance(), whose exact (tolerance 0) crossing test can miss a crossing by rounding (a circle
+// crossing a segment at an irrational point) and then reports a positive distance.
+bool loops_near(const Loop2& a, const Loop2& b, double tol) {
+  for (const Curve2& ca : a)
+    for (const Curve2& cb : b)
+      if (!curve_intersections(ca, cb, tol).empty()) return true;
+  return false;
+}
+
+std::string profile_contact(const Profile& p, double tol) {
+  for (size_t i = 0; i < p.loops.size(); ++i)
+    if (loop_self_intersects(p.loops[i], tol)) return "loop " + std::to_string(i) + " crosses or touches itself";
+  for (size_t i = 0; i < p.loops.size(); ++i)
+    for (size_t j = i + 1; j < p.loops.size(); ++j)
+      if (loops_near(p.loops[i], p.loops[j], tol))
+        return "loops " + std::to_string(i) + " and " + std::to_string(j) + " touch or cross";
+  for (size_t j = 1; j < p.loops.size(); ++j)
+    if (!p.loops[j].empty() && !inside_outer(p.loops[0], p.loops[j]))
+      return "hole loop " + std::to_string(j) + " lies outside the outer loop";
+  return {};
+}
 
 RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const LoopRepairOptions& opt) {
   RepairReport rep;

@@ -23,6 +23,13 @@
 
 namespace prismcad {
 
+/// True when two loops come within `tol` of each other (touch or cross). Same units as the loops.
+bool loops_near(const Loop2& a, const Loop2& b, double tol);
+
+/// The first contact problem of a profile, or an empty string: a loop crossing or touching itself,
+/// two loops within `tol`, a hole outside the outer loop. This is what makes a face invalid.
+std::string profile_contact(const Profile& p, double tol);
+
 /// One change made by a repair or consistency helper.
 struct RepairAction {
   std::string what;       ///< e.g. "extrusions[0].sketches[0].loop 1: hole shrunk to 0.94 (touched loop 0)"

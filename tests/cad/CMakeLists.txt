@@ -1,3 +1,22 @@
 # STEP input tests (core/cad/step_read). The test writes a face-only STEP file with OCCT itself.
 prismcad_add_test(test_step_read SOURCES test_step_read.cpp
   LIBS pc_cad pc_mesh TKernel TKMath TKBRep TKTopAlgo TKXSBase TKSTEP)
+
+# CAD solids from parametric models (build, validity, frames, STEP/STL round trips, repair) and the
+# FreeCAD script export. The fixtures instantiate real templates (pc_sketch, the solver).
+prismcad_add_test(test_cad_build SOURCES test_cad_build.cpp
+  LIBS pc_cad pc_model pc_sketch pc_mesh)
+prismcad_add_test(test_freecad_export SOURCES test_freecad_export.cpp
+  LIBS pc_cad pc_model pc_sketch)
+# The syntax check needs python3; the rebuild check runs FreeCAD's headless interpreter when installed
+# (Debian: apt-get install freecad-python3; not part of scripts/install-deps) and is skipped otherwise.
+find_program(PRISMCAD_PYTHON3 NAMES python3)
+find_program(PRISMCAD_FREECADCMD NAMES freecadcmd FreeCADCmd)
+if(NOT PRISMCAD_PYTHON3)
+  set(PRISMCAD_PYTHON3 "")
+endif()
+if(NOT PRISMCAD_FREECADCMD)
+  set(PRISMCAD_FREECADCMD "")
+endif()
+target_compile_definitions(test_freecad_export PRIVATE
+  PRISMCAD_PYTHON3="${PRISMCAD_PYTHON3}" PRISMCAD_FREECADCMD="${PRISMCAD_FREECADCMD}")

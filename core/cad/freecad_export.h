@@ -1,0 +1,36 @@
+#pragma once
+// FreeCAD export: a Python script that rebuilds a ParametricModel in FreeCAD (0.20) as an editable
+// part: one Sketcher sketch per extrusion (the extrusion's components side by side) carrying the
+// template constraints (Coincident, Horizontal, Vertical, Parallel, Perpendicular, Tangent, Equal,
+// Symmetric, PointOnObject, DistanceX/DistanceY/Distance, Radius/Diameter, Angle), each driving
+// dimension a named constraint ("width", "hole_diameter"; further constraints driven by the same
+// dimension follow it by an expression), and the anchor point fixed by DistanceX/DistanceY, so the
+// sketch is fully constrained and a user edits a dimension by name. Features:
+//  * PartDesign (Body, Pad for new/join, Pocket for cut) when the recipe has no intersection;
+//  * Part (Part::Extrusion of each sketch, Part::Fuse / Cut / Common) otherwise, or when asked.
+// Everything is in world units: the sketch placement carries the orientation and the offset, and
+// lengths are sketch units x placement scale x transform scale (angles unchanged).
+// Run headless: `freecadcmd script.py`; it prints "prismcad: volume V valid True" and, when the
+// environment variable PRISMCAD_FCSTD names a file, saves the document there.
+// Plain C++ (no OCCT): the script is text.
+
+#include <string>
+
+#include "core/common/expected.h"
+#include "core/model/parametric_model.h"
+
+namespace prismcad {
+
+struct FreeCadExportOptions {
+  bool prefer_part_design = true;  ///< PartDesign Pad/Pocket when the recipe allows; false: Part features
+  std::string document_name = "prismcad";  ///< FreeCAD document name
+};
+
+/// The script text. Error (InvalidValue) when the model does not validate or a sketch uses an
+/// entity the script cannot express.
+Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExportOptions& opt = {});
+
+/// freecad_script() written atomically to `path`.
+Status write_freecad_script(const std::string& path, const ParametricModel& m, const FreeCadExportOptions& opt = {});
+
+}  // namespace prismcad

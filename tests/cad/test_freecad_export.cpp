@@ -1,0 +1,193 @@
+// FreeCAD script export: content, Python syntax (python3's ast), and, when FreeCAD's headless
+// interpreter is installed (freecadcmd, Debian package freecad-python3), a rebuild whose volume must
+// equal ours and whose named dimension can be edited.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include <unistd.h>
+
+#include "core/cad/cad_solid.h"
+#include "core/cad/freecad_export.h"
+#include "tests/model/model_fixtures.h"
+
+namespace prismcad {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("pc_freecad_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d.string();
+}
+
+// Runs a shell command, returns its exit status and output (stdout and stderr).
+int run(const std::string& cmd, std::string& out) {
+  out.clear();
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return -1;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  return ::pclose(p);
+}
+
+ParametricModel intersection_model() {
+  ParametricModel m;
+  m.recipe = 11;  // L: z+, x∩
+  m.extrusions.push_back(fixtures::extrusion(Axis::Z, BoolOp::New, 10, 30, {fixtures::base_plate()}));
+  m.extrusions.push_back(fixtures::extrusion(
+      Axis::X, BoolOp::Intersect, 20, 40, {fixtures::at_center(fixtures::sketch("circle", {{"diameter", 20}}), 32, 20)}));
+  return m;
+}
+
+// Every template of the library at its default dimensions, side by side in one recipe-A sketch plane
+// (scale 0.1, 8 voxel grid), so one rebuild exercises every constraint kind the templates use.
+ParametricModel all_templates_model() {
+  ParametricModel m;
+  m.recipe = 0;
+  std::vector<ModelSketch> sketches;
+  const TemplateLibrary& lib = fixtures::library();
+  for (size_t i = 0; i < lib.templates.size(); ++i) {
+    ModelSketch s = fixtures::sketch(lib.templates[i].name, {}, {0, 0}, 0.1);
+    const Box2d b = profile_bounds(s.profile);
+    const double size = std::max(b.size().x, b.size().y) * 0.1;
+    if (size > 7.5) s.scale *= 7.5 / size;
+    sketches.push_back(fixtures::at_corner(std::move(s), 0.25 + 8.0 * double(i % 8), 0.25 + 8.0 * double(i / 8)));
+  }
+  m.extrusions.push_back(fixtures::extrusion(Axis::Z, BoolOp::New, 2, 6, std::move(sketches)));
+  // Non-identity frames: the script must carry them.
+  m.orientation = all_orientations()[5];
+  m.transform = {{-3, 4, 5}, 0.5};
+  return m;
+}
+
+struct Named {
+  const char* name;
+  ParametricModel model;
+};
+
+std::vector<Named> models() {
+  ParametricModel moved = fixtures::cut_from_top();
+  moved.orientation = all_orientations()[9];
+  moved.transform = {{10, 20, -30}, 2.0};
+  return {{"plate_with_hole", fixtures::plate_with_hole()}, {"boss_on_base", fixtures::boss_on_base()},
+          {"cut_from_top", fixtures::cut_from_top()},       {"orthogonal_cut", fixtures::orthogonal_cut()},
+          {"intersection", intersection_model()},           {"moved_cut", moved}};
+}
+
+TEST(FreeCadExport, ScriptCarriesSketchesConstraintsAndFeatures) {
+  Expected<std::string> a = freecad_script(fixtures::plate_with_hole());
+  ASSERT_TRUE(a) << a.error().message;
+  EXPECT_NE(a->find("renameConstraint(c, 'width')"), std::string::npos);
+  EXPECT_NE(a->find("renameConstraint(c, 'hole_diameter')"), std::string::npos);
+  EXPECT_NE(a->find("Sketcher.Constraint('Diameter', 5, 10.0)"), std::string::npos);  // 20 sketch units x 0.5
+  EXPECT_NE(a->find("PartDesign::Pad"), std::string::npos);
+  Expected<std::string> c = freecad_script(fixtures::cut_from_top());
+  ASSERT_TRUE(c);
+  EXPECT_NE(c->find("PartDesign::Pocket"), std::string::npos);
+  Expected<std::string> l = freecad_script(intersection_model());
+  ASSERT_TRUE(l);
+  EXPECT_NE(l->find("Part::Common"), std::string::npos);
+  EXPECT_EQ(l->find("PartDesign"), std::string::npos);
+  FreeCadExportOptions part;
+  part.prefer_part_design = false;
+  Expected<std::string> p = freecad_script(fixtures::cut_from_top(), part);
+  ASSERT_TRUE(p);
+  EXPECT_NE(p->find("Part::Cut"), std::string::npos);
+  // An invalid model is an error.
+  ParametricModel bad = fixtures::boss_on_base();
+  bad.extrusions[1].start = 25;
+  EXPECT_FALSE(freecad_script(bad));
+}
+
+TEST(FreeCadExport, ScriptsAreValidPython) {
+  if (std::string(PRISMCAD_PYTHON3).empty()) GTEST_SKIP() << "python3 not found at configure time";
+  const std::string dir = temp_dir();
+  std::vector<Named> all = models();
+  all.push_back({"all_templates", all_templates_model()});
+  for (const Named& n : all) {
+    SCOPED_TRACE(n.name);
+    const std::string path = dir + "/" + n.name + ".py";
+    Status w = write_freecad_script(path, n.model);
+    ASSERT_TRUE(w) << w.error().message;
+    std::string out;
+    const int rc = run(std::string(PRISMCAD_PYTHON3) + " -c \"import ast, sys; ast.parse(open(sys.argv[1]).read())\" '" +
+                           path + "'",
+                       out);
+    EXPECT_EQ(rc, 0) << out;
+  }
+  // The check can fail: a broken script is rejected.
+  std::ofstream(dir + "/broken.py") << "doc = App.newDocument('x'\n";
+  std::string out;
+  EXPECT_NE(run(std::string(PRISMCAD_PYTHON3) + " -c \"import ast, sys; ast.parse(open(sys.argv[1]).read())\" '" + dir +
+                    "/broken.py'",
+                out),
+            0);
+  fs::remove_all(dir);
+}
+
+// Parses "prismcad: <tag> V valid True" from FreeCAD's output.
+bool parse_volume(const std::string& out, const std::string& tag, double& volume, bool& valid) {
+  std::smatch m;
+  const std::regex re("prismcad: " + tag + " ([-+0-9.eE]+) valid (True|False)");
+  if (!std::regex_search(out, m, re)) return false;
+  volume = std::stod(m[1].str());
+  valid = m[2].str() == "True";
+  return true;
+}
+
+TEST(FreeCadRebuild, VolumeMatchesOurSolid) {
+  const std::string fc = PRISMCAD_FREECADCMD;
+  if (fc.empty() || !fs::exists(fc)) GTEST_SKIP() << "freecadcmd not installed (apt-get install freecad-python3)";
+  const std::string dir = temp_dir();
+  std::vector<Named> all = models();
+  all.push_back({"all_templates", all_templates_model()});
+  for (const Named& n : all) {
+    SCOPED_TRACE(n.name);
+    Expected<CadSolid> ours = build_solid(n.model);
+    ASSERT_TRUE(ours) << ours.error().message;
+    ASSERT_TRUE(ours->validity().valid);
+    const std::string path = dir + "/" + n.name + ".py";
+    ASSERT_TRUE(write_freecad_script(path, n.model));
+    std::string out;
+    const int rc = run("cd '" + dir + "' && '" + fc + "' '" + path + "'", out);
+    ASSERT_EQ(rc, 0) << out;
+    double v = 0;
+    bool valid = false;
+    ASSERT_TRUE(parse_volume(out, "volume", v, valid)) << out;
+    EXPECT_TRUE(valid);
+    EXPECT_NEAR(v, ours->volume(), 1e-6 * ours->volume());
+  }
+  fs::remove_all(dir);
+}
+
+TEST(FreeCadRebuild, NamedDimensionIsEditable) {
+  const std::string fc = PRISMCAD_FREECADCMD;
+  if (fc.empty() || !fs::exists(fc)) GTEST_SKIP() << "freecadcmd not installed (apt-get install freecad-python3)";
+  const std::string dir = temp_dir();
+  const std::string path = dir + "/edit.py";
+  Expected<std::string> s = freecad_script(fixtures::plate_with_hole());
+  ASSERT_TRUE(s);
+  // Width 40 -> 50 (world units): volume (50 * 30 - 25 pi) * 10.
+  std::ofstream(path) << *s << "sk0.setDatum('width', App.Units.Quantity('50 mm'))\n"
+                      << "doc.recompute()\n"
+                      << "print('prismcad: edited %.12g valid %s' % (result.Shape.Volume, result.Shape.isValid()))\n";
+  std::string out;
+  ASSERT_EQ(run("cd '" + dir + "' && '" + fc + "' '" + path + "'", out), 0) << out;
+  double v = 0;
+  bool valid = false;
+  ASSERT_TRUE(parse_volume(out, "edited", v, valid)) << out;
+  EXPECT_TRUE(valid);
+  EXPECT_NEAR(v, (1500.0 - 25.0 * fixtures::kPi) * 10.0, 1e-6 * 15000);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace prismcad
