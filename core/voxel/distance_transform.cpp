@@ -3,6 +3,7 @@
 // envelope of the parabolas h²(q - p)² + f(p); the passes compose to the exact squared Euclidean
 // distance. The argmin of each pass is carried along to give the feature transform.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -126,26 +127,30 @@ void pass(float* val, int32_t* ft, int n, size_t stride, size_t count, BaseFn ba
 
 }  // namespace
 
-Grid3f squared_distance_transform(const Grid3u8& feature, Grid3<int32_t>* nearest) {
-  Grid3f out = Grid3f::like(feature, std::numeric_limits<float>::infinity());
+void squared_distance_transform(const Grid3u8& feature, float* sq, int32_t* nearest) {
   const size_t n = feature.size();
-  for (size_t i = 0; i < n; ++i)
-    if (feature[i]) out[i] = 0.0f;
+  for (size_t i = 0; i < n; ++i) sq[i] = feature[i] ? 0.0f : std::numeric_limits<float>::infinity();
+  if (nearest) std::fill(nearest, nearest + n, int32_t(-1));
+  if (n == 0) return;
+  const int nx = feature.nx(), ny = feature.ny(), nz = feature.nz();
+  const Vec3d h = feature.spacing();
+  // Along z (contiguous): lines indexed by (i, j).
+  pass(sq, nearest, nz, 1, size_t(nx) * ny, [&](size_t l) { return l * nz; }, h.z, true);
+  // Along y: lines indexed by (i, k).
+  pass(sq, nearest, ny, size_t(nz), size_t(nx) * nz,
+       [&](size_t l) { return (l / nz) * size_t(ny) * nz + (l % nz); }, h.y, false);
+  // Along x: lines indexed by (j, k).
+  pass(sq, nearest, nx, size_t(ny) * nz, size_t(ny) * nz, [&](size_t l) { return l; }, h.x, false);
+}
+
+Grid3f squared_distance_transform(const Grid3u8& feature, Grid3<int32_t>* nearest) {
+  Grid3f out = Grid3f::like(feature);
   int32_t* ft = nullptr;
   if (nearest) {
     *nearest = Grid3<int32_t>::like(feature, -1);
     ft = nearest->data();
   }
-  if (n == 0) return out;
-  const int nx = feature.nx(), ny = feature.ny(), nz = feature.nz();
-  const Vec3d h = feature.spacing();
-  // Along z (contiguous): lines indexed by (i, j).
-  pass(out.data(), ft, nz, 1, size_t(nx) * ny, [&](size_t l) { return l * nz; }, h.z, true);
-  // Along y: lines indexed by (i, k).
-  pass(out.data(), ft, ny, size_t(nz), size_t(nx) * nz,
-       [&](size_t l) { return (l / nz) * size_t(ny) * nz + (l % nz); }, h.y, false);
-  // Along x: lines indexed by (j, k).
-  pass(out.data(), ft, nx, size_t(ny) * nz, size_t(ny) * nz, [&](size_t l) { return l; }, h.x, false);
+  squared_distance_transform(feature, out.data(), ft);
   return out;
 }
 

@@ -18,6 +18,10 @@ namespace prismcad {
 /// feature sample, or -1 when there is none. Ties are broken deterministically (lowest envelope index).
 Grid3f squared_distance_transform(const Grid3u8& feature, Grid3<int32_t>* nearest = nullptr);
 
+/// The same on caller-owned buffers of feature.size() elements, so that repeated calls need not
+/// allocate: `sq` receives the squared distances, `nearest` (may be null) the flat indices or -1.
+void squared_distance_transform(const Grid3u8& feature, float* sq, int32_t* nearest);
+
 /// 2D counterpart (isotropic spacing). `nearest` receives flat indices (Grid2::index) or -1.
 Grid2f squared_distance_transform(const Grid2u8& feature, Grid2<int32_t>* nearest = nullptr);
 

@@ -127,11 +127,45 @@ double edge_crossing(double fm2, double fm1, double f0, double f1, double f2, do
   return tc;
 }
 
+/// The per-voxel scratch memory of one call, carved from one block. Fewer, larger allocations keep
+/// the allocator from handing the pages back to the system between calls: the page faults of
+/// fresh memory cost about as much as the work itself on 64³.
+struct Scratch {
+  std::vector<uint64_t> block;
+  float* mag;         // normalised_magnitude
+  uint8_t* iface_a;   // interface_mask: work buffer
+  uint8_t* iface;     // interface_mask: result
+  uint8_t* queued;    // propagate: work list membership
+  int32_t* slot;      // seed number per voxel, or -1
+  float* seed_d2;     // squared distance to the nearest seed
+  int32_t* near;      // the nearest seed (flat index, then seed number)
+  int32_t* best;      // nearest candidate
+  double* cost;       // its squared distance, then the distance
+  explicit Scratch(size_t n) {
+    const size_t w4 = (n * 4 + 7) / 8, w1 = (n + 7) / 8;
+    block.resize(6 * w4 + 3 * w1 + n);
+    uint64_t* q = block.data();
+    auto take = [&](size_t words) {
+      uint64_t* r = q;
+      q += words;
+      return r;
+    };
+    mag = reinterpret_cast<float*>(take(w4));
+    iface_a = reinterpret_cast<uint8_t*>(take(w1));
+    iface = reinterpret_cast<uint8_t*>(take(w1));
+    queued = reinterpret_cast<uint8_t*>(take(w1));
+    slot = reinterpret_cast<int32_t*>(take(w4));
+    seed_d2 = reinterpret_cast<float*>(take(w4));
+    near = reinterpret_cast<int32_t*>(take(w4));
+    best = reinterpret_cast<int32_t*>(take(w4));
+    cost = reinterpret_cast<double*>(take(n));
+  }
+};
+
 /// |f| / max(1, |grad f|) per sample (central differences, one-sided at the border): the sample's
 /// distance value, normalised so that a field steeper than a distance does not reject every candidate
 /// in consistent_with_samples.
-std::vector<float> normalised_magnitude(const View& g) {
-  std::vector<float> out(size_t(g.n[0]) * g.n[1] * g.n[2]);
+void normalised_magnitude(const View& g, float* out) {
   for (int i = 0; i < g.n[0]; ++i)
     for (int j = 0; j < g.n[1]; ++j) {
       const int c2[2] = {i, j};
@@ -159,7 +193,6 @@ std::vector<float> normalised_magnitude(const View& g) {
         out[size_t(idx)] = static_cast<float>(g2 > 1 ? f / std::sqrt(g2) : f);
       }
     }
-  return out;
 }
 
 /// A point claimed to lie on the surface must be no nearer to any sample than that sample's distance:
@@ -203,9 +236,13 @@ bool consistent_with_samples(const View& mag, const Vec3d& p, double hmin) {
 
 /// Interface voxels: 1 where a sample's sign (inside = value < 0) differs from one of its 26
 /// neighbours'. A 3 x 3 x 3 OR-dilation of the phase bits (1 inside, 2 outside), one axis at a time.
-std::vector<uint8_t> interface_mask(const View& g) {
+void interface_mask(const View& g, uint8_t* a_buf, uint8_t* b_buf) {
   const size_t n = size_t(g.n[0]) * g.n[1] * g.n[2];
-  std::vector<uint8_t> a(n), b(n);
+  struct Span {
+    uint8_t* p;
+    uint8_t* data() const { return p; }
+    uint8_t& operator[](size_t i) const { return p[i]; }
+  } a{a_buf}, b{b_buf};
   for (size_t i = 0; i < n; ++i) a[i] = g.v[i] < 0 ? 1 : 2;
   // Along z into b, along y into a, along x into b.
   for (size_t r = 0; r < n; r += size_t(g.n[2])) {
@@ -231,30 +268,31 @@ std::vector<uint8_t> interface_mask(const View& g) {
     uint8_t* d = b.data() + r;
     for (ptrdiff_t q = 0; q < g.st[0]; ++q) d[q] = (s[q] | sm[q] | sp[q]) == 3;
   }
-  return b;
 }
 
 /// Candidate surface points carried by interface voxels ("seeds"), grouped per seed.
 struct CandidateSet {
   Grid3u8 seed;                    // voxels that carry at least one candidate
-  std::vector<int32_t> slot;       // per voxel: its seed number, or -1
+  int32_t* slot = nullptr;         // per voxel: its seed number, or -1 (scratch memory)
   std::vector<uint32_t> first;     // candidates of seed s are p[first[s] .. first[s + 1])
   std::vector<Vec3d> p;
   std::vector<uint8_t> combined;  // per candidate: 1 for a combined crossing (an edge or corner point)
 };
 
 /// Step 2 of the method (header): the candidates of every interface voxel.
-CandidateSet make_candidates(const View& g, const Grid3f& frame) {
+CandidateSet make_candidates(const View& g, const Grid3f& frame, Scratch& scratch) {
   const Vec3d h = g.h;
   const double hmin = std::min({h.x, h.y, h.z});
   const double reach = 2 * std::max({h.x, h.y, h.z});  // Newton may move this far
   const double inf = std::numeric_limits<double>::infinity();
-  const std::vector<float> magv = normalised_magnitude(g);
-  const View mag(magv.data(), frame);
-  const std::vector<uint8_t> iface = interface_mask(g);
+  normalised_magnitude(g, scratch.mag);
+  const View mag(scratch.mag, frame);
+  interface_mask(g, scratch.iface_a, scratch.iface);
+  const uint8_t* iface = scratch.iface;
   CandidateSet cs;
   cs.seed = Grid3u8::like(frame);
-  cs.slot.assign(iface.size(), -1);
+  cs.slot = scratch.slot;
+  std::fill(cs.slot, cs.slot + frame.size(), int32_t(-1));
   for (int i = 0; i < g.n[0]; ++i)
     for (int j = 0; j < g.n[1]; ++j)
       for (int k = 0; k < g.n[2]; ++k) {
@@ -336,16 +374,15 @@ struct Offsets {
 ///    or later offers it to its 26 neighbours, which take it when nearer (and offer it on in turn).
 ///    This replaces further rounds of full sweeps, which change few voxels.
 /// Interior voxels skip the bounds checks.
-void propagate(const View& g, const CandidateSet& cs, double gather_band, std::vector<double>& cost,
-               std::vector<int32_t>& best) {
+void propagate(const View& g, const CandidateSet& cs, double gather_band, Scratch& scratch) {
   const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
   const size_t n = size_t(nx) * ny * nz;
   const double inf = std::numeric_limits<double>::infinity();
-  best.assign(n, -1);
-  cost.assign(n, inf);
-  Grid3<int32_t> nearest;
-  const Grid3f seed_d2 = squared_distance_transform(cs.seed, &nearest);
-  int32_t* near = nearest.data();
+  int32_t* best = scratch.best;
+  double* cost = scratch.cost;
+  const float* seed_d2 = scratch.seed_d2;
+  int32_t* near = scratch.near;
+  squared_distance_transform(cs.seed, scratch.seed_d2, near);
   for (size_t q = 0; q < n; ++q) near[q] = near[q] < 0 ? -1 : cs.slot[size_t(near[q])];
   const Vec3d* cp = cs.p.data();
   const uint32_t* first = cs.first.data();
@@ -404,9 +441,10 @@ void propagate(const View& g, const CandidateSet& cs, double gather_band, std::v
     }
   // One round of sweeps; the backward one records the voxels it changes.
   std::vector<int32_t> work;
-  std::vector<uint8_t> queued(n, 0);
-  int32_t* bp = best.data();
-  double* cb = cost.data();
+  uint8_t* queued = scratch.queued;
+  std::fill(queued, queued + n, uint8_t(0));
+  int32_t* bp = best;
+  double* cb = cost;
   for (int dir = 1; dir >= -1; dir -= 2) {
     ptrdiff_t off[13];
     for (int o = 0; o < 13; ++o) off[o] = dir * fwd.flat[o];
@@ -480,21 +518,21 @@ void propagate(const View& g, const CandidateSet& cs, double gather_band, std::v
   }
 }
 
-/// Unsigned distance to the zero level set of `sdf` (see the header for the method); empty where the
-/// grid has no sign change.
+/// Unsigned distance to the zero level set of `sdf` (see the header for the method) into
+/// scratch.cost; false when the grid has no sign change.
 constexpr double kRefineReach = 12.0;  // voxels: refine closest points up to this distance
 constexpr double kGatherBand = 3.0;    // voxels: gather the neighbours' seeds up to this distance
 
-std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
+bool unsigned_distance_to_interface(const Grid3f& sdf, Scratch& scratch) {
   const View g(sdf.data(), sdf);
   const Vec3d h = g.h;
   const double hmin = std::min({h.x, h.y, h.z});
   const double reach = 2 * std::max({h.x, h.y, h.z});
-  const CandidateSet cs = make_candidates(g, sdf);
-  std::vector<double> dist;
-  if (cs.p.empty()) return dist;
-  std::vector<int32_t> best;
-  propagate(g, cs, kGatherBand, dist, best);
+  const CandidateSet cs = make_candidates(g, sdf, scratch);
+  if (cs.p.empty()) return false;
+  propagate(g, cs, kGatherBand, scratch);
+  const int32_t* best = scratch.best;
+  double* dist = scratch.cost;
   // Sub-voxel refinement: slide each closest point along the surface towards the foot of the
   // perpendicular from the voxel centre (a step in the tangent plane, then Newton back onto the
   // surface), keeping it while the distance decreases. Removes the error of candidate points lying
@@ -547,15 +585,16 @@ std::vector<double> unsigned_distance_to_interface(const Grid3f& sdf) {
         }
         dist[idx] = d;
       }
-  return dist;
+  return true;
 }
 
 }  // namespace
 
 Grid3f redistance(const Grid3f& sdf) {
   if (sdf.empty()) return sdf;
-  const std::vector<double> d = unsigned_distance_to_interface(sdf);
-  if (d.empty()) return sdf;  // no sign change anywhere
+  Scratch scratch(sdf.size());
+  if (!unsigned_distance_to_interface(sdf, scratch)) return sdf;  // no sign change anywhere
+  const double* d = scratch.cost;
   Grid3f out = Grid3f::like(sdf);
   for (size_t i = 0; i < sdf.size(); ++i) out[i] = static_cast<float>(sdf[i] < 0 ? -d[i] : d[i]);
   return out;
