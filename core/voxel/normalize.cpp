@@ -45,35 +45,67 @@ Expected<Box3d> inside_bounds(const Grid3f& sdf) {
   return box;
 }
 
-double sample_extrapolated(const Grid3f& src, const Vec3d& p) {
+namespace {
+
+/// Per-axis part of sample_extrapolated for coordinate `p` on axis `a`: lower sample index, weight,
+/// squared distance beyond the box of sample centres.
+struct AxisSample {
+  int i0;
+  double t, out2;
+};
+
+AxisSample axis_sample(const Grid3f& src, int a, double p) {
   const Vec3d o = src.origin(), h = src.spacing();
-  double u[3];
-  int i0[3];
-  double t[3];
-  double outside2 = 0;
-  for (int a = 0; a < 3; ++a) {
-    const int n = src.dim(a);
-    const double lo = o[a] + 0.5 * h[a], hi = o[a] + (n - 0.5) * h[a];
-    const double c = std::clamp(p[a], lo, hi);
-    outside2 += (p[a] - c) * (p[a] - c);
-    u[a] = (c - lo) / h[a];
-    if (n == 1) {
-      i0[a] = 0;
-      t[a] = 0;
-    } else {
-      i0[a] = std::min(int(std::floor(u[a])), n - 2);
-      t[a] = u[a] - i0[a];
-    }
+  const int n = src.dim(a);
+  const double lo = o[a] + 0.5 * h[a], hi = o[a] + (n - 0.5) * h[a];
+  const double c = std::clamp(p, lo, hi);
+  AxisSample s;
+  s.out2 = (p - c) * (p - c);
+  const double u = (c - lo) / h[a];
+  if (n == 1) {
+    s.i0 = 0;
+    s.t = 0;
+  } else {
+    s.i0 = std::min(int(std::floor(u)), n - 2);
+    s.t = u - s.i0;
   }
+  return s;
+}
+
+double sample_axes(const Grid3f& src, const AxisSample& ax, const AxisSample& ay, const AxisSample& az) {
+  const int i0[3] = {ax.i0, ay.i0, az.i0};
   auto at = [&](int di, int dj, int dk) {
     return double(src(std::min(i0[0] + di, src.nx() - 1), std::min(i0[1] + dj, src.ny() - 1),
                       std::min(i0[2] + dk, src.nz() - 1)));
   };
-  const double x = t[0], y = t[1], z = t[2];
+  const double x = ax.t, y = ay.t, z = az.t;
   const double c00 = at(0, 0, 0) * (1 - x) + at(1, 0, 0) * x, c10 = at(0, 1, 0) * (1 - x) + at(1, 1, 0) * x;
   const double c01 = at(0, 0, 1) * (1 - x) + at(1, 0, 1) * x, c11 = at(0, 1, 1) * (1 - x) + at(1, 1, 1) * x;
   const double v = (c00 * (1 - y) + c10 * y) * (1 - z) + (c01 * (1 - y) + c11 * y) * z;
+  double outside2 = 0;
+  outside2 += ax.out2;
+  outside2 += ay.out2;
+  outside2 += az.out2;
   return v + std::sqrt(outside2);
+}
+
+/// Samples `src` at the world points f(i, j, k) = (fx(i), fy(j), fz(k)) of an axis-aligned target
+/// grid: the per-axis work (clamping, indices, weights) is done once per coordinate.
+template <typename Fx, typename Fy, typename Fz, typename Out>
+void sample_separable(const Grid3f& src, const std::array<int, 3>& dims, Fx fx, Fy fy, Fz fz, Out out) {
+  std::vector<AxisSample> ax(static_cast<size_t>(dims[0])), ay(static_cast<size_t>(dims[1])), az(static_cast<size_t>(dims[2]));
+  for (int i = 0; i < dims[0]; ++i) ax[size_t(i)] = axis_sample(src, 0, fx(i));
+  for (int j = 0; j < dims[1]; ++j) ay[size_t(j)] = axis_sample(src, 1, fy(j));
+  for (int k = 0; k < dims[2]; ++k) az[size_t(k)] = axis_sample(src, 2, fz(k));
+  for (int i = 0; i < dims[0]; ++i)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int k = 0; k < dims[2]; ++k) out(i, j, k, sample_axes(src, ax[size_t(i)], ay[size_t(j)], az[size_t(k)]));
+}
+
+}  // namespace
+
+double sample_extrapolated(const Grid3f& src, const Vec3d& p) {
+  return sample_axes(src, axis_sample(src, 0, p.x), axis_sample(src, 1, p.y), axis_sample(src, 2, p.z));
 }
 
 Grid3f resample(const Grid3f& src, const std::array<int, 3>& dims, const Vec3d& origin, const Vec3d& spacing) {
@@ -81,9 +113,10 @@ Grid3f resample(const Grid3f& src, const std::array<int, 3>& dims, const Vec3d& 
   out.set_origin(origin);
   out.set_spacing(spacing);
   if (src.empty()) return out;
-  for (int i = 0; i < dims[0]; ++i)
-    for (int j = 0; j < dims[1]; ++j)
-      for (int k = 0; k < dims[2]; ++k) out(i, j, k) = static_cast<float>(sample_extrapolated(src, out.voxel_center(i, j, k)));
+  sample_separable(
+      src, dims, [&](int i) { return out.voxel_center(i, 0, 0).x; }, [&](int j) { return out.voxel_center(0, j, 0).y; },
+      [&](int k) { return out.voxel_center(0, 0, k).z; },
+      [&](int i, int j, int k, double v) { out(i, j, k) = static_cast<float>(v); });
   return out;
 }
 
@@ -108,10 +141,12 @@ Expected<CanonicalGrid> to_canonical(const Grid3f& sdf, const NormalizeOptions& 
   const int n = opts.resolution;
   Grid3f g(n, n, n);
   const double inv = 1.0 / out.transform.scale;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k)
-        g(i, j, k) = static_cast<float>(sample_extrapolated(sdf, out.transform.to_world(g.voxel_center(i, j, k))) * inv);
+  const CanonicalTransform& t = out.transform;
+  sample_separable(
+      sdf, g.dims(), [&](int i) { return t.offset.x + g.voxel_center(i, 0, 0).x * t.scale; },
+      [&](int j) { return t.offset.y + g.voxel_center(0, j, 0).y * t.scale; },
+      [&](int k) { return t.offset.z + g.voxel_center(0, 0, k).z * t.scale; },
+      [&](int i, int j, int k, double v) { g(i, j, k) = static_cast<float>(v * inv); });
   out.sdf = opts.redistance ? redistance(g) : std::move(g);
   return out;
 }
@@ -122,11 +157,11 @@ Grid3f from_canonical(const Grid3f& canonical, const CanonicalTransform& t, cons
   out.set_origin(origin);
   out.set_spacing(spacing);
   if (canonical.empty()) return out;
-  for (int i = 0; i < dims[0]; ++i)
-    for (int j = 0; j < dims[1]; ++j)
-      for (int k = 0; k < dims[2]; ++k)
-        out(i, j, k) = static_cast<float>(
-            t.distance_to_world(sample_extrapolated(canonical, t.to_canonical(out.voxel_center(i, j, k)))));
+  sample_separable(
+      canonical, dims, [&](int i) { return (out.voxel_center(i, 0, 0).x - t.offset.x) / t.scale; },
+      [&](int j) { return (out.voxel_center(0, j, 0).y - t.offset.y) / t.scale; },
+      [&](int k) { return (out.voxel_center(0, 0, k).z - t.offset.z) / t.scale; },
+      [&](int i, int j, int k, double v) { out(i, j, k) = static_cast<float>(t.distance_to_world(v)); });
   return out;
 }
 
