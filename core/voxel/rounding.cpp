@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "core/voxel/feature_transform.h"
@@ -131,7 +132,7 @@ double edge_crossing(double fm2, double fm1, double f0, double f1, double f2, do
 /// the allocator from handing the pages back to the system between calls: the page faults of
 /// fresh memory cost about as much as the work itself on 64³.
 struct Scratch {
-  std::vector<uint64_t> block;
+  std::unique_ptr<uint64_t[]> block;  // not zeroed: every buffer is written before it is read
   float* mag;         // normalised_magnitude
   uint8_t* iface_a;   // interface_mask: work buffer
   uint8_t* iface;     // interface_mask: result
@@ -143,8 +144,8 @@ struct Scratch {
   double* cost;       // its squared distance, then the distance
   explicit Scratch(size_t n) {
     const size_t w4 = (n * 4 + 7) / 8, w1 = (n + 7) / 8;
-    block.resize(6 * w4 + 3 * w1 + n);
-    uint64_t* q = block.data();
+    block.reset(new uint64_t[6 * w4 + 3 * w1 + n]);
+    uint64_t* q = block.get();
     auto take = [&](size_t words) {
       uint64_t* r = q;
       q += words;
