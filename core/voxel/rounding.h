@@ -28,9 +28,11 @@
 //  4. Each closest point within 12 voxels is slid along the interpolated surface towards the foot of
 //     the perpendicular (a tangent step, then Newton back onto the surface) while that reduces the
 //     distance; combined points (edges, corners) are their own feet and are kept.
-// Cost: linear in the number of voxels, flat indexing without per-voxel allocation; the sub-voxel work
-// (candidates, Newton) is done only at interface voxels and for the refinement. About 0.46e9
-// instructions for a 64³ grid (a rounded cube), 4x fewer than the sweep-everything version.
+// Cost: linear in the number of voxels, flat indexing, the per-voxel scratch in one allocation (so
+// repeated calls do not page-fault); the sub-voxel work (candidates, Newton) is done only at
+// interface voxels and in the refinement. Single-threaded. 64³ rounded cube: 0.46e9 instructions
+// (callgrind), about 30 ms CPU (tests/bench/bench_voxel.cpp); a curved surface costs more (sphere
+// about 85 ms), as every voxel refines its closest point.
 // Sign: the input's. All distances in world units (anisotropic spacing handled). Measured on 64³
 // (tests/voxel/test_rounding.cpp): planar faces exact (< 0.005 voxel), a sphere of radius 17 within
 // 0.08 voxel everywhere, a rounded cube within 0.2 voxel everywhere and 0.05% in volume. Sharp corners
