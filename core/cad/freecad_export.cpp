@@ -56,14 +56,15 @@ struct VertexRef {
 // id `geo_base`. Local coordinates: (translation + scale * p) * world_scale.
 class SketchWriter {
  public:
-  SketchWriter(std::ostringstream& os, const std::string& sk, const ModelSketch& ms, double world_scale,
-               const std::string& prefix)
-      : os_(os), sk_(sk), s_(ms.sketch), k_(ms.scale * world_scale), t_(ms.translation * world_scale),
+  SketchWriter(std::ostringstream& os, std::ostringstream& post, int& cons, const std::string& sk,
+               const ModelSketch& ms, double world_scale, const std::string& prefix)
+      : os_(os), post_(post), cons_(cons), sk_(sk), s_(ms.sketch), k_(ms.scale * world_scale), t_(ms.translation * world_scale),
         prefix_(prefix) {}
 
   Status write(int& geo_count) {
     geo_ = geo_count;
     add_geometry();
+    find_tangent_joints();
     add_coincidences();
     Status st = add_constraints();
     if (!st) return st;
@@ -84,7 +85,7 @@ class SketchWriter {
     auto note = [&](PointId p, int pos) { occ_[p.v].push_back({geo_, pos}); };
     for (size_t i = 0; i < s_.lines.size(); ++i) {
       const SketchLine& l = s_.lines[i];
-      os_ << sk_ << ".addGeometry(Part.LineSegment(" << vec(s_.pos(l.a)) << ", " << vec(s_.pos(l.b)) << "), "
+      os_ << "geo.append(Part.LineSegment(" << vec(s_.pos(l.a)) << ", " << vec(s_.pos(l.b)) << ")); construction.append("
           << cons_flag(l.construction) << ")  # " << s_.entity_name(LineId(int32_t(i))) << "\n";
       line_geo_[i] = geo_;
       note(l.a, 1);
@@ -97,8 +98,8 @@ class SketchWriter {
       const double r = norm(p0 - c) * k_;
       double a0 = std::atan2(p0.y - c.y, p0.x - c.x), a1 = std::atan2(p1.y - c.y, p1.x - c.x);
       while (a1 <= a0) a1 += 2 * kPi;
-      os_ << sk_ << ".addGeometry(Part.ArcOfCircle(Part.Circle(" << vec(c) << ", V(0, 0, 1), " << num(r) << "), "
-          << num(a0) << ", " << num(a1) << "), " << cons_flag(a.construction) << ")  # "
+      os_ << "geo.append(Part.ArcOfCircle(Part.Circle(" << vec(c) << ", V(0, 0, 1), " << num(r) << "), "
+          << num(a0) << ", " << num(a1) << ")); construction.append(" << cons_flag(a.construction) << ")  # "
           << s_.entity_name(ArcId(int32_t(i))) << "\n";
       arc_geo_[i] = geo_;
       note(a.start, 1);
@@ -108,25 +109,67 @@ class SketchWriter {
     }
     for (size_t i = 0; i < s_.circles.size(); ++i) {
       const SketchCircle& c = s_.circles[i];
-      os_ << sk_ << ".addGeometry(Part.Circle(" << vec(s_.pos(c.center)) << ", V(0, 0, 1), " << num(c.radius * k_)
-          << "), " << cons_flag(c.construction) << ")  # " << s_.entity_name(CircleId(int32_t(i))) << "\n";
+      os_ << "geo.append(Part.Circle(" << vec(s_.pos(c.center)) << ", V(0, 0, 1), " << num(c.radius * k_)
+          << ")); construction.append(" << cons_flag(c.construction) << ")  # " << s_.entity_name(CircleId(int32_t(i))) << "\n";
       circle_geo_[i] = geo_;
       note(c.center, 3);
       ++geo_;
     }
     for (size_t i = 0; i < s_.points.size(); ++i) {
       if (occ_.count(int(i))) continue;  // a free point: a construction point geometry
-      os_ << sk_ << ".addGeometry(Part.Point(" << vec(s_.points[i].p) << "), True)  # "
+      os_ << "geo.append(Part.Point(" << vec(s_.points[i].p) << ")); construction.append(True)  # "
           << s_.entity_name(PointId(int32_t(i))) << "\n";
       occ_[int(i)].push_back({geo_, 1});
       ++geo_;
     }
   }
 
+  // Curve endpoints as (point, vertex) pairs: lines a -> 1, b -> 2; arcs start -> 1, end -> 2.
+  std::vector<std::pair<int, VertexRef>> ends(const EntityRef& r) const {
+    if (r.kind == EntityKind::Line) {
+      const SketchLine& l = s_.lines[size_t(r.index)];
+      return {{l.a.v, {curve(r), 1}}, {l.b.v, {curve(r), 2}}};
+    }
+    if (r.kind == EntityKind::Arc) {
+      const SketchArc& a = s_.arcs[size_t(r.index)];
+      return {{a.start.v, {curve(r), 1}}, {a.end.v, {curve(r), 2}}};
+    }
+    return {};
+  }
+
+  // FreeCAD treats an edge-to-edge tangency plus a coincidence at the shared end as redundant: a tangent
+  // between curves that share an endpoint becomes an endpoint-to-endpoint tangency, which also makes
+  // the two vertices coincident, so that coincidence is left out.
+  void find_tangent_joints() {
+    for (size_t ci = 0; ci < s_.constraints.size(); ++ci) {
+      const Constraint& c = s_.constraints[ci];
+      if (c.kind != ConstraintKind::Tangent || c.refs.size() != 2) continue;
+      for (const auto& [pa, va] : ends(c.refs[0]))
+        for (const auto& [pb, vb] : ends(c.refs[1]))
+          if (pa == pb && !tangent_at_.count(ci)) tangent_at_[ci] = {va, vb};
+    }
+  }
+
   void add_coincidences() {
-    for (const auto& [p, refs] : occ_)
-      for (size_t j = 1; j < refs.size(); ++j)
+    auto same = [](const VertexRef& a, const VertexRef& b) { return a.geo == b.geo && a.pos == b.pos; };
+    for (const auto& [p, refs] : occ_) {
+      // Group the point's vertices: joined by tangencies first, then one coincidence per other group.
+      std::vector<int> group(refs.size());
+      for (size_t j = 0; j < refs.size(); ++j) group[j] = int(j);
+      auto find = [&](int j) {
+        while (group[size_t(j)] != j) j = group[size_t(j)];
+        return j;
+      };
+      for (const auto& [ci, joint] : tangent_at_)
+        for (size_t a = 0; a < refs.size(); ++a)
+          for (size_t b = 0; b < refs.size(); ++b)
+            if (same(refs[a], joint.first) && same(refs[b], joint.second)) group[size_t(find(int(a)))] = find(int(b));
+      for (size_t j = 1; j < refs.size(); ++j) {
+        if (find(int(j)) == find(0)) continue;
         emit("Sketcher.Constraint('Coincident', " + vr(refs[0]) + ", " + vr(refs[j]) + ")", "");
+        group[size_t(find(int(j)))] = find(0);
+      }
+    }
   }
 
   std::string vr(const VertexRef& r) const { return std::to_string(r.geo) + ", " + std::to_string(r.pos); }
@@ -142,17 +185,20 @@ class SketchWriter {
   }
 
   // Appends a constraint; a named dimension renames it (first use) or follows the first by expression.
+  // Constraints are collected in the Python list `cons` and added at once (FreeCAD re-solves the sketch
+  // at every addConstraint call); names and expressions go to `post_`, emitted after that.
   void emit(const std::string& expr, const std::string& dimension) {
-    os_ << "c = " << sk_ << ".addConstraint(" << expr << ")\n";
+    os_ << "cons.append(" << expr << ")\n";
+    const int index = cons_++;
     if (dimension.empty()) return;
-    const std::string name = prefix_ + identifier(dimension);
-    auto it = named_.find(name);
-    if (it == named_.end()) {
-      os_ << sk_ << ".renameConstraint(c, " << py_str(name) << ")\n";
+    name(index, prefix_ + identifier(dimension));
+  }
+  void name(int index, const std::string& name) {
+    if (!named_.count(name)) {
+      post_ << sk_ << ".renameConstraint(" << index << ", " << py_str(name) << ")\n";
       named_[name] = true;
     } else {
-      os_ << sk_ << ".setExpression('Constraints[' + str(c) + ']', " << py_str("." + std::string("Constraints.") + name)
-          << ")\n";
+      post_ << sk_ << ".setExpression('Constraints[" << index << "]', " << py_str(".Constraints." + name) << ")\n";
     }
   }
 
@@ -189,6 +235,11 @@ class SketchWriter {
         case ConstraintKind::EqualLength:
         case ConstraintKind::EqualRadius: {
           if (r.size() != 2 || is_pt(0) || is_pt(1)) return bad();
+          if (c.kind == ConstraintKind::Tangent && tangent_at_.count(ci)) {
+            const auto& [va, vb] = tangent_at_.at(ci);
+            e = "Sketcher.Constraint('Tangent', " + vr(va) + ", " + vr(vb) + ")";
+            break;
+          }
           const char* kind = c.kind == ConstraintKind::Parallel        ? "Parallel"
                              : c.kind == ConstraintKind::Perpendicular ? "Perpendicular"
                              : c.kind == ConstraintKind::Tangent       ? "Tangent"
@@ -231,8 +282,21 @@ class SketchWriter {
           break;
         case ConstraintKind::Angle:
           if (r.size() != 2 || r[0].kind != EntityKind::Line || r[1].kind != EntityKind::Line) return bad();
-          e = "Sketcher.Constraint('Angle', " + std::to_string(curve(r[0])) + ", " + std::to_string(curve(r[1])) + ", " +
-              num(v * kPi / 180.0) + ")";
+        {
+          // FreeCAD measures the angle counter-clockwise from the first line's direction to the second's;
+          // ours is unsigned. Order the lines so that the solved sketch's CCW angle is the value.
+          auto dir = [&](const EntityRef& l) {
+            const SketchLine& ln = s_.lines[size_t(l.index)];
+            return s_.pos(ln.b) - s_.pos(ln.a);
+          };
+          const Vec2d d0 = dir(r[0]), d1 = dir(r[1]);
+          double ccw = std::atan2(cross(d0, d1), dot(d0, d1));
+          if (ccw < 0) ccw += 2 * kPi;
+          const double want = v * kPi / 180.0;
+          const bool swap = std::fabs(ccw - want) > std::fabs((2 * kPi - ccw) - want);
+          e = "Sketcher.Constraint('Angle', " + std::to_string(curve(r[swap ? 1 : 0])) + ", " +
+              std::to_string(curve(r[swap ? 0 : 1])) + ", " + num(want) + ")";
+        }
           break;
       }
       emit(e, c.dimension);
@@ -251,14 +315,16 @@ class SketchWriter {
       const std::string kind = axis == 0 ? "DistanceX" : "DistanceY";
       const std::string name = prefix_ + (axis == 0 ? "anchor_x" : "anchor_y");
       if (d >= 0)
-        os_ << "c = " << sk_ << ".addConstraint(Sketcher.Constraint('" << kind << "', -1, 1, " << vr(ref) << ", " << num(d) << "))\n";
+        emit("Sketcher.Constraint('" + kind + "', -1, 1, " + vr(ref) + ", " + num(d) + ")", "");
       else
-        os_ << "c = " << sk_ << ".addConstraint(Sketcher.Constraint('" << kind << "', " << vr(ref) << ", -1, 1, " << num(-d) << "))\n";
-      os_ << sk_ << ".renameConstraint(c, " << py_str(name) << ")\n";
+        emit("Sketcher.Constraint('" + kind + "', " + vr(ref) + ", -1, 1, " + num(-d) + ")", "");
+      this->name(cons_ - 1, name);
     }
   }
 
   std::ostringstream& os_;
+  std::ostringstream& post_;
+  int& cons_;
   std::string sk_;
   const Sketch& s_;
   double k_;
@@ -268,6 +334,7 @@ class SketchWriter {
   std::map<int, std::vector<VertexRef>> occ_;
   std::map<size_t, int> line_geo_, arc_geo_, circle_geo_;
   std::map<std::string, bool> named_;
+  std::map<size_t, std::pair<VertexRef, VertexRef>> tangent_at_;  // tangent constraint -> shared endpoint
 };
 
 // World placement of an extrusion's profile plane: columns u, v, axis (rotated), origin at (0, 0, start).
@@ -294,8 +361,14 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
   if (!ok) return ok.error();
   const Recipe& rec = m.recipe_row();
   bool has_intersect = false;
-  for (const ModelExtrusion& e : m.extrusions) has_intersect |= e.op == BoolOp::Intersect;
-  const bool part_design = opt.prefer_part_design && !has_intersect;
+  bool several_components = false;
+  for (const ModelExtrusion& e : m.extrusions) {
+    has_intersect |= e.op == BoolOp::Intersect;
+    several_components |= e.sketches.size() > 1;
+  }
+  // PartDesign bodies hold one solid: an intersection, or an extrusion with several (possibly disjoint)
+  // components, goes through Part features instead.
+  const bool part_design = opt.prefer_part_design && !has_intersect && !several_components;
   std::ostringstream os;
   os << "# FreeCAD (0.20) script written by prismcad: rebuilds a parametric model as an editable part.\n"
      << "# Recipe " << rec.id << " (" << rec.extrusions_text << (rec.shared_text.empty() ? "" : "; " + rec.shared_text)
@@ -318,14 +391,20 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
        << i << "')\n";
     if (part_design) os << sk << ".MapMode = 'Deactivated'\n";
     os << sk << ".Placement = " << placement(m, e) << "\n";
-    int geo = 0;
+    int geo = 0, cons = 0;
+    std::ostringstream post;
+    os << "geo, construction, cons = [], [], []\n";
     for (size_t k = 0; k < e.sketches.size(); ++k) {
       const ModelSketch& ms = e.sketches[k];
       os << "# component " << k << ": template " << py_str(ms.template_name) << "\n";
-      SketchWriter w(os, sk, ms, m.transform.scale, e.sketches.size() > 1 ? "s" + std::to_string(k) + "_" : "");
+      SketchWriter w(os, post, cons, sk, ms, m.transform.scale, e.sketches.size() > 1 ? "s" + std::to_string(k) + "_" : "");
       Status st = w.write(geo);
       if (!st) return st.error();
     }
+    os << "for g, c in zip(geo, construction):\n"
+       << "    " << sk << ".addGeometry(g, c)\n"
+       << sk << ".addConstraint(cons)\n"
+       << post.str();
     const std::string f = "f" + std::to_string(i);
     if (part_design) {
       const bool cut = e.op == BoolOp::Cut;

@@ -6,7 +6,8 @@
 // dimension a named constraint ("width", "hole_diameter"; further constraints driven by the same
 // dimension follow it by an expression), and the anchor point fixed by DistanceX/DistanceY, so the
 // sketch is fully constrained and a user edits a dimension by name. Features:
-//  * PartDesign (Body, Pad for new/join, Pocket for cut) when the recipe has no intersection;
+//  * PartDesign (Body, Pad for new/join, Pocket for cut) when the recipe has no intersection and every
+//    extrusion has one component (a Body holds one solid; disjoint components would make several);
 //  * Part (Part::Extrusion of each sketch, Part::Fuse / Cut / Common) otherwise, or when asked.
 // Everything is in world units: the sketch placement carries the orientation and the offset, and
 // lengths are sketch units x placement scale x transform scale (angles unchanged).

@@ -20,3 +20,13 @@ if(NOT PRISMCAD_FREECADCMD)
 endif()
 target_compile_definitions(test_freecad_export PRIVATE
   PRISMCAD_PYTHON3="${PRISMCAD_PYTHON3}" PRISMCAD_FREECADCMD="${PRISMCAD_FREECADCMD}")
+
+# `prismcad build` through a driver that registers only that subcommand (app/cmd_build.cpp).
+add_executable(prismcad-build-cli build_cli_main.cpp ${PRISMCAD_SOURCE_DIR}/app/cmd_build.cpp)
+target_link_libraries(prismcad-build-cli PRIVATE pc_cad pc_model CLI11::CLI11)
+prismcad_add_test(test_build_cli SOURCES test_build_cli.cpp LIBS pc_cad pc_model pc_sketch)
+target_compile_definitions(test_build_cli PRIVATE PRISMCAD_BUILD_CLI="$<TARGET_FILE:prismcad-build-cli>")
+add_dependencies(test_build_cli prismcad-build-cli)
+
+prismcad_add_bench(bench_cad SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_cad.cpp
+  LIBS pc_cad pc_model pc_sketch)

@@ -85,8 +85,8 @@ std::vector<Named> models() {
 TEST(FreeCadExport, ScriptCarriesSketchesConstraintsAndFeatures) {
   Expected<std::string> a = freecad_script(fixtures::plate_with_hole());
   ASSERT_TRUE(a) << a.error().message;
-  EXPECT_NE(a->find("renameConstraint(c, 'width')"), std::string::npos);
-  EXPECT_NE(a->find("renameConstraint(c, 'hole_diameter')"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(*a, std::regex("renameConstraint\\([0-9]+, 'width'\\)")));
+  EXPECT_TRUE(std::regex_search(*a, std::regex("renameConstraint\\([0-9]+, 'hole_diameter'\\)")));
   EXPECT_NE(a->find("Sketcher.Constraint('Diameter', 5, 10.0)"), std::string::npos);  // 20 sketch units x 0.5
   EXPECT_NE(a->find("PartDesign::Pad"), std::string::npos);
   Expected<std::string> c = freecad_script(fixtures::cut_from_top());
