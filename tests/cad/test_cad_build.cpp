@@ -11,6 +11,7 @@
 #include "core/cad/cad_solid.h"
 #include "core/cad/step_read.h"
 #include "core/mesh/mesh_io.h"
+#include "core/mesh/voxelize.h"
 #include "tests/model/model_fixtures.h"
 
 namespace prismcad {
@@ -119,6 +120,55 @@ TEST(CadBuild, OrientationAndTransformPlaceTheSolid) {
   // the volume above; here through the model helper, which must agree with recipe_point_to_input.
   const Vec3d top = model_recipe_to_world(m, {32, 32, 30});
   EXPECT_NEAR(top.x, 100 + 0.25 * (64 - 30), 1e-12);  // recipe z = 30 -> input x = 64 - 30
+}
+
+// Inside test of the model itself, in the input canonical frame (identity transform).
+bool model_contains(const ParametricModel& m, const Vec3d& p_input) {
+  const Vec3d p = input_point_to_recipe(p_input, m.orientation, m.grid_size);
+  bool inside = false;
+  for (const ModelExtrusion& e : m.extrusions) {
+    const auto [au, av] = profile_axes(e.axis);
+    const double w = p[int(e.axis)];
+    bool in = false;
+    if (w > e.start && w < e.end)
+      for (const ModelSketch& s : e.sketches) in |= point_in_profile(s.placed_profile(), {p[int(au)], p[int(av)]});
+    switch (e.op) {
+      case BoolOp::New: inside = in; break;
+      case BoolOp::Join: inside = inside || in; break;
+      case BoolOp::Cut: inside = inside && !in; break;
+      case BoolOp::Intersect: inside = inside && in; break;
+    }
+  }
+  return inside;
+}
+
+TEST(CadBuild, VoxelizedSolidLinesUpWithTheGrid) {
+  // A bare .npy input: identity transform, so the solid voxelized over [0, 64]^3 must match the model's
+  // own inside test voxel by voxel, also under a non-identity orientation.
+  for (int oi : {0, 3, 8}) {
+    SCOPED_TRACE(oi);
+    ParametricModel m = fixtures::orthogonal_cut();
+    m.orientation = all_orientations()[size_t(oi)];
+    Expected<CadSolid> s = build_solid(m);
+    ASSERT_TRUE(s) << s.error().message;
+    Expected<TriMesh> mesh = tessellate(*s);
+    ASSERT_TRUE(mesh);
+    Box3d grid;
+    grid.add({0, 0, 0});
+    grid.add({64, 64, 64});
+    Expected<VoxelizeResult> v = voxelize_in_bounds(*mesh, grid, 64);
+    ASSERT_TRUE(v) << v.error().message;
+    int mismatches = 0, inside = 0;
+    for (int i = 0; i < 64; ++i)
+      for (int j = 0; j < 64; ++j)
+        for (int k = 0; k < 64; ++k) {
+          const bool want = model_contains(m, {i + 0.5, j + 0.5, k + 0.5});
+          inside += want;
+          mismatches += want != (v->sdf(i, j, k) < 0);
+        }
+    EXPECT_GT(inside, 20000);
+    EXPECT_LE(mismatches, 16) << "of " << inside << " inside voxels";  // tessellated circle vs exact
+  }
 }
 
 TEST(CadBuild, ErrorsNameTheStage) {
