@@ -1,4 +1,4 @@
-// prismcad: with a subcommand, runs it; with no subcommand (or just a file), opens the viewer.
+// prismcad: with a subcommand, runs it; with no subcommand (or just a file), opens the desktop application.
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
@@ -7,9 +7,12 @@
 #include <string>
 
 #include "app/cli_common.h"
+#include "app/cmd_build.h"
 #include "app/cmd_import.h"
+#include "app/cmd_synth.h"
 #include "app/cmd_templates.h"
-#include "app/open_viewer.h"
+#include "app/cmd_gui.h"
+#include "app/sample_path.h"
 
 using namespace prismcad::app;
 
@@ -26,11 +29,14 @@ int main(int argc, char** argv) {
   register_mesh_command(app, exit_code);
   register_templates_command(app, exit_code);
   register_import_command(app, exit_code);
+  register_synth_command(app, exit_code);
+  register_build_command(app, exit_code);
+  register_gui_command(app, exit_code);
 
   std::string file;
   int max_frames = -1;
-  app.add_option("file", file, "Model to open in the viewer (default: the bundled sample)");
-  app.add_option("--frames", max_frames, "Close the viewer after this many frames (for smoke tests)");
+  app.add_option("file", file, "Model to open in the desktop application (default: the bundled sample)");
+  app.add_option("--frames", max_frames, "Close the window after this many frames (for smoke tests)");
 
   try {
     app.parse(argc, argv);
@@ -44,6 +50,6 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitUsage;
   }
-  if (app.get_subcommands().empty()) return open_viewer(file, max_frames);
+  if (app.get_subcommands().empty()) return open_gui(file.empty() ? bundled_sample_path() : file, max_frames);
   return exit_code;
 }

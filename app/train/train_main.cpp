@@ -2,8 +2,10 @@
 // directories (core/net/sample.h; written by `prismcad synth`). Adam, progress line with loss and ETA,
 // validation loss every K steps, checkpoints with exact resume, fp16 weights at the end.
 //
-//   prismcad-train 3d --data DIR [--val DIR] [--preset light|paper] [--steps N] [--batch B] ...
-//   prismcad-train 2d --data DIR [--val DIR] ...
+//   prismcad-train 3d --data DIR|synth [--val DIR|synth] [--preset light|paper] [--steps N] [--batch B] ...
+//   prismcad-train 2d --data DIR|synth [--val DIR|synth] ...
+// "synth" generates samples on the fly (core/data/synth: training seed 1, validation seed 1000001) on
+// --synth-threads worker threads, so no sample pool is needed on disk.
 // Links LibTorch through pc_net only (no OCCT, VTK, GL, CLI11).
 #include <atomic>
 #include <chrono>
@@ -15,6 +17,7 @@
 
 #include "app/train/args.h"
 #include "core/common/atomic_file.h"
+#include "core/data/synth_source.h"
 #include "core/net/profile_autoencoder.h"
 #include "core/net/trainer.h"
 
@@ -35,8 +38,10 @@ std::string hms(double s) {
 }
 
 void declare(train::Args& a, bool is3d) {
-  a.option("data", "", "training sample directory (required)");
-  a.option("val", "", "validation sample directory (never trained on)");
+  a.option("data", "", "training sample directory, or 'synth' to generate on the fly (required)");
+  a.option("val", "", "validation sample directory, or 'synth' (the validation seed; never trained on)");
+  a.option("synth-threads", "1", "worker threads generating samples for 'synth' sources");
+  a.option("assets", PRISMCAD_ASSETS_DIR, "assets directory (template variations for 'synth' sources)");
   a.option("val-samples", "64", "number of validation samples used");
   a.option("preset", "light", is3d ? "network preset: light or paper" : "autoencoder preset: light or paper");
   a.option("steps", "1000", "total optimiser steps (a resumed run continues to this count)");
@@ -156,14 +161,51 @@ std::string existing_log(const train::Args& a, bool resumed) {
   return t ? *t : "";
 }
 
+/// The synthetic generator for 'synth' sources, loaded once.
+Expected<std::shared_ptr<const SynthGenerator>> generator(const train::Args& a) {
+  auto lib = LoopLibrary::load(a.str("assets"));
+  if (!lib) return lib.error();
+  return std::make_shared<const SynthGenerator>(*lib, SynthOptions{});
+}
+
+/// A training (repeat) or validation source: a sample directory, or 'synth'.
+Expected<std::unique_ptr<SampleSource>> open_source(const train::Args& a, const std::string& spec, uint64_t seed,
+                                                    bool validation) {
+  if (spec == "synth") {
+    auto gen = generator(a);
+    if (!gen) return gen.error();
+    SynthSourceOptions o;
+    o.seed = validation ? kValidationSeed : kTrainSeed;
+    o.threads = int(*a.integer("synth-threads"));
+    return std::unique_ptr<SampleSource>(new SynthSampleSource(*gen, o));
+  }
+  auto d = SampleDirSource::open(spec, seed, !validation);
+  if (!d) return d.error();
+  return std::unique_ptr<SampleSource>(std::move(*d));
+}
+
+Expected<std::unique_ptr<ProfileSampleSource>> open_profile_source(const train::Args& a, const std::string& spec,
+                                                                   uint64_t seed, bool validation) {
+  if (spec == "synth") {
+    auto gen = generator(a);
+    if (!gen) return gen.error();
+    ProfileSourceOptions o;
+    o.seed = validation ? kValidationSeed : kTrainSeed;
+    return std::unique_ptr<ProfileSampleSource>(new SynthProfileSource(*gen, o));
+  }
+  auto d = ProfileDirSource::open(spec, seed, !validation);
+  if (!d) return d.error();
+  return std::unique_ptr<ProfileSampleSource>(std::move(*d));
+}
+
 int cmd3d(const train::Args& a) {
   auto to = trainer_options(a);
   if (!to) return std::fprintf(stderr, "%s\n", to.error().message.c_str()), 2;
-  auto src = SampleDirSource::open(a.str("data"), to->seed, true);
+  auto src = open_source(a, a.str("data"), to->seed, false);
   if (!src) return std::fprintf(stderr, "%s\n", src.error().message.c_str()), 1;
   std::vector<Sample> val;
   if (!a.str("val").empty()) {
-    auto vs = SampleDirSource::open(a.str("val"), 0, false);
+    auto vs = open_source(a, a.str("val"), 0, true);
     if (!vs) return std::fprintf(stderr, "%s\n", vs.error().message.c_str()), 1;
     auto v = (*vs)->next(int(*a.integer("val-samples")));
     if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 1;
@@ -194,11 +236,11 @@ int cmd3d(const train::Args& a) {
 int cmd2d(const train::Args& a) {
   auto to = trainer_options(a);
   if (!to) return std::fprintf(stderr, "%s\n", to.error().message.c_str()), 2;
-  auto src = ProfileDirSource::open(a.str("data"), to->seed, true);
+  auto src = open_profile_source(a, a.str("data"), to->seed, false);
   if (!src) return std::fprintf(stderr, "%s\n", src.error().message.c_str()), 1;
   std::vector<ProfileSample> val;
   if (!a.str("val").empty()) {
-    auto vs = ProfileDirSource::open(a.str("val"), 0, false);
+    auto vs = open_profile_source(a, a.str("val"), 0, true);
     if (!vs) return std::fprintf(stderr, "%s\n", vs.error().message.c_str()), 1;
     auto v = (*vs)->next(int(*a.integer("val-samples")));
     if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 1;
