@@ -101,7 +101,12 @@ std::vector<Vec2d> curve_intersections(const Curve2& a, const Curve2& b, double 
 }
 
 double curve_distance(const Curve2& a, const Curve2& b) {
-  if (!curve_intersections(a, b, 0.0).empty()) return 0.0;
+  // A crossing point computed in floating point lies within rounding error of both curves, not on
+  // them: test with a tolerance relative to the curves' size, or real crossings are missed.
+  Box2d box = curve_bounds(a);
+  box.add(curve_bounds(b));
+  double scale = std::max({1.0, std::fabs(box.lo.x), std::fabs(box.lo.y), std::fabs(box.hi.x), std::fabs(box.hi.y)});
+  if (!curve_intersections(a, b, 1e-9 * scale).empty()) return 0.0;
   // Without intersection the minimum is reached at an endpoint of one curve, or (for round curves) at
   // a point on the line through a circle's centre perpendicular to the segment / through both centres.
   double d = 1e300;

@@ -132,3 +132,17 @@ TEST(Geometry, SketchProfileOrientsLoops) {
   ASSERT_FALSE(bad.has_value());
   EXPECT_NE(bad.error().message.find("square_with_hole"), std::string::npos);
 }
+
+// Regression: a circle crossing a segment has distance 0 to it, even when the computed crossing points
+// are off the curves by rounding error (the distance once came out as |d - r|).
+TEST(Intersect, CurveDistanceOfCrossingCurvesIsZero) {
+  Curve2 seg = Curve2::line({0, 0}, {80, 0});
+  Curve2 circ = Curve2::circle({40, 15}, 16.15);
+  EXPECT_EQ(curve_distance(seg, circ), 0.0);
+  EXPECT_EQ(curve_distance(circ, seg), 0.0);
+  Curve2 circ2 = Curve2::circle({40.3, 2.9}, 3.2);
+  EXPECT_EQ(curve_distance(seg, circ2), 0.0);
+  // Disjoint curves keep their true distance.
+  Curve2 away = Curve2::circle({40, 15}, 10);
+  EXPECT_NEAR(curve_distance(seg, away), 5.0, 1e-12);
+}
