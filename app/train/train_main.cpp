@@ -168,44 +168,43 @@ Expected<std::shared_ptr<const SynthGenerator>> generator(const train::Args& a) 
   return std::make_shared<const SynthGenerator>(*lib, SynthOptions{});
 }
 
-/// A training (repeat) or validation source: a sample directory, or 'synth'.
-Expected<std::unique_ptr<SampleSource>> open_source(const train::Args& a, const std::string& spec, uint64_t seed,
-                                                    bool validation) {
+/// A training (repeat) or validation source: a sample directory (DirSource), or 'synth' (SynthSource
+/// with options `o`, on the training or validation seed).
+template <typename Base, typename DirSource, typename SynthSource, typename SynthOptions_>
+Expected<std::unique_ptr<Base>> open_source(const train::Args& a, const std::string& spec, uint64_t seed,
+                                            bool validation, SynthOptions_ o) {
   if (spec == "synth") {
     auto gen = generator(a);
     if (!gen) return gen.error();
-    SynthSourceOptions o;
     o.seed = validation ? kValidationSeed : kTrainSeed;
-    o.threads = int(*a.integer("synth-threads"));
-    return std::unique_ptr<SampleSource>(new SynthSampleSource(*gen, o));
+    return std::unique_ptr<Base>(new SynthSource(*gen, o));
   }
-  auto d = SampleDirSource::open(spec, seed, !validation);
+  auto d = DirSource::open(spec, seed, !validation);
   if (!d) return d.error();
-  return std::unique_ptr<SampleSource>(std::move(*d));
+  return std::unique_ptr<Base>(std::move(*d));
+}
+
+Expected<std::unique_ptr<SampleSource>> open_sample_source(const train::Args& a, const std::string& spec,
+                                                           uint64_t seed, bool validation) {
+  SynthSourceOptions o;
+  o.threads = int(*a.integer("synth-threads"));
+  return open_source<SampleSource, SampleDirSource, SynthSampleSource>(a, spec, seed, validation, o);
 }
 
 Expected<std::unique_ptr<ProfileSampleSource>> open_profile_source(const train::Args& a, const std::string& spec,
                                                                    uint64_t seed, bool validation) {
-  if (spec == "synth") {
-    auto gen = generator(a);
-    if (!gen) return gen.error();
-    ProfileSourceOptions o;
-    o.seed = validation ? kValidationSeed : kTrainSeed;
-    return std::unique_ptr<ProfileSampleSource>(new SynthProfileSource(*gen, o));
-  }
-  auto d = ProfileDirSource::open(spec, seed, !validation);
-  if (!d) return d.error();
-  return std::unique_ptr<ProfileSampleSource>(std::move(*d));
+  return open_source<ProfileSampleSource, ProfileDirSource, SynthProfileSource>(a, spec, seed, validation,
+                                                                                ProfileSourceOptions{});
 }
 
 int cmd3d(const train::Args& a) {
   auto to = trainer_options(a);
   if (!to) return std::fprintf(stderr, "%s\n", to.error().message.c_str()), 2;
-  auto src = open_source(a, a.str("data"), to->seed, false);
+  auto src = open_sample_source(a, a.str("data"), to->seed, false);
   if (!src) return std::fprintf(stderr, "%s\n", src.error().message.c_str()), 1;
   std::vector<Sample> val;
   if (!a.str("val").empty()) {
-    auto vs = open_source(a, a.str("val"), 0, true);
+    auto vs = open_sample_source(a, a.str("val"), 0, true);
     if (!vs) return std::fprintf(stderr, "%s\n", vs.error().message.c_str()), 1;
     auto v = (*vs)->next(int(*a.integer("val-samples")));
     if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 1;

@@ -2,6 +2,8 @@
 
 #include "core/cad/cad_export.h"
 
+#include "core/cad/occt_mesh.h"
+
 #include <BRepBuilderAPI_Copy.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRep_Tool.hxx>
@@ -117,37 +119,12 @@ Expected<TriMesh> tessellate_impl(const CadSolid& solid, const TessellateOptions
   BRepBuilderAPI_Copy copy(cad_shape(solid), /*copyGeom=*/true, /*copyMesh=*/false);
   if (!copy.IsDone()) return Error(ErrorKind::Geometry, "tessellate: copying the shape failed");
   const TopoDS_Shape shape = copy.Shape();
-  BRepMesh_IncrementalMesh mesher(shape, std::max(1e-9, opt.relative_deflection) * diag, false,
-                                  opt.angular_deflection, false);
-  if (!mesher.IsDone()) return Error(ErrorKind::Geometry, "tessellate: BRepMesh failed");
-  TriMesh mesh;
-  int missing = 0;
-  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) {
-    const TopoDS_Face& face = TopoDS::Face(e.Current());
-    TopLoc_Location loc;
-    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
-    if (tri.IsNull() || tri->NbTriangles() == 0) {
-      ++missing;
-      continue;
-    }
-    const gp_Trsf trsf = loc.Transformation();
-    const int base = int(mesh.vertices.size());
-    for (int i = 1; i <= tri->NbNodes(); ++i) {
-      const gp_Pnt p = tri->Node(i).Transformed(trsf);
-      mesh.vertices.push_back({p.X(), p.Y(), p.Z()});
-    }
-    const bool reversed = face.Orientation() == TopAbs_REVERSED;
-    for (int i = 1; i <= tri->NbTriangles(); ++i) {
-      int x, y, z;
-      tri->Triangle(i).Get(x, y, z);
-      if (reversed) std::swap(y, z);
-      mesh.triangles.push_back({base + x - 1, base + y - 1, base + z - 1});
-    }
-  }
-  if (missing > 0) return Error(ErrorKind::Geometry, "tessellate: " + std::to_string(missing) + " faces have no triangulation");
-  if (mesh.triangles.empty()) return Error(ErrorKind::Geometry, "tessellate: no triangles");
-  weld_vertices(mesh, opt.relative_weld_tolerance * diag);
-  return mesh;
+  auto meshed = mesh_shape(shape, std::max(1e-9, opt.relative_deflection) * diag, opt.angular_deflection,
+                           /*parallel=*/false, opt.relative_weld_tolerance * diag);
+  if (!meshed) return Error(ErrorKind::Geometry, "tessellate: " + meshed.error().message);
+  if (meshed->untriangulated > 0)
+    return Error(ErrorKind::Geometry, "tessellate: " + std::to_string(meshed->untriangulated) + " faces have no triangulation");
+  return std::move(meshed->mesh);
 }
 
 }  // namespace

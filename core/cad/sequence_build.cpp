@@ -2,6 +2,8 @@
 
 #include "core/cad/sequence_build.h"
 
+#include "core/cad/occt_mesh.h"
+
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
@@ -180,32 +182,12 @@ TopoDS_Shape build_feature_tool(const ExtrudeFeature& feat, double scale, const 
 }
 
 void tessellate(const TopoDS_Shape& shape, const SequenceBuildOptions& o, double diag, SequenceSolid& out) {
-  // The same triangulation as core/cad/step_read.cpp (face orientation, per-face nodes, welding).
-  BRepMesh_IncrementalMesh mesher(shape, std::max(1e-9, o.relative_deflection) * diag, false, o.angular_deflection, false);
-  if (!mesher.IsDone()) fail("triangulation (BRepMesh) failed");
-  int untriangulated = 0;
-  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) {
-    const TopoDS_Face& face = TopoDS::Face(e.Current());
-    TopLoc_Location loc;
-    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
-    if (tri.IsNull() || tri->NbTriangles() == 0) { ++untriangulated; continue; }
-    const gp_Trsf trsf = loc.Transformation();
-    const int base = int(out.mesh.vertices.size());
-    for (int i = 1; i <= tri->NbNodes(); ++i) {
-      const gp_Pnt p = tri->Node(i).Transformed(trsf);
-      out.mesh.vertices.push_back({p.X(), p.Y(), p.Z()});
-    }
-    const bool reversed = face.Orientation() == TopAbs_REVERSED;
-    for (int i = 1; i <= tri->NbTriangles(); ++i) {
-      int a, b, c;
-      tri->Triangle(i).Get(a, b, c);
-      if (reversed) std::swap(b, c);
-      out.mesh.triangles.push_back({base + a - 1, base + b - 1, base + c - 1});
-    }
-  }
-  if (out.mesh.triangles.empty()) fail("triangulation produced no triangles");
-  if (untriangulated > 0) out.warnings.push_back(std::to_string(untriangulated) + " faces have no triangulation");
-  weld_vertices(out.mesh, o.relative_weld_tolerance * diag);
+  auto meshed = mesh_shape(shape, std::max(1e-9, o.relative_deflection) * diag, o.angular_deflection,
+                           /*parallel=*/false, o.relative_weld_tolerance * diag);
+  if (!meshed) fail(meshed.error().message);
+  out.mesh = std::move(meshed->mesh);
+  if (meshed->untriangulated > 0)
+    out.warnings.push_back(std::to_string(meshed->untriangulated) + " faces have no triangulation");
   out.edges = edge_report(out.mesh);
   if (!out.edges.closed()) out.warnings.push_back("triangulated mesh is not closed: " + out.edges.summary());
 }

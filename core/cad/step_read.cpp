@@ -2,6 +2,8 @@
 
 #include "core/cad/step_read.h"
 
+#include "core/cad/occt_mesh.h"
+
 #include <BRepBndLib.hxx>
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
@@ -102,36 +104,14 @@ Expected<StepModel> read_step_impl(const std::string& path, const StepReadOption
   model.volume = vprops.Mass();
   model.area = sprops.Mass();
 
-  const double deflection = std::max(1e-9, opts.relative_deflection) * diag;
-  BRepMesh_IncrementalMesh mesher(solids, deflection, /*isRelative=*/false, opts.angular_deflection, opts.parallel);
-  if (!mesher.IsDone()) return err(ErrorKind::Geometry, "triangulation (BRepMesh) failed");
-
-  int untriangulated = 0;
-  for (TopExp_Explorer e(solids, TopAbs_FACE); e.More(); e.Next()) {
-    const TopoDS_Face& face = TopoDS::Face(e.Current());
-    ++model.face_count;
-    TopLoc_Location loc;
-    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
-    if (tri.IsNull() || tri->NbTriangles() == 0) { ++untriangulated; continue; }
-    const gp_Trsf trsf = loc.Transformation();
-    const int base = int(model.mesh.vertices.size());
-    for (int i = 1; i <= tri->NbNodes(); ++i) {
-      const gp_Pnt p = tri->Node(i).Transformed(trsf);
-      model.mesh.vertices.push_back({p.X(), p.Y(), p.Z()});
-    }
-    const bool reversed = face.Orientation() == TopAbs_REVERSED;
-    for (int i = 1; i <= tri->NbTriangles(); ++i) {
-      int a, b, c;
-      tri->Triangle(i).Get(a, b, c);
-      if (reversed) std::swap(b, c);
-      model.mesh.triangles.push_back({base + a - 1, base + b - 1, base + c - 1});
-    }
-  }
-  if (model.mesh.triangles.empty()) return err(ErrorKind::Geometry, "triangulation produced no triangles");
-  if (untriangulated > 0)
-    model.warnings.push_back(std::to_string(untriangulated) + " of " + std::to_string(model.face_count) +
+  auto meshed = mesh_shape(solids, std::max(1e-9, opts.relative_deflection) * diag, opts.angular_deflection,
+                           opts.parallel, opts.relative_weld_tolerance * diag);
+  if (!meshed) return err(ErrorKind::Geometry, meshed.error().message);
+  model.mesh = std::move(meshed->mesh);
+  model.face_count = meshed->faces;
+  if (meshed->untriangulated > 0)
+    model.warnings.push_back(std::to_string(meshed->untriangulated) + " of " + std::to_string(model.face_count) +
                              " faces have no triangulation");
-  weld_vertices(model.mesh, opts.relative_weld_tolerance * diag);
   model.edges = edge_report(model.mesh);
   if (!model.edges.closed()) model.warnings.push_back("triangulated mesh is not closed: " + model.edges.summary());
   return model;
