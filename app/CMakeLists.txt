@@ -11,14 +11,16 @@ if(NOT PRISMCAD_TRAIN_ONLY)
     cmd_import.cpp
     cmd_synth.cpp
     cmd_build.cpp
-    sample_path.cpp
+    cmd_heads.cpp
+    asset_paths.cpp
   )
   target_compile_definitions(prismcad PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
   # The desktop application (app/gui/): pc_gui_cmd holds the gui subcommand and builds the OSMesa runner.
   add_subdirectory(gui)
   target_link_libraries(prismcad PRIVATE pc_gui_cmd)
   target_include_directories(prismcad SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-  target_link_libraries(prismcad PRIVATE pc_input pc_cad pc_model pc_data pc_mesh pc_voxel pc_sketch pc_common CLI11::CLI11)
+  target_link_libraries(prismcad PRIVATE nlohmann_json::nlohmann_json)
+  target_link_libraries(prismcad PRIVATE pc_infer pc_input pc_cad pc_model pc_data pc_mesh pc_voxel pc_sketch pc_common CLI11::CLI11)
 endif()
 # prismcad-train (app/train/) is added from core/net, the only place LibTorch is found and linked.
 

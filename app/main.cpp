@@ -12,7 +12,8 @@
 #include "app/cmd_synth.h"
 #include "app/cmd_templates.h"
 #include "app/cmd_gui.h"
-#include "app/sample_path.h"
+#include "app/cmd_heads.h"
+#include "app/asset_paths.h"
 
 using namespace prismcad::app;
 
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   register_import_command(app, exit_code);
   register_synth_command(app, exit_code);
   register_build_command(app, exit_code);
+  register_heads_command(app, exit_code);
   register_gui_command(app, exit_code);
 
   std::string file;

@@ -29,12 +29,8 @@ if(NOT PRISMCAD_TRAIN_ONLY)
 endif()
 
 # LibTorch: Debian's libtorch-dev, or the one bundled with a Python PyTorch (set Torch_DIR).
-find_package(Torch QUIET)
-if(Torch_FOUND)
-  message(STATUS "LibTorch found: ${TORCH_INSTALL_PREFIX}")
-else()
-  message(STATUS "LibTorch not found: the network targets are skipped")
-endif()
+find_package(Torch REQUIRED)
+message(STATUS "LibTorch found: ${TORCH_INSTALL_PREFIX}")
 
 if(PRISMCAD_BUILD_TESTS)
   find_package(GTest REQUIRED)

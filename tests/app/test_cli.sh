@@ -83,6 +83,11 @@ mkdir -p "$T/clean"
 check "failed write leaves directory clean" run 2 round "$SAMPLE" -r 30 -o "$T/clean/x.npy"
 check "clean directory" only_files "$T/clean" 0
 
+check "heads without weights" run 2 heads "$SAMPLE" --weights "$T/none.pt"
+check "heads names the weights" err_has "none.pt: no network weights"
+check "heads bad orientation set" run 2 heads "$SAMPLE" --weights "$T/none.pt" --orientations 5
+check "heads says why" err_has "orientation set '5'"
+
 # usage errors: exit 1
 check "missing required option" run 1 mesh "$SAMPLE"
 check "unknown subcommand option" run 1 info "$SAMPLE" --bogus

@@ -1,0 +1,53 @@
+#pragma once
+// Head selection (paper section 4.3): the canonical input is decoded by every head (recipe) of the
+// extrusion network in each orientation, and the (head, orientation) pairs are ranked by BCE(φ, input
+// occupancy), lowest first. The best pair drives the rest of the pipeline; any other can be chosen
+// instead (the GUI's head gallery, `prismcad reconstruct --head --orientation`).
+//
+// Orientation sets (core/recipe/orientation.h): the paper's 3 (identity, 90° about x, 90° about y),
+// the 6 axis permutations (which input axis is recipe z, which is recipe x), or all 12 (also the sign
+// of recipe z, since recipes are not symmetric in z: B puts its boss on the top face). Indices written
+// to files are always indices into all_orientations(), whatever set was evaluated.
+
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/net/extrusion_net.h"
+#include "core/voxel/grid.h"
+
+namespace prismcad {
+
+/// Values are written to files: never reuse one.
+enum class OrientationSet : int { Paper3 = 3, Permutations6 = 6, All12 = 12 };
+
+/// The orientations of a set, as entries of all_orientations().
+std::vector<Orientation> orientation_set(OrientationSet set);
+/// "3", "6" or "12" (also "paper", "permutations", "all"); error names the text.
+Expected<OrientationSet> parse_orientation_set(const std::string& s);
+
+struct HeadSelectionOptions {
+  OrientationSet orientations = OrientationSet::Permutations6;  ///< which orientations to try
+  bool keep_phi = true;       ///< keep every pair's φ (the head gallery and --mesh need it)
+  bool keep_profiles = true;  ///< keep every pair's profile images
+};
+
+/// One ranked (head, orientation) pair.
+struct RankedHead {
+  HeadResult result;          ///< φ, profiles, envelopes, BCE, IoU (recipe frame)
+  int orientation_index = 0;  ///< index into all_orientations()
+};
+
+struct HeadRanking {
+  std::vector<RankedHead> pairs;  ///< best (lowest BCE) first; ties keep head then orientation order
+  double seconds = 0;             ///< wall time of the network evaluation
+};
+
+/// Ranks every (head, orientation) pair for a canonical 64³ SDF (voxel units, negative inside).
+Expected<HeadRanking> rank_heads(const ExtrusionNet& net, const Grid3f& canonical_sdf,
+                                 const HeadSelectionOptions& options = {});
+
+/// φ of a ranked pair mapped from the recipe frame back to the canonical input frame.
+Grid3f phi_in_input_frame(const RankedHead& pair);
+
+}  // namespace prismcad
