@@ -12,6 +12,7 @@ if(NOT PRISMCAD_TRAIN_ONLY)
     cmd_synth.cpp
     cmd_build.cpp
     cmd_heads.cpp
+    cmd_eval_heads.cpp
     asset_paths.cpp
   )
   target_compile_definitions(prismcad PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
