@@ -41,6 +41,39 @@ std::string read_string(torch::serialize::InputArchive& a, const std::string& ke
   return "";
 }
 
+void write_training_state(torch::serialize::OutputArchive& a, torch::optim::Adam& adam, int64_t step,
+                          const std::string& source_state) {
+  torch::serialize::OutputArchive optim;
+  adam.save(optim);
+  a.write("optimizer", optim);
+  a.write("step", c10::IValue(step));
+  {
+    auto gen = at::detail::getDefaultCPUGenerator();
+    std::lock_guard<std::mutex> lock(gen.mutex());
+    a.write("rng", gen.get_state());
+  }
+  a.write("source_state", c10::IValue(source_state));
+}
+
+Status read_training_state(torch::serialize::InputArchive& a, const std::string& path, torch::optim::Adam& adam,
+                           int64_t* step, std::string* source_state) {
+  torch::serialize::InputArchive optim;
+  if (!a.try_read("optimizer", optim))
+    return Error(ErrorKind::Format, path + ": no optimiser state (a weights file, not a checkpoint?)");
+  adam.load(optim);
+  c10::IValue s;
+  if (!a.try_read("step", s) || !s.isInt()) return Error(ErrorKind::Format, path + ": no step");
+  *step = s.toInt();
+  c10::IValue rng;
+  if (a.try_read("rng", rng) && rng.isTensor()) {
+    auto gen = at::detail::getDefaultCPUGenerator();
+    std::lock_guard<std::mutex> lock(gen.mutex());
+    gen.set_state(rng.toTensor());
+  }
+  if (source_state) *source_state = read_string(a, "source_state");
+  return {};
+}
+
 }  // namespace net
 
 Expected<ExtrusionNet> ExtrusionNet::create(const ExtrusionNetOptions& opt, uint64_t seed, const DeviceOptions& dev) {

@@ -29,5 +29,13 @@ Expected<std::shared_ptr<torch::serialize::InputArchive>> open_archive(const std
 Status save_archive(torch::serialize::OutputArchive& a, const std::string& path);
 /// Reads a string entry, or "" when absent.
 std::string read_string(torch::serialize::InputArchive& a, const std::string& key);
+
+/// The training state of a checkpoint beside the model: Adam's state, the step, torch's CPU RNG and the
+/// sample source's position (SampleSource::state()), so a resumed run continues exactly.
+void write_training_state(torch::serialize::OutputArchive& a, torch::optim::Adam& adam, int64_t step,
+                          const std::string& source_state);
+/// Reads it back into `adam`; error names the file and the missing entry.
+Status read_training_state(torch::serialize::InputArchive& a, const std::string& path, torch::optim::Adam& adam,
+                           int64_t* step, std::string* source_state);
 }  // namespace net
 }  // namespace prismcad

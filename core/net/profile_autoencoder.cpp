@@ -159,19 +159,7 @@ Expected<ProfileTrainer> ProfileTrainer::resume(const std::string& path, const T
   if (!a) return a.error();
   try {
     auto impl = make_impl(*ae, opt);
-    torch::serialize::InputArchive optim;
-    if (!(*a)->try_read("optimizer", optim)) return Error(ErrorKind::Format, path + ": no optimiser state (a weights file, not a checkpoint?)");
-    impl->adam->load(optim);
-    c10::IValue step;
-    if (!(*a)->try_read("step", step) || !step.isInt()) return Error(ErrorKind::Format, path + ": no step");
-    impl->step = step.toInt();
-    c10::IValue rng;
-    if ((*a)->try_read("rng", rng) && rng.isTensor()) {
-      auto gen = at::detail::getDefaultCPUGenerator();
-      std::lock_guard<std::mutex> lock(gen.mutex());
-      gen.set_state(rng.toTensor());
-    }
-    if (source_state) *source_state = net::read_string(**a, "source_state");
+    if (Status st = net::read_training_state(**a, path, *impl->adam, &impl->step, source_state); !st) return st.error();
     return ProfileTrainer(impl);
   } catch (const std::exception& e) {
     return Error(ErrorKind::Format, path + ": " + std::string(e.what()).substr(0, 300));
@@ -211,16 +199,7 @@ Status ProfileTrainer::save_checkpoint(const std::string& path, const std::strin
     a.write("format", c10::IValue(std::string(net::kProfileFormat)));
     a.write("options", c10::IValue(impl_->ae->opt.to_json()));
     net::write_module(a, *impl_->ae->model, "model/", false);
-    torch::serialize::OutputArchive optim;
-    impl_->adam->save(optim);
-    a.write("optimizer", optim);
-    a.write("step", c10::IValue(int64_t(impl_->step)));
-    {
-      auto gen = at::detail::getDefaultCPUGenerator();
-      std::lock_guard<std::mutex> lock(gen.mutex());
-      a.write("rng", gen.get_state());
-    }
-    a.write("source_state", c10::IValue(source_state));
+    net::write_training_state(a, *impl_->adam, int64_t(impl_->step), source_state);
     return net::save_archive(a, path);
   } catch (const std::exception& e) {
     return Error(ErrorKind::Io, path + ": " + std::string(e.what()).substr(0, 300));
