@@ -6,3 +6,14 @@ if(TARGET pc_net)
   )
   target_link_libraries(pc_infer PUBLIC pc_net pc_recipe pc_voxel pc_common)
 endif()
+
+# Geometry side of inference (no LibTorch): profile image -> loops, envelope arrays -> planes, sketch
+# fitting by Nelder-Mead over template dimensions and pose with libslvs re-solves.
+add_library(pc_infer_geom STATIC
+  profile_loops.cpp
+  planes.cpp
+)
+target_link_libraries(pc_infer_geom PUBLIC pc_sketch pc_model pc_recipe pc_voxel pc_common NLopt::nlopt)
+if(TARGET pc_infer)
+  target_link_libraries(pc_infer PUBLIC pc_infer_geom)
+endif()

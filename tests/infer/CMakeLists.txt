@@ -1,3 +1,6 @@
 if(TARGET pc_infer)
   prismcad_add_test(test_infer SOURCES test_head_selection.cpp LIBS pc_infer)
 endif()
+if(TARGET pc_infer_geom)
+  prismcad_add_test(test_infer_geom SOURCES test_profile_loops.cpp test_planes.cpp LIBS pc_infer_geom)
+endif()
