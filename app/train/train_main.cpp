@@ -197,73 +197,65 @@ Expected<std::unique_ptr<ProfileSampleSource>> open_profile_source(const train::
                                                                                 ProfileSourceOptions{});
 }
 
-int cmd3d(const train::Args& a) {
-  auto to = trainer_options(a);
-  if (!to) return std::fprintf(stderr, "%s\n", to.error().message.c_str()), 2;
-  auto src = open_sample_source(a, a.str("data"), to->seed, false);
-  if (!src) return std::fprintf(stderr, "%s\n", src.error().message.c_str()), 1;
-  std::vector<Sample> val;
-  if (!a.str("val").empty()) {
-    auto vs = open_sample_source(a, a.str("val"), 0, true);
-    if (!vs) return std::fprintf(stderr, "%s\n", vs.error().message.c_str()), 1;
-    auto v = (*vs)->next(int(*a.integer("val-samples")));
-    if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 1;
-    val = std::move(*v);
+/// What differs between training the extrusion network (3d) and the profile autoencoder (2d).
+struct Train3d {
+  using Trainer = ExtrusionTrainer;
+  using Options = ExtrusionNetOptions;
+  using Sample = prismcad::Sample;
+  static constexpr const char* name = "3d";
+  static auto open(const train::Args& a, const std::string& spec, uint64_t seed, bool validation) {
+    return open_sample_source(a, spec, seed, validation);
   }
-  const std::string ck = a.str("checkpoint");
-  const bool resumed = a.on("resume") && std::filesystem::exists(ck);
-  Expected<ExtrusionTrainer> tr = Error("unset");
-  if (resumed) {
-    std::string state;
-    tr = ExtrusionTrainer::resume(ck, *to, &state);
-    if (tr) {
-      if (Status st = (*src)->restore(state); !st) return std::fprintf(stderr, "%s\n", st.error().message.c_str()), 1;
-    }
-  } else {
-    auto preset = ExtrusionNetOptions::preset(a.str("preset"));
-    if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
-    tr = ExtrusionTrainer::create(*preset, *to);
+  static ExtrusionNet model(const Trainer& t) { return t.net(); }  // a handle sharing the weights
+};
+struct Train2d {
+  using Trainer = ProfileTrainer;
+  using Options = ProfileAutoencoderOptions;
+  using Sample = ProfileSample;
+  static constexpr const char* name = "2d";
+  static auto open(const train::Args& a, const std::string& spec, uint64_t seed, bool validation) {
+    return open_profile_source(a, spec, seed, validation);
   }
-  if (!tr) return std::fprintf(stderr, "%s\n", tr.error().message.c_str()), 1;
-  std::fprintf(stderr, "prismcad-train 3d: %s preset, %lld parameters, device %s, data %s, %zu validation samples%s\n",
-               tr->net().options().name.c_str(), (long long)tr->net().parameter_count(), to->device.device.c_str(),
-               (*src)->describe().c_str(), val.size(), resumed ? (", resumed at step " + std::to_string(tr->step())).c_str() : "");
-  return run_loop(a, *tr, **src, val, [](ExtrusionTrainer& t, const std::string& p) { return t.net().save(p, true); },
-                  existing_log(a, resumed));
-}
+  static ProfileAutoencoder model(const Trainer& t) { return t.autoencoder(); }
+};
 
-int cmd2d(const train::Args& a) {
+template <typename T>
+int train_command(const train::Args& a) {
+  auto fail = [](const Error& e, int code) { return std::fprintf(stderr, "%s\n", e.message.c_str()), code; };
   auto to = trainer_options(a);
-  if (!to) return std::fprintf(stderr, "%s\n", to.error().message.c_str()), 2;
-  auto src = open_profile_source(a, a.str("data"), to->seed, false);
-  if (!src) return std::fprintf(stderr, "%s\n", src.error().message.c_str()), 1;
-  std::vector<ProfileSample> val;
+  if (!to) return fail(to.error(), 2);
+  auto src = T::open(a, a.str("data"), to->seed, false);
+  if (!src) return fail(src.error(), 1);
+  std::vector<typename T::Sample> val;
   if (!a.str("val").empty()) {
-    auto vs = open_profile_source(a, a.str("val"), 0, true);
-    if (!vs) return std::fprintf(stderr, "%s\n", vs.error().message.c_str()), 1;
+    auto vs = T::open(a, a.str("val"), 0, true);
+    if (!vs) return fail(vs.error(), 1);
     auto v = (*vs)->next(int(*a.integer("val-samples")));
-    if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 1;
+    if (!v) return fail(v.error(), 1);
     val = std::move(*v);
   }
   const std::string ck = a.str("checkpoint");
   const bool resumed = a.on("resume") && std::filesystem::exists(ck);
-  Expected<ProfileTrainer> tr = Error("unset");
+  Expected<typename T::Trainer> tr = Error("unset");
   if (resumed) {
     std::string state;
-    tr = ProfileTrainer::resume(ck, *to, &state);
+    tr = T::Trainer::resume(ck, *to, &state);
     if (tr) {
-      if (Status st = (*src)->restore(state); !st) return std::fprintf(stderr, "%s\n", st.error().message.c_str()), 1;
+      if (Status st = (*src)->restore(state); !st) return fail(st.error(), 1);
     }
   } else {
-    auto preset = ProfileAutoencoderOptions::preset(a.str("preset"));
-    if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
-    tr = ProfileTrainer::create(*preset, *to);
+    auto preset = T::Options::preset(a.str("preset"));
+    if (!preset) return fail(preset.error(), 2);
+    tr = T::Trainer::create(*preset, *to);
   }
-  if (!tr) return std::fprintf(stderr, "%s\n", tr.error().message.c_str()), 1;
-  std::fprintf(stderr, "prismcad-train 2d: %s preset, %lld parameters, device %s, data %s, %zu validation samples\n",
-               tr->autoencoder().options().name.c_str(), (long long)tr->autoencoder().parameter_count(),
-               to->device.device.c_str(), (*src)->describe().c_str(), val.size());
-  return run_loop(a, *tr, **src, val, [](ProfileTrainer& t, const std::string& p) { return t.autoencoder().save(p, true); },
+  if (!tr) return fail(tr.error(), 1);
+  const auto& model = T::model(*tr);
+  std::fprintf(stderr, "prismcad-train %s: %s preset, %lld parameters, device %s, data %s, %zu validation samples%s\n",
+               T::name, model.options().name.c_str(), (long long)model.parameter_count(), to->device.device.c_str(),
+               (*src)->describe().c_str(), val.size(),
+               resumed ? (", resumed at step " + std::to_string(tr->step())).c_str() : "");
+  return run_loop(a, *tr, **src, val,
+                  [](typename T::Trainer& t, const std::string& p) { return T::model(t).save(p, true); },
                   existing_log(a, resumed));
 }
 
@@ -299,5 +291,5 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  return cmd == "3d" ? cmd3d(a) : cmd2d(a);
+  return cmd == "3d" ? train_command<Train3d>(a) : train_command<Train2d>(a);
 }
