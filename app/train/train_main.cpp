@@ -41,6 +41,8 @@ void declare(train::Args& a, bool is3d) {
   a.option("data", "", "training sample directory, or 'synth' to generate on the fly (required)");
   a.option("val", "", "validation sample directory, or 'synth' (the validation seed; never trained on)");
   a.option("synth-threads", "1", "worker threads generating samples for 'synth' sources");
+  a.option("synth-first", "0", "index of the first training sample of a 'synth' source (continue a stream)");
+  a.option("init", "", "start from these weights (fine-tune; Adam starts afresh) instead of a fresh network");
   a.option("assets", PRISMCAD_ASSETS_DIR, "assets directory (template variations for 'synth' sources)");
   a.option("val-samples", "64", "number of validation samples used");
   a.option("preset", "light", is3d ? "network preset: light or paper" : "autoencoder preset: light or paper");
@@ -140,7 +142,7 @@ Expected<TrainerOptions> trainer_options(const train::Args& a) {
   auto lr = a.number("lr");
   auto th = a.integer("threads");
   auto seed = a.integer("seed");
-  for (const char* k : {"steps", "batch", "val-every", "checkpoint-every", "val-samples"})
+  for (const char* k : {"steps", "batch", "val-every", "checkpoint-every", "val-samples", "synth-threads", "synth-first"})
     if (auto v = a.integer(k); !v) return v.error();
   if (*a.integer("batch") < 1) return Error(ErrorKind::InvalidValue, "--batch must be at least 1");
   if (!lr) return lr.error();
@@ -152,6 +154,7 @@ Expected<TrainerOptions> trainer_options(const train::Args& a) {
   std::string dev = a.str("device");
   if (dev == "auto") dev = cuda_available() ? "cuda" : "cpu";
   to.device.device = dev;
+  to.init_weights = a.str("init");
   return to;
 }
 
@@ -188,6 +191,7 @@ Expected<std::unique_ptr<SampleSource>> open_sample_source(const train::Args& a,
                                                            uint64_t seed, bool validation) {
   SynthSourceOptions o;
   o.threads = int(*a.integer("synth-threads"));
+  if (!validation) o.first = uint64_t(*a.integer("synth-first"));
   return open_source<SampleSource, SampleDirSource, SynthSampleSource>(a, spec, seed, validation, o);
 }
 

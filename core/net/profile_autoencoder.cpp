@@ -147,7 +147,8 @@ LossBreakdown as_breakdown(double v, int n) {
 }  // namespace
 
 Expected<ProfileTrainer> ProfileTrainer::create(const ProfileAutoencoderOptions& aeopt, const TrainerOptions& opt) {
-  auto ae = ProfileAutoencoder::create(aeopt, opt.seed, opt.device);
+  auto ae = opt.init_weights.empty() ? ProfileAutoencoder::create(aeopt, opt.seed, opt.device)
+                                     : ProfileAutoencoder::load(opt.init_weights, opt.device);
   if (!ae) return ae.error();
   return ProfileTrainer(make_impl(*ae, opt));
 }

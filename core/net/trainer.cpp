@@ -67,7 +67,8 @@ std::shared_ptr<ExtrusionTrainer::Impl> make_impl(const ExtrusionNet& n, const T
 }  // namespace
 
 Expected<ExtrusionTrainer> ExtrusionTrainer::create(const ExtrusionNetOptions& netopt, const TrainerOptions& opt) {
-  auto n = ExtrusionNet::create(netopt, opt.seed, opt.device);
+  auto n = opt.init_weights.empty() ? ExtrusionNet::create(netopt, opt.seed, opt.device)
+                                    : ExtrusionNet::load(opt.init_weights, opt.device);
   if (!n) return n.error();
   try {
     return ExtrusionTrainer(make_impl(*n, opt));

@@ -19,6 +19,9 @@ struct TrainerOptions {
   double learning_rate = 2e-4;  ///< paper A.9
   uint64_t seed = 1;            ///< weight initialisation and torch RNG
   DeviceOptions device;         ///< cpu (default) or cuda; torch threads
+  /// create(): start from these weights (a weights file or a checkpoint's model) instead of a fresh
+  /// initialisation; the network options then come from the file. Adam starts afresh.
+  std::string init_weights;
 };
 
 /// Loss terms, each a mean over the batch (see the paper's equations).
