@@ -12,6 +12,7 @@ endif()
 add_library(pc_infer_geom STATIC
   profile_loops.cpp
   planes.cpp
+  fit_sketch.cpp
 )
 target_link_libraries(pc_infer_geom PUBLIC pc_sketch pc_model pc_recipe pc_voxel pc_common NLopt::nlopt)
 if(TARGET pc_infer)

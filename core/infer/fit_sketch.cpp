@@ -1,0 +1,261 @@
+#include "core/infer/fit_sketch.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <nlopt.hpp>
+
+#include "core/sketch/solver.h"
+
+namespace prismcad {
+
+namespace {
+
+struct Variable {
+  int dimension = -1;  ///< index into sketch.dimensions
+  double base = 0, unit = 1;  ///< value = base + unit * x
+  double lo = 0, hi = 0;      ///< bounds of x
+};
+
+// IoU of a raster of (nu + 2 pad) x (nv + 2 pad) pixels against a target of nu x nv placed at (pad, pad).
+double padded_iou(const Grid2u8& r, const Grid2u8& target, int pad) {
+  size_t inter = 0, uni = 0;
+  for (int i = 0; i < r.nu(); ++i) {
+    const int ti = i - pad;
+    for (int j = 0; j < r.nv(); ++j) {
+      const int tj = j - pad;
+      const bool x = r(i, j) != 0;
+      const bool y = ti >= 0 && tj >= 0 && ti < target.nu() && tj < target.nv() && target(ti, tj) != 0;
+      inter += size_t(x && y);
+      uni += size_t(x || y);
+    }
+  }
+  return uni == 0 ? 1.0 : double(inter) / double(uni);
+}
+
+struct FitState {
+  Sketch sketch;
+  SketchSolver* solver = nullptr;
+  double residual_tolerance = 1e-7;
+  std::vector<Variable> vars;
+  const Grid2u8* target = nullptr;
+  RasterFrame target_frame;
+  RasterOptions raster;
+  int padding = 0;
+  Vec2d t0{0, 0};
+  double s0 = 1.0, extent = 1.0;
+  int evaluations = 0, failed = 0, max_evaluations = 0;
+  double best_iou = -1.0;
+  std::vector<double> best_x;
+  Sketch best_sketch;
+  Vec2d best_t{0, 0};
+  double best_s = 1.0;
+
+  bool fit_scale = true;
+
+  size_t n() const { return vars.size() + (fit_scale ? 3 : 2); }
+
+  void pose(const std::vector<double>& x, Vec2d* t, double* s) const {
+    const size_t k = vars.size();
+    *t = t0 + Vec2d{x[k], x[k + 1]} * extent;
+    *s = fit_scale ? s0 * std::exp(x[k + 2]) : s0;
+  }
+
+  double evaluate(const std::vector<double>& x) {
+    ++evaluations;
+    for (size_t i = 0; i < vars.size(); ++i) {
+      Dimension& d = sketch.dimensions[size_t(vars[i].dimension)];
+      d.value = std::min(d.max, std::max(d.min, vars[i].base + vars[i].unit * x[i]));
+    }
+    if (!vars.empty()) {
+      const SolveReport r = solver->solve(sketch);
+      const bool ok = r.solved() || (r.status == SolveStatus::Redundant && r.max_residual <= residual_tolerance);
+      if (!ok) {
+        ++failed;
+        return 0.0;
+      }
+    }
+    Expected<Profile> prof = sketch_profile(sketch);
+    if (!prof) {
+      ++failed;
+      return 0.0;
+    }
+    Vec2d t;
+    double s;
+    pose(x, &t, &s);
+    // The raster covers the target plus `padding` pixels on every side, so that sketch area outside
+    // the target image still counts against the IoU.
+    RasterFrame f;
+    f.width = target->nu() + 2 * padding;
+    f.height = target->nv() + 2 * padding;
+    f.offset = (target_frame.to_sketch({-double(padding), -double(padding)}) - t) / s;
+    f.scale = target_frame.scale / s;
+    const double iou = padded_iou(rasterize_mask(*prof, f, raster), *target, padding);
+    if (iou > best_iou) {
+      best_iou = iou;
+      best_x = x;
+      best_sketch = sketch;
+      best_t = t;
+      best_s = s;
+    }
+    return iou;
+  }
+};
+
+double objective(const std::vector<double>& x, std::vector<double>& /*grad*/, void* data) {
+  return static_cast<FitState*>(data)->evaluate(x);
+}
+
+// Bounding box of the mask's pixels in the frame's coordinates.
+Box2d mask_box(const Grid2u8& m, const RasterFrame& f) {
+  Box2d b;
+  for (int i = 0; i < m.nu(); ++i) {
+    for (int j = 0; j < m.nv(); ++j) {
+      if (!m(i, j)) continue;
+      b.add(f.to_sketch({double(i), double(j)}));
+      b.add(f.to_sketch({double(i + 1), double(j + 1)}));
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
+double mask_iou(const Grid2u8& a, const Grid2u8& b) {
+  size_t inter = 0, uni = 0;
+  const size_t n = std::min(a.size(), b.size());
+  const uint8_t* pa = a.data();
+  const uint8_t* pb = b.data();
+  for (size_t i = 0; i < n; ++i) {
+    const bool x = pa[i] != 0, y = pb[i] != 0;
+    inter += size_t(x && y);
+    uni += size_t(x || y);
+  }
+  for (size_t i = n; i < a.size(); ++i) uni += size_t(pa[i] != 0);
+  for (size_t i = n; i < b.size(); ++i) uni += size_t(pb[i] != 0);
+  return uni == 0 ? 1.0 : double(inter) / double(uni);
+}
+
+Expected<FitResult> fit_sketch(const Sketch& tmpl, const std::vector<std::pair<std::string, double>>& initial,
+                               const Grid2u8& target, const RasterFrame& target_frame, const FitOptions& opt) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  const std::string where = "fit of template '" + tmpl.name + "'";
+  if (tmpl.loops.empty()) return Error{ErrorKind::InvalidValue, where + ": the template has no loops"};
+  if (!(target_frame.scale > 0)) return Error{ErrorKind::InvalidValue, where + ": the target frame's scale must be positive"};
+  const Box2d tbox = mask_box(target, target_frame);
+  if (tbox.empty()) return Error{ErrorKind::InvalidValue, where + ": the target mask is empty"};
+
+  FitState st;
+  st.sketch = tmpl;
+  for (const auto& [name, value] : initial) {
+    const DimensionId id = st.sketch.find_dimension(name);
+    if (!id.valid()) return Error{ErrorKind::InvalidValue, where + ": unknown dimension '" + name + "'"};
+    Dimension& d = st.sketch.dimensions[size_t(id.v)];
+    d.value = std::min(d.max, std::max(d.min, value));
+  }
+  SolveOptions sopt;
+  sopt.find_failed = false;
+  Expected<SketchSolver> solver = SketchSolver::create(st.sketch, sopt);
+  if (!solver) return solver.error().context(where);
+  st.solver = &*solver;
+  st.residual_tolerance = sopt.residual_tolerance;
+  const SolveReport first = solver->solve(st.sketch);
+  if (!first.solved() && !(first.status == SolveStatus::Redundant && first.max_residual <= sopt.residual_tolerance)) {
+    return Error{ErrorKind::Solver, where + ": the starting dimensions do not solve: " + first.describe(st.sketch)};
+  }
+  Expected<Profile> prof0 = sketch_profile(st.sketch);
+  if (!prof0) return prof0.error().context(where);
+  const Box2d sbox = profile_bounds(*prof0);
+  const Vec2d ss = sbox.size(), ts = tbox.size();
+  if (!(ss.x > 0 && ss.y > 0)) return Error{ErrorKind::Geometry, where + ": the solved start sketch has an empty bounding box"};
+  st.s0 = std::sqrt((ts.x * ts.y) / (ss.x * ss.y));
+  st.t0 = tbox.center() - sbox.center() * st.s0;
+  st.extent = std::max(ts.x, ts.y);
+  st.target = &target;
+  st.target_frame = target_frame;
+  st.raster = opt.raster;
+  st.padding = std::max(0, opt.padding);
+  st.max_evaluations = opt.max_evaluations;
+
+  std::vector<double> x0, lb, ub;
+  if (opt.fit_dimensions) {
+    for (size_t i = 0; i < st.sketch.dimensions.size(); ++i) {
+      const Dimension& d = st.sketch.dimensions[i];
+      if (!(d.max > d.min)) continue;
+      Variable v;
+      v.dimension = int(i);
+      if (d.value > 1e-9) {
+        v.base = 0;
+        v.unit = d.value;
+      } else {
+        v.base = d.value;
+        v.unit = d.max - d.min;
+      }
+      v.lo = (d.min - v.base) / v.unit;
+      v.hi = (d.max - v.base) / v.unit;
+      st.vars.push_back(v);
+      x0.push_back((d.value - v.base) / v.unit);
+      lb.push_back(v.lo);
+      ub.push_back(v.hi);
+    }
+  }
+  for (int k = 0; k < 2; ++k) {
+    x0.push_back(0.0);
+    lb.push_back(-1.0);
+    ub.push_back(1.0);
+  }
+  // The scale is redundant with the dimensions; it is a variable when asked for, or when no
+  // dimension is (pose-only fits).
+  st.fit_scale = opt.fit_scale || st.vars.empty();
+  if (st.fit_scale) {
+    x0.push_back(0.0);
+    lb.push_back(-std::log(4.0));
+    ub.push_back(std::log(4.0));
+  }
+
+  const double start_iou = st.evaluate(x0);
+  double step = opt.initial_step;
+  for (int r = 0; r <= opt.restarts; ++r) {
+    const int left = opt.max_evaluations - st.evaluations;
+    if (st.best_iou >= opt.stop_iou || left < int(st.n()) + 2) break;
+    std::vector<double> x = st.best_x;
+    try {
+      nlopt::opt o(nlopt::LN_NELDERMEAD, unsigned(st.n()));
+      o.set_lower_bounds(lb);
+      o.set_upper_bounds(ub);
+      o.set_max_objective(objective, &st);
+      o.set_maxeval(left);
+      o.set_xtol_rel(opt.xtol_rel);
+      o.set_ftol_abs(opt.ftol_abs);
+      o.set_stopval(opt.stop_iou);
+      std::vector<double> steps(st.n(), step);
+      for (size_t i = 0; i < steps.size(); ++i) steps[i] = std::min(step, 0.5 * (ub[i] - lb[i]));
+      o.set_initial_step(steps);
+      double f = 0;
+      o.optimize(x, f);
+    } catch (const std::exception&) {
+      // Round-off or a forced stop ends this run; the best evaluated point is kept either way.
+    }
+    step *= opt.restart_step_factor;
+  }
+
+  // Leave the best solution in the sketch (its dimension values and solved points).
+  Expected<ModelSketch> ms = make_model_sketch(st.best_sketch, st.best_t, st.best_s, st.best_iou);
+  if (!ms) return ms.error().context(where);
+  FitResult out;
+  out.sketch = std::move(*ms);
+  out.iou = st.best_iou;
+  out.start_iou = start_iou;
+  out.evaluations = st.evaluations;
+  out.failed_solves = st.failed;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  return out;
+}
+
+Expected<FitResult> fit_sketch(const Sketch& tmpl, const Grid2u8& target, const RasterFrame& target_frame,
+                               const FitOptions& opt) {
+  return fit_sketch(tmpl, {}, target, target_frame, opt);
+}
+
+}  // namespace prismcad
