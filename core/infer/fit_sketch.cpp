@@ -18,21 +18,69 @@ struct Variable {
   double lo = 0, hi = 0;      ///< bounds of x
 };
 
-// IoU of a raster of (nu + 2 pad) x (nv + 2 pad) pixels against a target of nu x nv placed at (pad, pad).
-double padded_iou(const Grid2u8& r, const Grid2u8& target, int pad) {
-  size_t inter = 0, uni = 0;
-  for (int i = 0; i < r.nu(); ++i) {
-    const int ti = i - pad;
-    for (int j = 0; j < r.nv(); ++j) {
-      const int tj = j - pad;
-      const bool x = r(i, j) != 0;
-      const bool y = ti >= 0 && tj >= 0 && ti < target.nu() && tj < target.nv() && target(ti, tj) != 0;
-      inter += size_t(x && y);
-      uni += size_t(x || y);
+// IoU of a profile (in target pixel coordinates) against the target mask, by an even-odd scanline
+// fill at pixel centres (rasterize_mask's rule with one sample per pixel) that never builds an image:
+// per row the inside spans are intersected with the target through per-row prefix sums, and the
+// sketch's pixels outside the target image count too (no clipping). Buffers are reused across calls.
+class IouRaster {
+ public:
+  explicit IouRaster(const Grid2u8& target) : nu_(target.nu()), nv_(target.nv()) {
+    prefix_.assign(size_t(nv_) * size_t(nu_ + 1), 0);
+    for (int j = 0; j < nv_; ++j) {
+      int* row = &prefix_[size_t(j) * size_t(nu_ + 1)];
+      for (int i = 0; i < nu_; ++i) row[i + 1] = row[i] + (target(i, j) != 0);
+      total_ += row[nu_];
     }
   }
-  return uni == 0 ? 1.0 : double(inter) / double(uni);
-}
+  long total() const { return total_; }
+
+  double iou(const std::vector<std::vector<Vec2d>>& loops) {
+    double ylo = 1e300, yhi = -1e300;
+    for (const auto& l : loops) {
+      for (const Vec2d& p : l) {
+        ylo = std::min(ylo, p.y);
+        yhi = std::max(yhi, p.y);
+      }
+    }
+    if (!(yhi > ylo)) return total_ == 0 ? 1.0 : 0.0;
+    // Rows whose centre j + 0.5 lies in (ylo, yhi), limited to a generous window around the target.
+    const int j0 = std::max(int(std::ceil(ylo - 0.5)), -4 * nv_);
+    const int j1 = std::min(int(std::floor(yhi - 0.5)), 5 * nv_);
+    long inside = 0, inter = 0;
+    for (int j = j0; j <= j1; ++j) {
+      const double y = j + 0.5;
+      xs_.clear();
+      for (const auto& l : loops) {
+        const size_t n = l.size();
+        for (size_t k = 0; k < n; ++k) {
+          const Vec2d& a = l[k];
+          const Vec2d& b = l[(k + 1) % n];
+          if ((a.y <= y) != (b.y <= y)) xs_.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+        }
+      }
+      std::sort(xs_.begin(), xs_.end());
+      const int* row = (j >= 0 && j < nv_) ? &prefix_[size_t(j) * size_t(nu_ + 1)] : nullptr;
+      for (size_t k = 0; k + 1 < xs_.size(); k += 2) {
+        // Pixels whose centre i + 0.5 lies in [x0, x1).
+        const long i0 = long(std::ceil(xs_[k] - 0.5)), i1 = long(std::ceil(xs_[k + 1] - 0.5));
+        if (i1 <= i0) continue;
+        inside += i1 - i0;
+        if (row) {
+          const long a = std::max(0L, std::min(long(nu_), i0)), b = std::max(0L, std::min(long(nu_), i1));
+          inter += row[b] - row[a];
+        }
+      }
+    }
+    const long uni = inside + total_ - inter;
+    return uni == 0 ? 1.0 : double(inter) / double(uni);
+  }
+
+ private:
+  int nu_ = 0, nv_ = 0;
+  long total_ = 0;
+  std::vector<int> prefix_;  // per row j: prefix sums over i
+  std::vector<double> xs_;
+};
 
 struct FitState {
   Sketch sketch;
@@ -41,8 +89,8 @@ struct FitState {
   std::vector<Variable> vars;
   const Grid2u8* target = nullptr;
   RasterFrame target_frame;
-  RasterOptions raster;
-  int padding = 0;
+  IouRaster* raster = nullptr;
+  double chord_tolerance = 0.05;
   Vec2d t0{0, 0};
   double s0 = 1.0, extent = 1.0;
   int evaluations = 0, failed = 0, max_evaluations = 0;
@@ -84,14 +132,9 @@ struct FitState {
     Vec2d t;
     double s;
     pose(x, &t, &s);
-    // The raster covers the target plus `padding` pixels on every side, so that sketch area outside
-    // the target image still counts against the IoU.
-    RasterFrame f;
-    f.width = target->nu() + 2 * padding;
-    f.height = target->nv() + 2 * padding;
-    f.offset = (target_frame.to_sketch({-double(padding), -double(padding)}) - t) / s;
-    f.scale = target_frame.scale / s;
-    const double iou = padded_iou(rasterize_mask(*prof, f, raster), *target, padding);
+    // Sketch -> target pixels: x_px = (t + s p - frame.offset) / frame.scale.
+    const Profile px = transform_profile(*prof, (t - target_frame.offset) / target_frame.scale, s / target_frame.scale);
+    const double iou = raster->iou(flatten_profile(px, chord_tolerance));
     if (iou > best_iou) {
       best_iou = iou;
       best_x = x;
@@ -174,8 +217,9 @@ Expected<FitResult> fit_sketch(const Sketch& tmpl, const std::vector<std::pair<s
   st.extent = std::max(ts.x, ts.y);
   st.target = &target;
   st.target_frame = target_frame;
-  st.raster = opt.raster;
-  st.padding = std::max(0, opt.padding);
+  IouRaster raster(target);
+  st.raster = &raster;
+  st.chord_tolerance = opt.chord_tolerance;
   st.max_evaluations = opt.max_evaluations;
 
   std::vector<double> x0, lb, ub;

@@ -14,6 +14,10 @@
 //    bounded by the dimension's range), translation in units of the target's bounding box size, and the
 //    natural log of the scale relative to the starting scale, so one initial step (`initial_step`)
 //    means the same relative change for all of them.
+// IoU: the solved, placed profile is scan-converted at target pixel centres (even-odd, as
+// rasterize_mask with one sample per pixel) straight into intersection and union counts against
+// per-row prefix sums of the target, with no image and no clipping: sketch area outside the target
+// image lowers the IoU.
 // Start: the given parameter values (e.g. a retrieved variation's), else the template's own, and the
 // pose that aligns the solved sketch's bounding box with the target mask's (centres equal, scale the
 // geometric mean of the width and height ratios).
@@ -44,9 +48,7 @@ struct FitOptions {
   bool fit_dimensions = true;  ///< false: pose only (translation and scale)
   bool fit_scale = true;       ///< false: keep the bounding-box scale and let the dimensions size the
                                ///< sketch (the scale is redundant with them; always on for pose-only)
-  int padding = 32;            ///< pixels rasterised around the target on each side, so that sketch
-                               ///< area outside the target image lowers the IoU
-  RasterOptions raster;        ///< supersample and chord tolerance of the sketch raster (size: target's)
+  double chord_tolerance = 0.05;  ///< arcs flattened to within this many target pixels for the IoU
 };
 
 struct FitResult {

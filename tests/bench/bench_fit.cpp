@@ -1,0 +1,140 @@
+// Sketch fitting timings: one fit of a template (from its default dimensions) to a rasterised variation
+// at a known pose in a 128² target, and the parts of one evaluation (re-solve, profile + raster).
+// Counters: iou (of the last fit), evals (objective evaluations per fit), ms_per_eval.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "core/infer/fit_sketch.h"
+#include "core/sketch/solver.h"
+#include "core/sketch/template_library.h"
+
+namespace prismcad {
+namespace {
+
+const TemplateLibrary& library() {
+  static const TemplateLibrary lib = [] {
+    auto l = load_template_library(std::string(PRISMCAD_ASSETS_DIR) + "/templates");
+    if (!l) std::fprintf(stderr, "bench_fit: %s\n", l.error().message.c_str());
+    return l ? *l : TemplateLibrary{};
+  }();
+  return lib;
+}
+
+struct Case {
+  const char* name;
+  std::vector<std::pair<std::string, double>> truth;
+  Vec2d t;
+  double s;
+};
+
+const Case& case_of(int i) {
+  static const std::vector<Case> cases = {
+      {"rectangle", {{"width", 70}, {"height", 40}}, {6, 9}, 0.3},
+      {"circle", {{"diameter", 90}}, {16, 15}, 0.28},
+      {"l_shape", {{"width", 80}, {"height", 60}, {"leg_y", 22}, {"leg_x", 30}}, {4, 5}, 0.3},
+      {"rounded_rectangle", {{"width", 100}, {"height", 60}, {"radius", 16}}, {3, 6}, 0.25},
+  };
+  return cases[size_t(i)];
+}
+
+RasterFrame target_frame() {
+  RasterFrame f;
+  f.scale = 0.25;  // 128 pixels over 32 voxel units
+  return f;
+}
+
+Grid2u8 target_of(const Case& c) {
+  const Sketch* tmpl = library().find(c.name);
+  if (!tmpl) return {};
+  auto truth = instantiate_template(*tmpl, c.truth);
+  if (!truth) return {};
+  auto prof = sketch_profile(*truth);
+  if (!prof) return {};
+  return rasterize_mask(transform_profile(*prof, c.t, c.s), target_frame());
+}
+
+void BM_Fit(benchmark::State& state) {
+  const Case& c = case_of(int(state.range(0)));
+  state.SetLabel(c.name);
+  const Sketch* tmpl = library().find(c.name);
+  if (!tmpl) {
+    state.SkipWithError("template missing");
+    return;
+  }
+  const Grid2u8 target = target_of(c);
+  double iou = 0, evals = 0, seconds = 0;
+  int fits = 0;
+  for (auto _ : state) {
+    auto fit = fit_sketch(*tmpl, target, target_frame());
+    if (!fit) {
+      state.SkipWithError(fit.error().message.c_str());
+      return;
+    }
+    iou = fit->iou;
+    evals += fit->evaluations;
+    seconds += fit->seconds;
+    ++fits;
+  }
+  state.counters["iou"] = iou;
+  state.counters["evals"] = evals / std::max(1, fits);
+  state.counters["ms_per_eval"] = 1e3 * seconds / std::max(1.0, evals);
+}
+BENCHMARK(BM_Fit)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+void BM_Resolve(benchmark::State& state) {
+  const Case& c = case_of(int(state.range(0)));
+  state.SetLabel(c.name);
+  const Sketch* tmpl = library().find(c.name);
+  if (!tmpl) {
+    state.SkipWithError("template missing");
+    return;
+  }
+  Sketch s = *tmpl;
+  SolveOptions opt;
+  opt.find_failed = false;
+  auto solver = SketchSolver::create(s, opt);
+  if (!solver) {
+    state.SkipWithError(solver.error().message.c_str());
+    return;
+  }
+  Dimension& d = s.dimensions[0];
+  const double v0 = d.value;
+  int k = 0;
+  for (auto _ : state) {
+    d.value = v0 * (1.0 + 0.01 * (k++ % 7));
+    benchmark::DoNotOptimize(solver->solve(s));
+  }
+}
+BENCHMARK(BM_Resolve)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+void BM_ProfileRaster(benchmark::State& state) {
+  const Case& c = case_of(int(state.range(0)));
+  state.SetLabel(c.name);
+  const Sketch* tmpl = library().find(c.name);
+  if (!tmpl) {
+    state.SkipWithError("template missing");
+    return;
+  }
+  auto solved = instantiate_template(*tmpl, c.truth);
+  if (!solved) {
+    state.SkipWithError(solved.error().message.c_str());
+    return;
+  }
+  RasterFrame f;
+  f.width = f.height = 128;
+  f.offset = {-16, -16};
+  f.scale = 0.5 / c.s;
+  for (auto _ : state) {
+    auto prof = sketch_profile(*solved);
+    benchmark::DoNotOptimize(rasterize_mask(*prof, f));
+  }
+}
+BENCHMARK(BM_ProfileRaster)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace prismcad
+
+BENCHMARK_MAIN();
