@@ -57,24 +57,30 @@ Status voxelize_into(const TriMesh& mesh, const InputOptions& options, LoadedInp
   return {};
 }
 
-}  // namespace
-
-Expected<InputFormat> detect_input_format(const std::string& path) {
-  auto bytes = read_all(path);
-  if (!bytes) return bytes.error();
-  const std::string head = bytes->substr(0, 512);
+Expected<InputFormat> detect_from_bytes(const std::string& bytes, const std::string& path) {
+  const std::string head = bytes.substr(0, 512);
   VoxelFormat vf = detect_voxel_format(head);
   if (vf != VoxelFormat::Unknown) return InputFormat{InputKind::VoxelGrid, voxel_format_name(vf)};
   if (looks_like_step(head)) return InputFormat{InputKind::Step, "step"};
-  MeshFormat mf = detect_mesh_format(*bytes, path);
+  MeshFormat mf = detect_mesh_format(bytes, path);
   if (mf != MeshFormat::Unknown) return InputFormat{InputKind::Mesh, mesh_format_name(mf)};
   std::string ext = lower_extension(path);
   return Error(ErrorKind::Format, path + ": not a supported model file (expected .npy, .binvox, .vti, STL, OBJ, PLY or STEP content" +
                                       (ext.empty() ? std::string(")") : "; the extension " + ext + " did not match the content)"));
 }
 
+}  // namespace
+
+Expected<InputFormat> detect_input_format(const std::string& path) {
+  auto bytes = read_all(path);
+  if (!bytes) return bytes.error();
+  return detect_from_bytes(*bytes, path);
+}
+
 Expected<LoadedInput> load_input(const std::string& path, const InputOptions& options) {
-  auto fmt = detect_input_format(path);
+  auto bytes = read_all(path);
+  if (!bytes) return bytes.error();
+  auto fmt = detect_from_bytes(*bytes, path);
   if (!fmt) return fmt.error();
   LoadedInput out;
   out.path = path;
@@ -107,7 +113,7 @@ Expected<LoadedInput> load_input(const std::string& path, const InputOptions& op
     out.solid_volume = s->volume;
     for (auto& w : s->warnings) out.warnings.push_back(std::move(w));
   } else {
-    auto m = read_mesh(path, options.mesh);
+    auto m = parse_mesh(*bytes, path, options.mesh);  // the bytes already read: no second read
     if (!m) return m.error();
     out.mesh = std::move(*m);
   }
