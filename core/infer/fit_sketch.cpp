@@ -99,6 +99,13 @@ struct FitState {
   Sketch best_sketch;
   Vec2d best_t{0, 0};
   double best_s = 1.0;
+  // Cache: dimension values of the sketch's current solution and its profile.
+  std::vector<double> values;
+  Profile profile;
+  bool have_profile = false, solved_once = false;
+  // Active variables of the current Nelder-Mead run (indices into x), the rest fixed at `fixed`.
+  std::vector<int> active;
+  std::vector<double> fixed;
 
   bool fit_scale = true;
 
@@ -112,28 +119,40 @@ struct FitState {
 
   double evaluate(const std::vector<double>& x) {
     ++evaluations;
+    bool same = have_profile && values.size() == vars.size();
+    values.resize(vars.size());
     for (size_t i = 0; i < vars.size(); ++i) {
-      Dimension& d = sketch.dimensions[size_t(vars[i].dimension)];
-      d.value = std::min(d.max, std::max(d.min, vars[i].base + vars[i].unit * x[i]));
+      const Dimension& d = sketch.dimensions[size_t(vars[i].dimension)];
+      const double v = std::min(d.max, std::max(d.min, vars[i].base + vars[i].unit * x[i]));
+      same = same && v == values[i];
+      values[i] = v;
     }
-    if (!vars.empty()) {
-      const SolveReport r = solver->solve(sketch);
-      const bool ok = r.solved() || (r.status == SolveStatus::Redundant && r.max_residual <= residual_tolerance);
-      if (!ok) {
+    // Pose-only moves reuse the last solved sketch and its profile (no solve).
+    if (!same) {
+      have_profile = false;
+      for (size_t i = 0; i < vars.size(); ++i) sketch.dimensions[size_t(vars[i].dimension)].value = values[i];
+      if (!vars.empty() || !solved_once) {
+        const SolveReport r = solver->solve(sketch);
+        const bool ok = r.solved() || (r.status == SolveStatus::Redundant && r.max_residual <= residual_tolerance);
+        if (!ok) {
+          ++failed;
+          return 0.0;
+        }
+        solved_once = true;
+      }
+      Expected<Profile> prof = sketch_profile(sketch);
+      if (!prof) {
         ++failed;
         return 0.0;
       }
-    }
-    Expected<Profile> prof = sketch_profile(sketch);
-    if (!prof) {
-      ++failed;
-      return 0.0;
+      profile = std::move(*prof);
+      have_profile = true;
     }
     Vec2d t;
     double s;
     pose(x, &t, &s);
     // Sketch -> target pixels: x_px = (t + s p - frame.offset) / frame.scale.
-    const Profile px = transform_profile(*prof, (t - target_frame.offset) / target_frame.scale, s / target_frame.scale);
+    const Profile px = transform_profile(profile, (t - target_frame.offset) / target_frame.scale, s / target_frame.scale);
     const double iou = raster->iou(flatten_profile(px, chord_tolerance));
     if (iou > best_iou) {
       best_iou = iou;
@@ -147,7 +166,39 @@ struct FitState {
 };
 
 double objective(const std::vector<double>& x, std::vector<double>& /*grad*/, void* data) {
-  return static_cast<FitState*>(data)->evaluate(x);
+  FitState* st = static_cast<FitState*>(data);
+  std::vector<double> full = st->fixed;
+  for (size_t i = 0; i < st->active.size(); ++i) full[size_t(st->active[i])] = x[i];
+  return st->evaluate(full);
+}
+
+// One Nelder-Mead run over the active variables from the best point so far.
+void run_nelder_mead(FitState& st, const std::vector<int>& active, const std::vector<double>& lb,
+                     const std::vector<double>& ub, double step, int max_evals, const FitOptions& opt) {
+  st.active = active;
+  st.fixed = st.best_x;
+  std::vector<double> x, l, u, steps;
+  for (int i : active) {
+    x.push_back(st.best_x[size_t(i)]);
+    l.push_back(lb[size_t(i)]);
+    u.push_back(ub[size_t(i)]);
+    steps.push_back(std::min(step, 0.5 * (ub[size_t(i)] - lb[size_t(i)])));
+  }
+  try {
+    nlopt::opt o(nlopt::LN_NELDERMEAD, unsigned(active.size()));
+    o.set_lower_bounds(l);
+    o.set_upper_bounds(u);
+    o.set_max_objective(objective, &st);
+    o.set_maxeval(max_evals);
+    o.set_xtol_rel(opt.xtol_rel);
+    o.set_ftol_abs(opt.ftol_abs);
+    o.set_stopval(opt.stop_iou);
+    o.set_initial_step(steps);
+    double f = 0;
+    o.optimize(x, f);
+  } catch (const std::exception&) {
+    // Round-off or a forced stop ends this run; the best evaluated point is kept either way.
+  }
 }
 
 // Bounding box of the mask's pixels in the frame's coordinates.
@@ -259,28 +310,22 @@ Expected<FitResult> fit_sketch(const Sketch& tmpl, const std::vector<std::pair<s
   }
 
   const double start_iou = st.evaluate(x0);
+  // Stage 1: pose only (no solves: the sketch's solution is reused).
+  std::vector<int> all, pose;
+  for (size_t i = 0; i < st.n(); ++i) {
+    all.push_back(int(i));
+    if (i >= st.vars.size()) pose.push_back(int(i));
+  }
+  if (opt.pose_first_evaluations > 0 && !st.vars.empty() && st.best_iou < opt.stop_iou) {
+    run_nelder_mead(st, pose, lb, ub, opt.initial_step,
+                    std::min(opt.pose_first_evaluations, opt.max_evaluations - st.evaluations), opt);
+  }
+  // Stage 2: everything, with restarts from the best point.
   double step = opt.initial_step;
   for (int r = 0; r <= opt.restarts; ++r) {
     const int left = opt.max_evaluations - st.evaluations;
     if (st.best_iou >= opt.stop_iou || left < int(st.n()) + 2) break;
-    std::vector<double> x = st.best_x;
-    try {
-      nlopt::opt o(nlopt::LN_NELDERMEAD, unsigned(st.n()));
-      o.set_lower_bounds(lb);
-      o.set_upper_bounds(ub);
-      o.set_max_objective(objective, &st);
-      o.set_maxeval(left);
-      o.set_xtol_rel(opt.xtol_rel);
-      o.set_ftol_abs(opt.ftol_abs);
-      o.set_stopval(opt.stop_iou);
-      std::vector<double> steps(st.n(), step);
-      for (size_t i = 0; i < steps.size(); ++i) steps[i] = std::min(step, 0.5 * (ub[i] - lb[i]));
-      o.set_initial_step(steps);
-      double f = 0;
-      o.optimize(x, f);
-    } catch (const std::exception&) {
-      // Round-off or a forced stop ends this run; the best evaluated point is kept either way.
-    }
+    run_nelder_mead(st, all, lb, ub, step, left, opt);
     step *= opt.restart_step_factor;
   }
 

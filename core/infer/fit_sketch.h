@@ -39,6 +39,8 @@ namespace prismcad {
 
 struct FitOptions {
   int max_evaluations = 400;   ///< objective evaluations (solve + raster) in all, restarts included
+  int pose_first_evaluations = 0;   ///< first a Nelder-Mead run over the pose alone (no solves), at
+                                    ///< most this many evaluations; 0: skip
   int restarts = 5;            ///< Nelder-Mead restarts from the best point (until stop_iou or the budget)
   double initial_step = 0.3;   ///< initial simplex step (relative, see the header)
   double restart_step_factor = 0.8;   ///< step multiplier at each restart
