@@ -1,9 +1,6 @@
 # Screenshot-regression tests (see test_screenshots.cpp). test_screenshots renders with EGL (the
 # backend the goldens were made with); test_screenshots_osmesa renders the same scenarios with OSMesa
 # and compares with the same goldens (Mesa's llvmpipe gives the same pixels through both).
-if(NOT TARGET pc_gui)
-  add_subdirectory(${PRISMCAD_SOURCE_DIR}/app/gui ${CMAKE_BINARY_DIR}/app/gui)
-endif()
 prismcad_add_test(test_screenshots SOURCES test_screenshots.cpp LIBS pc_gui pc_render_glvnd)
 target_compile_definitions(test_screenshots PRIVATE PRISMCAD_SCREENSHOT_OUT="${CMAKE_BINARY_DIR}/screenshots")
 if(TARGET pc_render_osmesa)
