@@ -127,6 +127,26 @@ TEST(FitSketch, ThroughProfileLoops) {
   EXPECT_NEAR(b.lo.y, profile_bounds(placed).lo.y, 0.5);
 }
 
+TEST(FitSketch, StartsFromGivenParameters) {
+  // A retrieved variation near the truth: the fit starts there (start IoU above the defaults').
+  const Sketch* tmpl = library().find("l_shape");
+  ASSERT_NE(tmpl, nullptr);
+  const std::vector<std::pair<std::string, double>> truth = {{"width", 60}, {"height", 90}, {"leg_y", 40}, {"leg_x", 12}};
+  auto solved = instantiate_template(*tmpl, truth);
+  ASSERT_TRUE(solved);
+  const Grid2u8 target = placed_mask(*solved, {4.0, 2.0}, 0.3);
+  auto from_defaults = fit_sketch(*tmpl, target, target_frame());
+  auto from_near = fit_sketch(*tmpl, {{"width", 62}, {"height", 88}, {"leg_y", 38}, {"leg_x", 13}}, target, target_frame());
+  ASSERT_TRUE(from_defaults && from_near);
+  EXPECT_GT(from_near->start_iou, from_defaults->start_iou);
+  EXPECT_GE(from_near->iou, 0.97);
+  std::printf("from defaults: IoU %.4f in %d evaluations; from a near variation: IoU %.4f in %d\n", from_defaults->iou,
+              from_defaults->evaluations, from_near->iou, from_near->evaluations);
+  // Values out of range are clamped into it, not rejected.
+  auto clamped = fit_sketch(*tmpl, {{"width", 1e6}}, target, target_frame());
+  EXPECT_TRUE(clamped);
+}
+
 TEST(FitSketch, Errors) {
   const Sketch* rect = library().find("rectangle");
   ASSERT_NE(rect, nullptr);
