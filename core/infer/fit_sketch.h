@@ -46,7 +46,7 @@ struct FitOptions {
   double restart_step_factor = 0.8;   ///< step multiplier at each restart
   double xtol_rel = 1e-4;      ///< NLopt relative tolerance on the variables
   double ftol_abs = 1e-5;      ///< NLopt absolute tolerance on the IoU
-  double stop_iou = 0.995;     ///< early stop as soon as an evaluation reaches this IoU
+  double stop_iou = 0.99;      ///< early stop as soon as an evaluation reaches this IoU
   bool fit_dimensions = true;  ///< false: pose only (translation and scale)
   bool fit_scale = true;       ///< false: keep the bounding-box scale and let the dimensions size the
                                ///< sketch (the scale is redundant with them; always on for pose-only)
