@@ -273,6 +273,23 @@ TEST(TrainTool, TrainsValidatesCheckpointsAndResumes) {
   EXPECT_EQ(re->step(), 4);
   EXPECT_TRUE(ExtrusionNet::load(dir + "/w.pt"));
   EXPECT_NE(std::system((std::string(PRISMCAD_TRAIN_BIN) + " 3d --bogus 2>/dev/null").c_str()), 0);
+
+  // Fine-tuning: --init starts from saved weights (with lr 0 they come out unchanged) and a fresh step count.
+  const std::string tune = std::string(PRISMCAD_TRAIN_BIN) + " 3d --data " + dir + "/data --batch 2 --val-every 0 " +
+                           "--checkpoint " + dir + "/ck2.pt --weights-out " + dir + "/w2.pt --log " + dir +
+                           "/log2.csv --device cpu --lr 0 --steps 1";
+  ASSERT_EQ(std::system((tune + " --init " + dir + "/w.pt 2>/dev/null").c_str()), 0);
+  auto tuned = ExtrusionTrainer::resume(dir + "/ck2.pt", TrainerOptions{}, &state);
+  ASSERT_TRUE(tuned);
+  EXPECT_EQ(tuned->step(), 1);
+  auto w = ExtrusionNet::load(dir + "/w.pt");
+  auto w2 = ExtrusionNet::load(dir + "/w2.pt");
+  ASSERT_TRUE(w && w2);
+  auto z = w->encode(batch[0].input_sdf);
+  auto z2 = w2->encode(batch[0].input_sdf);
+  ASSERT_TRUE(z && z2);
+  EXPECT_EQ(*z, *z2);
+  EXPECT_NE(std::system((tune + " --init " + dir + "/missing.pt 2>/dev/null").c_str()), 0);
   fs::remove_all(dir);
 }
 #endif
