@@ -83,6 +83,12 @@ mkdir -p "$T/clean"
 check "failed write leaves directory clean" run 2 round "$SAMPLE" -r 30 -o "$T/clean/x.npy"
 check "clean directory" only_files "$T/clean" 0
 
+# heads with the shipped weights: every (head, orientation) pair, best first
+if [ -f "$SRC/assets/weights/extrusion_net.pt" ]; then
+  check "heads on the sample" run 0 heads "$SAMPLE" --top 3 --json "$T/heads.json" --orientations 3
+  check "heads table" out_has "rank  recipe"
+  check "heads json lists 18 x 3 pairs" test "$(grep -c '"recipe"' "$T/heads.json")" -eq 54
+fi
 check "heads without weights" run 2 heads "$SAMPLE" --weights "$T/none.pt"
 check "heads names the weights" err_has "none.pt: no network weights"
 check "heads bad orientation set" run 2 heads "$SAMPLE" --weights "$T/none.pt" --orientations 5
