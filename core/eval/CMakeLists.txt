@@ -1,0 +1,13 @@
+# pc_eval: evaluation like the paper's Table 1. Metrics (IoU, Chamfer), the JSONL results file (append,
+# resume, merge), summary tables, the inputs of a run (expansion, jobs, shards, loading) and the batch
+# driver. No LibTorch: the Reconstructor is used by eval_job.cpp, added below where pc_infer exists.
+add_library(pc_eval STATIC
+  metrics.cpp
+  eval_record.cpp
+  results_file.cpp
+  summary_table.cpp
+  eval_inputs.cpp
+  eval_batch.cpp
+)
+target_link_libraries(pc_eval PUBLIC pc_cad pc_data pc_input pc_mesh pc_voxel pc_common
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,0 +1,256 @@
+// Expansion, jobs, shards and loading of evaluation inputs: see eval_inputs.h.
+#include "core/eval/eval_inputs.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/cad/sequence_build.h"
+#include "core/common/atomic_file.h"
+#include "core/data/import_cad_json.h"
+#include "core/input/load_input.h"
+#include "core/voxel/normalize.h"
+#include "core/voxel/npy_io.h"
+#include "core/voxel/occupancy.h"
+#include "core/voxel/rounding.h"
+
+namespace fs = std::filesystem;
+
+namespace prismcad {
+namespace {
+
+const char* const kInputExtensions[] = {".json", ".step", ".stp", ".npy", ".binvox", ".vti", ".stl", ".obj", ".ply"};
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool known_extension(const fs::path& p) {
+  const std::string e = lower(p.extension().string());
+  return std::any_of(std::begin(kInputExtensions), std::end(kInputExtensions), [&](const char* k) { return e == k; });
+}
+
+void expand_dir(const fs::path& dir, std::vector<std::string>& out) {
+  std::vector<fs::path> entries;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) entries.push_back(it->path());
+  std::sort(entries.begin(), entries.end());
+  for (const fs::path& p : entries) {
+    const std::string name = p.filename().string();
+    if (name.empty() || name[0] == '.') continue;
+    if (fs::is_directory(p, ec)) {
+      if (is_sample_dir(p.string()))
+        out.push_back(p.string());
+      else
+        expand_dir(p, out);
+      continue;
+    }
+    if (!known_extension(p)) continue;
+    if (lower(p.extension().string()) == ".json" && fs::exists(fs::path(p).replace_extension(".npy"), ec)) continue;
+    out.push_back(p.string());
+  }
+}
+
+// The rounding radius a synthetic sample's recipe.json records (0 when absent or unreadable).
+double sample_radius(const std::string& dir) {
+  auto text = read_file_bytes((fs::path(dir) / "recipe.json").string());
+  if (!text) return 0;
+  try {
+    const auto j = nlohmann::json::parse(*text);
+    if (auto it = j.find("rounding_radius"); it != j.end() && it->is_number()) return it->get<double>();
+  } catch (const nlohmann::json::exception&) {
+  }
+  return 0;
+}
+
+bool is_bare_canonical(const Grid3f& g, int res) {
+  return g.nx() == res && g.ny() == res && g.nz() == res && g.origin() == Vec3d{0, 0, 0} && g.spacing() == Vec3d{1, 1, 1};
+}
+
+// Rounds the unrounded canonical SDF `out.target_sdf` into out.input_sdf and fills out.target.
+Status finish(EvalInput& out, double radius, const std::string& name) {
+  out.target = occupancy_from_sdf(out.target_sdf);
+  out.input_sdf = radius > 0 ? round_sdf(out.target_sdf, radius) : out.target_sdf;
+  if (inside_fraction(out.input_sdf) <= 0)
+    return Error(ErrorKind::InvalidValue, name + ": rounding by " + std::to_string(radius) +
+                                              " voxels leaves nothing inside (the part is thinner than twice the radius)");
+  return {};
+}
+
+Expected<EvalInput> load_sample(const EvalJob& job, const EvalInputOptions& opt) {
+  const fs::path dir(job.input);
+  EvalInput out;
+  out.source = "synthetic";
+  auto in = read_npy_grid3((dir / "input.npy").string());
+  if (!in) return in.error();
+  auto tg = read_npy_grid3((dir / "target.npy").string());
+  if (!tg) return tg.error();
+  if (in->sdf.dims() != tg->sdf.dims())
+    return Error(ErrorKind::InvalidValue, job.input + ": input.npy and target.npy differ in shape");
+  if (!is_bare_canonical(in->sdf, opt.resolution))
+    return Error(ErrorKind::InvalidValue, job.input + ": input.npy is not a " + std::to_string(opt.resolution) +
+                                              "³ grid in voxel units (origin 0, spacing 1)");
+  auto recipe = read_file_bytes((dir / "recipe.json").string());
+  if (!recipe) return recipe.error();
+  try {
+    const auto j = nlohmann::json::parse(*recipe);
+    out.gt_recipe = j.at("recipe").get<std::string>();
+    out.gt_extrusions = int(j.at("extrusions").size());
+    out.gt_axis_aligned = true;  // synthetic parts extrude along the grid axes only
+  } catch (const nlohmann::json::exception& e) {
+    return Error(ErrorKind::Format, (dir / "recipe.json").string() + ": " + e.what());
+  }
+  out.target_sdf = std::move(tg->sdf);
+  out.target = occupancy_from_sdf(out.target_sdf);
+  out.input_sdf = std::move(in->sdf);
+  if (job.round_given && job.round > 0) {
+    out.input_sdf = round_sdf(out.input_sdf, job.round);
+    if (inside_fraction(out.input_sdf) <= 0)
+      return Error(ErrorKind::InvalidValue, job.input + ": rounding by " + std::to_string(job.round) + " voxels leaves nothing inside");
+  }
+  return out;
+}
+
+Expected<EvalInput> load_cad_json(const EvalJob& job, const EvalInputOptions& opt) {
+  auto text = read_file_bytes(job.input);
+  if (!text) return text.error();
+  CadJsonFormat format;
+  try {
+    const auto j = nlohmann::json::parse(*text);
+    if (!j.is_object()) throw std::runtime_error("the top level is not an object");
+    if (j.contains("timeline"))  // Fusion files also carry a "sequence"; DeepCAD's have no timeline
+      format = CadJsonFormat::Fusion360;
+    else if (j.contains("sequence"))
+      format = CadJsonFormat::DeepCad;
+    else
+      return Error(ErrorKind::Format, job.input + ": neither DeepCAD JSON (\"sequence\") nor Fusion 360 Gallery JSON (\"timeline\")");
+  } catch (const std::exception& e) {
+    return Error(ErrorKind::Format, job.input + ": not JSON: " + e.what());
+  }
+  auto seq = parse_cad_json(*text, format, job.input);
+  if (!seq) return seq.error();
+  auto solid = build_sequence(*seq);
+  if (!solid) return solid.error();
+  if (!solid->valid) return Error(ErrorKind::Geometry, job.input + ": the built solid is not valid: " + solid->failed_check);
+  ImportGridOptions gopt;
+  gopt.resolution = opt.resolution;
+  gopt.margin = opt.margin;
+  gopt.voxelize.threads = opt.threads;
+  auto grids = voxelize_sequence_solid(*solid, gopt);
+  if (!grids) return grids.error().context(job.input);
+  EvalInput out;
+  out.source = format == CadJsonFormat::DeepCad ? "deepcad" : "fusion";
+  out.gt_extrusions = solid->features_built;
+  out.gt_axis_aligned = seq->axis_aligned();
+  out.warnings = solid->warnings;
+  out.target_sdf = std::move(grids->input_sdf);
+  if (auto st = finish(out, job.round, job.input); !st) return st.error();
+  return out;
+}
+
+Expected<EvalInput> load_other(const EvalJob& job, const EvalInputOptions& opt) {
+  InputOptions io;
+  io.resolution = opt.resolution;
+  io.margin = opt.margin;
+  auto in = load_input(job.input, io);
+  if (!in) return in.error();
+  EvalInput out;
+  out.warnings = in->warnings;
+  if (in->kind == InputKind::VoxelGrid) {
+    out.source = "voxel";
+    if (is_bare_canonical(in->sdf, opt.resolution)) {
+      out.target_sdf = std::move(in->sdf);
+    } else {
+      NormalizeOptions no;
+      no.resolution = opt.resolution;
+      no.margin = opt.margin;
+      auto c = to_canonical(in->sdf, no);
+      if (!c) return c.error().context(job.input);
+      out.target_sdf = std::move(c->sdf);
+    }
+  } else {
+    // load_input voxelized the surface into the canonical frame in world units: the same samples in
+    // voxel units are that grid with its values divided by the voxel size.
+    out.source = in->kind == InputKind::Step ? "step" : "mesh";
+    Grid3f g = std::move(in->sdf);
+    const double scale = g.spacing().x;
+    for (float& v : g.values()) v = float(v / scale);
+    g.set_origin({0, 0, 0});
+    g.set_spacing(1.0);
+    out.target_sdf = std::move(g);
+  }
+  if (auto st = finish(out, job.round, job.input); !st) return st.error();
+  return out;
+}
+
+}  // namespace
+
+bool is_sample_dir(const std::string& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec) && fs::exists(fs::path(path) / "input.npy", ec);
+}
+
+Expected<std::vector<std::string>> expand_inputs(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(a, ec);
+    if (ec || !fs::exists(st)) return Error(ErrorKind::Io, a + ": no such file or directory");
+    if (fs::is_directory(st) && !is_sample_dir(a))
+      expand_dir(fs::path(a), out);
+    else
+      out.push_back(a);
+  }
+  return out;
+}
+
+std::vector<EvalJob> make_jobs(const std::vector<std::string>& inputs, const std::vector<double>& rounds) {
+  std::vector<EvalJob> jobs;
+  for (const std::string& in : inputs) {
+    if (rounds.empty()) {
+      jobs.push_back({in, is_sample_dir(in) ? sample_radius(in) : 0.0, false});
+      continue;
+    }
+    for (double r : rounds) jobs.push_back({in, r, true});
+  }
+  return jobs;
+}
+
+Expected<std::pair<int, int>> parse_shard(const std::string& text) {
+  const size_t slash = text.find('/');
+  auto bad = [&] { return Error(ErrorKind::InvalidValue, "--shard: expected i/N with 0 <= i < N, got '" + text + "'"); };
+  if (slash == std::string::npos) return bad();
+  try {
+    size_t a = 0, b = 0;
+    const std::string si = text.substr(0, slash), sn = text.substr(slash + 1);
+    const int i = std::stoi(si, &a), n = std::stoi(sn, &b);
+    if (a != si.size() || b != sn.size() || n < 1 || i < 0 || i >= n) return bad();
+    return std::make_pair(i, n);
+  } catch (const std::exception&) {
+    return bad();
+  }
+}
+
+std::vector<std::string> shard_inputs(const std::vector<std::string>& inputs, int index, int count) {
+  std::vector<std::string> out;
+  for (size_t k = 0; k < inputs.size(); ++k)
+    if (count <= 1 || int(k % size_t(count)) == index) out.push_back(inputs[k]);
+  return out;
+}
+
+Expected<EvalInput> load_eval_input(const EvalJob& job, const EvalInputOptions& opt) {
+  try {
+    if (is_sample_dir(job.input)) return load_sample(job, opt);
+    std::error_code ec;
+    if (fs::is_directory(job.input, ec))
+      return Error(ErrorKind::Format, job.input + ": a directory without input.npy is not a sample");
+    if (lower(fs::path(job.input).extension().string()) == ".json") return load_cad_json(job, opt);
+    return load_other(job, opt);
+  } catch (const std::exception& e) {  // allocation failures and the like: a failed input, not a crash
+    return Error(ErrorKind::Generic, job.input + ": " + e.what());
+  }
+}
+
+}  // namespace prismcad

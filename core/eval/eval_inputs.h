@@ -1,0 +1,83 @@
+#pragma once
+// The inputs of an evaluation run: what the command line names (files and directories) expanded into
+// a list of inputs, the (input, rounding radius) jobs, a deterministic shard of them, and each input
+// loaded into the grids the evaluation needs.
+//
+// Kinds of input (detected from the path and the content, not trusted from the extension alone):
+//   - a synthetic sample directory (`prismcad synth`: input.npy, target.npy, recipe.json; see
+//     core/net/sample.h), its ground truth read from recipe.json;
+//   - DeepCAD JSON or Fusion 360 Gallery reconstruction JSON (told apart by their top-level keys:
+//     "sequence" / "timeline"), built with core/cad/sequence_build.h;
+//   - any file core/input/load_input.h reads: STEP solids, meshes (STL, OBJ, PLY), voxel grids
+//     (.npy, .binvox, .vti).
+// Directories: a directory holding input.npy is a sample; any other directory expands to its entries
+// in sorted name order, recursively: sample directories and files with a known extension (.json,
+// .step, .stp, .npy, .binvox, .vti, .stl, .obj, .ply); hidden entries (a leading '.') are skipped, and
+// so is FILE.json beside FILE.npy (a grid's frame sidecar). A file named explicitly is always an input.
+//
+// Frame: everything is evaluated in the 64³ canonical frame (voxel units, origin 0, spacing 1), the
+// frame the network works in: input SDF (rounded by the job's radius), unrounded target SDF and
+// occupancy. Synthetic samples and imported JSON come in it; STEP and meshes are voxelized into it
+// (load_input's canonical frame, values converted to voxels); other grids are resampled into it
+// (core/voxel/normalize.h) unless they are already 64³ with origin 0 and spacing 1.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/voxel/grid.h"
+
+namespace prismcad {
+
+/// One (input, rounding radius) to evaluate.
+struct EvalJob {
+  std::string input;
+  double round = 0;          ///< radius in voxels (the sample's own radius when !round_given)
+  bool round_given = false;  ///< false: a synthetic sample is used as it is (its own rounding)
+};
+
+/// Expands command-line arguments into inputs (see above), in argument order, directories sorted.
+/// Errors (Io) for an argument that does not exist; unreadable files are inputs (they fail later).
+Expected<std::vector<std::string>> expand_inputs(const std::vector<std::string>& args);
+
+/// True when `path` is a synthetic sample directory (holds input.npy).
+bool is_sample_dir(const std::string& path);
+
+/// Jobs for `inputs` x `rounds`, input by input. No radii: one job per input, at the sample's own
+/// radius (recipe.json "rounding_radius", 0 when absent or unreadable) or 0 for other inputs.
+std::vector<EvalJob> make_jobs(const std::vector<std::string>& inputs, const std::vector<double>& rounds);
+
+/// "i/N" -> (i, N), 0 <= i < N. Error (InvalidValue) names the text.
+Expected<std::pair<int, int>> parse_shard(const std::string& text);
+
+/// Every input whose position in `inputs` is i modulo N (so the N shards partition the inputs).
+std::vector<std::string> shard_inputs(const std::vector<std::string>& inputs, int index, int count);
+
+/// An input loaded for evaluation: grids in the canonical frame (see above) and what the ground truth
+/// says about the part.
+struct EvalInput {
+  std::string source;       ///< "synthetic", "deepcad", "fusion", "step", "mesh", "voxel"
+  Grid3f input_sdf;         ///< 64³, voxel units, rounded by the job's radius
+  Grid3f target_sdf;        ///< unrounded, same frame
+  Grid3u8 target;           ///< target_sdf < 0
+  std::string gt_recipe;    ///< synthetic samples: the recipe id
+  std::optional<int> gt_extrusions;      ///< extrusions of the ground truth, where known
+  std::optional<bool> gt_axis_aligned;   ///< every sketch plane normal to a world axis, where known
+  std::vector<std::string> warnings;
+  /// Ground truth says: axis-aligned sketch planes and at most three extrusions.
+  bool in_subset() const { return gt_axis_aligned.value_or(false) && gt_extrusions && *gt_extrusions <= 3; }
+};
+
+struct EvalInputOptions {
+  int resolution = 64;   ///< canonical grid size (the network's)
+  double margin = 2.0;   ///< canonical frame margin, voxels per side (as import and synth)
+  int threads = 1;       ///< voxelization threads
+};
+
+/// Loads the job's input (see above). Errors name the file and the stage: unreadable, truncated or
+/// NaN grids, JSON that is neither format or cannot be built, a STEP without a solid, a part that
+/// the rounding removes entirely.
+Expected<EvalInput> load_eval_input(const EvalJob& job, const EvalInputOptions& opt = {});
+
+}  // namespace prismcad

@@ -1,0 +1,97 @@
+// EvalRecord <-> one JSON line: see eval_record.h.
+#include "core/eval/eval_record.h"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace prismcad {
+
+std::string record_key(const std::string& input, double round) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "\t%.6f", std::round(round * 1e6) / 1e6 + 0.0);  // + 0.0: no "-0"
+  return input + buf;
+}
+
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& v) {
+  if (!v || !std::isfinite(*v)) return nullptr;
+  return *v;
+}
+
+std::optional<double> read_optional_number(const nlohmann::json& j, const char* key) {
+  auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+}  // namespace
+
+std::string record_to_json_line(const EvalRecord& r) {
+  nlohmann::json j;
+  j["input"] = r.input;
+  j["round"] = r.round;
+  j["source"] = r.source;
+  j["valid"] = r.valid;
+  j["cad_iou"] = optional_number(r.cad_iou);
+  j["voxel_iou"] = optional_number(r.voxel_iou);
+  j["chamfer"] = optional_number(r.chamfer);
+  j["seconds"] = r.seconds;
+  nlohmann::json t = nlohmann::json::object();
+  for (const auto& [k, v] : r.timings_ms) t[k] = v;
+  j["timings"] = t;
+  if (!r.recipe.empty()) {
+    j["recipe"] = r.recipe;
+    j["orientation"] = r.orientation;
+  }
+  if (!r.gt_recipe.empty()) j["gt_recipe"] = r.gt_recipe;
+  if (r.gt_extrusions) j["gt_extrusions"] = *r.gt_extrusions;
+  if (r.gt_axis_aligned) j["gt_axis_aligned"] = *r.gt_axis_aligned;
+  j["subset"] = r.subset;
+  if (!r.stage.empty()) j["stage"] = r.stage;
+  if (!r.error.empty()) j["error"] = r.error;
+  // Invalid UTF-8 in a path or message must not make the line unwritable: replace it.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+Expected<EvalRecord> record_from_json_line(const std::string& line) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::exception& e) {
+    return Error(ErrorKind::Format, std::string("not a JSON line: ") + e.what());
+  }
+  if (!j.is_object()) return Error(ErrorKind::Format, "not a JSON object");
+  auto in = j.find("input");
+  auto rd = j.find("round");
+  if (in == j.end() || !in->is_string()) return Error(ErrorKind::Format, "no \"input\" string");
+  if (rd == j.end() || !rd->is_number()) return Error(ErrorKind::Format, "no \"round\" number");
+  EvalRecord r;
+  try {
+    r.input = in->get<std::string>();
+    r.round = rd->get<double>();
+    r.source = j.value("source", std::string());
+    r.valid = j.value("valid", false);
+    r.cad_iou = read_optional_number(j, "cad_iou");
+    r.voxel_iou = read_optional_number(j, "voxel_iou");
+    r.chamfer = read_optional_number(j, "chamfer");
+    r.seconds = j.value("seconds", 0.0);
+    if (auto t = j.find("timings"); t != j.end() && t->is_object())
+      for (auto it = t->begin(); it != t->end(); ++it)
+        if (it->is_number()) r.timings_ms[it.key()] = it->get<double>();
+    r.recipe = j.value("recipe", std::string());
+    r.orientation = j.value("orientation", -1);
+    r.gt_recipe = j.value("gt_recipe", std::string());
+    if (auto e = j.find("gt_extrusions"); e != j.end() && e->is_number_integer()) r.gt_extrusions = e->get<int>();
+    if (auto a = j.find("gt_axis_aligned"); a != j.end() && a->is_boolean()) r.gt_axis_aligned = a->get<bool>();
+    r.subset = j.value("subset", false);
+    r.stage = j.value("stage", std::string());
+    r.error = j.value("error", std::string());
+  } catch (const nlohmann::json::exception& e) {
+    return Error(ErrorKind::Format, std::string("a field of the wrong type: ") + e.what());
+  }
+  return r;
+}
+
+}  // namespace prismcad
