@@ -9,6 +9,7 @@ add_library(pc_gui STATIC
   run_headless.cpp
 )
 target_include_directories(pc_gui PRIVATE /usr/include/imgui/backends)
+target_compile_definitions(pc_gui PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
 target_link_libraries(pc_gui PUBLIC pc_ui pc_document pc_render CLI11::CLI11 PkgConfig::IMGUI)
 target_compile_options(pc_gui PRIVATE -Wno-maybe-uninitialized)
 

@@ -3,12 +3,22 @@
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
+#include <filesystem>
+
 #include "render/gl.h"
 #include "ui/frame.h"
 
 namespace prismcad::app {
 
-GuiSession::GuiSession(ui::UiOptions opts) : ui_(std::move(opts)) {}
+DocumentOptions default_document_options() {
+  DocumentOptions o;
+  std::error_code ec;
+  const std::filesystem::path w = std::filesystem::path(PRISMCAD_ASSETS_DIR) / "weights/extrusion_net.pt";
+  if (std::filesystem::exists(w, ec)) o.extrusion_weights = w.string();
+  return o;
+}
+
+GuiSession::GuiSession(ui::UiOptions opts, DocumentOptions doc_opts) : doc_(doc_opts), ui_(std::move(opts)) {}
 
 GuiSession::~GuiSession() {
   ui_.release_gl();

@@ -17,9 +17,13 @@ struct ImGuiContext;
 
 namespace prismcad::app {
 
+/// Document options of the GUI: the bundled extrusion network weights (assets/weights/extrusion_net.pt)
+/// when that file exists, so opening a model ranks its heads.
+DocumentOptions default_document_options();
+
 class GuiSession {
  public:
-  explicit GuiSession(ui::UiOptions opts);
+  explicit GuiSession(ui::UiOptions opts, DocumentOptions doc_opts = default_document_options());
   ~GuiSession();
   GuiSession(const GuiSession&) = delete;
   GuiSession& operator=(const GuiSession&) = delete;

@@ -4,8 +4,9 @@ add_library(pc_document STATIC
   command.cpp
   command_json.cpp
   document.cpp
+  head_stage.cpp
   model.cpp
   worker.cpp
 )
-target_link_libraries(pc_document PUBLIC pc_input pc_mesh pc_voxel pc_common Threads::Threads
+target_link_libraries(pc_document PUBLIC pc_infer pc_input pc_mesh pc_voxel pc_common Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)

@@ -15,6 +15,7 @@ CommandKind kind_of(const Command& c) {
     CommandKind operator()(const cmd::Redo&) const { return CommandKind::Redo; }
     CommandKind operator()(const cmd::Cancel&) const { return CommandKind::Cancel; }
     CommandKind operator()(const cmd::DismissError&) const { return CommandKind::DismissError; }
+    CommandKind operator()(const cmd::SelectHead&) const { return CommandKind::SelectHead; }
   };
   return std::visit(V{}, c);
 }
@@ -32,6 +33,7 @@ const char* command_name(CommandKind k) {
     case CommandKind::Redo: return "redo";
     case CommandKind::Cancel: return "cancel";
     case CommandKind::DismissError: return "dismiss_error";
+    case CommandKind::SelectHead: return "select_head";
   }
   return "?";
 }
@@ -41,6 +43,12 @@ const char* panel_name(PanelId p) {
     case PanelId::FileBrowser: return "file_browser";
     case PanelId::HelpKeys: return "help_keys";
     case PanelId::Viewer: return "viewer";
+    case PanelId::Heads: return "heads";
+    case PanelId::Profiles: return "profiles";
+    case PanelId::Sketches: return "sketches";
+    case PanelId::Parameters: return "parameters";
+    case PanelId::Export: return "export";
+    case PanelId::Interpolation: return "interpolation";
   }
   return "?";
 }

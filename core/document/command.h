@@ -24,10 +24,21 @@ enum class CommandKind : int {
   Redo = 8,
   Cancel = 9,
   DismissError = 10,
+  SelectHead = 11,
 };
 
 /// Panels the UI can show. Stable values; later stages add theirs.
-enum class PanelId : int { FileBrowser = 0, HelpKeys = 1, Viewer = 2 };
+enum class PanelId : int {
+  FileBrowser = 0,
+  HelpKeys = 1,
+  Viewer = 2,
+  Heads = 3,          ///< head gallery
+  Profiles = 4,       ///< the chosen pair's profiles, envelopes and loops
+  Sketches = 5,       ///< sketch browser
+  Parameters = 6,     ///< the chosen sketches' dimensions
+  Export = 7,
+  Interpolation = 8,
+};
 
 /// Camera presets. Top looks down -z, front looks along +y, side along -x; iso from (+x, -y, +z).
 enum class ViewPreset : int { Top = 0, Front = 1, Side = 2, Iso = 3, Fit = 4 };
@@ -44,17 +55,25 @@ struct Undo {};
 struct Redo {};
 struct Cancel {};                                 ///< cancel the running background job
 struct DismissError {};
+/// Overrides the (head, orientation) pair the network ranked best. Edit (undoable); recipe -1 clears
+/// the override (back to the best-ranked pair).
+struct SelectHead {
+  int recipe = -1;       ///< recipe index 0..17 (scripts may name it "A".."R")
+  int orientation = 0;   ///< index into all_orientations()
+};
 }  // namespace cmd
 
 using Command = std::variant<cmd::Open, cmd::Frames, cmd::SetRoundingPreview, cmd::Panel, cmd::View,
                              cmd::SetWireframe, cmd::SetTransparency, cmd::Undo, cmd::Redo, cmd::Cancel,
-                             cmd::DismissError>;
+                             cmd::DismissError, cmd::SelectHead>;
 
 CommandKind kind_of(const Command& c);
 /// Script name of a kind: "open", "frames", "rounding_preview", "panel", "view", "wireframe",
-/// "transparency", "undo", "redo", "cancel", "dismiss_error".
+/// "transparency", "undo", "redo", "cancel", "dismiss_error", "select_head".
 const char* command_name(CommandKind k);
-const char* panel_name(PanelId p);      ///< "file_browser", "help_keys", "viewer"
+/// "file_browser", "help_keys", "viewer", "heads", "profiles", "sketches", "parameters", "export",
+/// "interpolation".
+const char* panel_name(PanelId p);
 const char* view_preset_name(ViewPreset v);  ///< "top", "front", "side", "iso", "fit"
 
 }  // namespace prismcad

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/atomic_file.h"
+#include "core/recipe/recipe.h"
 
 namespace prismcad {
 namespace {
@@ -10,9 +11,13 @@ namespace {
 using nlohmann::json;
 
 Expected<PanelId> panel_from(const std::string& s) {
-  for (PanelId p : {PanelId::FileBrowser, PanelId::HelpKeys, PanelId::Viewer})
+  std::string names;
+  for (int i = 0; i <= int(PanelId::Interpolation); ++i) {
+    PanelId p = PanelId(i);
     if (s == panel_name(p)) return p;
-  return Error(ErrorKind::InvalidValue, "unknown panel '" + s + "' (file_browser, help_keys, viewer)");
+    names += std::string(names.empty() ? "" : ", ") + panel_name(p);
+  }
+  return Error(ErrorKind::InvalidValue, "unknown panel '" + s + "' (" + names + ")");
 }
 
 Expected<ViewPreset> view_from(const std::string& s) {
@@ -73,6 +78,30 @@ Expected<Command> parse_one(const json& e) {
     if (key == "wireframe") return Command{cmd::SetWireframe{v.get<bool>()}};
     return Command{cmd::SetTransparency{v.get<bool>()}};
   }
+  if (key == "select_head") {
+    // {"recipe": "B" or 1, "orientation": 2}; null clears the override.
+    if (v.is_null()) return Command{cmd::SelectHead{-1, 0}};
+    if (auto s = want(v.is_object() && v.contains("recipe"), "{\"recipe\": \"A\"..\"R\" or 0..17, \"orientation\": 0..11}");
+        !s)
+      return s.error();
+    cmd::SelectHead sh;
+    const json& r = v["recipe"];
+    if (r.is_string()) {
+      auto idx = recipe_index(r.get<std::string>());
+      if (!idx) return idx.error().context("\"select_head\"");
+      sh.recipe = *idx;
+    } else if (r.is_number_integer()) {
+      sh.recipe = r.get<int>();
+    } else {
+      return Error(ErrorKind::Format, "\"select_head\": \"recipe\" must be a recipe id or index");
+    }
+    if (v.contains("orientation")) {
+      if (!v["orientation"].is_number_integer())
+        return Error(ErrorKind::Format, "\"select_head\": \"orientation\" must be an integer index");
+      sh.orientation = v["orientation"].get<int>();
+    }
+    return Command{sh};
+  }
   if (key == "undo") return Command{cmd::Undo{}};
   if (key == "redo") return Command{cmd::Redo{}};
   if (key == "cancel") return Command{cmd::Cancel{}};
@@ -118,6 +147,11 @@ std::string command_to_json(const Command& c) {
     json operator()(const cmd::Redo&) const { return nullptr; }
     json operator()(const cmd::Cancel&) const { return nullptr; }
     json operator()(const cmd::DismissError&) const { return nullptr; }
+    json operator()(const cmd::SelectHead& h) const {
+      if (h.recipe < 0) return nullptr;
+      if (h.recipe >= recipe_count()) return json{{"recipe", h.recipe}, {"orientation", h.orientation}};
+      return json{{"recipe", std::string(1, recipe_at(h.recipe).id)}, {"orientation", h.orientation}};
+    }
   };
   j[name] = std::visit(V{}, c);
   return j.dump();

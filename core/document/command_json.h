@@ -1,7 +1,9 @@
 #pragma once
 // Scripts: a JSON list of commands, one object each whose single key names the command, e.g.
 //   [{"open": "assets/samples/bracket.npy"}, {"frames": 3}, {"panel": "file_browser"},
-//    {"view": "iso"}, {"rounding_preview": 3.7}, {"wireframe": true}, {"undo": null}]
+//    {"view": "iso"}, {"rounding_preview": 3.7}, {"wireframe": true}, {"undo": null},
+//    {"select_head": {"recipe": "B", "orientation": 2}}, {"panel": "heads"}]
+// select_head's recipe is a recipe id ("A".."R") or index; {"select_head": null} clears the override.
 // {"panel": "file_browser"} opens a panel; {"panel": {"name": "file_browser", "open": false}} closes it.
 // Relative "open" paths are resolved against `base_dir` when given (the script's directory or the
 // working directory, as the caller decides).

@@ -6,6 +6,8 @@
 #include <filesystem>
 
 #include "core/mesh/marching_cubes.h"
+#include "core/recipe/orientation.h"
+#include "core/recipe/recipe.h"
 #include "core/voxel/rounding.h"
 
 namespace prismcad {
@@ -22,9 +24,29 @@ uint64_t rounding_key(const EditState& s) {
   return h ? h : 1;
 }
 
+uint64_t mix(uint64_t a, uint64_t b) {
+  uint64_t h = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull + (a << 6) + (a >> 2));
+  return h ? h : 1;
+}
+
+/// Cache key of the head ranking: the model (and that a network is configured), never 0.
+uint64_t heads_key(const EditState& s, const DocumentOptions& o) {
+  if (!s.model || o.extrusion_weights.empty()) return 0;
+  return mix(s.model->id, 0x4845414453ull + uint64_t(o.heads.orientations));
+}
+
 }  // namespace
 
-Document::Document(DocumentOptions opts) : opts_(opts) { panels_[PanelId::Viewer] = true; }
+/// The extrusion network, loaded on first use on the worker thread and kept for later models.
+struct Document::NetSlot {
+  std::string path;
+  std::optional<ExtrusionNet> net;
+  std::optional<Error> error;
+};
+
+Document::Document(DocumentOptions opts) : opts_(opts), net_(std::make_shared<NetSlot>()) {
+  panels_[PanelId::Viewer] = true;
+}
 
 Document::~Document() = default;
 
@@ -68,7 +90,105 @@ void Document::add_recent(const std::string& path) {
   if (recent_.size() > opts_.max_recent) recent_.resize(opts_.max_recent);
 }
 
+const HeadGallery* Document::head_gallery() const {
+  uint64_t key = heads_key(state_, opts_);
+  if (key == 0 || stages_.heads.key != key) return nullptr;
+  return stages_.heads.value.get();
+}
+
+int Document::chosen_pair() const {
+  const HeadGallery* g = head_gallery();
+  if (!g || g->ranking.pairs.empty()) return -1;
+  if (state_.head_recipe >= 0) {
+    int i = g->find(state_.head_recipe, state_.head_orientation);
+    if (i >= 0) return i;
+  }
+  return 0;
+}
+
+const RankedHead* Document::chosen_head() const {
+  int i = chosen_pair();
+  return i < 0 ? nullptr : &head_gallery()->ranking.pairs[size_t(i)];
+}
+
+const ProfileStage* Document::profiles() const {
+  int i = chosen_pair();
+  if (i < 0 || stages_.profiles.key != mix(stages_.heads.key, uint64_t(i) + 1)) return nullptr;
+  return stages_.profiles.value.get();
+}
+
 void Document::refresh_stages() {
+  refresh_rounding();
+  refresh_heads();
+  refresh_profiles();
+}
+
+void Document::refresh_heads() {
+  uint64_t key = heads_key(state_, opts_);
+  StageResult<HeadGallery>& st = stages_.heads;
+  if (key == st.key) return;
+  st = StageResult<HeadGallery>{};
+  st.key = key;
+  if (key == 0) return;
+  st.pending = true;
+  std::shared_ptr<const Model> model = state_.model;
+  std::shared_ptr<NetSlot> slot = net_;
+  const std::string weights = opts_.extrusion_weights;
+  const HeadStageOptions ho = opts_.heads;
+  worker_.submit("ranking heads", [this, model, slot, weights, ho, key](const Progress& pr) -> Worker::Completion {
+    Expected<std::shared_ptr<const HeadGallery>> r = Error(ErrorKind::Generic, "head ranking did not run");
+    if (slot->path != weights) {
+      pr.report(0.0, "loading the network");
+      slot->path = weights;
+      slot->net.reset();
+      slot->error.reset();
+      auto net = ExtrusionNet::load(weights);
+      if (net) slot->net = std::move(*net);
+      else slot->error = net.error();
+    }
+    if (slot->error) r = *slot->error;
+    else if (pr.cancelled()) r = Error(ErrorKind::Cancelled, "head ranking cancelled");
+    else r = compute_head_gallery(*slot->net, model->sdf, ho, pr);
+    return [this, key, r = std::move(r)] {
+      if (stages_.heads.key != key) return;  // stale: another model meanwhile
+      stages_.heads.pending = false;
+      if (r) {
+        stages_.heads.value = *r;
+      } else {
+        stages_.heads.error = r.error();
+        if (r.error().kind == ErrorKind::Cancelled) message_ = "head ranking cancelled";
+        else error_ = r.error();
+      }
+      ++revision_;
+      refresh_stages();  // downstream of the ranking
+    };
+  });
+}
+
+void Document::refresh_profiles() {
+  int pair = chosen_pair();
+  uint64_t key = pair < 0 ? 0 : mix(stages_.heads.key, uint64_t(pair) + 1);
+  StageResult<ProfileStage>& st = stages_.profiles;
+  if (key == st.key) return;
+  st = StageResult<ProfileStage>{};
+  st.key = key;
+  if (key == 0) return;
+  st.pending = true;
+  std::shared_ptr<const HeadGallery> gallery = stages_.heads.value;
+  worker_.submit("profiles", [this, gallery, pair, key](const Progress& pr) -> Worker::Completion {
+    pr.report(0.0, "loops");
+    auto r = compute_profile_stage(gallery->ranking.pairs[size_t(pair)]);
+    return [this, key, r = std::move(r)] {
+      if (stages_.profiles.key != key) return;
+      stages_.profiles.pending = false;
+      if (r) stages_.profiles.value = *r;
+      else stages_.profiles.error = r.error();
+      ++revision_;
+    };
+  });
+}
+
+void Document::refresh_rounding() {
   uint64_t key = rounding_key(state_);
   StageResult<RoundedSurface>& st = stages_.rounding;
   if (key == st.key) return;
@@ -145,6 +265,7 @@ Status Document::open(const std::string& path) {
       EditState s = state_;
       s.model = std::move(*loaded);
       s.rounding_radius = 0.0;
+      s.head_recipe = s.head_orientation = -1;
       error_.reset();
       message_ = "opened " + file_name(path);
       for (const auto& w : s.model->warnings) message_ += "; " + w;
@@ -169,6 +290,37 @@ Status Document::set_rounding(double r) {
   push_undo();
   EditState s = state_;
   s.rounding_radius = r;
+  set_state(std::move(s));
+  return {};
+}
+
+Status Document::select_head(const cmd::SelectHead& h) {
+  if (!state_.model) return fail(Error(ErrorKind::InvalidValue, "select head: no model is open"));
+  if (opts_.extrusion_weights.empty())
+    return fail(Error(ErrorKind::Unsupported, "select head: no extrusion network weights are configured"));
+  EditState s = state_;
+  if (h.recipe < 0) {
+    s.head_recipe = s.head_orientation = -1;
+  } else {
+    if (h.recipe >= recipe_count())
+      return fail(Error(ErrorKind::InvalidValue, "select head: recipe index " + std::to_string(h.recipe) +
+                                                     " is out of range [0, " + std::to_string(recipe_count() - 1) + "]"));
+    bool in_set = false;
+    for (const Orientation& o : orientation_set(opts_.heads.orientations))
+      in_set = in_set || orientation_index(o) == h.orientation;
+    if (!in_set)
+      return fail(Error(ErrorKind::InvalidValue,
+                        "select head: orientation " + std::to_string(h.orientation) + " is not among the " +
+                            std::to_string(int(opts_.heads.orientations)) + " orientations ranked"));
+    s.head_recipe = h.recipe;
+    s.head_orientation = h.orientation;
+  }
+  if (s.head_recipe == state_.head_recipe && s.head_orientation == state_.head_orientation) return {};
+  push_undo();
+  if (s.head_recipe >= 0)
+    message_ = std::string("head ") + recipe_at(s.head_recipe).id + ", orientation " + std::to_string(s.head_orientation);
+  else
+    message_ = "best-ranked head";
   set_state(std::move(s));
   return {};
 }
@@ -229,6 +381,7 @@ Status Document::apply(const Command& c) {
       d.worker_.cancel_all();
       return {};
     }
+    Status operator()(const cmd::SelectHead& h) { return d.select_head(h); }
     Status operator()(const cmd::DismissError&) {
       d.error_.reset();
       ++d.revision_;

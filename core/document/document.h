@@ -4,13 +4,19 @@
 // panels, recent files and undo/redo stacks. It changes only through apply(Command) (core/document/
 // command.h) and poll(); the UI reads it through const accessors and never blocks on it.
 //
-// Long work (opening, rounding; later the network, fitting, CAD) runs on the Worker. apply() validates
+// Long work (opening, rounding, the network's head ranking and the chosen pair's profiles; later fitting
+// and CAD) runs on the Worker. apply() validates
 // and queues; poll(), called once per frame on the UI thread, applies finished work. A stage result is
 // cached under a key made of its inputs (model id, parameters): when an edit changes the key the stage is
 // recomputed, and a result that arrives for a stale key is dropped. Pipeline stages add their
 // StageResult fields to Stages and their inputs to EditState.
 //
-// Undo: every edit command (open, rounding preview, wireframe, transparency) pushes the EditState it
+// Stage chain: open -> heads (every (head, orientation) pair ranked, core/document/head_stage.h; only
+// when DocumentOptions::extrusion_weights names a weights file) -> profiles of the chosen pair (the
+// best-ranked one, or the select_head override). A stage's key includes its upstream key, so an
+// override recomputes everything after the ranking and nothing before it.
+//
+// Undo: every edit command (open, rounding preview, wireframe, transparency, select head) pushes the EditState it
 // replaces; models are shared, so a snapshot is cheap. A failed command (a file that cannot be read, a
 // value out of range) sets error() and leaves the document as it was.
 
@@ -23,6 +29,7 @@
 
 #include "core/common/expected.h"
 #include "core/document/command.h"
+#include "core/document/head_stage.h"
 #include "core/document/model.h"
 #include "core/document/worker.h"
 #include "core/mesh/tri_mesh.h"
@@ -33,6 +40,8 @@ struct DocumentOptions {
   double max_rounding_radius = 8.0;  ///< voxels; set_rounding_preview above this is rejected
   size_t max_undo = 100;             ///< undo states kept (oldest dropped)
   size_t max_recent = 10;            ///< recent files kept
+  std::string extrusion_weights;     ///< extrusion network weights; empty: no head ranking stage
+  HeadStageOptions heads;            ///< orientation set, gallery surfaces
 };
 
 /// Everything an undo restores.
@@ -41,6 +50,8 @@ struct EditState {
   double rounding_radius = 0.0;        ///< voxels; 0 = preview off
   bool wireframe = false;
   bool transparent = false;
+  int head_recipe = -1;       ///< select_head override: recipe index; -1 = the best-ranked pair
+  int head_orientation = -1;  ///< with head_recipe: index into all_orientations()
 };
 
 /// A cached result of one stage: valid when `key` matches the current inputs' key.
@@ -61,6 +72,8 @@ struct RoundedSurface {
 /// Stage results, filled by the worker. Later stages (heads, profiles, sketches, CAD) add fields.
 struct Stages {
   StageResult<RoundedSurface> rounding;
+  StageResult<HeadGallery> heads;      ///< every pair ranked, with gallery surfaces
+  StageResult<ProfileStage> profiles;  ///< the chosen pair's profiles, envelopes, planes, loops
 };
 
 /// The last camera preset asked for; `serial` grows on each request so the UI sees repeats.
@@ -89,6 +102,14 @@ class Document {
   const Stages& stages() const { return stages_; }
   /// The rounded surface for the current radius, or null (off, pending or failed).
   const RoundedSurface* rounded_preview() const;
+  /// The ranked pairs of the current model, or null (no weights, pending or failed).
+  const HeadGallery* head_gallery() const;
+  /// Index into head_gallery()->ranking.pairs of the chosen pair (the override when it was ranked,
+  /// else the best), or -1 when there is no ranking.
+  int chosen_pair() const;
+  const RankedHead* chosen_head() const;
+  /// The chosen pair's profiles, or null (pending, failed, no ranking).
+  const ProfileStage* profiles() const;
   const std::optional<Error>& error() const { return error_; }
   /// A short line for the status bar ("opened bracket.npy", "cancelled").
   const std::string& message() const { return message_; }
@@ -112,6 +133,10 @@ class Document {
   void add_recent(const std::string& path);
   Status open(const std::string& path);
   Status set_rounding(double r);
+  Status select_head(const cmd::SelectHead& h);
+  void refresh_rounding();
+  void refresh_heads();
+  void refresh_profiles();
 
   DocumentOptions opts_;
   EditState state_;
@@ -125,6 +150,8 @@ class Document {
   uint64_t next_model_id_ = 1;
   uint64_t revision_ = 0;
   bool opening_ = false;
+  struct NetSlot;                    ///< the loaded network; only the worker thread touches it
+  std::shared_ptr<NetSlot> net_;
   Worker worker_;  // last: destroyed (joined) first, before the state its completions touch
 };
 
