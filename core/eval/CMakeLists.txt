@@ -11,3 +11,9 @@ add_library(pc_eval STATIC
 )
 target_link_libraries(pc_eval PUBLIC pc_cad pc_data pc_input pc_mesh pc_voxel pc_common
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+
+# One job end to end with the Reconstructor (pc_infer needs LibTorch through pc_net).
+if(TARGET pc_infer)
+  target_sources(pc_eval PRIVATE eval_job.cpp)
+  target_link_libraries(pc_eval PUBLIC pc_infer)
+endif()

@@ -1,0 +1,128 @@
+// prismcad eval: see cmd_eval.h.
+#include "app/cmd_eval.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/asset_paths.h"
+#include "app/cli_common.h"
+#include "core/common/atomic_file.h"
+#include "core/eval/eval_batch.h"
+#include "core/eval/eval_job.h"
+#include "core/eval/results_file.h"
+#include "core/eval/summary_table.h"
+
+namespace prismcad::app {
+namespace {
+
+struct EvalArgs {
+  std::vector<std::string> inputs, merge;
+  std::vector<double> rounds;
+  std::string out, table, shard, weights, profile_weights, index, orientations = "6", title = "Evaluation";
+  int jobs = 1;
+  int chamfer_samples = 10000;
+  bool quiet = false;
+};
+
+int print_table(const std::vector<EvalRecord>& records, const EvalArgs& a) {
+  SummaryOptions so;
+  so.title = a.title;
+  const std::string md = summary_markdown(records, so);
+  std::fputs(md.c_str(), stdout);
+  if (!a.table.empty())
+    if (Status st = write_file_atomic(a.table, md); !st) return report_error(st.error());
+  return kExitOk;
+}
+
+int run_merge(const EvalArgs& a) {
+  auto merged = merge_results(a.merge);
+  if (!merged) return report_error(merged.error());
+  return print_table(*merged, a);
+}
+
+int run_eval(const EvalArgs& a) {
+  if (!a.merge.empty()) return run_merge(a);
+  if (a.inputs.empty()) return report_error(Error(ErrorKind::InvalidValue, "eval: no inputs (or use --merge FILES)"));
+  if (a.out.empty()) return report_error(Error(ErrorKind::InvalidValue, "eval: --out results.jsonl is required"));
+  auto set = parse_orientation_set(a.orientations);
+  if (!set) return report_error(set.error());
+  std::pair<int, int> shard{0, 1};
+  if (!a.shard.empty()) {
+    auto s = parse_shard(a.shard);
+    if (!s) return report_error(s.error());
+    shard = *s;
+  }
+  auto inputs = expand_inputs(a.inputs);
+  if (!inputs) return report_error(inputs.error());
+  const std::vector<std::string> mine = shard_inputs(*inputs, shard.first, shard.second);
+  const std::vector<EvalJob> jobs = make_jobs(mine, a.rounds);
+
+  ReconstructAssets assets;
+  assets.extrusion_weights = a.weights.empty() ? asset_path("weights/extrusion_net.pt") : a.weights;
+  assets.profile_weights = a.profile_weights.empty() ? asset_path("weights/profile_ae.pt") : a.profile_weights;
+  assets.retrieval_index = a.index.empty() ? asset_path("templates/retrieval_index.bin") : a.index;
+  assets.template_dir = asset_path("templates");
+  EvalJobOptions jopt;
+  jopt.reconstruct.orientations = *set;
+  jopt.chamfer.samples = a.chamfer_samples;
+  jopt.input.threads = 1;  // the workers are the parallelism
+
+  // Each worker loads its own Reconstructor (not thread-safe) on its own thread.
+  EvaluatorFactory factory = [&]() -> Expected<JobEvaluator> {
+    auto r = Reconstructor::load(assets);
+    if (!r) return r.error();
+    auto rec = std::make_shared<Reconstructor>(std::move(*r));
+    return JobEvaluator([rec, jopt](const EvalJob& j) { return evaluate_job(*rec, j, jopt); });
+  };
+  BatchOptions bopt;
+  bopt.jobs = a.jobs;
+  bopt.on_record = [&](const EvalRecord& r, size_t done, size_t total) {
+    if (a.quiet) return;
+    if (r.error.empty())
+      std::fprintf(stderr, "eval %zu/%zu: %s (round %g): CAD IoU %.3f, voxel IoU %.3f, %.2f s\n", done, total, r.input.c_str(),
+                   r.round, r.cad_iou.value_or(0), r.voxel_iou.value_or(0), r.seconds);
+    else
+      std::fprintf(stderr, "eval %zu/%zu: %s (round %g): %s: %s\n", done, total, r.input.c_str(), r.round, r.stage.c_str(),
+                   r.error.c_str());
+  };
+  auto report = run_batch(jobs, a.out, factory, bopt);
+  if (!report) return report_error(report.error());
+  std::fprintf(stderr, "prismcad eval: %zu jobs (shard %d/%d of %zu inputs): %zu already in %s, %zu evaluated, %zu failed%s\n",
+               report->jobs, shard.first, shard.second, inputs->size(), report->skipped, a.out.c_str(), report->evaluated,
+               report->failed, report->dropped_partial_line ? "; dropped a partial last line" : "");
+  if (report->malformed_lines)
+    std::fprintf(stderr, "prismcad: warning: %s: %zu malformed lines ignored\n", a.out.c_str(), report->malformed_lines);
+  auto all = read_results(a.out);
+  if (!all) return report_error(all.error());
+  return print_table(all->records, a);
+}
+
+}  // namespace
+
+void register_eval_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<EvalArgs>();
+  auto* cmd = app.add_subcommand("eval", "Evaluate reconstruction on datasets (JSONL results, resumable, shardable) and print the table");
+  cmd->add_option("inputs", args->inputs, "DeepCAD / Fusion 360 JSON, STEP, meshes, grids, synthetic sample folders, or directories of them");
+  cmd->add_option("--out", args->out, "Results file (JSON lines), appended to and resumed");
+  cmd->add_option("--round", args->rounds, "Rounding radii in voxels (default: 0; synthetic samples as they are)")
+      ->check(CLI::Range(0.0, 32.0));
+  cmd->add_option("--jobs", args->jobs, "Worker threads, each with its own Reconstructor")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--shard", args->shard, "Evaluate every N-th input starting at i (i/N, 0 <= i < N)");
+  cmd->add_option("--table", args->table, "Also write the table (markdown) to this file");
+  cmd->add_option("--merge", args->merge, "Print the table of these results files (deduplicated by input and round)")->expected(1, -1);
+  cmd->add_option("--title", args->title, "Heading of the table")->capture_default_str();
+  cmd->add_option("--orientations", args->orientations, "Orientations to try: 3, 6 or 12")->capture_default_str();
+  cmd->add_option("--weights", args->weights, "Extrusion network weights (default: assets/weights/extrusion_net.pt)");
+  cmd->add_option("--profile-weights", args->profile_weights, "2D autoencoder weights (default: assets/weights/profile_ae.pt)");
+  cmd->add_option("--index", args->index, "Retrieval index (default: assets/templates/retrieval_index.bin)");
+  cmd->add_option("--chamfer-samples", args->chamfer_samples, "Surface points per side for the Chamfer distance")
+      ->check(CLI::Range(100, 10000000))->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "No line per finished input on stderr");
+  cmd->callback([args, &exit_code] { exit_code = run_eval(*args); });
+}
+
+}  // namespace prismcad::app
