@@ -8,6 +8,8 @@ add_library(pc_ui STATIC
   file_browser.cpp
   error_dialog.cpp
   help_panel.cpp
+  heads_panel.cpp
+  profiles_panel.cpp
   shortcuts.cpp
 )
 target_link_libraries(pc_ui PUBLIC pc_document pc_render PkgConfig::IMGUI)

@@ -5,7 +5,8 @@
 // the commands to the Document, as a script would.
 //
 // Layout: main menu bar on top, the 3D viewer filling the middle, a status bar at the bottom, and the
-// floating panels (file browser, Help ▸ Keys, error dialog) over the viewer.
+// floating panels (file browser, head gallery on the right, profiles on the left, Help ▸ Keys, error
+// dialog) over the viewer.
 
 #include <vector>
 

@@ -1,4 +1,5 @@
-// Main menu bar: File (open, recent), Edit (undo, redo), View (presets, display toggles), Help (keys).
+// Main menu bar: File (open, recent), Edit (undo, redo), View (presets, display toggles), Pipeline (the
+// stage panels: heads, profiles), Help (keys).
 #include <imgui.h>
 
 #include <filesystem>
@@ -36,6 +37,12 @@ float main_menu_bar(const Document& doc, UiState& st, Commands& out) {
       out.push_back(cmd::SetWireframe{!doc.state().wireframe});
     if (ImGui::MenuItem("Transparency", "T", doc.state().transparent))
       out.push_back(cmd::SetTransparency{!doc.state().transparent});
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Pipeline")) {
+    const struct { const char* label; PanelId p; } panels[] = {{"Heads", PanelId::Heads}, {"Profiles", PanelId::Profiles}};
+    for (const auto& p : panels)
+      if (ImGui::MenuItem(p.label, nullptr, doc.panel_open(p.p))) out.push_back(cmd::Panel{p.p, !doc.panel_open(p.p)});
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {

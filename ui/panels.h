@@ -17,6 +17,11 @@ float main_menu_bar(const Document& doc, UiState& st, Commands& out);
 float status_bar(const Document& doc, UiState& st, Commands& out);
 void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
 void file_browser_panel(const Document& doc, UiState& st, Commands& out);
+void heads_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
+void profiles_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
+/// A line for a stage that is not ready: progress while pending, the error when it failed. True when
+/// something was shown (the caller then has nothing else to draw).
+bool stage_placeholder(const Document& doc, bool pending, const std::optional<Error>& error, const char* what);
 void help_keys_panel(const Document& doc, UiState& st, Commands& out);
 void error_dialog(const Document& doc, UiState& st, Commands& out);
 void keyboard_shortcuts(const Document& doc, UiState& st, Commands& out);

@@ -14,6 +14,8 @@
 #include "render/camera.h"
 #include "render/framebuffer.h"
 #include "render/mesh_renderer.h"
+#include "render/texture.h"
+#include "render/thumbnail.h"
 
 namespace prismcad::ui {
 
@@ -56,6 +58,24 @@ struct ViewerGl {
   size_t scene_draws = 0;        ///< times the scene was drawn (tests, benchmarks)
 };
 
+/// Head gallery: one thumbnail per ranked pair, rendered once per ranking (the first time it is
+/// visible) and kept as a texture.
+struct HeadsGl {
+  render::MeshRenderer renderer;          ///< shared by the thumbnails (each upload replaces the mesh)
+  std::vector<render::Thumbnail> thumbs;  ///< per ranking.pairs entry
+  std::vector<bool> rendered;
+  uint64_t ranking_key = 0;               ///< Stages::heads.key the thumbnails show
+  size_t renders = 0;                     ///< thumbnails rendered so far (tests, benchmarks)
+  struct Rect { float x0 = 0, y0 = 0, x1 = 0, y1 = 0; };
+  std::vector<Rect> buttons;              ///< last frame's screen rectangle of each pair's button (tests)
+};
+
+/// Profiles panel: per extrusion, the profile image with its loops' outlines, as textures.
+struct ProfilesGl {
+  std::vector<std::unique_ptr<render::Texture>> images;
+  const void* stage = nullptr;            ///< the ProfileStage the textures show
+};
+
 struct UiState {
   UiOptions options;
   render::OrbitCamera camera;
@@ -64,13 +84,20 @@ struct UiState {
   float rounding_slider = 0;       ///< slider value while dragging (committed on release)
   FileBrowserState browser;
   std::unique_ptr<ViewerGl> gl;    ///< null until init_gl()
+  std::unique_ptr<HeadsGl> heads_gl;
+  std::unique_ptr<ProfilesGl> profiles_gl;
+  int thumbnail_size = 112;        ///< head gallery thumbnails, pixels
   float last_frame_ms = 0;         ///< shown in the status bar when not headless
 
   explicit UiState(UiOptions opts = {});
   /// Compiles shaders and creates GL objects (context current). Errors: shader compile or link.
   Status init_gl();
   /// Deletes GL objects (context current).
-  void release_gl() { gl.reset(); }
+  void release_gl() {
+    gl.reset();
+    heads_gl.reset();
+    profiles_gl.reset();
+  }
 };
 
 }  // namespace prismcad::ui

@@ -242,3 +242,44 @@ TEST(Cli, OsmesaBackendRunsTheOsmesaRunnerBesideTheBinary) {
   ASSERT_TRUE(img) << img.error().message;
   EXPECT_EQ(img->width, 160);
 }
+
+TEST(Ui, HeadGalleryRendersThumbnailsOnceAndAClickSelectsThePair) {
+  Headless h(1280, 800);
+  REQUIRE_GL(h);
+  if (h.session->doc().options().extrusion_weights.empty()) GTEST_SKIP() << "no network weights";
+  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::Heads, true}));
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  h.session->doc().wait_idle();
+  const HeadGallery* g = h.session->doc().head_gallery();
+  ASSERT_NE(g, nullptr);
+  h.frame();
+  ui::HeadsGl& gl = *h.session->ui_state().heads_gl;
+  const size_t first = gl.renders;
+  EXPECT_GT(first, 3u);                      // the visible rows
+  EXPECT_LT(first, g->ranking.pairs.size()); // not the rows scrolled out of view
+  h.frame();
+  h.frame();
+  EXPECT_EQ(gl.renders, first);              // cached textures afterwards
+  ASSERT_GT(gl.buttons.size(), 1u);
+  // Click the second thumbnail: press and release over it.
+  const auto r = gl.buttons[1];
+  ImGuiIO& io = ImGui::GetIO();
+  io.MousePos = ImVec2((r.x0 + r.x1) / 2, (r.y0 + r.y1) / 2);
+  h.frame();
+  io.MouseDown[0] = true;
+  h.frame();
+  io.MouseDown[0] = false;
+  auto cmds = h.frame();
+  ASSERT_EQ(cmds.size(), 1u);
+  auto* sel = std::get_if<cmd::SelectHead>(&cmds[0]);
+  ASSERT_NE(sel, nullptr);
+  EXPECT_EQ(sel->recipe, g->ranking.pairs[1].result.recipe);
+  EXPECT_EQ(sel->orientation, g->ranking.pairs[1].orientation_index);
+  h.session->doc().wait_idle();  // the frame applied it
+  EXPECT_EQ(h.session->doc().chosen_pair(), 1);
+  ASSERT_NE(h.session->doc().profiles(), nullptr);
+  EXPECT_EQ(h.session->doc().profiles()->recipe, sel->recipe);
+  EXPECT_EQ(h.session->doc().head_gallery(), g);
+  h.frame();
+  EXPECT_EQ(gl.renders, first);  // selecting does not re-render the gallery
+}
