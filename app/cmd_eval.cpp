@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -71,6 +72,9 @@ int run_eval(const EvalArgs& a) {
   jopt.chamfer.samples = a.chamfer_samples;
   jopt.input.threads = 1;  // the workers are the parallelism
 
+  // Several workers: one torch thread each (LibTorch reads OMP_NUM_THREADS when a thread first runs an
+  // operator; the Reconstructor leaves torch's thread count at its default). A value the user set wins.
+  if (a.jobs > 1) ::setenv("OMP_NUM_THREADS", "1", 0);
   // Each worker loads its own Reconstructor (not thread-safe) on its own thread.
   EvaluatorFactory factory = [&]() -> Expected<JobEvaluator> {
     auto r = Reconstructor::load(assets);

@@ -9,6 +9,7 @@
 // table (valid ratio, CAD IoU, voxel IoU, Chamfer, time; overall, per source, per radius and on the
 // axis-aligned ≤ 3 extrusion subset) of everything in --out is printed at the end, or, with --merge,
 // of the named files deduplicated by (input, round).
+// --jobs N > 1 sets OMP_NUM_THREADS=1 (unless set) so that each worker runs torch on one thread.
 // Exit codes: 0 the run finished (failed inputs are lines with an error, not a failed run); 1 usage;
 // 2 an error of the run itself (missing weights, unwritable results file, unreadable merge file).
 namespace CLI {
