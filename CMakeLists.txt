@@ -22,6 +22,7 @@ option(PRISMCAD_TRAIN_ONLY "Build only core pieces without OCCT/VTK/GL, plus pri
 option(PRISMCAD_BUILD_TESTS "Build unit tests" ON)
 option(PRISMCAD_BUILD_BENCH "Build Google Benchmark targets" ON)
 option(PRISMCAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PRISMCAD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; instruments everything)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -31,6 +32,16 @@ endif()
 
 if(PRISMCAD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Fuzzing: coverage + ASan + UBSan on every target; only tests/fuzz links libFuzzer's main.
+if(PRISMCAD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PRISMCAD_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -55,4 +66,7 @@ endif()
 add_subdirectory(app)
 if(PRISMCAD_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(PRISMCAD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
