@@ -13,6 +13,7 @@ if(NOT PRISMCAD_TRAIN_ONLY)
     cmd_build.cpp
     cmd_heads.cpp
     cmd_eval_heads.cpp
+    cmd_reconstruct.cpp
     asset_paths.cpp
   )
   target_compile_definitions(prismcad PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")

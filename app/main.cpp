@@ -14,6 +14,7 @@
 #include "app/cmd_gui.h"
 #include "app/cmd_eval_heads.h"
 #include "app/cmd_heads.h"
+#include "app/cmd_reconstruct.h"
 #include "app/asset_paths.h"
 
 using namespace prismcad::app;
@@ -30,11 +31,13 @@ int main(int argc, char** argv) {
   register_round_command(app, exit_code);
   register_mesh_command(app, exit_code);
   register_templates_command(app, exit_code);
+  register_templates_index_command(app, exit_code);
   register_import_command(app, exit_code);
   register_synth_command(app, exit_code);
   register_build_command(app, exit_code);
   register_heads_command(app, exit_code);
   register_eval_heads_command(app, exit_code);
+  register_reconstruct_command(app, exit_code);
   register_gui_command(app, exit_code);
 
   std::string file;

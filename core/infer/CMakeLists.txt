@@ -1,18 +1,25 @@
-# core/infer: inference. For now head selection (rank every head x orientation of the extrusion
-# network); loop extraction, retrieval, fitting and planes will join it. Needs pc_net (LibTorch).
+# core/infer: inference. pc_infer (needs pc_net, LibTorch): head selection (rank every head x
+# orientation of the extrusion network), the template retrieval index (2D autoencoder embeddings), and
+# the end-to-end pipeline (reconstruct: network -> loops -> retrieval -> fits -> planes -> CAD).
 if(TARGET pc_net)
   add_library(pc_infer STATIC
     head_selection.cpp
+    retrieval.cpp
+    reconstruct.cpp
+    reconstruct_report.cpp
   )
-  target_link_libraries(pc_infer PUBLIC pc_net pc_recipe pc_voxel pc_common)
+  target_link_libraries(pc_infer PUBLIC pc_net pc_cad pc_recipe pc_voxel pc_common
+    PRIVATE nlohmann_json::nlohmann_json)
 endif()
 
 # Geometry side of inference (no LibTorch): profile image -> loops, envelope arrays -> planes, sketch
-# fitting by Nelder-Mead over template dimensions and pose with libslvs re-solves.
+# fitting by Nelder-Mead over template dimensions and pose with libslvs re-solves, sketch composition
+# (quarter turns, holes merged into their outer sketch).
 add_library(pc_infer_geom STATIC
   profile_loops.cpp
   planes.cpp
   fit_sketch.cpp
+  compose_sketch.cpp
 )
 target_link_libraries(pc_infer_geom PUBLIC pc_sketch pc_model pc_recipe pc_voxel pc_common NLopt::nlopt)
 if(TARGET pc_infer)

@@ -1,8 +1,11 @@
 if(TARGET pc_infer)
-  prismcad_add_test(test_infer SOURCES test_head_selection.cpp LIBS pc_infer)
+  prismcad_add_test(test_infer SOURCES test_head_selection.cpp test_retrieval.cpp LIBS pc_infer)
+  # End to end with the shipped weights and index (core/infer/reconstruct.h).
+  prismcad_add_test(test_reconstruct SOURCES test_reconstruct.cpp LIBS pc_infer pc_input pc_mesh nlohmann_json::nlohmann_json)
 endif()
 if(TARGET pc_infer_geom)
-  prismcad_add_test(test_infer_geom SOURCES test_profile_loops.cpp test_planes.cpp test_fit_sketch.cpp LIBS pc_infer_geom)
+  prismcad_add_test(test_infer_geom SOURCES test_profile_loops.cpp test_planes.cpp test_fit_sketch.cpp test_compose_sketch.cpp
+                    LIBS pc_infer_geom)
 endif()
 if(TARGET pc_infer_geom)
   prismcad_add_bench(bench_fit SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_fit.cpp LIBS pc_infer_geom)

@@ -1,0 +1,216 @@
+// prismcad reconstruct and prismcad templates index (see cmd_reconstruct.h).
+#include "app/cmd_reconstruct.h"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/asset_paths.h"
+#include "app/cli_common.h"
+#include "core/cad/cad_export.h"
+#include "core/cad/freecad_export.h"
+#include "core/common/atomic_file.h"
+#include "core/infer/retrieval.h"
+#include "core/input/load_input.h"
+#include "core/model/model_json.h"
+#include "core/net/profile_autoencoder.h"
+#include "core/sketch/variations_io.h"
+#include "core/voxel/normalize.h"
+
+namespace prismcad::app {
+
+ReconstructAssets default_reconstruct_assets(const std::string& extrusion_weights, const std::string& profile_weights,
+                                             const std::string& index) {
+  ReconstructAssets a;
+  a.extrusion_weights = extrusion_weights.empty() ? asset_path("weights/extrusion_net.pt") : extrusion_weights;
+  a.profile_weights = profile_weights.empty() ? asset_path("weights/profile_ae.pt") : profile_weights;
+  a.retrieval_index = index.empty() ? asset_path("templates/retrieval_index.bin") : index;
+  a.template_dir = asset_path("templates");
+  return a;
+}
+
+namespace {
+
+struct ReconstructArgs {
+  std::string input, step, json, freecad, stl, report, weights, profile_weights, index, orientations = "6";
+  std::string head;
+  int orientation = -1;
+  int k = 10;
+  int fit_candidates = 3;
+  bool quiet = false;
+};
+
+Expected<int> parse_head(const std::string& s) {
+  if (s.empty()) return -1;
+  if (s.size() == 1 && s[0] >= 'A' && s[0] < 'A' + recipe_count()) return s[0] - 'A';
+  if (s.size() == 1 && s[0] >= 'a' && s[0] < 'a' + recipe_count()) return s[0] - 'a';
+  try {
+    size_t used = 0;
+    const int v = std::stoi(s, &used);
+    if (used == s.size() && v >= 0 && v < recipe_count()) return v;
+  } catch (const std::exception&) {
+  }
+  return Error(ErrorKind::InvalidValue, "--head '" + s + "': expected a recipe id A-R or an index 0-17");
+}
+
+int run_reconstruct(const ReconstructArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  auto t0 = Clock::now();
+  auto set = parse_orientation_set(a.orientations);
+  if (!set) return report_error(set.error());
+  auto head = parse_head(a.head);
+  if (!head) return report_error(head.error());
+  if (a.orientation >= 0 && *head < 0) return report_error(Error(ErrorKind::InvalidValue, "--orientation needs --head"));
+  const ReconstructAssets assets = default_reconstruct_assets(a.weights, a.profile_weights, a.index);
+  for (const std::string& p : {assets.extrusion_weights, assets.profile_weights, assets.retrieval_index})
+    if (!std::filesystem::exists(p))
+      return report_error(Error(ErrorKind::Io, p + ": missing (train the networks with prismcad-train, build the index with "
+                                                   "prismcad templates index, or pass the path)"));
+
+  auto in = load_input(a.input);
+  if (!in) return report_error(in.error());
+  if (!a.quiet)
+    for (const auto& w : in->warnings) std::cerr << "prismcad: warning: " << a.input << ": " << w << "\n";
+  auto canon = to_canonical(in->sdf);
+  if (!canon) return report_error(canon.error().context(a.input));
+  auto rec = Reconstructor::load(assets);
+  if (!rec) return report_error(rec.error());
+
+  ReconstructOptions opt;
+  opt.orientations = *set;
+  opt.head = *head;
+  opt.orientation = a.orientation;
+  opt.retrieval_k = a.k;
+  opt.fit_candidates = a.fit_candidates;
+  opt.keep_phi = false;
+  std::string last_stage;
+  Progress progress([&](double f, const std::string& stage) {
+    if (a.quiet || stage == last_stage) return;
+    last_stage = stage;
+    std::fprintf(stderr, "prismcad reconstruct: %3.0f%% %s\n", 100.0 * f, stage.c_str());
+  });
+  auto res = rec->run(canon->sdf, canon->transform, opt, &progress);
+  if (!res) return report_error(res.error().context(a.input));
+
+  if (!a.report.empty())
+    if (auto st = write_file_atomic(a.report, res->report_json()); !st) return report_error(st.error());
+  if (!res->valid) {
+    std::cerr << "prismcad: error: " << a.input << ": no valid solid could be made\n";
+    for (const auto& r : res->repairs) std::cerr << "  " << r << "\n";
+    return kExitNoSolid;
+  }
+  // Outputs; on a failure the ones written by this run are removed again.
+  std::vector<std::string> written;
+  auto fail = [&](const Error& e) {
+    for (const auto& p : written) std::filesystem::remove(p);
+    return report_error(e);
+  };
+  if (auto st = write_step(res->solid, a.step); !st) return fail(st.error());
+  written.push_back(a.step);
+  if (!a.json.empty()) {
+    if (auto st = write_model_file(a.json, res->model); !st) return fail(st.error());
+    written.push_back(a.json);
+  }
+  if (!a.freecad.empty()) {
+    if (auto st = write_freecad_script(a.freecad, res->model); !st) return fail(st.error());
+    written.push_back(a.freecad);
+  }
+  if (!a.stl.empty()) {
+    if (auto st = write_stl(res->solid, a.stl); !st) return fail(st.error());
+    written.push_back(a.stl);
+  }
+  const RankedHead& p = res->ranking.pairs[size_t(res->pair)];
+  const auto& t = res->timings;
+  std::printf("%s: recipe %c, orientation %d (%s), %zu loops, volume %.6g, valid\n", a.input.c_str(), recipe_at(p.result.recipe).id,
+              p.orientation_index, p.result.orient.name().c_str(), res->loops.size(), res->solid.volume());
+  std::printf("timings: network %.0f ms, loops %.0f ms, retrieval %.0f ms, fit %.0f ms, cad %.0f ms, pipeline %.0f ms, "
+              "total %.0f ms\n",
+              t.network_ms, t.loops_ms, t.retrieval_ms, t.fit_ms, t.cad_ms, t.total_ms,
+              std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  if (!res->repairs.empty() && !a.quiet)
+    for (const auto& r : res->repairs) std::fprintf(stderr, "  repair: %s\n", r.c_str());
+  return kExitOk;
+}
+
+struct IndexArgs {
+  std::string out, weights;
+  std::vector<std::string> only;
+  bool no_turns = false;
+};
+
+int run_index(const IndexArgs& a) {
+  const std::string weights = a.weights.empty() ? asset_path("weights/profile_ae.pt") : a.weights;
+  const std::string out = a.out.empty() ? asset_path("templates/retrieval_index.bin") : a.out;
+  const std::string vars_path = asset_path("templates/variations.json");
+  auto ae = ProfileAutoencoder::load(weights);
+  if (!ae) return report_error(ae.error());
+  auto vars = read_variations(vars_path);
+  if (!vars) return report_error(vars.error());
+  IndexBuildOptions opt;
+  opt.only_templates = a.only;
+  opt.quarter_turns = !a.no_turns;
+  for (const auto& name : a.only) {
+    bool known = false;
+    for (const auto& t : vars->templates) known = known || t.name == name;
+    if (!known) return report_error(Error(ErrorKind::InvalidValue, "--only " + name + ": no such template in " + vars_path));
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  int last = -1;
+  Progress progress([&](double f, const std::string&) {
+    const int pct = int(100 * f);
+    if (pct / 10 != last / 10) std::fprintf(stderr, "prismcad templates index: %3d%%\n", pct);
+    last = pct;
+  });
+  auto index = build_retrieval_index(*ae, *vars, opt, &progress);
+  if (!index) return report_error(index.error());
+  auto wf = file_fingerprint(weights);
+  auto vf = file_fingerprint(vars_path);
+  if (!wf) return report_error(wf.error());
+  if (!vf) return report_error(vf.error());
+  index->weights_fingerprint = *wf;
+  index->variations_fingerprint = *vf;
+  if (auto st = write_retrieval_index(out, *index); !st) return report_error(st.error());
+  std::printf("%zu entries (dim %d) in %.1f s -> %s\n", index->entries.size(), index->dim,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), out.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_reconstruct_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<ReconstructArgs>();
+  auto* cmd = app.add_subcommand("reconstruct", "Reconstruct an editable CAD model (STEP, parametric JSON, FreeCAD script)");
+  cmd->add_option("input", args->input, "Voxel grid, mesh or STEP file")->required();
+  cmd->add_option("-o,--output", args->step, "Output STEP file")->required();
+  cmd->add_option("--json", args->json, "Write the parametric model (JSON)");
+  cmd->add_option("--freecad", args->freecad, "Write a FreeCAD Python script that rebuilds the part with constrained sketches");
+  cmd->add_option("--stl", args->stl, "Write the solid's tessellation (STL)");
+  cmd->add_option("--report", args->report, "Write the report: chosen head, candidates, repairs, validity, timings (JSON)");
+  cmd->add_option("--head", args->head, "Use this recipe (A-R or 0-17) instead of the best-ranked one");
+  cmd->add_option("--orientation", args->orientation, "With --head: this orientation (0-11)")->check(CLI::Range(0, 11));
+  cmd->add_option("--orientations", args->orientations, "Orientations the network tries: 3, 6 or 12")->capture_default_str();
+  cmd->add_option("-k,--retrieve", args->k, "Templates retrieved per loop")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--fit", args->fit_candidates, "Retrieved templates per loop given the full fit")
+      ->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--weights", args->weights, "Extrusion network weights (default: assets/weights/extrusion_net.pt)");
+  cmd->add_option("--profile-weights", args->profile_weights, "2D autoencoder weights (default: assets/weights/profile_ae.pt)");
+  cmd->add_option("--index", args->index, "Retrieval index (default: assets/templates/retrieval_index.bin)");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress or repair lines on stderr");
+  cmd->callback([args, &exit_code] { exit_code = run_reconstruct(*args); });
+}
+
+void register_templates_index_command(CLI::App& app, int& exit_code) {
+  CLI::App* templates = app.get_subcommand("templates");
+  auto args = std::make_shared<IndexArgs>();
+  auto* cmd = templates->add_subcommand("index", "Rebuild the retrieval index of the template variations (2D autoencoder embeddings)");
+  cmd->add_option("-o,--output", args->out, "Output file (default: assets/templates/retrieval_index.bin)");
+  cmd->add_option("--weights", args->weights, "2D autoencoder weights (default: assets/weights/profile_ae.pt)");
+  cmd->add_option("--only", args->only, "Index only these templates (repeatable)");
+  cmd->add_flag("--no-turns", args->no_turns, "Index each variation as drawn only (no quarter turns)");
+  cmd->callback([args, &exit_code] { exit_code = run_index(*args); });
+}
+
+}  // namespace prismcad::app

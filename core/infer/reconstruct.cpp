@@ -1,0 +1,501 @@
+#include "core/infer/reconstruct.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include "core/infer/compose_sketch.h"
+#include "core/infer/planes.h"
+#include "core/infer/retrieval.h"
+#include "core/net/profile_autoencoder.h"
+#include "core/recipe/assemble.h"
+#include "core/sketch/rasterize.h"
+#include "core/sketch/solver.h"
+#include "core/sketch/template_library.h"
+#include "core/sketch/variations_io.h"
+
+namespace prismcad {
+
+struct Reconstructor::Impl {
+  ExtrusionNet net;
+  ProfileAutoencoder ae;
+  RetrievalIndex index;
+  TemplateLibrary lib;
+  /// Per index entry: its template (turned) and the variation's dimension values.
+  std::vector<const Sketch*> entry_template;
+  std::vector<std::vector<std::pair<std::string, double>>> entry_values;
+  std::map<std::pair<std::string, int>, Sketch> turned;  ///< (template, quarter turns) -> turned template
+
+  Impl(ExtrusionNet n, ProfileAutoencoder a) : net(std::move(n)), ae(std::move(a)) {}
+};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+/// The recipe's decoded arrays (recipe.arrays order) from a head result's per-extrusion starts / ends.
+std::vector<std::vector<float>> decoded_arrays(const Recipe& recipe, const HeadResult& r) {
+  std::vector<std::vector<float>> arrays(size_t(recipe.num_arrays()));
+  std::vector<bool> done(arrays.size(), false);
+  for (int e = 0; e < recipe.num_extrusions(); ++e) {
+    const ExtrusionSpec& x = recipe.extrusions[size_t(e)];
+    for (int side = 0; side < 2; ++side) {
+      const PlaneRef& ref = side == 0 ? x.start : x.end;
+      const std::vector<float>& v = side == 0 ? r.starts[size_t(e)] : r.ends[size_t(e)];
+      if (ref.array < 0 || done[size_t(ref.array)]) continue;
+      std::vector<float> a(v.size());
+      for (size_t k = 0; k < v.size(); ++k) a[k] = ref.sign * v[k];
+      arrays[size_t(ref.array)] = std::move(a);
+      done[size_t(ref.array)] = true;
+    }
+  }
+  return arrays;
+}
+
+bool better(const LoopCandidate& a, const LoopCandidate& b) {
+  if (a.fitted_iou != b.fitted_iou) return a.fitted_iou > b.fitted_iou;
+  return a.embedding_distance < b.embedding_distance;
+}
+
+}  // namespace
+
+Expected<Reconstructor> Reconstructor::load(const ReconstructAssets& assets) {
+  DeviceOptions dev;
+  dev.threads = 0;
+  auto net = ExtrusionNet::load(assets.extrusion_weights, dev);
+  if (!net) return net.error();
+  auto ae = ProfileAutoencoder::load(assets.profile_weights, dev);
+  if (!ae) return ae.error();
+  auto impl = std::make_shared<Impl>(std::move(*net), std::move(*ae));
+  auto index = read_retrieval_index(assets.retrieval_index);
+  if (!index) return index.error();
+  if (index->dim != impl->ae.options().embedding)
+    return Error(ErrorKind::Format, assets.retrieval_index + ": embeddings of size " + std::to_string(index->dim) +
+                                        " but the autoencoder gives " + std::to_string(impl->ae.options().embedding) +
+                                        " (rebuild it with prismcad templates index)");
+  if (auto fp = file_fingerprint(assets.profile_weights); fp && !index->weights_fingerprint.empty() && *fp != index->weights_fingerprint)
+    return Error(ErrorKind::Format, assets.retrieval_index + ": built with other autoencoder weights than " +
+                                        assets.profile_weights + " (rebuild it with prismcad templates index)");
+  impl->index = std::move(*index);
+  auto lib = load_template_library(assets.template_dir);
+  if (!lib) return lib.error();
+  impl->lib = std::move(*lib);
+  auto vars = read_variations(assets.template_dir + "/variations.json");
+  if (!vars) return vars.error();
+  std::map<std::pair<std::string, int>, const SketchVariation*> by_key;
+  for (const SketchVariation& v : vars->variations) by_key[{v.template_name, v.index}] = &v;
+  std::map<std::string, const VariationTemplateInfo*> info;
+  for (const auto& t : vars->templates) info[t.name] = &t;
+  for (const RetrievalEntry& e : impl->index.entries) {
+    const Sketch* t = impl->lib.find(e.template_name);
+    auto v = by_key.find({e.template_name, e.variation});
+    auto ti = info.find(e.template_name);
+    if (!t || v == by_key.end() || ti == info.end())
+      return Error(ErrorKind::Format, assets.retrieval_index + ": entry " + e.template_name + " #" + std::to_string(e.variation) +
+                                          " is not in the template library (rebuild it with prismcad templates index)");
+    auto key = std::make_pair(e.template_name, e.quarter_turns);
+    if (!impl->turned.count(key)) impl->turned.emplace(key, turn_sketch(*t, e.quarter_turns));
+    impl->entry_template.push_back(&impl->turned.at(key));
+    std::vector<std::pair<std::string, double>> values;
+    for (size_t i = 0; i < ti->second->parameters.size() && i < v->second->parameters.size(); ++i)
+      values.emplace_back(ti->second->parameters[i], v->second->parameters[i]);
+    impl->entry_values.push_back(std::move(values));
+  }
+  return Reconstructor(impl);
+}
+
+namespace {
+
+struct PairAttempt {
+  std::vector<LoopResult> loops;
+  std::string failure;  ///< why the pair gave no candidates (empty when it did)
+};
+
+/// Search and fits of one loop whose embedding is `emb`.
+LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
+                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t) {
+  auto tl = Clock::now();
+  LoopResult lr;
+  const auto hits = nearest_entries(im.index, emb, opt.retrieval_k);
+  t.search_ms += ms_since(tl);
+  auto tf = Clock::now();
+  FitOptions pose = opt.fit;
+  pose.fit_dimensions = false;
+  pose.max_evaluations = opt.pose_evaluations;
+  pose.restarts = 1;
+  std::vector<size_t> entry_of;
+  for (const RetrievalHit& h : hits) {
+    const RetrievalEntry& e = im.index.entries[size_t(h.entry)];
+    auto fr = fit_sketch(*im.entry_template[size_t(h.entry)], im.entry_values[size_t(h.entry)], mask, frame, pose);
+    if (!fr) continue;  // a variation that does not solve as given: not a candidate
+    LoopCandidate c;
+    c.template_name = e.template_name;
+    c.variation = e.variation;
+    c.quarter_turns = e.quarter_turns;
+    c.embedding_distance = h.distance;
+    c.pose_iou = c.fitted_iou = fr->iou;
+    c.sketch = std::move(fr->sketch);
+    lr.candidates.push_back(std::move(c));
+    entry_of.push_back(size_t(h.entry));
+  }
+  // The best by pose-only IoU get the full fit.
+  std::vector<size_t> order(lr.candidates.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return better(lr.candidates[a], lr.candidates[b]); });
+  const size_t nfit = std::min<size_t>(size_t(std::max(0, opt.fit_candidates)), order.size());
+  for (size_t oi = 0; oi < nfit; ++oi) {
+    LoopCandidate& c = lr.candidates[order[oi]];
+    const size_t entry = entry_of[order[oi]];
+    auto fr = fit_sketch(*im.entry_template[entry], im.entry_values[entry], mask, frame, opt.fit);
+    if (!fr || fr->iou < c.pose_iou) continue;  // keep the pose-only fit when the full fit does no better
+    c.fitted = true;
+    c.fitted_iou = fr->iou;
+    c.sketch = std::move(fr->sketch);
+  }
+  std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
+  t.fit_ms += ms_since(tf);
+  lr.seconds = ms_since(tl) / 1000.0;
+  return lr;
+}
+
+/// Loops, retrieval and fits of one pair.
+Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& pair, const ReconstructOptions& opt,
+                               ReconstructTimings& t, const Progress* progress) {
+  PairAttempt out;
+  const HeadResult& r = pair.result;
+  const Recipe& recipe = recipe_at(r.recipe);
+  auto t0 = Clock::now();
+  std::vector<ProfileLoop> loops;
+  std::vector<int> loop_extrusion;
+  for (int e = 0; e < recipe.num_extrusions(); ++e) {
+    if (size_t(e) >= r.profiles.size()) return Error(ErrorKind::InvalidValue, "reconstruct: the pair kept no profile images");
+    auto pl = extract_profile_loops(r.profiles[size_t(e)], opt.loops);
+    if (!pl) return pl.error().context("extrusion " + std::to_string(e));
+    if (pl->loops.empty()) {
+      out.failure = "extrusion " + std::to_string(e) + " decodes no loop";
+      t.loops_ms += ms_since(t0);
+      return out;
+    }
+    for (auto& l : pl->loops) {
+      loops.push_back(std::move(l));
+      loop_extrusion.push_back(e);
+    }
+  }
+  t.loops_ms += ms_since(t0);
+
+  auto t1 = Clock::now();
+  std::vector<Grid2f> sdfs;
+  for (const auto& l : loops) sdfs.push_back(l.query_sdf);
+  auto emb = im.ae.encode(sdfs);
+  if (!emb) return emb.error().context("reconstruct: embedding loops");
+  t.retrieval_ms += ms_since(t1);
+
+  for (size_t li = 0; li < loops.size(); ++li) {
+    if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
+    const ProfileLoop& loop = loops[li];
+    Reconstructor::LoopTimings lt;
+    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt);
+    t.retrieval_ms += lt.search_ms;
+    t.fit_ms += lt.fit_ms;
+    lr.extrusion = loop_extrusion[li];
+    lr.component = loop.component;
+    lr.hole = loop.hole;
+    lr.pixels = loop.pixels;
+    if (lr.candidates.empty()) {
+      out.failure = "extrusion " + std::to_string(lr.extrusion) + ": no retrieved template fits a loop";
+      return out;
+    }
+    out.loops.push_back(std::move(lr));
+  }
+  return out;
+}
+
+Expected<ParametricModel> assemble(const RankedHead& pair, const std::vector<LoopResult>& loops, const CanonicalTransform& tr,
+                                   std::vector<std::string>* notes) {
+  const HeadResult& r = pair.result;
+  const Recipe& recipe = recipe_at(r.recipe);
+  auto planes = extrusion_planes(recipe, decoded_arrays(recipe, r));
+  if (!planes) return planes.error().context("planes");
+  ParametricModel m;
+  m.recipe = r.recipe;
+  m.orientation = r.orient;
+  m.grid_size = 64.0;
+  m.transform = tr;
+  for (int e = 0; e < recipe.num_extrusions(); ++e) {
+    ModelExtrusion x;
+    x.axis = recipe.extrusions[size_t(e)].axis;
+    x.op = recipe.extrusions[size_t(e)].op;
+    x.start = planes->extrusions[size_t(e)].first;
+    x.end = planes->extrusions[size_t(e)].second;
+    for (const LoopResult& outer : loops) {
+      if (outer.extrusion != e || outer.hole) continue;
+      ModelSketch s = outer.candidates[size_t(outer.chosen)].sketch;
+      int holes = 0;
+      for (const LoopResult& h : loops) {
+        if (h.extrusion != e || !h.hole || h.component != outer.component) continue;
+        const std::string prefix = "hole" + std::to_string(holes + 1) + "_";
+        bool merged = false;
+        // The chosen candidate first, then the others in rank order, until one merges and solves.
+        for (size_t k = 0; k < h.candidates.size() && !merged; ++k) {
+          const size_t ci = k == 0 ? size_t(h.chosen) : (k <= size_t(h.chosen) ? k - 1 : k);
+          auto ms = merge_hole_sketch(s, h.candidates[ci].sketch, prefix);
+          if (!ms) continue;
+          if (ci != size_t(h.chosen) && notes)
+            notes->push_back("extrusion " + std::to_string(e) + ": hole candidate " + std::to_string(ci) + " (" +
+                             h.candidates[ci].template_name + ") used: the chosen one does not merge");
+          s = std::move(*ms);
+          merged = true;
+        }
+        if (merged) {
+          ++holes;
+        } else if (notes) {
+          notes->push_back("extrusion " + std::to_string(e) + ": a hole dropped (no candidate merges into the outer sketch)");
+        }
+      }
+      x.sketches.push_back(std::move(s));
+    }
+    m.extrusions.push_back(std::move(x));
+  }
+  return m;
+}
+
+/// The loop whose swap to its next candidate loses the least fitted IoU, or -1 when none is left.
+int next_swap(const std::vector<LoopResult>& loops) {
+  int best = -1;
+  double best_loss = 1e300;
+  for (size_t i = 0; i < loops.size(); ++i) {
+    const LoopResult& l = loops[i];
+    const size_t next = size_t(l.chosen) + 1;
+    if (next >= l.candidates.size()) continue;
+    const double loss = l.candidates[size_t(l.chosen)].fitted_iou - l.candidates[next].fitted_iou;
+    if (loss < best_loss) {
+      best_loss = loss;
+      best = int(i);
+    }
+  }
+  return best;
+}
+
+/// Builds the model of `res` (its loops' chosen candidates), with the repairs of build_repair.h, then
+/// (up to `swaps` times) the next candidate of a loop. Fills model, solid, valid, repairs.
+Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, int swaps) {
+  const RankedHead& pair = res.ranking.pairs[size_t(res.pair)];
+  const std::string tag = std::string("pair ") + recipe_at(pair.result.recipe).id + "/o" + std::to_string(pair.orientation_index);
+  for (int attempt = 0; attempt <= swaps; ++attempt) {
+    auto tc = Clock::now();
+    std::vector<std::string> notes;
+    auto m = assemble(pair, res.loops, res.transform, &notes);
+    for (auto& n : notes) res.repairs.push_back(tag + ": " + n);
+    if (!m) {
+      res.repairs.push_back(tag + ": " + m.error().message);
+      res.timings.cad_ms += ms_since(tc);
+      return {};  // planes failed: no swap of sketches helps
+    }
+    auto b = build_solid_repaired(*m, opt.repair);
+    res.timings.cad_ms += ms_since(tc);
+    if (b) {
+      for (const auto& a : b->report.actions) res.repairs.push_back(tag + ": " + a.what);
+      res.model = b->model;
+      res.solid = b->solid;
+      res.valid = true;
+      return {};
+    }
+    res.model = *m;
+    res.repairs.push_back(tag + ": " + b.error().message);
+    const int li = next_swap(res.loops);
+    if (li < 0 || attempt == swaps) break;
+    LoopResult& l = res.loops[size_t(li)];
+    ++l.chosen;
+    res.repairs.push_back(tag + ": extrusion " + std::to_string(l.extrusion) + (l.hole ? " hole" : " loop") + " of component " +
+                          std::to_string(l.component) + ": next candidate " + l.candidates[size_t(l.chosen)].template_name +
+                          " (fitted IoU " + std::to_string(l.candidates[size_t(l.chosen)].fitted_iou) + ")");
+  }
+  return {};
+}
+
+}  // namespace
+
+Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, const CanonicalTransform& transform,
+                                               const ReconstructOptions& opt, const Progress* progress) const {
+  const Impl& im = *impl_;
+  auto t0 = Clock::now();
+  ReconstructResult res;
+  res.transform = transform;
+  if (canonical_sdf.nx() != 64 || canonical_sdf.ny() != 64 || canonical_sdf.nz() != 64)
+    return Error(ErrorKind::InvalidValue, "reconstruct: the canonical grid must be 64^3");
+  if (std::none_of(canonical_sdf.data(), canonical_sdf.data() + canonical_sdf.size(), [](float v) { return v < 0; }))
+    return Error(ErrorKind::InvalidValue, "reconstruct: the input has no inside voxel (an empty part)");
+  if (progress) progress->report(0.0, "network");
+  HeadSelectionOptions hs;
+  hs.orientations = opt.orientations;
+  hs.keep_phi = opt.keep_phi;
+  hs.keep_profiles = true;
+  auto ranking = rank_heads(im.net, canonical_sdf, hs);
+  if (!ranking) return ranking.error();
+  res.ranking = std::move(*ranking);
+  res.timings.network_ms = res.ranking.seconds * 1000.0;
+
+  // The order in which pairs are tried: an override first, then the ranking.
+  std::vector<int> order;
+  if (opt.head >= 0) {
+    if (opt.head >= recipe_count()) return Error(ErrorKind::InvalidValue, "reconstruct: head " + std::to_string(opt.head) + " out of range");
+    if (opt.orientation >= int(all_orientations().size()))
+      return Error(ErrorKind::InvalidValue, "reconstruct: orientation " + std::to_string(opt.orientation) + " out of range (0-11)");
+    int found = -1;
+    for (size_t i = 0; i < res.ranking.pairs.size() && found < 0; ++i) {
+      const RankedHead& p = res.ranking.pairs[i];
+      if (p.result.recipe == opt.head && (opt.orientation < 0 || p.orientation_index == opt.orientation)) found = int(i);
+    }
+    if (found < 0) {  // an orientation outside the evaluated set: decode that one pair
+      EvaluateOptions eo;
+      eo.heads = {opt.head};
+      eo.keep_phi = opt.keep_phi;
+      eo.keep_profiles = true;
+      auto extra = im.net.evaluate(canonical_sdf, {all_orientations()[size_t(opt.orientation)]}, eo);
+      if (!extra) return extra.error();
+      RankedHead p;
+      p.result = std::move(extra->front());
+      p.orientation_index = opt.orientation;
+      res.ranking.pairs.push_back(std::move(p));
+      found = int(res.ranking.pairs.size()) - 1;
+    }
+    order.push_back(found);
+  } else {
+    for (int i = 0; i < int(res.ranking.pairs.size()); ++i) order.push_back(i);
+  }
+
+  int fitted = 0, valid_pairs = 0;
+  bool have = false;
+  for (size_t oi = 0; oi < order.size(); ++oi) {
+    if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
+    if (fitted >= std::max(1, opt.max_pairs)) break;
+    if (progress) progress->report(0.2 + 0.8 * double(fitted) / double(std::max(1, opt.max_pairs)), "sketches");
+    const RankedHead& pair = res.ranking.pairs[size_t(order[oi])];
+    auto att = fit_pair(im, pair, opt, res.timings, progress);
+    if (!att) return att.error();
+    const std::string tag = std::string("pair ") + recipe_at(pair.result.recipe).id + "/o" + std::to_string(pair.orientation_index);
+    if (!att->failure.empty()) {
+      res.repairs.push_back(tag + ": " + att->failure);
+      continue;
+    }
+    ++fitted;
+    ReconstructResult trial;
+    trial.transform = transform;
+    trial.pair = order[oi];
+    trial.loops = std::move(att->loops);
+    std::swap(trial.ranking, res.ranking);
+    trial.repairs = std::move(res.repairs);
+    trial.timings = res.timings;
+    const Status built = build_with_swaps(trial, opt, opt.max_candidate_swaps);
+    std::swap(trial.ranking, res.ranking);
+    res.repairs = std::move(trial.repairs);
+    res.timings = trial.timings;
+    if (!built) return built.error();
+    if (!trial.model.extrusions.empty()) {
+      auto iou = model_input_iou(trial.model, canonical_sdf);
+      trial.model_iou = iou ? *iou : 0.0;
+    }
+    // Keep the first fitted pair's result unless a later one is valid (and, comparing, closer).
+    const bool take = !have || (trial.valid && (!res.valid || trial.model_iou > res.model_iou));
+    if (take) {
+      if (have) res.repairs.push_back(tag + ": kept (model IoU " + std::to_string(trial.model_iou) + ")");
+      res.pair = trial.pair;
+      res.loops = std::move(trial.loops);
+      res.model = std::move(trial.model);
+      res.solid = trial.solid;
+      res.valid = trial.valid;
+      res.model_iou = trial.model_iou;
+      have = true;
+    }
+    if (trial.valid) ++valid_pairs;
+    if (valid_pairs >= std::max(1, opt.compare_pairs)) break;
+    if (!trial.valid) res.repairs.push_back(tag + ": no valid solid; trying the next-ranked pair");
+  }
+  if (!have) res.pair = order.empty() ? 0 : order.front();
+  if (order.empty()) res.repairs.push_back("the network ranked no pair");
+  if (!have && !order.empty()) res.repairs.push_back("no pair decodes a loop in every extrusion");
+  res.timings.total_ms = ms_since(t0);
+  if (progress) progress->report(1.0, "done");
+  return res;
+}
+
+Expected<LoopResult> Reconstructor::fit_loop(const Grid2u8& mask, const Grid2f& sdf, const RasterFrame& frame,
+                                             const ReconstructOptions& opt, LoopTimings* timings) const {
+  LoopTimings t;
+  auto t0 = Clock::now();
+  auto emb = impl_->ae.encode({sdf});
+  if (!emb) return emb.error().context("fit loop: embedding");
+  t.embed_ms = ms_since(t0);
+  LoopResult lr = fit_one(*impl_, mask, frame, emb->front(), opt, t);
+  if (timings) *timings = t;
+  return lr;
+}
+
+std::string Reconstructor::template_family(const std::string& name) const {
+  const Sketch* s = impl_->lib.find(name);
+  return s ? s->family : std::string();
+}
+
+Expected<double> model_input_iou(const ParametricModel& m, const Grid3f& canonical_sdf) {
+  const Recipe& recipe = m.recipe_row();
+  if (int(m.extrusions.size()) != recipe.num_extrusions()) return Error(ErrorKind::InvalidValue, "model IoU: extrusion count");
+  RasterFrame f;
+  f.width = f.height = 128;
+  f.offset = {0, 0};
+  f.scale = profile_image_spacing();  // pixel centre p + 0.5 -> 0.25 + 0.5 p
+  std::vector<Grid2f> profiles;
+  std::vector<std::pair<double, double>> planes;
+  for (const ModelExtrusion& e : m.extrusions) {
+    Grid2f img(128, 128, 1.0f);  // 1 outside
+    for (const ModelSketch& s : e.sketches) {
+      const Grid2u8 mask = rasterize_mask(s.placed_profile(), f);
+      for (size_t i = 0; i < mask.size(); ++i)
+        if (mask.data()[i]) img.data()[i] = 0.0f;
+    }
+    profiles.push_back(std::move(img));
+    planes.emplace_back(e.start, e.end);
+  }
+  auto occ = voxelize_recipe(recipe, profiles, planes);
+  if (!occ) return occ.error().context("model IoU");
+  Grid3u8 in_rec(64, 64, 64, 0);
+  {
+    Grid3u8 input(64, 64, 64, 0);
+    for (size_t i = 0; i < input.size(); ++i) input.data()[i] = canonical_sdf.data()[i] < 0 ? 1 : 0;
+    in_rec = to_recipe_frame(input, m.orientation);
+  }
+  long inter = 0, uni = 0;
+  for (size_t i = 0; i < in_rec.size(); ++i) {
+    const bool a = in_rec.data()[i] != 0, b = occ->data()[i] != 0;
+    inter += a && b;
+    uni += a || b;
+  }
+  return uni ? double(inter) / double(uni) : 1.0;
+}
+
+Expected<ParametricModel> assemble_model(const ReconstructResult& r) {
+  if (r.pair < 0 || size_t(r.pair) >= r.ranking.pairs.size()) return Error(ErrorKind::InvalidValue, "assemble: no chosen pair");
+  for (const auto& l : r.loops)
+    if (l.chosen < 0 || size_t(l.chosen) >= l.candidates.size()) return Error(ErrorKind::InvalidValue, "assemble: a loop has no chosen candidate");
+  return assemble(r.ranking.pairs[size_t(r.pair)], r.loops, r.transform, nullptr);
+}
+
+Expected<ReconstructResult> rebuild_with_candidate(const ReconstructResult& r, int loop, int candidate,
+                                                   const ReconstructOptions& opt) {
+  if (loop < 0 || size_t(loop) >= r.loops.size())
+    return Error(ErrorKind::InvalidValue, "swap: loop " + std::to_string(loop) + " out of range (" + std::to_string(r.loops.size()) + " loops)");
+  if (candidate < 0 || size_t(candidate) >= r.loops[size_t(loop)].candidates.size())
+    return Error(ErrorKind::InvalidValue, "swap: candidate " + std::to_string(candidate) + " out of range (" +
+                                              std::to_string(r.loops[size_t(loop)].candidates.size()) + " candidates)");
+  ReconstructResult out = r;
+  out.loops[size_t(loop)].chosen = candidate;
+  out.solid = CadSolid();
+  out.valid = false;
+  out.repairs.push_back("swap: loop " + std::to_string(loop) + " -> candidate " + std::to_string(candidate) + " (" +
+                        out.loops[size_t(loop)].candidates[size_t(candidate)].template_name + ")");
+  out.timings.cad_ms = 0;
+  if (auto st = build_with_swaps(out, opt, 0); !st) return st.error();
+  return out;
+}
+
+}  // namespace prismcad

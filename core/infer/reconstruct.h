@@ -1,0 +1,164 @@
+#pragma once
+// End-to-end reconstruction (paper section 4): a canonical 64³ SDF goes through the extrusion network
+// (every head in every orientation, ranked by BCE), the chosen pair's profile images are split into
+// loops, each loop is embedded by the 2D autoencoder and matched against the template variations
+// (retrieval.h), the best candidates are fitted with Nelder-Mead and libslvs (fit_sketch.h), holes are
+// merged into their outer loop's sketch (compose_sketch.h), the envelope arrays give the planes
+// (planes.h), and OpenCASCADE builds the solid (core/cad). When no valid solid comes out, the pipeline
+// repairs within a budget: the loop repairs of build_repair.h, then the next fitted candidate of each
+// loop, then the next-ranked (head, orientation) pair.
+//
+// Frames: the input is the canonical grid (voxel units, core/voxel/canonical_transform.h); the model
+// and solid come back in world units through `transform` (identity for a bare .npy: voxel units).
+// Thread safety: a Reconstructor holds the network and the index; run() is not to be called from two
+// threads at once on one instance (the network is not thread-safe); separate instances may run
+// concurrently.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/cad/build_repair.h"
+#include "core/cad/cad_solid.h"
+#include "core/common/expected.h"
+#include "core/common/progress.h"
+#include "core/infer/fit_sketch.h"
+#include "core/infer/head_selection.h"
+#include "core/infer/profile_loops.h"
+#include "core/model/parametric_model.h"
+#include "core/voxel/canonical_transform.h"
+#include "core/voxel/grid.h"
+
+namespace prismcad {
+
+/// Loop extraction for reconstruction: as ProfileLoopOptions, with specks under 12 profile pixels
+/// (3 voxel²) dropped: decoded profiles carry a few stray pixels that are no feature of the part.
+inline ProfileLoopOptions reconstruct_loop_options() {
+  ProfileLoopOptions o;
+  o.min_pixels = 12;
+  return o;
+}
+
+/// The full fit of the retrieved candidates: as FitOptions with a smaller budget (the candidates
+/// start from a retrieved variation already posed, so they converge in fewer evaluations).
+inline FitOptions reconstruct_fit_options() {
+  FitOptions o;
+  o.max_evaluations = 200;
+  o.restarts = 2;
+  return o;
+}
+
+struct ReconstructOptions {
+  OrientationSet orientations = OrientationSet::Permutations6;  ///< pairs ranked by the network
+  int head = -1;          ///< >= 0: use this recipe index instead of the best-ranked head
+  int orientation = -1;   ///< >= 0: with `head`, this index into all_orientations() (else the head's best)
+  int retrieval_k = 10;   ///< nearest variations retrieved per loop
+  int fit_candidates = 3; ///< of the retrieved, this many (best pose-only IoU first) get the full fit
+  FitOptions fit = reconstruct_fit_options();  ///< the full fit
+  int pose_evaluations = 60;  ///< evaluations of the pose-only pre-fit that ranks the retrieved
+  ProfileLoopOptions loops = reconstruct_loop_options();
+  RepairBuildOptions repair;
+  int max_pairs = 3;          ///< (head, orientation) pairs fitted, in rank order, before giving up (a
+                              ///< pair whose profile decodes no loop is skipped and not counted)
+  int compare_pairs = 1;      ///< fit this many pairs (in rank order) that give valid solids and keep the
+                              ///< one whose model best matches the input (model_input_iou); 1: the first
+  int max_candidate_swaps = 4;///< per pair: rebuilds with a loop's next candidate swapped in
+  bool keep_phi = true;       ///< keep φ of every ranked pair (the GUI's head gallery)
+};
+
+/// One retrieved (and possibly fitted) template for a loop.
+struct LoopCandidate {
+  std::string template_name;
+  int variation = 0;              ///< index of the variation within its template
+  int quarter_turns = 0;          ///< the template turned by this many quarter turns (retrieval.h)
+  double embedding_distance = 0;  ///< Euclidean distance to the loop's embedding
+  double pose_iou = 0;            ///< IoU after the pose-only fit (the variation's own dimensions)
+  bool fitted = false;            ///< got the full fit
+  double fitted_iou = 0;          ///< IoU after the full fit (pose_iou when not fitted)
+  ModelSketch sketch;             ///< placed in the profile plane's (u, v), voxel units
+};
+
+/// A loop of one extrusion's profile and its candidates, best fitted IoU first.
+struct LoopResult {
+  int extrusion = 0;
+  int component = 0;
+  bool hole = false;
+  int pixels = 0;
+  std::vector<LoopCandidate> candidates;
+  int chosen = 0;                 ///< index into candidates used by the model
+  double seconds = 0;             ///< embedding + search + fits
+};
+
+struct ReconstructTimings {
+  double network_ms = 0, loops_ms = 0, retrieval_ms = 0, fit_ms = 0, cad_ms = 0, total_ms = 0;
+};
+
+struct ReconstructResult {
+  HeadRanking ranking;            ///< every pair, best first
+  int pair = 0;                   ///< index into ranking.pairs of the pair the model comes from
+  std::vector<LoopResult> loops;  ///< loops of that pair, extrusion by extrusion
+  ParametricModel model;          ///< the model the solid was built from (repairs applied)
+  CadSolid solid;                 ///< empty when no valid solid was made
+  bool valid = false;
+  double model_iou = 0;           ///< model_input_iou of the model (run(); 0 when there is none)
+  std::vector<std::string> repairs;  ///< every attempt and change, in order
+  ReconstructTimings timings;
+  CanonicalTransform transform;   ///< canonical -> world, as given to run()
+  /// The report as JSON text: chosen head and orientation, candidates, repairs, validity, timings.
+  std::string report_json() const;
+};
+
+/// Paths of the assets a Reconstructor needs.
+struct ReconstructAssets {
+  std::string extrusion_weights;   ///< assets/weights/extrusion_net.pt
+  std::string profile_weights;     ///< assets/weights/profile_ae.pt
+  std::string retrieval_index;     ///< assets/templates/retrieval_index.bin
+  std::string template_dir;        ///< assets/templates (library.json and the templates)
+};
+
+class Reconstructor {
+ public:
+  struct Impl;
+  /// Loads the networks, the index and the template library. Errors name the file.
+  static Expected<Reconstructor> load(const ReconstructAssets& assets);
+
+  /// Reconstructs a canonical 64³ SDF. Error (Cancelled) when `progress` is cancelled; an input the
+  /// network decodes to nothing, or for which no valid solid is made, is NOT an error: the result says
+  /// valid = false and `repairs` says why (so a report can still be written).
+  Expected<ReconstructResult> run(const Grid3f& canonical_sdf, const CanonicalTransform& transform,
+                                  const ReconstructOptions& opt = {}, const Progress* progress = nullptr) const;
+
+  /// Milliseconds spent on one loop, by stage.
+  struct LoopTimings {
+    double embed_ms = 0, search_ms = 0, fit_ms = 0;
+  };
+  /// Retrieval and fitting of one loop: `mask` (1 inside) and `sdf` (pixels, negative inside) are its
+  /// 128² query images and `frame` maps their pixels to the placement frame (profile_loops.h). The
+  /// candidates come back best fitted IoU first (extrusion, component and hole are left at 0 / false).
+  Expected<LoopResult> fit_loop(const Grid2u8& mask, const Grid2f& sdf, const RasterFrame& frame,
+                                const ReconstructOptions& opt = {}, LoopTimings* timings = nullptr) const;
+  /// Family of a template of the library ("" when unknown).
+  std::string template_family(const std::string& name) const;
+
+  explicit Reconstructor(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+/// IoU of a model's voxelization (point-sampled at voxel centres, in the canonical frame) with the
+/// input occupancy (sdf < 0). Exact for the model's geometry and cheap (no CAD build); the CAD solid
+/// voxelizes to the same occupancy up to voxels its surface grazes.
+Expected<double> model_input_iou(const ParametricModel& m, const Grid3f& canonical_sdf);
+
+/// The model of pair `r.pair` with each loop's chosen candidate (r.loops[i].chosen): planes from the
+/// pair's envelope arrays, holes merged into their outer loop's sketch; nothing is built.
+Expected<ParametricModel> assemble_model(const ReconstructResult& r);
+
+/// `r` with candidate `candidate` of loop `loop` swapped in, the model reassembled and the solid rebuilt
+/// (build_repair.h's repairs only; no network, no fitting). Error (InvalidValue) for indices out of
+/// range; a solid that cannot be made gives valid = false, as run().
+Expected<ReconstructResult> rebuild_with_candidate(const ReconstructResult& r, int loop, int candidate,
+                                                   const ReconstructOptions& opt = {});
+
+}  // namespace prismcad

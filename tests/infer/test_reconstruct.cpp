@@ -1,0 +1,183 @@
+// End to end with the shipped weights, index and templates: the bundled samples reconstruct to valid
+// solids that line up with their input, the report names what was chosen, overrides and swaps work.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/cad/cad_export.h"
+#include "core/infer/reconstruct.h"
+#include "core/input/load_input.h"
+#include "core/mesh/voxelize.h"
+#include "core/sketch/constraint_eval.h"
+#include "core/voxel/normalize.h"
+
+namespace prismcad {
+namespace {
+
+std::string asset(const std::string& rel) { return std::string(PRISMCAD_ASSETS_DIR) + "/" + rel; }
+
+ReconstructAssets assets() {
+  return {asset("weights/extrusion_net.pt"), asset("weights/profile_ae.pt"), asset("templates/retrieval_index.bin"),
+          asset("templates")};
+}
+
+const Reconstructor& reconstructor() {
+  static const Reconstructor* r = [] {
+    auto x = Reconstructor::load(assets());
+    EXPECT_TRUE(x) << (x ? "" : x.error().message);
+    return x ? new Reconstructor(*x) : nullptr;
+  }();
+  return *r;
+}
+
+struct Canon {
+  Grid3f sdf;                    ///< canonical frame
+  CanonicalTransform transform;  ///< canonical -> the file's frame
+  Grid3f input;                  ///< the file's own grid (bare .npy: voxel (i, j, k) covers [i, i+1] ...)
+};
+Canon canonical(const std::string& path) {
+  auto in = load_input(path);
+  EXPECT_TRUE(in);
+  auto c = to_canonical(in->sdf);
+  EXPECT_TRUE(c);
+  return {c->sdf, c->transform, in->sdf};
+}
+
+/// The solid voxelized on the 64³ grid covering `bounds`.
+Grid3f voxelized(const CadSolid& solid, const Box3d& bounds) {
+  auto mesh = tessellate(solid);
+  EXPECT_TRUE(mesh);
+  auto v = voxelize_in_bounds(*mesh, bounds, 64);
+  EXPECT_TRUE(v);
+  return v ? v->sdf : Grid3f();
+}
+
+/// IoU of the solid voxelized on a bare 64³ input's grid with the input's occupancy.
+double solid_iou(const CadSolid& solid, const Grid3f& sdf) {
+  Box3d b;
+  b.add({0, 0, 0});
+  b.add({64, 64, 64});
+  const Grid3f vs = voxelized(solid, b);
+  const Grid3f* v = &vs;
+  EXPECT_TRUE(v);
+  long inter = 0, uni = 0;
+  for (size_t i = 0; i < sdf.size(); ++i) {
+    const bool a = sdf.data()[i] < 0, c = v->data()[i] < 0;
+    inter += a && c;
+    uni += a || c;
+  }
+  return uni ? double(inter) / double(uni) : 1.0;
+}
+
+TEST(Reconstruct, MissingAssetsAreNamed) {
+  ReconstructAssets a = assets();
+  a.retrieval_index = "/nonexistent/index.bin";
+  auto r = Reconstructor::load(a);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("/nonexistent/index.bin"), std::string::npos);
+}
+
+TEST(Reconstruct, BundledSamplesGiveValidSolidsThatLineUpWithTheInput) {
+  for (const char* name : {"samples/bracket.npy", "samples/angle.npy"}) {
+    const Canon c = canonical(asset(name));
+    auto res = reconstructor().run(c.sdf, c.transform);
+    ASSERT_TRUE(res) << res.error().message;
+    ASSERT_TRUE(res->valid) << name;
+    EXPECT_TRUE(res->solid.validity().valid);
+    EXPECT_GT(res->solid.volume(), 0.0);
+    EXPECT_FALSE(res->loops.empty());
+    for (const auto& l : res->loops) {
+      ASSERT_FALSE(l.candidates.empty());
+      for (size_t i = 1; i < l.candidates.size(); ++i) EXPECT_GE(l.candidates[i - 1].fitted_iou, l.candidates[i].fitted_iou);
+    }
+    for (const auto& e : res->model.extrusions)
+      for (const auto& s : e.sketches) EXPECT_LT(max_relative_residual(s.sketch), 1e-6) << name;  // constraints hold
+    const double iou = solid_iou(res->solid, c.input);
+    std::printf("%s: recipe %c, %zu loops, CAD IoU %.3f, %.0f ms\n", name, recipe_at(res->model.recipe).id, res->loops.size(),
+                iou, res->timings.total_ms);
+    EXPECT_GT(iou, 0.3) << name;  // measured 0.449 (bracket) and 0.336 (angle) with the shipped weights
+    auto j = nlohmann::json::parse(res->report_json());
+    EXPECT_EQ(j["valid"], true);
+    EXPECT_EQ(j["chosen"]["recipe_index"], res->model.recipe);
+    EXPECT_EQ(j["loops"].size(), res->loops.size());
+    EXPECT_TRUE(j["timings_ms"].contains("fit"));
+  }
+}
+
+TEST(Reconstruct, HeadOverrideIsHonouredAndOrientationsOutsideTheSetAreDecoded) {
+  const Canon c = canonical(asset("samples/bracket.npy"));
+  ReconstructOptions opt;
+  opt.orientations = OrientationSet::Paper3;
+  opt.head = 0;          // recipe A: one extrusion
+  opt.orientation = 11;  // not among the paper's 3
+  auto res = reconstructor().run(c.sdf, c.transform, opt);
+  ASSERT_TRUE(res) << res.error().message;
+  const RankedHead& p = res->ranking.pairs[size_t(res->pair)];
+  EXPECT_EQ(p.result.recipe, 0);
+  EXPECT_EQ(p.orientation_index, 11);
+  EXPECT_EQ(res->model.recipe, 0);
+  opt.head = 40;
+  EXPECT_FALSE(reconstructor().run(c.sdf, c.transform, opt));
+}
+
+TEST(Reconstruct, SwappingACandidateRebuildsTheSolid) {
+  const Canon c = canonical(asset("samples/angle.npy"));
+  auto res = reconstructor().run(c.sdf, c.transform);
+  ASSERT_TRUE(res && res->valid);
+  int loop = -1;
+  for (size_t i = 0; i < res->loops.size() && loop < 0; ++i)
+    if (res->loops[i].candidates.size() > 1 && !res->loops[i].hole) loop = int(i);
+  ASSERT_GE(loop, 0);
+  const int other = res->loops[size_t(loop)].chosen == 0 ? 1 : 0;
+  auto swapped = rebuild_with_candidate(*res, loop, other);
+  ASSERT_TRUE(swapped) << swapped.error().message;
+  EXPECT_EQ(swapped->loops[size_t(loop)].chosen, other);
+  const std::string want = swapped->loops[size_t(loop)].candidates[size_t(other)].template_name;
+  bool found = false;
+  for (const auto& e : swapped->model.extrusions)
+    for (const auto& s : e.sketches) found = found || s.template_name == want;
+  EXPECT_TRUE(found) << want;
+  if (swapped->valid) EXPECT_GT(swapped->solid.volume(), 0.0);
+  EXPECT_FALSE(rebuild_with_candidate(*res, loop, 1000));
+  EXPECT_FALSE(rebuild_with_candidate(*res, -1, 0));
+}
+
+TEST(Reconstruct, AnEmptyOrMisshapenInputIsAnError) {
+  Grid3f empty(64, 64, 64, 10.0f);  // everything outside
+  auto res = reconstructor().run(empty, CanonicalTransform{});
+  ASSERT_FALSE(res);
+  EXPECT_NE(res.error().message.find("no inside voxel"), std::string::npos);
+  res = reconstructor().run(Grid3f(32, 32, 32, -1.0f), CanonicalTransform{});
+  ASSERT_FALSE(res);
+  EXPECT_NE(res.error().message.find("64^3"), std::string::npos);
+}
+
+TEST(Reconstruct, ModelIouIsOneForTheModelsOwnVoxelization) {
+  const Canon c = canonical(asset("samples/bracket.npy"));
+  auto res = reconstructor().run(c.sdf, c.transform);
+  ASSERT_TRUE(res && res->valid);
+  EXPECT_GT(res->model_iou, 0.0);
+  EXPECT_NEAR(*model_input_iou(res->model, c.sdf), res->model_iou, 1e-12);
+  // The CAD solid (in the file's frame) voxelized on the canonical grid agrees with the model's own
+  // voxelization.
+  Box3d b;
+  b.add(c.transform.to_world(Vec3d{0, 0, 0}));
+  b.add(c.transform.to_world(Vec3d{64, 64, 64}));
+  auto self = model_input_iou(res->model, voxelized(res->solid, b));
+  ASSERT_TRUE(self);
+  EXPECT_GT(*self, 0.97);
+}
+
+TEST(Reconstruct, CancelledProgressStops) {
+  const Canon c = canonical(asset("samples/bracket.npy"));
+  Progress p;
+  p.cancel();
+  auto res = reconstructor().run(c.sdf, c.transform, {}, &p);
+  ASSERT_FALSE(res);
+  EXPECT_EQ(res.error().kind, ErrorKind::Cancelled);
+}
+
+}  // namespace
+}  // namespace prismcad
