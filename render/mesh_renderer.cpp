@@ -12,11 +12,14 @@ namespace {
 const char* kVertex = R"(#version 330 core
 layout(location = 0) in vec3 pos;
 layout(location = 1) in vec3 nrm;
+layout(location = 2) in vec3 vcol;
 uniform mat4 view;
 uniform mat4 proj;
 out vec3 n_view;
 out vec3 p_view;
+out vec3 v_col;
 void main() {
+  v_col = vcol;
   vec4 p = view * vec4(pos, 1.0);
   p_view = p.xyz;
   n_view = mat3(view) * nrm;
@@ -27,7 +30,9 @@ void main() {
 const char* kFragment = R"(#version 330 core
 in vec3 n_view;
 in vec3 p_view;
+in vec3 v_col;
 uniform vec4 color;
+uniform int use_vcol;
 out vec4 frag;
 void main() {
   vec3 n = normalize(n_view);
@@ -38,7 +43,8 @@ void main() {
   float d = 0.25 + 0.6 * max(dot(n, l1), 0.0) + 0.25 * max(dot(n, l2), 0.0);
   vec3 h = normalize(l1 + v);
   float s = 0.25 * pow(max(dot(n, h), 0.0), 40.0);
-  frag = vec4(color.rgb * d + vec3(s), color.a);
+  vec3 base = use_vcol != 0 ? v_col : color.rgb;
+  frag = vec4(base * d + vec3(s), color.a);
 }
 )";
 
@@ -88,6 +94,7 @@ Status MeshRenderer::init() {
   loc_view_ = glGetUniformLocation(program_, "view");
   loc_proj_ = glGetUniformLocation(program_, "proj");
   loc_color_ = glGetUniformLocation(program_, "color");
+  loc_use_vcol_ = glGetUniformLocation(program_, "use_vcol");
   glGenVertexArrays(1, &vao_);
   glGenBuffers(1, &vbo_);
   glGenVertexArrays(1, &edge_vao_);
@@ -95,7 +102,8 @@ Status MeshRenderer::init() {
   return {};
 }
 
-void MeshRenderer::upload(const TriMesh& mesh) {
+void MeshRenderer::upload(const TriMesh& mesh, const std::vector<std::array<float, 3>>* colors) {
+  const bool vc = colors && colors->size() == mesh.vertices.size();
   // Area-weighted vertex normals (the cross product's length is twice the area).
   std::vector<Vec3d> normals(mesh.vertices.size(), Vec3d{0, 0, 0});
   for (const auto& t : mesh.triangles) {
@@ -104,23 +112,27 @@ void MeshRenderer::upload(const TriMesh& mesh) {
     for (int k = 0; k < 3; ++k) normals[t[k]] += n;
   }
   std::vector<float> buf;
-  buf.reserve(mesh.triangles.size() * 18);
+  buf.reserve(mesh.triangles.size() * 27);
+  auto color_of = [&](size_t v) -> std::array<float, 3> { return vc ? (*colors)[v] : std::array<float, 3>{1, 1, 1}; };
   for (const auto& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
       const Vec3d& p = mesh.vertices[t[k]];
       Vec3d n = normalized(normals[t[k]]);
-      buf.insert(buf.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z)});
+      auto c = color_of(size_t(t[k]));
+      buf.insert(buf.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z), c[0], c[1], c[2]});
     }
   }
-  count_ = buf.size() / 6;
+  count_ = buf.size() / 9;
   auto fill = [](unsigned vao, unsigned vbo, const std::vector<float>& data) {
     glBindVertexArray(vao);
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), nullptr);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(6 * sizeof(float)));
     glBindVertexArray(0);
   };
   fill(vao_, vbo_, buf);
@@ -136,14 +148,15 @@ void MeshRenderer::upload(const TriMesh& mesh) {
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   std::vector<float> lines;
-  lines.reserve(edges.size() * 12);
+  lines.reserve(edges.size() * 18);
   for (uint64_t e : edges)
     for (int v : {int(e >> 32), int(e & 0xffffffffu)}) {
       const Vec3d& p = mesh.vertices[size_t(v)];
       Vec3d n = normalized(normals[size_t(v)]);
-      lines.insert(lines.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z)});
+      auto c = color_of(size_t(v));
+      lines.insert(lines.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z), c[0], c[1], c[2]});
     }
-  edge_count_ = lines.size() / 6;
+  edge_count_ = lines.size() / 9;
   fill(edge_vao_, edge_vbo_, lines);
 }
 
@@ -153,6 +166,7 @@ void MeshRenderer::draw(const Mat4& view, const Mat4& proj, const DrawStyle& sty
   glUniformMatrix4fv(loc_view_, 1, GL_FALSE, view.data());
   glUniformMatrix4fv(loc_proj_, 1, GL_FALSE, proj.data());
   glUniform4fv(loc_color_, 1, style.color.data());
+  glUniform1i(loc_use_vcol_, style.vertex_colors ? 1 : 0);
   bool blend = style.color[3] < 1.0f;
   if (blend) {
     glEnable(GL_BLEND);

@@ -188,3 +188,43 @@ TEST(Context, ThumbnailFramesTheMeshAndRestoresBinding) {
   EXPECT_NEAR(empty.read().rgba[(32 * 64 + 32) * 4], bg, 1);
   Framebuffer::unbind();
 }
+
+TEST(Context, VertexColorsReplaceTheStyleColour) {
+  auto ctx = headless_context(32, 32);
+  if (!ctx) GTEST_SKIP() << "no headless GL backend works here";
+  TriMesh m;
+  for (int i = 0; i < 8; ++i) m.vertices.push_back({double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1)});
+  int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                  {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (auto& t : f) m.triangles.push_back({t[0], t[1], t[2]});
+  MeshRenderer r;
+  ASSERT_TRUE(r.init());
+  std::vector<std::array<float, 3>> red(m.vertices.size(), {1.0f, 0.0f, 0.0f});
+  ThumbnailOptions o;
+  o.size = 32;
+  o.style.color = {0.0f, 0.0f, 1.0f, 1.0f};  // blue unless the vertex colours are used
+  // Thumbnail uploads the mesh itself (without colours), so draw by hand.
+  Framebuffer fb;
+  ASSERT_TRUE(fb.resize(32, 32));
+  OrbitCamera cam;
+  cam.set_view(o.yaw, o.pitch);
+  cam.fit(mesh_bounds(m));
+  auto centre = [&](bool vc) {
+    fb.bind();
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    DrawStyle s = o.style;
+    s.vertex_colors = vc;
+    r.draw(cam.view(), cam.projection(1.0), s);
+    glDisable(GL_DEPTH_TEST);
+    Image img = fb.read_rgba();
+    Framebuffer::unbind();
+    const uint8_t* p = &img.rgba[(16 * 32 + 16) * 4];
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  r.upload(m, &red);
+  auto a = centre(true), b = centre(false);
+  EXPECT_GT(a[0], a[2] + 40);  // red
+  EXPECT_GT(b[2], b[0] + 40);  // blue
+}
