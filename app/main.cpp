@@ -12,6 +12,7 @@
 #include "app/cmd_synth.h"
 #include "app/cmd_templates.h"
 #include "app/cmd_gui.h"
+#include "app/cmd_eval.h"
 #include "app/cmd_eval_heads.h"
 #include "app/cmd_heads.h"
 #include "app/cmd_reconstruct.h"
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   register_build_command(app, exit_code);
   register_heads_command(app, exit_code);
   register_eval_heads_command(app, exit_code);
+  register_eval_command(app, exit_code);
   register_reconstruct_command(app, exit_code);
   register_gui_command(app, exit_code);
 
