@@ -6,7 +6,8 @@ add_library(pc_document STATIC
   document.cpp
   head_stage.cpp
   model.cpp
+  reconstruct_stage.cpp
   worker.cpp
 )
-target_link_libraries(pc_document PUBLIC pc_infer pc_input pc_mesh pc_voxel pc_common Threads::Threads
+target_link_libraries(pc_document PUBLIC pc_infer pc_cad pc_input pc_mesh pc_voxel pc_common Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)

@@ -16,6 +16,10 @@ CommandKind kind_of(const Command& c) {
     CommandKind operator()(const cmd::Cancel&) const { return CommandKind::Cancel; }
     CommandKind operator()(const cmd::DismissError&) const { return CommandKind::DismissError; }
     CommandKind operator()(const cmd::SelectHead&) const { return CommandKind::SelectHead; }
+    CommandKind operator()(const cmd::SwapSketch&) const { return CommandKind::SwapSketch; }
+    CommandKind operator()(const cmd::SetParameter&) const { return CommandKind::SetParameter; }
+    CommandKind operator()(const cmd::SetCadOverlay&) const { return CommandKind::SetCadOverlay; }
+    CommandKind operator()(const cmd::Export&) const { return CommandKind::Export; }
   };
   return std::visit(V{}, c);
 }
@@ -34,6 +38,10 @@ const char* command_name(CommandKind k) {
     case CommandKind::Cancel: return "cancel";
     case CommandKind::DismissError: return "dismiss_error";
     case CommandKind::SelectHead: return "select_head";
+    case CommandKind::SwapSketch: return "swap_sketch";
+    case CommandKind::SetParameter: return "set_parameter";
+    case CommandKind::SetCadOverlay: return "cad_overlay";
+    case CommandKind::Export: return "export";
   }
   return "?";
 }
@@ -60,6 +68,29 @@ const char* view_preset_name(ViewPreset v) {
     case ViewPreset::Side: return "side";
     case ViewPreset::Iso: return "iso";
     case ViewPreset::Fit: return "fit";
+  }
+  return "?";
+}
+
+}  // namespace prismcad
+
+namespace prismcad {
+
+const char* cad_overlay_name(CadOverlay o) {
+  switch (o) {
+    case CadOverlay::Off: return "off";
+    case CadOverlay::Solid: return "solid";
+    case CadOverlay::Deviation: return "deviation";
+  }
+  return "?";
+}
+
+const char* export_format_name(ExportFormat f) {
+  switch (f) {
+    case ExportFormat::Step: return "step";
+    case ExportFormat::Stl: return "stl";
+    case ExportFormat::ModelJson: return "json";
+    case ExportFormat::FreeCad: return "freecad";
   }
   return "?";
 }

@@ -25,6 +25,10 @@ enum class CommandKind : int {
   Cancel = 9,
   DismissError = 10,
   SelectHead = 11,
+  SwapSketch = 12,
+  SetParameter = 13,
+  SetCadOverlay = 14,
+  Export = 15,
 };
 
 /// Panels the UI can show. Stable values; later stages add theirs.
@@ -39,6 +43,16 @@ enum class PanelId : int {
   Export = 7,
   Interpolation = 8,
 };
+
+/// How the viewer shows the CAD result over the target. Stable values.
+enum class CadOverlay : int {
+  Off = 0,        ///< the target only
+  Solid = 1,      ///< the CAD surface, the target transparent around it
+  Deviation = 2,  ///< the CAD surface coloured by its signed distance to the target, with a colour bar
+};
+
+/// Export formats. Stable values.
+enum class ExportFormat : int { Step = 0, Stl = 1, ModelJson = 2, FreeCad = 3 };
 
 /// Camera presets. Top looks down -z, front looks along +y, side along -x; iso from (+x, -y, +z).
 enum class ViewPreset : int { Top = 0, Front = 1, Side = 2, Iso = 3, Fit = 4 };
@@ -61,19 +75,45 @@ struct SelectHead {
   int recipe = -1;       ///< recipe index 0..17 (scripts may name it "A".."R")
   int orientation = 0;   ///< index into all_orientations()
 };
+/// Swaps candidate `candidate` of loop `loop` (indices of the reconstruction's loops and their
+/// candidates) into the model; the CAD rebuilds. Edit (undoable).
+struct SwapSketch {
+  int loop = 0;
+  int candidate = 0;
+};
+/// Sets dimension `name` of loop `loop`'s sketch to `value` (sketch units or degrees) and re-solves;
+/// a value the solver rejects leaves the document as it was. Edit (undoable).
+struct SetParameter {
+  int loop = 0;
+  std::string name;
+  double value = 0;
+};
+/// Display edit (undoable).
+struct SetCadOverlay {
+  CadOverlay mode = CadOverlay::Solid;
+};
+/// Writes the current CAD result (with the edits) to `path` (worker; atomic).
+struct Export {
+  ExportFormat format = ExportFormat::Step;
+  std::string path;
+};
 }  // namespace cmd
 
 using Command = std::variant<cmd::Open, cmd::Frames, cmd::SetRoundingPreview, cmd::Panel, cmd::View,
                              cmd::SetWireframe, cmd::SetTransparency, cmd::Undo, cmd::Redo, cmd::Cancel,
-                             cmd::DismissError, cmd::SelectHead>;
+                             cmd::DismissError, cmd::SelectHead, cmd::SwapSketch, cmd::SetParameter,
+                             cmd::SetCadOverlay, cmd::Export>;
 
 CommandKind kind_of(const Command& c);
 /// Script name of a kind: "open", "frames", "rounding_preview", "panel", "view", "wireframe",
-/// "transparency", "undo", "redo", "cancel", "dismiss_error", "select_head".
+/// "transparency", "undo", "redo", "cancel", "dismiss_error", "select_head", "swap_sketch", "set_parameter",
+/// "cad_overlay", "export".
 const char* command_name(CommandKind k);
 /// "file_browser", "help_keys", "viewer", "heads", "profiles", "sketches", "parameters", "export",
 /// "interpolation".
 const char* panel_name(PanelId p);
 const char* view_preset_name(ViewPreset v);  ///< "top", "front", "side", "iso", "fit"
+const char* cad_overlay_name(CadOverlay o);  ///< "off", "solid", "deviation"
+const char* export_format_name(ExportFormat f);  ///< "step", "stl", "json", "freecad"
 
 }  // namespace prismcad

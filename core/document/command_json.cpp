@@ -102,6 +102,38 @@ Expected<Command> parse_one(const json& e) {
     }
     return Command{sh};
   }
+  if (key == "swap_sketch") {
+    if (auto s = want(v.is_object() && v.contains("loop") && v["loop"].is_number_integer() && v.contains("candidate") &&
+                          v["candidate"].is_number_integer(),
+                      "{\"loop\": int, \"candidate\": int}");
+        !s)
+      return s.error();
+    return Command{cmd::SwapSketch{v["loop"].get<int>(), v["candidate"].get<int>()}};
+  }
+  if (key == "set_parameter") {
+    if (auto s = want(v.is_object() && v.contains("loop") && v["loop"].is_number_integer() && v.contains("name") &&
+                          v["name"].is_string() && v.contains("value") && v["value"].is_number(),
+                      "{\"loop\": int, \"name\": dimension name, \"value\": number}");
+        !s)
+      return s.error();
+    return Command{cmd::SetParameter{v["loop"].get<int>(), v["name"].get<std::string>(), v["value"].get<double>()}};
+  }
+  if (key == "cad_overlay") {
+    if (auto s = want(v.is_string(), "off, solid or deviation"); !s) return s.error();
+    for (CadOverlay o : {CadOverlay::Off, CadOverlay::Solid, CadOverlay::Deviation})
+      if (v.get<std::string>() == cad_overlay_name(o)) return Command{cmd::SetCadOverlay{o}};
+    return Error(ErrorKind::InvalidValue, "unknown cad_overlay '" + v.get<std::string>() + "' (off, solid, deviation)");
+  }
+  if (key == "export") {
+    if (auto s = want(v.is_object() && v.contains("format") && v["format"].is_string() && v.contains("path") &&
+                          v["path"].is_string(),
+                      "{\"format\": step|stl|json|freecad, \"path\": file}");
+        !s)
+      return s.error();
+    for (ExportFormat f : {ExportFormat::Step, ExportFormat::Stl, ExportFormat::ModelJson, ExportFormat::FreeCad})
+      if (v["format"].get<std::string>() == export_format_name(f)) return Command{cmd::Export{f, v["path"].get<std::string>()}};
+    return Error(ErrorKind::InvalidValue, "unknown export format '" + v["format"].get<std::string>() + "' (step, stl, json, freecad)");
+  }
   if (key == "undo") return Command{cmd::Undo{}};
   if (key == "redo") return Command{cmd::Redo{}};
   if (key == "cancel") return Command{cmd::Cancel{}};
@@ -151,6 +183,12 @@ std::string command_to_json(const Command& c) {
       if (h.recipe < 0) return nullptr;
       if (h.recipe >= recipe_count()) return json{{"recipe", h.recipe}, {"orientation", h.orientation}};
       return json{{"recipe", std::string(1, recipe_at(h.recipe).id)}, {"orientation", h.orientation}};
+    }
+    json operator()(const cmd::SetCadOverlay& o) const { return cad_overlay_name(o.mode); }
+    json operator()(const cmd::Export& e) const { return json{{"format", export_format_name(e.format)}, {"path", e.path}}; }
+    json operator()(const cmd::SwapSketch& w) const { return json{{"loop", w.loop}, {"candidate", w.candidate}}; }
+    json operator()(const cmd::SetParameter& p) const {
+      return json{{"loop", p.loop}, {"name", p.name}, {"value", p.value}};
     }
   };
   j[name] = std::visit(V{}, c);

@@ -2,7 +2,9 @@
 // Scripts: a JSON list of commands, one object each whose single key names the command, e.g.
 //   [{"open": "assets/samples/bracket.npy"}, {"frames": 3}, {"panel": "file_browser"},
 //    {"view": "iso"}, {"rounding_preview": 3.7}, {"wireframe": true}, {"undo": null},
-//    {"select_head": {"recipe": "B", "orientation": 2}}, {"panel": "heads"}]
+//    {"select_head": {"recipe": "B", "orientation": 2}}, {"panel": "heads"},
+//    {"swap_sketch": {"loop": 0, "candidate": 1}}, {"set_parameter": {"loop": 0, "name": "width", "value": 30}},
+//    {"cad_overlay": "deviation"}, {"export": {"format": "step", "path": "out.step"}}]
 // select_head's recipe is a recipe id ("A".."R") or index; {"select_head": null} clears the override.
 // {"panel": "file_browser"} opens a panel; {"panel": {"name": "file_browser", "open": false}} closes it.
 // Relative "open" paths are resolved against `base_dir` when given (the script's directory or the

@@ -5,7 +5,10 @@
 #include <cstring>
 #include <filesystem>
 
+#include "core/cad/cad_export.h"
+#include "core/cad/freecad_export.h"
 #include "core/mesh/marching_cubes.h"
+#include "core/model/model_json.h"
 #include "core/recipe/orientation.h"
 #include "core/recipe/recipe.h"
 #include "core/voxel/rounding.h"
@@ -44,7 +47,15 @@ struct Document::NetSlot {
   std::optional<Error> error;
 };
 
-Document::Document(DocumentOptions opts) : opts_(opts), net_(std::make_shared<NetSlot>()) {
+/// The reconstruction's networks, index and templates, loaded on first use on the worker thread.
+struct Document::ReconSlot {
+  std::string path;
+  std::optional<Reconstructor> rec;
+  std::optional<Error> error;
+};
+
+Document::Document(DocumentOptions opts)
+    : opts_(opts), net_(std::make_shared<NetSlot>()), recon_(std::make_shared<ReconSlot>()) {
   panels_[PanelId::Viewer] = true;
 }
 
@@ -117,10 +128,122 @@ const ProfileStage* Document::profiles() const {
   return stages_.profiles.value.get();
 }
 
+bool Document::reconstruction_wanted() const {
+  return opts_.reconstruct_on_open || state_.cad_overlay != CadOverlay::Off || panel_open(PanelId::Sketches) ||
+         panel_open(PanelId::Parameters) || panel_open(PanelId::Export);
+}
+
+uint64_t Document::recon_key() const {
+  int pair = chosen_pair();
+  if (pair < 0 || opts_.assets.extrusion_weights.empty() || !reconstruction_wanted()) return 0;
+  return mix(mix(stages_.heads.key, uint64_t(pair) + 1), 0x5245434Full + (state_.head_recipe >= 0 ? 1 : 0));
+}
+
+uint64_t Document::cad_key() const {
+  uint64_t rk = recon_key();
+  if (rk == 0 || stages_.recon.key != rk || !stages_.recon.value) return 0;
+  return mix(rk, state_.edits_id + 7);
+}
+
+const ReconstructResult* Document::reconstruction() const {
+  uint64_t k = recon_key();
+  if (k == 0 || stages_.recon.key != k) return nullptr;
+  return stages_.recon.value.get();
+}
+
+const CadPreview* Document::cad_preview() const {
+  uint64_t k = cad_key();
+  if (k == 0 || stages_.cad.key != k) return nullptr;
+  return stages_.cad.value.get();
+}
+
 void Document::refresh_stages() {
   refresh_rounding();
   refresh_heads();
   refresh_profiles();
+  refresh_recon();
+  refresh_cad();
+}
+
+void Document::refresh_recon() {
+  uint64_t key = recon_key();
+  StageResult<ReconstructResult>& st = stages_.recon;
+  if (key == st.key) return;
+  if (key == 0 && state_.model && !reconstruction_wanted()) return;  // closing a panel keeps the result
+  st = StageResult<ReconstructResult>{};
+  st.key = key;
+  if (key == 0) return;
+  st.pending = true;
+  std::shared_ptr<const HeadGallery> gallery = stages_.heads.value;
+  std::shared_ptr<ReconSlot> slot = recon_;
+  const ReconstructAssets assets = opts_.assets;
+  ReconstructOptions ro = opts_.reconstruct;
+  ro.orientations = opts_.heads.orientations;
+  if (state_.head_recipe >= 0) {
+    // An override reconstructs exactly that pair (no fallback to the next-ranked one).
+    const RankedHead& p = gallery->ranking.pairs[size_t(chosen_pair())];
+    ro.head = p.result.recipe;
+    ro.orientation = p.orientation_index;
+    ro.max_pairs = 1;
+  }
+  worker_.submit("reconstructing", [this, gallery, slot, assets, ro, key](const Progress& pr) -> Worker::Completion {
+    Expected<ReconstructResult> r = Error(ErrorKind::Generic, "reconstruction did not run");
+    if (slot->path != assets.extrusion_weights) {
+      pr.report(0.0, "loading the reconstruction assets");
+      slot->path = assets.extrusion_weights;
+      slot->rec.reset();
+      slot->error.reset();
+      auto rec = Reconstructor::load(assets);
+      if (rec) slot->rec = std::move(*rec);
+      else slot->error = rec.error();
+    }
+    if (slot->error) r = *slot->error;
+    else r = slot->rec->run(gallery->canonical.sdf, gallery->canonical.transform, ro, &pr);
+    std::shared_ptr<const ReconstructResult> value;
+    std::optional<Error> err;
+    if (r) value = std::make_shared<const ReconstructResult>(std::move(*r));
+    else err = r.error();
+    return [this, key, value, err] {
+      if (stages_.recon.key != key) return;
+      stages_.recon.pending = false;
+      stages_.recon.value = value;
+      stages_.recon.error = err;
+      if (err) {
+        if (err->kind == ErrorKind::Cancelled) message_ = "reconstruction cancelled";
+        else error_ = err;
+      }
+      ++revision_;
+      refresh_stages();
+    };
+  });
+}
+
+void Document::refresh_cad() {
+  uint64_t key = cad_key();
+  StageResult<CadPreview>& st = stages_.cad;
+  if (key == st.key) return;
+  st = StageResult<CadPreview>{};
+  st.key = key;
+  if (key == 0) return;
+  st.pending = true;
+  std::shared_ptr<const ReconstructResult> base = stages_.recon.value;
+  std::shared_ptr<const Model> model = state_.model;
+  SketchEdits edits = state_.sketch_edits;
+  const ReconstructOptions ro = opts_.reconstruct;
+  worker_.submit("building CAD", [this, base, model, edits, ro, key](const Progress& pr) -> Worker::Completion {
+    pr.report(0.0, "CAD");
+    auto r = compute_cad_preview(*base, edits, model->sdf, ro);
+    return [this, key, r = std::move(r)] {
+      if (stages_.cad.key != key) return;
+      stages_.cad.pending = false;
+      if (r) stages_.cad.value = *r;
+      else {
+        stages_.cad.error = r.error();
+        error_ = r.error();
+      }
+      ++revision_;
+    };
+  });
 }
 
 void Document::refresh_heads() {
@@ -266,6 +389,8 @@ Status Document::open(const std::string& path) {
       s.model = std::move(*loaded);
       s.rounding_radius = 0.0;
       s.head_recipe = s.head_orientation = -1;
+      s.sketch_edits = {};
+      s.edits_id = 0;
       error_.reset();
       message_ = "opened " + file_name(path);
       for (const auto& w : s.model->warnings) message_ += "; " + w;
@@ -316,12 +441,86 @@ Status Document::select_head(const cmd::SelectHead& h) {
     s.head_orientation = h.orientation;
   }
   if (s.head_recipe == state_.head_recipe && s.head_orientation == state_.head_orientation) return {};
+  s.sketch_edits = {};  // edits belong to the previous pair's reconstruction
+  s.edits_id = 0;
   push_undo();
   if (s.head_recipe >= 0)
     message_ = std::string("head ") + recipe_at(s.head_recipe).id + ", orientation " + std::to_string(s.head_orientation);
   else
     message_ = "best-ranked head";
   set_state(std::move(s));
+  return {};
+}
+
+Status Document::swap_sketch(const cmd::SwapSketch& c) {
+  const ReconstructResult* r = reconstruction();
+  if (!r) return fail(Error(ErrorKind::InvalidValue, "swap sketch: no reconstruction yet"));
+  if (c.loop < 0 || c.loop >= int(r->loops.size()))
+    return fail(Error(ErrorKind::InvalidValue, "swap sketch: loop " + std::to_string(c.loop) + " does not exist (" +
+                                                   std::to_string(r->loops.size()) + " loops)"));
+  const LoopResult& l = r->loops[size_t(c.loop)];
+  if (c.candidate < 0 || c.candidate >= int(l.candidates.size()))
+    return fail(Error(ErrorKind::InvalidValue, "swap sketch: loop " + std::to_string(c.loop) + " has no candidate " +
+                                                   std::to_string(c.candidate) + " (" +
+                                                   std::to_string(l.candidates.size()) + " candidates)"));
+  if (edited_choice(*r, state_.sketch_edits, c.loop) == c.candidate && !state_.sketch_edits.sketch.count(c.loop))
+    return {};
+  EditState s = state_;
+  s.sketch_edits.candidate[c.loop] = c.candidate;
+  s.sketch_edits.sketch.erase(c.loop);
+  s.edits_id = next_edits_id_++;
+  push_undo();
+  message_ = "loop " + std::to_string(c.loop) + ": " + l.candidates[size_t(c.candidate)].template_name;
+  set_state(std::move(s));
+  return {};
+}
+
+Status Document::set_parameter(const cmd::SetParameter& c) {
+  const ReconstructResult* r = reconstruction();
+  if (!r) return fail(Error(ErrorKind::InvalidValue, "set parameter: no reconstruction yet"));
+  auto sk = edit_sketch_parameter(*r, state_.sketch_edits, c.loop, c.name, c.value);
+  if (!sk) {
+    message_ = "rejected " + c.name + " = " + std::to_string(c.value);
+    return fail(sk.error());
+  }
+  EditState s = state_;
+  s.sketch_edits.sketch[c.loop] = std::move(*sk);
+  s.edits_id = next_edits_id_++;
+  push_undo();
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "loop %d: %s = %g", c.loop, c.name.c_str(), c.value);
+  message_ = buf;
+  set_state(std::move(s));
+  return {};
+}
+
+Status Document::export_result(const cmd::Export& c) {
+  const CadPreview* cad = cad_preview();
+  if (!cad) return fail(Error(ErrorKind::InvalidValue, "export: no CAD result yet"));
+  if (c.path.empty()) return fail(Error(ErrorKind::InvalidValue, "export: no file name given"));
+  const bool needs_solid = c.format == ExportFormat::Step || c.format == ExportFormat::Stl;
+  if (needs_solid && (!cad->result.valid || cad->result.solid.empty()))
+    return fail(Error(ErrorKind::Geometry, std::string("export ") + export_format_name(c.format) +
+                                               ": the CAD result is not a valid solid"));
+  if (cad->result.model.extrusions.empty())
+    return fail(Error(ErrorKind::InvalidValue, "export: the reconstruction made no model"));
+  std::shared_ptr<const CadPreview> keep = stages_.cad.value;
+  const std::string path = c.path;
+  const ExportFormat fmt = c.format;
+  worker_.submit("exporting " + file_name(path), [this, keep, path, fmt](const Progress&) -> Worker::Completion {
+    Status st;
+    switch (fmt) {
+      case ExportFormat::Step: st = write_step(keep->result.solid, path); break;
+      case ExportFormat::Stl: st = write_stl(keep->result.solid, path); break;
+      case ExportFormat::ModelJson: st = write_model_file(path, keep->result.model); break;
+      case ExportFormat::FreeCad: st = write_freecad_script(path, keep->result.model); break;
+    }
+    return [this, st, path] {
+      if (st) message_ = "wrote " + path;
+      else (void)fail(st.error());
+      ++revision_;
+    };
+  });
   return {};
 }
 
@@ -337,6 +536,7 @@ Status Document::apply(const Command& c) {
     Status operator()(const cmd::Panel& p) {
       d.panels_[p.id] = p.open;
       ++d.revision_;
+      d.refresh_stages();  // a panel that shows the reconstruction asks for it
       return {};
     }
     Status operator()(const cmd::View& v) {
@@ -382,6 +582,17 @@ Status Document::apply(const Command& c) {
       return {};
     }
     Status operator()(const cmd::SelectHead& h) { return d.select_head(h); }
+    Status operator()(const cmd::SwapSketch& w) { return d.swap_sketch(w); }
+    Status operator()(const cmd::SetCadOverlay& o) {
+      if (o.mode == d.state_.cad_overlay) return {};
+      d.push_undo();
+      EditState s = d.state_;
+      s.cad_overlay = o.mode;
+      d.set_state(std::move(s));
+      return {};
+    }
+    Status operator()(const cmd::Export& e) { return d.export_result(e); }
+    Status operator()(const cmd::SetParameter& p) { return d.set_parameter(p); }
     Status operator()(const cmd::DismissError&) {
       d.error_.reset();
       ++d.revision_;

@@ -13,7 +13,9 @@
 //
 // Stage chain: open -> heads (every (head, orientation) pair ranked, core/document/head_stage.h; only
 // when DocumentOptions::extrusion_weights names a weights file) -> profiles of the chosen pair (the
-// best-ranked one, or the select_head override). A stage's key includes its upstream key, so an
+// best-ranked one, or the select_head override) and its full reconstruction (core/infer/reconstruct.h;
+// only when DocumentOptions::assets names the reconstruction's assets) -> the CAD preview with the
+// sketch edits (swap_sketch, set_parameter) applied (core/document/reconstruct_stage.h). A stage's key includes its upstream key, so an
 // override recomputes everything after the ranking and nothing before it.
 //
 // Undo: every edit command (open, rounding preview, wireframe, transparency, select head) pushes the EditState it
@@ -31,6 +33,7 @@
 #include "core/document/command.h"
 #include "core/document/head_stage.h"
 #include "core/document/model.h"
+#include "core/document/reconstruct_stage.h"
 #include "core/document/worker.h"
 #include "core/mesh/tri_mesh.h"
 
@@ -42,6 +45,11 @@ struct DocumentOptions {
   size_t max_recent = 10;            ///< recent files kept
   std::string extrusion_weights;     ///< extrusion network weights; empty: no head ranking stage
   HeadStageOptions heads;            ///< orientation set, gallery surfaces
+  ReconstructAssets assets;          ///< reconstruction assets; empty extrusion_weights: no reconstruction
+  ReconstructOptions reconstruct;    ///< its options (head/orientation are set from the chosen pair)
+  /// true: reconstruct as soon as the ranking is in; false: only while something shows the result
+  /// (the sketches, parameters or export panel, or the CAD overlay), as the GUI does.
+  bool reconstruct_on_open = true;
 };
 
 /// Everything an undo restores.
@@ -52,6 +60,9 @@ struct EditState {
   bool transparent = false;
   int head_recipe = -1;       ///< select_head override: recipe index; -1 = the best-ranked pair
   int head_orientation = -1;  ///< with head_recipe: index into all_orientations()
+  SketchEdits sketch_edits;   ///< swaps and re-solved sketches over the chosen pair's reconstruction
+  uint64_t edits_id = 0;      ///< identifies sketch_edits (cache key); 0 = none
+  CadOverlay cad_overlay = CadOverlay::Off;
 };
 
 /// A cached result of one stage: valid when `key` matches the current inputs' key.
@@ -74,6 +85,8 @@ struct Stages {
   StageResult<RoundedSurface> rounding;
   StageResult<HeadGallery> heads;      ///< every pair ranked, with gallery surfaces
   StageResult<ProfileStage> profiles;  ///< the chosen pair's profiles, envelopes, planes, loops
+  StageResult<ReconstructResult> recon;  ///< the chosen pair's reconstruction (no edits)
+  StageResult<CadPreview> cad;         ///< the reconstruction with the edits, tessellated, deviation
 };
 
 /// The last camera preset asked for; `serial` grows on each request so the UI sees repeats.
@@ -110,6 +123,10 @@ class Document {
   const RankedHead* chosen_head() const;
   /// The chosen pair's profiles, or null (pending, failed, no ranking).
   const ProfileStage* profiles() const;
+  /// The chosen pair's reconstruction without edits, or null (pending, failed, not configured).
+  const ReconstructResult* reconstruction() const;
+  /// The CAD preview for the current edits, or null (pending, failed, no reconstruction).
+  const CadPreview* cad_preview() const;
   const std::optional<Error>& error() const { return error_; }
   /// A short line for the status bar ("opened bracket.npy", "cancelled").
   const std::string& message() const { return message_; }
@@ -137,6 +154,14 @@ class Document {
   void refresh_rounding();
   void refresh_heads();
   void refresh_profiles();
+  void refresh_recon();
+  void refresh_cad();
+  uint64_t recon_key() const;
+  uint64_t cad_key() const;
+  Status swap_sketch(const cmd::SwapSketch& c);
+  Status set_parameter(const cmd::SetParameter& c);
+  Status export_result(const cmd::Export& c);
+  bool reconstruction_wanted() const;
 
   DocumentOptions opts_;
   EditState state_;
@@ -152,6 +177,9 @@ class Document {
   bool opening_ = false;
   struct NetSlot;                    ///< the loaded network; only the worker thread touches it
   std::shared_ptr<NetSlot> net_;
+  struct ReconSlot;                  ///< the loaded Reconstructor; only the worker thread touches it
+  std::shared_ptr<ReconSlot> recon_;
+  uint64_t next_edits_id_ = 1;
   Worker worker_;  // last: destroyed (joined) first, before the state its completions touch
 };
 
