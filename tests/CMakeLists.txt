@@ -32,7 +32,7 @@ if(PRISMCAD_TRAIN_ONLY)
   set(test_modules layering common voxel recipe data net)
 else()
   set(test_modules layering common voxel mesh input recipe model sketch data data_import net infer cad eval
-      document render ui screenshots app)
+      document render ui screenshots app hardening)
 endif()
 foreach(mod ${test_modules})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)

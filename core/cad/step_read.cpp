@@ -12,6 +12,10 @@
 #include <Bnd_Box.hxx>
 #include <GProp_GProps.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Check.hxx>
+#include <Interface_CheckIterator.hxx>
+#include <Interface_InterfaceModel.hxx>
+#include <TCollection_HAsciiString.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Reader.hxx>
 #include <Standard_Failure.hxx>
@@ -23,6 +27,7 @@
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <TopoDS_Solid.hxx>
+#include <XSControl_WorkSession.hxx>
 
 #include <cmath>
 #include <exception>
@@ -69,6 +74,31 @@ Expected<StepModel> read_step_impl(const std::string& path, const StepReadOption
   STEPControl_Reader reader;
   const IFSelect_ReturnStatus st = reader.ReadFile(path.c_str());
   if (st != IFSelect_RetDone) return err(ErrorKind::Format, std::string("STEP reader: ") + status_name(st));
+  // An entity that failed to load (a reference to an entity of the wrong type, a missing parameter)
+  // is left as a null handle that OCCT's translator dereferences (a SIGSEGV, no exception): refuse the
+  // file before the transfer.
+  {
+    Interface_CheckIterator checks = reader.WS()->ModelCheckList(Standard_True);
+    int fails = 0;
+    std::string first;
+    for (checks.Start(); checks.More(); checks.Next()) {
+      const Handle(Interface_Check)& c = checks.Value();
+      if (c.IsNull() || !c->HasFailed()) continue;
+      if (fails++ == 0) {
+        Handle(Interface_InterfaceModel) m = reader.WS()->Model();
+        const Handle(Standard_Transient)& ent = c->Entity();
+        std::string label = "entity " + std::to_string(checks.Number());
+        if (!m.IsNull() && !ent.IsNull()) {
+          Handle(TCollection_HAsciiString) l = m->StringLabel(ent);
+          if (!l.IsNull()) label = "entity " + std::string(l->ToCString());
+        }
+        first = label + ": " + (c->NbFails() > 0 ? c->CFail(1) : "failed to load");
+      }
+    }
+    if (fails > 0)
+      return err(ErrorKind::Format, "malformed STEP data: " + std::to_string(fails) + " entit" +
+                                        (fails == 1 ? "y" : "ies") + " failed to load (" + first + ")");
+  }
   const int roots = reader.NbRootsForTransfer();
   if (roots <= 0) return err(ErrorKind::Format, "the STEP file has no transferable roots (no shape)");
   const int transferred = reader.TransferRoots();

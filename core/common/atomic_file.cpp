@@ -1,5 +1,6 @@
 #include "core/common/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -23,6 +24,33 @@ std::string temporary_path_for(const std::string& path) {
   return (p.parent_path() / name.str()).string();
 }
 
+size_t remove_stale_temporaries(const std::string& path) {
+  fs::path p(path);
+  const std::string prefix = "." + p.stem().string() + ".tmp";
+  const std::string ext = p.extension().string();
+  fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  size_t removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() + ext.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+        name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
+      continue;
+    // The middle must be exactly "<pid>_<n>".
+    const std::string mid = name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+    const size_t us = mid.find('_');
+    if (us == 0 || us == std::string::npos || us + 1 == mid.size() || us > 9 ||
+        mid.find_first_not_of("0123456789_") != std::string::npos || mid.find('_', us + 1) != std::string::npos)
+      continue;
+    const pid_t pid = pid_t(std::stol(mid.substr(0, us)));
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to probe): keep
+    std::error_code rec;
+    if (fs::remove(it->path(), rec)) ++removed;
+  }
+  return removed;
+}
+
 static Status finish(const std::string& tmp, const std::string& path) {
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -30,6 +58,7 @@ static Status finish(const std::string& tmp, const std::string& path) {
     fs::remove(tmp, ec);
     return Error(ErrorKind::Io, path + ": cannot move the written file into place: " + ec.message());
   }
+  remove_stale_temporaries(path);
   return {};
 }
 

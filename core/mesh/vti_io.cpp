@@ -107,13 +107,26 @@ std::string check_appended_sizes(const std::string& path) {
         return "truncated appended data: an array needs bytes up to " + std::to_string(at + hsize + v) + ", the file has " + std::to_string(file_size);
       continue;
     }
-    uint64_t blocks = 0;
+    uint64_t blocks = 0, block_size = 0, last_size = 0;
     if (!read_uint(at, blocks) || blocks > (file_size / uint64_t(hsize))) return "truncated compressed data header";
+    // VTK trusts the header's uncompressed sizes: no blocks, a zero block size or a last block larger
+    // than the others made it read through a null or short buffer (tests/data/regress_issue9).
+    if (!read_uint(at + uint64_t(hsize), block_size) || !read_uint(at + 2 * uint64_t(hsize), last_size))
+      return "truncated compressed data header";
+    if (blocks == 0 || block_size == 0 || last_size > block_size)
+      return "corrupt compressed data header: " + std::to_string(blocks) + " blocks of " + std::to_string(block_size) +
+             " bytes, the last of " + std::to_string(last_size);
     uint64_t total = 0;
     for (uint64_t b = 0; b < blocks; ++b) {
-      if (!read_uint(at + uint64_t(hsize) * (3 + b), v)) return "truncated compressed data header";
+      if (!read_uint(at + uint64_t(hsize) * (3 + b), v) || v > file_size) return "truncated compressed data header";
       total += v;
     }
+    // Compressors stay under 10000:1 (see read_vti): larger claims are corrupt, refused before VTK
+    // allocates the uncompressed blocks.
+    const long double uncompressed = static_cast<long double>(blocks - 1) * block_size + (last_size ? last_size : block_size);
+    if (uncompressed > 10000.0L * static_cast<long double>(total + 1))
+      return "corrupt compressed data header: " + std::to_string(uint64_t(uncompressed)) +
+             " uncompressed bytes from " + std::to_string(total) + " compressed";
     if (at + uint64_t(hsize) * (3 + blocks) + total > file_size)
       return "truncated compressed data: an array needs bytes up to " + std::to_string(at + hsize * (3 + blocks) + total) + ", the file has " + std::to_string(file_size);
   }
@@ -157,11 +170,23 @@ Expected<VtiGrid3> read_vti(const std::string& path, const VtiReadOptions& opts)
   vtkInformation* info = reader->GetOutputInformation(0);
   if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
     info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-  uint64_t dims_hdr[3] = {uint64_t(std::max(0, whole[1] - whole[0] + 1)), uint64_t(std::max(0, whole[3] - whole[2] + 1)),
-                          uint64_t(std::max(0, whole[5] - whole[4] + 1))};
+  // In 64 bits: an extent such as "-2147483648 2147483647" overflows int.
+  auto axis_len = [&](int a) { return uint64_t(std::max<int64_t>(0, int64_t(whole[2 * a + 1]) - whole[2 * a] + 1)); };
+  uint64_t dims_hdr[3] = {axis_len(0), axis_len(1), axis_len(2)};
   if (msgs.error) return fmt(path, "VTK cannot read it (malformed or truncated XML): " + msgs.text.substr(0, 300));
   Status dims_ok = validate_dims(dims_hdr, 3, opts.max_voxels, path);
   if (!dims_ok) return dims_ok.error();
+  // Every encoding needs file bytes in proportion to the points (ascii 2 per value, raw and base64 at
+  // least 1, VTK's compressors under 10000:1: zlib 1032:1, LZ4 255:1, LZMA about 7000:1). A header
+  // claiming more points than the file can hold is refused before VTK allocates the arrays.
+  {
+    std::error_code ec;
+    const uint64_t file_size = std::filesystem::file_size(path, ec);
+    const uint64_t points = dims_hdr[0] * dims_hdr[1] * dims_hdr[2];
+    if (!ec && file_size * 10000 < points)
+      return fmt(path, "truncated or corrupt: the extent claims " + std::to_string(points) + " points, more than " +
+                           std::to_string(file_size) + " bytes can hold");
+  }
 
   reader->Update();
   vtkImageData* img = reader->GetOutput();

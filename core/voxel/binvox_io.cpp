@@ -111,6 +111,15 @@ Expected<Grid3u8> read_binvox_occupancy(const std::string& path, const BinvoxRea
   if (!dims_ok) return dims_ok.error();
   const int nx = int(dims[0]), ny = int(dims[1]), nz = int(dims[2]);
   const uint64_t total = dims[0] * dims[1] * dims[2];
+  // Each (value, count) pair covers at most 255 voxels: a header claiming more voxels than the data
+  // can cover is refused before the grid is allocated (a 60-byte file must not allocate 512³).
+  const uint64_t coverable = uint64_t(b.size() - pos) / 2 * 255;
+  if (coverable < total) {
+    return Error(ErrorKind::Format, path + ": truncated data: " + std::to_string(b.size() - pos) +
+                                        " data bytes cover at most " + std::to_string(coverable) + " of the " +
+                                        std::to_string(total) + " voxels of dim " + std::to_string(nx) + " " +
+                                        std::to_string(ny) + " " + std::to_string(nz));
+  }
 
   Grid3u8 occ(nx, ny, nz);
   const double dim = double(std::max({nx, ny, nz}));

@@ -1,0 +1,102 @@
+// Regression inputs of issue 9: every crash, hang, leak or sanitizer report that fuzzing found
+// (scripts/fuzz, tests/fuzz/) is checked in under tests/data/regress_issue9/ unchanged and read back
+// here through the reader that failed on it. Each must now give a clean error naming the file (or,
+// where the input is valid after all, a clean result); the sanitizer build (scripts/test --sanitize)
+// runs these too, so a reintroduced out-of-bounds read or overflow is reported there.
+// The DeepCAD / Fusion importers' findings are in test_regress_issue9_import.cpp, a separate
+// executable: core/data/cad_sequence.h and core/sketch/geometry.h both define prismcad::CurveKind and
+// prismcad::Profile, so their users must not share a program.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "core/cad/step_read.h"
+#include "core/common/atomic_file.h"
+#include "core/document/command_json.h"
+#include "core/mesh/mesh_io.h"
+#include "core/mesh/vti_io.h"
+#include "core/model/model_json.h"
+#include "core/sketch/sketch_json.h"
+#include "core/voxel/binvox_io.h"
+#include "core/voxel/npy_io.h"
+
+using namespace prismcad;
+
+namespace {
+
+const std::string kDir = std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/regress_issue9/";
+
+template <typename T>
+std::string error_of(const Expected<T>& r) {
+  return r ? std::string() : r.error().message;
+}
+
+std::string bytes_of(const std::string& file) {
+  Expected<std::string> b = read_file_bytes(kDir + file);
+  return b ? *b : std::string();
+}
+
+/// Readers by fuzz target name; each returns the error message ("" when the input was accepted).
+std::string read_with(const std::string& reader, const std::string& file) {
+  const std::string path = kDir + file;
+  if (reader == "npy") {
+    NpyReadOptions o;
+    o.read_sidecar = false;
+    return error_of(read_npy_grid3(path, o));
+  }
+  if (reader == "binvox") return error_of(read_binvox(path));
+  if (reader == "vti") return error_of(read_vti(path));
+  if (reader == "stl") return error_of(parse_stl(bytes_of(file), path));
+  if (reader == "obj") return error_of(parse_obj(bytes_of(file), path));
+  if (reader == "ply") return error_of(parse_ply(bytes_of(file), path));
+  if (reader == "step") {
+    StepReadOptions o;
+    o.parallel = false;
+    return error_of(read_step(path, o));
+  }
+  if (reader == "model_json") return error_of(model_from_json_text(bytes_of(file), path));
+  if (reader == "sketch_json") return error_of(sketch_from_json_text(bytes_of(file), path));
+  if (reader == "script_json") {
+    auto r = parse_script(bytes_of(file));
+    return r ? std::string() : path + ": " + r.error().message;
+  }
+  ADD_FAILURE() << "unknown reader " << reader;
+  return "";
+}
+
+struct Case {
+  const char* reader;
+  const char* file;
+  const char* needle;  ///< part of the expected error message
+};
+
+// One line per finding: the reader, the input, what the error now says (and, in the comment, what
+// the reader did before the fix).
+const Case kCases[] = {
+    // Found by review while adding the bound checks: int overflow computing the extent's length.
+    {"vti", "bound_vti_extent_overflow.vti", "grid too large"},
+    // fuzz_step: "#62 = VECTOR('',#64,1.)" points at a CARTESIAN_POINT where a DIRECTION belongs; OCCT
+    // loads it as a null handle and StepToGeom::MakeDirection dereferenced it (SIGSEGV in
+    // StepGeom_Direction::NbDirectionRatios). Now refused after loading, before the transfer.
+    {"step", "step_entity_of_wrong_type.step", "1 entity failed to load (entity #62"},
+    // fuzz_vti: a corrupt zlib block. VTK leaks its array iterator (tests/fuzz/lsan.supp); the reader
+    // must still fail cleanly.
+    {"vti", "vti_corrupt_zlib_leak.vti", "VTK failed to read the data"},
+    // fuzz_vti: offset="1" makes the compressed header read "0 blocks, last block 1.9 GB"; VTK's
+    // vtkXMLDataParser::ReadBlock read through a null buffer (SIGSEGV). Now the header is checked.
+    {"vti", "vti_compressed_header_no_blocks.vti", "corrupt compressed data header"},
+};
+
+}  // namespace
+
+TEST(RegressIssue9, EveryFindingNowGivesACleanError) {
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(std::string(c.reader) + " " + c.file);
+    ASSERT_TRUE(std::filesystem::exists(kDir + c.file)) << "missing input " << c.file;
+    const std::string err = read_with(c.reader, c.file);
+    ASSERT_FALSE(err.empty()) << c.file << " was accepted";
+    EXPECT_NE(err.find(c.file), std::string::npos) << "the message must name the file: " << err;
+    EXPECT_NE(err.find(c.needle), std::string::npos) << err;
+  }
+}
