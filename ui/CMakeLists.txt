@@ -10,6 +10,8 @@ add_library(pc_ui STATIC
   help_panel.cpp
   heads_panel.cpp
   profiles_panel.cpp
+  sketches_panel.cpp
+  export_panel.cpp
   shortcuts.cpp
 )
 target_link_libraries(pc_ui PUBLIC pc_document pc_render PkgConfig::IMGUI)

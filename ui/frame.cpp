@@ -14,6 +14,7 @@ Status UiState::init_gl() {
   auto g = std::make_unique<ViewerGl>();
   if (auto s = g->target.init(); !s) return s;
   if (auto s = g->rounded.init(); !s) return s;
+  if (auto s = g->cad.init(); !s) return s;
   auto h = std::make_unique<HeadsGl>();
   if (auto s = h->renderer.init(); !s) return s;
   gl = std::move(g);
@@ -49,6 +50,9 @@ std::vector<Command> frame(const Document& doc, UiState& st) {
   if (doc.panel_open(PanelId::FileBrowser)) file_browser_panel(doc, st, out);
   if (doc.panel_open(PanelId::Heads)) heads_panel(doc, st, top, bottom, out);
   if (doc.panel_open(PanelId::Profiles)) profiles_panel(doc, st, top, bottom, out);
+  if (doc.panel_open(PanelId::Sketches)) sketches_panel(doc, st, top, bottom, out);
+  if (doc.panel_open(PanelId::Parameters)) parameters_panel(doc, st, top, bottom, out);
+  if (doc.panel_open(PanelId::Export)) export_panel(doc, st, out);
   if (doc.panel_open(PanelId::HelpKeys)) help_keys_panel(doc, st, out);
   error_dialog(doc, st, out);
   if (!st.options.headless) keyboard_shortcuts(doc, st, out);

@@ -1,5 +1,5 @@
 // Main menu bar: File (open, recent), Edit (undo, redo), View (presets, display toggles), Pipeline (the
-// stage panels: heads, profiles), Help (keys).
+// stage panels: heads, profiles, sketches, parameters, export), Help (keys).
 #include <imgui.h>
 
 #include <filesystem>
@@ -40,7 +40,8 @@ float main_menu_bar(const Document& doc, UiState& st, Commands& out) {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Pipeline")) {
-    const struct { const char* label; PanelId p; } panels[] = {{"Heads", PanelId::Heads}, {"Profiles", PanelId::Profiles}};
+    const struct { const char* label; PanelId p; } panels[] = {{"Heads", PanelId::Heads}, {"Profiles", PanelId::Profiles},
+        {"Sketches", PanelId::Sketches}, {"Parameters", PanelId::Parameters}, {"Export", PanelId::Export}};
     for (const auto& p : panels)
       if (ImGui::MenuItem(p.label, nullptr, doc.panel_open(p.p))) out.push_back(cmd::Panel{p.p, !doc.panel_open(p.p)});
     ImGui::EndMenu();

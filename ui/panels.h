@@ -2,6 +2,8 @@
 // Internal to ui/: one function per panel (one .cpp each), called by frame() in this order. Each reads
 // the Document and appends the commands its widgets issue.
 
+#include <array>
+#include <optional>
 #include <vector>
 
 #include "core/document/command.h"
@@ -19,6 +21,14 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
 void file_browser_panel(const Document& doc, UiState& st, Commands& out);
 void heads_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
 void profiles_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
+void sketches_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
+void parameters_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
+void export_panel(const Document& doc, UiState& st, Commands& out);
+/// Shows the reconstruction's progress or error, or nothing when it is there; true when it is there.
+bool reconstruction_ready(const Document& doc);
+/// Deviation colour map: signed distance d (world units) over the symmetric range +-range: blue
+/// (inside the target) through white (on it) to red (outside). RGB in [0, 1].
+std::array<float, 3> deviation_color(double d, double range);
 /// A line for a stage that is not ready: progress while pending, the error when it failed. True when
 /// something was shown (the caller then has nothing else to draw).
 bool stage_placeholder(const Document& doc, bool pending, const std::optional<Error>& error, const char* what);

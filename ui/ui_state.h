@@ -44,6 +44,9 @@ struct ViewerGl {
   render::Framebuffer viewport;  ///< the 3D view, shown with ImGui::Image
   uint64_t target_model_id = 0;  ///< what is uploaded
   const void* rounded_ptr = nullptr;
+  render::MeshRenderer cad;      ///< the CAD preview's surface (vertex colours: deviation)
+  const void* cad_ptr = nullptr; ///< the CadPreview uploaded, and with which colouring
+  int cad_mode = -1;
   /// What the viewport framebuffer shows; the scene is redrawn only when this changes (an idle frame
   /// then costs the UI alone, which matters on a software renderer).
   struct SceneKey {
@@ -76,8 +79,18 @@ struct ProfilesGl {
   const void* stage = nullptr;            ///< the ProfileStage the textures show
 };
 
+/// Sketch browser and parameter panel state between frames.
+struct SketchUiState {
+  /// Parameter field values while being edited: (loop, dimension) -> value shown; committed on release.
+  std::vector<std::pair<std::pair<int, std::string>, double>> editing;
+  struct Button { int loop = 0, candidate = 0; float x0 = 0, y0 = 0, x1 = 0, y1 = 0; };
+  std::vector<Button> buttons;  ///< last frame's candidate pictures, screen rectangles (tests)
+};
+
 struct UiState {
   UiOptions options;
+  SketchUiState sketches;
+  char export_path[512] = "part";  ///< export panel: file name without extension
   render::OrbitCamera camera;
   uint64_t seen_view_serial = 0;   ///< last ViewRequest applied to the camera
   uint64_t framed_model_id = 0;    ///< model the camera was last fitted to

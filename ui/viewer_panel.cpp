@@ -1,9 +1,12 @@
 // The 3D viewer: the model's marching-cubes surface (or its rounding preview) drawn into an off-screen
 // framebuffer and shown as an image filling the space between the menu and status bars, with a toolbar
-// (standard views, fit, wireframe, transparency, rounding radius) and an axes gizmo. Mouse: left drag
+// (standard views, fit, wireframe, transparency, CAD overlay, rounding radius) and an axes gizmo. The
+// CAD overlay draws the reconstruction's surface opaque with the target see-through around it, in one
+// colour or coloured by its signed distance to the target (deviation), with a colour bar. Mouse: left drag
 // orbits, right or middle drag pans, the wheel zooms.
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "render/axes.h"
@@ -11,6 +14,14 @@
 #include "ui/panels.h"
 
 namespace prismcad::ui {
+
+std::array<float, 3> deviation_color(double d, double range) {
+  double t = range > 0 ? std::clamp(d / range, -1.0, 1.0) : 0.0;
+  const std::array<float, 3> white{0.95f, 0.95f, 0.95f}, red{0.85f, 0.15f, 0.12f}, blue{0.15f, 0.35f, 0.90f};
+  const auto& end = t >= 0 ? red : blue;
+  const float a = float(std::abs(t));
+  return {white[0] + a * (end[0] - white[0]), white[1] + a * (end[1] - white[1]), white[2] + a * (end[2] - white[2])};
+}
 
 void apply_view_preset(render::OrbitCamera& cam, ViewPreset preset, const Box3d* bounds) {
   const double kPole = 1.5607;  // just short of straight down (look_at needs a non-vertical view)
@@ -51,6 +62,19 @@ void upload(const Document& doc, ViewerGl& gl) {
     gl.rounded.upload(r ? r->surface : TriMesh{});
     gl.rounded_ptr = r;
   }
+  const CadPreview* cad = doc.state().cad_overlay != CadOverlay::Off ? doc.cad_preview() : nullptr;
+  const int mode = int(doc.state().cad_overlay);
+  if (gl.cad_ptr != cad || gl.cad_mode != mode) {
+    if (cad && doc.state().cad_overlay == CadOverlay::Deviation) {
+      std::vector<std::array<float, 3>> colors(cad->deviation.size());
+      for (size_t i = 0; i < colors.size(); ++i) colors[i] = deviation_color(cad->deviation[i], cad->max_abs_deviation);
+      gl.cad.upload(cad->surface, &colors);
+    } else {
+      gl.cad.upload(cad ? cad->surface : TriMesh{});
+    }
+    gl.cad_ptr = cad;
+    gl.cad_mode = mode;
+  }
 }
 
 void draw_scene(const Document& doc, UiState& st, int w, int h) {
@@ -72,6 +96,16 @@ void draw_scene(const Document& doc, UiState& st, int w, int h) {
   render::DrawStyle style;
   style.wireframe = doc.state().wireframe;
   if (doc.state().transparent) style.color[3] = 0.45f;
+  const bool cad = gl.cad_ptr && gl.cad.triangle_count() > 0;
+  if (cad) {
+    // The CAD result opaque, the target (or its rounding preview) see-through around it.
+    render::DrawStyle cs;
+    cs.wireframe = doc.state().wireframe;
+    cs.color = {0.93f, 0.62f, 0.35f, 1.0f};
+    cs.vertex_colors = doc.state().cad_overlay == CadOverlay::Deviation;
+    gl.cad.draw(view, proj, cs);
+    style.color[3] = std::min(style.color[3], 0.28f);
+  }
   if (doc.rounded_preview()) {
     style.color = {0.90f, 0.64f, 0.38f, style.color[3]};
     gl.rounded.draw(view, proj, style);
@@ -80,6 +114,38 @@ void draw_scene(const Document& doc, UiState& st, int w, int h) {
   }
   glDisable(GL_DEPTH_TEST);
   render::Framebuffer::unbind();
+}
+
+void deviation_bar(const Document& doc, ImVec2 lo, ImVec2 hi) {
+  const CadPreview* cad = doc.cad_preview();
+  if (!cad || cad->surface.empty() || doc.state().cad_overlay != CadOverlay::Deviation) return;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const float w = 22, h = std::min(260.0f, (hi.y - lo.y) * 0.5f);
+  ImVec2 b0(hi.x - w - 120, lo.y + 40), b1(hi.x - 120, lo.y + 40 + h);
+  dl->AddRectFilled(ImVec2(b0.x - 8, b0.y - 30), ImVec2(hi.x - 8, b1.y + 44), IM_COL32(0, 0, 0, 110), 4.0f);
+  const int steps = 32;
+  const double R = cad->max_abs_deviation;
+  for (int i = 0; i < steps; ++i) {
+    // Top = +R (outside the target), bottom = -R (inside).
+    double d0 = R * (1.0 - 2.0 * i / steps), d1 = R * (1.0 - 2.0 * (i + 1) / steps);
+    auto c0 = deviation_color(d0, R), c1 = deviation_color(d1, R);
+    float y0 = b0.y + h * float(i) / steps, y1 = b0.y + h * float(i + 1) / steps;
+    ImU32 u0 = IM_COL32(int(c0[0] * 255), int(c0[1] * 255), int(c0[2] * 255), 255);
+    ImU32 u1 = IM_COL32(int(c1[0] * 255), int(c1[1] * 255), int(c1[2] * 255), 255);
+    dl->AddRectFilledMultiColor(ImVec2(b0.x, y0), ImVec2(b1.x, y1), u0, u0, u1, u1);
+  }
+  dl->AddRect(b0, b1, IM_COL32(220, 220, 220, 200));
+  char t[64];
+  const ImU32 text = IM_COL32(230, 230, 230, 255);
+  dl->AddText(ImVec2(b0.x - 2, b0.y - 24), text, "deviation");
+  std::snprintf(t, sizeof t, "%+.2f", R);
+  dl->AddText(ImVec2(b1.x + 6, b0.y - 6), text, t);
+  dl->AddText(ImVec2(b1.x + 6, (b0.y + b1.y) * 0.5f - 6), text, " 0");
+  std::snprintf(t, sizeof t, "%+.2f", -R);
+  dl->AddText(ImVec2(b1.x + 6, b1.y - 8), text, t);
+  std::snprintf(t, sizeof t, "mean |d| %.2f", cad->mean_abs_deviation);
+  dl->AddText(ImVec2(b0.x - 2, b1.y + 8), text, t);
+  dl->AddText(ImVec2(b0.x - 2, b1.y + 24), IM_COL32(180, 180, 180, 255), "+ outside target");
 }
 
 void axes_overlay(const UiState& st, ImVec2 lo, ImVec2 hi) {
@@ -107,6 +173,13 @@ void toolbar(const Document& doc, UiState& st, Commands& out) {
   if (ImGui::Checkbox("Wireframe", &wire)) out.push_back(cmd::SetWireframe{wire});
   ImGui::SameLine();
   if (ImGui::Checkbox("Transparent", &transp)) out.push_back(cmd::SetTransparency{transp});
+  ImGui::SameLine();
+  {
+    const char* modes[] = {"CAD: off", "CAD: solid", "CAD: deviation"};
+    int m = int(doc.state().cad_overlay);
+    ImGui::SetNextItemWidth(140);
+    if (ImGui::Combo("##cad_overlay", &m, modes, 3)) out.push_back(cmd::SetCadOverlay{CadOverlay(m)});
+  }
   ImGui::SameLine();
   bool has_model = doc.model() != nullptr;
   if (!has_model) ImGui::BeginDisabled();
@@ -162,6 +235,7 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
     if (ImGui::IsItemHovered() && io.MouseWheel != 0) st.camera.zoom(io.MouseWheel);
 
     axes_overlay(st, lo, hi);
+    deviation_bar(doc, lo, hi);
     ImDrawList* dl = ImGui::GetWindowDrawList();
     if (!doc.model()) {
       const char* hint = "Open a model: File > Open (Ctrl+O), drop a file on the window, or run prismcad FILE";
@@ -171,7 +245,13 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
     } else {
       char legend[128] = {0};
       const auto& rs = doc.stages().rounding;
-      if (doc.rounded_preview())
+      const auto& cs = doc.stages().cad;
+      const auto& rs2 = doc.stages().recon;
+      if (doc.state().cad_overlay != CadOverlay::Off && (rs2.pending || cs.pending))
+        std::snprintf(legend, sizeof legend, "%s", rs2.pending ? "reconstructing ..." : "building CAD ...");
+      else if (doc.state().cad_overlay != CadOverlay::Off && doc.cad_preview() && doc.cad_preview()->surface.empty())
+        std::snprintf(legend, sizeof legend, "no CAD surface: %.100s", doc.cad_preview()->note.c_str());
+      else if (doc.rounded_preview())
         std::snprintf(legend, sizeof legend, "rounding preview: r = %.2f voxels", doc.rounded_preview()->radius);
       else if (rs.pending)
         std::snprintf(legend, sizeof legend, "computing rounding r = %.2f ...", doc.state().rounding_radius);

@@ -15,6 +15,16 @@ DocumentOptions default_document_options() {
   std::error_code ec;
   const std::filesystem::path w = std::filesystem::path(PRISMCAD_ASSETS_DIR) / "weights/extrusion_net.pt";
   if (std::filesystem::exists(w, ec)) o.extrusion_weights = w.string();
+  const std::filesystem::path a = PRISMCAD_ASSETS_DIR;
+  ReconstructAssets ra;
+  ra.extrusion_weights = w.string();
+  ra.profile_weights = (a / "weights/profile_ae.pt").string();
+  ra.retrieval_index = (a / "templates/retrieval_index.bin").string();
+  ra.template_dir = (a / "templates").string();
+  if (!o.extrusion_weights.empty() && std::filesystem::exists(ra.profile_weights, ec) &&
+      std::filesystem::exists(ra.retrieval_index, ec))
+    o.assets = ra;
+  o.reconstruct_on_open = false;  // reconstructed when a panel or the CAD overlay shows it
   return o;
 }
 

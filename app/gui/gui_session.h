@@ -18,7 +18,8 @@ struct ImGuiContext;
 namespace prismcad::app {
 
 /// Document options of the GUI: the bundled extrusion network weights (assets/weights/extrusion_net.pt)
-/// when that file exists, so opening a model ranks its heads.
+/// when that file exists, so opening a model ranks its heads, and the reconstruction's assets (profile
+/// autoencoder, retrieval index, templates) when they exist too, so it is reconstructed.
 DocumentOptions default_document_options();
 
 class GuiSession {

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -282,4 +283,44 @@ TEST(Ui, HeadGalleryRendersThumbnailsOnceAndAClickSelectsThePair) {
   EXPECT_EQ(h.session->doc().head_gallery(), g);
   h.frame();
   EXPECT_EQ(gl.renders, first);  // selecting does not re-render the gallery
+}
+
+TEST(Ui, SketchBrowserClickSwapsTheCandidateAndTheCadRebuilds) {
+  Headless h(1280, 800);
+  REQUIRE_GL(h);
+  if (h.session->doc().options().assets.extrusion_weights.empty()) GTEST_SKIP() << "no reconstruction assets";
+  // The GUI reconstructs on demand: opening the sketch browser asks for it.
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  h.session->doc().wait_idle();
+  EXPECT_EQ(h.session->doc().reconstruction(), nullptr);
+  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::Sketches, true}));
+  h.session->doc().wait_idle();
+  const ReconstructResult* r = h.session->doc().reconstruction();
+  ASSERT_NE(r, nullptr);
+  ASSERT_NE(h.session->doc().cad_preview(), nullptr);
+  h.frame();
+  const auto& buttons = h.session->ui_state().sketches.buttons;
+  auto it = std::find_if(buttons.begin(), buttons.end(), [&](const auto& b) {
+    return b.candidate != r->loops[size_t(b.loop)].chosen && b.y1 < 760;  // on screen
+  });
+  ASSERT_NE(it, buttons.end());
+  const auto b = *it;
+  ImGuiIO& io = ImGui::GetIO();
+  io.MousePos = ImVec2((b.x0 + b.x1) / 2, (b.y0 + b.y1) / 2);
+  h.frame();
+  io.MouseDown[0] = true;
+  h.frame();
+  io.MouseDown[0] = false;
+  auto cmds = h.frame();
+  ASSERT_EQ(cmds.size(), 1u);
+  auto* sw = std::get_if<cmd::SwapSketch>(&cmds[0]);
+  ASSERT_NE(sw, nullptr);
+  EXPECT_EQ(sw->loop, b.loop);
+  EXPECT_EQ(sw->candidate, b.candidate);
+  h.session->doc().wait_idle();
+  ASSERT_NE(h.session->doc().cad_preview(), nullptr);
+  EXPECT_EQ(h.session->doc().cad_preview()->result.loops[size_t(b.loop)].chosen, b.candidate);
+  ASSERT_TRUE(h.session->apply(cmd::Undo{}));
+  h.session->doc().wait_idle();
+  EXPECT_EQ(h.session->doc().cad_preview()->result.loops[size_t(b.loop)].chosen, r->loops[size_t(b.loop)].chosen);
 }
