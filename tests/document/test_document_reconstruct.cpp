@@ -137,6 +137,33 @@ TEST(DocumentReconstruct, OpenReconstructsSwapAndParametersEditWithUndo) {
   EXPECT_TRUE(d.state().sketch_edits.empty());
   ASSERT_NE(d.cad_preview(), nullptr);
   EXPECT_EQ(d.cad_preview()->result.loops[size_t(loop)].chosen, r->loops[size_t(loop)].chosen);
+
+  // Export: every format the result allows, written on the worker; a solid format without a valid
+  // solid is refused before anything is written.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "pc_document_export";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const bool valid = d.cad_preview()->result.valid;
+  const struct { ExportFormat f; const char* name; bool solid; } formats[] = {
+      {ExportFormat::Step, "part.step", true}, {ExportFormat::Stl, "part.stl", true},
+      {ExportFormat::ModelJson, "part.json", false}, {ExportFormat::FreeCad, "part.py", false}};
+  for (const auto& f : formats) {
+    const std::string path = (dir / f.name).string();
+    Status st = d.apply(cmd::Export{f.f, path});
+    d.wait_idle();
+    if (f.solid && !valid) {
+      EXPECT_FALSE(st);
+      EXPECT_FALSE(fs::exists(path));
+      continue;
+    }
+    ASSERT_TRUE(st) << d.error()->message;
+    ASSERT_FALSE(d.error()) << d.error()->message;
+    EXPECT_TRUE(fs::exists(path)) << path;
+    EXPECT_GT(fs::file_size(path), 100u) << path;
+    EXPECT_EQ(d.message(), "wrote " + path);
+  }
+  EXPECT_FALSE(d.apply(cmd::Export{ExportFormat::Step, ""}));
 }
 
 TEST(DocumentReconstruct, SolverRejectionNamesTheFailingConstraints) {
