@@ -2,3 +2,7 @@
 prismcad_add_test(test_eval_metrics SOURCES test_metrics.cpp LIBS pc_eval pc_mesh pc_voxel)
 prismcad_add_test(test_eval_results SOURCES test_results.cpp LIBS pc_eval)
 prismcad_add_test(test_eval_inputs SOURCES test_inputs.cpp LIBS pc_eval pc_voxel)
+# Scoring with real solids (pc_eval_job links pc_infer, hence LibTorch).
+if(TARGET pc_eval_job)
+  prismcad_add_test(test_eval_job SOURCES test_eval_job.cpp LIBS pc_eval_job pc_cad pc_model pc_sketch)
+endif()
