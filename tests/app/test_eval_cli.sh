@@ -2,7 +2,8 @@
 # End-to-end tests of `prismcad eval` (issues 7 and 9): a batch over a folder that mixes good synthetic
 # samples with broken inputs (truncated .npy, NaN grid, empty JSON, STEP without a solid, garbage)
 # processes every good input and records each failure with its reason; a run killed midway resumes
-# without redoing or duplicating lines; shards merge to the same table as one run.
+# without redoing or duplicating lines; shards (one of them on two worker threads) merge to the same
+# table as one run.
 #   test_eval_cli.sh PRISMCAD_BINARY SOURCE_DIR SHARED_DIR
 set -u
 BIN="$1"; SRC="$2"; SHARED="$3"
@@ -80,7 +81,7 @@ check "finished lines kept as they were" cmp -s "$T/before.jsonl" <(head -n "$be
 
 # --- shards merge to the table of one run --------------------------------------------------------------
 "$BIN" eval "$T/set" --shard 0/2 --out "$T/s0.jsonl" -q >/dev/null 2>&1
-"$BIN" eval "$T/set" --shard 1/2 --out "$T/s1.jsonl" -q >/dev/null 2>&1
+"$BIN" eval "$T/set" --shard 1/2 --jobs 2 --out "$T/s1.jsonl" -q >/dev/null 2>&1  # two workers
 check "shard 0 has every other input" test "$(lines "$T/s0.jsonl")" -eq 2
 check "shard 1 has the rest" test "$(lines "$T/s1.jsonl")" -eq 2
 "$BIN" eval --merge "$T/s1.jsonl" "$T/s0.jsonl" >"$T/merged.md" 2>"$T/err"
