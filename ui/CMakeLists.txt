@@ -12,6 +12,7 @@ add_library(pc_ui STATIC
   profiles_panel.cpp
   sketches_panel.cpp
   export_panel.cpp
+  interpolation_panel.cpp
   shortcuts.cpp
 )
 target_link_libraries(pc_ui PUBLIC pc_document pc_render PkgConfig::IMGUI)

@@ -1,5 +1,6 @@
 // Main menu bar: File (open, recent), Edit (undo, redo), View (presets, display toggles), Pipeline (the
-// stage panels: heads, profiles, sketches, parameters, export), Help (keys).
+// stage panels: heads, profiles, sketches, parameters, export,
+// interpolation), Help (keys).
 #include <imgui.h>
 
 #include <filesystem>
@@ -41,7 +42,8 @@ float main_menu_bar(const Document& doc, UiState& st, Commands& out) {
   }
   if (ImGui::BeginMenu("Pipeline")) {
     const struct { const char* label; PanelId p; } panels[] = {{"Heads", PanelId::Heads}, {"Profiles", PanelId::Profiles},
-        {"Sketches", PanelId::Sketches}, {"Parameters", PanelId::Parameters}, {"Export", PanelId::Export}};
+        {"Sketches", PanelId::Sketches}, {"Parameters", PanelId::Parameters}, {"Export", PanelId::Export},
+        {"Interpolation", PanelId::Interpolation}};
     for (const auto& p : panels)
       if (ImGui::MenuItem(p.label, nullptr, doc.panel_open(p.p))) out.push_back(cmd::Panel{p.p, !doc.panel_open(p.p)});
     ImGui::EndMenu();

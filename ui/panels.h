@@ -24,6 +24,7 @@ void profiles_panel(const Document& doc, UiState& st, float top, float bottom, C
 void sketches_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
 void parameters_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
 void export_panel(const Document& doc, UiState& st, Commands& out);
+void interpolation_panel(const Document& doc, UiState& st, Commands& out);
 /// Shows the reconstruction's progress or error, or nothing when it is there; true when it is there.
 bool reconstruction_ready(const Document& doc);
 /// Deviation colour map: signed distance d (world units) over the symmetric range +-range: blue

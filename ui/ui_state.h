@@ -91,6 +91,9 @@ struct UiState {
   UiOptions options;
   SketchUiState sketches;
   char export_path[512] = "part";  ///< export panel: file name without extension
+  float interpolation_t = -1;      ///< the t slider while held (-1: follow the document)
+  std::unique_ptr<render::Texture> interp_gl;  ///< the decoded shape shown
+  const void* interp_shown = nullptr;
   render::OrbitCamera camera;
   uint64_t seen_view_serial = 0;   ///< last ViewRequest applied to the camera
   uint64_t framed_model_id = 0;    ///< model the camera was last fitted to
@@ -110,6 +113,8 @@ struct UiState {
     gl.reset();
     heads_gl.reset();
     profiles_gl.reset();
+    interp_gl.reset();
+    interp_shown = nullptr;
   }
 };
 

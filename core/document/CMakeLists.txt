@@ -5,6 +5,7 @@ add_library(pc_document STATIC
   command_json.cpp
   document.cpp
   head_stage.cpp
+  interpolation_stage.cpp
   model.cpp
   reconstruct_stage.cpp
   worker.cpp

@@ -20,6 +20,7 @@ CommandKind kind_of(const Command& c) {
     CommandKind operator()(const cmd::SetParameter&) const { return CommandKind::SetParameter; }
     CommandKind operator()(const cmd::SetCadOverlay&) const { return CommandKind::SetCadOverlay; }
     CommandKind operator()(const cmd::Export&) const { return CommandKind::Export; }
+    CommandKind operator()(const cmd::Interpolate&) const { return CommandKind::Interpolate; }
   };
   return std::visit(V{}, c);
 }
@@ -42,6 +43,7 @@ const char* command_name(CommandKind k) {
     case CommandKind::SetParameter: return "set_parameter";
     case CommandKind::SetCadOverlay: return "cad_overlay";
     case CommandKind::Export: return "export";
+    case CommandKind::Interpolate: return "interpolate";
   }
   return "?";
 }

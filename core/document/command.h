@@ -29,6 +29,7 @@ enum class CommandKind : int {
   SetParameter = 13,
   SetCadOverlay = 14,
   Export = 15,
+  Interpolate = 16,
 };
 
 /// Panels the UI can show. Stable values; later stages add theirs.
@@ -97,17 +98,23 @@ struct Export {
   ExportFormat format = ExportFormat::Step;
   std::string path;
 };
+/// Interpolates between loops `a` and `b` of the chosen pair's profiles (flat loop indices,
+/// core/document/interpolation_stage.h) at `t` in [0, 1]. A view, not an edit (not undoable).
+struct Interpolate {
+  int a = 0, b = 1;
+  double t = 0.5;
+};
 }  // namespace cmd
 
 using Command = std::variant<cmd::Open, cmd::Frames, cmd::SetRoundingPreview, cmd::Panel, cmd::View,
                              cmd::SetWireframe, cmd::SetTransparency, cmd::Undo, cmd::Redo, cmd::Cancel,
                              cmd::DismissError, cmd::SelectHead, cmd::SwapSketch, cmd::SetParameter,
-                             cmd::SetCadOverlay, cmd::Export>;
+                             cmd::SetCadOverlay, cmd::Export, cmd::Interpolate>;
 
 CommandKind kind_of(const Command& c);
 /// Script name of a kind: "open", "frames", "rounding_preview", "panel", "view", "wireframe",
 /// "transparency", "undo", "redo", "cancel", "dismiss_error", "select_head", "swap_sketch", "set_parameter",
-/// "cad_overlay", "export".
+/// "cad_overlay", "export", "interpolate".
 const char* command_name(CommandKind k);
 /// "file_browser", "help_keys", "viewer", "heads", "profiles", "sketches", "parameters", "export",
 /// "interpolation".

@@ -134,6 +134,18 @@ Expected<Command> parse_one(const json& e) {
       if (v["format"].get<std::string>() == export_format_name(f)) return Command{cmd::Export{f, v["path"].get<std::string>()}};
     return Error(ErrorKind::InvalidValue, "unknown export format '" + v["format"].get<std::string>() + "' (step, stl, json, freecad)");
   }
+  if (key == "interpolate") {
+    if (auto s = want(v.is_object() && v.contains("t") && v["t"].is_number(), "{\"a\": loop, \"b\": loop, \"t\": 0..1}"); !s)
+      return s.error();
+    cmd::Interpolate c;
+    c.t = v["t"].get<double>();
+    for (const char* k : {"a", "b"}) {
+      if (!v.contains(k)) continue;
+      if (!v[k].is_number_integer()) return Error(ErrorKind::Format, std::string("\"interpolate\": \"") + k + "\" must be a loop index");
+      (k[0] == 'a' ? c.a : c.b) = v[k].get<int>();
+    }
+    return Command{c};
+  }
   if (key == "undo") return Command{cmd::Undo{}};
   if (key == "redo") return Command{cmd::Redo{}};
   if (key == "cancel") return Command{cmd::Cancel{}};
@@ -184,6 +196,7 @@ std::string command_to_json(const Command& c) {
       if (h.recipe >= recipe_count()) return json{{"recipe", h.recipe}, {"orientation", h.orientation}};
       return json{{"recipe", std::string(1, recipe_at(h.recipe).id)}, {"orientation", h.orientation}};
     }
+    json operator()(const cmd::Interpolate& i) const { return json{{"a", i.a}, {"b", i.b}, {"t", i.t}}; }
     json operator()(const cmd::SetCadOverlay& o) const { return cad_overlay_name(o.mode); }
     json operator()(const cmd::Export& e) const { return json{{"format", export_format_name(e.format)}, {"path", e.path}}; }
     json operator()(const cmd::SwapSketch& w) const { return json{{"loop", w.loop}, {"candidate", w.candidate}}; }

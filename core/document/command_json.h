@@ -4,7 +4,8 @@
 //    {"view": "iso"}, {"rounding_preview": 3.7}, {"wireframe": true}, {"undo": null},
 //    {"select_head": {"recipe": "B", "orientation": 2}}, {"panel": "heads"},
 //    {"swap_sketch": {"loop": 0, "candidate": 1}}, {"set_parameter": {"loop": 0, "name": "width", "value": 30}},
-//    {"cad_overlay": "deviation"}, {"export": {"format": "step", "path": "out.step"}}]
+//    {"cad_overlay": "deviation"}, {"export": {"format": "step", "path": "out.step"}},
+//    {"interpolate": {"a": 0, "b": 1, "t": 0.5}}]
 // select_head's recipe is a recipe id ("A".."R") or index; {"select_head": null} clears the override.
 // {"panel": "file_browser"} opens a panel; {"panel": {"name": "file_browser", "open": false}} closes it.
 // Relative "open" paths are resolved against `base_dir` when given (the script's directory or the

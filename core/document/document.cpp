@@ -54,8 +54,33 @@ struct Document::ReconSlot {
   std::optional<Error> error;
 };
 
+/// The profile autoencoder of the interpolation, loaded on first use on the worker thread.
+struct Document::AeSlot {
+  std::string path;
+  std::optional<ProfileAutoencoder> ae;
+  std::optional<Error> error;
+};
+
+namespace {
+/// Loads the reconstruction's assets into `slot` unless they are already there (worker thread).
+template <typename Slot>
+void ensure_reconstructor(Slot& slot, const ReconstructAssets& assets, const Progress& pr) {
+  if (slot.path == assets.extrusion_weights) return;
+  pr.report(0.0, "loading the reconstruction assets");
+  slot.path = assets.extrusion_weights;
+  slot.rec.reset();
+  slot.error.reset();
+  auto rec = Reconstructor::load(assets);
+  if (rec) slot.rec = std::move(*rec);
+  else slot.error = rec.error();
+}
+}  // namespace
+
 Document::Document(DocumentOptions opts)
-    : opts_(opts), net_(std::make_shared<NetSlot>()), recon_(std::make_shared<ReconSlot>()) {
+    : opts_(opts),
+      net_(std::make_shared<NetSlot>()),
+      recon_(std::make_shared<ReconSlot>()),
+      ae_(std::make_shared<AeSlot>()) {
   panels_[PanelId::Viewer] = true;
 }
 
@@ -163,6 +188,79 @@ void Document::refresh_stages() {
   refresh_profiles();
   refresh_recon();
   refresh_cad();
+  refresh_interpolation();
+}
+
+uint64_t Document::interpolation_key() const {
+  if (!interp_active_ || !profiles() || opts_.assets.extrusion_weights.empty()) return 0;
+  uint64_t bits = 0;
+  std::memcpy(&bits, &interp_.t, sizeof bits);
+  return mix(mix(mix(stages_.profiles.key, uint64_t(interp_.a) + 11), uint64_t(interp_.b) + 13), bits);
+}
+
+const Interpolation* Document::interpolation() const {
+  uint64_t k = interpolation_key();
+  if (k == 0 || stages_.interpolation.key != k) return nullptr;
+  return stages_.interpolation.value.get();
+}
+
+Status Document::interpolate(const cmd::Interpolate& c) {
+  const ProfileStage* ps = profiles();
+  if (!ps) return fail(Error(ErrorKind::InvalidValue, "interpolate: no profiles yet"));
+  if (opts_.assets.extrusion_weights.empty())
+    return fail(Error(ErrorKind::Unsupported, "interpolate: the profile autoencoder is not configured"));
+  const int n = int(profile_loop_refs(*ps).size());
+  if (c.a < 0 || c.b < 0 || c.a >= n || c.b >= n)
+    return fail(Error(ErrorKind::InvalidValue, "interpolate: loops " + std::to_string(c.a) + " and " +
+                                                   std::to_string(c.b) + " (there are " + std::to_string(n) + ")"));
+  if (!(c.t >= 0.0 && c.t <= 1.0))
+    return fail(Error(ErrorKind::InvalidValue, "interpolate: t = " + std::to_string(c.t) + " is not in [0, 1]"));
+  interp_ = c;
+  interp_active_ = true;
+  ++revision_;
+  refresh_interpolation();
+  return {};
+}
+
+void Document::refresh_interpolation() {
+  uint64_t key = interpolation_key();
+  StageResult<Interpolation>& st = stages_.interpolation;
+  if (key == st.key) return;
+  st = StageResult<Interpolation>{};
+  st.key = key;
+  if (key == 0) return;
+  st.pending = true;
+  std::shared_ptr<const ProfileStage> ps = stages_.profiles.value;
+  std::shared_ptr<ReconSlot> rslot = recon_;
+  std::shared_ptr<AeSlot> aslot = ae_;
+  const ReconstructAssets assets = opts_.assets;
+  const ReconstructOptions ro = opts_.reconstruct;
+  const cmd::Interpolate c = interp_;
+  worker_.submit("interpolating", [this, ps, rslot, aslot, assets, ro, c, key](const Progress& pr) -> Worker::Completion {
+    ensure_reconstructor(*rslot, assets, pr);
+    if (aslot->path != assets.profile_weights) {
+      aslot->path = assets.profile_weights;
+      aslot->ae.reset();
+      aslot->error.reset();
+      auto ae = ProfileAutoencoder::load(assets.profile_weights);
+      if (ae) aslot->ae = std::move(*ae);
+      else aslot->error = ae.error();
+    }
+    Expected<std::shared_ptr<const Interpolation>> r = Error(ErrorKind::Generic, "interpolation did not run");
+    if (rslot->error) r = *rslot->error;
+    else if (aslot->error) r = *aslot->error;
+    else r = compute_interpolation(*aslot->ae, *rslot->rec, *ps, c.a, c.b, c.t, ro);
+    return [this, key, r = std::move(r)] {
+      if (stages_.interpolation.key != key) return;
+      stages_.interpolation.pending = false;
+      if (r) stages_.interpolation.value = *r;
+      else {
+        stages_.interpolation.error = r.error();
+        error_ = r.error();
+      }
+      ++revision_;
+    };
+  });
 }
 
 void Document::refresh_recon() {
@@ -188,15 +286,7 @@ void Document::refresh_recon() {
   }
   worker_.submit("reconstructing", [this, gallery, slot, assets, ro, key](const Progress& pr) -> Worker::Completion {
     Expected<ReconstructResult> r = Error(ErrorKind::Generic, "reconstruction did not run");
-    if (slot->path != assets.extrusion_weights) {
-      pr.report(0.0, "loading the reconstruction assets");
-      slot->path = assets.extrusion_weights;
-      slot->rec.reset();
-      slot->error.reset();
-      auto rec = Reconstructor::load(assets);
-      if (rec) slot->rec = std::move(*rec);
-      else slot->error = rec.error();
-    }
+    ensure_reconstructor(*slot, assets, pr);
     if (slot->error) r = *slot->error;
     else r = slot->rec->run(gallery->canonical.sdf, gallery->canonical.transform, ro, &pr);
     std::shared_ptr<const ReconstructResult> value;
@@ -391,6 +481,7 @@ Status Document::open(const std::string& path) {
       s.head_recipe = s.head_orientation = -1;
       s.sketch_edits = {};
       s.edits_id = 0;
+      interp_active_ = false;  // loop indices belong to the previous model
       error_.reset();
       message_ = "opened " + file_name(path);
       for (const auto& w : s.model->warnings) message_ += "; " + w;
@@ -592,6 +683,7 @@ Status Document::apply(const Command& c) {
       return {};
     }
     Status operator()(const cmd::Export& e) { return d.export_result(e); }
+    Status operator()(const cmd::Interpolate& i) { return d.interpolate(i); }
     Status operator()(const cmd::SetParameter& p) { return d.set_parameter(p); }
     Status operator()(const cmd::DismissError&) {
       d.error_.reset();

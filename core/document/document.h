@@ -32,6 +32,7 @@
 #include "core/common/expected.h"
 #include "core/document/command.h"
 #include "core/document/head_stage.h"
+#include "core/document/interpolation_stage.h"
 #include "core/document/model.h"
 #include "core/document/reconstruct_stage.h"
 #include "core/document/worker.h"
@@ -87,6 +88,7 @@ struct Stages {
   StageResult<ProfileStage> profiles;  ///< the chosen pair's profiles, envelopes, planes, loops
   StageResult<ReconstructResult> recon;  ///< the chosen pair's reconstruction (no edits)
   StageResult<CadPreview> cad;         ///< the reconstruction with the edits, tessellated, deviation
+  StageResult<Interpolation> interpolation;  ///< the last interpolate command's shape and sketch
 };
 
 /// The last camera preset asked for; `serial` grows on each request so the UI sees repeats.
@@ -127,6 +129,9 @@ class Document {
   const ReconstructResult* reconstruction() const;
   /// The CAD preview for the current edits, or null (pending, failed, no reconstruction).
   const CadPreview* cad_preview() const;
+  /// The interpolation asked for by the last interpolate command, or null (none, pending, failed).
+  const Interpolation* interpolation() const;
+  const cmd::Interpolate& interpolation_request() const { return interp_; }
   const std::optional<Error>& error() const { return error_; }
   /// A short line for the status bar ("opened bracket.npy", "cancelled").
   const std::string& message() const { return message_; }
@@ -161,6 +166,9 @@ class Document {
   Status swap_sketch(const cmd::SwapSketch& c);
   Status set_parameter(const cmd::SetParameter& c);
   Status export_result(const cmd::Export& c);
+  Status interpolate(const cmd::Interpolate& c);
+  void refresh_interpolation();
+  uint64_t interpolation_key() const;
   bool reconstruction_wanted() const;
 
   DocumentOptions opts_;
@@ -180,6 +188,10 @@ class Document {
   struct ReconSlot;                  ///< the loaded Reconstructor; only the worker thread touches it
   std::shared_ptr<ReconSlot> recon_;
   uint64_t next_edits_id_ = 1;
+  cmd::Interpolate interp_;
+  bool interp_active_ = false;
+  struct AeSlot;                     ///< the profile autoencoder; only the worker thread touches it
+  std::shared_ptr<AeSlot> ae_;
   Worker worker_;  // last: destroyed (joined) first, before the state its completions touch
 };
 

@@ -252,3 +252,52 @@ TEST(Script, SwapSketchAndSetParameterRoundTrip) {
   EXPECT_DOUBLE_EQ(std::get<cmd::SetParameter>((*back)[0]).value, 30.5);
   EXPECT_FALSE(parse_script(R"([{"set_parameter": {"loop": 0, "name": "width"}}])"));
 }
+
+TEST(DocumentReconstruct, InterpolationDecodesBetweenTwoLoopsAndFitsASketch) {
+  if (!have_assets()) GTEST_SKIP() << "no reconstruction assets";
+  DocumentOptions o = options();
+  o.reconstruct_on_open = false;  // the interpolation needs the profiles and the networks only
+  Document d(o);
+  ASSERT_TRUE(d.apply(cmd::Open{kSample}));
+  d.wait_idle();
+  ASSERT_NE(d.profiles(), nullptr);
+  EXPECT_EQ(d.reconstruction(), nullptr);
+  const auto refs = profile_loop_refs(*d.profiles());
+  ASSERT_GE(refs.size(), 2u);
+  const int b = int(refs.size()) - 1;
+  EXPECT_FALSE(d.apply(cmd::Interpolate{0, b, 1.5}));
+  EXPECT_NE(d.error()->message.find("t = 1.5"), std::string::npos) << d.error()->message;
+  EXPECT_FALSE(d.apply(cmd::Interpolate{0, int(refs.size()), 0.5}));
+  EXPECT_EQ(d.interpolation(), nullptr);
+  ASSERT_TRUE(d.apply(cmd::DismissError{}));
+
+  auto inside = [](const Interpolation& in) {
+    int n = 0;
+    for (int v = 0; v < in.mask.nv(); ++v)
+      for (int u = 0; u < in.mask.nu(); ++u) n += in.mask(u, v);
+    return n;
+  };
+  ASSERT_TRUE(d.apply(cmd::Interpolate{0, b, 0.0}));
+  d.wait_idle();
+  ASSERT_NE(d.interpolation(), nullptr) << (d.error() ? d.error()->message : "");
+  const int n0 = inside(*d.interpolation());
+  const Grid2f at0 = d.interpolation()->decoded;
+  EXPECT_GT(n0, 0);
+  ASSERT_TRUE(d.apply(cmd::Interpolate{0, b, 1.0}));
+  d.wait_idle();
+  ASSERT_NE(d.interpolation(), nullptr);
+  EXPECT_EQ(d.interpolation()->t, 1.0);
+  double diff = 0;
+  for (int v = 0; v < at0.nv(); ++v)
+    for (int u = 0; u < at0.nu(); ++u) diff += std::abs(at0(u, v) - d.interpolation()->decoded(u, v));
+  EXPECT_GT(diff, 1.0);  // different ends decode differently
+  ASSERT_TRUE(d.apply(cmd::Interpolate{0, b, 0.5}));
+  d.wait_idle();
+  const Interpolation* mid = d.interpolation();
+  ASSERT_NE(mid, nullptr);
+  if (inside(*mid) > 0) {
+    EXPECT_TRUE(mid->has_sketch);
+    EXPECT_FALSE(mid->best.template_name.empty());
+    EXPECT_GT(mid->best.fitted_iou, 0.0);
+  }
+}
