@@ -15,6 +15,7 @@ if(NOT PRISMCAD_TRAIN_ONLY)
     cmd_eval_heads.cpp
     cmd_eval.cpp
     cmd_reconstruct.cpp
+    cmd_bench2d.cpp
     asset_paths.cpp
   )
   target_compile_definitions(prismcad PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")

@@ -39,7 +39,7 @@ struct ReconstructArgs {
   std::string head;
   int orientation = -1;
   int k = 10;
-  int fit_candidates = 3;
+  int fit_candidates = 1;
   bool quiet = false;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 
 #include "core/infer/compose_sketch.h"
@@ -25,6 +26,7 @@ struct Reconstructor::Impl {
   std::vector<const Sketch*> entry_template;
   std::vector<std::vector<std::pair<std::string, double>>> entry_values;
   std::map<std::pair<std::string, int>, Sketch> turned;  ///< (template, quarter turns) -> turned template
+  std::map<std::string, int> default_entry;  ///< template -> entry of its variation 0, not turned
 
   Impl(ExtrusionNet n, ProfileAutoencoder a) : net(std::move(n)), ae(std::move(a)) {}
 };
@@ -54,7 +56,7 @@ std::vector<std::vector<float>> decoded_arrays(const Recipe& recipe, const HeadR
 }
 
 bool better(const LoopCandidate& a, const LoopCandidate& b) {
-  if (a.fitted_iou != b.fitted_iou) return a.fitted_iou > b.fitted_iou;
+  if (a.score != b.score) return a.score > b.score;
   return a.embedding_distance < b.embedding_distance;
 }
 
@@ -101,6 +103,7 @@ Expected<Reconstructor> Reconstructor::load(const ReconstructAssets& assets) {
     for (size_t i = 0; i < ti->second->parameters.size() && i < v->second->parameters.size(); ++i)
       values.emplace_back(ti->second->parameters[i], v->second->parameters[i]);
     impl->entry_values.push_back(std::move(values));
+    if (e.variation == 0 && e.quarter_turns == 0) impl->default_entry.emplace(e.template_name, int(impl->entry_values.size()) - 1);
   }
   return Reconstructor(impl);
 }
@@ -117,7 +120,19 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
                    const ReconstructOptions& opt, Reconstructor::LoopTimings& t) {
   auto tl = Clock::now();
   LoopResult lr;
-  const auto hits = nearest_entries(im.index, emb, opt.retrieval_k);
+  auto hits = nearest_entries(im.index, emb, opt.retrieval_k);
+  for (const std::string& name : opt.always_try) {
+    auto it = im.default_entry.find(name);
+    if (it == im.default_entry.end()) continue;
+    bool present = false;
+    for (const auto& h : hits)
+      present = present || (im.index.entries[size_t(h.entry)].template_name == name && im.index.entries[size_t(h.entry)].quarter_turns == 0);
+    if (present) continue;
+    double d = 0;
+    const float* e = im.index.embedding(size_t(it->second));
+    for (int j = 0; j < im.index.dim && size_t(j) < emb.size(); ++j) d += (double(e[j]) - emb[size_t(j)]) * (double(e[j]) - emb[size_t(j)]);
+    hits.push_back({it->second, std::sqrt(d)});
+  }
   t.search_ms += ms_since(tl);
   auto tf = Clock::now();
   FitOptions pose = opt.fit;
@@ -136,6 +151,7 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     c.embedding_distance = h.distance;
     c.pose_iou = c.fitted_iou = fr->iou;
     c.sketch = std::move(fr->sketch);
+    c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
     lr.candidates.push_back(std::move(c));
     entry_of.push_back(size_t(h.entry));
   }
@@ -152,6 +168,7 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     c.fitted = true;
     c.fitted_iou = fr->iou;
     c.sketch = std::move(fr->sketch);
+    c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
   }
   std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
   t.fit_ms += ms_since(tf);
@@ -268,7 +285,7 @@ int next_swap(const std::vector<LoopResult>& loops) {
     const LoopResult& l = loops[i];
     const size_t next = size_t(l.chosen) + 1;
     if (next >= l.candidates.size()) continue;
-    const double loss = l.candidates[size_t(l.chosen)].fitted_iou - l.candidates[next].fitted_iou;
+    const double loss = l.candidates[size_t(l.chosen)].score - l.candidates[next].score;
     if (loss < best_loss) {
       best_loss = loss;
       best = int(i);

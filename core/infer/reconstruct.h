@@ -53,9 +53,16 @@ struct ReconstructOptions {
   int head = -1;          ///< >= 0: use this recipe index instead of the best-ranked head
   int orientation = -1;   ///< >= 0: with `head`, this index into all_orientations() (else the head's best)
   int retrieval_k = 10;   ///< nearest variations retrieved per loop
-  int fit_candidates = 3; ///< of the retrieved, this many (best pose-only IoU first) get the full fit
+  int fit_candidates = 1; ///< of the candidates, this many (best pose-only score first) get the full fit
+                          ///< (bench2d: a second one adds 0.004 IoU for twice the time)
   FitOptions fit = reconstruct_fit_options();  ///< the full fit
   int pose_evaluations = 60;  ///< evaluations of the pose-only pre-fit that ranks the retrieved
+  /// Templates tried for every loop besides the retrieved ones (their default variation): the two
+  /// families that make up two thirds of real profile loops (circles 42%, rectangles 26% in DeepCAD).
+  std::vector<std::string> always_try = {"circle", "rectangle"};
+  /// Candidates are ranked by fitted IoU minus this much per driving dimension, so that of two fits
+  /// about as good the simpler sketch wins (a circle over a pentagon fitted to a circle).
+  double dimension_penalty = 0.002;
   ProfileLoopOptions loops = reconstruct_loop_options();
   RepairBuildOptions repair;
   int max_pairs = 3;          ///< (head, orientation) pairs fitted, in rank order, before giving up (a
@@ -75,10 +82,11 @@ struct LoopCandidate {
   double pose_iou = 0;            ///< IoU after the pose-only fit (the variation's own dimensions)
   bool fitted = false;            ///< got the full fit
   double fitted_iou = 0;          ///< IoU after the full fit (pose_iou when not fitted)
+  double score = 0;               ///< fitted_iou - dimension_penalty * dimensions: the ranking key
   ModelSketch sketch;             ///< placed in the profile plane's (u, v), voxel units
 };
 
-/// A loop of one extrusion's profile and its candidates, best fitted IoU first.
+/// A loop of one extrusion's profile and its candidates, best score first.
 struct LoopResult {
   int extrusion = 0;
   int component = 0;
@@ -134,7 +142,7 @@ class Reconstructor {
   };
   /// Retrieval and fitting of one loop: `mask` (1 inside) and `sdf` (pixels, negative inside) are its
   /// 128² query images and `frame` maps their pixels to the placement frame (profile_loops.h). The
-  /// candidates come back best fitted IoU first (extrusion, component and hole are left at 0 / false).
+  /// candidates come back best score first (extrusion, component and hole are left at 0 / false).
   Expected<LoopResult> fit_loop(const Grid2u8& mask, const Grid2f& sdf, const RasterFrame& frame,
                                 const ReconstructOptions& opt = {}, LoopTimings* timings = nullptr) const;
   /// Family of a template of the library ("" when unknown).

@@ -39,7 +39,7 @@ std::string ReconstructResult::report_json() const {
                     {"embedding_distance", c.embedding_distance},
                     {"pose_iou", c.pose_iou},
                     {"fitted", c.fitted},
-                    {"fitted_iou", c.fitted_iou}});
+                    {"fitted_iou", c.fitted_iou}, {"score", c.score}});
     ls.push_back({{"extrusion", l.extrusion},
                   {"component", l.component},
                   {"hole", l.hole},

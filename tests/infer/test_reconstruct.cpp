@@ -90,7 +90,7 @@ TEST(Reconstruct, BundledSamplesGiveValidSolidsThatLineUpWithTheInput) {
     EXPECT_FALSE(res->loops.empty());
     for (const auto& l : res->loops) {
       ASSERT_FALSE(l.candidates.empty());
-      for (size_t i = 1; i < l.candidates.size(); ++i) EXPECT_GE(l.candidates[i - 1].fitted_iou, l.candidates[i].fitted_iou);
+      for (size_t i = 1; i < l.candidates.size(); ++i) EXPECT_GE(l.candidates[i - 1].score, l.candidates[i].score);
     }
     for (const auto& e : res->model.extrusions)
       for (const auto& s : e.sketches) EXPECT_LT(max_relative_residual(s.sketch), 1e-6) << name;  // constraints hold
