@@ -94,6 +94,34 @@ check "heads names the weights" err_has "none.pt: no network weights"
 check "heads bad orientation set" run 2 heads "$SAMPLE" --weights "$T/none.pt" --orientations 5
 check "heads says why" err_has "orientation set '5'"
 
+# reconstruct: the whole pipeline with the shipped weights, index and templates
+if [ -f "$SRC/assets/weights/profile_ae.pt" ] && [ -f "$SRC/assets/templates/retrieval_index.bin" ]; then
+  check "reconstruct the sample" run 0 reconstruct "$SAMPLE" -o "$T/rec.step" --json "$T/rec.json" --freecad "$T/rec.py" --report "$T/rec_report.json" -q
+  check "reconstruct says valid" out_has "valid"
+  check "reconstruct STEP" test -s "$T/rec.step"
+  check "reconstruct report names the chosen pair" grep -q '"chosen"' "$T/rec_report.json"
+  check "reconstruct FreeCAD script" grep -q "Sketcher" "$T/rec.py"
+  check "reconstructed model builds again" run 0 build "$T/rec.json" -o "$T/rebuilt.step"
+  check "reconstruct with a head override" run 0 reconstruct "$SAMPLE" -o "$T/recA.step" --head A --orientation 0 --report "$T/recA.json" -q
+  check "override honoured" grep -q '"recipe": "A"' "$T/recA.json"
+  check "reconstruct missing index" run 2 reconstruct "$SAMPLE" -o "$T/recX.step" --index "$T/none.bin"
+  check "missing index named" err_has "none.bin: missing"
+  check "no STEP without an index" no_file "$T/recX.step"
+  check "reconstruct unreadable input" run 2 reconstruct "$T/none.npy" -o "$T/recY.step"
+  check "no STEP for an unreadable input" no_file "$T/recY.step"
+  check "templates index of one template" run 0 templates index --only circle -o "$T/idx.bin"
+  check "index written" test -s "$T/idx.bin"
+  check "index with an unknown template" run 2 templates index --only nosuchshape -o "$T/idx2.bin"
+  check "unknown template named" err_has "nosuchshape"
+  check "bench2d" run 0 bench2d --n 3 --sdf-only --json "$T/b2d.json"
+  check "bench2d prints the fit IoU" out_has "fit IoU"
+  check "bench2d refuses the training seed" run 2 bench2d --n 3 --seed 1
+fi
+check "reconstruct bad head" run 2 reconstruct "$SAMPLE" -o "$T/recZ.step" --head Z
+check "bad head says why" err_has "recipe id A-R"
+check "orientation needs head" run 2 reconstruct "$SAMPLE" -o "$T/recZ.step" --orientation 3
+check "no STEP after usage errors" no_file "$T/recZ.step"
+
 # usage errors: exit 1
 check "missing required option" run 1 mesh "$SAMPLE"
 check "unknown subcommand option" run 1 info "$SAMPLE" --bogus
