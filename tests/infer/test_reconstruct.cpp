@@ -11,6 +11,8 @@
 #include "core/input/load_input.h"
 #include "core/mesh/voxelize.h"
 #include "core/sketch/constraint_eval.h"
+#include "core/sketch/rasterize.h"
+#include "core/sketch/variations_io.h"
 #include "core/voxel/normalize.h"
 
 namespace prismcad {
@@ -177,6 +179,62 @@ TEST(Reconstruct, CancelledProgressStops) {
   auto res = reconstructor().run(c.sdf, c.transform, {}, &p);
   ASSERT_FALSE(res);
   EXPECT_EQ(res.error().kind, ErrorKind::Cancelled);
+}
+
+}  // namespace
+}  // namespace prismcad
+
+namespace prismcad {
+namespace {
+
+// A template variation rasterised into a profile image at a known pose: its loop is retrieved and fitted.
+TEST(ReconstructLoops, RasterisedVariationIsRetrievedAndFittedWithItsSize) {
+  auto vars = read_variations(asset("templates/variations.json"));
+  ASSERT_TRUE(vars);
+  struct Case {
+    const char* name;
+    int variation;
+  };
+  for (const Case& cs : {Case{"rectangle", 40}, Case{"circle", 0}, Case{"l_shape", 5}, Case{"slot", 3}, Case{"u_shape", 2}}) {
+    const SketchVariation* v = nullptr;
+    for (const auto& x : vars->variations)
+      if (x.template_name == cs.name && x.index == cs.variation) v = &x;
+    ASSERT_NE(v, nullptr) << cs.name;
+    // Placed in the profile plane so that its longer side spans 30 voxels, centred at (30, 34).
+    const Box2d b = profile_bounds(v->profile);
+    const double s = 30.0 / std::max(b.size().x, b.size().y);
+    const Vec2d t = Vec2d{30, 34} - b.center() * s;
+    const Profile placed = transform_profile(v->profile, t, s);
+    RasterFrame pf;  // profile pixels: (u, v) = 0.25 + 0.5 p at pixel centres
+    pf.width = pf.height = 128;
+    pf.scale = 0.5;
+    Grid2u8 region = rasterize_mask(placed, pf);
+    ProfileLoop loop;
+    loop.mask = region;
+    ASSERT_TRUE(make_loop_query(region, reconstruct_loop_options(), &loop));
+    Reconstructor::LoopTimings tm;
+    auto lr = reconstructor().fit_loop(loop.query_mask, loop.query_sdf, loop.frame, {}, &tm);
+    ASSERT_TRUE(lr) << lr.error().message;
+    ASSERT_FALSE(lr->candidates.empty());
+    const LoopCandidate& best = lr->candidates.front();
+    std::string families;
+    bool family_found = false;
+    for (const auto& c : lr->candidates) {
+      families += c.template_name + " ";
+      family_found = family_found || reconstructor().template_family(c.template_name) == reconstructor().template_family(cs.name);
+    }
+    std::printf("%s: best %s IoU %.3f; candidates %s; %.1f ms fit\n", cs.name, best.template_name.c_str(), best.fitted_iou,
+                families.c_str(), tm.fit_ms);
+    EXPECT_GE(best.fitted_iou, 0.97) << cs.name;
+    EXPECT_TRUE(family_found) << cs.name << ": " << families;
+    // The fitted sketch has the size of the truth (placed bounding box within a voxel).
+    const Box2d fb = profile_bounds(best.sketch.placed_profile());
+    const Box2d tb = profile_bounds(placed);
+    EXPECT_NEAR(fb.size().x, tb.size().x, 1.0) << cs.name;
+    EXPECT_NEAR(fb.size().y, tb.size().y, 1.0) << cs.name;
+    EXPECT_NEAR(fb.center().x, tb.center().x, 0.5) << cs.name;
+    EXPECT_NEAR(fb.center().y, tb.center().y, 0.5) << cs.name;
+  }
 }
 
 }  // namespace
