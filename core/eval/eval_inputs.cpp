@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -65,6 +66,12 @@ double sample_radius(const std::string& dir) {
   return 0;
 }
 
+std::string radius_text(double r) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", r);
+  return buf;
+}
+
 bool is_bare_canonical(const Grid3f& g, int res) {
   return g.nx() == res && g.ny() == res && g.nz() == res && g.origin() == Vec3d{0, 0, 0} && g.spacing() == Vec3d{1, 1, 1};
 }
@@ -74,7 +81,7 @@ Status finish(EvalInput& out, double radius, const std::string& name) {
   out.target = occupancy_from_sdf(out.target_sdf);
   out.input_sdf = radius > 0 ? round_sdf(out.target_sdf, radius) : out.target_sdf;
   if (inside_fraction(out.input_sdf) <= 0)
-    return Error(ErrorKind::InvalidValue, name + ": rounding by " + std::to_string(radius) +
+    return Error(ErrorKind::InvalidValue, name + ": rounding by " + radius_text(radius) +
                                               " voxels leaves nothing inside (the part is thinner than twice the radius)");
   return {};
 }
@@ -108,7 +115,7 @@ Expected<EvalInput> load_sample(const EvalJob& job, const EvalInputOptions& opt)
   if (job.round_given && job.round > 0) {
     out.input_sdf = round_sdf(out.input_sdf, job.round);
     if (inside_fraction(out.input_sdf) <= 0)
-      return Error(ErrorKind::InvalidValue, job.input + ": rounding by " + std::to_string(job.round) + " voxels leaves nothing inside");
+      return Error(ErrorKind::InvalidValue, job.input + ": rounding by " + radius_text(job.round) + " voxels leaves nothing inside");
   }
   return out;
 }
@@ -238,6 +245,16 @@ std::vector<std::string> shard_inputs(const std::vector<std::string>& inputs, in
   for (size_t k = 0; k < inputs.size(); ++k)
     if (count <= 1 || int(k % size_t(count)) == index) out.push_back(inputs[k]);
   return out;
+}
+
+std::string input_source_guess(const std::string& path) {
+  if (is_sample_dir(path)) return "synthetic";
+  const std::string e = lower(fs::path(path).extension().string());
+  if (e == ".json") return "json";
+  if (e == ".step" || e == ".stp") return "step";
+  if (e == ".stl" || e == ".obj" || e == ".ply") return "mesh";
+  if (e == ".npy" || e == ".binvox" || e == ".vti") return "voxel";
+  return "file";
 }
 
 Expected<EvalInput> load_eval_input(const EvalJob& job, const EvalInputOptions& opt) {

@@ -75,6 +75,10 @@ struct EvalInputOptions {
   int threads = 1;       ///< voxelization threads
 };
 
+/// The source of an input from its path alone ("synthetic", "json", "step", "mesh", "voxel", "file"):
+/// the label of a line whose input could not be loaded.
+std::string input_source_guess(const std::string& path);
+
 /// Loads the job's input (see above). Errors name the file and the stage: unreadable, truncated or
 /// NaN grids, JSON that is neither format or cannot be built, a STEP without a solid, a part that
 /// the rounding removes entirely.

@@ -72,6 +72,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   auto in = load_eval_input(job, opt.input);
   rec.timings_ms["load"] = ms_since(t0);
   if (!in) {
+    rec.source = input_source_guess(job.input);
     rec.stage = "input";
     rec.error = in.error().message;
     rec.seconds = ms_since(t0) / 1000;

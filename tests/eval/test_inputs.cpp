@@ -65,6 +65,18 @@ TEST(Jobs, RadiiPerInputAndSamplesAtTheirOwnRadius) {
   fs::remove_all(d);
 }
 
+TEST(InputSourceGuess, LabelsFailedInputsByPath) {
+  const std::string d = temp_dir("guess");
+  test::write_box_sample(d + "/s");
+  EXPECT_EQ(input_source_guess(d + "/s"), "synthetic");
+  EXPECT_EQ(input_source_guess("x/00100029.JSON"), "json");
+  EXPECT_EQ(input_source_guess("x/p.stp"), "step");
+  EXPECT_EQ(input_source_guess("x/m.ply"), "mesh");
+  EXPECT_EQ(input_source_guess("x/g.npy"), "voxel");
+  EXPECT_EQ(input_source_guess("x/readme"), "file");
+  fs::remove_all(d);
+}
+
 TEST(Shards, PartitionTheInputs) {
   std::vector<std::string> in;
   for (int i = 0; i < 10; ++i) in.push_back("in" + std::to_string(i));
@@ -96,6 +108,10 @@ TEST(LoadEvalInput, SyntheticSampleAsIsAndRounded) {
   EXPECT_EQ(as_is->gt_recipe, "A");
   EXPECT_TRUE(as_is->in_subset());
   EXPECT_EQ(as_is->input_sdf.nx(), 64);
+  auto gone = load_eval_input({d + "/s", 20, true});  // the 24-voxel-thin box does not survive r = 20
+  ASSERT_FALSE(gone);
+  EXPECT_NE(gone.error().message.find("rounding by 20 voxels leaves nothing inside"), std::string::npos)
+      << gone.error().message;
   auto rounded = load_eval_input({d + "/s", 5.8, true});
   ASSERT_TRUE(rounded) << rounded.error().message;
   // Rounding moves the corners in (the corner voxel of the box is outside after rounding), not the target.
