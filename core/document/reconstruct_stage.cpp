@@ -76,11 +76,14 @@ Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const Reconstruc
     if (!rebuilt) return rebuilt.error().context("CAD preview");
     out->result = std::move(*rebuilt);
   }
+  out->solid_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const ReconstructResult& r = out->result;
   if (!r.valid || r.solid.empty()) {
     out->note = r.repairs.empty() ? "no valid solid" : "no valid solid: " + r.repairs.back();
   } else {
+    auto t1 = std::chrono::steady_clock::now();
     auto mesh = tessellate(r.solid);
+    out->tessellate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
     if (!mesh) {
       out->note = mesh.error().message;
     } else {

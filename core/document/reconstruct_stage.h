@@ -53,7 +53,9 @@ struct CadPreview {
   double max_abs_deviation = 0;    ///< over the vertices
   double mean_abs_deviation = 0;
   std::string note;                ///< why there is no surface (no valid solid, tessellation error)
-  double rebuild_ms = 0;           ///< edits applied + solid rebuilt + tessellated
+  double rebuild_ms = 0;           ///< edits applied + solid rebuilt + tessellated + deviation
+  double solid_ms = 0;             ///< of which the model reassembled and the solid rebuilt
+  double tessellate_ms = 0;        ///< of which the tessellation
 };
 
 /// Applies `edits` to `base` (rebuilding the solid only when there are edits), tessellates, measures

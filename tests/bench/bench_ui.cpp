@@ -4,7 +4,14 @@
 //   BM_FrameOrbit   a frame while orbiting (the scene is redrawn every frame);
 //   BM_FrameWireframeOrbit  the same in wireframe;
 //   BM_FrameEmpty   no model;
-//   BM_RoundingPreview  the document's rounding stage for r = 3 (worker, round_sdf + marching cubes).
+//   BM_RoundingPreview  the document's rounding stage for r = 3 (worker, round_sdf + marching cubes);
+//   BM_FrameHeadGallery  an idle frame with the head gallery open (108 ranked pairs; the visible
+//                        thumbnails were rendered in the set-up frames and are cached textures);
+//   BM_FrameHeadGalleryOrbit  the same while orbiting the viewer;
+//   BM_FrameProfiles  an idle frame with the profiles panel open;
+//   BM_SetParameterRebuild  parameter edit to updated CAD preview: set_parameter (libslvs re-solve, on
+//                        the calling thread) + the worker's rebuild (reassemble, OCCT build, tessellate,
+//                        deviation), as a slider release does.
 // Each frame ends with glFinish so the GPU (software) work is inside the measurement.
 #include <benchmark/benchmark.h>
 
@@ -25,7 +32,7 @@ struct Fixture {
   std::unique_ptr<GuiSession> session;
   render::Framebuffer fb;
   bool ok = false;
-  explicit Fixture(bool load, bool wireframe = false) {
+  explicit Fixture(bool load, bool wireframe = false, PanelId panel = PanelId::Viewer) {
     render::ContextOptions o;
     auto c = render::create_context(default_headless_backend(), o);
     if (!c) return;
@@ -39,6 +46,7 @@ struct Fixture {
       session->doc().wait_idle();
     }
     if (wireframe) (void)session->apply(cmd::SetWireframe{true});
+    if (panel != PanelId::Viewer) (void)session->apply(cmd::Panel{panel, true});
     for (int i = 0; i < 3; ++i) frame();
     ok = true;
   }
@@ -53,8 +61,8 @@ struct Fixture {
   }
 };
 
-void run(benchmark::State& state, bool load, bool orbit, bool wireframe = false) {
-  Fixture f(load, wireframe);
+void run(benchmark::State& state, bool load, bool orbit, bool wireframe = false, PanelId panel = PanelId::Viewer) {
+  Fixture f(load, wireframe, panel);
   if (!f.ok) {
     state.SkipWithError("no headless GL context");
     return;
@@ -69,6 +77,9 @@ void BM_FrameIdle(benchmark::State& s) { run(s, true, false); }
 void BM_FrameOrbit(benchmark::State& s) { run(s, true, true); }
 void BM_FrameWireframeOrbit(benchmark::State& s) { run(s, true, true, true); }
 void BM_FrameEmpty(benchmark::State& s) { run(s, false, false); }
+void BM_FrameHeadGallery(benchmark::State& s) { run(s, true, false, false, PanelId::Heads); }
+void BM_FrameHeadGalleryOrbit(benchmark::State& s) { run(s, true, true, false, PanelId::Heads); }
+void BM_FrameProfiles(benchmark::State& s) { run(s, true, false, false, PanelId::Profiles); }
 
 void BM_RoundingPreview(benchmark::State& state) {
   Document doc;
@@ -82,11 +93,58 @@ void BM_RoundingPreview(benchmark::State& state) {
   }
 }
 
+void BM_SetParameterRebuild(benchmark::State& state) {
+  DocumentOptions o = default_document_options();
+  if (o.assets.extrusion_weights.empty()) {
+    state.SkipWithError("no reconstruction assets");
+    return;
+  }
+  o.reconstruct_on_open = true;
+  o.heads.surfaces = false;
+  Document doc(o);
+  (void)doc.apply(cmd::Open{kSample});
+  doc.wait_idle();
+  const ReconstructResult* r = doc.reconstruction();
+  int loop = -1;
+  Dimension dim;
+  for (int i = 0; r && i < int(r->loops.size()) && loop < 0; ++i) {
+    const ModelSketch* s = edited_sketch(*r, doc.state().sketch_edits, i);
+    if (s && !s->sketch.dimensions.empty()) {
+      loop = i;
+      dim = s->sketch.dimensions[0];
+    }
+  }
+  if (loop < 0) {
+    const auto& e = doc.stages().recon.error;
+    state.SkipWithError(e ? e->message.c_str() : "no sketch with a dimension");
+    return;
+  }
+  bool up = true;
+  for (auto _ : state) {
+    const double v = dim.value * (up ? 1.02 : 1.0);
+    up = !up;
+    if (!doc.apply(cmd::SetParameter{loop, dim.name, v})) {
+      state.SkipWithError(doc.error()->message.c_str());
+      return;
+    }
+    doc.wait_idle();
+  }
+  if (const CadPreview* cad = doc.cad_preview()) {
+    state.counters["worker_ms"] = cad->rebuild_ms;
+    state.counters["solid_ms"] = cad->solid_ms;
+    state.counters["tessellate_ms"] = cad->tessellate_ms;
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_FrameIdle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameOrbit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameWireframeOrbit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameEmpty)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameHeadGallery)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameHeadGalleryOrbit)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameProfiles)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SetParameterRebuild)->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_RoundingPreview)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();
