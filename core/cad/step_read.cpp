@@ -29,10 +29,15 @@
 #include <TopoDS_Solid.hxx>
 #include <XSControl_WorkSession.hxx>
 
+#include <cctype>
 #include <cmath>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
 
 namespace prismcad {
 
@@ -55,6 +60,83 @@ int count(const TopoDS_Shape& s, TopAbs_ShapeEnum what) {
   return n;
 }
 
+/// Checks the entity references of a STEP file's text before OCCT reads it. OCCT's reader resolves a
+/// reference to an undefined entity unpredictably, and its own checks (run inside ReadFile) recurse
+/// without bound through an ORIENTED_EDGE whose edge element leads back to an oriented edge of the
+/// chain (a stack overflow, no exception). Returns a message, or "" when the references are sound.
+/// One pass over the text; strings ('...') and comments are skipped.
+std::string check_step_references(const std::string& text) {
+  std::unordered_set<uint64_t> defined;
+  std::unordered_map<uint64_t, uint64_t> oriented_edge;  // ORIENTED_EDGE id -> its edge element
+  uint64_t current = 0, first_ref = 0, missing_example = 0;
+  bool at_start = true, want_keyword = false, is_oriented_edge = false;
+  std::vector<uint64_t> refs;
+  const size_t n = text.size();
+  for (size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\'') {  // a string; '' inside is an escaped quote, which the loop handles as two strings
+      const size_t close = text.find('\'', i + 1);
+      if (close == std::string::npos) break;
+      i = close;
+      at_start = want_keyword = false;
+      continue;
+    }
+    if (c == '/' && i + 1 < n && text[i + 1] == '*') {
+      const size_t close = text.find("*/", i + 2);
+      if (close == std::string::npos) break;
+      i = close + 1;
+      continue;
+    }
+    if (c == '#' && i + 1 < n && std::isdigit(static_cast<unsigned char>(text[i + 1]))) {
+      uint64_t id = 0;
+      size_t j = i + 1;
+      for (; j < n && std::isdigit(static_cast<unsigned char>(text[j])) && id < (uint64_t(1) << 60); ++j)
+        id = id * 10 + uint64_t(text[j] - '0');
+      i = j - 1;
+      if (at_start) {
+        defined.insert(id);
+        current = id;
+        want_keyword = true;
+        is_oriented_edge = false;
+        first_ref = 0;
+      } else {
+        refs.push_back(id);
+        if (first_ref == 0) first_ref = id;
+      }
+      at_start = false;
+      continue;
+    }
+    if (c == ';') {
+      if (is_oriented_edge && first_ref != 0) oriented_edge[current] = first_ref;
+      at_start = true;
+      want_keyword = is_oriented_edge = false;
+      continue;
+    }
+    if (std::isspace(static_cast<unsigned char>(c)) || c == '=') continue;
+    if (want_keyword && std::isalpha(static_cast<unsigned char>(c))) {
+      is_oriented_edge = text.compare(i, 14, "ORIENTED_EDGE(") == 0 || text.compare(i, 14, "ORIENTED_EDGE ") == 0;
+      want_keyword = false;
+    }
+    at_start = false;
+  }
+  size_t missing = 0;
+  for (uint64_t r : refs)
+    if (!defined.count(r) && missing++ == 0) missing_example = r;
+  if (missing > 0)
+    return "malformed STEP data: " + std::to_string(missing) + " reference" + (missing == 1 ? "" : "s") +
+           " to undefined entities (the first to #" + std::to_string(missing_example) + ")";
+  // Valid files point an oriented edge at an EDGE_CURVE; follow chains of oriented edges 16 deep at most.
+  for (const auto& [id, target] : oriented_edge) {
+    uint64_t e = target;
+    int depth = 0;
+    for (auto it = oriented_edge.find(e); it != oriented_edge.end() && depth <= 16; it = oriented_edge.find(e), ++depth)
+      e = it->second;
+    if (depth > 16)
+      return "malformed STEP data: ORIENTED_EDGE #" + std::to_string(id) + " refers back to itself through its edge elements";
+  }
+  return "";
+}
+
 Expected<StepModel> read_step_impl(const std::string& path, const StepReadOptions& opts) {
   auto err = [&](ErrorKind k, const std::string& m) { return Error(k, path + ": " + m); };
   std::error_code ec;
@@ -69,6 +151,11 @@ Expected<StepModel> read_step_impl(const std::string& path, const StepReadOption
     if (h.empty()) return err(ErrorKind::Format, "empty file (0 bytes), not a STEP file");
     if (h.find("ISO-10303-21") == std::string::npos)
       return err(ErrorKind::Format, "not a STEP file (it does not begin with ISO-10303-21)");
+    in.clear();
+    in.seekg(0);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string bad_refs = check_step_references(text);
+    if (!bad_refs.empty()) return err(ErrorKind::Format, bad_refs);
   }
 
   STEPControl_Reader reader;

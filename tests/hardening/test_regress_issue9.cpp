@@ -80,6 +80,14 @@ const Case kCases[] = {
     // loads it as a null handle and StepToGeom::MakeDirection dereferenced it (SIGSEGV in
     // StepGeom_Direction::NbDirectionRatios). Now refused after loading, before the transfer.
     {"step", "step_entity_of_wrong_type.step", "1 entity failed to load (entity #62"},
+    // fuzz_step: a cut-down file with references to entities it lacks; OCCT resolved them so that
+    // oriented edges lead back to themselves, and its checks inside ReadFile recursed in
+    // StepShape_OrientedEdge::EdgeStart until the stack overflowed. Now refused before ReadFile.
+    {"step", "step_oriented_edge_cycle.step", "to undefined entities (the first to #"},
+    // fuzz_step: a malformed DIRECTION; OCCT leaks its ratio array while loading (tests/fuzz/lsan.supp).
+    {"step", "step_direction_leak.step", "malformed STEP data"},
+    // The same crash with the cycle written out (an ORIENTED_EDGE whose edge element is itself).
+    {"step", "step_oriented_edge_self.step", "refers back to itself through its edge elements"},
     // fuzz_vti: a corrupt zlib block. VTK leaks its array iterator (tests/fuzz/lsan.supp); the reader
     // must still fail cleanly.
     {"vti", "vti_corrupt_zlib_leak.vti", "VTK failed to read the data"},
