@@ -1,3 +1,4 @@
 prismcad_add_test(test_document SOURCES test_document.cpp LIBS pc_document)
 prismcad_add_test(test_document_heads SOURCES test_document_heads.cpp LIBS pc_document)
+prismcad_add_test(test_document_stress SOURCES test_document_stress.cpp LIBS pc_document)
 prismcad_add_test(test_document_reconstruct SOURCES test_document_reconstruct.cpp LIBS pc_document)
