@@ -3,6 +3,7 @@
 // ImGui::Image(texture()). For pictures computed on the CPU (decoded profile images with their loops).
 // Needs a current GL 3.3 context; the owner destroys it while that context is current.
 
+#include "render/framebuffer.h"
 #include "render/image.h"
 
 namespace prismcad::render {
@@ -16,6 +17,11 @@ class Texture {
 
   /// Uploads `img` (top row first; the texture's v = 0 is its top row), replacing the previous one.
   void upload(const Image& img);
+  /// Copies the colour buffer of `fb` into this texture (same size; GL's bottom-up row order, as the
+  /// framebuffer's own texture). Leaves the caller's framebuffer binding as it was. On llvmpipe a
+  /// framebuffer's attachment is much slower to sample than a plain texture, so a picture shown every
+  /// frame (the viewport, gallery thumbnails) is copied once after it is drawn.
+  void copy_from(const Framebuffer& fb);
   unsigned texture() const { return tex_; }
   int width() const { return w_; }
   int height() const { return h_; }

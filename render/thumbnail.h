@@ -30,6 +30,7 @@ class Thumbnail {
   int size() const { return fb_.width(); }
   /// The pixels (tests, exporting a gallery).
   Image read() const { return fb_.read_rgba(); }
+  const Framebuffer& framebuffer() const { return fb_; }
 
  private:
   Framebuffer fb_;

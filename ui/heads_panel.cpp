@@ -39,9 +39,11 @@ void sync_thumbnails(const Document& doc, HeadsGl& gl) {
   if (key == gl.ranking_key) return;
   gl.ranking_key = key;
   gl.thumbs.clear();
+  gl.textures.clear();
   gl.rendered.clear();
   if (!g) return;
   gl.thumbs = std::vector<render::Thumbnail>(g->ranking.pairs.size());
+  gl.textures.resize(g->ranking.pairs.size());
   gl.rendered.assign(g->ranking.pairs.size(), false);
 }
 
@@ -88,12 +90,18 @@ void heads_panel(const Document& doc, UiState& st, float top, float bottom, Comm
           if (gl.thumbs[i].render(gl.renderer, g->surfaces.size() > i ? g->surfaces[i] : TriMesh{}, topt)) {
             gl.rendered[i] = true;
             ++gl.renders;
+            // Shown from a plain uploaded texture: llvmpipe samples it much faster than a
+            // framebuffer attachment (measured: the gallery then costs no more than the idle frame).
+            gl.textures[i] = std::make_unique<render::Texture>();
+            render::Image img = gl.thumbs[i].read();
+            render::flip_rows(img);  // back to GL's bottom-up order: shown with the same flipped UVs
+            gl.textures[i]->upload(img);
           }
         }
         ImGui::PushID(int(i));
         bool clicked;
         if (gl.rendered[i]) {
-          ImTextureID tex = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(gl.thumbs[i].texture()));
+          ImTextureID tex = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(gl.textures[i]->texture()));
           clicked = ImGui::ImageButton(tex, ImVec2(ts, ts), ImVec2(0, 1), ImVec2(1, 0), 4);
         } else {
           clicked = ImGui::Button("##pending", ImVec2(ts + 8, ts + 8));

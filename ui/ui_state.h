@@ -41,7 +41,8 @@ struct FileBrowserState {
 struct ViewerGl {
   render::MeshRenderer target;   ///< the model's surface
   render::MeshRenderer rounded;  ///< the rounding preview
-  render::Framebuffer viewport;  ///< the 3D view, shown with ImGui::Image
+  render::Framebuffer viewport;  ///< the 3D view is drawn here ...
+  render::Texture viewport_image;  ///< ... and copied here, which ImGui::Image shows (render/texture.h)
   uint64_t target_model_id = 0;  ///< what is uploaded
   const void* rounded_ptr = nullptr;
   render::MeshRenderer cad;      ///< the CAD preview's surface (vertex colours: deviation)
@@ -66,6 +67,9 @@ struct ViewerGl {
 struct HeadsGl {
   render::MeshRenderer renderer;          ///< shared by the thumbnails (each upload replaces the mesh)
   std::vector<render::Thumbnail> thumbs;  ///< per ranking.pairs entry
+  /// The thumbnails copied into plain textures once rendered: llvmpipe samples a texture that is no
+  /// framebuffer attachment faster.
+  std::vector<std::unique_ptr<render::Texture>> textures;
   std::vector<bool> rendered;
   uint64_t ranking_key = 0;               ///< Stages::heads.key the thumbnails show
   size_t renders = 0;                     ///< thumbnails rendered so far (tests, benchmarks)

@@ -114,6 +114,7 @@ void draw_scene(const Document& doc, UiState& st, int w, int h) {
   }
   glDisable(GL_DEPTH_TEST);
   render::Framebuffer::unbind();
+  gl.viewport_image.copy_from(gl.viewport);
 }
 
 void deviation_bar(const Document& doc, ImVec2 lo, ImVec2 hi) {
@@ -216,7 +217,7 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
     if (st.gl) {
       upload(doc, *st.gl);
       draw_scene(doc, st, w, h);
-      ImTextureID tex = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(st.gl->viewport.texture()));
+      ImTextureID tex = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(st.gl->viewport_image.texture()));
       ImGui::Image(tex, ImVec2(float(w), float(h)), ImVec2(0, 1), ImVec2(1, 0));
     } else {
       ImGui::Dummy(ImVec2(float(w), float(h)));
