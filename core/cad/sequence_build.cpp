@@ -86,7 +86,7 @@ double face_area(const TopoDS_Shape& s) {
 }
 
 // One loop as a closed wire in world coordinates scaled by `scale`.
-TopoDS_Wire make_wire(const ProfileLoop& loop, const SketchFrame& f, const Vec3d& normal, double scale, const std::string& what) {
+TopoDS_Wire make_wire(const SequenceLoop& loop, const SketchFrame& f, const Vec3d& normal, double scale, const std::string& what) {
   auto world = [&](const Vec2d& p) { return pnt(f.to_world(p) * scale); };
   BRepBuilderAPI_MakeWire mw;
   for (const ProfileCurve& c : loop.curves) {

@@ -56,7 +56,7 @@ struct ProfileCurve {
   std::string curve_id;  ///< the source's curve id, for messages
 };
 
-struct ProfileLoop {
+struct SequenceLoop {
   std::vector<ProfileCurve> curves;  ///< head to tail (see above)
   double signed_area = 0;            ///< local 2D, positive = counter-clockwise (outer), negative = hole
 };
@@ -65,7 +65,7 @@ struct ProfileLoop {
 struct Profile {
   std::string sketch_id, profile_id;  ///< source ids, for messages
   SketchFrame frame;
-  std::vector<ProfileLoop> loops;     ///< loops[0] outer, the rest holes
+  std::vector<SequenceLoop> loops;     ///< loops[0] outer, the rest holes
 };
 
 /// Values are stable: never reuse one.

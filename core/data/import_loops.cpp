@@ -77,7 +77,7 @@ double arc_sweep(const ProfileCurve& arc) {
   return a > 0 ? a - 2 * kPi : -2 * kPi;
 }
 
-double loop_signed_area(const ProfileLoop& loop) {
+double loop_signed_area(const SequenceLoop& loop) {
   double twice = 0;
   for (const ProfileCurve& c : loop.curves) {
     switch (c.kind) {
@@ -93,13 +93,13 @@ double loop_signed_area(const ProfileLoop& loop) {
   return 0.5 * twice;
 }
 
-void reverse_loop(ProfileLoop& loop) {
+void reverse_loop(SequenceLoop& loop) {
   std::reverse(loop.curves.begin(), loop.curves.end());
   for (ProfileCurve& c : loop.curves) flip(c);
   loop.signed_area = -loop.signed_area;
 }
 
-Expected<ProfileLoop> chain_loop(std::vector<ProfileCurve> curves, double tolerance, const std::string& what) {
+Expected<SequenceLoop> chain_loop(std::vector<ProfileCurve> curves, double tolerance, const std::string& what) {
   auto fail = [&](const std::string& m) { return Error(ErrorKind::Format, what + ": " + m); };
   std::vector<ProfileCurve> in;
   for (ProfileCurve& c : curves) {
@@ -113,7 +113,7 @@ Expected<ProfileLoop> chain_loop(std::vector<ProfileCurve> curves, double tolera
     in.push_back(std::move(c));
   }
   if (in.empty()) return fail("the loop has no curves");
-  ProfileLoop loop;
+  SequenceLoop loop;
   bool has_circle = false;
   for (const ProfileCurve& c : in) has_circle = has_circle || c.kind == CurveKind::Circle;
   if (has_circle) {
@@ -172,7 +172,7 @@ Expected<ProfileLoop> chain_loop(std::vector<ProfileCurve> curves, double tolera
   return loop;
 }
 
-std::vector<Vec2d> loop_polygon(const ProfileLoop& loop, int segments_per_turn) {
+std::vector<Vec2d> loop_polygon(const SequenceLoop& loop, int segments_per_turn) {
   std::vector<Vec2d> out;
   const int per_turn = std::max(8, segments_per_turn);
   for (const ProfileCurve& c : loop.curves) {

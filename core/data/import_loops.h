@@ -23,16 +23,16 @@ namespace prismcad {
 /// are treated as one and snapped together. A single circle is a loop by itself. Lines shorter than
 /// `tolerance` are dropped. Errors (prefixed with `what`): no curves, a circle mixed with other
 /// curves, a chain that breaks (no curve continues from an end point) or does not close, zero area.
-Expected<ProfileLoop> chain_loop(std::vector<ProfileCurve> curves, double tolerance, const std::string& what);
+Expected<SequenceLoop> chain_loop(std::vector<ProfileCurve> curves, double tolerance, const std::string& what);
 
 /// Signed area of a closed head-to-tail loop (positive counter-clockwise), arcs exact.
-double loop_signed_area(const ProfileLoop& loop);
+double loop_signed_area(const SequenceLoop& loop);
 
 /// Signed sweep of an arc (radians, positive counter-clockwise) from its three points.
 double arc_sweep(const ProfileCurve& arc);
 
 /// Reverses a loop's direction (curve order and each curve's ends); updates signed_area.
-void reverse_loop(ProfileLoop& loop);
+void reverse_loop(SequenceLoop& loop);
 
 /// Puts the outer loop first (the loop of largest absolute area: the files' is_outer flags are not
 /// needed, and DeepCAD's are meaningless), orients it counter-clockwise and the holes clockwise, and checks every hole lies
@@ -40,6 +40,6 @@ void reverse_loop(ProfileLoop& loop);
 Status arrange_profile(Profile& profile, double tolerance);
 
 /// Points along a loop (each arc and circle sampled with `segments_per_turn` per full turn).
-std::vector<Vec2d> loop_polygon(const ProfileLoop& loop, int segments_per_turn = 64);
+std::vector<Vec2d> loop_polygon(const SequenceLoop& loop, int segments_per_turn = 64);
 
 }  // namespace prismcad

@@ -49,7 +49,7 @@ Box3d scaled(const Box3d& b, double s) {
 
 // A square [0, w]² on `frame`, extruded with `extent` and distances d1, d2.
 CadSequence square_sequence(const SketchFrame& frame, ExtentType extent, double d1, double d2, double w = 1.0) {
-  ProfileLoop loop;
+  SequenceLoop loop;
   const Vec2d c[4] = {{0, 0}, {w, 0}, {w, w}, {0, w}};
   for (int i = 0; i < 4; ++i) {
     ProfileCurve l;
