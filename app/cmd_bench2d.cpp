@@ -21,6 +21,7 @@
 #include "app/cmd_reconstruct.h"
 #include "core/common/atomic_file.h"
 #include "core/data/synth_source.h"
+#include "core/infer/profile_loops.h"
 
 namespace prismcad::app {
 namespace {
@@ -62,6 +63,27 @@ struct PassResult {
   int family_top1 = 0, family_topk = 0, family_chosen = 0, loops = 0, failed = 0;
 };
 
+/// The exact SDF image (pixels) seen through a loop crop: bilinear at each query pixel centre, in query
+/// pixels.
+Grid2f resample_sdf(const Grid2f& sdf, const LoopCrop& crop, int size) {
+  Grid2f out(size, size, 0.0f);
+  auto at = [&](int i, int j) {
+    i = std::clamp(i, 0, sdf.nu() - 1);
+    j = std::clamp(j, 0, sdf.nv() - 1);
+    return double(sdf(i, j));
+  };
+  for (int a = 0; a < size; ++a)
+    for (int b = 0; b < size; ++b) {
+      const Vec2d p = crop.to_profile({a + 0.5, b + 0.5}) - Vec2d{0.5, 0.5};  // pixel-centre grid
+      const int i = int(std::floor(p.x)), j = int(std::floor(p.y));
+      const double fx = p.x - i, fy = p.y - j;
+      const double v = (1 - fx) * (1 - fy) * at(i, j) + fx * (1 - fy) * at(i + 1, j) + (1 - fx) * fy * at(i, j + 1) +
+                       fx * fy * at(i + 1, j + 1);
+      out(a, b) = float(v / crop.scale);
+    }
+  return out;
+}
+
 Expected<PassResult> run_pass(const Reconstructor& rec, std::shared_ptr<const SynthGenerator> gen, const Bench2dArgs& a,
                               bool mask_input) {
   ProfileSourceOptions po;
@@ -73,18 +95,23 @@ Expected<PassResult> run_pass(const Reconstructor& rec, std::shared_ptr<const Sy
   ro.retrieval_k = a.k;
   ro.fit_candidates = a.fit;
   if (a.fit_evaluations >= 0) ro.fit.max_evaluations = a.fit_evaluations;
-  RasterFrame frame;  // query pixels are the placement frame
+  ProfileLoopOptions loop_opt = reconstruct_loop_options();
+  loop_opt.image_origin = 0;  // profile pixel coordinates are the placement frame
+  loop_opt.image_spacing = 1;
   PassResult r;
   for (int i = 0; i < a.n; ++i) {
     std::string family;
     const ProfileSample s = src.generate(uint64_t(i), &family);
-    Grid2u8 mask(s.mask.nu(), s.mask.nv(), 0);
-    for (size_t p = 0; p < mask.size(); ++p) mask.data()[p] = s.mask.data()[p] < 0.5f ? 1 : 0;
-    frame.width = mask.nu();
-    frame.height = mask.nv();
+    Grid2u8 region(s.mask.nu(), s.mask.nv(), 0);
+    for (size_t p = 0; p < region.size(); ++p) region.data()[p] = s.mask.data()[p] < 0.5f ? 1 : 0;
+    // The query as the pipeline cuts it (profile_loops.h): the loop's square, resampled to 128².
+    ProfileLoop loop;
+    loop.mask = region;
+    if (auto st = make_loop_query(region, loop_opt, &loop); !st) return st.error().context("bench2d loop " + std::to_string(i));
+    if (!mask_input) loop.query_sdf = resample_sdf(s.sdf, loop.crop, loop.query_sdf.nu());
     Reconstructor::LoopTimings t;
     auto t0 = std::chrono::steady_clock::now();
-    auto lr = rec.fit_loop(mask, s.sdf, frame, ro, &t);
+    auto lr = rec.fit_loop(loop.query_mask, loop.query_sdf, loop.frame, ro, &t);
     const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!lr) return lr.error();
     ++r.loops;
@@ -96,13 +123,13 @@ Expected<PassResult> run_pass(const Reconstructor& rec, std::shared_ptr<const Sy
     }
     r.fit_iou.add(lr->candidates.front().fitted_iou);
     const auto nearest = std::min_element(lr->candidates.begin(), lr->candidates.end(), [](const LoopCandidate& x, const LoopCandidate& y) {
-      return x.embedding_distance < y.embedding_distance;
+      return (x.retrieved && !y.retrieved) || (x.retrieved == y.retrieved && x.embedding_distance < y.embedding_distance);
     });
     r.retrieval_iou.add(nearest->pose_iou);
     if (rec.template_family(lr->candidates.front().template_name) == family) ++r.family_chosen;
     if (rec.template_family(nearest->template_name) == family) ++r.family_top1;
     bool any = false;
-    for (const auto& c : lr->candidates) any = any || rec.template_family(c.template_name) == family;
+    for (const auto& c : lr->candidates) any = any || (c.retrieved && rec.template_family(c.template_name) == family);
     r.family_topk += any;
     r.embed_ms.add(t.embed_ms);
     r.search_ms.add(t.search_ms);

@@ -36,15 +36,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-/// The recipe's decoded arrays (recipe.arrays order) from a head result's per-extrusion starts / ends.
-std::vector<std::vector<float>> decoded_arrays(const Recipe& recipe, const HeadResult& r) {
+/// The recipe's decoded arrays (recipe.arrays order) from per-extrusion start / end arrays (shared
+/// planes applied, as a HeadResult holds them).
+std::vector<std::vector<float>> decoded_arrays(const Recipe& recipe, const std::vector<std::vector<float>>& starts,
+                                               const std::vector<std::vector<float>>& ends) {
   std::vector<std::vector<float>> arrays(size_t(recipe.num_arrays()));
   std::vector<bool> done(arrays.size(), false);
   for (int e = 0; e < recipe.num_extrusions(); ++e) {
     const ExtrusionSpec& x = recipe.extrusions[size_t(e)];
     for (int side = 0; side < 2; ++side) {
       const PlaneRef& ref = side == 0 ? x.start : x.end;
-      const std::vector<float>& v = side == 0 ? r.starts[size_t(e)] : r.ends[size_t(e)];
+      const std::vector<float>& v = side == 0 ? starts[size_t(e)] : ends[size_t(e)];
       if (ref.array < 0 || done[size_t(ref.array)]) continue;
       std::vector<float> a(v.size());
       for (size_t k = 0; k < v.size(); ++k) a[k] = ref.sign * v[k];
@@ -53,6 +55,59 @@ std::vector<std::vector<float>> decoded_arrays(const Recipe& recipe, const HeadR
     }
   }
   return arrays;
+}
+
+/// The recipe made of the extrusions `keep` of `recipe` (same axes and Booleans, in order), or -1.
+/// A recipe whose second extrusion decodes nothing is the recipe without it: F (z+, x join) with an
+/// empty join is A.
+int reduced_recipe_of(const Recipe& recipe, const std::vector<int>& keep) {
+  if (keep.empty() || keep.front() != 0) return -1;
+  if (int(keep.size()) == recipe.num_extrusions()) return recipe.index;
+  for (int e = 0; e < recipe.num_extrusions(); ++e)  // intersecting with nothing leaves nothing
+    if (std::find(keep.begin(), keep.end(), e) == keep.end() && recipe.extrusions[size_t(e)].op == BoolOp::Intersect) return -1;
+  // The array behind side s (0 start, 1 end) of extrusion e.
+  auto array_of = [](const Recipe& r, int e, int side) {
+    return side == 0 ? r.extrusions[size_t(e)].start.array : r.extrusions[size_t(e)].end.array;
+  };
+  int best = -1, best_violations = 1 << 30, best_shares = -1;
+  for (const Recipe& r : all_recipes()) {
+    if (r.num_extrusions() != int(keep.size())) continue;
+    bool same = true;
+    for (size_t i = 0; i < keep.size() && same; ++i) {
+      const ExtrusionSpec& a = r.extrusions[i];
+      const ExtrusionSpec& b = recipe.extrusions[size_t(keep[i])];
+      same = a.axis == b.axis && a.op == b.op;
+    }
+    if (!same) continue;
+    // Planes r shares should be planes the full recipe shares too (else r would force them equal).
+    int violations = 0, shares = 0;
+    const int n = r.num_extrusions();
+    for (int p = 0; p < 2 * n; ++p)
+      for (int q = p + 1; q < 2 * n; ++q) {
+        const bool shared_r = array_of(r, p / 2, p % 2) == array_of(r, q / 2, q % 2);
+        const bool shared_full =
+            array_of(recipe, keep[size_t(p / 2)], p % 2) == array_of(recipe, keep[size_t(q / 2)], q % 2);
+        if (shared_r && !shared_full) ++violations;
+        if (shared_r && shared_full) ++shares;
+      }
+    if (violations < best_violations || (violations == best_violations && shares > best_shares)) {
+      best = r.index;
+      best_violations = violations;
+      best_shares = shares;
+    }
+  }
+  return best;
+}
+
+/// Extrusions of the pair's recipe with at least one outer loop.
+std::vector<int> kept_extrusions(const Recipe& recipe, const std::vector<LoopResult>& loops) {
+  std::vector<int> keep;
+  for (int e = 0; e < recipe.num_extrusions(); ++e) {
+    bool any = false;
+    for (const auto& l : loops) any = any || (l.extrusion == e && !l.hole);
+    if (any) keep.push_back(e);
+  }
+  return keep;
 }
 
 bool better(const LoopCandidate& a, const LoopCandidate& b) {
@@ -121,6 +176,7 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
   auto tl = Clock::now();
   LoopResult lr;
   auto hits = nearest_entries(im.index, emb, opt.retrieval_k);
+  const size_t retrieved_count = hits.size();
   for (const std::string& name : opt.always_try) {
     auto it = im.default_entry.find(name);
     if (it == im.default_entry.end()) continue;
@@ -149,6 +205,7 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     c.variation = e.variation;
     c.quarter_turns = e.quarter_turns;
     c.embedding_distance = h.distance;
+    c.retrieved = size_t(&h - hits.data()) < retrieved_count;
     c.pose_iou = c.fitted_iou = fr->iou;
     c.sketch = std::move(fr->sketch);
     c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
@@ -184,15 +241,14 @@ Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& 
   const Recipe& recipe = recipe_at(r.recipe);
   auto t0 = Clock::now();
   std::vector<ProfileLoop> loops;
-  std::vector<int> loop_extrusion;
+  std::vector<int> loop_extrusion, empty;
   for (int e = 0; e < recipe.num_extrusions(); ++e) {
     if (size_t(e) >= r.profiles.size()) return Error(ErrorKind::InvalidValue, "reconstruct: the pair kept no profile images");
     auto pl = extract_profile_loops(r.profiles[size_t(e)], opt.loops);
     if (!pl) return pl.error().context("extrusion " + std::to_string(e));
     if (pl->loops.empty()) {
-      out.failure = "extrusion " + std::to_string(e) + " decodes no loop";
-      t.loops_ms += ms_since(t0);
-      return out;
+      empty.push_back(e);
+      continue;
     }
     for (auto& l : pl->loops) {
       loops.push_back(std::move(l));
@@ -200,6 +256,16 @@ Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& 
     }
   }
   t.loops_ms += ms_since(t0);
+  if (!empty.empty()) {
+    std::vector<int> keep;
+    for (int e = 0; e < recipe.num_extrusions(); ++e)
+      if (std::find(empty.begin(), empty.end(), e) == empty.end()) keep.push_back(e);
+    if (reduced_recipe_of(recipe, keep) < 0) {
+      out.failure = "extrusion " + std::to_string(empty.front()) + " decodes no loop" +
+                    (empty.front() == 0 ? "" : " (and no recipe is the same without it)");
+      return out;
+    }
+  }
 
   auto t1 = Clock::now();
   std::vector<Grid2f> sdfs;
@@ -231,20 +297,34 @@ Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& 
 Expected<ParametricModel> assemble(const RankedHead& pair, const std::vector<LoopResult>& loops, const CanonicalTransform& tr,
                                    std::vector<std::string>* notes) {
   const HeadResult& r = pair.result;
-  const Recipe& recipe = recipe_at(r.recipe);
-  auto planes = extrusion_planes(recipe, decoded_arrays(recipe, r));
+  const Recipe& full = recipe_at(r.recipe);
+  // Extrusions that decode no loop are dropped when the recipe without them is one of the 18.
+  const std::vector<int> keep = kept_extrusions(full, loops);
+  const int ri = reduced_recipe_of(full, keep);
+  if (ri < 0) return Error(ErrorKind::InvalidValue, "extrusions: some decode no loop and no recipe is the same without them");
+  const Recipe& recipe = recipe_at(ri);
+  std::vector<std::vector<float>> starts, ends;
+  for (int e : keep) {
+    starts.push_back(r.starts[size_t(e)]);
+    ends.push_back(r.ends[size_t(e)]);
+  }
+  auto planes = extrusion_planes(recipe, decoded_arrays(recipe, starts, ends));
   if (!planes) return planes.error().context("planes");
+  if (ri != full.index && notes)
+    notes->push_back(std::string("recipe ") + full.id + " read as " + recipe.id + ": " + std::to_string(full.num_extrusions() - recipe.num_extrusions()) +
+                     " extrusion(s) decode no loop");
   ParametricModel m;
-  m.recipe = r.recipe;
+  m.recipe = ri;
   m.orientation = r.orient;
   m.grid_size = 64.0;
   m.transform = tr;
-  for (int e = 0; e < recipe.num_extrusions(); ++e) {
+  for (int ke = 0; ke < recipe.num_extrusions(); ++ke) {
+    const int e = keep[size_t(ke)];
     ModelExtrusion x;
-    x.axis = recipe.extrusions[size_t(e)].axis;
-    x.op = recipe.extrusions[size_t(e)].op;
-    x.start = planes->extrusions[size_t(e)].first;
-    x.end = planes->extrusions[size_t(e)].second;
+    x.axis = recipe.extrusions[size_t(ke)].axis;
+    x.op = recipe.extrusions[size_t(ke)].op;
+    x.start = planes->extrusions[size_t(ke)].first;
+    x.end = planes->extrusions[size_t(ke)].second;
     for (const LoopResult& outer : loops) {
       if (outer.extrusion != e || outer.hole) continue;
       ModelSketch s = outer.candidates[size_t(outer.chosen)].sketch;
@@ -452,6 +532,11 @@ Expected<LoopResult> Reconstructor::fit_loop(const Grid2u8& mask, const Grid2f& 
 std::string Reconstructor::template_family(const std::string& name) const {
   const Sketch* s = impl_->lib.find(name);
   return s ? s->family : std::string();
+}
+
+int reduced_recipe(int recipe, const std::vector<int>& keep) {
+  if (recipe < 0 || recipe >= recipe_count()) return -1;
+  return reduced_recipe_of(recipe_at(recipe), keep);
 }
 
 Expected<double> model_input_iou(const ParametricModel& m, const Grid3f& canonical_sdf) {

@@ -79,6 +79,7 @@ struct LoopCandidate {
   int variation = 0;              ///< index of the variation within its template
   int quarter_turns = 0;          ///< the template turned by this many quarter turns (retrieval.h)
   double embedding_distance = 0;  ///< Euclidean distance to the loop's embedding
+  bool retrieved = true;          ///< among the k nearest (false: added by always_try)
   double pose_iou = 0;            ///< IoU after the pose-only fit (the variation's own dimensions)
   bool fitted = false;            ///< got the full fit
   double fitted_iou = 0;          ///< IoU after the full fit (pose_iou when not fitted)
@@ -153,6 +154,11 @@ class Reconstructor {
  private:
   std::shared_ptr<Impl> impl_;
 };
+
+/// The recipe made of extrusions `keep` (ascending indices, the base 0 first) of recipe `recipe`, with
+/// the same axes and Booleans in order, or -1 when there is none. The pipeline reads a pair whose
+/// join or cut decodes no loop as this recipe (F = z+, x join with an empty join is A).
+int reduced_recipe(int recipe, const std::vector<int>& keep);
 
 /// IoU of a model's voxelization (point-sampled at voxel centres, in the canonical frame) with the
 /// input occupancy (sdf < 0). Exact for the model's geometry and cheap (no CAD build); the CAD solid

@@ -24,6 +24,7 @@ std::string ReconstructResult::report_json() const {
   j["version"] = 1;
   j["valid"] = valid;
   j["model_iou"] = model_iou;
+  if (!model.extrusions.empty()) j["model_recipe"] = std::string(1, recipe_at(model.recipe).id);
   if (pair >= 0 && size_t(pair) < ranking.pairs.size()) j["chosen"] = pair_json(ranking.pairs[size_t(pair)]);
   nlohmann::json ranked = nlohmann::json::array();
   for (size_t i = 0; i < ranking.pairs.size() && i < 10; ++i) ranked.push_back(pair_json(ranking.pairs[i]));

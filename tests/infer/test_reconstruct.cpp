@@ -102,7 +102,8 @@ TEST(Reconstruct, BundledSamplesGiveValidSolidsThatLineUpWithTheInput) {
     EXPECT_GT(iou, 0.3) << name;  // measured 0.449 (bracket) and 0.336 (angle) with the shipped weights
     auto j = nlohmann::json::parse(res->report_json());
     EXPECT_EQ(j["valid"], true);
-    EXPECT_EQ(j["chosen"]["recipe_index"], res->model.recipe);
+    EXPECT_EQ(j["chosen"]["recipe_index"], res->ranking.pairs[size_t(res->pair)].result.recipe);
+    EXPECT_EQ(j["model_recipe"], std::string(1, recipe_at(res->model.recipe).id));  // the pair's, or a reduction
     EXPECT_EQ(j["loops"].size(), res->loops.size());
     EXPECT_TRUE(j["timings_ms"].contains("fit"));
   }
@@ -235,6 +236,25 @@ TEST(ReconstructLoops, RasterisedVariationIsRetrievedAndFittedWithItsSize) {
     EXPECT_NEAR(fb.center().x, tb.center().x, 0.5) << cs.name;
     EXPECT_NEAR(fb.center().y, tb.center().y, 0.5) << cs.name;
   }
+}
+
+}  // namespace
+}  // namespace prismcad
+
+namespace prismcad {
+namespace {
+
+TEST(ReducedRecipe, ExtrusionsThatDecodeNothingAreDroppedWhenTheRestIsARecipe) {
+  auto idx = [](char id) { return int(id - 'A'); };
+  EXPECT_EQ(reduced_recipe(idx('F'), {0}), idx('A'));        // orthogonal join without the join
+  EXPECT_EQ(reduced_recipe(idx('E'), {0}), idx('A'));        // orthogonal cut without the cut
+  EXPECT_EQ(reduced_recipe(idx('B'), {0, 1}), idx('B'));     // nothing dropped
+  EXPECT_EQ(reduced_recipe(idx('M'), {0, 1}), idx('B'));     // boss on top, the orthogonal cut empty
+  EXPECT_EQ(reduced_recipe(idx('Q'), {0, 1}), idx('D'));     // common-base join: keeps S1 = S0
+  EXPECT_EQ(reduced_recipe(idx('J'), {0, 2}), -1);           // z+, y- is none of the 18
+  EXPECT_EQ(reduced_recipe(idx('L'), {0}), -1);              // intersecting with nothing is nothing
+  EXPECT_EQ(reduced_recipe(idx('F'), {1}), -1);              // the base must stay
+  EXPECT_EQ(reduced_recipe(40, {0}), -1);
 }
 
 }  // namespace
