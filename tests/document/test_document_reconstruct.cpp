@@ -224,8 +224,10 @@ TEST(DocumentReconstruct, OverrideHeadReconstructsThatPairAndRebuildsCad) {
   // The reconstruction is of that pair (whether or not it decodes to a valid solid).
   EXPECT_EQ(r->ranking.pairs[size_t(r->pair)].result.recipe, p.result.recipe);
   EXPECT_EQ(r->ranking.pairs[size_t(r->pair)].orientation_index, p.orientation_index);
-  if (!r->model.extrusions.empty()) {
-    EXPECT_EQ(r->model.recipe, p.result.recipe);
+  // The model is that pair's recipe unless a repair simplified it (dropping an extrusion maps e.g.
+  // O = z+ x∪ z− to F = z+ x∪); a repair is then listed.
+  if (!r->model.extrusions.empty() && r->model.recipe != p.result.recipe) {
+    EXPECT_FALSE(r->repairs.empty());
   }
   const CadPreview* cad1 = d.cad_preview();
   ASSERT_NE(cad1, nullptr);
