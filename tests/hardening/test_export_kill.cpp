@@ -106,7 +106,9 @@ void kill_during_writes(const std::string& mode, const std::string& ext, int tri
   std::mt19937 rng(9 + uint32_t(mode.size()));
   int old_seen = 0, new_seen = 0, killed_mid_write = 0;
   size_t temps_before = 0;  // temporaries in the directory before this trial
-  for (int t = 0; t < trials; ++t) {
+  // At least `trials` kills; more (up to 5x) until one lands inside a write, since a fast machine
+  // finishes a write in a few milliseconds.
+  for (int t = 0; t < trials || (killed_mid_write == 0 && t < 5 * trials); ++t) {
     SCOPED_TRACE(mode + " trial " + std::to_string(t));
     Child c = spawn(mode, target);
     ASSERT_GT(c.pid, 0);
@@ -146,7 +148,7 @@ void kill_during_writes(const std::string& mode, const std::string& ext, int tri
   EXPECT_TRUE(is_complete(mode, target, *bytes));
   EXPECT_EQ(fs::remove_all(dir) > 0, true);
   std::printf("%s: %d kills, target old %d / complete new %d, a temporary left (killed mid-write) %d\n",
-              mode.c_str(), trials, old_seen, new_seen, killed_mid_write);
+              mode.c_str(), old_seen + new_seen, old_seen, new_seen, killed_mid_write);
   EXPECT_GT(killed_mid_write, 0) << "no kill landed inside a write: the test did not exercise the window";
 }
 
