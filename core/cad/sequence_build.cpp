@@ -91,11 +91,11 @@ TopoDS_Wire make_wire(const SequenceLoop& loop, const SketchFrame& f, const Vec3
   BRepBuilderAPI_MakeWire mw;
   for (const ProfileCurve& c : loop.curves) {
     TopoDS_Edge edge;
-    if (c.kind == CurveKind::Line) {
+    if (c.kind == SequenceCurveKind::Line) {
       BRepBuilderAPI_MakeEdge me(world(c.start), world(c.end));
       if (!me.IsDone()) fail(what + ": line '" + c.curve_id + "': BRepBuilderAPI_MakeEdge failed");
       edge = me.Edge();
-    } else if (c.kind == CurveKind::Arc) {
+    } else if (c.kind == SequenceCurveKind::Arc) {
       GC_MakeArcOfCircle arc(world(c.start), world(c.mid), world(c.end));
       if (!arc.IsDone()) fail(what + ": arc '" + c.curve_id + "': GC_MakeArcOfCircle failed (collinear points?)");
       BRepBuilderAPI_MakeEdge me(arc.Value());
@@ -118,7 +118,7 @@ TopoDS_Wire make_wire(const SequenceLoop& loop, const SketchFrame& f, const Vec3
 
 // The face of a profile in its sketch plane (scaled), holes included; its area is checked against the
 // loops' so a hole that OCCT silently filled is caught.
-TopoDS_Face make_face(const Profile& p, double scale, const std::string& what) {
+TopoDS_Face make_face(const SequenceProfile& p, double scale, const std::string& what) {
   const SketchFrame& f = p.frame;
   const Vec3d normal = normalized(cross(f.x_axis, f.y_axis));  // counter-clockwise loops in (x, y) face this way
   const gp_Pln plane(gp_Ax3(pnt(f.origin * scale), dir(normal), dir(f.x_axis)));
@@ -166,7 +166,7 @@ TopoDS_Shape boolean(const char* op, const TopoDS_Shape& a, const TopoDS_Shape& 
 TopoDS_Shape build_feature_tool(const ExtrudeFeature& feat, double scale, const std::string& label) {
   const auto span = extrude_span(feat);
   TopoDS_Shape tool;
-  for (const Profile& p : feat.profiles) {
+  for (const SequenceProfile& p : feat.profiles) {
     const std::string what = label + ": profile '" + p.profile_id + "'";
     TopoDS_Face face = make_face(p, scale, what);
     const Vec3d pn = p.frame.z_axis;

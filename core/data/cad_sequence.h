@@ -43,11 +43,11 @@ struct SketchFrame {
 };
 
 /// Values are stable (they may be written to files): never reuse one.
-enum class CurveKind : int { Line = 0, Arc = 1, Circle = 2 };
+enum class SequenceCurveKind : int { Line = 0, Arc = 1, Circle = 2 };
 
 /// One boundary curve in sketch-local 2D coordinates (source units).
 struct ProfileCurve {
-  CurveKind kind = CurveKind::Line;
+  SequenceCurveKind kind = SequenceCurveKind::Line;
   Vec2d start, end;    ///< Line, Arc: end points in loop order (Circle: unused)
   Vec2d mid;           ///< Arc: the point half way along the arc
   Vec2d center;        ///< Arc, Circle
@@ -62,7 +62,7 @@ struct SequenceLoop {
 };
 
 /// One region of a sketch: the outer loop and its holes, with the sketch's frame.
-struct Profile {
+struct SequenceProfile {
   std::string sketch_id, profile_id;  ///< source ids, for messages
   SketchFrame frame;
   std::vector<SequenceLoop> loops;     ///< loops[0] outer, the rest holes
@@ -98,7 +98,7 @@ inline const char* extent_name(ExtentType e) {
 /// start_offset shifts the start plane along the normal (Fusion's OffsetStartDefinition; else 0).
 struct ExtrudeFeature {
   std::string id, name;              ///< source entity id and display name
-  std::vector<Profile> profiles;     ///< regions extruded together (at least one)
+  std::vector<SequenceProfile> profiles;     ///< regions extruded together (at least one)
   ExtrudeOperation operation = ExtrudeOperation::NewBody;
   ExtentType extent = ExtentType::OneSide;
   double distance_one = 0, distance_two = 0;

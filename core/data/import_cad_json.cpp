@@ -93,19 +93,19 @@ ProfileCurve read_curve(const json& c, CadJsonFormat format, double tol, const s
   if (const json* id = find(c, "curve"); id && id->is_string()) out.curve_id = id->get<std::string>();
   const std::string what = path + (out.curve_id.empty() ? "" : " (curve " + out.curve_id + ")");
   if (type == "Line3D") {
-    out.kind = CurveKind::Line;
+    out.kind = SequenceCurveKind::Line;
     out.start = local2(c, "start_point", path);
     out.end = local2(c, "end_point", path);
     return out;
   }
   if (type == "Circle3D") {
-    out.kind = CurveKind::Circle;
+    out.kind = SequenceCurveKind::Circle;
     out.center = local2(c, "center_point", path);
     out.radius = number(c, "radius", path);
     return out;
   }
   if (type != "Arc3D") fail(ErrorKind::Unsupported, what + ": curve type '" + type + "' is not supported (lines, arcs and circles are)");
-  out.kind = CurveKind::Arc;
+  out.kind = SequenceCurveKind::Arc;
   out.center = local2(c, "center_point", path);
   out.radius = number(c, "radius", path);
   const double sweep = number(c, "end_angle", path) - number(c, "start_angle", path);
@@ -151,13 +151,13 @@ ProfileCurve read_curve(const json& c, CadJsonFormat format, double tol, const s
   return out;
 }
 
-Profile read_profile(const json& sketch, const std::string& sketch_id, const std::string& sketch_name,
+SequenceProfile read_profile(const json& sketch, const std::string& sketch_id, const std::string& sketch_name,
                      const std::string& profile_id, const SketchFrame& frame, CadJsonFormat format, double tol) {
   const std::string label = "sketch '" + sketch_name + "' (" + sketch_id + ") profile '" + profile_id + "'";
   const json& profiles = member(sketch, "profiles", label);
   const json* pj = find(profiles, profile_id.c_str());
   if (!pj) fail(ErrorKind::Format, "sketch '" + sketch_name + "' (" + sketch_id + ") has no profile '" + profile_id + "'");
-  Profile prof;
+  SequenceProfile prof;
   prof.sketch_id = sketch_id;
   prof.profile_id = profile_id;
   prof.frame = frame;

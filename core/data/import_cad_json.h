@@ -9,7 +9,7 @@
 //  - Units: DeepCAD metres, Fusion centimetres (mm_per_unit 1000 and 10).
 //  - Sketch frames from "transform" (origin, x/y/z axes), normalised; a frame whose axes are not
 //    orthogonal is an error. Tilted planes are supported (a rotation of the frame) and counted.
-//  - Profile curves Line3D / Arc3D / Circle3D in sketch-local coordinates (their z ignored).
+//  - SequenceProfile curves Line3D / Arc3D / Circle3D in sketch-local coordinates (their z ignored).
 //    DeepCAD arcs: start = c + r * reference_vector, counter-clockwise through the sweep
 //    end_angle - start_angle in local 2D; the "normal" field is not used. The result must meet the
 //    file's start_point/end_point (in either order), else the file is rejected. Fusion arcs: from

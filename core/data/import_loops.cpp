@@ -20,12 +20,12 @@ std::string fmt_pt(const Vec2d& p) {
 }
 
 std::string curve_label(const ProfileCurve& c) {
-  const char* k = c.kind == CurveKind::Line ? "line" : c.kind == CurveKind::Arc ? "arc" : "circle";
+  const char* k = c.kind == SequenceCurveKind::Line ? "line" : c.kind == SequenceCurveKind::Arc ? "arc" : "circle";
   return std::string(k) + (c.curve_id.empty() ? std::string() : " '" + c.curve_id + "'");
 }
 
 void flip(ProfileCurve& c) {
-  if (c.kind == CurveKind::Circle) c.clockwise = !c.clockwise;
+  if (c.kind == SequenceCurveKind::Circle) c.clockwise = !c.clockwise;
   else std::swap(c.start, c.end);
 }
 
@@ -81,11 +81,11 @@ double loop_signed_area(const SequenceLoop& loop) {
   double twice = 0;
   for (const ProfileCurve& c : loop.curves) {
     switch (c.kind) {
-      case CurveKind::Line: twice += cross(c.start, c.end); break;
-      case CurveKind::Arc:
+      case SequenceCurveKind::Line: twice += cross(c.start, c.end); break;
+      case SequenceCurveKind::Arc:
         twice += cross(c.center, c.end - c.start) + c.radius * c.radius * arc_sweep(c);
         break;
-      case CurveKind::Circle:
+      case SequenceCurveKind::Circle:
         twice += (c.clockwise ? -2.0 : 2.0) * kPi * c.radius * c.radius;
         break;
     }
@@ -103,11 +103,11 @@ Expected<SequenceLoop> chain_loop(std::vector<ProfileCurve> curves, double toler
   auto fail = [&](const std::string& m) { return Error(ErrorKind::Format, what + ": " + m); };
   std::vector<ProfileCurve> in;
   for (ProfileCurve& c : curves) {
-    if (c.kind == CurveKind::Circle) {
+    if (c.kind == SequenceCurveKind::Circle) {
       if (!(c.radius > tolerance) || !std::isfinite(c.radius))
         return fail(curve_label(c) + " has radius " + std::to_string(c.radius) + " (must be positive)");
     } else if (norm(c.end - c.start) <= tolerance) {
-      if (c.kind == CurveKind::Line) continue;  // a zero-length line: nothing to build
+      if (c.kind == SequenceCurveKind::Line) continue;  // a zero-length line: nothing to build
       return fail(curve_label(c) + " starts and ends at the same point " + fmt_pt(c.start));
     }
     in.push_back(std::move(c));
@@ -115,7 +115,7 @@ Expected<SequenceLoop> chain_loop(std::vector<ProfileCurve> curves, double toler
   if (in.empty()) return fail("the loop has no curves");
   SequenceLoop loop;
   bool has_circle = false;
-  for (const ProfileCurve& c : in) has_circle = has_circle || c.kind == CurveKind::Circle;
+  for (const ProfileCurve& c : in) has_circle = has_circle || c.kind == SequenceCurveKind::Circle;
   if (has_circle) {
     if (in.size() != 1) return fail("a circle shares its loop with " + std::to_string(in.size() - 1) + " other curves");
     loop.curves = std::move(in);
@@ -159,7 +159,7 @@ Expected<SequenceLoop> chain_loop(std::vector<ProfileCurve> curves, double toler
     b.start = p;
   }
   for (ProfileCurve& c : loop.curves) {
-    if (c.kind != CurveKind::Arc) continue;
+    if (c.kind != SequenceCurveKind::Arc) continue;
     Vec2d centre;
     if (!circumcentre(c.start, c.mid, c.end, centre))
       return fail(curve_label(c) + ": its start, middle and end points are collinear");
@@ -176,12 +176,12 @@ std::vector<Vec2d> loop_polygon(const SequenceLoop& loop, int segments_per_turn)
   std::vector<Vec2d> out;
   const int per_turn = std::max(8, segments_per_turn);
   for (const ProfileCurve& c : loop.curves) {
-    if (c.kind == CurveKind::Line) {
+    if (c.kind == SequenceCurveKind::Line) {
       out.push_back(c.start);
       continue;
     }
     double a0 = 0, sweep = 2 * kPi;
-    if (c.kind == CurveKind::Arc) {
+    if (c.kind == SequenceCurveKind::Arc) {
       const Vec2d s = c.start - c.center;
       a0 = std::atan2(s.y, s.x);
       sweep = arc_sweep(c);
@@ -197,7 +197,7 @@ std::vector<Vec2d> loop_polygon(const SequenceLoop& loop, int segments_per_turn)
   return out;
 }
 
-Status arrange_profile(Profile& profile, double tolerance) {
+Status arrange_profile(SequenceProfile& profile, double tolerance) {
   const std::string what = "profile '" + profile.profile_id + "' of sketch '" + profile.sketch_id + "'";
   if (profile.loops.empty()) return Error(ErrorKind::Format, what + ": has no loops");
   size_t outer = 0;

@@ -1,5 +1,5 @@
 #pragma once
-// Profile loops of imported sketches: chaining curves head to tail, signed areas with exact arc
+// SequenceProfile loops of imported sketches: chaining curves head to tail, signed areas with exact arc
 // segments, and choosing the outer loop of a profile (see core/data/cad_sequence.h for the conventions).
 //
 // Source files list a loop's curves as a connected chain whose individual curves may run either way
@@ -37,7 +37,7 @@ void reverse_loop(SequenceLoop& loop);
 /// Puts the outer loop first (the loop of largest absolute area: the files' is_outer flags are not
 /// needed, and DeepCAD's are meaningless), orients it counter-clockwise and the holes clockwise, and checks every hole lies
 /// inside the outer loop (within `tolerance`). Errors name the profile: no loops, a hole outside.
-Status arrange_profile(Profile& profile, double tolerance);
+Status arrange_profile(SequenceProfile& profile, double tolerance);
 
 /// Points along a loop (each arc and circle sampled with `segments_per_turn` per full turn).
 std::vector<Vec2d> loop_polygon(const SequenceLoop& loop, int segments_per_turn = 64);

@@ -74,7 +74,7 @@ struct SynthOptions {
   double min_rounded_volume = 0.5;
   int max_attempts = 200;                ///< designs tried per sample before giving up
   DesignOptions design;
-  NormalizeOptions normalize;
+  SynthNormalizeOptions normalize;
   RejectOptions reject;
 };
 

@@ -501,7 +501,7 @@ std::pair<Vec3d, Vec3d> model_bounds(const SynthModel& m) {
   return {u.lo, u.hi};
 }
 
-void normalize_model(SynthModel& m, const NormalizeOptions& opt) {
+void normalize_model(SynthModel& m, const SynthNormalizeOptions& opt) {
   const Recipe& r = recipe_at(m.recipe);
   auto [lo, hi] = model_bounds(m);
   const Vec3d size = hi - lo;

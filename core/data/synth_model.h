@@ -61,7 +61,7 @@ struct DesignOptions {
 /// Error (InvalidValue) when the design could not be completed (the caller retries).
 Expected<SynthModel> design_model(int recipe, const LoopLibrary& lib, SynthRng& rng, const DesignOptions& opt = {});
 
-struct NormalizeOptions {
+struct SynthNormalizeOptions {
   double lo = 2, hi = 62;     ///< the part's longest side spans [lo, hi]; other axes centred
   double plane_step = 1.0;    ///< planes snapped to multiples of this (0: not snapped)
 };
@@ -74,7 +74,7 @@ std::pair<Vec3d, Vec3d> model_bounds(const SynthModel& m);
 /// Centres and scales the model into the canonical frame, snaps planes and re-applies the recipe's
 /// shared planes (each extrusion's start/end taken from the extrusion that owns the shared array),
 /// clamps planes to [0, 64].
-void normalize_model(SynthModel& m, const NormalizeOptions& opt = {});
+void normalize_model(SynthModel& m, const SynthNormalizeOptions& opt = {});
 
 /// Makes shared planes identical: every extrusion's start and end are set from the plane that the
 /// recipe's decoded array stands for (e.g. S1 = E0 copies extrusion 0's end into extrusion 1's start).

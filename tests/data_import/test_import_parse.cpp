@@ -16,7 +16,7 @@ const double kPi = 3.14159265358979323846;
 std::string deepcad(const char* n) { return std::string(PRISMCAD_SHARED_DIR) + "/data/deepcad/" + n + ".json"; }
 std::string fusion(const char* n) { return std::string(PRISMCAD_SHARED_DIR) + "/data/fusion360/" + n + ".json"; }
 
-const Profile* find_profile(const CadSequence& s, const std::string& id) {
+const SequenceProfile* find_profile(const CadSequence& s, const std::string& id) {
   for (const auto& e : s.extrudes)
     for (const auto& p : e.profiles)
       if (p.profile_id == id) return &p;
@@ -62,7 +62,7 @@ TEST(ImportParse, DeepCadBushingRingsAndOps) {
   EXPECT_EQ(s->extrudes[2].operation, ExtrudeOperation::Cut);
   EXPECT_EQ(s->extrudes[0].profiles.size(), 2u);
   // Ring JGK: outer circle r = 0.0131 (listed second in the file), hole r = 0.0115, oriented.
-  const Profile* ring = find_profile(*s, "JGK");
+  const SequenceProfile* ring = find_profile(*s, "JGK");
   ASSERT_NE(ring, nullptr);
   ASSERT_EQ(ring->loops.size(), 2u);
   EXPECT_NEAR(ring->loops[0].curves[0].radius, 0.0131, 1e-12);
@@ -105,13 +105,13 @@ TEST(ImportParse, DeepCadLugArcsBulgeInwardAndSymmetricExtents) {
   EXPECT_DOUBLE_EQ(span2.second, 0.03);
   // The middle region JGa: its two half-circle arcs bulge towards the centre (SCHEMA.md 1.2), so its
   // area is the rectangle minus two half disks; the opposite direction would add them.
-  const Profile* mid = find_profile(*s, "JGa");
+  const SequenceProfile* mid = find_profile(*s, "JGa");
   ASSERT_NE(mid, nullptr);
   ASSERT_EQ(mid->loops.size(), 1u);
   EXPECT_NEAR(mid->loops[0].signed_area, 0.11 * 0.05 - kPi * 0.025 * 0.025, 1e-12);
   int arcs = 0;
   for (const auto& c : mid->loops[0].curves) {
-    if (c.kind != CurveKind::Arc) continue;
+    if (c.kind != SequenceCurveKind::Arc) continue;
     ++arcs;
     EXPECT_NEAR(std::abs(c.mid.x), 0.03, 1e-12);
     EXPECT_NEAR(c.mid.y, 0.0, 1e-12);
@@ -230,7 +230,7 @@ TEST(ImportParse, FusionSymmetricFullLengthIsHalved) {
   // Upper half disk (counter-clockwise from (2, 0) over +y): area 2 pi.
   EXPECT_NEAR(s->extrudes[0].profiles[0].loops[0].signed_area, 2 * kPi, 1e-9);
   for (const auto& c : s->extrudes[0].profiles[0].loops[0].curves)
-    if (c.kind == CurveKind::Arc) EXPECT_NEAR(c.mid.y, 2.0, 1e-9);
+    if (c.kind == SequenceCurveKind::Arc) EXPECT_NEAR(c.mid.y, 2.0, 1e-9);
 }
 
 TEST(ImportParse, HoleOutsideTheOuterLoopIsRejected) {

@@ -58,7 +58,7 @@ CadSequence square_sequence(const SketchFrame& frame, ExtentType extent, double 
     loop.curves.push_back(l);
   }
   loop.signed_area = w * w;
-  Profile p;
+  SequenceProfile p;
   p.frame = frame;
   p.loops.push_back(loop);
   ExtrudeFeature f;
