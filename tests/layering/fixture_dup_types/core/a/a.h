@@ -1,0 +1,6 @@
+#pragma once
+namespace prismcad {
+struct Profile {
+  int a = 0;
+};
+}  // namespace prismcad
