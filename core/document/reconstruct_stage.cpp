@@ -87,7 +87,9 @@ Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const Reconstruc
     if (!mesh) {
       out->note = mesh.error().message;
     } else {
-      out->surface = std::move(*mesh);
+      // Flat faces shade flat and edges stay sharp (smooth normals across a box's edges depend on
+      // the tessellation's arbitrary diagonals).
+      out->surface = split_creases(*mesh, 30.0);
       out->deviation.resize(out->surface.vertices.size());
       double sum = 0;
       for (size_t i = 0; i < out->surface.vertices.size(); ++i) {

@@ -169,4 +169,42 @@ void append_mesh(TriMesh& a, const TriMesh& b) {
   for (const auto& t : b.triangles) a.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
 }
 
+TriMesh split_creases(const TriMesh& mesh, double crease_degrees, std::vector<int>* source) {
+  const double cos_limit = std::cos(crease_degrees * M_PI / 180.0);
+  std::vector<Vec3d> tri_normal(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& f = mesh.triangles[t];
+    const Vec3d& a = mesh.vertices[size_t(f[0])];
+    tri_normal[t] = normalized(cross(mesh.vertices[size_t(f[1])] - a, mesh.vertices[size_t(f[2])] - a));
+  }
+  // Per original vertex, its copies: the normal of the first triangle that made each copy.
+  struct Copy {
+    Vec3d normal;
+    int index;
+  };
+  std::vector<std::vector<Copy>> copies(mesh.vertices.size());
+  TriMesh out;
+  out.triangles.resize(mesh.triangles.size());
+  if (source) source->clear();
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int c = 0; c < 3; ++c) {
+      const int v = mesh.triangles[t][size_t(c)];
+      int index = -1;
+      for (const Copy& k : copies[size_t(v)])
+        if (dot(k.normal, tri_normal[t]) >= cos_limit) {
+          index = k.index;
+          break;
+        }
+      if (index < 0) {
+        index = int(out.vertices.size());
+        out.vertices.push_back(mesh.vertices[size_t(v)]);
+        if (source) source->push_back(v);
+        copies[size_t(v)].push_back({tri_normal[t], index});
+      }
+      out.triangles[t][size_t(c)] = index;
+    }
+  }
+  return out;
+}
+
 }  // namespace prismcad

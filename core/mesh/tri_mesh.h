@@ -58,6 +58,12 @@ inline bool is_closed(const TriMesh& mesh) { return edge_report(mesh).closed(); 
 /// weld after reading them before checking closedness.
 size_t weld_vertices(TriMesh& mesh, double tolerance = 0.0);
 
+/// For display: duplicates each vertex shared by triangles whose normals differ by more than
+/// `crease_degrees`, so that vertex normals (area-weighted over the triangles of one copy) stay flat
+/// on planar faces and sharp along a solid's edges, while curved faces stay smooth. `source`, when
+/// given, receives the original index of every vertex of the result (per-vertex data follows it).
+TriMesh split_creases(const TriMesh& mesh, double crease_degrees = 30.0, std::vector<int>* source = nullptr);
+
 /// Reverses the orientation of every triangle.
 void flip_orientation(TriMesh& mesh);
 

@@ -58,6 +58,24 @@ TEST(TriMesh, BoundaryMisorientedNonManifoldAndDegenerate) {
   EXPECT_EQ(edge_report(deg).degenerate_triangles, 1u);
 }
 
+TEST(TriMesh, SplitCreasesSharpensABoxAndKeepsASphereSmooth) {
+  const TriMesh box = test::make_box({0, 0, 0}, {1, 2, 3});
+  std::vector<int> src;
+  const TriMesh b = split_creases(box, 30.0, &src);
+  EXPECT_EQ(b.vertices.size(), 24u);  // each corner once per face meeting there
+  EXPECT_EQ(b.triangles.size(), box.triangles.size());
+  ASSERT_EQ(src.size(), b.vertices.size());
+  for (size_t i = 0; i < b.vertices.size(); ++i) {
+    EXPECT_EQ(b.vertices[i].x, box.vertices[size_t(src[i])].x);
+    EXPECT_EQ(b.vertices[i].z, box.vertices[size_t(src[i])].z);
+  }
+  EXPECT_NEAR(signed_volume(b), signed_volume(box), 1e-12);
+  const TriMesh sphere = test::make_icosphere({0, 0, 0}, 1.0, 3);
+  const TriMesh s = split_creases(sphere, 30.0);
+  EXPECT_EQ(s.vertices.size(), sphere.vertices.size());  // no crease on a fine sphere
+  EXPECT_GT(split_creases(sphere, 1.0).vertices.size(), sphere.vertices.size());
+}
+
 TEST(TriMesh, WeldMergesDuplicatesExactAndWithTolerance) {
   TriMesh box = test::make_box({0, 0, 0}, {1, 1, 1});
   // Unshare every corner, as STL stores it.
