@@ -64,6 +64,13 @@ TEST_P(Screenshot, MatchesGolden) {
     FAIL() << "no golden for " << name << ": wrote " << out_png << "; look at it, then run tests/screenshots/accept";
   }
   render::CompareOptions co;  // channel tolerance 2, at most 0.05% of the pixels off
+  // The deviation colours are the target's distance at each CAD vertex: last-digit differences of the
+  // network's threaded float sums move the fitted solid by a hair and shift a few hundred pixels'
+  // colours by a few levels (measured: 546 pixels, delta 6, between two clean builds).
+  if (name == "deviation_overlay") {
+    co.channel_tolerance = 8;
+    co.max_bad_fraction = 0.002;
+  }
   auto cmp = render::compare_images(run->image, *golden, co);
   if (!cmp.match) {
     ASSERT_TRUE(render::write_png(out_png.string(), run->image));
