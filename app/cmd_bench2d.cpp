@@ -21,6 +21,7 @@
 #include "app/cmd_reconstruct.h"
 #include "core/common/atomic_file.h"
 #include "core/data/synth_source.h"
+#include "core/eval/summary_table.h"
 #include "core/infer/profile_loops.h"
 
 namespace prismcad::app {
@@ -34,28 +35,18 @@ struct Bench2dArgs {
   bool sdf_only = false, mask_only = false;
 };
 
+/// Values of one figure; the statistics are core/eval's (mean, sample sd, median).
 struct Stat {
   std::vector<double> v;
   void add(double x) { v.push_back(x); }
-  double mean() const {
-    double s = 0;
-    for (double x : v) s += x;
-    return v.empty() ? 0 : s / double(v.size());
+  SampleStats stats() const { return sample_stats(v); }
+  double mean() const { return stats().mean; }
+  double sd() const { return stats().sd; }
+  double median() const { return stats().median; }
+  nlohmann::json to_json() const {
+    const SampleStats st = stats();
+    return {{"mean", st.mean}, {"sd", st.sd}, {"median", st.median}, {"n", st.n}};
   }
-  double sd() const {
-    if (v.size() < 2) return 0;
-    const double m = mean();
-    double s = 0;
-    for (double x : v) s += (x - m) * (x - m);
-    return std::sqrt(s / double(v.size() - 1));
-  }
-  double median() const {
-    if (v.empty()) return 0;
-    std::vector<double> c = v;
-    std::nth_element(c.begin(), c.begin() + long(c.size() / 2), c.end());
-    return c[c.size() / 2];
-  }
-  nlohmann::json to_json() const { return {{"mean", mean()}, {"sd", sd()}, {"median", median()}, {"n", v.size()}}; }
 };
 
 struct PassResult {

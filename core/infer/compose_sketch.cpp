@@ -9,15 +9,6 @@ namespace prismcad {
 
 namespace {
 
-Vec2d turn(Vec2d p, int q) {
-  switch (((q % 4) + 4) % 4) {
-    case 1: return {-p.y, p.x};
-    case 2: return {-p.x, -p.y};
-    case 3: return {p.y, -p.x};
-    default: return p;
-  }
-}
-
 bool length_kind(ConstraintKind k) {
   return k == ConstraintKind::Distance || k == ConstraintKind::Diameter || k == ConstraintKind::Radius;
 }
@@ -48,11 +39,20 @@ Dimension offset_dimension(const std::string& name, double value, double size, c
 
 }  // namespace
 
+Vec2d turn_point(Vec2d p, int quarter_turns) {
+  switch (((quarter_turns % 4) + 4) % 4) {
+    case 1: return {-p.y, p.x};
+    case 2: return {-p.x, -p.y};
+    case 3: return {p.y, -p.x};
+    default: return p;
+  }
+}
+
 Sketch turn_sketch(const Sketch& s, int quarter_turns) {
   const int q = ((quarter_turns % 4) + 4) % 4;
   Sketch out = s;
   if (q == 0) return out;
-  for (SketchPoint& p : out.points) p.p = turn(p.p, q);
+  for (SketchPoint& p : out.points) p.p = turn_point(p.p, q);
   if (q % 2 == 1) {
     for (Constraint& c : out.constraints) {
       if (c.kind == ConstraintKind::Horizontal)

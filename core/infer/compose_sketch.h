@@ -24,6 +24,9 @@
 
 namespace prismcad {
 
+/// A point turned by `quarter_turns` quarter turns (counter-clockwise) about the origin, exactly.
+Vec2d turn_point(Vec2d p, int quarter_turns);
+
 /// `s` turned by `quarter_turns` quarter turns (counter-clockwise) about the sketch origin.
 Sketch turn_sketch(const Sketch& s, int quarter_turns);
 

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "core/common/atomic_file.h"
+#include "core/infer/compose_sketch.h"
+#include "core/infer/fit_sketch.h"
 #include "core/sketch/rasterize.h"
 
 namespace prismcad {
@@ -19,30 +21,11 @@ constexpr char kMagic[8] = {'P', 'C', 'R', 'I', 'D', 'X', '0', '1'};
 constexpr const char* kFormat = "prismcad.retrieval_index";
 constexpr int kVersion = 1;
 
-Vec2d turn(Vec2d p, int q) {
-  switch (((q % 4) + 4) % 4) {
-    case 1: return {-p.y, p.x};
-    case 2: return {-p.x, -p.y};
-    case 3: return {p.y, -p.x};
-    default: return p;
-  }
-}
-
 Grid2u8 coarse_mask(const Profile& p) {
   RasterOptions ro;
   ro.size = 64;
   ro.margin = 2;
   return rasterize_normalized(p, ro).mask;
-}
-
-double iou_u8(const Grid2u8& a, const Grid2u8& b) {
-  long inter = 0, uni = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    const bool x = a.data()[i] != 0, y = b.data()[i] != 0;
-    inter += x && y;
-    uni += x || y;
-  }
-  return uni == 0 ? 1.0 : double(inter) / double(uni);
 }
 
 }  // namespace
@@ -54,9 +37,9 @@ Profile turn_profile(const Profile& p, int quarter_turns) {
     Loop2 l;
     l.reserve(loop.size());
     for (Curve2 c : loop) {
-      c.a = turn(c.a, quarter_turns);
-      c.b = turn(c.b, quarter_turns);
-      c.center = turn(c.center, quarter_turns);
+      c.a = turn_point(c.a, quarter_turns);
+      c.b = turn_point(c.b, quarter_turns);
+      c.center = turn_point(c.center, quarter_turns);
       if (c.kind == CurveKind::Arc) c.angle0 += dq;
       l.push_back(c);
     }
@@ -68,8 +51,8 @@ Profile turn_profile(const Profile& p, int quarter_turns) {
 int rotation_count(const Profile& p) {
   const Grid2u8 m0 = coarse_mask(p);
   const double kSame = 0.97;
-  if (iou_u8(m0, coarse_mask(turn_profile(p, 1))) >= kSame) return 1;
-  if (iou_u8(m0, coarse_mask(turn_profile(p, 2))) >= kSame) return 2;
+  if (mask_iou(m0, coarse_mask(turn_profile(p, 1))) >= kSame) return 1;
+  if (mask_iou(m0, coarse_mask(turn_profile(p, 2))) >= kSame) return 2;
   return 4;
 }
 
