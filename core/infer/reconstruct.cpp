@@ -357,6 +357,11 @@ Expected<ParametricModel> assemble(const RankedHead& pair, const std::vector<Loo
   return m;
 }
 
+/// "pair F/o1": how repairs name a (head, orientation) pair.
+std::string pair_tag(const RankedHead& pair) {
+  return std::string("pair ") + recipe_at(pair.result.recipe).id + "/o" + std::to_string(pair.orientation_index);
+}
+
 /// The loop whose swap to its next candidate loses the least fitted IoU, or -1 when none is left.
 int next_swap(const std::vector<LoopResult>& loops) {
   int best = -1;
@@ -378,7 +383,7 @@ int next_swap(const std::vector<LoopResult>& loops) {
 /// (up to `swaps` times) the next candidate of a loop. Fills model, solid, valid, repairs.
 Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, int swaps) {
   const RankedHead& pair = res.ranking.pairs[size_t(res.pair)];
-  const std::string tag = std::string("pair ") + recipe_at(pair.result.recipe).id + "/o" + std::to_string(pair.orientation_index);
+  const std::string tag = pair_tag(pair);
   for (int attempt = 0; attempt <= swaps; ++attempt) {
     auto tc = Clock::now();
     std::vector<std::string> notes;
@@ -471,7 +476,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     const RankedHead& pair = res.ranking.pairs[size_t(order[oi])];
     auto att = fit_pair(im, pair, opt, res.timings, progress);
     if (!att) return att.error();
-    const std::string tag = std::string("pair ") + recipe_at(pair.result.recipe).id + "/o" + std::to_string(pair.orientation_index);
+    const std::string tag = pair_tag(pair);
     if (!att->failure.empty()) {
       res.repairs.push_back(tag + ": " + att->failure);
       continue;
