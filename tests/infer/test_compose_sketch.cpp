@@ -7,17 +7,12 @@
 #include "core/sketch/geometry.h"
 #include "core/sketch/solver.h"
 #include "core/sketch/template_library.h"
+#include "tests/model/model_fixtures.h"
 
 namespace prismcad {
 namespace {
 
-const TemplateLibrary& library() {
-  static const TemplateLibrary lib = [] {
-    auto l = load_template_library(std::string(PRISMCAD_ASSETS_DIR) + "/templates");
-    return l ? *l : TemplateLibrary{};
-  }();
-  return lib;
-}
+using fixtures::library;  // the bundled template library (tests/model/model_fixtures.h)
 
 Sketch solved(const std::string& name, const std::vector<std::pair<std::string, double>>& values) {
   const Sketch* t = library().find(name);

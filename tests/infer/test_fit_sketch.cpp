@@ -7,17 +7,12 @@
 #include "core/sketch/constraint_eval.h"
 #include "core/sketch/solver.h"
 #include "core/sketch/template_library.h"
+#include "tests/model/model_fixtures.h"
 
 namespace prismcad {
 namespace {
 
-const TemplateLibrary& library() {
-  static const TemplateLibrary lib = [] {
-    auto l = load_template_library(std::string(PRISMCAD_ASSETS_DIR) + "/templates");
-    return l ? *l : TemplateLibrary{};
-  }();
-  return lib;
-}
+using fixtures::library;  // the bundled template library (tests/model/model_fixtures.h)
 
 // Target frame: 128² pixels covering [0, 32]² voxel units of the profile plane.
 RasterFrame target_frame() {
