@@ -26,7 +26,8 @@ struct EvalArgs {
   std::string out, table, shard, weights, profile_weights, index, orientations = "6", title = "Evaluation";
   int jobs = 1;
   int chamfer_samples = 10000;
-  bool quiet = false;
+  int pairs = ReconstructOptions().compare_pairs;
+  bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
 };
 
 int print_table(const std::vector<EvalRecord>& records, const EvalArgs& a) {
@@ -69,6 +70,11 @@ int run_eval(const EvalArgs& a) {
   assets.template_dir = asset_path("templates");
   EvalJobOptions jopt;
   jopt.reconstruct.orientations = *set;
+  jopt.reconstruct.compare_pairs = a.pairs;
+  jopt.reconstruct.max_pairs = std::max(jopt.reconstruct.max_pairs, a.pairs);
+  jopt.reconstruct.refine = !a.no_refine;
+  jopt.reconstruct.snap = !a.no_snap;
+  jopt.reconstruct.input_profiles = !a.no_input_profiles;
   jopt.chamfer.samples = a.chamfer_samples;
   jopt.input.threads = 1;  // the workers are the parallelism
 
@@ -125,6 +131,10 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--index", args->index, "Retrieval index (default: assets/templates/retrieval_index.bin)");
   cmd->add_option("--chamfer-samples", args->chamfer_samples, "Surface points per side for the Chamfer distance")
       ->check(CLI::Range(100, 10000000))->capture_default_str();
+  cmd->add_option("--pairs", args->pairs, "As prismcad reconstruct --pairs")->check(CLI::Range(1, 20))->capture_default_str();
+  cmd->add_flag("--no-refine", args->no_refine, "As prismcad reconstruct --no-refine");
+  cmd->add_flag("--no-input-profiles", args->no_input_profiles, "As prismcad reconstruct --no-input-profiles");
+  cmd->add_flag("--no-snap", args->no_snap, "As prismcad reconstruct --no-snap");
   cmd->add_flag("-q,--quiet", args->quiet, "No line per finished input on stderr");
   cmd->callback([args, &exit_code] { exit_code = run_eval(*args); });
 }

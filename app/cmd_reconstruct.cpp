@@ -40,7 +40,8 @@ struct ReconstructArgs {
   int orientation = -1;
   int k = 10;
   int fit_candidates = 1;
-  bool quiet = false;
+  int pairs = ReconstructOptions().compare_pairs;
+  bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
 };
 
 Expected<int> parse_head(const std::string& s) {
@@ -85,6 +86,11 @@ int run_reconstruct(const ReconstructArgs& a) {
   opt.orientation = a.orientation;
   opt.retrieval_k = a.k;
   opt.fit_candidates = a.fit_candidates;
+  opt.compare_pairs = a.pairs;
+  opt.max_pairs = std::max(opt.max_pairs, a.pairs);
+  opt.refine = !a.no_refine;
+  opt.snap = !a.no_snap;
+  opt.input_profiles = !a.no_input_profiles;
   opt.keep_phi = false;
   std::string last_stage;
   Progress progress([&](double f, const std::string& stage) {
@@ -126,9 +132,9 @@ int run_reconstruct(const ReconstructArgs& a) {
   const auto& t = res->timings;
   std::printf("%s: recipe %c, orientation %d (%s), %zu loops, volume %.6g, valid\n", a.input.c_str(), recipe_at(p.result.recipe).id,
               p.orientation_index, p.result.orient.name().c_str(), res->loops.size(), res->solid.volume());
-  std::printf("timings: network %.0f ms, loops %.0f ms, retrieval %.0f ms, fit %.0f ms, cad %.0f ms, pipeline %.0f ms, "
-              "total %.0f ms\n",
-              t.network_ms, t.loops_ms, t.retrieval_ms, t.fit_ms, t.cad_ms, t.total_ms,
+  std::printf("timings: network %.0f ms, loops %.0f ms, retrieval %.0f ms, fit %.0f ms, refine %.0f ms, cad %.0f ms, "
+              "pipeline %.0f ms, total %.0f ms\n",
+              t.network_ms, t.loops_ms, t.retrieval_ms, t.fit_ms, t.refine_ms, t.cad_ms, t.total_ms,
               std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
   if (!res->repairs.empty() && !a.quiet)
     for (const auto& r : res->repairs) std::fprintf(stderr, "  repair: %s\n", r.c_str());
@@ -198,6 +204,11 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--weights", args->weights, "Extrusion network weights (default: assets/weights/extrusion_net.pt)");
   cmd->add_option("--profile-weights", args->profile_weights, "2D autoencoder weights (default: assets/weights/profile_ae.pt)");
   cmd->add_option("--index", args->index, "Retrieval index (default: assets/templates/retrieval_index.bin)");
+  cmd->add_option("--pairs", args->pairs, "Build this many (head, orientation) pairs in rank order and keep the one closest to the input")
+      ->check(CLI::Range(1, 20))->capture_default_str();
+  cmd->add_flag("--no-refine", args->no_refine, "Do not refine planes and sketches against the input (the paper's pipeline)");
+  cmd->add_flag("--no-input-profiles", args->no_input_profiles, "Fit sketches to the decoded profile images only, not also to the input's optimal profiles");
+  cmd->add_flag("--no-snap", args->no_snap, "Do not snap nearly coincident planes and nearly concentric circles before building");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or repair lines on stderr");
   cmd->callback([args, &exit_code] { exit_code = run_reconstruct(*args); });
 }

@@ -98,6 +98,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   rec.timings_ms["loops"] = t.loops_ms;
   rec.timings_ms["retrieval"] = t.retrieval_ms;
   rec.timings_ms["fit"] = t.fit_ms;
+  rec.timings_ms["refine"] = t.refine_ms;
   rec.timings_ms["cad"] = t.cad_ms;
 
   const auto t2 = Clock::now();

@@ -152,7 +152,7 @@ std::string summary_markdown(const std::vector<EvalRecord>& input, const Summary
   // Timings: measured, so they differ between runs; kept apart from the quality table.
   static const std::vector<std::pair<std::string, std::string>> stages = {
       {"load", "load"}, {"network", "network"}, {"loops", "loops"}, {"retrieval", "retrieval"},
-      {"fit", "fit"},   {"cad", "CAD"},         {"score", "score"}};
+      {"fit", "fit"},   {"refine", "refine"},   {"cad", "CAD"},         {"score", "score"}};
   out += "\n#### " + std::string(kTimingHeading) + "\n\n";
   out += "| set | solids | seconds | seconds median |";
   for (const auto& s : stages) out += " " + s.second + " ms |";

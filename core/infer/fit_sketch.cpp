@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <nlopt.hpp>
+#include <optional>
 
 #include "core/sketch/solver.h"
 
@@ -87,10 +88,7 @@ struct FitState {
   SketchSolver* solver = nullptr;
   double residual_tolerance = 1e-7;
   std::vector<Variable> vars;
-  const Grid2u8* target = nullptr;
-  RasterFrame target_frame;
-  IouRaster* raster = nullptr;
-  double chord_tolerance = 0.05;
+  const PlacedProfileScore* score = nullptr;
   Vec2d t0{0, 0};
   double s0 = 1.0, extent = 1.0;
   int evaluations = 0, failed = 0, max_evaluations = 0;
@@ -151,9 +149,7 @@ struct FitState {
     Vec2d t;
     double s;
     pose(x, &t, &s);
-    // Sketch -> target pixels: x_px = (t + s p - frame.offset) / frame.scale.
-    const Profile px = transform_profile(profile, (t - target_frame.offset) / target_frame.scale, s / target_frame.scale);
-    const double iou = raster->iou(flatten_profile(px, chord_tolerance));
+    const double iou = (*score)(profile, t, s);
     if (iou > best_iou) {
       best_iou = iou;
       best_x = x;
@@ -231,16 +227,12 @@ double mask_iou(const Grid2u8& a, const Grid2u8& b) {
   return uni == 0 ? 1.0 : double(inter) / double(uni);
 }
 
-Expected<FitResult> fit_sketch(const Sketch& tmpl, const std::vector<std::pair<std::string, double>>& initial,
-                               const Grid2u8& target, const RasterFrame& target_frame, const FitOptions& opt) {
-  const auto t_begin = std::chrono::steady_clock::now();
-  const std::string where = "fit of template '" + tmpl.name + "'";
-  if (tmpl.loops.empty()) return Error{ErrorKind::InvalidValue, where + ": the template has no loops"};
-  if (!(target_frame.scale > 0)) return Error{ErrorKind::InvalidValue, where + ": the target frame's scale must be positive"};
-  const Box2d tbox = mask_box(target, target_frame);
-  if (tbox.empty()) return Error{ErrorKind::InvalidValue, where + ": the target mask is empty"};
+namespace {
 
-  FitState st;
+// Sets the sketch's starting dimension values and creates its solver; the solved start in st.sketch.
+Status start_fit(FitState& st, const Sketch& tmpl, const std::vector<std::pair<std::string, double>>& initial,
+                 const std::string& where, std::optional<SketchSolver>& solver) {
+  if (tmpl.loops.empty()) return Error{ErrorKind::InvalidValue, where + ": the template has no loops"};
   st.sketch = tmpl;
   for (const auto& [name, value] : initial) {
     const DimensionId id = st.sketch.find_dimension(name);
@@ -250,29 +242,22 @@ Expected<FitResult> fit_sketch(const Sketch& tmpl, const std::vector<std::pair<s
   }
   SolveOptions sopt;
   sopt.find_failed = false;
-  Expected<SketchSolver> solver = SketchSolver::create(st.sketch, sopt);
-  if (!solver) return solver.error().context(where);
+  Expected<SketchSolver> created = SketchSolver::create(st.sketch, sopt);
+  if (!created) return created.error().context(where);
+  solver.emplace(std::move(*created));
   st.solver = &*solver;
   st.residual_tolerance = sopt.residual_tolerance;
   const SolveReport first = solver->solve(st.sketch);
   if (!first.solved() && !(first.status == SolveStatus::Redundant && first.max_residual <= sopt.residual_tolerance)) {
     return Error{ErrorKind::Solver, where + ": the starting dimensions do not solve: " + first.describe(st.sketch)};
   }
-  Expected<Profile> prof0 = sketch_profile(st.sketch);
-  if (!prof0) return prof0.error().context(where);
-  const Box2d sbox = profile_bounds(*prof0);
-  const Vec2d ss = sbox.size(), ts = tbox.size();
-  if (!(ss.x > 0 && ss.y > 0)) return Error{ErrorKind::Geometry, where + ": the solved start sketch has an empty bounding box"};
-  st.s0 = std::sqrt((ts.x * ts.y) / (ss.x * ss.y));
-  st.t0 = tbox.center() - sbox.center() * st.s0;
-  st.extent = std::max(ts.x, ts.y);
-  st.target = &target;
-  st.target_frame = target_frame;
-  IouRaster raster(target);
-  st.raster = &raster;
-  st.chord_tolerance = opt.chord_tolerance;
-  st.max_evaluations = opt.max_evaluations;
+  return {};
+}
 
+// The Nelder-Mead stages from the pose st.t0 / st.s0 (st.extent set), scored by *st.score.
+Expected<FitResult> drive_fit(FitState& st, const FitOptions& opt, const std::string& where,
+                              std::chrono::steady_clock::time_point t_begin) {
+  st.max_evaluations = opt.max_evaluations;
   std::vector<double> x0, lb, ub;
   if (opt.fit_dimensions) {
     for (size_t i = 0; i < st.sketch.dimensions.size(); ++i) {
@@ -340,6 +325,57 @@ Expected<FitResult> fit_sketch(const Sketch& tmpl, const std::vector<std::pair<s
   out.failed_solves = st.failed;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return out;
+}
+
+}  // namespace
+
+Expected<FitResult> fit_sketch(const Sketch& tmpl, const std::vector<std::pair<std::string, double>>& initial,
+                               const Grid2u8& target, const RasterFrame& target_frame, const FitOptions& opt) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  const std::string where = "fit of template '" + tmpl.name + "'";
+  if (!(target_frame.scale > 0)) return Error{ErrorKind::InvalidValue, where + ": the target frame's scale must be positive"};
+  const Box2d tbox = mask_box(target, target_frame);
+  if (tbox.empty()) return Error{ErrorKind::InvalidValue, where + ": the target mask is empty"};
+
+  FitState st;
+  std::optional<SketchSolver> solver;
+  if (Status ok = start_fit(st, tmpl, initial, where, solver); !ok) return ok.error();
+  Expected<Profile> prof0 = sketch_profile(st.sketch);
+  if (!prof0) return prof0.error().context(where);
+  const Box2d sbox = profile_bounds(*prof0);
+  const Vec2d ss = sbox.size(), ts = tbox.size();
+  if (!(ss.x > 0 && ss.y > 0)) return Error{ErrorKind::Geometry, where + ": the solved start sketch has an empty bounding box"};
+  st.s0 = std::sqrt((ts.x * ts.y) / (ss.x * ss.y));
+  st.t0 = tbox.center() - sbox.center() * st.s0;
+  st.extent = std::max(ts.x, ts.y);
+  IouRaster raster(target);
+  // Sketch -> target pixels: x_px = (t + s p - frame.offset) / frame.scale.
+  const PlacedProfileScore score = [&](const Profile& prof, Vec2d t, double s) {
+    const Profile px = transform_profile(prof, (t - target_frame.offset) / target_frame.scale, s / target_frame.scale);
+    return raster.iou(flatten_profile(px, opt.chord_tolerance));
+  };
+  st.score = &score;
+  return drive_fit(st, opt, where, t_begin);
+}
+
+Expected<FitResult> refit_sketch(const ModelSketch& start, const PlacedProfileScore& score, const FitOptions& opt) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  const std::string where = "refit of sketch '" + start.template_name + "'";
+  if (!(start.scale > 0)) return Error{ErrorKind::InvalidValue, where + ": the placement scale must be positive"};
+  FitState st;
+  std::optional<SketchSolver> solver;
+  if (Status ok = start_fit(st, start.sketch, start.parameters, where, solver); !ok) return ok.error();
+  Expected<Profile> prof0 = sketch_profile(st.sketch);
+  if (!prof0) return prof0.error().context(where);
+  const Vec2d size = profile_bounds(*prof0).size() * start.scale;
+  if (!(size.x > 0 && size.y > 0)) return Error{ErrorKind::Geometry, where + ": the sketch has an empty bounding box"};
+  st.s0 = start.scale;
+  st.t0 = start.translation;
+  st.extent = std::max(size.x, size.y);
+  st.score = &score;
+  auto r = drive_fit(st, opt, where, t_begin);
+  if (r) r->sketch.template_name = start.template_name;
+  return r;
 }
 
 Expected<FitResult> fit_sketch(const Sketch& tmpl, const Grid2u8& target, const RasterFrame& target_frame,

@@ -25,6 +25,7 @@
 // the scale gives the same raster): the fitted placement is what is determined, so compare placed sizes
 // (dimension * scale) against truth, not bare dimensions.
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -71,6 +72,16 @@ double mask_iou(const Grid2u8& a, const Grid2u8& b);
 /// an empty target or a template without loops; Error (Solver) when the starting point does not solve.
 Expected<FitResult> fit_sketch(const Sketch& tmpl, const std::vector<std::pair<std::string, double>>& initial,
                                const Grid2u8& target, const RasterFrame& target_frame, const FitOptions& opt = {});
+
+/// Scores a solved sketch's profile (sketch units) placed by (u, v) = translation + scale * p: higher is
+/// better, at most 1 (an IoU). Called once per evaluation.
+using PlacedProfileScore = std::function<double(const Profile& profile, Vec2d translation, double scale)>;
+
+/// Nelder-Mead as fit_sketch, from a placed, solved sketch (its dimension values, translation and scale
+/// are the start) maximising `score` instead of a 2D IoU: the refinement of core/infer/refine_model.h
+/// scores the 3D model the sketch is part of. Translations move in units of the placed sketch's larger
+/// side. FitResult::iou is the best score. Error (Solver) when the start does not solve.
+Expected<FitResult> refit_sketch(const ModelSketch& start, const PlacedProfileScore& score, const FitOptions& opt = {});
 
 /// The same with the template's own dimension values as the start.
 Expected<FitResult> fit_sketch(const Sketch& tmpl, const Grid2u8& target, const RasterFrame& target_frame,

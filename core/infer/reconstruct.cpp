@@ -7,7 +7,9 @@
 
 #include "core/infer/compose_sketch.h"
 #include "core/infer/planes.h"
+#include "core/infer/refine_model.h"
 #include "core/infer/retrieval.h"
+#include "core/model/model_repair.h"
 #include "core/net/profile_autoencoder.h"
 #include "core/recipe/assemble.h"
 #include "core/sketch/rasterize.h"
@@ -357,6 +359,100 @@ Expected<ParametricModel> assemble(const RankedHead& pair, const std::vector<Loo
   return m;
 }
 
+/// Loops of one profile image, embedded, retrieved and fitted (fit_one), tagged with extrusion e.
+Expected<std::vector<LoopResult>> fit_image_loops(const Reconstructor::Impl& im, const Grid2f& image, const ProfileLoopOptions& lo,
+                                                  int e, const ReconstructOptions& opt, ReconstructTimings& t) {
+  auto t0 = Clock::now();
+  auto pl = extract_profile_loops(image, lo);
+  if (!pl) return pl.error();
+  t.loops_ms += ms_since(t0);
+  std::vector<LoopResult> out;
+  if (pl->loops.empty()) return out;
+  auto t1 = Clock::now();
+  std::vector<Grid2f> sdfs;
+  for (const auto& l : pl->loops) sdfs.push_back(l.query_sdf);
+  auto emb = im.ae.encode(sdfs);
+  if (!emb) return emb.error().context("embedding loops");
+  t.retrieval_ms += ms_since(t1);
+  for (size_t li = 0; li < pl->loops.size(); ++li) {
+    const ProfileLoop& loop = pl->loops[li];
+    Reconstructor::LoopTimings lt;
+    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt);
+    t.retrieval_ms += lt.search_ms;
+    t.fit_ms += lt.fit_ms;
+    if (lr.candidates.empty()) return std::vector<LoopResult>();  // a loop nothing fits: not usable
+    lr.extrusion = e;
+    lr.component = loop.component;
+    lr.hole = loop.hole;
+    lr.pixels = loop.pixels;
+    out.push_back(std::move(lr));
+  }
+  return out;
+}
+
+/// The input-profile stage (ReconstructOptions::input_profiles): extrusion by extrusion, the loops of
+/// the IoU-optimal profile given the input replace the decoded ones when the model gets closer to the
+/// input. The planes are first searched against the input (refine_model, planes only) so that the
+/// optimal profiles are taken between planes where the part is.
+Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair, std::vector<LoopResult>& loops,
+                           const Grid3f& input, const CanonicalTransform& tr, const ReconstructOptions& opt,
+                           ReconstructTimings& t, std::vector<std::string>& notes) {
+  auto m = assemble(pair, loops, tr, nullptr);
+  if (!m) return {};  // the build reports it
+  RefineOptions planes_only = opt.refine_options;
+  planes_only.sketches = false;
+  planes_only.rounds = 1;
+  if (auto r = refine_model(*m, input, planes_only); !r) return {};
+  auto vox = ModelVoxelizer::create(*m, input);
+  if (!vox) return {};
+  double current = vox->iou();
+  const std::vector<int> keep = kept_extrusions(recipe_at(pair.result.recipe), loops);
+  ProfileLoopOptions lo = opt.loops;
+  lo.image_origin = 0.0;  // one pixel per voxel column: pixel p covers [p, p + 1]
+  lo.image_spacing = 1.0;
+  // Specks under 8 voxel columns are where a rounded input and the prisms disagree, not features.
+  lo.min_pixels = std::max(8, opt.loops.min_pixels / 4);
+  lo.threshold = 0.0f;
+  lo.inside_below = true;
+  for (size_t ke = 0; ke < keep.size(); ++ke) {
+    const std::vector<uint8_t> mask = vox->optimal_profile(int(ke));
+    Grid2f image(64, 64, 1.0f);
+    for (size_t c = 0; c < mask.size(); ++c)
+      if (mask[c]) image.data()[c] = -1.0f;
+    auto fitted = fit_image_loops(im, image, lo, keep[ke], opt, t);
+    if (!fitted) return fitted.error().context("input profile of extrusion " + std::to_string(keep[ke]));
+    bool outer = false;
+    for (const auto& l : *fitted) outer = outer || !l.hole;
+    if (!outer) continue;
+    std::vector<LoopResult> trial;
+    for (const auto& l : loops)
+      if (l.extrusion != keep[ke]) trial.push_back(l);
+    for (auto& l : *fitted) {
+      l.from_input = true;
+      trial.push_back(l);
+    }
+    std::stable_sort(trial.begin(), trial.end(), [](const LoopResult& a, const LoopResult& b) { return a.extrusion < b.extrusion; });
+    auto m2 = assemble(pair, trial, tr, nullptr);
+    if (!m2 || m2->recipe != m->recipe) continue;
+    for (size_t x = 0; x < m2->extrusions.size(); ++x) {
+      m2->extrusions[x].start = m->extrusions[x].start;
+      m2->extrusions[x].end = m->extrusions[x].end;
+    }
+    auto v2 = ModelVoxelizer::create(*m2, input);
+    if (!v2) continue;
+    const double iou = v2->iou();
+    if (iou > current + 1e-4) {
+      notes.push_back("extrusion " + std::to_string(keep[ke]) + ": loops from the input's profile (model IoU " + std::to_string(current) +
+                      " -> " + std::to_string(iou) + ")");
+      loops = std::move(trial);
+      *m = std::move(*m2);
+      *vox = std::move(*v2);
+      current = iou;
+    }
+  }
+  return {};
+}
+
 /// "pair F/o1": how repairs name a (head, orientation) pair.
 std::string pair_tag(const RankedHead& pair) {
   return std::string("pair ") + recipe_at(pair.result.recipe).id + "/o" + std::to_string(pair.orientation_index);
@@ -379,22 +475,79 @@ int next_swap(const std::vector<LoopResult>& loops) {
   return best;
 }
 
-/// Builds the model of `res` (its loops' chosen candidates), with the repairs of build_repair.h, then
-/// (up to `swaps` times) the next candidate of a loop. Fills model, solid, valid, repairs.
-Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, int swaps) {
+/// A pair's model ready to build: assembled from the loops' chosen candidates, refined against the
+/// input and snapped (as the options say), with the unrefined model kept as the fallback.
+struct PreparedModel {
+  ParametricModel model;
+  ParametricModel unrefined;
+  RefineReport refine;
+  bool refined = false;
+  double iou = -1;                 ///< model_input_iou of `model`
+  std::vector<std::string> notes;  ///< what assembly, refinement and snapping did
+};
+
+Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<LoopResult>& loops, const CanonicalTransform& tr,
+                                      const Grid3f* input, const ReconstructOptions& opt, ReconstructTimings& t) {
+  PreparedModel p;
+  auto tc = Clock::now();
+  auto m = assemble(pair, loops, tr, &p.notes);
+  t.cad_ms += ms_since(tc);
+  if (!m) return m.error();
+  p.unrefined = *m;
+  p.model = std::move(*m);
+  if (opt.refine && input) {
+    auto tr0 = Clock::now();
+    auto rr = refine_model(p.model, *input, opt.refine_options);
+    t.refine_ms += ms_since(tr0);
+    if (rr) {
+      p.refine = *rr;
+      p.refined = !rr->changes.empty();
+      if (p.refined)
+        p.notes.push_back("refined against the input: model IoU " + std::to_string(rr->iou_before) + " -> " + std::to_string(rr->iou_after) +
+                          " (" + std::to_string(rr->changes.size()) + " changes)");
+    } else {
+      p.notes.push_back("refinement skipped: " + rr.error().message);
+      p.model = p.unrefined;
+    }
+  }
+  if (opt.snap) {
+    const RepairReport pl = snap_planes(p.model, opt.repair.snap);
+    const RepairReport ci = snap_concentric_circles(p.model, opt.repair.snap);
+    for (const RepairReport* r : {&pl, &ci})
+      for (const RepairAction& a : r->actions) p.notes.push_back("consistency: " + a.what);
+  }
+  if (input) {
+    auto iou = model_input_iou(p.model, *input);
+    p.iou = iou ? *iou : 0.0;
+  }
+  return p;
+}
+
+/// Builds the model of `res` (its loops' chosen candidates; `first`, when given, is that model already
+/// prepared), with the repairs of build_repair.h, then (up to `swaps` times) the next candidate of a
+/// loop. Fills model, solid, valid, refine, repairs.
+Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, int swaps, const PreparedModel* first = nullptr) {
   const RankedHead& pair = res.ranking.pairs[size_t(res.pair)];
   const std::string tag = pair_tag(pair);
   for (int attempt = 0; attempt <= swaps; ++attempt) {
-    auto tc = Clock::now();
-    std::vector<std::string> notes;
-    auto m = assemble(pair, res.loops, res.transform, &notes);
-    for (auto& n : notes) res.repairs.push_back(tag + ": " + n);
-    if (!m) {
-      res.repairs.push_back(tag + ": " + m.error().message);
-      res.timings.cad_ms += ms_since(tc);
+    Expected<PreparedModel> prep = (attempt == 0 && first)
+                                       ? Expected<PreparedModel>(*first)
+                                       : prepare_model(pair, res.loops, res.transform, res.input.get(), opt, res.timings);
+    if (!prep) {
+      res.repairs.push_back(tag + ": " + prep.error().message);
       return {};  // planes failed: no swap of sketches helps
     }
-    auto b = build_solid_repaired(*m, opt.repair);
+    for (auto& n : prep->notes) res.repairs.push_back(tag + ": " + n);
+    res.refine = prep->refine;
+    auto tc = Clock::now();
+    auto b = build_solid_repaired(prep->model, opt.repair);
+    ParametricModel* built = &prep->model;
+    if (!b && prep->refined) {
+      res.repairs.push_back(tag + ": the refined model gives no valid solid (" + b.error().message + "); building the unrefined one");
+      built = &prep->unrefined;
+      res.refine = RefineReport();
+      b = build_solid_repaired(prep->unrefined, opt.repair);
+    }
     res.timings.cad_ms += ms_since(tc);
     if (b) {
       for (const auto& a : b->report.actions) res.repairs.push_back(tag + ": " + a.what);
@@ -403,7 +556,7 @@ Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, i
       res.valid = true;
       return {};
     }
-    res.model = *m;
+    res.model = *built;
     res.repairs.push_back(tag + ": " + b.error().message);
     const int li = next_swap(res.loops);
     if (li < 0 || attempt == swaps) break;
@@ -424,6 +577,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
   auto t0 = Clock::now();
   ReconstructResult res;
   res.transform = transform;
+  res.input = std::make_shared<const Grid3f>(canonical_sdf);
   if (canonical_sdf.nx() != 64 || canonical_sdf.ny() != 64 || canonical_sdf.nz() != 64)
     return Error(ErrorKind::InvalidValue, "reconstruct: the canonical grid must be 64^3");
   if (std::none_of(canonical_sdf.data(), canonical_sdf.data() + canonical_sdf.size(), [](float v) { return v < 0; }))
@@ -467,52 +621,123 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     for (int i = 0; i < int(res.ranking.pairs.size()); ++i) order.push_back(i);
   }
 
-  int fitted = 0, valid_pairs = 0;
-  bool have = false;
-  for (size_t oi = 0; oi < order.size(); ++oi) {
-    if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
-    if (fitted >= std::max(1, opt.max_pairs)) break;
-    if (progress) progress->report(0.2 + 0.8 * double(fitted) / double(std::max(1, opt.max_pairs)), "sketches");
-    const RankedHead& pair = res.ranking.pairs[size_t(order[oi])];
+  // Pairs are fitted and prepared (loops, input profiles, refinement) in rank order, compare_pairs of
+  // them that decode loops, plus the best-ranked single extrusion (recipe A) along each input axis;
+  // they are then built in the order of their models' IoU with the input until one gives a valid
+  // solid. When none does, the next-ranked pairs follow, up to max_pairs fitted in all.
+  struct Trial {
+    int pair = 0;
+    std::vector<LoopResult> loops;
+    PreparedModel prep;
+    bool prepared = false;
+  };
+  std::vector<bool> tried(res.ranking.pairs.size(), false);
+  auto fit_trial = [&](int index, std::vector<Trial>& pool) -> Expected<bool> {
+    tried[size_t(index)] = true;
+    const RankedHead& pair = res.ranking.pairs[size_t(index)];
+    const std::string tag = pair_tag(pair);
     auto att = fit_pair(im, pair, opt, res.timings, progress);
     if (!att) return att.error();
-    const std::string tag = pair_tag(pair);
     if (!att->failure.empty()) {
       res.repairs.push_back(tag + ": " + att->failure);
-      continue;
+      return false;
     }
-    ++fitted;
-    ReconstructResult trial;
-    trial.transform = transform;
-    trial.pair = order[oi];
-    trial.loops = std::move(att->loops);
-    std::swap(trial.ranking, res.ranking);
-    trial.repairs = std::move(res.repairs);
-    trial.timings = res.timings;
-    const Status built = build_with_swaps(trial, opt, opt.max_candidate_swaps);
-    std::swap(trial.ranking, res.ranking);
-    res.repairs = std::move(trial.repairs);
-    res.timings = trial.timings;
-    if (!built) return built.error();
-    if (!trial.model.extrusions.empty()) {
-      auto iou = model_input_iou(trial.model, canonical_sdf);
-      trial.model_iou = iou ? *iou : 0.0;
+    if (opt.input_profiles) {
+      auto ti = Clock::now();
+      const double counted = res.timings.loops_ms + res.timings.retrieval_ms + res.timings.fit_ms;
+      std::vector<std::string> notes;
+      const Status st = input_profile_loops(im, pair, att->loops, canonical_sdf, transform, opt, res.timings, notes);
+      if (!st) return st.error();
+      for (auto& n : notes) res.repairs.push_back(tag + ": " + n);
+      // The fits of the new loops count as fitting; the searches and optimal profiles as refinement.
+      res.timings.refine_ms += ms_since(ti) - (res.timings.loops_ms + res.timings.retrieval_ms + res.timings.fit_ms - counted);
     }
-    // Keep the first fitted pair's result unless a later one is valid (and, comparing, closer).
-    const bool take = !have || (trial.valid && (!res.valid || trial.model_iou > res.model_iou));
-    if (take) {
-      if (have) res.repairs.push_back(tag + ": kept (model IoU " + std::to_string(trial.model_iou) + ")");
-      res.pair = trial.pair;
-      res.loops = std::move(trial.loops);
-      res.model = std::move(trial.model);
-      res.solid = trial.solid;
-      res.valid = trial.valid;
-      res.model_iou = trial.model_iou;
-      have = true;
+    Trial t;
+    t.pair = index;
+    t.loops = std::move(att->loops);
+    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), opt, res.timings);
+    if (prep) {
+      t.prep = std::move(*prep);
+      t.prepared = true;
     }
-    if (trial.valid) ++valid_pairs;
-    if (valid_pairs >= std::max(1, opt.compare_pairs)) break;
-    if (!trial.valid) res.repairs.push_back(tag + ": no valid solid; trying the next-ranked pair");
+    pool.push_back(std::move(t));
+    return true;
+  };
+
+  size_t next = 0;
+  int fitted = 0;
+  bool have = false, first_round = true;
+  while (!res.valid) {
+    std::vector<Trial> pool;
+    const int target = first_round ? std::max(1, opt.compare_pairs) : fitted + 1;
+    while (next < order.size() && fitted < std::min(target, std::max(1, opt.max_pairs))) {
+      if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
+      if (progress) progress->report(0.2 + 0.6 * double(fitted) / double(std::max(1, opt.max_pairs)), "sketches");
+      auto ok = fit_trial(order[next++], pool);
+      if (!ok) return ok.error();
+      if (*ok) ++fitted;
+    }
+    if (first_round && opt.single_extrusion_pairs && opt.head < 0) {
+      // The best-ranked recipe A pair for each input axis as recipe z (not counted in max_pairs).
+      for (int axis = 0; axis < 3; ++axis) {
+        int best = -1;
+        for (size_t i = 0; i < res.ranking.pairs.size() && best < 0; ++i) {
+          const RankedHead& p = res.ranking.pairs[i];
+          if (p.result.recipe == 0 && p.result.orient.src[2] == axis) best = int(i);
+        }
+        if (best < 0 || tried[size_t(best)]) continue;
+        if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
+        auto ok = fit_trial(best, pool);
+        if (!ok) return ok.error();
+      }
+    }
+    first_round = false;
+    if (pool.empty()) break;
+    std::stable_sort(pool.begin(), pool.end(), [](const Trial& a, const Trial& b) { return a.prep.iou > b.prep.iou; });
+    if (pool.size() > 1) {
+      std::string line = "pairs by model IoU:";
+      for (const Trial& t : pool)
+        line += " " + pair_tag(res.ranking.pairs[size_t(t.pair)]).substr(5) + " " + std::to_string(t.prep.iou).substr(0, 5);
+      res.repairs.push_back(line);
+    }
+    if (progress) progress->report(0.85, "CAD");
+    for (Trial& t : pool) {
+      ReconstructResult trial;
+      trial.transform = transform;
+      trial.input = res.input;
+      trial.pair = t.pair;
+      trial.loops = std::move(t.loops);
+      std::swap(trial.ranking, res.ranking);
+      trial.repairs = std::move(res.repairs);
+      trial.timings = res.timings;
+      const Status built = build_with_swaps(trial, opt, opt.max_candidate_swaps, t.prepared ? &t.prep : nullptr);
+      std::swap(trial.ranking, res.ranking);
+      res.repairs = std::move(trial.repairs);
+      res.timings = trial.timings;
+      if (!built) return built.error();
+      if (!trial.model.extrusions.empty()) {
+        auto iou = model_input_iou(trial.model, canonical_sdf);
+        trial.model_iou = iou ? *iou : 0.0;
+      }
+      const std::string tag = pair_tag(res.ranking.pairs[size_t(t.pair)]);
+      // The first pair's result is kept when none is valid; the first valid one is the answer.
+      if (!have || trial.valid) {
+        res.pair = trial.pair;
+        res.loops = std::move(trial.loops);
+        res.model = std::move(trial.model);
+        res.solid = trial.solid;
+        res.valid = trial.valid;
+        res.model_iou = trial.model_iou;
+        res.refine = trial.refine;
+        have = true;
+      }
+      if (trial.valid) {
+        if (pool.size() > 1) res.repairs.push_back(tag + ": kept (model IoU " + std::to_string(trial.model_iou) + ")");
+        break;
+      }
+      res.repairs.push_back(tag + ": no valid solid; trying the next pair");
+    }
+    if (fitted >= std::max(1, opt.max_pairs) || next >= order.size()) break;
   }
   if (!have) res.pair = order.empty() ? 0 : order.front();
   if (order.empty()) res.repairs.push_back("the network ranked no pair");
@@ -545,39 +770,9 @@ int reduced_recipe(int recipe, const std::vector<int>& keep) {
 }
 
 Expected<double> model_input_iou(const ParametricModel& m, const Grid3f& canonical_sdf) {
-  const Recipe& recipe = m.recipe_row();
-  if (int(m.extrusions.size()) != recipe.num_extrusions()) return Error(ErrorKind::InvalidValue, "model IoU: extrusion count");
-  RasterFrame f;
-  f.width = f.height = 128;
-  f.offset = {0, 0};
-  f.scale = profile_image_spacing();  // pixel centre p + 0.5 -> 0.25 + 0.5 p
-  std::vector<Grid2f> profiles;
-  std::vector<std::pair<double, double>> planes;
-  for (const ModelExtrusion& e : m.extrusions) {
-    Grid2f img(128, 128, 1.0f);  // 1 outside
-    for (const ModelSketch& s : e.sketches) {
-      const Grid2u8 mask = rasterize_mask(s.placed_profile(), f);
-      for (size_t i = 0; i < mask.size(); ++i)
-        if (mask.data()[i]) img.data()[i] = 0.0f;
-    }
-    profiles.push_back(std::move(img));
-    planes.emplace_back(e.start, e.end);
-  }
-  auto occ = voxelize_recipe(recipe, profiles, planes);
-  if (!occ) return occ.error().context("model IoU");
-  Grid3u8 in_rec(64, 64, 64, 0);
-  {
-    Grid3u8 input(64, 64, 64, 0);
-    for (size_t i = 0; i < input.size(); ++i) input.data()[i] = canonical_sdf.data()[i] < 0 ? 1 : 0;
-    in_rec = to_recipe_frame(input, m.orientation);
-  }
-  long inter = 0, uni = 0;
-  for (size_t i = 0; i < in_rec.size(); ++i) {
-    const bool a = in_rec.data()[i] != 0, b = occ->data()[i] != 0;
-    inter += a && b;
-    uni += a || b;
-  }
-  return uni ? double(inter) / double(uni) : 1.0;
+  auto v = ModelVoxelizer::create(m, canonical_sdf);
+  if (!v) return v.error().context("model IoU");
+  return v->iou();
 }
 
 Expected<ParametricModel> assemble_model(const ReconstructResult& r) {

@@ -25,6 +25,7 @@
 #include "core/infer/fit_sketch.h"
 #include "core/infer/head_selection.h"
 #include "core/infer/profile_loops.h"
+#include "core/infer/refine_model.h"
 #include "core/model/parametric_model.h"
 #include "core/voxel/canonical_transform.h"
 #include "core/voxel/grid.h"
@@ -67,9 +68,25 @@ struct ReconstructOptions {
   RepairBuildOptions repair;
   int max_pairs = 3;          ///< (head, orientation) pairs fitted, in rank order, before giving up (a
                               ///< pair whose profile decodes no loop is skipped and not counted)
-  int compare_pairs = 1;      ///< fit this many pairs (in rank order) that give valid solids and keep the
-                              ///< one whose model best matches the input (model_input_iou); 1: the first
+  int compare_pairs = 1;      ///< fit this many pairs (in rank order) that decode loops, and build them in
+                              ///< the order of their refined models' IoU with the input (model_input_iou)
+  /// Also fit the best-ranked recipe A (one extrusion) pair along each input axis and let it compete
+  /// by model IoU: most parts are one extrusion, and with the input's profile the decoded one matters little.
+  bool single_extrusion_pairs = true;
   int max_candidate_swaps = 4;///< per pair: rebuilds with a loop's next candidate swapped in
+  /// Refine each assembled model against the input (refine_model.h) before building it; a refined
+  /// model that gives no valid solid falls back to the unrefined one.
+  bool refine = true;
+  RefineOptions refine_options;
+  /// Profiles from the input (refine_model.h ModelVoxelizer::optimal_profile): after the loops of the
+  /// decoded profile images are fitted, each extrusion's IoU-optimal profile given the input and the
+  /// other extrusions is split into loops and fitted the same way; it replaces the decoded loops of
+  /// that extrusion when the model then matches the input better. The network chooses the recipe and
+  /// the planes; the input, not the blurred decoded image, gives the profile.
+  bool input_profiles = true;
+  /// Cross-loop consistency before building (model_repair.h): planes within repair.snap's tolerance
+  /// made equal, nearly concentric circles made concentric (after the refinement).
+  bool snap = true;
   bool keep_phi = true;       ///< keep φ of every ranked pair (the GUI's head gallery)
 };
 
@@ -93,13 +110,14 @@ struct LoopResult {
   int component = 0;
   bool hole = false;
   int pixels = 0;
+  bool from_input = false;        ///< extracted from the input's optimal profile, not the decoded image
   std::vector<LoopCandidate> candidates;
   int chosen = 0;                 ///< index into candidates used by the model
   double seconds = 0;             ///< embedding + search + fits
 };
 
 struct ReconstructTimings {
-  double network_ms = 0, loops_ms = 0, retrieval_ms = 0, fit_ms = 0, cad_ms = 0, total_ms = 0;
+  double network_ms = 0, loops_ms = 0, retrieval_ms = 0, fit_ms = 0, refine_ms = 0, cad_ms = 0, total_ms = 0;
 };
 
 struct ReconstructResult {
@@ -110,6 +128,8 @@ struct ReconstructResult {
   CadSolid solid;                 ///< empty when no valid solid was made
   bool valid = false;
   double model_iou = 0;           ///< model_input_iou of the model (run(); 0 when there is none)
+  RefineReport refine;            ///< the refinement of the model built (iou_before == iou_after == 0: none)
+  std::shared_ptr<const Grid3f> input;  ///< the canonical input run() was given (rebuilds refine against it)
   std::vector<std::string> repairs;  ///< every attempt and change, in order
   ReconstructTimings timings;
   CanonicalTransform transform;   ///< canonical -> world, as given to run()
@@ -160,9 +180,9 @@ class Reconstructor {
 /// join or cut decodes no loop as this recipe (F = z+, x join with an empty join is A).
 int reduced_recipe(int recipe, const std::vector<int>& keep);
 
-/// IoU of a model's voxelization (point-sampled at voxel centres, in the canonical frame) with the
-/// input occupancy (sdf < 0). Exact for the model's geometry and cheap (no CAD build); the CAD solid
-/// voxelizes to the same occupancy up to voxels its surface grazes.
+/// IoU of a model's voxelization (point-sampled at voxel centres, in the recipe frame: refine_model.h's
+/// ModelVoxelizer) with the input occupancy (sdf < 0). Exact for the model's geometry and cheap (no CAD
+/// build); the CAD solid voxelizes to the same occupancy up to voxels its surface grazes.
 Expected<double> model_input_iou(const ParametricModel& m, const Grid3f& canonical_sdf);
 
 /// The model of pair `r.pair` with each loop's chosen candidate (r.loops[i].chosen): planes from the
@@ -170,7 +190,7 @@ Expected<double> model_input_iou(const ParametricModel& m, const Grid3f& canonic
 Expected<ParametricModel> assemble_model(const ReconstructResult& r);
 
 /// `r` with candidate `candidate` of loop `loop` swapped in, the model reassembled and the solid rebuilt
-/// (build_repair.h's repairs only; no network, no fitting). Error (InvalidValue) for indices out of
+/// (build_repair.h's repairs, and the refinement against r.input when opt.refine; no network, no 2D fitting). Error (InvalidValue) for indices out of
 /// range; a solid that cannot be made gives valid = false, as run().
 Expected<ReconstructResult> rebuild_with_candidate(const ReconstructResult& r, int loop, int candidate,
                                                    const ReconstructOptions& opt = {});

@@ -45,12 +45,15 @@ std::string ReconstructResult::report_json() const {
                   {"component", l.component},
                   {"hole", l.hole},
                   {"pixels", l.pixels},
+                  {"from_input", l.from_input},
                   {"chosen", l.chosen},
                   {"seconds", l.seconds},
                   {"candidates", cs}});
   }
   j["loops"] = ls;
   j["repairs"] = repairs;
+  j["refine"] = {{"iou_before", refine.iou_before}, {"iou_after", refine.iou_after}, {"evaluations", refine.evaluations},
+                 {"rounds", refine.rounds}, {"ms", refine.ms}, {"changes", refine.changes}};
   if (!solid.empty()) {
     const CadValidity& v = solid.validity();
     const Box3d& b = solid.bounds();
@@ -63,7 +66,7 @@ std::string ReconstructResult::report_json() const {
                   {"bounds", {b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z}}};
   }
   j["timings_ms"] = {{"network", timings.network_ms}, {"loops", timings.loops_ms}, {"retrieval", timings.retrieval_ms},
-                     {"fit", timings.fit_ms},         {"cad", timings.cad_ms},     {"total", timings.total_ms}};
+                     {"fit", timings.fit_ms},         {"refine", timings.refine_ms}, {"cad", timings.cad_ms},     {"total", timings.total_ms}};
   return j.dump(2) + "\n";
 }
 

@@ -99,14 +99,48 @@ TEST(Reconstruct, BundledSamplesGiveValidSolidsThatLineUpWithTheInput) {
     const double iou = solid_iou(res->solid, c.input);
     std::printf("%s: recipe %c, %zu loops, CAD IoU %.3f, %.0f ms\n", name, recipe_at(res->model.recipe).id, res->loops.size(),
                 iou, res->timings.total_ms);
-    EXPECT_GT(iou, 0.3) << name;  // measured 0.449 (bracket) and 0.336 (angle) with the shipped weights
+    // Measured with the shipped weights: 0.919 (bracket) and 0.525 (angle); without the refinement
+    // against the input 0.449 and 0.336.
+    EXPECT_GT(iou, std::string(name) == "samples/bracket.npy" ? 0.85 : 0.45) << name;
     auto j = nlohmann::json::parse(res->report_json());
     EXPECT_EQ(j["valid"], true);
     EXPECT_EQ(j["chosen"]["recipe_index"], res->ranking.pairs[size_t(res->pair)].result.recipe);
     EXPECT_EQ(j["model_recipe"], std::string(1, recipe_at(res->model.recipe).id));  // the pair's, or a reduction
     EXPECT_EQ(j["loops"].size(), res->loops.size());
     EXPECT_TRUE(j["timings_ms"].contains("fit"));
+    EXPECT_TRUE(j["timings_ms"].contains("refine"));
+    EXPECT_GE(double(j["refine"]["iou_after"]), double(j["refine"]["iou_before"]));
   }
+}
+
+TEST(Reconstruct, RefinementAndInputProfilesBringTheModelCloserToTheInput) {
+  const Canon c = canonical(asset("samples/bracket.npy"));
+  ReconstructOptions paper;
+  paper.refine = false;
+  paper.input_profiles = false;
+  paper.snap = false;
+  auto base = reconstructor().run(c.sdf, c.transform, paper);
+  ASSERT_TRUE(base && base->valid);
+  EXPECT_EQ(base->refine.evaluations, 0);
+  for (const auto& l : base->loops) EXPECT_FALSE(l.from_input);
+  ReconstructOptions refine_only = paper;
+  refine_only.refine = true;
+  auto refined = reconstructor().run(c.sdf, c.transform, refine_only);
+  ASSERT_TRUE(refined && refined->valid);
+  EXPECT_GT(refined->refine.evaluations, 0);
+  EXPECT_GT(refined->model_iou, base->model_iou + 0.05);  // measured 0.44 -> 0.69
+  EXPECT_NEAR(refined->refine.iou_after, refined->model_iou, 1e-9);
+  auto full = reconstructor().run(c.sdf, c.transform);  // defaults: input profiles, refinement, snapping
+  ASSERT_TRUE(full && full->valid);
+  EXPECT_GT(full->model_iou, refined->model_iou + 0.05);  // measured 0.91: the plate's holes come from the input
+  bool from_input = false;
+  for (const auto& l : full->loops) from_input = from_input || l.from_input;
+  EXPECT_TRUE(from_input);
+  // The model the result holds is the one its loops assemble to, refined: rebuilding from the
+  // loops gives the same model IoU.
+  auto again = rebuild_with_candidate(*full, 0, full->loops[0].chosen);
+  ASSERT_TRUE(again && again->valid);
+  EXPECT_NEAR(*model_input_iou(again->model, c.sdf), full->model_iou, 0.02);
 }
 
 TEST(Reconstruct, HeadOverrideIsHonouredAndOrientationsOutsideTheSetAreDecoded) {

@@ -1,0 +1,108 @@
+#pragma once
+// Refinement of a reconstructed model against the input itself (a stage the paper does not have).
+//
+// The paper fits each sketch to its decoded profile image and takes the planes from the decoded
+// envelope arrays. Both come out of a 128-number embedding and are blurred: a sketch fitted perfectly
+// to a blurred profile still misses the part by a voxel or two along every edge, and a plane decoded
+// one slice off costs a whole layer. Here the assembled ParametricModel is adjusted to the input
+// occupancy (sdf < 0):
+//  * every plane (the planes the recipe shares move together) is searched over each voxel boundary
+//    within `plane_range` of its value; the IoU changes only where a plane crosses a voxel centre, so
+//    the integer positions are all the distinct choices;
+//  * every sketch is re-fitted with Nelder-Mead (fit_sketch.h refit_sketch: its dimensions and
+//    placement, with a libslvs solve at each evaluation, so it keeps its constraints and stays
+//    editable) against the IoU of the WHOLE model with the input, the other sketches and planes held;
+//  * the two alternate for `rounds` rounds, or until a round improves the IoU by less than `min_gain`.
+// A change is kept only when it raises the IoU. Fitting the whole model at once is what aligns a cut's
+// profile with the boss it cuts and a boss with the plate it stands on: each edge goes where the input
+// has its edge, so edges that coincide in the part coincide in the model.
+//
+// The objective is the IoU of the model's exact voxelization (point samples at voxel centres, in the
+// recipe frame) with the input, computed on bit-packed voxel columns (ModelVoxelizer): one evaluation
+// after a sketch change is a 64² scan conversion and 4,096 word operations per extrusion.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/model/parametric_model.h"
+#include "core/voxel/grid.h"
+
+namespace prismcad {
+
+/// Exact voxelization of a model (voxel (i, j, k) of the recipe frame is inside when the recipe's
+/// Booleans of "the profile contains the voxel centre in (u, v) and start <= centre <= end along the
+/// axis" say so: the point-sampled voxelization of voxelize_recipe) compared with an input occupancy.
+/// Voxels are packed along recipe-frame z: bit k of word 64 i + j is voxel (i, j, k). 64³ grids only.
+class ModelVoxelizer {
+ public:
+  /// For model `m` (its recipe, orientation and extrusions) against the input `canonical_sdf` (64³,
+  /// canonical frame, negative inside). Error (InvalidValue) for another grid size or a model whose
+  /// extrusions do not match its recipe.
+  static Expected<ModelVoxelizer> create(const ParametricModel& m, const Grid3f& canonical_sdf);
+
+  /// IoU of the model as last set with the input (1 when both are empty).
+  double iou() const;
+  /// Intersection and union voxel counts of the current model with the input.
+  std::pair<long, long> counts() const;
+
+  /// Replaces extrusion e's profile (one byte per (u, v) voxel column, 1 inside; 64² row-major by u).
+  void set_profile(int e, const std::vector<uint8_t>& mask);
+  /// Replaces extrusion e's planes.
+  void set_planes(int e, double start, double end);
+  /// The 64² mask of a placed profile (its voxel centres inside, even-odd rule), ORed into `mask`.
+  static void add_profile(const Profile& placed, std::vector<uint8_t>& mask);
+  /// The 64² mask of an extrusion's sketches (their regions united).
+  static std::vector<uint8_t> extrusion_mask(const ModelExtrusion& x);
+  /// The IoU-optimal profile of extrusion e given its planes and every other extrusion: a profile
+  /// column (u, v) controls exactly the voxels of its segment between the planes, so the column's
+  /// change of intersection and union with the input is known on its own, and the best set of columns
+  /// for the ratio comes from Dinkelbach's iteration (take the columns whose intersection gain exceeds
+  /// the current IoU times their union gain, until the IoU stops rising). 64² mask as set_profile's;
+  /// empty (all 0) when no column helps.
+  std::vector<uint8_t> optimal_profile(int e) const;
+  /// The current occupancy, recipe frame (for tests and views).
+  Grid3u8 occupancy() const;
+
+ private:
+  void rebuild(int e);
+  void combine() const;
+  struct Extrusion {
+    int axis = 2;
+    int op = 0;
+    double start = 0, end = 0;
+    std::vector<uint8_t> mask;
+    std::vector<uint64_t> words;
+  };
+  std::vector<Extrusion> x_;
+  std::vector<uint64_t> input_;
+  mutable std::vector<uint64_t> model_;
+  mutable bool dirty_ = true;
+};
+
+struct RefineOptions {
+  int rounds = 3;                ///< plane search + sketch refits, at most this many times
+  double min_gain = 1e-3;        ///< stop when a round raises the IoU by less than this
+  int plane_range = 6;           ///< voxel boundaries searched on each side of each plane
+  int sketch_evaluations = 120;  ///< Nelder-Mead evaluations per sketch per round
+  double initial_step = 0.06;    ///< relative simplex step (fit_sketch.h); the start is close already
+  bool planes = true;            ///< search the planes
+  bool sketches = true;          ///< refit the sketches
+};
+
+struct RefineReport {
+  double iou_before = 0;         ///< model vs input before
+  double iou_after = 0;          ///< and after
+  int evaluations = 0;           ///< objective evaluations in all
+  int rounds = 0;                ///< rounds run
+  double ms = 0;                 ///< wall time
+  std::vector<std::string> changes;  ///< one line per kept change, e.g. "extrusion 1 end 40.5 -> 42"
+};
+
+/// Refines `m` in place as the header says. The model's recipe, orientation, template names and
+/// constraints are kept; only dimension values, placements and plane values change. Error
+/// (InvalidValue) as ModelVoxelizer::create.
+Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_sdf, const RefineOptions& opt = {});
+
+}  // namespace prismcad
