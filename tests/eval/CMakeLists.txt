@@ -5,4 +5,6 @@ prismcad_add_test(test_eval_inputs SOURCES test_inputs.cpp LIBS pc_eval pc_voxel
 # Scoring with real solids (pc_eval_job links pc_infer, hence LibTorch).
 if(TARGET pc_eval_job)
   prismcad_add_test(test_eval_job SOURCES test_eval_job.cpp LIBS pc_eval_job pc_cad pc_model pc_sketch)
+  # Batch fault injection with CAD JSON whose OCCT Booleans leave no solid; kill (a forked child) and resume.
+  prismcad_add_test(test_eval_batch_faults SOURCES test_eval_batch_faults.cpp LIBS pc_eval_job pc_cad pc_voxel)
 endif()
