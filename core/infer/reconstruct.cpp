@@ -12,6 +12,7 @@
 #include "core/model/model_repair.h"
 #include "core/net/profile_autoencoder.h"
 #include "core/recipe/assemble.h"
+#include "core/recipe/orientation.h"
 #include "core/sketch/rasterize.h"
 #include "core/sketch/solver.h"
 #include "core/sketch/template_library.h"
@@ -390,6 +391,18 @@ Expected<std::vector<LoopResult>> fit_image_loops(const Reconstructor::Impl& im,
   return out;
 }
 
+/// Loop extraction from an optimal profile (64², one pixel per voxel column, -1 inside).
+ProfileLoopOptions input_loop_options(const ReconstructOptions& opt) {
+  ProfileLoopOptions lo = opt.loops;
+  lo.image_origin = 0.0;  // pixel p covers [p, p + 1]
+  lo.image_spacing = 1.0;
+  // Specks under 8 voxel columns are where a rounded input and the prisms disagree, not features.
+  lo.min_pixels = std::max(8, opt.loops.min_pixels / 4);
+  lo.threshold = 0.0f;
+  lo.inside_below = true;
+  return lo;
+}
+
 /// The input-profile stage (ReconstructOptions::input_profiles): extrusion by extrusion, the loops of
 /// the IoU-optimal profile given the input replace the decoded ones when the model gets closer to the
 /// input. The planes are first searched against the input (refine_model, planes only) so that the
@@ -407,13 +420,7 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
   if (!vox) return {};
   double current = vox->iou();
   const std::vector<int> keep = kept_extrusions(recipe_at(pair.result.recipe), loops);
-  ProfileLoopOptions lo = opt.loops;
-  lo.image_origin = 0.0;  // one pixel per voxel column: pixel p covers [p, p + 1]
-  lo.image_spacing = 1.0;
-  // Specks under 8 voxel columns are where a rounded input and the prisms disagree, not features.
-  lo.min_pixels = std::max(8, opt.loops.min_pixels / 4);
-  lo.threshold = 0.0f;
-  lo.inside_below = true;
+  const ProfileLoopOptions lo = input_loop_options(opt);
   for (size_t ke = 0; ke < keep.size(); ++ke) {
     const std::vector<uint8_t> mask = vox->optimal_profile(int(ke));
     Grid2f image(64, 64, 1.0f);
@@ -628,8 +635,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
   struct Trial {
     int pair = 0;
     std::vector<LoopResult> loops;
-    PreparedModel prep;
-    bool prepared = false;
+    PreparedModel prep;  ///< quick preparation (planes searched, sketches as fitted): the ranking key
   };
   std::vector<bool> tried(res.ranking.pairs.size(), false);
   auto fit_trial = [&](int index, std::vector<Trial>& pool) -> Expected<bool> {
@@ -655,13 +661,68 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     Trial t;
     t.pair = index;
     t.loops = std::move(att->loops);
-    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), opt, res.timings);
-    if (prep) {
-      t.prep = std::move(*prep);
-      t.prepared = true;
-    }
+    // For ranking, the planes are searched but the sketches not refitted (the input's profiles already
+    // put them close): the winner gets the full refinement when it is built.
+    ReconstructOptions quick = opt;
+    quick.refine_options.sketches = false;
+    quick.refine_options.rounds = 1;
+    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick, res.timings);
+    if (prep) t.prep = std::move(*prep);
     pool.push_back(std::move(t));
     return true;
+  };
+
+  // A single extrusion straight from the input: its planes span the part along the pair's recipe z,
+  // its profile is the optimal one between them (for one extrusion, the majority of each column),
+  // fitted like a decoded profile. No decoded loop is fitted: the decoded profile of a head the
+  // network did not rank first is rarely the closer one.
+  auto fit_single = [&](int index, std::vector<Trial>& pool) -> Status {
+    tried[size_t(index)] = true;
+    const RankedHead& pair = res.ranking.pairs[size_t(index)];
+    ParametricModel m;
+    m.recipe = 0;
+    m.orientation = pair.result.orient;
+    m.transform = transform;
+    ModelExtrusion x;
+    x.axis = Axis::Z;
+    x.op = BoolOp::New;
+    m.extrusions.push_back(x);
+    auto vox = ModelVoxelizer::create(m, canonical_sdf);
+    if (!vox) return vox.error();
+    const Grid3u8 rec = to_recipe_frame(ModelVoxelizer::input_occupancy(canonical_sdf), m.orientation);
+    int lo = 64, hi = -1;
+    for (int i = 0; i < 64; ++i)
+      for (int j = 0; j < 64; ++j)
+        for (int k = 0; k < 64; ++k)
+          if (rec(i, j, k)) {
+            lo = std::min(lo, k);
+            hi = std::max(hi, k);
+          }
+    if (hi < lo) return {};
+    vox->set_planes(0, lo, hi + 1);
+    const std::vector<uint8_t> mask = vox->optimal_profile(0);
+    Grid2f image(64, 64, 1.0f);
+    for (size_t c = 0; c < mask.size(); ++c)
+      if (mask[c]) image.data()[c] = -1.0f;
+    auto fitted_loops = fit_image_loops(im, image, input_loop_options(opt), 0, opt, res.timings);
+    if (!fitted_loops) return fitted_loops.error().context(pair_tag(pair) + ": input profile");
+    bool outer = false;
+    for (auto& l : *fitted_loops) {
+      l.from_input = true;
+      outer = outer || !l.hole;
+    }
+    if (!outer) return {};
+    Trial t;
+    t.pair = index;
+    t.loops = std::move(*fitted_loops);
+    ReconstructOptions quick = opt;
+    quick.refine_options.sketches = false;
+    quick.refine_options.rounds = 1;
+    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick, res.timings);
+    if (prep) t.prep = std::move(*prep);
+    res.repairs.push_back(pair_tag(pair) + ": one extrusion from the input's profile (model IoU " + std::to_string(t.prep.iou) + ")");
+    pool.push_back(std::move(t));
+    return {};
   };
 
   size_t next = 0;
@@ -677,7 +738,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       if (!ok) return ok.error();
       if (*ok) ++fitted;
     }
-    if (first_round && opt.single_extrusion_pairs && opt.head < 0) {
+    if (first_round && opt.single_extrusion_pairs && opt.input_profiles && opt.head < 0) {
       // The best-ranked recipe A pair for each input axis as recipe z (not counted in max_pairs).
       for (int axis = 0; axis < 3; ++axis) {
         int best = -1;
@@ -687,8 +748,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
         }
         if (best < 0 || tried[size_t(best)]) continue;
         if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
-        auto ok = fit_trial(best, pool);
-        if (!ok) return ok.error();
+        if (Status ok = fit_single(best, pool); !ok) return ok.error();
       }
     }
     first_round = false;
@@ -710,7 +770,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       std::swap(trial.ranking, res.ranking);
       trial.repairs = std::move(res.repairs);
       trial.timings = res.timings;
-      const Status built = build_with_swaps(trial, opt, opt.max_candidate_swaps, t.prepared ? &t.prep : nullptr);
+      const Status built = build_with_swaps(trial, opt, opt.max_candidate_swaps);
       std::swap(trial.ranking, res.ranking);
       res.repairs = std::move(trial.repairs);
       res.timings = trial.timings;

@@ -70,8 +70,9 @@ struct ReconstructOptions {
                               ///< pair whose profile decodes no loop is skipped and not counted)
   int compare_pairs = 1;      ///< fit this many pairs (in rank order) that decode loops, and build them in
                               ///< the order of their refined models' IoU with the input (model_input_iou)
-  /// Also fit the best-ranked recipe A (one extrusion) pair along each input axis and let it compete
-  /// by model IoU: most parts are one extrusion, and with the input's profile the decoded one matters little.
+  /// With input_profiles: also make a single extrusion (the best-ranked recipe A pair) along each input
+  /// axis, straight from the input's profile between the part's extent, and let it compete by model
+  /// IoU: most parts are one extrusion, and the network's choice of axis is then not final.
   bool single_extrusion_pairs = true;
   int max_candidate_swaps = 4;///< per pair: rebuilds with a loop's next candidate swapped in
   /// Refine each assembled model against the input (refine_model.h) before building it; a refined

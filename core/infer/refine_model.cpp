@@ -43,9 +43,7 @@ Expected<ModelVoxelizer> ModelVoxelizer::create(const ParametricModel& m, const 
     return Error(ErrorKind::InvalidValue, "model voxelization: " + std::to_string(m.extrusions.size()) + " extrusions for recipe " +
                                               recipe.id + " of " + std::to_string(recipe.num_extrusions()));
   ModelVoxelizer v;
-  Grid3u8 input(kN, kN, kN, 0);
-  for (size_t i = 0; i < input.size(); ++i) input.data()[i] = canonical_sdf.data()[i] < 0 ? 1 : 0;
-  const Grid3u8 rec = to_recipe_frame(input, m.orientation);
+  const Grid3u8 rec = to_recipe_frame(input_occupancy(canonical_sdf), m.orientation);
   v.input_.assign(kCells, 0);
   for (size_t c = 0; c < kCells; ++c) {
     uint64_t w = 0;
@@ -65,6 +63,12 @@ Expected<ModelVoxelizer> ModelVoxelizer::create(const ParametricModel& m, const 
     v.rebuild(int(e));
   }
   return v;
+}
+
+Grid3u8 ModelVoxelizer::input_occupancy(const Grid3f& canonical_sdf) {
+  Grid3u8 input(canonical_sdf.nx(), canonical_sdf.ny(), canonical_sdf.nz(), 0);
+  for (size_t i = 0; i < input.size(); ++i) input.data()[i] = canonical_sdf.data()[i] < 0 ? 1 : 0;
+  return input;
 }
 
 void ModelVoxelizer::add_profile(const Profile& placed, std::vector<uint8_t>& mask) {

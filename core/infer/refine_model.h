@@ -62,6 +62,8 @@ class ModelVoxelizer {
   /// the current IoU times their union gain, until the IoU stops rising). 64² mask as set_profile's;
   /// empty (all 0) when no column helps.
   std::vector<uint8_t> optimal_profile(int e) const;
+  /// The input's occupancy (sdf < 0), canonical frame.
+  static Grid3u8 input_occupancy(const Grid3f& canonical_sdf);
   /// The current occupancy, recipe frame (for tests and views).
   Grid3u8 occupancy() const;
 
@@ -84,7 +86,8 @@ class ModelVoxelizer {
 struct RefineOptions {
   int rounds = 3;                ///< plane search + sketch refits, at most this many times
   double min_gain = 1e-3;        ///< stop when a round raises the IoU by less than this
-  int plane_range = 6;           ///< voxel boundaries searched on each side of each plane
+  int plane_range = 64;          ///< voxel boundaries searched on each side of each plane (64: the whole
+                                 ///< grid, each plane goes to its best position given the rest)
   int sketch_evaluations = 120;  ///< Nelder-Mead evaluations per sketch per round
   double initial_step = 0.06;    ///< relative simplex step (fit_sketch.h); the start is close already
   bool planes = true;            ///< search the planes
