@@ -29,6 +29,7 @@ int exec_osmesa_runner(const GuiOptions& o) {
   if (!o.script.empty()) args.insert(args.end(), {"--script", o.script});
   if (!o.screenshot.empty()) args.insert(args.end(), {"--screenshot", o.screenshot});
   if (o.bench_frames > 0) args.insert(args.end(), {"--bench-frames", std::to_string(o.bench_frames)});
+  if (o.bench_full_redraw) args.push_back("--bench-full-redraw");
   if (!o.file.empty()) args.push_back(o.file);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -26,6 +26,7 @@ class Framebuffer {
   Image read_rgba() const;
 
   unsigned texture() const { return tex_; }
+  unsigned fbo() const { return fbo_; }
   int width() const { return w_; }
   int height() const { return h_; }
   bool valid() const { return fbo_ != 0; }

@@ -18,8 +18,10 @@ uniform mat4 proj;
 out vec3 n_view;
 out vec3 p_view;
 out vec3 v_col;
+out vec3 p_world;
 void main() {
   v_col = vcol;
+  p_world = pos;
   vec4 p = view * vec4(pos, 1.0);
   p_view = p.xyz;
   n_view = mat3(view) * nrm;
@@ -31,8 +33,14 @@ const char* kFragment = R"(#version 330 core
 in vec3 n_view;
 in vec3 p_view;
 in vec3 v_col;
+in vec3 p_world;
 uniform vec4 color;
 uniform int use_vcol;
+uniform int use_dev;
+uniform sampler3D dev_tex;
+uniform vec3 dev_scale;
+uniform vec3 dev_offset;
+uniform float dev_range;
 out vec4 frag;
 void main() {
   vec3 n = normalize(n_view);
@@ -44,6 +52,13 @@ void main() {
   vec3 h = normalize(l1 + v);
   float s = 0.25 * pow(max(dot(n, h), 0.0), 40.0);
   vec3 base = use_vcol != 0 ? v_col : color.rgb;
+  if (use_dev != 0) {
+    // Grid axes (i, j, k); the texture's s runs along k (the grid's fastest index), r along i.
+    vec3 u = p_world * dev_scale + dev_offset;
+    float t = clamp(texture(dev_tex, u.zyx).r / dev_range, -1.0, 1.0);
+    vec3 end = t >= 0.0 ? vec3(0.85, 0.15, 0.12) : vec3(0.15, 0.35, 0.90);
+    base = mix(vec3(0.95), end, abs(t));
+  }
   frag = vec4(base * d + vec3(s), color.a);
 }
 )";
@@ -95,6 +110,11 @@ Status MeshRenderer::init() {
   loc_proj_ = glGetUniformLocation(program_, "proj");
   loc_color_ = glGetUniformLocation(program_, "color");
   loc_use_vcol_ = glGetUniformLocation(program_, "use_vcol");
+  loc_use_dev_ = glGetUniformLocation(program_, "use_dev");
+  loc_dev_tex_ = glGetUniformLocation(program_, "dev_tex");
+  loc_dev_scale_ = glGetUniformLocation(program_, "dev_scale");
+  loc_dev_offset_ = glGetUniformLocation(program_, "dev_offset");
+  loc_dev_range_ = glGetUniformLocation(program_, "dev_range");
   glGenVertexArrays(1, &vao_);
   glGenBuffers(1, &vbo_);
   glGenVertexArrays(1, &edge_vao_);
@@ -167,6 +187,16 @@ void MeshRenderer::draw(const Mat4& view, const Mat4& proj, const DrawStyle& sty
   glUniformMatrix4fv(loc_proj_, 1, GL_FALSE, proj.data());
   glUniform4fv(loc_color_, 1, style.color.data());
   glUniform1i(loc_use_vcol_, style.vertex_colors ? 1 : 0);
+  glUniform1i(loc_use_dev_, style.deviation_texture ? 1 : 0);
+  glUniform1i(loc_dev_tex_, 1);  // texture unit 1: unit 0 stays ImGui's
+  if (style.deviation_texture) {
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_3D, style.deviation_texture);
+    glActiveTexture(GL_TEXTURE0);
+    glUniform3fv(loc_dev_scale_, 1, style.deviation_scale.data());
+    glUniform3fv(loc_dev_offset_, 1, style.deviation_offset.data());
+    glUniform1f(loc_dev_range_, style.deviation_range > 0 ? style.deviation_range : 1.0f);
+  }
   bool blend = style.color[3] < 1.0f;
   if (blend) {
     glEnable(GL_BLEND);

@@ -16,6 +16,14 @@ struct DrawStyle {
   std::array<float, 4> color{0.62f, 0.72f, 0.84f, 1.0f};  ///< RGBA; alpha < 1 draws transparent
   bool wireframe = false;  ///< draw each edge once as a line (shaded with its vertex normals)
   bool vertex_colors = false;  ///< shade the per-vertex colours given to upload() instead of `color`.rgb
+  /// Non-zero: a Texture3D of signed distances (texture.h); each fragment is coloured by the distance
+  /// sampled (trilinear) at its own world position, blue (-range) through white (0) to red (+range),
+  /// instead of `color`.rgb or vertex colours. Exact per pixel however large the triangles are.
+  unsigned deviation_texture = 0;
+  /// World position -> the grid's normalised coordinates, per grid axis (i, j, k):
+  /// u = p * deviation_scale + deviation_offset, u in [0, 1] across the grid (Texture3D::map).
+  std::array<float, 3> deviation_scale{1, 1, 1}, deviation_offset{0, 0, 0};
+  float deviation_range = 1.0f;  ///< distance of full red / blue (> 0)
 };
 
 class MeshRenderer {
@@ -38,6 +46,7 @@ class MeshRenderer {
   unsigned edge_vao_ = 0, edge_vbo_ = 0;  ///< unique edges as GL_LINES, for wireframe
   size_t count_ = 0, edge_count_ = 0;
   int loc_view_ = -1, loc_proj_ = -1, loc_color_ = -1, loc_use_vcol_ = -1;
+  int loc_use_dev_ = -1, loc_dev_tex_ = -1, loc_dev_scale_ = -1, loc_dev_offset_ = -1, loc_dev_range_ = -1;
 };
 
 }  // namespace prismcad::render

@@ -1,11 +1,39 @@
 #include "render/texture.h"
 
+#include <mutex>
+#include <unordered_map>
+
 #include "render/gl.h"
 
 namespace prismcad::render {
+namespace {
+
+// Keyed by GL name; several contexts (tests) may live in one process, so it is locked.
+std::mutex registry_mutex;
+std::unordered_map<unsigned, uint64_t> registry;
+uint64_t next_generation = 1;
+
+void changed(unsigned id) {
+  std::lock_guard<std::mutex> lock(registry_mutex);
+  registry[id] = next_generation++;
+}
+
+}  // namespace
+
+uint64_t texture_generation(unsigned id) {
+  std::lock_guard<std::mutex> lock(registry_mutex);
+  auto it = registry.find(id);
+  return it == registry.end() ? 0 : it->second;
+}
 
 Texture::~Texture() {
-  if (tex_) glDeleteTextures(1, &tex_);
+  if (tex_) {
+    {
+      std::lock_guard<std::mutex> lock(registry_mutex);
+      registry.erase(tex_);
+    }
+    glDeleteTextures(1, &tex_);
+  }
 }
 
 void Texture::upload(const Image& img) {
@@ -23,6 +51,7 @@ void Texture::upload(const Image& img) {
   glBindTexture(GL_TEXTURE_2D, GLuint(prev));
   w_ = img.width;
   h_ = img.height;
+  changed(tex_);
 }
 
 void Texture::copy_from(const Framebuffer& fb) {
@@ -42,6 +71,26 @@ void Texture::copy_from(const Framebuffer& fb) {
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev_fb));
   w_ = fb.width();
   h_ = fb.height();
+  changed(tex_);
+}
+
+Texture3D::~Texture3D() {
+  if (tex_) glDeleteTextures(1, &tex_);
+}
+
+void Texture3D::upload(const float* data, int nx, int ny, int nz) {
+  if (!tex_) glGenTextures(1, &tex_);
+  GLint prev = 0;
+  glGetIntegerv(GL_TEXTURE_BINDING_3D, &prev);
+  glBindTexture(GL_TEXTURE_3D, tex_);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexImage3D(GL_TEXTURE_3D, 0, GL_R32F, nz, ny, nx, 0, GL_RED, GL_FLOAT, data);
+  glBindTexture(GL_TEXTURE_3D, GLuint(prev));
 }
 
 }  // namespace prismcad::render

@@ -3,10 +3,17 @@
 // ImGui::Image(texture()). For pictures computed on the CPU (decoded profile images with their loops).
 // Needs a current GL 3.3 context; the owner destroys it while that context is current.
 
+#include <cstdint>
+
 #include "render/framebuffer.h"
 #include "render/image.h"
 
 namespace prismcad::render {
+
+/// A number that changes whenever the pixels of the Texture with GL name `id` change (upload, copy_from)
+/// and differs between two textures that reused one GL name; 0 for names no Texture owns (ImGui's font
+/// atlas). The UI hashes it into each frame to tell whether a picture it shows changed.
+uint64_t texture_generation(unsigned id);
 
 class Texture {
  public:
@@ -30,6 +37,23 @@ class Texture {
  private:
   unsigned tex_ = 0;
   int w_ = 0, h_ = 0;
+};
+
+/// A 3D texture of floats (GL_R32F, trilinear, clamped to the edge): a Grid3f uploaded for sampling in
+/// a shader (the deviation overlay's signed distance, MeshRenderer DrawStyle::deviation_texture).
+class Texture3D {
+ public:
+  Texture3D() = default;
+  ~Texture3D();
+  Texture3D(const Texture3D&) = delete;
+  Texture3D& operator=(const Texture3D&) = delete;
+  /// Uploads nx * ny * nz values, k fastest (Grid3's order: index (i * ny + j) * nz + k).
+  void upload(const float* data, int nx, int ny, int nz);
+  unsigned texture() const { return tex_; }
+  bool valid() const { return tex_ != 0; }
+
+ private:
+  unsigned tex_ = 0;
 };
 
 }  // namespace prismcad::render

@@ -11,6 +11,7 @@ add_library(pc_ui STATIC
   heads_panel.cpp
   profiles_panel.cpp
   sketches_panel.cpp
+  sketch_glyphs.cpp
   export_panel.cpp
   interpolation_panel.cpp
   shortcuts.cpp

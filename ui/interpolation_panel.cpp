@@ -1,7 +1,9 @@
 // Interpolation: pick two loops of the chosen pair's profiles and t in [0, 1]; the Document decodes
 // the interpolated embedding and retrieves and fits a sketch to it. Shown as in the paper's figure:
 // the decoded shape in light blue, the fitted sketch in black over it, in the query image's pixels.
-// The slider commits (interpolate) on release.
+// The slider commits (interpolate) on release; Play steps t through [0, 1] and back. Export frames
+// writes N frames (t = i / (N - 1)) as PNG files into a directory (export_interpolation; errors show
+// in the error dialog).
 #include <imgui.h>
 
 #include <algorithm>
@@ -75,7 +77,33 @@ void interpolation_panel(const Document& doc, UiState& st, Commands& out) {
         else st.interpolation_t = -1;
         if (ImGui::IsItemDeactivatedAfterEdit()) req.t = t, changed = true;
         if (!doc.interpolation() && !doc.stages().interpolation.pending && ImGui::Button("Interpolate")) changed = true;
+        // Play: t steps through [0, 1] and back, the next step once the last one is shown.
+        ImGui::SameLine();
+        if (ImGui::Button(st.interpolation_playing ? "Stop" : "Play")) st.interpolation_playing = !st.interpolation_playing;
+        if (st.interpolation_playing && !changed && doc.interpolation() && !doc.stages().interpolation.pending) {
+          double next = req.t + 0.05 * st.interpolation_direction;
+          if (next > 1.0 || next < 0.0) {
+            st.interpolation_direction = -st.interpolation_direction;
+            next = std::clamp(next, 0.0, 1.0);
+          }
+          req.t = next;
+          changed = true;
+        }
         if (changed) out.push_back(req);
+        // Export: frames t = i / (n - 1) as PNG files into a directory (the Document writes them on the
+        // worker, each atomically; a failure shows in the error dialog).
+        ImGui::Separator();
+        ImGui::SetNextItemWidth(240);
+        ImGui::InputText("Directory", st.interpolation_dir, sizeof st.interpolation_dir);
+        ImGui::SetNextItemWidth(100);
+        ImGui::InputInt("Frames", &st.interpolation_frames);
+        st.interpolation_frames = std::clamp(st.interpolation_frames, 2, 1000);
+        const bool can_export = doc.interpolation_request().a == req.a && doc.interpolation_request().b == req.b &&
+                                (doc.interpolation() || doc.stages().interpolation.pending);
+        if (!can_export) ImGui::BeginDisabled();
+        if (ImGui::Button("Export frames"))
+          out.push_back(cmd::ExportInterpolation{st.interpolation_dir, st.interpolation_frames});
+        if (!can_export) ImGui::EndDisabled();
       }
       const auto& stage = doc.stages().interpolation;
       if (!stage_placeholder(doc, stage.pending, stage.error, "interpolating")) {

@@ -7,7 +7,10 @@
 #include <vector>
 
 #include "core/document/command.h"
+#include <imgui.h>
+
 #include "core/document/document.h"
+#include "core/sketch/geometry.h"
 #include "ui/ui_state.h"
 
 namespace prismcad::ui {
@@ -36,6 +39,17 @@ bool stage_placeholder(const Document& doc, bool pending, const std::optional<Er
 void help_keys_panel(const Document& doc, UiState& st, Commands& out);
 void error_dialog(const Document& doc, UiState& st, Commands& out);
 void keyboard_shortcuts(const Document& doc, UiState& st, Commands& out);
+
+/// A sketch picture's frame: `box` (voxel units, v up) fitted into the screen rectangle [lo, hi] with a
+/// 4% margin, centred.
+struct SketchView {
+  Box2d box;
+  ImVec2 lo, hi;
+  ImVec2 map(Vec2d q) const;
+};
+/// Draws the constraint glyphs and dimension names of `s` (placed: translation + scale) over its
+/// curves drawn in `view` (ui/sketch_glyphs.cpp).
+void draw_sketch_glyphs(ImDrawList* dl, const ModelSketch& s, const SketchView& view);
 
 /// Sets the camera for a preset (fit frames `bounds`, keeping the direction).
 void apply_view_preset(render::OrbitCamera& cam, ViewPreset preset, const Box3d* bounds);

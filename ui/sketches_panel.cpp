@@ -4,10 +4,12 @@
 // of their placed profiles (all of a loop's candidates in one frame, so sizes compare), labelled with
 // the template name and the fitted IoU ("pose" when only the pose was fitted); the candidate in use is
 // framed. A click issues swap_sketch.
-// Parameters: per loop, the named dimensions of the sketch in use as sliders over the template's range
-// and as input fields; a value is committed (set_parameter) when the slider is released or Enter is
-// pressed, and the Document re-solves it; a rejected value shows the solver's reason in the error
-// dialog and the field returns to the last good value.
+// Parameters: per loop, the sketch in use drawn with its constraint glyphs and dimension names
+// (ui/sketch_glyphs.cpp), and its named dimensions as sliders over the template's range and as input
+// fields. While a slider is dragged each new value is previewed (preview_parameter: re-solved, the CAD
+// rebuilt, stale rebuilds skipped); the release or Enter commits it (set_parameter, one undoable
+// edit); a rejected value shows the solver's reason in the error dialog and the field returns to the
+// last good value.
 #include <imgui.h>
 
 #include <algorithm>
@@ -48,16 +50,12 @@ const ImU32 kProfile = IM_COL32(40, 40, 40, 255);
 /// Draws `profiles` (each in (u, v) voxel units) fitted into [lo, hi] with the frame `box`, v up.
 void draw_profile(ImDrawList* dl, const Profile& p, const Box2d& box, ImVec2 lo, ImVec2 hi, ImU32 col, float width) {
   const double side = std::max(box.size().x, box.size().y) * 1.08 + 1e-9;
-  const Vec2d c = box.center();
-  const float w = hi.x - lo.x, h = hi.y - lo.y;
-  auto map = [&](Vec2d q) {
-    return ImVec2(lo.x + w * float(0.5 + (q.x - c.x) / side), lo.y + h * float(0.5 - (q.y - c.y) / side));
-  };
+  const SketchView view{box, lo, hi};
   for (const auto& poly : flatten_profile(p, side / 200.0)) {
     if (poly.size() < 2) continue;
     std::vector<ImVec2> pts;
     pts.reserve(poly.size());
-    for (const auto& q : poly) pts.push_back(map(q));
+    for (const auto& q : poly) pts.push_back(view.map(q));
     dl->AddPolyline(pts.data(), int(pts.size()), col, ImDrawFlags_Closed, width);
   }
 }
@@ -145,7 +143,7 @@ void parameters_panel(const Document& doc, UiState& st, float top, float bottom,
   bool open = true;
   if (ImGui::Begin("Parameters", &open) && reconstruction_ready(doc)) {
     const ReconstructResult& r = *doc.reconstruction();
-    const SketchEdits& edits = doc.state().sketch_edits;
+    const SketchEdits& edits = doc.shown_edits();  // a drag's preview while one is in progress
     for (int li = 0; li < int(r.loops.size()); ++li) {
       const ModelSketch* s = edited_sketch(r, edits, li);
       if (!s) continue;
@@ -153,14 +151,25 @@ void parameters_panel(const Document& doc, UiState& st, float top, float bottom,
       std::snprintf(title, sizeof title, "Loop %d: %s%s", li, s->template_name.c_str(), edits.sketch.count(li) ? " (edited)" : "");
       if (!ImGui::CollapsingHeader(title, ImGuiTreeNodeFlags_DefaultOpen)) continue;
       ImGui::PushID(li);
-      // The sketch itself, placed, with its dimension names beside it.
-      const float side = 120;
+      // The sketch itself, placed, with its constraint glyphs and dimension names.
+      const float side = 180;
       ImVec2 lo = ImGui::GetCursorScreenPos();
       ImGui::Dummy(ImVec2(side, side));
       ImDrawList* dl = ImGui::GetWindowDrawList();
-      dl->AddRectFilled(lo, ImVec2(lo.x + side, lo.y + side), IM_COL32(235, 240, 245, 255), 3.0f);
+      const ImVec2 hi(lo.x + side, lo.y + side);
+      dl->AddRectFilled(lo, hi, IM_COL32(235, 240, 245, 255), 3.0f);
       Profile placed = s->placed_profile();
-      draw_profile(dl, placed, profile_bounds(placed), lo, ImVec2(lo.x + side, lo.y + side), kProfile, 1.5f);
+      // Room for the glyphs and names around the curves: the profile's bounds grown by a quarter.
+      Box2d box = profile_bounds(placed);
+      if (!box.empty()) {
+        const Vec2d grow = Vec2d{1, 1} * (0.24 * std::max(box.size().x, box.size().y));
+        box.add(box.lo - grow);
+        box.add(box.hi + grow);
+      }
+      dl->PushClipRect(lo, hi, true);
+      draw_profile(dl, placed, box, lo, hi, kProfile, 1.5f);
+      draw_sketch_glyphs(dl, *s, SketchView{box, lo, hi});
+      dl->PopClipRect();
       ImGui::SameLine();
       ImGui::BeginGroup();
       ImGui::TextDisabled("IoU %.2f, scale %.3f", s->fitted_iou, s->scale);
@@ -175,8 +184,11 @@ void parameters_panel(const Document& doc, UiState& st, float top, float bottom,
                                [&](const auto& e) { return e.first == key; });
         float v = it != st.sketches.editing.end() ? float(it->second) : float(d.value);
         ImGui::SetNextItemWidth(170);
-        ImGui::SliderFloat("##slider", &v, float(d.min), float(d.max), "%.2f");
+        const bool moved = ImGui::SliderFloat("##slider", &v, float(d.min), float(d.max), "%.2f");
         const bool active = ImGui::IsItemActive();
+        // While dragging, each new value is previewed (re-solved, the CAD rebuilt as fast as it can);
+        // the release commits it.
+        if (moved && active) out.push_back(cmd::PreviewParameter{li, d.name, double(v)});
         const bool released = ImGui::IsItemDeactivatedAfterEdit();
         if (active) {
           if (it == st.sketches.editing.end()) st.sketches.editing.push_back({key, v});

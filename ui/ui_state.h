@@ -48,6 +48,10 @@ struct ViewerGl {
   render::MeshRenderer cad;      ///< the CAD preview's surface (vertex colours: deviation)
   const void* cad_ptr = nullptr; ///< the CadPreview uploaded, and with which colouring
   int cad_mode = -1;
+  /// The target's signed distance as a 3D texture: the deviation overlay colours each pixel of the CAD
+  /// surface by it (exact per pixel; vertex colours smeared over the tessellation's big flat triangles).
+  render::Texture3D target_sdf;
+  uint64_t sdf_model_id = 0;     ///< the model whose grid target_sdf holds
   /// What the viewport framebuffer shows; the scene is redrawn only when this changes (an idle frame
   /// then costs the UI alone, which matters on a software renderer).
   struct SceneKey {
@@ -96,6 +100,10 @@ struct UiState {
   SketchUiState sketches;
   char export_path[512] = "part";  ///< export panel: file name without extension
   float interpolation_t = -1;      ///< the t slider while held (-1: follow the document)
+  bool interpolation_playing = false;  ///< Play: t steps on by itself
+  int interpolation_direction = 1;     ///< +1 or -1, the way Play steps t
+  char interpolation_dir[512] = "interpolation";  ///< where Export frames writes
+  int interpolation_frames = 10;
   std::unique_ptr<render::Texture> interp_gl;  ///< the decoded shape shown
   const void* interp_shown = nullptr;
   render::OrbitCamera camera;

@@ -65,15 +65,13 @@ void upload(const Document& doc, ViewerGl& gl) {
   const CadPreview* cad = doc.state().cad_overlay != CadOverlay::Off ? doc.cad_preview() : nullptr;
   const int mode = int(doc.state().cad_overlay);
   if (gl.cad_ptr != cad || gl.cad_mode != mode) {
-    if (cad && doc.state().cad_overlay == CadOverlay::Deviation) {
-      std::vector<std::array<float, 3>> colors(cad->deviation.size());
-      for (size_t i = 0; i < colors.size(); ++i) colors[i] = deviation_color(cad->deviation[i], cad->max_abs_deviation);
-      gl.cad.upload(cad->surface, &colors);
-    } else {
-      gl.cad.upload(cad ? cad->surface : TriMesh{});
-    }
+    gl.cad.upload(cad ? cad->surface : TriMesh{});
     gl.cad_ptr = cad;
     gl.cad_mode = mode;
+  }
+  if (cad && doc.state().cad_overlay == CadOverlay::Deviation && m && gl.sdf_model_id != m->id) {
+    gl.target_sdf.upload(m->sdf.data(), m->sdf.nx(), m->sdf.ny(), m->sdf.nz());
+    gl.sdf_model_id = m->id;
   }
 }
 
@@ -102,7 +100,21 @@ void draw_scene(const Document& doc, UiState& st, int w, int h) {
     render::DrawStyle cs;
     cs.wireframe = doc.state().wireframe;
     cs.color = {0.93f, 0.62f, 0.35f, 1.0f};
-    cs.vertex_colors = doc.state().cad_overlay == CadOverlay::Deviation;
+    const Model* m = doc.model();
+    const CadPreview* cp = doc.cad_preview();
+    if (doc.state().cad_overlay == CadOverlay::Deviation && m && cp && gl.target_sdf.valid()) {
+      // Per pixel: the target's distance sampled where the pixel's surface point is (grid samples
+      // sit at voxel centres, which are texel centres).
+      const Grid3f& g = m->sdf;
+      const int n[3] = {g.nx(), g.ny(), g.nz()};
+      const double o[3] = {g.origin().x, g.origin().y, g.origin().z}, sp[3] = {g.spacing().x, g.spacing().y, g.spacing().z};
+      for (int a = 0; a < 3; ++a) {
+        cs.deviation_scale[size_t(a)] = float(1.0 / (sp[a] * n[a]));
+        cs.deviation_offset[size_t(a)] = float(-o[a] / (sp[a] * n[a]));
+      }
+      cs.deviation_texture = gl.target_sdf.texture();
+      cs.deviation_range = float(cp->max_abs_deviation > 0 ? cp->max_abs_deviation : 1.0);
+    }
     gl.cad.draw(view, proj, cs);
     style.color[3] = std::min(style.color[3], 0.28f);
   }

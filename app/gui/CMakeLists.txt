@@ -4,6 +4,7 @@
 #   pc_gui_window   the windowed runner (GLFW platform backend), GLVND flavour.
 #   prismcad-gui-osmesa  the headless runner on OSMesa (`prismcad gui --backend osmesa` runs it).
 add_library(pc_gui STATIC
+  draw_damage.cpp
   gui_options.cpp
   gui_session.cpp
   run_headless.cpp

@@ -15,6 +15,8 @@ void add_gui_options(CLI::App& cmd, GuiOptions& o) {
   cmd.add_option("--script", o.script, "Headless: JSON list of commands to run");
   cmd.add_option("--screenshot", o.screenshot, "Headless: write the final frame to this PNG");
   cmd.add_option("--bench-frames", o.bench_frames, "Headless: time this many frames after the script");
+  cmd.add_flag("--bench-full-redraw", o.bench_full_redraw,
+               "Headless: the timed frames redraw the whole image even when nothing changed");
   cmd.add_option("--frames", o.max_frames, "Windowed: close after this many frames (smoke tests)");
 }
 

@@ -16,6 +16,7 @@ struct GuiOptions {
   std::string script;          ///< headless: JSON list of commands (core/document/command_json.h)
   std::string screenshot;      ///< headless: PNG written after the script (and 3 settling frames)
   int bench_frames = 0;        ///< headless: time this many extra frames and print the statistics
+  bool bench_full_redraw = false;  ///< headless: the timed frames redraw every pixel (no damage tracking)
   int max_frames = -1;         ///< windowed: close after this many frames (smoke tests); -1 = never
   int settle_frames = 3;       ///< headless: frames rendered after the script, before the screenshot
 };

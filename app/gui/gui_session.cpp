@@ -69,14 +69,37 @@ std::vector<Command> GuiSession::frame(const FrameInput& in) {
   ImGui::NewFrame();
   std::vector<Command> cmds = ui::frame(doc_, ui_);
   ImGui::Render();
-  if (in.target) in.target->bind();
-  else {
-    render::Framebuffer::unbind();
-    glViewport(0, 0, in.width, in.height);
+  ImDrawData* dd = ImGui::GetDrawData();
+  // The windowed runner's default framebuffer loses its pixels at every swap: the UI is kept in a
+  // framebuffer of its own and copied over when it changed.
+  render::Framebuffer* target = in.target;
+  if (!target) {
+    if (!composite_.resize(in.width, in.height)) damage_.invalidate();
+    target = &composite_;
   }
-  glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  if (target != last_target_) damage_.invalidate();
+  last_target_ = target;
+  if (in.full_redraw) damage_.invalidate();
+  const int fb_w = target->valid() ? target->width() : in.width, fb_h = target->valid() ? target->height() : in.height;
+  const PixelRect damage = damage_.update(*dd, fb_w, fb_h);
+  drawn_ = !damage.empty();
+  drawn_pixels_ = damage.area();
+  if (drawn_) {
+    DrawDamage::clip_to(*dd, damage, fb_h);
+    target->bind();
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(damage.x0, damage.y0, damage.x1 - damage.x0, damage.y1 - damage.y0);
+    glClearColor(0.10f, 0.10f, 0.11f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+    ImGui_ImplOpenGL3_RenderDrawData(dd);
+    if (!in.target) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, composite_.fbo());
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+      glBlitFramebuffer(0, 0, fb_w, fb_h, 0, 0, fb_w, fb_h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      render::Framebuffer::unbind();
+    }
+  }
   for (const auto& c : cmds) (void)doc_.apply(c);
   return cmds;
 }

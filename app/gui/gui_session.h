@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/gui/draw_damage.h"
 #include "core/document/document.h"
 #include "render/framebuffer.h"
 #include "render/gl_context.h"
@@ -39,9 +40,18 @@ class GuiSession {
     bool set_display = true;                  ///< headless: set io.DisplaySize/DeltaTime from above
     render::Framebuffer* target = nullptr;    ///< null: the default framebuffer
     std::function<void()> platform_new_frame; ///< windowed: ImGui_ImplGlfw_NewFrame
+    bool full_redraw = false;                 ///< redraw every pixel (benchmarks of the worst case)
   };
-  /// One frame. Returns the commands the UI issued (already applied).
+  /// One frame. Returns the commands the UI issued (already applied). Only the part of the image that
+  /// changed since the last frame is redrawn (app/gui/draw_damage.h); with no target the UI is drawn
+  /// into the session's own framebuffer and copied to the default one when anything changed.
   std::vector<Command> frame(const FrameInput& in);
+  /// Whether the last frame changed any pixel (a windowed runner swaps buffers only then).
+  bool last_frame_drawn() const { return drawn_; }
+  /// Pixels the last frame redrew (tests, benchmarks).
+  long last_frame_pixels() const { return drawn_pixels_; }
+  /// The next frame redraws everything (the window was exposed, the target was drawn over).
+  void invalidate() { damage_.invalidate(); }
 
   /// Applies a command as the UI would; a failure is left in the document for the UI to show.
   Status apply(const Command& c);
@@ -54,6 +64,11 @@ class GuiSession {
   ui::UiState ui_;
   ImGuiContext* imgui_ = nullptr;
   bool renderer_ = false;
+  DrawDamage damage_;
+  render::Framebuffer composite_;          ///< windowed: what the default framebuffer shows
+  const render::Framebuffer* last_target_ = nullptr;
+  bool drawn_ = false;
+  long drawn_pixels_ = 0;
 };
 
 }  // namespace prismcad::app

@@ -85,6 +85,7 @@ Expected<HeadlessResult> run_headless(const GuiOptions& opts, const std::vector<
     for (int i = 0; i < opts.settle_frames; ++i) render_frame();
     glFinish();
     res.image = fb.read_rgba();
+    in.full_redraw = opts.bench_full_redraw;
     for (int i = 0; i < opts.bench_frames; ++i) {
       Clock::time_point tf = Clock::now();
       render_frame();

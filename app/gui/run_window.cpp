@@ -39,6 +39,7 @@ std::vector<std::string> read_lines(const std::string& path) {
 
 struct DropQueue {
   std::vector<std::string> paths;
+  bool exposed = false;  ///< the window system asked for a redraw (its pixels were lost)
 };
 
 void on_drop(GLFWwindow* w, int count, const char** paths) {
@@ -80,6 +81,7 @@ int window_main(const GuiOptions& opts) {
     DropQueue drops;
     glfwSetWindowUserPointer(win, &drops);
     glfwSetDropCallback(win, on_drop);
+    glfwSetWindowRefreshCallback(win, [](GLFWwindow* w) { static_cast<DropQueue*>(glfwGetWindowUserPointer(w))->exposed = true; });
     if (!ini.empty()) {
       if (auto bytes = read_file_bytes(ini)) ImGui::LoadIniSettingsFromMemory(bytes->data(), bytes->size());
     }
@@ -110,8 +112,11 @@ int window_main(const GuiOptions& opts) {
       in.set_display = false;
       in.platform_new_frame = [] { ImGui_ImplGlfw_NewFrame(); };
       auto t0 = std::chrono::steady_clock::now();
+      if (drops.exposed) session.invalidate();
+      drops.exposed = false;
       session.frame(in);
-      (*ctx)->swap_buffers();
+      // An unchanged frame draws nothing (app/gui/draw_damage.h): the window keeps showing the last one.
+      if (session.last_frame_drawn()) (*ctx)->swap_buffers();
       session.ui_state().last_frame_ms =
           float(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       if (ImGui::GetIO().WantSaveIniSettings || session.doc().recent_files() != last_recent) {

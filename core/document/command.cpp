@@ -21,6 +21,8 @@ CommandKind kind_of(const Command& c) {
     CommandKind operator()(const cmd::SetCadOverlay&) const { return CommandKind::SetCadOverlay; }
     CommandKind operator()(const cmd::Export&) const { return CommandKind::Export; }
     CommandKind operator()(const cmd::Interpolate&) const { return CommandKind::Interpolate; }
+    CommandKind operator()(const cmd::PreviewParameter&) const { return CommandKind::PreviewParameter; }
+    CommandKind operator()(const cmd::ExportInterpolation&) const { return CommandKind::ExportInterpolation; }
   };
   return std::visit(V{}, c);
 }
@@ -44,6 +46,8 @@ const char* command_name(CommandKind k) {
     case CommandKind::SetCadOverlay: return "cad_overlay";
     case CommandKind::Export: return "export";
     case CommandKind::Interpolate: return "interpolate";
+    case CommandKind::PreviewParameter: return "preview_parameter";
+    case CommandKind::ExportInterpolation: return "export_interpolation";
   }
   return "?";
 }

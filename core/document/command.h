@@ -30,6 +30,8 @@ enum class CommandKind : int {
   SetCadOverlay = 14,
   Export = 15,
   Interpolate = 16,
+  PreviewParameter = 17,
+  ExportInterpolation = 18,
 };
 
 /// Panels the UI can show. Stable values; later stages add theirs.
@@ -104,17 +106,35 @@ struct Interpolate {
   int a = 0, b = 1;
   double t = 0.5;
 };
+/// A parameter slider being dragged: as SetParameter, but a preview, not an edit (not undoable, no
+/// error dialog for a value the solver rejects: the last previewed shape stays). The CAD preview shows
+/// it as soon as it is rebuilt; queued rebuilds for older values are skipped. Any edit ends the
+/// preview; the drag's release issues the SetParameter that commits it.
+struct PreviewParameter {
+  int loop = 0;
+  std::string name;
+  double value = 0;
+};
+/// Writes `frames` PNG images of the current interpolation's loops (a, b of the last interpolate
+/// command) at t = i / (frames - 1), i = 0 .. frames - 1, into directory `dir` (created if missing) as
+/// interpolation_000.png ... (worker; each file written atomically). Each image is the decoded
+/// profile with the sketch fitted to it, as the interpolation panel shows it.
+struct ExportInterpolation {
+  std::string dir;
+  int frames = 10;
+};
 }  // namespace cmd
 
 using Command = std::variant<cmd::Open, cmd::Frames, cmd::SetRoundingPreview, cmd::Panel, cmd::View,
                              cmd::SetWireframe, cmd::SetTransparency, cmd::Undo, cmd::Redo, cmd::Cancel,
                              cmd::DismissError, cmd::SelectHead, cmd::SwapSketch, cmd::SetParameter,
-                             cmd::SetCadOverlay, cmd::Export, cmd::Interpolate>;
+                             cmd::SetCadOverlay, cmd::Export, cmd::Interpolate, cmd::PreviewParameter,
+                             cmd::ExportInterpolation>;
 
 CommandKind kind_of(const Command& c);
 /// Script name of a kind: "open", "frames", "rounding_preview", "panel", "view", "wireframe",
 /// "transparency", "undo", "redo", "cancel", "dismiss_error", "select_head", "swap_sketch", "set_parameter",
-/// "cad_overlay", "export", "interpolate".
+/// "cad_overlay", "export", "interpolate", "preview_parameter", "export_interpolation".
 const char* command_name(CommandKind k);
 /// "file_browser", "help_keys", "viewer", "heads", "profiles", "sketches", "parameters", "export",
 /// "interpolation".

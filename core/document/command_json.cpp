@@ -110,13 +110,30 @@ Expected<Command> parse_one(const json& e) {
       return s.error();
     return Command{cmd::SwapSketch{v["loop"].get<int>(), v["candidate"].get<int>()}};
   }
-  if (key == "set_parameter") {
+  if (key == "set_parameter" || key == "preview_parameter") {
     if (auto s = want(v.is_object() && v.contains("loop") && v["loop"].is_number_integer() && v.contains("name") &&
                           v["name"].is_string() && v.contains("value") && v["value"].is_number(),
                       "{\"loop\": int, \"name\": dimension name, \"value\": number}");
         !s)
       return s.error();
+    if (key == "preview_parameter")
+      return Command{cmd::PreviewParameter{v["loop"].get<int>(), v["name"].get<std::string>(), v["value"].get<double>()}};
     return Command{cmd::SetParameter{v["loop"].get<int>(), v["name"].get<std::string>(), v["value"].get<double>()}};
+  }
+  if (key == "export_interpolation") {
+    if (auto s = want(v.is_object() && v.contains("dir") && v["dir"].is_string() &&
+                          (!v.contains("frames") || v["frames"].is_number_integer()),
+                      "{\"dir\": directory, \"frames\": count (default 10)}");
+        !s)
+      return s.error();
+    cmd::ExportInterpolation c;
+    c.dir = v["dir"].get<std::string>();
+    if (v.contains("frames")) {
+      const long long n = v["frames"].get<long long>();
+      if (n < 2 || n > 1000) return Error(ErrorKind::InvalidValue, "\"export_interpolation\": frames must be in [2, 1000]");
+      c.frames = int(n);
+    }
+    return Command{c};
   }
   if (key == "cad_overlay") {
     if (auto s = want(v.is_string(), "off, solid or deviation"); !s) return s.error();
@@ -203,6 +220,10 @@ std::string command_to_json(const Command& c) {
     json operator()(const cmd::SetParameter& p) const {
       return json{{"loop", p.loop}, {"name", p.name}, {"value", p.value}};
     }
+    json operator()(const cmd::PreviewParameter& p) const {
+      return json{{"loop", p.loop}, {"name", p.name}, {"value", p.value}};
+    }
+    json operator()(const cmd::ExportInterpolation& e) const { return json{{"dir", e.dir}, {"frames", e.frames}}; }
   };
   j[name] = std::visit(V{}, c);
   return j.dump();

@@ -74,6 +74,17 @@ void ensure_reconstructor(Slot& slot, const ReconstructAssets& assets, const Pro
   if (rec) slot.rec = std::move(*rec);
   else slot.error = rec.error();
 }
+/// Loads the profile autoencoder into `slot` unless it is already there (worker thread).
+template <typename Slot>
+void ensure_autoencoder(Slot& slot, const ReconstructAssets& assets) {
+  if (slot.path == assets.profile_weights) return;
+  slot.path = assets.profile_weights;
+  slot.ae.reset();
+  slot.error.reset();
+  auto ae = ProfileAutoencoder::load(assets.profile_weights);
+  if (ae) slot.ae = std::move(*ae);
+  else slot.error = ae.error();
+}
 }  // namespace
 
 Document::Document(DocumentOptions opts)
@@ -100,6 +111,7 @@ void Document::push_undo() {
 
 void Document::set_state(EditState s) {
   state_ = std::move(s);
+  draft_.reset();  // an edit ends a parameter drag's preview
   ++revision_;
   refresh_stages();
 }
@@ -167,7 +179,7 @@ uint64_t Document::recon_key() const {
 uint64_t Document::cad_key() const {
   uint64_t rk = recon_key();
   if (rk == 0 || stages_.recon.key != rk || !stages_.recon.value) return 0;
-  return mix(rk, state_.edits_id + 7);
+  return draft_ ? mix(rk, 0x44524146ull ^ (draft_->id * 0x9E3779B97F4A7C15ull)) : mix(rk, state_.edits_id + 7);
 }
 
 const ReconstructResult* Document::reconstruction() const {
@@ -238,14 +250,7 @@ void Document::refresh_interpolation() {
   const cmd::Interpolate c = interp_;
   worker_.submit("interpolating", [this, ps, rslot, aslot, assets, ro, c, key](const Progress& pr) -> Worker::Completion {
     ensure_reconstructor(*rslot, assets, pr);
-    if (aslot->path != assets.profile_weights) {
-      aslot->path = assets.profile_weights;
-      aslot->ae.reset();
-      aslot->error.reset();
-      auto ae = ProfileAutoencoder::load(assets.profile_weights);
-      if (ae) aslot->ae = std::move(*ae);
-      else aslot->error = ae.error();
-    }
+    ensure_autoencoder(*aslot, assets);
     Expected<std::shared_ptr<const Interpolation>> r = Error(ErrorKind::Generic, "interpolation did not run");
     if (rslot->error) r = *rslot->error;
     else if (aslot->error) r = *aslot->error;
@@ -277,6 +282,7 @@ void Document::refresh_recon() {
   const ReconstructAssets assets = opts_.assets;
   ReconstructOptions ro = opts_.reconstruct;
   ro.orientations = opts_.heads.orientations;
+  ro.keep_phi = false;  // the gallery's surfaces come from the head stage
   if (state_.head_recipe >= 0) {
     // An override reconstructs exactly that pair (no fallback to the next-ranked one).
     const RankedHead& p = gallery->ranking.pairs[size_t(chosen_pair())];
@@ -291,7 +297,16 @@ void Document::refresh_recon() {
     else r = slot->rec->run(gallery->canonical.sdf, gallery->canonical.transform, ro, &pr);
     std::shared_ptr<const ReconstructResult> value;
     std::optional<Error> err;
-    if (r) value = std::make_shared<const ReconstructResult>(std::move(*r));
+    if (r) {
+      // The other pairs' profile images stay with the head stage: every CAD preview copies this
+      // result, and 108 pairs' images made each parameter edit's rebuild copy megabytes.
+      for (size_t i = 0; i < r->ranking.pairs.size(); ++i)
+        if (int(i) != r->pair) {
+          r->ranking.pairs[i].result.phi = Grid3f();
+          r->ranking.pairs[i].result.profiles.clear();
+        }
+      value = std::make_shared<const ReconstructResult>(std::move(*r));
+    }
     else err = r.error();
     return [this, key, value, err] {
       if (stages_.recon.key != key) return;
@@ -312,15 +327,25 @@ void Document::refresh_cad() {
   uint64_t key = cad_key();
   StageResult<CadPreview>& st = stages_.cad;
   if (key == st.key) return;
+  // While a drag's rebuild is pending the last preview stays on screen (the viewer shows the shape of
+  // the previous value rather than nothing): it is kept as `value` of the new, pending key.
+  std::shared_ptr<const CadPreview> shown = (draft_ || drag_committed_) && st.value ? st.value : nullptr;
+  drag_committed_ = false;
   st = StageResult<CadPreview>{};
   st.key = key;
+  cad_latest_->store(key);
   if (key == 0) return;
+  st.value = shown;
   st.pending = true;
   std::shared_ptr<const ReconstructResult> base = stages_.recon.value;
   std::shared_ptr<const Model> model = state_.model;
-  SketchEdits edits = state_.sketch_edits;
+  SketchEdits edits = shown_edits();
   const ReconstructOptions ro = opts_.reconstruct;
-  worker_.submit("building CAD", [this, base, model, edits, ro, key](const Progress& pr) -> Worker::Completion {
+  cad_latest_->store(key);
+  std::shared_ptr<std::atomic<uint64_t>> latest = cad_latest_;
+  worker_.submit("building CAD", [this, base, model, edits, ro, key, latest](const Progress& pr) -> Worker::Completion {
+    // A drag queues a rebuild per frame: one whose key was replaced before it started is skipped.
+    if (latest->load() != key) return [] {};
     pr.report(0.0, "CAD");
     auto r = compute_cad_preview(*base, edits, model->sdf, ro);
     return [this, key, r = std::move(r)] {
@@ -569,19 +594,88 @@ Status Document::swap_sketch(const cmd::SwapSketch& c) {
 Status Document::set_parameter(const cmd::SetParameter& c) {
   const ReconstructResult* r = reconstruction();
   if (!r) return fail(Error(ErrorKind::InvalidValue, "set parameter: no reconstruction yet"));
-  auto sk = edit_sketch_parameter(*r, state_.sketch_edits, c.loop, c.name, c.value);
+  // After a drag, from the sketch its last preview showed (the same solution branch).
+  auto sk = edit_sketch_parameter(*r, shown_edits(), c.loop, c.name, c.value);
   if (!sk) {
     message_ = "rejected " + c.name + " = " + std::to_string(c.value);
+    if (draft_) {  // the drag ends: back to the last committed state
+      draft_.reset();
+      refresh_cad();
+    }
     return fail(sk.error());
   }
   EditState s = state_;
   s.sketch_edits.sketch[c.loop] = std::move(*sk);
   s.edits_id = next_edits_id_++;
   push_undo();
+  drag_committed_ = draft_.has_value();
   char buf[160];
   std::snprintf(buf, sizeof buf, "loop %d: %s = %g", c.loop, c.name.c_str(), c.value);
   message_ = buf;
   set_state(std::move(s));
+  return {};
+}
+
+Status Document::preview_parameter(const cmd::PreviewParameter& c) {
+  const ReconstructResult* r = reconstruction();
+  if (!r) return fail(Error(ErrorKind::InvalidValue, "preview parameter: no reconstruction yet"));
+  // Warm start from what the drag shows, so consecutive values stay on one branch of the solution.
+  auto sk = edit_sketch_parameter(*r, shown_edits(), c.loop, c.name, c.value);
+  if (!sk) {
+    // A drag passes values the solver rejects: the last good preview stays, the release reports it.
+    message_ = "rejected " + c.name + " = " + std::to_string(c.value) + ": " + sk.error().message;
+    ++revision_;
+    return sk.error();
+  }
+  Draft d;
+  d.edits = state_.sketch_edits;
+  d.edits.sketch[c.loop] = std::move(*sk);
+  d.id = next_edits_id_++;
+  draft_ = std::move(d);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "loop %d: %s = %g (preview)", c.loop, c.name.c_str(), c.value);
+  message_ = buf;
+  ++revision_;
+  refresh_cad();
+  return {};
+}
+
+Status Document::export_interpolation(const cmd::ExportInterpolation& c) {
+  const ProfileStage* ps = profiles();
+  if (!interp_active_ || !ps)
+    return fail(Error(ErrorKind::InvalidValue, "export interpolation: no interpolation yet (interpolate two loops first)"));
+  if (opts_.assets.extrusion_weights.empty())
+    return fail(Error(ErrorKind::Unsupported, "export interpolation: the profile autoencoder is not configured"));
+  if (c.dir.empty()) return fail(Error(ErrorKind::InvalidValue, "export interpolation: no directory given"));
+  if (c.frames < 2 || c.frames > 1000)
+    return fail(Error(ErrorKind::InvalidValue, "export interpolation: " + std::to_string(c.frames) +
+                                                   " frames (between 2 and 1000)"));
+  std::error_code ec;
+  if (std::filesystem::exists(c.dir, ec) && !std::filesystem::is_directory(c.dir, ec))
+    return fail(Error(ErrorKind::Io, c.dir + ": exists and is not a directory"));
+  std::shared_ptr<const ProfileStage> keep = stages_.profiles.value;
+  std::shared_ptr<ReconSlot> rslot = recon_;
+  std::shared_ptr<AeSlot> aslot = ae_;
+  const ReconstructAssets assets = opts_.assets;
+  const ReconstructOptions ro = opts_.reconstruct;
+  const cmd::Interpolate req = interp_;
+  const cmd::ExportInterpolation ex = c;
+  worker_.submit("exporting interpolation", [this, keep, rslot, aslot, assets, ro, req, ex](const Progress& pr) -> Worker::Completion {
+    ensure_reconstructor(*rslot, assets, pr);
+    ensure_autoencoder(*aslot, assets);
+    Status st;
+    if (rslot->error) st = *rslot->error;
+    else if (aslot->error) st = *aslot->error;
+    else st = export_interpolation_frames(*aslot->ae, *rslot->rec, *keep, req.a, req.b, ex.frames, ex.dir, ro, &pr);
+    return [this, st, ex] {
+      if (st) message_ = "wrote " + std::to_string(ex.frames) + " interpolation frames to " + ex.dir;
+      else if (st.error().kind == ErrorKind::Cancelled) message_ = "interpolation export cancelled";
+      else (void)fail(st.error());
+      ++revision_;
+    };
+  });
+  message_ = "exporting " + std::to_string(c.frames) + " interpolation frames";
+  ++revision_;
   return {};
 }
 
@@ -685,6 +779,8 @@ Status Document::apply(const Command& c) {
     Status operator()(const cmd::Export& e) { return d.export_result(e); }
     Status operator()(const cmd::Interpolate& i) { return d.interpolate(i); }
     Status operator()(const cmd::SetParameter& p) { return d.set_parameter(p); }
+    Status operator()(const cmd::PreviewParameter& p) { return d.preview_parameter(p); }
+    Status operator()(const cmd::ExportInterpolation& e) { return d.export_interpolation(e); }
     Status operator()(const cmd::DismissError&) {
       d.error_.reset();
       ++d.revision_;

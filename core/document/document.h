@@ -22,6 +22,7 @@
 // replaces; models are shared, so a snapshot is cheap. A failed command (a file that cannot be read, a
 // value out of range) sets error() and leaves the document as it was.
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -127,8 +128,14 @@ class Document {
   const ProfileStage* profiles() const;
   /// The chosen pair's reconstruction without edits, or null (pending, failed, not configured).
   const ReconstructResult* reconstruction() const;
-  /// The CAD preview for the current edits, or null (pending, failed, no reconstruction).
+  /// The CAD preview for the current edits (or the parameter drag's preview), or null (pending,
+  /// failed, no reconstruction). During a drag, while the next value's rebuild is pending
+  /// (stages().cad.pending), the last value's preview stays here.
   const CadPreview* cad_preview() const;
+  /// The sketch edits the CAD preview shows: a parameter drag's while one is in progress, else the
+  /// edit state's.
+  const SketchEdits& shown_edits() const { return draft_ ? draft_->edits : state_.sketch_edits; }
+  bool previewing() const { return draft_.has_value(); }
   /// The interpolation asked for by the last interpolate command, or null (none, pending, failed).
   const Interpolation* interpolation() const;
   const cmd::Interpolate& interpolation_request() const { return interp_; }
@@ -167,6 +174,8 @@ class Document {
   Status set_parameter(const cmd::SetParameter& c);
   Status export_result(const cmd::Export& c);
   Status interpolate(const cmd::Interpolate& c);
+  Status preview_parameter(const cmd::PreviewParameter& c);
+  Status export_interpolation(const cmd::ExportInterpolation& c);
   void refresh_interpolation();
   uint64_t interpolation_key() const;
   bool reconstruction_wanted() const;
@@ -188,6 +197,16 @@ class Document {
   struct ReconSlot;                  ///< the loaded Reconstructor; only the worker thread touches it
   std::shared_ptr<ReconSlot> recon_;
   uint64_t next_edits_id_ = 1;
+  /// A parameter drag in progress (preview_parameter): the edits it shows instead of the edit state's,
+  /// until the next edit command. Not undoable.
+  struct Draft {
+    SketchEdits edits;
+    uint64_t id = 0;
+  };
+  std::optional<Draft> draft_;
+  bool drag_committed_ = false;  ///< set_parameter ends a drag: its last preview stays until the rebuild
+  /// The CAD stage's current key, read by queued rebuilds so that one for a stale key is skipped.
+  std::shared_ptr<std::atomic<uint64_t>> cad_latest_ = std::make_shared<std::atomic<uint64_t>>(0);
   cmd::Interpolate interp_;
   bool interp_active_ = false;
   struct AeSlot;                     ///< the profile autoencoder; only the worker thread touches it

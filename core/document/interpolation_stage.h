@@ -6,6 +6,7 @@
 // in the query image's pixels (pixel (a, b) covers [a, a+1] x [b, b+1], v up), the decoded shape and
 // the fitted sketch alike, so they overlay directly.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,5 +41,30 @@ Expected<std::shared_ptr<const Interpolation>> compute_interpolation(const Profi
                                                                      const Reconstructor& rec,
                                                                      const ProfileStage& ps, int a, int b,
                                                                      double t, const ReconstructOptions& opt = {});
+
+/// An RGBA picture of an interpolation frame, top row first.
+struct InterpolationPicture {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;
+};
+
+/// The frame as the interpolation panel shows it: the decoded shape in light blue on white, the fitted
+/// sketch's curves in black over it, `scale` pixels per query pixel (v up).
+InterpolationPicture draw_interpolation(const Interpolation& in, int scale = 2);
+
+/// PNG bytes of `pic`. Error (Generic) when the encoder fails.
+Expected<std::string> encode_png(const InterpolationPicture& pic);
+
+/// The name of frame `i` of an export: "interpolation_007.png".
+std::string interpolation_frame_name(int i);
+
+/// Interpolates loops `a` and `b` of `ps` at t = i / (frames - 1) for i = 0 .. frames - 1 and writes
+/// each frame's picture (draw_interpolation) as `dir`/interpolation_frame_name(i), creating `dir`;
+/// every file is written atomically (a temporary beside it, renamed). Errors: frames < 2, a directory
+/// that cannot be made or written (naming it), the interpolation's own errors, Cancelled through
+/// `progress`.
+Status export_interpolation_frames(const ProfileAutoencoder& ae, const Reconstructor& rec, const ProfileStage& ps,
+                                   int a, int b, int frames, const std::string& dir, const ReconstructOptions& opt = {},
+                                   const Progress* progress = nullptr);
 
 }  // namespace prismcad

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 #include "core/cad/cad_export.h"
 #include "core/sketch/solver.h"
@@ -49,6 +51,22 @@ Expected<ModelSketch> edit_sketch_parameter(const ReconstructResult& r, const Sk
   return ms;
 }
 
+namespace {
+
+/// Turns off what would move the user's values in a rebuild: the refinement of the model against the
+/// input (an option of ReconstructOptions where the reconstruction has that stage).
+template <typename T, typename = void>
+struct HasRefine : std::false_type {};
+template <typename T>
+struct HasRefine<T, std::void_t<decltype(std::declval<T&>().refine = false)>> : std::true_type {};
+
+template <typename Options>
+void keep_user_values(Options& o) {
+  if constexpr (HasRefine<Options>::value) o.refine = false;
+}
+
+}  // namespace
+
 Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const ReconstructResult& base, const SketchEdits& edits,
                                                                const Grid3f& target_sdf, const ReconstructOptions& opt) {
   auto t0 = std::chrono::steady_clock::now();
@@ -72,7 +90,9 @@ Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const Reconstruc
       l.candidates[size_t(l.chosen)].sketch = sk;
       last = loop;
     }
-    auto rebuilt = rebuild_with_candidate(r, last, r.loops[size_t(last)].chosen, opt);
+    ReconstructOptions ro = opt;
+    keep_user_values(ro);
+    auto rebuilt = rebuild_with_candidate(r, last, r.loops[size_t(last)].chosen, ro);
     if (!rebuilt) return rebuilt.error().context("CAD preview");
     out->result = std::move(*rebuilt);
   }

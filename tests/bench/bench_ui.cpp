@@ -8,12 +8,24 @@
 //   BM_FrameHeadGallery  an idle frame with the head gallery open (108 ranked pairs; the visible
 //                        thumbnails were rendered in the set-up frames and are cached textures);
 //   BM_FrameHeadGalleryOrbit  the same while orbiting the viewer;
+//   BM_FrameHeadGalleryFullRedraw  the idle gallery frame with every pixel redrawn (what an idle frame
+//                        cost before frames redrew only their damage, app/gui/draw_damage.h);
+//   BM_FrameHeadGalleryHover  the mouse moving from thumbnail to thumbnail (hover highlight, tooltip);
 //   BM_FrameProfiles  an idle frame with the profiles panel open;
+//   BM_ParameterDrag     a slider dragged at 60 frames a second: one preview_parameter per 16 ms
+//                        frame; per value, the time until the viewer shows it or a later value
+//                        (median and worst, ms), and the release's set_parameter until its CAD;
 //   BM_SetParameterRebuild  parameter edit to updated CAD preview: set_parameter (libslvs re-solve, on
 //                        the calling thread) + the worker's rebuild (reassemble, OCCT build, tessellate,
 //                        deviation), as a slider release does.
 // Each frame ends with glFinish so the GPU (software) work is inside the measurement.
 #include <benchmark/benchmark.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
 
 #include "app/gui/gui_session.h"
 #include "app/gui/run_headless.h"
@@ -51,11 +63,12 @@ struct Fixture {
     ok = true;
   }
   ~Fixture() { session.reset(); }
-  void frame() {
+  void frame(bool full_redraw = false) {
     GuiSession::FrameInput in;
     in.width = fb.width();
     in.height = fb.height();
     in.target = &fb;
+    in.full_redraw = full_redraw;
     session->frame(in);
     glFinish();
   }
@@ -80,6 +93,41 @@ void BM_FrameEmpty(benchmark::State& s) { run(s, false, false); }
 void BM_FrameHeadGallery(benchmark::State& s) { run(s, true, false, false, PanelId::Heads); }
 void BM_FrameHeadGalleryOrbit(benchmark::State& s) { run(s, true, true, false, PanelId::Heads); }
 void BM_FrameProfiles(benchmark::State& s) { run(s, true, false, false, PanelId::Profiles); }
+
+void BM_FrameHeadGalleryFullRedraw(benchmark::State& state) {
+  Fixture f(true, false, PanelId::Heads);
+  if (!f.ok) {
+    state.SkipWithError("no headless GL context");
+    return;
+  }
+  for (auto _ : state) f.frame(true);
+}
+
+void BM_FrameHeadGalleryHover(benchmark::State& state) {
+  Fixture f(true, false, PanelId::Heads);
+  if (!f.ok || !f.session->ui_state().heads_gl) {
+    state.SkipWithError("no headless GL context");
+    return;
+  }
+  // The thumbnails on screen (rendered ones), hovered one after the other.
+  std::vector<ImVec2> centres;
+  const auto& gl = *f.session->ui_state().heads_gl;
+  for (size_t i = 0; i < gl.buttons.size(); ++i)
+    if (gl.rendered[i] && gl.buttons[i].y1 < float(f.fb.height()))
+      centres.emplace_back((gl.buttons[i].x0 + gl.buttons[i].x1) / 2, (gl.buttons[i].y0 + gl.buttons[i].y1) / 2);
+  if (centres.empty()) {
+    state.SkipWithError("no thumbnail on screen");
+    return;
+  }
+  size_t k = 0;
+  long pixels = 0;
+  for (auto _ : state) {
+    ImGui::GetIO().MousePos = centres[k++ % centres.size()];
+    f.frame();
+    pixels += f.session->last_frame_pixels();
+  }
+  state.counters["redrawn_pixels"] = double(pixels) / double(std::max<int64_t>(1, state.iterations()));
+}
 
 void BM_RoundingPreview(benchmark::State& state) {
   Document doc;
@@ -136,6 +184,67 @@ void BM_SetParameterRebuild(benchmark::State& state) {
   }
 }
 
+void BM_ParameterDrag(benchmark::State& state) {
+  DocumentOptions o = default_document_options();
+  if (o.assets.extrusion_weights.empty()) {
+    state.SkipWithError("no reconstruction assets");
+    return;
+  }
+  o.reconstruct_on_open = true;
+  o.heads.surfaces = false;
+  Document doc(o);
+  (void)doc.apply(cmd::Open{kSample});
+  doc.wait_idle();
+  const ReconstructResult* r = doc.reconstruction();
+  int loop = -1;
+  Dimension dim;
+  for (int i = 0; r && i < int(r->loops.size()) && loop < 0; ++i) {
+    const ModelSketch* s = edited_sketch(*r, doc.state().sketch_edits, i);
+    if (s && !s->sketch.dimensions.empty()) loop = i, dim = s->sketch.dimensions[0];
+  }
+  if (loop < 0) {
+    state.SkipWithError("no sketch with a dimension");
+    return;
+  }
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> latency, release;
+  for (auto _ : state) {
+    // 30 frames of drag over +-5% of the value, then the release.
+    std::vector<Clock::time_point> waiting;
+    const Clock::time_point start = Clock::now();
+    for (int f = 0; f < 30; ++f) {
+      const double v = dim.value * (1.0 + 0.05 * std::sin(f * 0.21));
+      waiting.push_back(Clock::now());
+      (void)doc.apply(cmd::PreviewParameter{loop, dim.name, v});
+      const Clock::time_point frame_end = start + std::chrono::microseconds(16667 * (f + 1));
+      do {
+        doc.poll();
+        if (!doc.stages().cad.pending && doc.cad_preview()) {  // the latest value is shown
+          for (auto t : waiting) latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+          waiting.clear();
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+      } while (Clock::now() < frame_end);
+    }
+    const Clock::time_point rel = Clock::now();
+    (void)doc.apply(cmd::SetParameter{loop, dim.name, dim.value});
+    doc.wait_idle();
+    const double rel_ms = std::chrono::duration<double, std::milli>(Clock::now() - rel).count();
+    for (auto t : waiting) latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    release.push_back(rel_ms);
+  }
+  std::sort(latency.begin(), latency.end());
+  std::sort(release.begin(), release.end());
+  if (!latency.empty()) {
+    state.counters["median_ms"] = latency[latency.size() / 2];
+    state.counters["worst_ms"] = latency.back();
+  }
+  if (!release.empty()) {
+    state.counters["release_median_ms"] = release[release.size() / 2];
+    state.counters["release_worst_ms"] = release.back();
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_FrameIdle)->Unit(benchmark::kMillisecond);
@@ -145,6 +254,9 @@ BENCHMARK(BM_FrameEmpty)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameHeadGallery)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameHeadGalleryOrbit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameProfiles)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameHeadGalleryFullRedraw)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameHeadGalleryHover)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ParameterDrag)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_SetParameterRebuild)->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_RoundingPreview)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

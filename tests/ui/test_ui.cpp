@@ -11,7 +11,10 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cfloat>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "app/cmd_gui.h"
 #include "app/gui/gui_session.h"
@@ -323,4 +326,143 @@ TEST(Ui, SketchBrowserClickSwapsTheCandidateAndTheCadRebuilds) {
   ASSERT_TRUE(h.session->apply(cmd::Undo{}));
   h.session->doc().wait_idle();
   EXPECT_EQ(h.session->doc().cad_preview()->result.loops[size_t(b.loop)].chosen, r->loops[size_t(b.loop)].chosen);
+}
+
+TEST(Ui, UnchangedFrameDrawsNothingAndAPartialFrameEqualsAFullOne) {
+  Headless h(1280, 800);
+  REQUIRE_GL(h);
+  if (h.session->doc().options().extrusion_weights.empty()) GTEST_SKIP() << "no network weights";
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::Heads, true}));
+  h.session->doc().wait_idle();
+  for (int i = 0; i < 3; ++i) h.frame();
+  // Nothing changed: nothing is drawn.
+  h.frame();
+  EXPECT_FALSE(h.session->last_frame_drawn());
+  EXPECT_EQ(h.session->last_frame_pixels(), 0);
+  // The mouse over a thumbnail: its highlight and tooltip are drawn, a part of the image only.
+  const ui::HeadsGl& gl = *h.session->ui_state().heads_gl;
+  ASSERT_GT(gl.buttons.size(), 2u);
+  ImGuiIO& io = ImGui::GetIO();
+  io.MousePos = ImVec2((gl.buttons[2].x0 + gl.buttons[2].x1) / 2, (gl.buttons[2].y0 + gl.buttons[2].y1) / 2);
+  h.frame();
+  EXPECT_TRUE(h.session->last_frame_drawn());
+  EXPECT_GT(h.session->last_frame_pixels(), 0);
+  EXPECT_LT(h.session->last_frame_pixels(), 1280L * 800 / 2);
+  h.frame();  // the tooltip settles (ImGui sizes it on its second frame)
+  const render::Image partial = h.fb.read_rgba();
+  // The same frame drawn from scratch gives the same pixels.
+  h.session->invalidate();
+  h.frame();
+  EXPECT_EQ(h.session->last_frame_pixels(), 1280L * 800);
+  const render::Image full = h.fb.read_rgba();
+  ASSERT_EQ(partial.rgba.size(), full.rgba.size());
+  EXPECT_TRUE(partial.rgba == full.rgba) << "a partially redrawn frame differs from the full redraw";
+  // The mouse leaves: the highlight goes again, and the image is the idle one.
+  io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);
+  h.frame();
+  h.frame();
+  h.frame();
+  EXPECT_FALSE(h.session->last_frame_drawn());
+}
+
+TEST(Ui, ParameterDragPreviewsTheCadAndTheReleaseCommitsOneUndoableEdit) {
+  Headless h(1280, 800);
+  REQUIRE_GL(h);
+  if (h.session->doc().options().assets.extrusion_weights.empty()) GTEST_SKIP() << "no reconstruction assets";
+  Document& d = h.session->doc();
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::Parameters, true}));
+  d.wait_idle();
+  const ReconstructResult* r = d.reconstruction();
+  ASSERT_NE(r, nullptr);
+  int loop = -1;
+  Dimension dim;
+  for (int i = 0; i < int(r->loops.size()) && loop < 0; ++i)
+    if (const ModelSketch* s = edited_sketch(*r, d.state().sketch_edits, i); s && !s->sketch.dimensions.empty())
+      loop = i, dim = s->sketch.dimensions[0];
+  ASSERT_GE(loop, 0);
+  const CadPreview* before = d.cad_preview();
+  ASSERT_NE(before, nullptr);
+  const double volume0 = before->result.solid.volume();
+  // Dragging: three previews, none of them an edit.
+  const double v1 = dim.value + 0.25 * (dim.max - dim.value);
+  for (double v : {dim.value + 0.05 * (v1 - dim.value), dim.value + 0.5 * (v1 - dim.value), v1})
+    ASSERT_TRUE(h.session->apply(cmd::PreviewParameter{loop, dim.name, v}));
+  EXPECT_TRUE(d.previewing());
+  d.wait_idle();
+  const CadPreview* preview = d.cad_preview();
+  ASSERT_NE(preview, nullptr);
+  ASSERT_FALSE(d.stages().cad.pending);
+  const ModelSketch* shown = edited_sketch(preview->result, {}, loop);
+  ASSERT_NE(shown, nullptr);
+  double shown_value = NAN;
+  for (const Dimension& x : shown->sketch.dimensions)
+    if (x.name == dim.name) shown_value = x.value;
+  EXPECT_NEAR(shown_value, v1, 1e-6) << "the preview shows the last dragged value";
+  if (preview->result.valid) EXPECT_NE(preview->result.solid.volume(), volume0);
+  EXPECT_EQ(d.state().sketch_edits.sketch.count(loop), 0u) << "a preview is not an edit";
+  // The release commits it: one edit, the same value, undoable back to the start.
+  ASSERT_TRUE(h.session->apply(cmd::SetParameter{loop, dim.name, v1}));
+  EXPECT_FALSE(d.previewing());
+  d.wait_idle();
+  ASSERT_NE(d.cad_preview(), nullptr);
+  ASSERT_EQ(d.state().sketch_edits.sketch.count(loop), 1u);
+  if (preview->result.valid && d.cad_preview()->result.valid)
+    EXPECT_NEAR(d.cad_preview()->result.solid.volume(), preview->result.solid.volume(),
+                1e-6 * std::abs(preview->result.solid.volume()));
+  ASSERT_TRUE(h.session->apply(cmd::Undo{}));
+  d.wait_idle();
+  ASSERT_NE(d.cad_preview(), nullptr);
+  EXPECT_EQ(d.state().sketch_edits.sketch.count(loop), 0u);
+  EXPECT_NEAR(d.cad_preview()->result.solid.volume(), volume0, 1e-9 * std::abs(volume0));
+}
+
+TEST(Ui, InterpolationFramesAreExportedAsPngs) {
+  Headless h(1280, 800);
+  REQUIRE_GL(h);
+  if (h.session->doc().options().assets.extrusion_weights.empty()) GTEST_SKIP() << "no reconstruction assets";
+  Document& d = h.session->doc();
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::Interpolation, true}));
+  d.wait_idle();
+  ASSERT_NE(d.profiles(), nullptr);
+  const auto refs = profile_loop_refs(*d.profiles());
+  if (refs.size() < 2) GTEST_SKIP() << "the sample's chosen pair has fewer than two loops";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("prismcad_interp_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  // Before any interpolation there is nothing to export: an error, shown in the UI.
+  EXPECT_FALSE(h.session->apply(cmd::ExportInterpolation{dir.string(), 3}));
+  ASSERT_TRUE(d.error().has_value());
+  ASSERT_TRUE(h.session->apply(cmd::DismissError{}));
+  ASSERT_TRUE(h.session->apply(cmd::Interpolate{0, int(refs.size()) - 1, 0.5}));
+  d.wait_idle();
+  // From a script line, as a headless run issues it.
+  auto script = parse_script("[{\"export_interpolation\": {\"dir\": \"" + dir.string() + "\", \"frames\": 4}}]");
+  ASSERT_TRUE(script) << script.error().message;
+  ASSERT_EQ(script->size(), 1u);
+  ASSERT_TRUE(h.session->apply((*script)[0]));
+  d.wait_idle();
+  ASSERT_FALSE(d.error().has_value()) << d.error()->message;
+  std::vector<render::Image> frames;
+  for (int i = 0; i < 4; ++i) {
+    const auto path = dir / interpolation_frame_name(i);
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    auto img = render::read_png(path.string());
+    ASSERT_TRUE(img) << img.error().message;
+    EXPECT_GT(img->width, 0);
+    frames.push_back(std::move(*img));
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / interpolation_frame_name(4)));
+  for (const auto& e : std::filesystem::directory_iterator(dir))  // no temporaries left behind
+    EXPECT_EQ(e.path().extension(), ".png") << e.path();
+  ASSERT_EQ(frames.front().rgba.size(), frames.back().rgba.size());
+  EXPECT_FALSE(frames.front().rgba == frames.back().rgba) << "t = 0 and t = 1 give the same picture";
+  // A file where the directory should be: the error names it and is shown.
+  const std::filesystem::path file = dir / "not_a_dir";
+  { std::ofstream(file.string()) << "x"; }
+  EXPECT_FALSE(h.session->apply(cmd::ExportInterpolation{file.string(), 3}));
+  ASSERT_TRUE(d.error().has_value());
+  EXPECT_NE(d.error()->message.find("not_a_dir"), std::string::npos) << d.error()->message;
+  std::filesystem::remove_all(dir);
 }
