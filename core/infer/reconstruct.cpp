@@ -423,6 +423,13 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
   const ProfileLoopOptions lo = input_loop_options(opt);
   for (size_t ke = 0; ke < keep.size(); ++ke) {
     const std::vector<uint8_t> mask = vox->optimal_profile(int(ke));
+    // Nothing to gain where the decoded loops already give the optimal profile.
+    long same = 0, either = 0;
+    for (size_t c = 0; c < mask.size(); ++c) {
+      same += mask[c] && vox->profile(int(ke))[c];
+      either += mask[c] || vox->profile(int(ke))[c];
+    }
+    if (either == 0 || double(same) / double(either) >= opt.input_profile_skip_iou) continue;
     Grid2f image(64, 64, 1.0f);
     for (size_t c = 0; c < mask.size(); ++c)
       if (mask[c]) image.data()[c] = -1.0f;
@@ -738,7 +745,10 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       if (!ok) return ok.error();
       if (*ok) ++fitted;
     }
-    if (first_round && opt.single_extrusion_pairs && opt.input_profiles && opt.head < 0) {
+    double best_prepared = 0;
+    for (const Trial& t : pool) best_prepared = std::max(best_prepared, t.prep.iou);
+    if (first_round && opt.single_extrusion_pairs && opt.input_profiles && opt.head < 0 &&
+        best_prepared < opt.single_extrusion_below) {
       // The best-ranked recipe A pair for each input axis as recipe z (not counted in max_pairs).
       for (int axis = 0; axis < 3; ++axis) {
         int best = -1;

@@ -74,6 +74,10 @@ struct ReconstructOptions {
   /// axis, straight from the input's profile between the part's extent, and let it compete by model
   /// IoU: most parts are one extrusion, and the network's choice of axis is then not final.
   bool single_extrusion_pairs = true;
+  double single_extrusion_below = 0.97;  ///< ... only when no pair's model reaches this IoU already
+  /// An extrusion whose decoded loops already give a profile this close (mask IoU) to the input's
+  /// optimal one keeps them without fitting the input's.
+  double input_profile_skip_iou = 0.99;
   int max_candidate_swaps = 4;///< per pair: rebuilds with a loop's next candidate swapped in
   /// Refine each assembled model against the input (refine_model.h) before building it; a refined
   /// model that gives no valid solid falls back to the unrefined one.

@@ -49,6 +49,8 @@ class ModelVoxelizer {
 
   /// Replaces extrusion e's profile (one byte per (u, v) voxel column, 1 inside; 64² row-major by u).
   void set_profile(int e, const std::vector<uint8_t>& mask);
+  /// Extrusion e's current profile mask (as set_profile takes it).
+  const std::vector<uint8_t>& profile(int e) const { return x_[size_t(e)].mask; }
   /// Replaces extrusion e's planes.
   void set_planes(int e, double start, double end);
   /// The 64² mask of a placed profile (its voxel centres inside, even-odd rule), ORed into `mask`.
