@@ -292,6 +292,7 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
     }
   }
   double best = rep.iou_before;
+  int sketch_evaluations = 0;
   for (int round = 0; round < opt.rounds; ++round) {
     const double round_start = best;
     ++rep.rounds;
@@ -335,6 +336,8 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
       for (size_t e = 0; e < m.extrusions.size(); ++e) {
         ModelExtrusion& x = m.extrusions[e];
         for (size_t si = 0; si < x.sketches.size(); ++si) {
+          const int left = opt.max_sketch_evaluations - sketch_evaluations;
+          if (left < 20) break;
           std::vector<uint8_t> others(kCells, 0);
           for (size_t o = 0; o < x.sketches.size(); ++o)
             if (o != si) ModelVoxelizer::add_profile(x.sketches[o].placed_profile(), others);
@@ -350,13 +353,16 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
           const Vec2d size = profile_bounds(x.sketches[si].placed_profile()).size();
           const double smallest = std::max(1e-3, std::min(size.x, size.y));
           FitOptions fo;
-          fo.max_evaluations = opt.sketch_evaluations;
+          fo.max_evaluations = std::min(opt.sketch_evaluations, left);
           fo.restarts = 1;
           fo.initial_step = std::min(0.3, std::max(opt.initial_step, 1.5 / smallest));
           fo.fit_scale = false;
           fo.stop_iou = 2.0;  // no early stop: the IoU of a whole model is not near 1 for blurred inputs
           auto r = refit_sketch(x.sketches[si], score, fo);
-          if (r) rep.evaluations += r->evaluations;
+          if (r) {
+            rep.evaluations += r->evaluations;
+            sketch_evaluations += r->evaluations;
+          }
           if (r && r->iou > best + 1e-12) {
             const double fitted = x.sketches[si].fitted_iou;
             rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" +

@@ -91,6 +91,7 @@ struct RefineOptions {
   int plane_range = 64;          ///< voxel boundaries searched on each side of each plane (64: the whole
                                  ///< grid, each plane goes to its best position given the rest)
   int sketch_evaluations = 120;  ///< Nelder-Mead evaluations per sketch per round
+  int max_sketch_evaluations = 720;  ///< sketch evaluations in all (parts with many loops stop there)
   double initial_step = 0.06;    ///< relative simplex step (fit_sketch.h); the start is close already
   bool planes = true;            ///< search the planes
   bool sketches = true;          ///< refit the sketches
