@@ -23,7 +23,7 @@ namespace {
 struct EvalArgs {
   std::vector<std::string> inputs, merge;
   std::vector<double> rounds;
-  std::string out, table, shard, weights, profile_weights, index, orientations = "6", title = "Evaluation";
+  std::string out, table, shard, weights, profile_weights, index, orientations = "3", title = "Evaluation";
   int jobs = 1;
   int chamfer_samples = 10000;
   int pairs = ReconstructOptions().compare_pairs;

@@ -35,7 +35,7 @@ ReconstructAssets default_reconstruct_assets(const std::string& extrusion_weight
 namespace {
 
 struct ReconstructArgs {
-  std::string input, step, json, freecad, stl, report, weights, profile_weights, index, orientations = "6";
+  std::string input, step, json, freecad, stl, report, weights, profile_weights, index, orientations = "3";
   std::string head;
   int orientation = -1;
   int k = 10;

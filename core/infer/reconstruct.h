@@ -50,7 +50,10 @@ inline FitOptions reconstruct_fit_options() {
 }
 
 struct ReconstructOptions {
-  OrientationSet orientations = OrientationSet::Permutations6;  ///< pairs ranked by the network
+  /// Pairs ranked by the network: the paper's 3 orientations. With the profiles and the refinement
+  /// taken from the input the 6 permutations give the same CAD IoU (0.899 on 150 held-out parts
+  /// either way) for twice the network time.
+  OrientationSet orientations = OrientationSet::Paper3;
   int head = -1;          ///< >= 0: use this recipe index instead of the best-ranked head
   int orientation = -1;   ///< >= 0: with `head`, this index into all_orientations() (else the head's best)
   int retrieval_k = 10;   ///< nearest variations retrieved per loop
