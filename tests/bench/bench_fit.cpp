@@ -1,6 +1,9 @@
 // Sketch fitting timings: one fit of a template (from its default dimensions) to a rasterised variation
 // at a known pose in a 128² target, and the parts of one evaluation (re-solve, profile + raster).
 // Counters: iou (of the last fit), evals (objective evaluations per fit), ms_per_eval.
+// The refinement against the input (core/infer/refine_model.h): one objective evaluation of the
+// bit-packed model IoU after a profile change, an optimal profile, and refine_model of a plate with a
+// hole whose planes and sketch are off by a few voxels.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -8,6 +11,7 @@
 #include <string>
 
 #include "core/infer/fit_sketch.h"
+#include "core/infer/refine_model.h"
 #include "core/sketch/solver.h"
 #include "core/sketch/template_library.h"
 
@@ -133,6 +137,76 @@ void BM_ProfileRaster(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ProfileRaster)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+// A recipe A plate with a hole, z in [10, 20], as refine_model sees it, and its true input.
+struct PlateCase {
+  ParametricModel truth, off;
+  Grid3f input{64, 64, 64, 1.0f};
+};
+
+const PlateCase& plate_case() {
+  static const PlateCase c = [] {
+    PlateCase pc;
+    const Sketch* t = library().find("plate_with_hole");
+    auto inst = instantiate_template(*t, {{"width", 80}, {"height", 60}, {"hole_diameter", 20}});
+    auto ms = make_model_sketch(*inst, {32, 32}, 0.5, -1);
+    ModelExtrusion x;
+    x.axis = Axis::Z;
+    x.op = BoolOp::New;
+    x.start = 10;
+    x.end = 20;
+    x.sketches = {*ms};
+    pc.truth.recipe = 0;
+    pc.truth.extrusions = {x};
+    auto v = ModelVoxelizer::create(pc.truth, pc.input);
+    const Grid3u8 occ = v->occupancy();  // identity orientation: the recipe frame is the input's
+    for (size_t i = 0; i < occ.size(); ++i) pc.input.data()[i] = occ.data()[i] ? -1.0f : 1.0f;
+    pc.off = pc.truth;
+    ModelExtrusion& o = pc.off.extrusions[0];
+    o.start = 12.5;
+    o.end = 18.5;
+    o.sketches[0].translation = o.sketches[0].translation + Vec2d{1.5, -1.0};
+    return pc;
+  }();
+  return c;
+}
+
+void BM_ModelIouAfterProfileChange(benchmark::State& st) {
+  const PlateCase& c = plate_case();
+  auto v = ModelVoxelizer::create(c.off, c.input);
+  const std::vector<uint8_t> mask = ModelVoxelizer::extrusion_mask(c.truth.extrusions[0]);
+  double iou = 0;
+  for (auto _ : st) {
+    std::vector<uint8_t> m(64 * 64, 0);
+    ModelVoxelizer::add_profile(c.truth.extrusions[0].sketches[0].placed_profile(), m);
+    v->set_profile(0, m);
+    iou = v->iou();
+    benchmark::DoNotOptimize(iou);
+  }
+  st.counters["iou"] = iou;
+}
+BENCHMARK(BM_ModelIouAfterProfileChange)->Unit(benchmark::kMicrosecond);
+
+void BM_OptimalProfile(benchmark::State& st) {
+  const PlateCase& c = plate_case();
+  auto v = ModelVoxelizer::create(c.truth, c.input);
+  for (auto _ : st) benchmark::DoNotOptimize(v->optimal_profile(0));
+}
+BENCHMARK(BM_OptimalProfile)->Unit(benchmark::kMicrosecond);
+
+void BM_RefinePlate(benchmark::State& st) {
+  const PlateCase& c = plate_case();
+  RefineReport last;
+  for (auto _ : st) {
+    ParametricModel m = c.off;
+    auto r = refine_model(m, c.input);
+    if (r) last = *r;
+  }
+  st.counters["iou_before"] = last.iou_before;
+  st.counters["iou_after"] = last.iou_after;
+  st.counters["evals"] = last.evaluations;
+}
+BENCHMARK(BM_RefinePlate)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace prismcad
