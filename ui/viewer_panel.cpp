@@ -230,7 +230,12 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
       upload(doc, *st.gl);
       draw_scene(doc, st, w, h);
       ImTextureID tex = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(st.gl->viewport_image.texture()));
+      // The image is opaque: drawn without blending (a software renderer then writes its pixels
+      // instead of reading and mixing each of them).
+      ImDrawList* idl = ImGui::GetWindowDrawList();
+      idl->AddCallback([](const ImDrawList*, const ImDrawCmd*) { glDisable(GL_BLEND); }, nullptr);
       ImGui::Image(tex, ImVec2(float(w), float(h)), ImVec2(0, 1), ImVec2(1, 0));
+      idl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
     } else {
       ImGui::Dummy(ImVec2(float(w), float(h)));
     }
