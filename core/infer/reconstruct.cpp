@@ -537,16 +537,23 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
   return p;
 }
 
-/// Builds the model of `res` (its loops' chosen candidates; `first`, when given, is that model already
-/// prepared), with the repairs of build_repair.h, then (up to `swaps` times) the next candidate of a
-/// loop. Fills model, solid, valid, refine, repairs.
-Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, int swaps, const PreparedModel* first = nullptr) {
+/// The options of the quick preparation that ranks pairs: the planes are searched but the sketches
+/// not refitted (the input's profiles already put them close); the pair built gets the full refinement.
+ReconstructOptions quick_options(const ReconstructOptions& opt) {
+  ReconstructOptions quick = opt;
+  quick.refine_options.sketches = false;
+  quick.refine_options.rounds = 1;
+  return quick;
+}
+
+/// Builds the model of `res` (its loops' chosen candidates, prepared by prepare_model), with the
+/// repairs of build_repair.h, then (up to `swaps` times) the next candidate of a loop. Fills model,
+/// solid, valid, refine, repairs.
+Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, int swaps) {
   const RankedHead& pair = res.ranking.pairs[size_t(res.pair)];
   const std::string tag = pair_tag(pair);
   for (int attempt = 0; attempt <= swaps; ++attempt) {
-    Expected<PreparedModel> prep = (attempt == 0 && first)
-                                       ? Expected<PreparedModel>(*first)
-                                       : prepare_model(pair, res.loops, res.transform, res.input.get(), opt, res.timings);
+    Expected<PreparedModel> prep = prepare_model(pair, res.loops, res.transform, res.input.get(), opt, res.timings);
     if (!prep) {
       res.repairs.push_back(tag + ": " + prep.error().message);
       return {};  // planes failed: no swap of sketches helps
@@ -668,12 +675,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     Trial t;
     t.pair = index;
     t.loops = std::move(att->loops);
-    // For ranking, the planes are searched but the sketches not refitted (the input's profiles already
-    // put them close): the winner gets the full refinement when it is built.
-    ReconstructOptions quick = opt;
-    quick.refine_options.sketches = false;
-    quick.refine_options.rounds = 1;
-    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick, res.timings);
+    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick_options(opt), res.timings);
     if (prep) t.prep = std::move(*prep);
     pool.push_back(std::move(t));
     return true;
@@ -722,10 +724,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     Trial t;
     t.pair = index;
     t.loops = std::move(*fitted_loops);
-    ReconstructOptions quick = opt;
-    quick.refine_options.sketches = false;
-    quick.refine_options.rounds = 1;
-    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick, res.timings);
+    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick_options(opt), res.timings);
     if (prep) t.prep = std::move(*prep);
     res.repairs.push_back(pair_tag(pair) + ": one extrusion from the input's profile (model IoU " + std::to_string(t.prep.iou) + ")");
     pool.push_back(std::move(t));
