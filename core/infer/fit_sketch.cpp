@@ -49,17 +49,7 @@ class IouRaster {
     const int j1 = std::min(int(std::floor(yhi - 0.5)), 5 * nv_);
     long inside = 0, inter = 0;
     for (int j = j0; j <= j1; ++j) {
-      const double y = j + 0.5;
-      xs_.clear();
-      for (const auto& l : loops) {
-        const size_t n = l.size();
-        for (size_t k = 0; k < n; ++k) {
-          const Vec2d& a = l[k];
-          const Vec2d& b = l[(k + 1) % n];
-          if ((a.y <= y) != (b.y <= y)) xs_.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
-        }
-      }
-      std::sort(xs_.begin(), xs_.end());
+      scanline_crossings(loops, j + 0.5, xs_);
       const int* row = (j >= 0 && j < nv_) ? &prefix_[size_t(j) * size_t(nu_ + 1)] : nullptr;
       for (size_t k = 0; k + 1 < xs_.size(); k += 2) {
         // Pixels whose centre i + 0.5 lies in [x0, x1).

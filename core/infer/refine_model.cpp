@@ -8,6 +8,7 @@
 #include "core/infer/fit_sketch.h"
 #include "core/recipe/orientation.h"
 #include "core/sketch/geometry.h"
+#include "core/sketch/rasterize.h"
 
 namespace prismcad {
 
@@ -74,21 +75,9 @@ Grid3u8 ModelVoxelizer::input_occupancy(const Grid3f& canonical_sdf) {
 void ModelVoxelizer::add_profile(const Profile& placed, std::vector<uint8_t>& mask) {
   mask.resize(kCells, 0);
   const auto polys = flatten_profile(placed, 0.05);
-  std::vector<uint8_t> row(kN);
   std::vector<double> xs;
   for (int j = 0; j < kN; ++j) {
-    const double y = j + 0.5;
-    xs.clear();
-    for (const auto& poly : polys) {
-      const size_t n = poly.size();
-      for (size_t k = 0; k < n; ++k) {
-        const Vec2d& a = poly[k];
-        const Vec2d& b = poly[(k + 1) % n];
-        if ((a.y > y) == (b.y > y)) continue;  // half-open: each crossing once
-        xs.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
-      }
-    }
-    std::sort(xs.begin(), xs.end());
+    scanline_crossings(polys, j + 0.5, xs);
     for (size_t k = 0; k + 1 < xs.size(); k += 2) {
       // Voxel centres i + 0.5 in [x0, x1).
       const int i0 = std::max(0, int(std::ceil(xs[k] - 0.5)));

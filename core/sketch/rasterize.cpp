@@ -23,6 +23,20 @@ Profile to_pixels(const Profile& p, const RasterFrame& f) {
 }
 }  // namespace
 
+void scanline_crossings(const std::vector<std::vector<Vec2d>>& polys, double y, std::vector<double>& xs) {
+  xs.clear();
+  for (const auto& poly : polys) {
+    const size_t n = poly.size();
+    for (size_t k = 0; k < n; ++k) {
+      const Vec2d& a = poly[k];
+      const Vec2d& b = poly[(k + 1) % n];
+      if ((a.y > y) == (b.y > y)) continue;  // half-open rule: each crossing counted once
+      xs.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+    }
+  }
+  std::sort(xs.begin(), xs.end());
+}
+
 Grid2u8 rasterize_mask(const Profile& p, const RasterFrame& frame, const RasterOptions& opt) {
   Grid2u8 mask(frame.width, frame.height, 0);
   const Profile px = to_pixels(p, frame);
@@ -33,17 +47,7 @@ Grid2u8 rasterize_mask(const Profile& p, const RasterFrame& frame, const RasterO
   for (int j = 0; j < frame.height; ++j) {
     for (int sj = 0; sj < ss; ++sj) {
       const double y = j + (sj + 0.5) / ss;
-      xs.clear();
-      for (const auto& poly : polys) {
-        const size_t n = poly.size();
-        for (size_t k = 0; k < n; ++k) {
-          const Vec2d& a = poly[k];
-          const Vec2d& b = poly[(k + 1) % n];
-          if ((a.y > y) == (b.y > y)) continue;  // half-open rule: each crossing counted once
-          xs.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
-        }
-      }
-      std::sort(xs.begin(), xs.end());
+      scanline_crossings(polys, y, xs);
       for (size_t k = 0; k + 1 < xs.size(); k += 2) {
         // Samples x = i + (si + 0.5) / ss inside [xs[k], xs[k+1]).
         for (int si = 0; si < ss; ++si) {

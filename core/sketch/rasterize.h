@@ -14,6 +14,8 @@
 // samples are. SDF: exact distance from the pixel centre to the nearest line or arc (no flattening),
 // negative where the mask is inside.
 
+#include <vector>
+
 #include "core/sketch/geometry.h"
 #include "core/voxel/grid.h"
 
@@ -37,6 +39,12 @@ struct RasterFrame {
 /// The frame that centres the profile's bounding box in a size x size image and scales its longer side
 /// to size - 2 * margin pixels.
 RasterFrame normalizing_frame(const Profile& p, const RasterOptions& opt = {});
+
+/// The x coordinates, sorted, where the edges of the closed polygons cross the horizontal line at
+/// height y, by the half-open rule (an edge crosses when its end points lie on different sides of
+/// y, so a vertex on the line is counted once): the spans between pairs of them are inside by the
+/// even-odd rule. `xs` is cleared first (a buffer reused across lines).
+void scanline_crossings(const std::vector<std::vector<Vec2d>>& polys, double y, std::vector<double>& xs);
 
 /// Binary mask (1 inside) of the profile in `frame`.
 Grid2u8 rasterize_mask(const Profile& p, const RasterFrame& frame, const RasterOptions& opt = {});
