@@ -141,32 +141,48 @@ void BM_RoundingPreview(benchmark::State& state) {
   }
 }
 
-void BM_SetParameterRebuild(benchmark::State& state) {
-  DocumentOptions o = default_document_options();
-  if (o.assets.extrusion_weights.empty()) {
+/// Options of a document that reconstructs on open (no head surfaces), or false with the benchmark
+/// skipped when the assets are missing.
+bool reconstructing_options(benchmark::State& state, DocumentOptions* o) {
+  *o = default_document_options();
+  if (o->assets.extrusion_weights.empty()) {
     state.SkipWithError("no reconstruction assets");
-    return;
+    return false;
   }
-  o.reconstruct_on_open = true;
-  o.heads.surfaces = false;
-  Document doc(o);
+  o->reconstruct_on_open = true;
+  o->heads.surfaces = false;
+  return true;
+}
+
+/// Opens the sample and finds the first loop whose sketch has a dimension; false with the benchmark
+/// skipped when there is none.
+bool first_dimension(benchmark::State& state, Document& doc, int* loop, Dimension* dim) {
   (void)doc.apply(cmd::Open{kSample});
   doc.wait_idle();
   const ReconstructResult* r = doc.reconstruction();
-  int loop = -1;
-  Dimension dim;
-  for (int i = 0; r && i < int(r->loops.size()) && loop < 0; ++i) {
+  *loop = -1;
+  for (int i = 0; r && i < int(r->loops.size()) && *loop < 0; ++i) {
     const ModelSketch* s = edited_sketch(*r, doc.state().sketch_edits, i);
     if (s && !s->sketch.dimensions.empty()) {
-      loop = i;
-      dim = s->sketch.dimensions[0];
+      *loop = i;
+      *dim = s->sketch.dimensions[0];
     }
   }
-  if (loop < 0) {
+  if (*loop < 0) {
     const auto& e = doc.stages().recon.error;
     state.SkipWithError(e ? e->message.c_str() : "no sketch with a dimension");
-    return;
+    return false;
   }
+  return true;
+}
+
+void BM_SetParameterRebuild(benchmark::State& state) {
+  DocumentOptions o;
+  if (!reconstructing_options(state, &o)) return;
+  Document doc(o);
+  int loop = -1;
+  Dimension dim;
+  if (!first_dimension(state, doc, &loop, &dim)) return;
   bool up = true;
   for (auto _ : state) {
     const double v = dim.value * (up ? 1.02 : 1.0);
@@ -185,27 +201,12 @@ void BM_SetParameterRebuild(benchmark::State& state) {
 }
 
 void BM_ParameterDrag(benchmark::State& state) {
-  DocumentOptions o = default_document_options();
-  if (o.assets.extrusion_weights.empty()) {
-    state.SkipWithError("no reconstruction assets");
-    return;
-  }
-  o.reconstruct_on_open = true;
-  o.heads.surfaces = false;
+  DocumentOptions o;
+  if (!reconstructing_options(state, &o)) return;
   Document doc(o);
-  (void)doc.apply(cmd::Open{kSample});
-  doc.wait_idle();
-  const ReconstructResult* r = doc.reconstruction();
   int loop = -1;
   Dimension dim;
-  for (int i = 0; r && i < int(r->loops.size()) && loop < 0; ++i) {
-    const ModelSketch* s = edited_sketch(*r, doc.state().sketch_edits, i);
-    if (s && !s->sketch.dimensions.empty()) loop = i, dim = s->sketch.dimensions[0];
-  }
-  if (loop < 0) {
-    state.SkipWithError("no sketch with a dimension");
-    return;
-  }
+  if (!first_dimension(state, doc, &loop, &dim)) return;
   using Clock = std::chrono::steady_clock;
   std::vector<double> latency, release;
   for (auto _ : state) {
