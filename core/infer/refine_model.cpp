@@ -1,6 +1,7 @@
 #include "core/infer/refine_model.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -243,6 +244,88 @@ Grid3u8 ModelVoxelizer::occupancy() const {
   return g;
 }
 
+namespace {
+
+/// The planes of a recipe, one entry per envelope array (a shared plane is one array), each with the
+/// extrusion sides that use it.
+struct PlaneUse {
+  int e = 0;
+  bool end = false;
+};
+using PlaneGroups = std::map<int, std::vector<PlaneUse>>;
+
+PlaneGroups plane_groups(const Recipe& recipe) {
+  PlaneGroups planes;
+  for (int e = 0; e < recipe.num_extrusions(); ++e) {
+    planes[recipe.extrusions[size_t(e)].start.array].push_back({e, false});
+    planes[recipe.extrusions[size_t(e)].end.array].push_back({e, true});
+  }
+  return planes;
+}
+
+/// Moves each plane (the extrusion sides that share it together) to the voxel boundary within `range`
+/// of it that gives the highest IoU, keeping every extrusion at least a voxel deep. `best` is the
+/// current IoU; returns the new one. Changes are described in `changes` when given.
+///
+/// With `reprofile` (mask fits, whose profiles are free) every extrusion takes its IoU-optimal
+/// profile at every candidate position: a cut whose profile is empty changes nothing
+/// wherever its plane is, so a plane and its profile are only found together.
+double search_planes(ParametricModel& m, ModelVoxelizer& vox, const PlaneGroups& planes, int range, double best, int& evaluations,
+                     std::vector<std::string>* changes, bool reprofile = false) {
+  for (const auto& [array, uses] : planes) {
+    const PlaneUse& u0 = uses.front();
+    const double cur = u0.end ? m.extrusions[size_t(u0.e)].end : m.extrusions[size_t(u0.e)].start;
+    double keep = cur;
+    auto apply = [&](double value) {
+      for (const PlaneUse& u : uses) {
+        ModelExtrusion& x = m.extrusions[size_t(u.e)];
+        (u.end ? x.end : x.start) = value;
+        vox.set_planes(u.e, x.start, x.end);
+      }
+    };
+    auto valid = [&](double value) {
+      for (const PlaneUse& u : uses) {
+        const ModelExtrusion& x = m.extrusions[size_t(u.e)];
+        const double s = u.end ? x.start : value, e = u.end ? value : x.end;
+        if (e - s < 1.0) return false;
+      }
+      return true;
+    };
+    // With reprofile every extrusion takes its optimal profile at each candidate (in recipe order:
+    // a base, then what joins or cuts it).
+    const int nx = reprofile ? int(m.extrusions.size()) : 0;
+    std::vector<std::vector<uint8_t>> start_profiles, kept_profiles;
+    for (int e = 0; e < nx; ++e) start_profiles.push_back(vox.profile(e));
+    kept_profiles = start_profiles;
+    const int lo = std::max(0, int(std::floor(cur)) - range);
+    const int hi = std::min(kN, int(std::ceil(cur)) + range);
+    for (int c = lo; c <= hi; ++c) {
+      if ((double(c) == cur && !reprofile) || !valid(c)) continue;
+      apply(c);
+      for (int e = 0; e < nx; ++e) vox.set_profile(e, vox.optimal_profile(e));
+      ++evaluations;
+      const double iou = vox.iou();
+      if (iou > best + 1e-12) {
+        best = iou;
+        keep = c;
+        for (int e = 0; e < nx; ++e) kept_profiles[size_t(e)] = vox.profile(e);
+      }
+      for (int e = 0; e < nx; ++e) vox.set_profile(e, start_profiles[size_t(e)]);
+    }
+    apply(keep);
+    for (int e = 0; e < nx; ++e) vox.set_profile(e, kept_profiles[size_t(e)]);
+    if (keep != cur && changes) {
+      std::string name;
+      for (const PlaneUse& u : uses)
+        name += (name.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");
+      changes->push_back(name + " " + fmt(cur) + " -> " + fmt(keep));
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
 Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_sdf, const RefineOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   auto created = ModelVoxelizer::create(m, canonical_sdf);
@@ -252,21 +335,7 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
   rep.iou_before = vox.iou();
   const Recipe& recipe = m.recipe_row();
 
-  // The planes, one entry per envelope array of the recipe (a shared plane is one array).
-  struct Use {
-    int e = 0;
-    bool end = false;
-  };
-  std::map<int, std::vector<Use>> planes;
-  for (int e = 0; e < recipe.num_extrusions(); ++e) {
-    planes[recipe.extrusions[size_t(e)].start.array].push_back({e, false});
-    planes[recipe.extrusions[size_t(e)].end.array].push_back({e, true});
-  }
-  auto plane_name = [&](const std::vector<Use>& uses) {
-    std::string s;
-    for (const Use& u : uses) s += (s.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");
-    return s;
-  };
+  const PlaneGroups planes = plane_groups(recipe);
 
   // Planes beyond the grid cut nothing more there: they are clamped to it (the voxels do not change).
   for (size_t e = 0; e < m.extrusions.size(); ++e) {
@@ -285,42 +354,7 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
   for (int round = 0; round < opt.rounds; ++round) {
     const double round_start = best;
     ++rep.rounds;
-    if (opt.planes) {
-      for (const auto& [array, uses] : planes) {
-        const Use& u0 = uses.front();
-        const double cur = u0.end ? m.extrusions[size_t(u0.e)].end : m.extrusions[size_t(u0.e)].start;
-        double keep = cur;
-        auto apply = [&](double value) {
-          for (const Use& u : uses) {
-            ModelExtrusion& x = m.extrusions[size_t(u.e)];
-            (u.end ? x.end : x.start) = value;
-            vox.set_planes(u.e, x.start, x.end);
-          }
-        };
-        auto valid = [&](double value) {
-          for (const Use& u : uses) {
-            const ModelExtrusion& x = m.extrusions[size_t(u.e)];
-            const double s = u.end ? x.start : value, e = u.end ? value : x.end;
-            if (e - s < 1.0) return false;
-          }
-          return true;
-        };
-        const int lo = std::max(0, int(std::floor(cur)) - opt.plane_range);
-        const int hi = std::min(kN, int(std::ceil(cur)) + opt.plane_range);
-        for (int c = lo; c <= hi; ++c) {
-          if (double(c) == cur || !valid(c)) continue;
-          apply(c);
-          ++rep.evaluations;
-          const double iou = vox.iou();
-          if (iou > best + 1e-12) {
-            best = iou;
-            keep = c;
-          }
-        }
-        apply(keep);
-        if (keep != cur) rep.changes.push_back(plane_name(uses) + " " + fmt(cur) + " -> " + fmt(keep));
-      }
-    }
+    if (opt.planes) best = search_planes(m, vox, planes, opt.plane_range, best, rep.evaluations, &rep.changes);
     if (opt.sketches) {
       for (size_t e = 0; e < m.extrusions.size(); ++e) {
         ModelExtrusion& x = m.extrusions[e];
@@ -371,6 +405,235 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
   rep.iou_after = vox.iou();
   rep.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return rep;
+}
+
+Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientation, const Grid3f& canonical_sdf,
+                                   const std::vector<std::pair<double, double>>& planes, int max_rounds) {
+  if (recipe_index < 0 || recipe_index >= recipe_count()) return Error(ErrorKind::InvalidValue, "mask fit: recipe out of range");
+  const Recipe& recipe = recipe_at(recipe_index);
+  const int n = recipe.num_extrusions();
+  if (!planes.empty() && int(planes.size()) != n)
+    return Error(ErrorKind::InvalidValue, "mask fit: " + std::to_string(planes.size()) + " plane pairs for recipe " + recipe.id + " of " +
+                                              std::to_string(n) + " extrusions");
+  if (canonical_sdf.nx() != kN || canonical_sdf.ny() != kN || canonical_sdf.nz() != kN)
+    return Error(ErrorKind::InvalidValue, "mask fit: the input grid must be 64^3");
+  // The occupancy's extent along each recipe axis (voxel boundaries), for the default start.
+  std::array<int, 3> lo{kN, kN, kN}, hi{0, 0, 0};
+  const Grid3u8 rec = to_recipe_frame(ModelVoxelizer::input_occupancy(canonical_sdf), orientation);
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j)
+      for (int k = 0; k < kN; ++k)
+        if (rec.data()[(size_t(i) * kN + size_t(j)) * kN + size_t(k)]) {
+          const std::array<int, 3> p{i, j, k};
+          for (int a = 0; a < 3; ++a) {
+            lo[size_t(a)] = std::min(lo[size_t(a)], p[size_t(a)]);
+            hi[size_t(a)] = std::max(hi[size_t(a)], p[size_t(a)] + 1);
+          }
+        }
+  ParametricModel m;
+  m.recipe = recipe_index;
+  m.orientation = orientation;
+  for (int e = 0; e < n; ++e) {
+    const ExtrusionSpec& spec = recipe.extrusions[size_t(e)];
+    ModelExtrusion x;
+    x.axis = spec.axis;
+    x.op = spec.op;
+    const int a = int(spec.axis);
+    x.start = planes.empty() ? (lo[size_t(a)] < hi[size_t(a)] ? lo[size_t(a)] : 0) : planes[size_t(e)].first;
+    x.end = planes.empty() ? (lo[size_t(a)] < hi[size_t(a)] ? hi[size_t(a)] : kN) : planes[size_t(e)].second;
+    m.extrusions.push_back(std::move(x));
+  }
+  // Shared planes start equal (the first use of each array sets it). Where an extrusion is then less
+  // than a voxel deep (a boss starting on the top face that the extent also ends it at), its side that
+  // no other extrusion shares moves out by a voxel.
+  const PlaneGroups groups = plane_groups(recipe);
+  std::map<int, double> value;
+  for (const auto& [array, uses] : groups) {
+    const PlaneUse& u0 = uses.front();
+    value[array] = std::clamp(u0.end ? m.extrusions[size_t(u0.e)].end : m.extrusions[size_t(u0.e)].start, 0.0, double(kN));
+  }
+  for (int e = 0; e < n; ++e) {
+    const int sa = recipe.extrusions[size_t(e)].start.array, ea = recipe.extrusions[size_t(e)].end.array;
+    if (value[ea] - value[sa] >= 1.0) continue;
+    if (groups.at(ea).size() == 1 && value[sa] + 1.0 <= kN) value[ea] = value[sa] + 1.0;
+    else if (groups.at(sa).size() == 1 && value[ea] - 1.0 >= 0.0) value[sa] = value[ea] - 1.0;
+  }
+  for (int e = 0; e < n; ++e) {
+    m.extrusions[size_t(e)].start = value[recipe.extrusions[size_t(e)].start.array];
+    m.extrusions[size_t(e)].end = value[recipe.extrusions[size_t(e)].end.array];
+  }
+  auto created = ModelVoxelizer::create(m, canonical_sdf);
+  if (!created) return created.error().context("mask fit");
+  ModelVoxelizer& vox = *created;
+  // An intersection starts full (it keeps everything), a join or a cut empty (it changes nothing).
+  for (int e = 0; e < n; ++e)
+    if (m.extrusions[size_t(e)].op == BoolOp::Intersect) vox.set_profile(e, std::vector<uint8_t>(kCells, 1));
+  const std::vector<std::vector<uint8_t>> neutral = [&] {
+    std::vector<std::vector<uint8_t>> p;
+    for (int e = 0; e < n; ++e) p.push_back(vox.profile(e));
+    return p;
+  }();
+  // Every plane lies where the part's cross-section changes. Without given planes, the layer
+  // boundaries along each axis (the extent's ends and the slices where the section changes most) are
+  // tried in every assignment to the recipe's planes, each with one pass of optimal profiles in recipe
+  // order; the best assignment is the start. Coordinate descent from the extent alone gets stuck where
+  // a plane and a profile must move together (a boss under the base, a rib through a plate).
+  auto set_all = [&](const std::map<int, double>& v) {
+    for (int e = 0; e < n; ++e) {
+      ModelExtrusion& x = m.extrusions[size_t(e)];
+      x.start = v.at(recipe.extrusions[size_t(e)].start.array);
+      x.end = v.at(recipe.extrusions[size_t(e)].end.array);
+      vox.set_planes(e, x.start, x.end);
+    }
+  };
+  // Optimal profiles in two orders, the better kept: from neutral (base, then what joins or cuts it),
+  // and from a full base slab (what cuts it first, then the base, then the joins), two sweeps each.
+  // The second order finds cuts across the base that the first cannot: a base that leaves out the
+  // columns a cut would carve gives that cut nothing to gain.
+  auto reprofile_all = [&] {
+    std::vector<std::vector<uint8_t>> first;
+    double first_iou = -1;
+    for (int order = 0; order < (n > 1 ? 2 : 1); ++order) {
+      for (int e = 0; e < n; ++e) vox.set_profile(e, neutral[size_t(e)]);
+      std::vector<int> seq;
+      if (order == 1) {
+        vox.set_profile(0, std::vector<uint8_t>(kCells, 1));
+        for (int e = 1; e < n; ++e)
+          if (m.extrusions[size_t(e)].op != BoolOp::Join) seq.push_back(e);
+        seq.push_back(0);
+        for (int e = 1; e < n; ++e)
+          if (m.extrusions[size_t(e)].op == BoolOp::Join) seq.push_back(e);
+      } else {
+        for (int e = 0; e < n; ++e) seq.push_back(e);
+      }
+      for (int sweep = 0; sweep < 2; ++sweep)
+        for (int e : seq) vox.set_profile(e, vox.optimal_profile(e));
+      const double iou = vox.iou();
+      if (order == 0) {
+        first_iou = iou;
+        for (int e = 0; e < n; ++e) first.push_back(vox.profile(e));
+      } else if (iou < first_iou) {
+        for (int e = 0; e < n; ++e) vox.set_profile(e, first[size_t(e)]);
+      }
+    }
+    return vox.iou();
+  };
+  if (planes.empty() && n > 1) {
+    std::array<std::vector<double>, 3> cand;
+    std::array<std::vector<std::pair<long, int>>, 3> layer;
+    for (int a = 0; a < 3; ++a) {
+      if (lo[size_t(a)] >= hi[size_t(a)]) continue;
+      std::vector<long> diff(kN + 1, 0);
+      for (int i = 0; i < kN; ++i)
+        for (int j = 0; j < kN; ++j)
+          for (int k = 0; k < kN; ++k) {
+            const std::array<int, 3> p{i, j, k};
+            const int c = p[size_t(a)];
+            if (c == 0) continue;
+            std::array<int, 3> q = p;
+            --q[size_t(a)];
+            const auto at = [&](const std::array<int, 3>& r) { return rec.data()[(size_t(r[0]) * kN + size_t(r[1])) * kN + size_t(r[2])]; };
+            diff[size_t(c)] += at(p) != at(q);
+          }
+      for (int c = lo[size_t(a)] + 1; c < hi[size_t(a)]; ++c)
+        if (diff[size_t(c)] > 0) layer[size_t(a)].push_back({diff[size_t(c)], c});
+      std::sort(layer[size_t(a)].begin(), layer[size_t(a)].end(), std::greater<>());
+    }
+    std::vector<int> arrays;
+    for (const auto& [array, uses] : groups) arrays.push_back(array);
+    auto array_axis = [&](int array) { return int(m.extrusions[size_t(groups.at(array).front().e)].axis); };
+    auto candidates = [&](int keep_layers) {
+      for (int a = 0; a < 3; ++a) {
+        cand[size_t(a)] = {double(lo[size_t(a)]), double(hi[size_t(a)])};
+        for (int t = 0; t < keep_layers && t < int(layer[size_t(a)].size()); ++t) cand[size_t(a)].push_back(layer[size_t(a)][size_t(t)].second);
+      }
+    };
+    constexpr int kLayers = 6;
+    int used_layers = kLayers;
+    for (; used_layers >= 0; --used_layers) {
+      candidates(used_layers);
+      size_t combos = 1;
+      for (int array : arrays) combos *= cand[size_t(array_axis(array))].size();
+      if (combos <= 1024) break;
+    }
+    double best_start = -1;
+    std::map<int, double> best_values = value, v = value;
+    std::vector<size_t> idx(arrays.size(), 0);
+    for (bool more = true; more;) {
+      for (size_t g = 0; g < arrays.size(); ++g) v[arrays[g]] = cand[size_t(array_axis(arrays[g]))][idx[g]];
+      bool ok = true;
+      for (int e = 0; e < n && ok; ++e)
+        ok = v[recipe.extrusions[size_t(e)].end.array] - v[recipe.extrusions[size_t(e)].start.array] >= 1.0;
+      if (ok) {
+        set_all(v);
+        const double iou = reprofile_all();
+        if (iou > best_start + 1e-12) {
+          best_start = iou;
+          best_values = v;
+        }
+      }
+      more = false;
+      for (size_t g = 0; g < arrays.size(); ++g) {
+        if (++idx[g] < cand[size_t(array_axis(arrays[g]))].size()) {
+          more = true;
+          break;
+        }
+        idx[g] = 0;
+      }
+    }
+    // Recipes with many planes got fewer layers each in the joint enumeration: then each extrusion's
+    // two planes are enumerated over all the layers in turn, the others held (two passes).
+    if (used_layers < kLayers) {
+      candidates(kLayers);
+      for (int pass = 0; pass < 2; ++pass)
+        for (int e = 0; e < n; ++e) {
+          const int sa = recipe.extrusions[size_t(e)].start.array, ea = recipe.extrusions[size_t(e)].end.array;
+          const std::vector<double>& ce = cand[size_t(array_axis(sa))];
+          for (double a : ce)
+            for (double b : ce) {
+              v = best_values;
+              v[sa] = a;
+              v[ea] = b;
+              bool ok = true;
+              for (int f = 0; f < n && ok; ++f)
+                ok = v[recipe.extrusions[size_t(f)].end.array] - v[recipe.extrusions[size_t(f)].start.array] >= 1.0;
+              if (!ok || v == best_values) continue;
+              set_all(v);
+              const double iou = reprofile_all();
+              if (iou > best_start + 1e-12) {
+                best_start = iou;
+                best_values = v;
+              }
+            }
+        }
+    }
+    set_all(best_values);
+  } else {
+    set_all(value);
+  }
+  reprofile_all();
+  MaskFit out;
+  double best = vox.iou();
+  int evaluations = 0;
+  for (int round = 0; round < max_rounds; ++round) {
+    const double round_start = best;
+    ++out.rounds;
+    for (int e = 0; e < n; ++e) {
+      const std::vector<uint8_t> keep = vox.profile(e);
+      vox.set_profile(e, vox.optimal_profile(e));
+      const double iou = vox.iou();
+      if (iou + 1e-12 < best) vox.set_profile(e, keep);  // optimal given the rest: never worse, but be safe
+      else best = iou;
+    }
+    best = search_planes(m, vox, groups, kN, best, evaluations, nullptr, true);
+    if (best - round_start < 1e-9) break;
+  }
+  out.iou = vox.iou();
+  for (int e = 0; e < n; ++e) {
+    out.planes.emplace_back(m.extrusions[size_t(e)].start, m.extrusions[size_t(e)].end);
+    out.profiles.push_back(vox.profile(e));
+  }
+  return out;
 }
 
 }  // namespace prismcad

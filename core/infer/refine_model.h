@@ -111,4 +111,23 @@ struct RefineReport {
 /// (InvalidValue) as ModelVoxelizer::create.
 Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_sdf, const RefineOptions& opt = {});
 
+/// How closely a recipe in an orientation can reproduce an occupancy when its profiles may be any
+/// voxel masks: the recipe's expressive reach, independent of the sketch templates. Starting from
+/// `planes` (per extrusion (start, end), recipe frame; empty: every extrusion spans the occupancy's
+/// extent along its axis, which suits a base, a through cut and a full-height boss), the fit
+/// alternates the IoU-optimal profile of each extrusion (ModelVoxelizer::optimal_profile) with the
+/// plane search of refine_model over the whole grid, until a round gains less than 1e-9. Used to
+/// decide whether a selected recipe is equivalent to the true one (it expresses the true part), and
+/// to rank recipes on the input alone.
+struct MaskFit {
+  double iou = 0;                                   ///< model vs occupancy after the fit
+  std::vector<std::pair<double, double>> planes;    ///< per extrusion (start, end), recipe frame
+  std::vector<std::vector<uint8_t>> profiles;       ///< per extrusion, 64² masks (set_profile's layout)
+  int rounds = 0;
+};
+/// Error (InvalidValue) for a recipe index out of range, a grid that is not 64³, or `planes` of the
+/// wrong length.
+Expected<MaskFit> fit_recipe_masks(int recipe, const Orientation& orientation, const Grid3f& canonical_sdf,
+                                   const std::vector<std::pair<double, double>>& planes = {}, int max_rounds = 8);
+
 }  // namespace prismcad

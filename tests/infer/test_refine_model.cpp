@@ -221,3 +221,60 @@ TEST(RefineModel, KeepsAModelThatIsAlreadyRight) {
     EXPECT_EQ(m.extrusions[e].sketches[0].translation.x, before.extrusions[e].sketches[0].translation.x);
   }
 }
+
+// The mask fit expresses each model with its own recipe, in every orientation, from the occupancy's
+// extent alone, and it is what tells an equivalent recipe from a wrong one: a plate with a hole is a
+// recipe B (boss on top) whose boss is empty, but a boss on a base is not a single extrusion.
+TEST(FitRecipeMasks, ExpressesEachModelWithItsOwnRecipe) {
+  for (const ParametricModel& truth : models()) {
+    for (const Orientation& o : {all_orientations()[0], all_orientations()[5], all_orientations()[11]}) {
+      ParametricModel m = truth;
+      m.orientation = o;
+      auto fit = fit_recipe_masks(m.recipe, o, input_of(m));
+      ASSERT_TRUE(fit) << fit.error().message;
+      EXPECT_GT(fit->iou, 0.999) << "recipe " << m.recipe_row().id << " " << o.name();
+      ASSERT_EQ(fit->planes.size(), m.extrusions.size());
+      ASSERT_EQ(fit->profiles.size(), m.extrusions.size());
+      // Shared planes stay shared.
+      const Recipe& r = m.recipe_row();
+      for (int e = 0; e < r.num_extrusions(); ++e)
+        for (int f = 0; f < r.num_extrusions(); ++f) {
+          if (r.extrusions[size_t(e)].start.array == r.extrusions[size_t(f)].end.array) {
+            EXPECT_EQ(fit->planes[size_t(e)].first, fit->planes[size_t(f)].second) << r.id;
+          }
+        }
+    }
+  }
+}
+
+TEST(FitRecipeMasks, TellsAnEquivalentRecipeFromAWrongOne) {
+  const ParametricModel plate = fx::plate_with_hole();  // recipe A
+  auto id = [](const char* r) { return *recipe_index(r); };
+  const int b = id("B"), k = id("K"), e = id("E");
+  for (int r : {b, k, e}) {
+    auto fit = fit_recipe_masks(r, plate.orientation, input_of(plate));
+    ASSERT_TRUE(fit) << fit.error().message;
+    EXPECT_GT(fit->iou, 0.999) << recipe_at(r).id;  // the extra extrusions stay empty
+  }
+  const ParametricModel boss = fx::boss_on_base();  // recipe B
+  auto a = fit_recipe_masks(id("A"), boss.orientation, input_of(boss));
+  ASSERT_TRUE(a);
+  EXPECT_LT(a->iou, 0.95);
+  // Turned on its side, recipe B cannot put the boss on the base's top face.
+  for (const Orientation& o : all_orientations()) {
+    if (o.src[2] == 2) continue;
+    auto side = fit_recipe_masks(b, o, input_of(boss));
+    ASSERT_TRUE(side);
+    EXPECT_LT(side->iou, 0.99) << o.name();
+  }
+  // Start planes given: they are used (and a wrong count is an error).
+  auto given = fit_recipe_masks(b, boss.orientation, input_of(boss), {{boss.extrusions[0].start, boss.extrusions[0].end},
+                                                                     {boss.extrusions[1].start, boss.extrusions[1].end}});
+  ASSERT_TRUE(given);
+  EXPECT_GT(given->iou, 0.999);
+  EXPECT_EQ(given->planes[1].first, boss.extrusions[1].start);  // already right: the shared plane stays
+  auto bad = fit_recipe_masks(b, boss.orientation, input_of(boss), {{0, 10}});
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("plane pairs"), std::string::npos);
+  EXPECT_FALSE(fit_recipe_masks(99, boss.orientation, input_of(boss)));
+}
