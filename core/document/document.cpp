@@ -341,18 +341,31 @@ void Document::refresh_cad() {
   std::shared_ptr<const Model> model = state_.model;
   SketchEdits edits = shown_edits();
   const ReconstructOptions ro = opts_.reconstruct;
+  const uint64_t draft = draft_ ? draft_->id : 0;
   cad_latest_->store(key);
   std::shared_ptr<std::atomic<uint64_t>> latest = cad_latest_;
-  worker_.submit("building CAD", [this, base, model, edits, ro, key, latest](const Progress& pr) -> Worker::Completion {
+  worker_.submit("building CAD", [this, base, model, edits, ro, key, draft, latest](const Progress& pr) -> Worker::Completion {
     // A drag queues a rebuild per frame: one whose key was replaced before it started is skipped.
     if (latest->load() != key) return [] {};
     pr.report(0.0, "CAD");
     auto r = compute_cad_preview(*base, edits, model->sdf, ro);
-    return [this, key, r = std::move(r)] {
-      if (stages_.cad.key != key) return;
+    return [this, key, draft, base, r = std::move(r)] {
+      if (stages_.cad.key != key) {
+        // The drag moved on while this value was built. Its preview is still newer than the one on
+        // screen, so it is shown while the latest value's rebuild stays pending: a drag faster than
+        // the builder shows a preview per finished rebuild instead of nothing new until it stops.
+        if (r && draft && draft_ && draft > cad_shown_draft_ && stages_.cad.pending && stages_.recon.value == base) {
+          stages_.cad.value = *r;
+          cad_shown_draft_ = draft;
+          ++revision_;
+        }
+        return;
+      }
       stages_.cad.pending = false;
-      if (r) stages_.cad.value = *r;
-      else {
+      if (r) {
+        stages_.cad.value = *r;
+        cad_shown_draft_ = draft;
+      } else {
         stages_.cad.error = r.error();
         error_ = r.error();
       }

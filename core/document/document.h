@@ -136,6 +136,13 @@ class Document {
   /// edit state's.
   const SketchEdits& shown_edits() const { return draft_ ? draft_->edits : state_.sketch_edits; }
   bool previewing() const { return draft_.has_value(); }
+  /// The id of the parameter drag's current value (grows with every preview_parameter), 0 when no
+  /// drag is in progress.
+  uint64_t draft_id() const { return draft_ ? draft_->id : 0; }
+  /// The id of the drag value whose rebuild cad_preview() shows (0: none, or the edit state's).
+  /// A drag that outpaces the builder still sees each finished rebuild: a value's preview is shown
+  /// when it is newer than the one on screen, although a later value's rebuild is pending.
+  uint64_t cad_shown_draft() const { return cad_shown_draft_; }
   /// The interpolation asked for by the last interpolate command, or null (none, pending, failed).
   const Interpolation* interpolation() const;
   const cmd::Interpolate& interpolation_request() const { return interp_; }
@@ -205,6 +212,7 @@ class Document {
   };
   std::optional<Draft> draft_;
   bool drag_committed_ = false;  ///< set_parameter ends a drag: its last preview stays until the rebuild
+  uint64_t cad_shown_draft_ = 0;  ///< see cad_shown_draft()
   /// The CAD stage's current key, read by queued rebuilds so that one for a stale key is skipped.
   std::shared_ptr<std::atomic<uint64_t>> cad_latest_ = std::make_shared<std::atomic<uint64_t>>(0);
   cmd::Interpolate interp_;

@@ -14,7 +14,8 @@
 //   BM_FrameProfiles  an idle frame with the profiles panel open;
 //   BM_ParameterDrag     a slider dragged at 60 frames a second: one preview_parameter per 16 ms
 //                        frame; per value, the time until the viewer shows it or a later value
-//                        (median and worst, ms), and the release's set_parameter until its CAD;
+//                        (Document::cad_shown_draft; median and worst, ms), and the release's
+//                        set_parameter until its CAD;
 //   BM_SetParameterRebuild  parameter edit to updated CAD preview: set_parameter (libslvs re-solve, on
 //                        the calling thread) + the worker's rebuild (reassemble, OCCT build, tessellate,
 //                        deviation), as a slider release does.
@@ -211,19 +212,26 @@ void BM_ParameterDrag(benchmark::State& state) {
   std::vector<double> latency, release;
   for (auto _ : state) {
     // 30 frames of drag over +-5% of the value, then the release.
-    std::vector<Clock::time_point> waiting;
+    // Each value waits until the preview on screen is of it or of a later value (cad_shown_draft).
+    std::vector<std::pair<uint64_t, Clock::time_point>> waiting;
     const Clock::time_point start = Clock::now();
+    auto settle = [&] {
+      const uint64_t shown = doc.cad_shown_draft();
+      size_t done = 0;
+      while (done < waiting.size() && waiting[done].first <= shown) {
+        latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - waiting[done].second).count());
+        ++done;
+      }
+      waiting.erase(waiting.begin(), waiting.begin() + long(done));
+    };
     for (int f = 0; f < 30; ++f) {
       const double v = dim.value * (1.0 + 0.05 * std::sin(f * 0.21));
-      waiting.push_back(Clock::now());
-      (void)doc.apply(cmd::PreviewParameter{loop, dim.name, v});
+      const Clock::time_point asked = Clock::now();
+      if (doc.apply(cmd::PreviewParameter{loop, dim.name, v})) waiting.emplace_back(doc.draft_id(), asked);
       const Clock::time_point frame_end = start + std::chrono::microseconds(16667 * (f + 1));
       do {
         doc.poll();
-        if (!doc.stages().cad.pending && doc.cad_preview()) {  // the latest value is shown
-          for (auto t : waiting) latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
-          waiting.clear();
-        }
+        settle();
         std::this_thread::sleep_for(std::chrono::microseconds(500));
       } while (Clock::now() < frame_end);
     }
@@ -231,7 +239,8 @@ void BM_ParameterDrag(benchmark::State& state) {
     (void)doc.apply(cmd::SetParameter{loop, dim.name, dim.value});
     doc.wait_idle();
     const double rel_ms = std::chrono::duration<double, std::milli>(Clock::now() - rel).count();
-    for (auto t : waiting) latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    // Values still waiting at the release were overtaken by it.
+    for (const auto& w : waiting) latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - w.second).count());
     release.push_back(rel_ms);
   }
   std::sort(latency.begin(), latency.end());

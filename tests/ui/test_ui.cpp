@@ -12,9 +12,11 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cfloat>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "app/cmd_gui.h"
 #include "app/gui/gui_session.h"
@@ -416,6 +418,61 @@ TEST(Ui, ParameterDragPreviewsTheCadAndTheReleaseCommitsOneUndoableEdit) {
   ASSERT_NE(d.cad_preview(), nullptr);
   EXPECT_EQ(d.state().sketch_edits.sketch.count(loop), 0u);
   EXPECT_NEAR(d.cad_preview()->result.solid.volume(), volume0, 1e-9 * std::abs(volume0));
+}
+
+// A drag faster than the builder: the rebuild of a value that a newer value overtook while it was
+// being built is still shown (it is newer than what is on screen), and the newer one follows.
+TEST(Ui, ADragFasterThanTheBuilderShowsEachFinishedRebuild) {
+  Headless h(1280, 800);
+  REQUIRE_GL(h);
+  if (h.session->doc().options().assets.extrusion_weights.empty()) GTEST_SKIP() << "no reconstruction assets";
+  Document& d = h.session->doc();
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::Parameters, true}));
+  d.wait_idle();
+  const ReconstructResult* r = d.reconstruction();
+  ASSERT_NE(r, nullptr);
+  int loop = -1;
+  Dimension dim;
+  for (int i = 0; i < int(r->loops.size()) && loop < 0; ++i)
+    if (const ModelSketch* s = edited_sketch(*r, d.state().sketch_edits, i); s && !s->sketch.dimensions.empty())
+      loop = i, dim = s->sketch.dimensions[0];
+  ASSERT_GE(loop, 0);
+  auto shown_value = [&] {
+    const ModelSketch* shown = d.cad_preview() ? edited_sketch(d.cad_preview()->result, {}, loop) : nullptr;
+    if (shown)
+      for (const Dimension& x : shown->sketch.dimensions)
+        if (x.name == dim.name) return x.value;
+    return double(NAN);
+  };
+  EXPECT_EQ(d.cad_shown_draft(), 0u);
+  const double v1 = dim.value + 0.1 * (dim.max - dim.value), v2 = dim.value + 0.2 * (dim.max - dim.value);
+  ASSERT_TRUE(h.session->apply(cmd::PreviewParameter{loop, dim.name, v1}));
+  const uint64_t id1 = d.draft_id();
+  ASSERT_GT(id1, 0u);
+  // The worker builds v1; its completion waits until the document polls. Then v2 is asked for.
+  for (int i = 0; i < 20000 && (d.job_status().running || d.job_status().queued > 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_TRUE(h.session->apply(cmd::PreviewParameter{loop, dim.name, v2}));
+  const uint64_t id2 = d.draft_id();
+  ASSERT_GT(id2, id1);
+  d.poll();
+  EXPECT_GE(d.cad_shown_draft(), id1) << "the overtaken value's finished rebuild is shown";
+  ASSERT_NE(d.cad_preview(), nullptr);
+  if (d.stages().cad.pending) {
+    EXPECT_EQ(d.cad_shown_draft(), id1);
+    EXPECT_NEAR(shown_value(), v1, 1e-6);
+  }
+  d.wait_idle();
+  EXPECT_FALSE(d.stages().cad.pending);
+  EXPECT_EQ(d.cad_shown_draft(), id2);
+  EXPECT_NEAR(shown_value(), v2, 1e-6);
+  // The release commits v2; the preview is then the edit state's again.
+  ASSERT_TRUE(h.session->apply(cmd::SetParameter{loop, dim.name, v2}));
+  d.wait_idle();
+  EXPECT_EQ(d.draft_id(), 0u);
+  EXPECT_EQ(d.cad_shown_draft(), 0u);
+  EXPECT_EQ(d.state().sketch_edits.sketch.count(loop), 1u);
 }
 
 TEST(Ui, InterpolationFramesAreExportedAsPngs) {
