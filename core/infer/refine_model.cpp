@@ -408,7 +408,7 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
 }
 
 Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientation, const Grid3f& canonical_sdf,
-                                   const std::vector<std::pair<double, double>>& planes, int max_rounds) {
+                                   const std::vector<std::pair<double, double>>& planes, const MaskFitOptions& opt) {
   if (recipe_index < 0 || recipe_index >= recipe_count()) return Error(ErrorKind::InvalidValue, "mask fit: recipe out of range");
   const Recipe& recipe = recipe_at(recipe_index);
   const int n = recipe.num_extrusions();
@@ -548,13 +548,13 @@ Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientat
         for (int t = 0; t < keep_layers && t < int(layer[size_t(a)].size()); ++t) cand[size_t(a)].push_back(layer[size_t(a)][size_t(t)].second);
       }
     };
-    constexpr int kLayers = 6;
-    int used_layers = kLayers;
+    const int layers = std::max(0, opt.layers);
+    int used_layers = layers;
     for (; used_layers >= 0; --used_layers) {
       candidates(used_layers);
       size_t combos = 1;
       for (int array : arrays) combos *= cand[size_t(array_axis(array))].size();
-      if (combos <= 1024) break;
+      if (combos <= size_t(std::max(1, opt.max_combinations))) break;
     }
     double best_start = -1;
     std::map<int, double> best_values = value, v = value;
@@ -583,8 +583,8 @@ Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientat
     }
     // Recipes with many planes got fewer layers each in the joint enumeration: then each extrusion's
     // two planes are enumerated over all the layers in turn, the others held (two passes).
-    if (used_layers < kLayers) {
-      candidates(kLayers);
+    if (used_layers < layers) {
+      candidates(layers);
       for (int pass = 0; pass < 2; ++pass)
         for (int e = 0; e < n; ++e) {
           const int sa = recipe.extrusions[size_t(e)].start.array, ea = recipe.extrusions[size_t(e)].end.array;
@@ -615,7 +615,7 @@ Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientat
   MaskFit out;
   double best = vox.iou();
   int evaluations = 0;
-  for (int round = 0; round < max_rounds; ++round) {
+  for (int round = 0; round < opt.max_rounds; ++round) {
     const double round_start = best;
     ++out.rounds;
     for (int e = 0; e < n; ++e) {

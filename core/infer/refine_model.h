@@ -125,9 +125,14 @@ struct MaskFit {
   std::vector<std::vector<uint8_t>> profiles;       ///< per extrusion, 64² masks (set_profile's layout)
   int rounds = 0;
 };
+struct MaskFitOptions {
+  int layers = 6;              ///< layer boundaries per axis tried as planes (besides the extent's ends)
+  int max_combinations = 1024; ///< plane assignments tried jointly (fewer layers when there are more)
+  int max_rounds = 8;          ///< coordinate descent rounds after the start
+};
 /// Error (InvalidValue) for a recipe index out of range, a grid that is not 64³, or `planes` of the
 /// wrong length.
 Expected<MaskFit> fit_recipe_masks(int recipe, const Orientation& orientation, const Grid3f& canonical_sdf,
-                                   const std::vector<std::pair<double, double>>& planes = {}, int max_rounds = 8);
+                                   const std::vector<std::pair<double, double>>& planes = {}, const MaskFitOptions& opt = {});
 
 }  // namespace prismcad
