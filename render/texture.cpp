@@ -54,7 +54,7 @@ void Texture::upload(const Image& img) {
   changed(tex_);
 }
 
-void Texture::copy_from(const Framebuffer& fb) {
+void Texture::copy_from(const Framebuffer& fb, bool linear) {
   if (!fb.valid()) return;
   if (!tex_) glGenTextures(1, &tex_);
   GLint prev_fb = 0, prev_tex = 0;
@@ -62,8 +62,8 @@ void Texture::copy_from(const Framebuffer& fb) {
   glGetIntegerv(GL_TEXTURE_BINDING_2D, &prev_tex);
   fb.bind();
   glBindTexture(GL_TEXTURE_2D, tex_);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, linear ? GL_LINEAR : GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, linear ? GL_LINEAR : GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glCopyTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 0, 0, fb.width(), fb.height(), 0);

@@ -28,7 +28,8 @@ class Texture {
   /// framebuffer's own texture). Leaves the caller's framebuffer binding as it was. On llvmpipe a
   /// framebuffer's attachment is much slower to sample than a plain texture, so a picture shown every
   /// frame (the viewport, gallery thumbnails) is copied once after it is drawn.
-  void copy_from(const Framebuffer& fb);
+  /// `linear`: sampled with linear filtering (a picture shown larger than it was drawn), else nearest.
+  void copy_from(const Framebuffer& fb, bool linear = false);
   unsigned texture() const { return tex_; }
   int width() const { return w_; }
   int height() const { return h_; }

@@ -58,9 +58,10 @@ struct ViewerGl {
     uint64_t revision = ~0ull;
     double yaw = 0, pitch = 0, distance = 0, tx = 0, ty = 0, tz = 0;
     int w = 0, h = 0;
+    int scale = 1;  ///< pixels of the view per pixel drawn along each axis (2 while the camera is dragged)
     bool operator==(const SceneKey& o) const {
       return revision == o.revision && yaw == o.yaw && pitch == o.pitch && distance == o.distance && tx == o.tx &&
-             ty == o.ty && tz == o.tz && w == o.w && h == o.h;
+             ty == o.ty && tz == o.tz && w == o.w && h == o.h && scale == o.scale;
     }
   } drawn;
   size_t scene_draws = 0;        ///< times the scene was drawn (tests, benchmarks)
@@ -107,6 +108,11 @@ struct UiState {
   std::unique_ptr<render::Texture> interp_gl;  ///< the decoded shape shown
   const void* interp_shown = nullptr;
   render::OrbitCamera camera;
+  /// The viewport is being dragged (orbit or pan): the scene is then drawn at half resolution and
+  /// shown scaled up, which a software renderer draws in a third of the time, and redrawn at full
+  /// resolution on the first frame after the release. Scripts and headless runs never drag, so their
+  /// screenshots are always full resolution.
+  bool camera_dragging = false;
   uint64_t seen_view_serial = 0;   ///< last ViewRequest applied to the camera
   uint64_t framed_model_id = 0;    ///< model the camera was last fitted to
   float rounding_slider = 0;       ///< slider value while dragging (committed on release)

@@ -78,10 +78,11 @@ void upload(const Document& doc, ViewerGl& gl) {
 void draw_scene(const Document& doc, UiState& st, int w, int h) {
   ViewerGl& gl = *st.gl;
   const auto& c = st.camera;
+  const int scale = st.camera_dragging ? 2 : 1;
   ViewerGl::SceneKey key{doc.revision(), c.yaw(), c.pitch(), c.distance(), c.target().x, c.target().y,
-                         c.target().z, w, h};
+                         c.target().z, w, h, scale};
   if (key == gl.drawn && gl.viewport.valid()) return;
-  if (!gl.viewport.resize(w, h)) return;
+  if (!gl.viewport.resize(std::max(1, w / scale), std::max(1, h / scale))) return;
   gl.drawn = key;
   ++gl.scene_draws;
   gl.viewport.bind();
@@ -126,7 +127,7 @@ void draw_scene(const Document& doc, UiState& st, int w, int h) {
   }
   glDisable(GL_DEPTH_TEST);
   render::Framebuffer::unbind();
-  gl.viewport_image.copy_from(gl.viewport);
+  gl.viewport_image.copy_from(gl.viewport, scale > 1);
 }
 
 void deviation_bar(const Document& doc, ImVec2 lo, ImVec2 hi) {
@@ -245,6 +246,8 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
                            ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                ImGuiButtonFlags_MouseButtonMiddle);
     ImGuiIO& io = ImGui::GetIO();
+    st.camera_dragging = ImGui::IsItemActive() && (ImGui::IsMouseDown(ImGuiMouseButton_Left) || ImGui::IsMouseDown(ImGuiMouseButton_Right) ||
+                                                   ImGui::IsMouseDown(ImGuiMouseButton_Middle));
     if (ImGui::IsItemActive()) {
       if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) st.camera.orbit(io.MouseDelta.x, io.MouseDelta.y);
       else if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle))

@@ -8,6 +8,8 @@
 //   BM_FrameHeadGallery  an idle frame with the head gallery open (108 ranked pairs; the visible
 //                        thumbnails were rendered in the set-up frames and are cached textures);
 //   BM_FrameHeadGalleryOrbit  the same while orbiting the viewer;
+//   BM_FrameOrbitDrag, BM_FrameHeadGalleryOrbitDrag  orbiting by a mouse drag over the viewport (drawn
+//                        at half resolution while the drag lasts, UiState::camera_dragging);
 //   BM_FrameHeadGalleryFullRedraw  the idle gallery frame with every pixel redrawn (what an idle frame
 //                        cost before frames redrew only their damage, app/gui/draw_damage.h);
 //   BM_FrameHeadGalleryHover  the mouse moving from thumbnail to thumbnail (hover highlight, tooltip);
@@ -75,7 +77,11 @@ struct Fixture {
   }
 };
 
-void run(benchmark::State& state, bool load, bool orbit, bool wireframe = false, PanelId panel = PanelId::Viewer) {
+/// `dragged`: the orbit is a mouse drag over the viewport (the viewer then draws at half resolution,
+/// UiState::camera_dragging, as the drag handler sets it); else the camera moves on its own (a script,
+/// the wheel), drawn at full resolution.
+void run(benchmark::State& state, bool load, bool orbit, bool wireframe = false, PanelId panel = PanelId::Viewer,
+         bool dragged = false) {
   Fixture f(load, wireframe, panel);
   if (!f.ok) {
     state.SkipWithError("no headless GL context");
@@ -83,6 +89,7 @@ void run(benchmark::State& state, bool load, bool orbit, bool wireframe = false,
   }
   for (auto _ : state) {
     if (orbit) f.session->ui_state().camera.orbit(2, 0);
+    if (dragged) f.session->ui_state().camera_dragging = true;
     f.frame();
   }
 }
@@ -93,6 +100,8 @@ void BM_FrameWireframeOrbit(benchmark::State& s) { run(s, true, true, true); }
 void BM_FrameEmpty(benchmark::State& s) { run(s, false, false); }
 void BM_FrameHeadGallery(benchmark::State& s) { run(s, true, false, false, PanelId::Heads); }
 void BM_FrameHeadGalleryOrbit(benchmark::State& s) { run(s, true, true, false, PanelId::Heads); }
+void BM_FrameOrbitDrag(benchmark::State& s) { run(s, true, true, false, PanelId::Viewer, true); }
+void BM_FrameHeadGalleryOrbitDrag(benchmark::State& s) { run(s, true, true, false, PanelId::Heads, true); }
 void BM_FrameProfiles(benchmark::State& s) { run(s, true, false, false, PanelId::Profiles); }
 
 void BM_FrameHeadGalleryFullRedraw(benchmark::State& state) {
@@ -263,6 +272,8 @@ BENCHMARK(BM_FrameWireframeOrbit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameEmpty)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameHeadGallery)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameHeadGalleryOrbit)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameOrbitDrag)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameHeadGalleryOrbitDrag)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameProfiles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameHeadGalleryFullRedraw)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameHeadGalleryHover)->Unit(benchmark::kMillisecond);

@@ -368,6 +368,42 @@ TEST(Ui, UnchangedFrameDrawsNothingAndAPartialFrameEqualsAFullOne) {
   EXPECT_FALSE(h.session->last_frame_drawn());
 }
 
+// A drag over the viewport orbits the camera; while it lasts the scene is drawn at half resolution,
+// and the frame after the release draws it in full again.
+TEST(Ui, DraggingTheViewDrawsAtHalfResolutionAndTheReleaseRedrawsInFull) {
+  Headless h(1280, 800);
+  REQUIRE_GL(h);
+  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
+  h.session->doc().wait_idle();
+  for (int i = 0; i < 3; ++i) h.frame();
+  ui::UiState& st = h.session->ui_state();
+  ASSERT_TRUE(st.gl);
+  const int fw = st.gl->viewport.width(), fh = st.gl->viewport.height();
+  ASSERT_GT(fw, 200);
+  ASSERT_GT(fh, 200);
+  const double yaw0 = st.camera.yaw();
+  ImGuiIO& io = ImGui::GetIO();
+  io.MousePos = ImVec2(640, 420);
+  h.frame();
+  io.MouseDown[0] = true;
+  h.frame();
+  for (int i = 0; i < 4; ++i) {
+    io.MousePos.x += 15;
+    h.frame();
+  }
+  EXPECT_TRUE(st.camera_dragging);
+  EXPECT_NE(st.camera.yaw(), yaw0);
+  EXPECT_EQ(st.gl->viewport.width(), fw / 2);
+  EXPECT_EQ(st.gl->viewport.height(), fh / 2);
+  io.MouseDown[0] = false;
+  h.frame();
+  h.frame();
+  EXPECT_FALSE(st.camera_dragging);
+  EXPECT_EQ(st.gl->viewport.width(), fw);
+  EXPECT_EQ(st.gl->viewport.height(), fh);
+  io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);
+}
+
 TEST(Ui, ParameterDragPreviewsTheCadAndTheReleaseCommitsOneUndoableEdit) {
   Headless h(1280, 800);
   REQUIRE_GL(h);
