@@ -108,11 +108,12 @@ struct UiState {
   std::unique_ptr<render::Texture> interp_gl;  ///< the decoded shape shown
   const void* interp_shown = nullptr;
   render::OrbitCamera camera;
-  /// The viewport is being dragged (orbit or pan): the scene is then drawn at half resolution and
-  /// shown scaled up, which a software renderer draws in a third of the time, and redrawn at full
-  /// resolution on the first frame after the release. Scripts and headless runs never drag, so their
-  /// screenshots are always full resolution.
-  bool camera_dragging = false;
+  /// The user is moving the view (a drag over the viewport: orbit or pan; or the wheel: zoom): the
+  /// scene is then drawn at half resolution and shown scaled up, which a software renderer draws in
+  /// a third less time, and redrawn at full resolution on the first frame after. Scripts and
+  /// headless runs move the view by commands, never by the mouse, so their screenshots are always
+  /// full resolution.
+  bool view_interacting = false;
   uint64_t seen_view_serial = 0;   ///< last ViewRequest applied to the camera
   uint64_t framed_model_id = 0;    ///< model the camera was last fitted to
   float rounding_slider = 0;       ///< slider value while dragging (committed on release)

@@ -78,7 +78,7 @@ void upload(const Document& doc, ViewerGl& gl) {
 void draw_scene(const Document& doc, UiState& st, int w, int h) {
   ViewerGl& gl = *st.gl;
   const auto& c = st.camera;
-  const int scale = st.camera_dragging ? 2 : 1;
+  const int scale = st.view_interacting ? 2 : 1;
   ViewerGl::SceneKey key{doc.revision(), c.yaw(), c.pitch(), c.distance(), c.target().x, c.target().y,
                          c.target().z, w, h, scale};
   if (key == gl.drawn && gl.viewport.valid()) return;
@@ -246,8 +246,9 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
                            ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                ImGuiButtonFlags_MouseButtonMiddle);
     ImGuiIO& io = ImGui::GetIO();
-    st.camera_dragging = ImGui::IsItemActive() && (ImGui::IsMouseDown(ImGuiMouseButton_Left) || ImGui::IsMouseDown(ImGuiMouseButton_Right) ||
-                                                   ImGui::IsMouseDown(ImGuiMouseButton_Middle));
+    st.view_interacting = (ImGui::IsItemActive() && (ImGui::IsMouseDown(ImGuiMouseButton_Left) || ImGui::IsMouseDown(ImGuiMouseButton_Right) ||
+                                                     ImGui::IsMouseDown(ImGuiMouseButton_Middle))) ||
+                          (ImGui::IsItemHovered() && io.MouseWheel != 0);
     if (ImGui::IsItemActive()) {
       if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) st.camera.orbit(io.MouseDelta.x, io.MouseDelta.y);
       else if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle))

@@ -9,7 +9,7 @@
 //                        thumbnails were rendered in the set-up frames and are cached textures);
 //   BM_FrameHeadGalleryOrbit  the same while orbiting the viewer;
 //   BM_FrameOrbitDrag, BM_FrameHeadGalleryOrbitDrag  orbiting by a mouse drag over the viewport (drawn
-//                        at half resolution while the drag lasts, UiState::camera_dragging);
+//                        at half resolution while the drag lasts, UiState::view_interacting);
 //   BM_FrameHeadGalleryFullRedraw  the idle gallery frame with every pixel redrawn (what an idle frame
 //                        cost before frames redrew only their damage, app/gui/draw_damage.h);
 //   BM_FrameHeadGalleryHover  the mouse moving from thumbnail to thumbnail (hover highlight, tooltip);
@@ -78,7 +78,7 @@ struct Fixture {
 };
 
 /// `dragged`: the orbit is a mouse drag over the viewport (the viewer then draws at half resolution,
-/// UiState::camera_dragging, as the drag handler sets it); else the camera moves on its own (a script,
+/// UiState::view_interacting, as the drag handler sets it); else the camera moves on its own (a script,
 /// the wheel), drawn at full resolution.
 void run(benchmark::State& state, bool load, bool orbit, bool wireframe = false, PanelId panel = PanelId::Viewer,
          bool dragged = false) {
@@ -89,7 +89,7 @@ void run(benchmark::State& state, bool load, bool orbit, bool wireframe = false,
   }
   for (auto _ : state) {
     if (orbit) f.session->ui_state().camera.orbit(2, 0);
-    if (dragged) f.session->ui_state().camera_dragging = true;
+    if (dragged) f.session->ui_state().view_interacting = true;
     f.frame();
   }
 }

@@ -369,7 +369,7 @@ TEST(Ui, UnchangedFrameDrawsNothingAndAPartialFrameEqualsAFullOne) {
 }
 
 // A drag over the viewport orbits the camera; while it lasts the scene is drawn at half resolution,
-// and the frame after the release draws it in full again.
+// and the frame after the release draws it in full again. The wheel likewise.
 TEST(Ui, DraggingTheViewDrawsAtHalfResolutionAndTheReleaseRedrawsInFull) {
   Headless h(1280, 800);
   REQUIRE_GL(h);
@@ -391,16 +391,26 @@ TEST(Ui, DraggingTheViewDrawsAtHalfResolutionAndTheReleaseRedrawsInFull) {
     io.MousePos.x += 15;
     h.frame();
   }
-  EXPECT_TRUE(st.camera_dragging);
+  EXPECT_TRUE(st.view_interacting);
   EXPECT_NE(st.camera.yaw(), yaw0);
   EXPECT_EQ(st.gl->viewport.width(), fw / 2);
   EXPECT_EQ(st.gl->viewport.height(), fh / 2);
   io.MouseDown[0] = false;
   h.frame();
   h.frame();
-  EXPECT_FALSE(st.camera_dragging);
+  EXPECT_FALSE(st.view_interacting);
   EXPECT_EQ(st.gl->viewport.width(), fw);
   EXPECT_EQ(st.gl->viewport.height(), fh);
+  // The wheel zooms: the zoomed view comes at half resolution, the frame after in full.
+  const double d0 = st.camera.distance();
+  io.MouseWheel = 1;
+  h.frame();
+  io.MouseWheel = 0;
+  EXPECT_NE(st.camera.distance(), d0);
+  h.frame();
+  EXPECT_EQ(st.gl->viewport.width(), fw / 2);
+  h.frame();
+  EXPECT_EQ(st.gl->viewport.width(), fw);
   io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);
 }
 
