@@ -64,6 +64,32 @@ struct Headless {
 #define REQUIRE_GL(h) \
   if (!(h).ok) GTEST_SKIP() << "no headless GL context here"
 
+/// Opens the sample with the Parameters panel (which asks for the reconstruction) and waits for it;
+/// null when a command fails or there is no reconstruction.
+const ReconstructResult* open_reconstructed(Headless& h) {
+  if (!h.session->apply(cmd::Open{kSample}) || !h.session->apply(cmd::Panel{PanelId::Parameters, true})) return nullptr;
+  h.session->doc().wait_idle();
+  return h.session->doc().reconstruction();
+}
+
+/// The first loop of the reconstruction whose sketch has a named dimension, and that dimension
+/// (loop -1 when none has).
+std::pair<int, Dimension> first_dimension(const Document& d, const ReconstructResult& r) {
+  for (int i = 0; i < int(r.loops.size()); ++i)
+    if (const ModelSketch* s = edited_sketch(r, d.state().sketch_edits, i); s && !s->sketch.dimensions.empty())
+      return {i, s->sketch.dimensions[0]};
+  return {-1, Dimension{}};
+}
+
+/// Dimension `name` of loop `loop`'s sketch as the CAD preview shows it (NaN when there is none).
+double shown_dimension(const Document& d, int loop, const std::string& name) {
+  const ModelSketch* shown = d.cad_preview() ? edited_sketch(d.cad_preview()->result, {}, loop) : nullptr;
+  if (shown)
+    for (const Dimension& x : shown->sketch.dimensions)
+      if (x.name == name) return x.value;
+  return NAN;
+}
+
 }  // namespace
 
 TEST(Ui, IdleFramesIssueNoCommands) {
@@ -419,16 +445,9 @@ TEST(Ui, ParameterDragPreviewsTheCadAndTheReleaseCommitsOneUndoableEdit) {
   REQUIRE_GL(h);
   if (h.session->doc().options().assets.extrusion_weights.empty()) GTEST_SKIP() << "no reconstruction assets";
   Document& d = h.session->doc();
-  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
-  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::Parameters, true}));
-  d.wait_idle();
-  const ReconstructResult* r = d.reconstruction();
+  const ReconstructResult* r = open_reconstructed(h);
   ASSERT_NE(r, nullptr);
-  int loop = -1;
-  Dimension dim;
-  for (int i = 0; i < int(r->loops.size()) && loop < 0; ++i)
-    if (const ModelSketch* s = edited_sketch(*r, d.state().sketch_edits, i); s && !s->sketch.dimensions.empty())
-      loop = i, dim = s->sketch.dimensions[0];
+  const auto [loop, dim] = first_dimension(d, *r);
   ASSERT_GE(loop, 0);
   const CadPreview* before = d.cad_preview();
   ASSERT_NE(before, nullptr);
@@ -442,12 +461,7 @@ TEST(Ui, ParameterDragPreviewsTheCadAndTheReleaseCommitsOneUndoableEdit) {
   const CadPreview* preview = d.cad_preview();
   ASSERT_NE(preview, nullptr);
   ASSERT_FALSE(d.stages().cad.pending);
-  const ModelSketch* shown = edited_sketch(preview->result, {}, loop);
-  ASSERT_NE(shown, nullptr);
-  double shown_value = NAN;
-  for (const Dimension& x : shown->sketch.dimensions)
-    if (x.name == dim.name) shown_value = x.value;
-  EXPECT_NEAR(shown_value, v1, 1e-6) << "the preview shows the last dragged value";
+  EXPECT_NEAR(shown_dimension(d, loop, dim.name), v1, 1e-6) << "the preview shows the last dragged value";
   if (preview->result.valid) EXPECT_NE(preview->result.solid.volume(), volume0);
   EXPECT_EQ(d.state().sketch_edits.sketch.count(loop), 0u) << "a preview is not an edit";
   // The release commits it: one edit, the same value, undoable back to the start.
@@ -473,24 +487,10 @@ TEST(Ui, ADragFasterThanTheBuilderShowsEachFinishedRebuild) {
   REQUIRE_GL(h);
   if (h.session->doc().options().assets.extrusion_weights.empty()) GTEST_SKIP() << "no reconstruction assets";
   Document& d = h.session->doc();
-  ASSERT_TRUE(h.session->apply(cmd::Open{kSample}));
-  ASSERT_TRUE(h.session->apply(cmd::Panel{PanelId::Parameters, true}));
-  d.wait_idle();
-  const ReconstructResult* r = d.reconstruction();
+  const ReconstructResult* r = open_reconstructed(h);
   ASSERT_NE(r, nullptr);
-  int loop = -1;
-  Dimension dim;
-  for (int i = 0; i < int(r->loops.size()) && loop < 0; ++i)
-    if (const ModelSketch* s = edited_sketch(*r, d.state().sketch_edits, i); s && !s->sketch.dimensions.empty())
-      loop = i, dim = s->sketch.dimensions[0];
+  const auto [loop, dim] = first_dimension(d, *r);
   ASSERT_GE(loop, 0);
-  auto shown_value = [&] {
-    const ModelSketch* shown = d.cad_preview() ? edited_sketch(d.cad_preview()->result, {}, loop) : nullptr;
-    if (shown)
-      for (const Dimension& x : shown->sketch.dimensions)
-        if (x.name == dim.name) return x.value;
-    return double(NAN);
-  };
   EXPECT_EQ(d.cad_shown_draft(), 0u);
   const double v1 = dim.value + 0.1 * (dim.max - dim.value), v2 = dim.value + 0.2 * (dim.max - dim.value);
   ASSERT_TRUE(h.session->apply(cmd::PreviewParameter{loop, dim.name, v1}));
@@ -507,12 +507,12 @@ TEST(Ui, ADragFasterThanTheBuilderShowsEachFinishedRebuild) {
   ASSERT_NE(d.cad_preview(), nullptr);
   if (d.stages().cad.pending) {
     EXPECT_EQ(d.cad_shown_draft(), id1);
-    EXPECT_NEAR(shown_value(), v1, 1e-6);
+    EXPECT_NEAR(shown_dimension(d, loop, dim.name), v1, 1e-6);
   }
   d.wait_idle();
   EXPECT_FALSE(d.stages().cad.pending);
   EXPECT_EQ(d.cad_shown_draft(), id2);
-  EXPECT_NEAR(shown_value(), v2, 1e-6);
+  EXPECT_NEAR(shown_dimension(d, loop, dim.name), v2, 1e-6);
   // The release commits v2; the preview is then the edit state's again.
   ASSERT_TRUE(h.session->apply(cmd::SetParameter{loop, dim.name, v2}));
   d.wait_idle();
