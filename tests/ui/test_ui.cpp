@@ -462,7 +462,10 @@ TEST(Ui, ParameterDragPreviewsTheCadAndTheReleaseCommitsOneUndoableEdit) {
   ASSERT_NE(preview, nullptr);
   ASSERT_FALSE(d.stages().cad.pending);
   EXPECT_NEAR(shown_dimension(d, loop, dim.name), v1, 1e-6) << "the preview shows the last dragged value";
-  if (preview->result.valid) EXPECT_NE(preview->result.solid.volume(), volume0);
+  // The Document replaces its preview when the release's rebuild lands: keep what is compared after.
+  const bool preview_valid = preview->result.valid;
+  const double preview_volume = preview_valid ? preview->result.solid.volume() : 0.0;
+  if (preview_valid) EXPECT_NE(preview_volume, volume0);
   EXPECT_EQ(d.state().sketch_edits.sketch.count(loop), 0u) << "a preview is not an edit";
   // The release commits it: one edit, the same value, undoable back to the start.
   ASSERT_TRUE(h.session->apply(cmd::SetParameter{loop, dim.name, v1}));
@@ -470,9 +473,8 @@ TEST(Ui, ParameterDragPreviewsTheCadAndTheReleaseCommitsOneUndoableEdit) {
   d.wait_idle();
   ASSERT_NE(d.cad_preview(), nullptr);
   ASSERT_EQ(d.state().sketch_edits.sketch.count(loop), 1u);
-  if (preview->result.valid && d.cad_preview()->result.valid)
-    EXPECT_NEAR(d.cad_preview()->result.solid.volume(), preview->result.solid.volume(),
-                1e-6 * std::abs(preview->result.solid.volume()));
+  if (preview_valid && d.cad_preview()->result.valid)
+    EXPECT_NEAR(d.cad_preview()->result.solid.volume(), preview_volume, 1e-6 * std::abs(preview_volume));
   ASSERT_TRUE(h.session->apply(cmd::Undo{}));
   d.wait_idle();
   ASSERT_NE(d.cad_preview(), nullptr);
