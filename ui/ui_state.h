@@ -58,7 +58,7 @@ struct ViewerGl {
     uint64_t revision = ~0ull;
     double yaw = 0, pitch = 0, distance = 0, tx = 0, ty = 0, tz = 0;
     int w = 0, h = 0;
-    int scale = 1;  ///< pixels of the view per pixel drawn along each axis (2 while the camera is dragged)
+    int scale = 1;  ///< pixels of the view per pixel drawn along each axis (2 while the user moves the view)
     bool operator==(const SceneKey& o) const {
       return revision == o.revision && yaw == o.yaw && pitch == o.pitch && distance == o.distance && tx == o.tx &&
              ty == o.ty && tz == o.tz && w == o.w && h == o.h && scale == o.scale;

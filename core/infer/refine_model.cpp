@@ -475,9 +475,9 @@ Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientat
   }();
   // Every plane lies where the part's cross-section changes. Without given planes, the layer
   // boundaries along each axis (the extent's ends and the slices where the section changes most) are
-  // tried in every assignment to the recipe's planes, each with one pass of optimal profiles in recipe
-  // order; the best assignment is the start. Coordinate descent from the extent alone gets stuck where
-  // a plane and a profile must move together (a boss under the base, a rib through a plate).
+  // tried in every assignment to the recipe's planes, each with the optimal profiles of reprofile_all;
+  // the best assignment is the start. Coordinate descent from the extent alone gets stuck where a
+  // plane and a profile must move together (a boss under the base, a rib through a plate).
   auto set_all = [&](const std::map<int, double>& v) {
     for (int e = 0; e < n; ++e) {
       ModelExtrusion& x = m.extrusions[size_t(e)];

@@ -112,13 +112,18 @@ struct RefineReport {
 Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_sdf, const RefineOptions& opt = {});
 
 /// How closely a recipe in an orientation can reproduce an occupancy when its profiles may be any
-/// voxel masks: the recipe's expressive reach, independent of the sketch templates. Starting from
-/// `planes` (per extrusion (start, end), recipe frame; empty: every extrusion spans the occupancy's
-/// extent along its axis, which suits a base, a through cut and a full-height boss), the fit
-/// alternates the IoU-optimal profile of each extrusion (ModelVoxelizer::optimal_profile) with the
-/// plane search of refine_model over the whole grid, until a round gains less than 1e-9. Used to
-/// decide whether a selected recipe is equivalent to the true one (it expresses the true part), and
-/// to rank recipes on the input alone.
+/// voxel masks: the recipe's expressive reach, independent of the sketch templates.
+///  * Start: with `planes` given (per extrusion (start, end), recipe frame), those; else the part's
+///    layer boundaries along each axis (its extent's ends and the `layers` slices where its section
+///    changes most) are tried in every assignment to the recipe's planes (fewer layers when that
+///    makes more than `max_combinations`, then each extrusion's two planes over all layers in turn),
+///    each with the IoU-optimal profiles (ModelVoxelizer::optimal_profile) in two orders.
+///  * Then coordinate descent for at most `max_rounds` rounds: each extrusion's optimal profile, and
+///    a whole-grid plane search in which every profile is re-optimised at each candidate, until a
+///    round gains less than 1e-9.
+/// Used by `prismcad eval-heads` to decide whether a selected recipe is equivalent to the true one
+/// (it expresses the true part). Checked there on the true recipe: it reaches IoU 0.99 on 96% of the
+/// test parts; the rest are local optima (most on recipe N, three orthogonal joins).
 struct MaskFit {
   double iou = 0;                                   ///< model vs occupancy after the fit
   std::vector<std::pair<double, double>> planes;    ///< per extrusion (start, end), recipe frame
