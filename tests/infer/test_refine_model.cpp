@@ -222,9 +222,9 @@ TEST(RefineModel, KeepsAModelThatIsAlreadyRight) {
   }
 }
 
-// The mask fit expresses each model with its own recipe, in every orientation, from the occupancy's
-// extent alone, and it is what tells an equivalent recipe from a wrong one: a plate with a hole is a
-// recipe B (boss on top) whose boss is empty, but a boss on a base is not a single extrusion.
+// The mask fit expresses each model with its own recipe, in three orientations, from the occupancy
+// alone (no planes given), and it is what tells an equivalent recipe from a wrong one: a plate with a
+// hole is a recipe B (boss on top) whose boss is empty, but a boss on a base is not a single extrusion.
 TEST(FitRecipeMasks, ExpressesEachModelWithItsOwnRecipe) {
   for (const ParametricModel& truth : models()) {
     for (const Orientation& o : {all_orientations()[0], all_orientations()[5], all_orientations()[11]}) {
