@@ -698,17 +698,9 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     m.extrusions.push_back(x);
     auto vox = ModelVoxelizer::create(m, canonical_sdf);
     if (!vox) return vox.error();
-    const Grid3u8 rec = to_recipe_frame(ModelVoxelizer::input_occupancy(canonical_sdf), m.orientation);
-    int lo = 64, hi = -1;
-    for (int i = 0; i < 64; ++i)
-      for (int j = 0; j < 64; ++j)
-        for (int k = 0; k < 64; ++k)
-          if (rec(i, j, k)) {
-            lo = std::min(lo, k);
-            hi = std::max(hi, k);
-          }
-    if (hi < lo) return {};
-    vox->set_planes(0, lo, hi + 1);
+    const OccupancyExtent extent = occupancy_extent(to_recipe_frame(ModelVoxelizer::input_occupancy(canonical_sdf), m.orientation));
+    if (extent.empty()) return {};
+    vox->set_planes(0, extent.lo[2], extent.hi[2]);
     const std::vector<uint8_t> mask = vox->optimal_profile(0);
     Grid2f image(64, 64, 1.0f);
     for (size_t c = 0; c < mask.size(); ++c)

@@ -407,6 +407,26 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
   return rep;
 }
 
+OccupancyExtent occupancy_extent(const Grid3u8& occupancy) {
+  std::array<int, 3> lo{occupancy.nx(), occupancy.ny(), occupancy.nz()}, hi{0, 0, 0};
+  for (int i = 0; i < occupancy.nx(); ++i)
+    for (int j = 0; j < occupancy.ny(); ++j)
+      for (int k = 0; k < occupancy.nz(); ++k)
+        if (occupancy(i, j, k)) {
+          const std::array<int, 3> p{i, j, k};
+          for (size_t a = 0; a < 3; ++a) {
+            lo[a] = std::min(lo[a], p[a]);
+            hi[a] = std::max(hi[a], p[a] + 1);
+          }
+        }
+  OccupancyExtent e;
+  if (hi[0] > 0) {
+    e.lo = lo;
+    e.hi = hi;
+  }
+  return e;
+}
+
 Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientation, const Grid3f& canonical_sdf,
                                    const std::vector<std::pair<double, double>>& planes, const MaskFitOptions& opt) {
   if (recipe_index < 0 || recipe_index >= recipe_count()) return Error(ErrorKind::InvalidValue, "mask fit: recipe out of range");
@@ -418,18 +438,9 @@ Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientat
   if (canonical_sdf.nx() != kN || canonical_sdf.ny() != kN || canonical_sdf.nz() != kN)
     return Error(ErrorKind::InvalidValue, "mask fit: the input grid must be 64^3");
   // The occupancy's extent along each recipe axis (voxel boundaries), for the default start.
-  std::array<int, 3> lo{kN, kN, kN}, hi{0, 0, 0};
   const Grid3u8 rec = to_recipe_frame(ModelVoxelizer::input_occupancy(canonical_sdf), orientation);
-  for (int i = 0; i < kN; ++i)
-    for (int j = 0; j < kN; ++j)
-      for (int k = 0; k < kN; ++k)
-        if (rec.data()[(size_t(i) * kN + size_t(j)) * kN + size_t(k)]) {
-          const std::array<int, 3> p{i, j, k};
-          for (int a = 0; a < 3; ++a) {
-            lo[size_t(a)] = std::min(lo[size_t(a)], p[size_t(a)]);
-            hi[size_t(a)] = std::max(hi[size_t(a)], p[size_t(a)] + 1);
-          }
-        }
+  const OccupancyExtent extent = occupancy_extent(rec);
+  const std::array<int, 3>&lo = extent.lo, &hi = extent.hi;
   ParametricModel m;
   m.recipe = recipe_index;
   m.orientation = orientation;

@@ -21,6 +21,7 @@
 // recipe frame) with the input, computed on bit-packed voxel columns (ModelVoxelizer): one evaluation
 // after a sketch change is a 64² scan conversion and 4,096 word operations per extrusion.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -84,6 +85,14 @@ class ModelVoxelizer {
   mutable std::vector<uint64_t> model_;
   mutable bool dirty_ = true;
 };
+
+/// The extent of an occupancy along each of its axes in voxel boundaries: voxels lo[a] .. hi[a] - 1
+/// hold all of it along axis a (lo = hi = 0 when it is empty).
+struct OccupancyExtent {
+  std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
+  bool empty() const { return hi[0] <= lo[0]; }
+};
+OccupancyExtent occupancy_extent(const Grid3u8& occupancy);
 
 struct RefineOptions {
   int rounds = 3;                ///< plane search + sketch refits, at most this many times
