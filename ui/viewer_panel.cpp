@@ -246,15 +246,14 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
                            ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                ImGuiButtonFlags_MouseButtonMiddle);
     ImGuiIO& io = ImGui::GetIO();
-    st.view_interacting = (ImGui::IsItemActive() && (ImGui::IsMouseDown(ImGuiMouseButton_Left) || ImGui::IsMouseDown(ImGuiMouseButton_Right) ||
-                                                     ImGui::IsMouseDown(ImGuiMouseButton_Middle))) ||
-                          (ImGui::IsItemHovered() && io.MouseWheel != 0);
-    if (ImGui::IsItemActive()) {
-      if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) st.camera.orbit(io.MouseDelta.x, io.MouseDelta.y);
-      else if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle))
-        st.camera.pan(io.MouseDelta.x, io.MouseDelta.y, double(h));
-    }
-    if (ImGui::IsItemHovered() && io.MouseWheel != 0) st.camera.zoom(io.MouseWheel);
+    const bool active = ImGui::IsItemActive();
+    const bool orbiting = active && ImGui::IsMouseDown(ImGuiMouseButton_Left);
+    const bool panning = active && !orbiting && (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle));
+    const bool zooming = ImGui::IsItemHovered() && io.MouseWheel != 0;
+    if (orbiting) st.camera.orbit(io.MouseDelta.x, io.MouseDelta.y);
+    else if (panning) st.camera.pan(io.MouseDelta.x, io.MouseDelta.y, double(h));
+    if (zooming) st.camera.zoom(io.MouseWheel);
+    st.view_interacting = orbiting || panning || zooming;
 
     axes_overlay(st, lo, hi);
     deviation_bar(doc, lo, hi);
