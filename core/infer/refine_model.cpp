@@ -543,8 +543,7 @@ Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientat
             if (c == 0) continue;
             std::array<int, 3> q = p;
             --q[size_t(a)];
-            const auto at = [&](const std::array<int, 3>& r) { return rec.data()[(size_t(r[0]) * kN + size_t(r[1])) * kN + size_t(r[2])]; };
-            diff[size_t(c)] += at(p) != at(q);
+            diff[size_t(c)] += rec(p[0], p[1], p[2]) != rec(q[0], q[1], q[2]);
           }
       for (int c = lo[size_t(a)] + 1; c < hi[size_t(a)]; ++c)
         if (diff[size_t(c)] > 0) layer[size_t(a)].push_back({diff[size_t(c)], c});
