@@ -49,6 +49,8 @@ void declare(train::Args& a, bool is3d) {
   a.option("steps", "1000", "total optimiser steps (a resumed run continues to this count)");
   a.option("batch", is3d ? "8" : "32", "batch size");
   a.option("lr", "2e-4", "Adam learning rate (paper 2e-4)");
+  a.option("lr-decay-start", "0", "step from which the learning rate falls on a cosine to --lr-final at --steps (0: constant)");
+  a.option("lr-final", "2e-5", "learning rate at --steps when --lr-decay-start is set");
   a.option("threads", "2", "torch intra-op threads on CPU");
   a.option("device", "auto", "cpu, cuda, or auto (cuda when available)");
   a.option("seed", "1", "weight initialisation and data order seed");
@@ -69,6 +71,8 @@ int run_loop(const train::Args& a, Trainer& tr, Src& src, const std::vector<Samp
   const long long steps = *a.integer("steps"), batch = *a.integer("batch");
   const long long val_every = *a.integer("val-every"), ck_every = *a.integer("checkpoint-every");
   const std::string ck = a.str("checkpoint"), log = a.str("log");
+  const double lr = *a.number("lr"), lr_final = *a.number("lr-final");
+  const long long decay_start = *a.integer("lr-decay-start");
   if (log_text.empty()) log_text = "step,train_loss,val_loss,seconds\n";
   auto t0 = std::chrono::steady_clock::now();
   const long long first = tr.step();
@@ -102,6 +106,8 @@ int run_loop(const train::Args& a, Trainer& tr, Src& src, const std::vector<Samp
       checkpoint();
       return 1;
     }
+    // Set every step: the rate is a function of the step alone, so a resumed run follows the same schedule.
+    tr.set_learning_rate(scheduled_learning_rate(tr.step(), lr, lr_final, decay_start, steps));
     auto l = tr.train_step(*b);
     if (!l) {
       std::fprintf(stderr, "\ntraining: %s\n", l.error().message.c_str());
@@ -116,7 +122,8 @@ int run_loop(const train::Args& a, Trainer& tr, Src& src, const std::vector<Samp
     const bool do_val = val_every > 0 && s % val_every == 0;
     if (do_val) {
       last_val = validate();
-      std::fprintf(stderr, "\nstep %lld  validation loss %.4f  elapsed %s\n", s, last_val, hms(t).c_str());
+      std::fprintf(stderr, "\nstep %lld  validation loss %.4f  learning rate %.3g  elapsed %s\n", s, last_val,
+                   scheduled_learning_rate(s - 1, lr, lr_final, decay_start, steps), hms(t).c_str());
     }
     if (do_val || s == steps) {
       char row[128];
@@ -140,9 +147,10 @@ int run_loop(const train::Args& a, Trainer& tr, Src& src, const std::vector<Samp
 Expected<TrainerOptions> trainer_options(const train::Args& a) {
   TrainerOptions to;
   auto lr = a.number("lr");
+  if (auto f = a.number("lr-final"); !f) return f.error();
   auto th = a.integer("threads");
   auto seed = a.integer("seed");
-  for (const char* k : {"steps", "batch", "val-every", "checkpoint-every", "val-samples", "synth-threads", "synth-first"})
+  for (const char* k : {"steps", "batch", "lr-decay-start", "val-every", "checkpoint-every", "val-samples", "synth-threads", "synth-first"})
     if (auto v = a.integer(k); !v) return v.error();
   if (*a.integer("batch") < 1) return Error(ErrorKind::InvalidValue, "--batch must be at least 1");
   if (!lr) return lr.error();

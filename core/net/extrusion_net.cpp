@@ -74,6 +74,10 @@ Status read_training_state(torch::serialize::InputArchive& a, const std::string&
   return {};
 }
 
+void set_learning_rate(torch::optim::Adam& adam, double lr) {
+  for (auto& g : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
+}
+
 }  // namespace net
 
 Expected<ExtrusionNet> ExtrusionNet::create(const ExtrusionNetOptions& opt, uint64_t seed, const DeviceOptions& dev) {

@@ -37,5 +37,7 @@ void write_training_state(torch::serialize::OutputArchive& a, torch::optim::Adam
 /// Reads it back into `adam`; error names the file and the missing entry.
 Status read_training_state(torch::serialize::InputArchive& a, const std::string& path, torch::optim::Adam& adam,
                            int64_t* step, std::string* source_state);
+/// Sets the learning rate of every parameter group of `adam`.
+void set_learning_rate(torch::optim::Adam& adam, double lr);
 }  // namespace net
 }  // namespace prismcad

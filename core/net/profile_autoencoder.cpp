@@ -209,6 +209,8 @@ Status ProfileTrainer::save_checkpoint(const std::string& path, const std::strin
 
 int64_t ProfileTrainer::step() const { return impl_->step; }
 
+void ProfileTrainer::set_learning_rate(double lr) { net::set_learning_rate(*impl_->adam, lr); }
+
 ProfileAutoencoder ProfileTrainer::autoencoder() const { return ProfileAutoencoder(impl_->ae); }
 
 }  // namespace prismcad

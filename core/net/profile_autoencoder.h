@@ -50,6 +50,7 @@ class ProfileTrainer {
   Expected<LossBreakdown> evaluate(const std::vector<ProfileSample>& batch) const;
   Status save_checkpoint(const std::string& path, const std::string& source_state) const;
   int64_t step() const;
+  void set_learning_rate(double lr);  ///< as ExtrusionTrainer::set_learning_rate
   ProfileAutoencoder autoencoder() const;
   explicit ProfileTrainer(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
 

@@ -2,6 +2,7 @@
 #include "core/net/trainer.h"
 
 #include <ATen/CPUGeneratorImpl.h>
+#include <cmath>
 
 #include "core/net/impl.h"
 
@@ -135,6 +136,15 @@ Status ExtrusionTrainer::save_checkpoint(const std::string& path, const std::str
 }
 
 int64_t ExtrusionTrainer::step() const { return impl_->step; }
+
+void ExtrusionTrainer::set_learning_rate(double lr) { net::set_learning_rate(*impl_->adam, lr); }
+
+double scheduled_learning_rate(int64_t step, double base, double final_rate, int64_t decay_start, int64_t total_steps) {
+  if (decay_start <= 0 || decay_start >= total_steps || step < decay_start) return base;
+  if (step >= total_steps) return final_rate;
+  const double t = double(step - decay_start) / double(total_steps - decay_start);
+  return final_rate + (base - final_rate) * 0.5 * (1.0 + std::cos(M_PI * t));
+}
 
 ExtrusionNet ExtrusionTrainer::net() const { return ExtrusionNet(impl_->net); }
 

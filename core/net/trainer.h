@@ -24,6 +24,11 @@ struct TrainerOptions {
   std::string init_weights;
 };
 
+/// Learning rate at optimiser step `step` (0-based: the step about to be taken): `base` until
+/// `decay_start`, then a cosine from `base` down to `final_rate` at `total_steps`, and `final_rate` after.
+/// decay_start <= 0 or >= total_steps: constant `base`.
+double scheduled_learning_rate(int64_t step, double base, double final_rate, int64_t decay_start, int64_t total_steps);
+
 /// Loss terms, each a mean over the batch (see the paper's equations).
 struct LossBreakdown {
   double total = 0, vox = 0, profile = 0, start = 0, end = 0;
@@ -45,6 +50,8 @@ class ExtrusionTrainer {
 
   Status save_checkpoint(const std::string& path, const std::string& source_state) const;
   int64_t step() const;
+  /// Sets Adam's learning rate for the following steps (a resumed run otherwise keeps the checkpoint's).
+  void set_learning_rate(double lr);
   /// The network being trained (shares its weights).
   ExtrusionNet net() const;
 

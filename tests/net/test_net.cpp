@@ -183,6 +183,40 @@ TEST(ExtrusionTrainer, FewStepsLowerTheLoss) {
   EXPECT_EQ(tr->step(), 12);
 }
 
+TEST(ExtrusionTrainer, LearningRateScheduleAndSetter) {
+  // Constant without a decay start (or with one outside the run); a cosine from the start to the end.
+  EXPECT_DOUBLE_EQ(scheduled_learning_rate(500, 2e-4, 2e-5, 0, 1000), 2e-4);
+  EXPECT_DOUBLE_EQ(scheduled_learning_rate(500, 2e-4, 2e-5, 1000, 1000), 2e-4);
+  EXPECT_DOUBLE_EQ(scheduled_learning_rate(599, 2e-4, 2e-5, 600, 1000), 2e-4);
+  EXPECT_DOUBLE_EQ(scheduled_learning_rate(600, 2e-4, 2e-5, 600, 1000), 2e-4);
+  EXPECT_NEAR(scheduled_learning_rate(800, 2e-4, 2e-5, 600, 1000), 1.1e-4, 1e-12);  // half way
+  EXPECT_NEAR(scheduled_learning_rate(700, 2e-4, 2e-5, 600, 1000), 2e-5 + 1.8e-4 * (0.5 + 0.5 * std::sqrt(0.5)), 1e-12);
+  EXPECT_DOUBLE_EQ(scheduled_learning_rate(1000, 2e-4, 2e-5, 600, 1000), 2e-5);
+  EXPECT_DOUBLE_EQ(scheduled_learning_rate(1200, 2e-4, 2e-5, 600, 1000), 2e-5);
+  for (int64_t s = 600; s < 1000; ++s)
+    EXPECT_LE(scheduled_learning_rate(s + 1, 2e-4, 2e-5, 600, 1000), scheduled_learning_rate(s, 2e-4, 2e-5, 600, 1000));
+
+  // The setter reaches Adam: at rate 0 a step leaves the loss where it was, at 1e-3 it moves it.
+  TrainerOptions to;
+  to.learning_rate = 1e-3;
+  auto tr = ExtrusionTrainer::create(ExtrusionNetOptions::light(), to);
+  ASSERT_TRUE(tr) << tr.error().message;
+  auto batch = tiny_batch();
+  ASSERT_TRUE(tr->train_step(batch));
+  auto before = tr->evaluate(batch);
+  ASSERT_TRUE(before);
+  tr->set_learning_rate(0.0);
+  ASSERT_TRUE(tr->train_step(batch));
+  auto frozen = tr->evaluate(batch);
+  ASSERT_TRUE(frozen);
+  EXPECT_NEAR(frozen->total, before->total, 1e-6 * before->total);
+  tr->set_learning_rate(1e-3);
+  ASSERT_TRUE(tr->train_step(batch));
+  auto moved = tr->evaluate(batch);
+  ASSERT_TRUE(moved);
+  EXPECT_GT(std::abs(moved->total - before->total), 1e-4 * before->total);
+}
+
 TEST(ExtrusionTrainer, CheckpointResumeReproducesNextLoss) {
   std::string dir = temp_dir("ckpt");
   auto batch = tiny_batch();
