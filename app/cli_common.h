@@ -18,6 +18,11 @@ constexpr int kExitOk = 0;
 constexpr int kExitUsage = 1;
 constexpr int kExitError = 2;
 
+/// Help of the --rank option of the commands that rank (head, orientation) pairs.
+inline constexpr const char* kRankOptionHelp =
+    "What selects the (head, orientation) pair: bce (the paper: BCE with the input's occupancy) or iou "
+    "(IoU with it, 0.01 less per extrusion beyond the first)";
+
 /// Prints "prismcad: error: <message>" on stderr and returns kExitError.
 inline int report_error(const Error& e) {
   std::cerr << "prismcad: error: " << e.message << "\n";

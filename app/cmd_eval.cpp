@@ -23,7 +23,7 @@ namespace {
 struct EvalArgs {
   std::vector<std::string> inputs, merge;
   std::vector<double> rounds;
-  std::string out, table, shard, weights, profile_weights, index, orientations = "3", title = "Evaluation";
+  std::string out, table, shard, weights, profile_weights, index, orientations = "3", rank = "bce", title = "Evaluation";
   int jobs = 1;
   int chamfer_samples = 10000;
   int pairs = ReconstructOptions().compare_pairs;
@@ -52,6 +52,8 @@ int run_eval(const EvalArgs& a) {
   if (a.out.empty()) return report_error(Error(ErrorKind::InvalidValue, "eval: --out results.jsonl is required"));
   auto set = parse_orientation_set(a.orientations);
   if (!set) return report_error(set.error());
+  auto rank = parse_rank_criterion(a.rank);
+  if (!rank) return report_error(rank.error());
   std::pair<int, int> shard{0, 1};
   if (!a.shard.empty()) {
     auto s = parse_shard(a.shard);
@@ -70,6 +72,7 @@ int run_eval(const EvalArgs& a) {
   assets.template_dir = asset_path("templates");
   EvalJobOptions jopt;
   jopt.reconstruct.orientations = *set;
+  jopt.reconstruct.rank = *rank;
   jopt.reconstruct.compare_pairs = a.pairs;
   jopt.reconstruct.max_pairs = std::max(jopt.reconstruct.max_pairs, a.pairs);
   jopt.reconstruct.refine = !a.no_refine;
@@ -126,6 +129,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--merge", args->merge, "Print the table of these results files (deduplicated by input and round)")->expected(1, -1);
   cmd->add_option("--title", args->title, "Heading of the table")->capture_default_str();
   cmd->add_option("--orientations", args->orientations, "Orientations to try: 3, 6 or 12")->capture_default_str();
+  cmd->add_option("--rank", args->rank, kRankOptionHelp)->capture_default_str();
   cmd->add_option("--weights", args->weights, "Extrusion network weights (default: assets/weights/extrusion_net.pt)");
   cmd->add_option("--profile-weights", args->profile_weights, "2D autoencoder weights (default: assets/weights/profile_ae.pt)");
   cmd->add_option("--index", args->index, "Retrieval index (default: assets/templates/retrieval_index.bin)");

@@ -21,7 +21,7 @@ namespace prismcad::app {
 namespace {
 
 struct HeadsArgs {
-  std::string input, weights, json, mesh_dir, orientations = "6";
+  std::string input, weights, json, mesh_dir, orientations = "6", rank = "bce";
   int top = 10;
 };
 
@@ -39,6 +39,8 @@ Status write_pair_mesh(const RankedHead& p, const CanonicalTransform& t, const s
 int run_heads(const HeadsArgs& a) {
   auto set = parse_orientation_set(a.orientations);
   if (!set) return report_error(set.error());
+  auto rank = parse_rank_criterion(a.rank);
+  if (!rank) return report_error(rank.error());
   auto in = load_input(a.input);
   if (!in) return report_error(in.error());
   auto canon = to_canonical(in->sdf);
@@ -50,6 +52,7 @@ int run_heads(const HeadsArgs& a) {
   if (!net) return report_error(net.error());
   HeadSelectionOptions opt;
   opt.orientations = *set;
+  opt.rank = *rank;
   opt.keep_phi = !a.mesh_dir.empty();
   opt.keep_profiles = false;
   auto ranking = rank_heads(*net, canon->sdf, opt);
@@ -98,6 +101,7 @@ void register_heads_command(CLI::App& app, int& exit_code) {
   cmd->add_option("input", args->input, "Voxel grid, mesh or STEP file")->required();
   cmd->add_option("--weights", args->weights, "Network weights (default: assets/weights/extrusion_net.pt)");
   cmd->add_option("--orientations", args->orientations, "Orientations to try: 3 (the paper's), 6 or 12")->capture_default_str();
+  cmd->add_option("--rank", args->rank, kRankOptionHelp)->capture_default_str();
   cmd->add_option("--top", args->top, "Rows to print")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--json", args->json, "Write every pair, best first, as JSON (recipe, orientation, bce, iou)");
   cmd->add_option("--mesh", args->mesh_dir, "Write each pair's marching-cubes surface (input frame) into this directory");

@@ -35,7 +35,7 @@ ReconstructAssets default_reconstruct_assets(const std::string& extrusion_weight
 namespace {
 
 struct ReconstructArgs {
-  std::string input, step, json, freecad, stl, report, weights, profile_weights, index, orientations = "3";
+  std::string input, step, json, freecad, stl, report, weights, profile_weights, index, orientations = "3", rank = "bce";
   std::string head;
   int orientation = -1;
   int k = 10;
@@ -62,6 +62,8 @@ int run_reconstruct(const ReconstructArgs& a) {
   auto t0 = Clock::now();
   auto set = parse_orientation_set(a.orientations);
   if (!set) return report_error(set.error());
+  auto rank = parse_rank_criterion(a.rank);
+  if (!rank) return report_error(rank.error());
   auto head = parse_head(a.head);
   if (!head) return report_error(head.error());
   if (a.orientation >= 0 && *head < 0) return report_error(Error(ErrorKind::InvalidValue, "--orientation needs --head"));
@@ -82,6 +84,7 @@ int run_reconstruct(const ReconstructArgs& a) {
 
   ReconstructOptions opt;
   opt.orientations = *set;
+  opt.rank = *rank;
   opt.head = *head;
   opt.orientation = a.orientation;
   opt.retrieval_k = a.k;
@@ -198,6 +201,7 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--head", args->head, "Use this recipe (A-R or 0-17) instead of the best-ranked one");
   cmd->add_option("--orientation", args->orientation, "With --head: this orientation (0-11)")->check(CLI::Range(0, 11));
   cmd->add_option("--orientations", args->orientations, "Orientations the network tries: 3, 6 or 12")->capture_default_str();
+  cmd->add_option("--rank", args->rank, kRankOptionHelp)->capture_default_str();
   cmd->add_option("-k,--retrieve", args->k, "Templates retrieved per loop")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--fit", args->fit_candidates, "Retrieved templates per loop given the full fit")
       ->check(CLI::Range(1, 100))->capture_default_str();

@@ -35,7 +35,7 @@ uint64_t mix(uint64_t a, uint64_t b) {
 /// Cache key of the head ranking: the model (and that a network is configured), never 0.
 uint64_t heads_key(const EditState& s, const DocumentOptions& o) {
   if (!s.model || o.extrusion_weights.empty()) return 0;
-  return mix(s.model->id, 0x4845414453ull + uint64_t(o.heads.orientations));
+  return mix(mix(s.model->id, 0x4845414453ull + uint64_t(o.heads.orientations)), uint64_t(o.heads.rank));
 }
 
 }  // namespace
@@ -282,6 +282,7 @@ void Document::refresh_recon() {
   const ReconstructAssets assets = opts_.assets;
   ReconstructOptions ro = opts_.reconstruct;
   ro.orientations = opts_.heads.orientations;
+  ro.rank = opts_.heads.rank;
   ro.keep_phi = false;  // the gallery's surfaces come from the head stage
   if (state_.head_recipe >= 0) {
     // An override reconstructs exactly that pair (no fallback to the next-ranked one).

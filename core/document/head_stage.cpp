@@ -23,6 +23,7 @@ Expected<std::shared_ptr<const HeadGallery>> compute_head_gallery(const Extrusio
   progress.report(0.05, "network");
   HeadSelectionOptions hs;
   hs.orientations = opt.orientations;
+  hs.rank = opt.rank;
   hs.keep_phi = true;
   hs.keep_profiles = true;
   // rank_heads runs the whole batch at once: cancellation is seen when it returns.

@@ -32,6 +32,7 @@ namespace prismcad {
 
 struct HeadStageOptions {
   OrientationSet orientations = OrientationSet::Permutations6;  ///< pairs tried: 18 heads x this set
+  RankCriterion rank = RankCriterion::Bce;                       ///< what orders them
   bool surfaces = true;  ///< marching cubes of every pair's φ (the gallery); false: ranking only
 };
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/recipe/recipe.h"
+
 namespace prismcad {
 
 std::vector<Orientation> orientation_set(OrientationSet set) {
@@ -19,6 +21,16 @@ Expected<OrientationSet> parse_orientation_set(const std::string& s) {
   if (s == "6" || s == "permutations") return OrientationSet::Permutations6;
   if (s == "12" || s == "all") return OrientationSet::All12;
   return Error(ErrorKind::InvalidValue, "orientation set '" + s + "' is not 3, 6 or 12");
+}
+
+Expected<RankCriterion> parse_rank_criterion(const std::string& s) {
+  if (s == "bce") return RankCriterion::Bce;
+  if (s == "iou") return RankCriterion::Iou;
+  return Error(ErrorKind::InvalidValue, "ranking criterion '" + s + "' is not bce or iou");
+}
+
+double iou_rank_score(const HeadResult& r) {
+  return double(r.iou) - kExtrusionPenalty * double(recipe_at(r.recipe).num_extrusions() - 1);
 }
 
 Expected<HeadRanking> rank_heads(const ExtrusionNet& net, const Grid3f& canonical_sdf,
@@ -39,8 +51,14 @@ Expected<HeadRanking> rank_heads(const ExtrusionNet& net, const Grid3f& canonica
     p.result = std::move(r);
     ranking.pairs.push_back(std::move(p));
   }
-  std::stable_sort(ranking.pairs.begin(), ranking.pairs.end(),
-                   [](const RankedHead& a, const RankedHead& b) { return a.result.bce < b.result.bce; });
+  if (options.rank == RankCriterion::Iou)
+    std::stable_sort(ranking.pairs.begin(), ranking.pairs.end(), [](const RankedHead& a, const RankedHead& b) {
+      const double sa = iou_rank_score(a.result), sb = iou_rank_score(b.result);
+      return sa != sb ? sa > sb : a.result.bce < b.result.bce;
+    });
+  else
+    std::stable_sort(ranking.pairs.begin(), ranking.pairs.end(),
+                     [](const RankedHead& a, const RankedHead& b) { return a.result.bce < b.result.bce; });
   return ranking;
 }
 

@@ -26,8 +26,23 @@ std::vector<Orientation> orientation_set(OrientationSet set);
 /// "3", "6" or "12" (also "paper", "permutations", "all"); error names the text.
 Expected<OrientationSet> parse_orientation_set(const std::string& s);
 
+/// What orders the pairs. Values are written to files: never reuse one.
+enum class RankCriterion : int {
+  Bce = 0,  ///< BCE(φ, input occupancy), lowest first (the paper)
+  /// IoU of φ < 0 with the input's occupancy less kExtrusionPenalty per extrusion beyond the first,
+  /// highest first (BCE breaks ties): an extrusion more must earn its IoU.
+  Iou = 1,
+};
+/// What RankCriterion::Iou charges for each extrusion of a recipe beyond the first.
+constexpr double kExtrusionPenalty = 0.01;
+/// The RankCriterion::Iou score of a pair (higher is better).
+double iou_rank_score(const HeadResult& r);
+/// "bce" or "iou"; error names the text.
+Expected<RankCriterion> parse_rank_criterion(const std::string& s);
+
 struct HeadSelectionOptions {
   OrientationSet orientations = OrientationSet::Permutations6;  ///< which orientations to try
+  RankCriterion rank = RankCriterion::Bce;                       ///< what orders the pairs
   bool keep_phi = true;       ///< keep every pair's φ (the head gallery and --mesh need it)
   bool keep_profiles = true;  ///< keep every pair's profile images
 };
@@ -39,7 +54,7 @@ struct RankedHead {
 };
 
 struct HeadRanking {
-  std::vector<RankedHead> pairs;  ///< best (lowest BCE) first; ties keep head then orientation order
+  std::vector<RankedHead> pairs;  ///< best first by the options' criterion; ties keep head then orientation order
   double seconds = 0;             ///< wall time of the network evaluation
 };
 

@@ -606,6 +606,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
   if (progress) progress->report(0.0, "network");
   HeadSelectionOptions hs;
   hs.orientations = opt.orientations;
+  hs.rank = opt.rank;
   hs.keep_phi = opt.keep_phi;
   hs.keep_profiles = true;
   auto ranking = rank_heads(im.net, canonical_sdf, hs);

@@ -54,6 +54,7 @@ struct ReconstructOptions {
   /// taken from the input the 6 permutations give the same CAD IoU (0.899 on 150 held-out parts
   /// either way) for twice the network time.
   OrientationSet orientations = OrientationSet::Paper3;
+  RankCriterion rank = RankCriterion::Bce;  ///< what orders the pairs (core/infer/head_selection.h)
   int head = -1;          ///< >= 0: use this recipe index instead of the best-ranked head
   int orientation = -1;   ///< >= 0: with `head`, this index into all_orientations() (else the head's best)
   int retrieval_k = 10;   ///< nearest variations retrieved per loop

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/recipe/recipe.h"
@@ -85,4 +86,43 @@ TEST(HeadSelection, RanksEveryPairByBceAndMapsPhiBack) {
     EXPECT_NEAR(iou, p.result.iou, 1e-4);
     break;
   }
+}
+
+TEST(HeadSelection, RanksByIouWithAPenaltyPerExtraExtrusion) {
+  EXPECT_EQ(*parse_rank_criterion("bce"), RankCriterion::Bce);
+  EXPECT_EQ(*parse_rank_criterion("iou"), RankCriterion::Iou);
+  auto bad = parse_rank_criterion("loss");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("'loss'"), std::string::npos);
+
+  // The score: IoU less the penalty for each extrusion beyond the first.
+  HeadResult single, three;
+  single.recipe = 0;  // A: one extrusion
+  three.recipe = 6;   // G: three
+  ASSERT_EQ(recipe_at(three.recipe).num_extrusions(), 3);
+  single.iou = three.iou = 0.8f;
+  EXPECT_NEAR(iou_rank_score(single), 0.8, 1e-6);
+  EXPECT_NEAR(iou_rank_score(three), 0.8 - 2 * kExtrusionPenalty, 1e-6);
+
+  ExtrusionNet net = light_net();
+  Grid3f sdf = box_sdf({8, 14, 20}, {56, 50, 34});
+  HeadSelectionOptions opt;
+  opt.orientations = OrientationSet::Paper3;
+  opt.rank = RankCriterion::Iou;
+  auto by_iou = rank_heads(net, sdf, opt);
+  ASSERT_TRUE(by_iou) << by_iou.error().message;
+  ASSERT_EQ(by_iou->pairs.size(), size_t(recipe_count()) * 3);
+  for (size_t i = 1; i < by_iou->pairs.size(); ++i)
+    EXPECT_GE(iou_rank_score(by_iou->pairs[i - 1].result), iou_rank_score(by_iou->pairs[i].result));
+  // The same pairs as the BCE ranking, in another order.
+  opt.rank = RankCriterion::Bce;
+  auto by_bce = rank_heads(net, sdf, opt);
+  ASSERT_TRUE(by_bce);
+  auto key = [](const RankedHead& p) { return p.result.recipe * 12 + p.orientation_index; };
+  std::vector<int> a, b;
+  for (const RankedHead& p : by_iou->pairs) a.push_back(key(p));
+  for (const RankedHead& p : by_bce->pairs) b.push_back(key(p));
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  EXPECT_EQ(a, b);
 }
