@@ -99,9 +99,9 @@ TEST(Reconstruct, BundledSamplesGiveValidSolidsThatLineUpWithTheInput) {
     const double iou = solid_iou(res->solid, c.input);
     std::printf("%s: recipe %c, %zu loops, CAD IoU %.3f, %.0f ms\n", name, recipe_at(res->model.recipe).id, res->loops.size(),
                 iou, res->timings.total_ms);
-    // Measured with the shipped weights: 0.919 (bracket) and 0.525 (angle); without the refinement
-    // against the input 0.449 and 0.336.
-    EXPECT_GT(iou, std::string(name) == "samples/bracket.npy" ? 0.85 : 0.45) << name;
+    // Measured with the shipped weights (step 12,500): 0.917 (bracket) and 0.839 (angle); those of
+    // step 4,170 gave 0.919 and 0.525.
+    EXPECT_GT(iou, std::string(name) == "samples/bracket.npy" ? 0.85 : 0.75) << name;
     auto j = nlohmann::json::parse(res->report_json());
     EXPECT_EQ(j["valid"], true);
     EXPECT_EQ(j["chosen"]["recipe_index"], res->ranking.pairs[size_t(res->pair)].result.recipe);
@@ -128,7 +128,7 @@ TEST(Reconstruct, RefinementAndInputProfilesBringTheModelCloserToTheInput) {
   auto refined = reconstructor().run(c.sdf, c.transform, refine_only);
   ASSERT_TRUE(refined && refined->valid);
   EXPECT_GT(refined->refine.evaluations, 0);
-  EXPECT_GT(refined->model_iou, base->model_iou + 0.05);  // measured 0.44 -> 0.69
+  EXPECT_GT(refined->model_iou, base->model_iou + 0.05);  // measured 0.57 -> 0.84 (weights of step 4,170: 0.44 -> 0.69)
   EXPECT_NEAR(refined->refine.iou_after, refined->model_iou, 1e-9);
   auto full = reconstructor().run(c.sdf, c.transform);  // defaults: input profiles, refinement, snapping
   ASSERT_TRUE(full && full->valid);
