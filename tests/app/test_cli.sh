@@ -88,11 +88,15 @@ if [ -f "$SRC/assets/weights/extrusion_net.pt" ]; then
   check "heads on the sample" run 0 heads "$SAMPLE" --top 3 --json "$T/heads.json" --orientations 3
   check "heads table" out_has "rank  recipe"
   check "heads json lists 18 x 3 pairs" test "$(grep -c '"recipe"' "$T/heads.json")" -eq 54
+  check "heads ranked by IoU" run 0 heads "$SAMPLE" --top 3 --orientations 3 --rank iou
+  check "heads by IoU lists the pairs" out_has "rank  recipe"
 fi
 check "heads without weights" run 2 heads "$SAMPLE" --weights "$T/none.pt"
 check "heads names the weights" err_has "none.pt: no network weights"
 check "heads bad orientation set" run 2 heads "$SAMPLE" --weights "$T/none.pt" --orientations 5
 check "heads says why" err_has "orientation set '5'"
+check "heads bad ranking" run 2 heads "$SAMPLE" --rank loss
+check "heads names the ranking" err_has "ranking criterion 'loss'"
 
 # reconstruct: the whole pipeline with the shipped weights, index and templates
 if [ -f "$SRC/assets/weights/profile_ae.pt" ] && [ -f "$SRC/assets/templates/retrieval_index.bin" ]; then
