@@ -48,7 +48,7 @@ void declare(train::Args& a, bool is3d) {
   a.option("preset", "light", is3d ? "network preset: light or paper" : "autoencoder preset: light or paper");
   a.option("steps", "1000", "total optimiser steps (a resumed run continues to this count)");
   a.option("batch", is3d ? "8" : "32", "batch size");
-  a.option("lr", "2e-4", "Adam learning rate (paper 2e-4)");
+  a.option("lr", "2e-4", "Adam learning rate (paper 2e-4); set at every step, so it also holds after --resume");
   a.option("lr-decay-start", "0", "step from which the learning rate falls on a cosine to --lr-final at --steps (0: constant)");
   a.option("lr-final", "2e-5", "learning rate at --steps when --lr-decay-start is set");
   a.option("threads", "2", "torch intra-op threads on CPU");
