@@ -34,6 +34,7 @@
 #include "core/data/synth_loops.h"
 #include "core/infer/head_selection.h"
 #include "core/infer/refine_model.h"
+#include "core/voxel/occupancy.h"
 
 namespace prismcad::app {
 namespace {
@@ -62,15 +63,8 @@ struct Stat {
   }
 };
 
-double occupancy_iou(const Grid3f& phi, const Grid3u8& target) {
-  size_t inter = 0, uni = 0;
-  for (size_t i = 0; i < phi.size(); ++i) {
-    bool a = phi[i] < 0, b = target[i] != 0;
-    inter += a && b;
-    uni += a || b;
-  }
-  return uni ? double(inter) / double(uni) : 1.0;
-}
+/// IoU of φ < 0 with the target occupancy; both are 64³ in the input frame, so voxel_iou cannot fail.
+double occupancy_iou(const Grid3f& phi, const Grid3u8& target) { return *voxel_iou(occupancy_from_sdf(phi), target); }
 
 int run_eval(const EvalArgs& a) {
   auto set = parse_orientation_set(a.orientations);

@@ -7,7 +7,6 @@
 // of the generator fails here instead of silently moving the samples.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -15,6 +14,7 @@
 #include "core/data/synth_loops.h"
 #include "core/infer/head_selection.h"
 #include "core/recipe/recipe.h"
+#include "core/voxel/occupancy.h"
 
 using namespace prismcad;
 
@@ -27,16 +27,6 @@ struct Pinned {
   double rounding;
   long target_voxels;
 };
-
-double occupancy_iou(const Grid3f& phi, const Grid3u8& target) {
-  long inter = 0, uni = 0;
-  for (size_t i = 0; i < phi.size(); ++i) {
-    const bool a = phi[i] < 0, b = target[i] != 0;
-    inter += a && b;
-    uni += a || b;
-  }
-  return uni ? double(inter) / double(uni) : 1.0;
-}
 
 }  // namespace
 
@@ -68,7 +58,9 @@ TEST(ShippedNetwork, SelectedPairsOfTheFirstTestPartsReachTheMeasuredIoU) {
     const Orientation& o = all_orientations()[size_t(k) % all_orientations().size()];
     auto ranking = rank_heads(*net, from_recipe_frame(s->sample.input_sdf, o), opt);
     ASSERT_TRUE(ranking) << ranking.error().message;
-    const double iou = occupancy_iou(phi_in_input_frame(ranking->pairs.front()), from_recipe_frame(s->sample.target, o));
+    auto iou_or = voxel_iou(occupancy_from_sdf(phi_in_input_frame(ranking->pairs.front())), from_recipe_frame(s->sample.target, o));
+    ASSERT_TRUE(iou_or) << iou_or.error().message;
+    const double iou = *iou_or;
     std::printf("part %d: selected %c/o%d, voxel IoU %.3f\n", k, recipe_at(ranking->pairs.front().result.recipe).id,
                 ranking->pairs.front().orientation_index, iou);
     sum += iou;
