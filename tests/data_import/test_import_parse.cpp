@@ -1,5 +1,7 @@
-// Parsing of DeepCAD and Fusion 360 Gallery JSON into CadSequence (core/data/import_cad_json.h),
-// on the sample files of the shared data folder and on small hand-written files.
+// Parsing of DeepCAD and Fusion 360 Gallery JSON into CadSequence (core/data/import_cad_json.h), on
+// the repository's fixtures (tests/data/cad_json, hand-designed parts with analytic values: see its
+// README.md) and on small JSON strings written here. The *External suites repeat the checks on the
+// real third-party samples and run only when PRISMCAD_EXTERNAL_DATA names a folder holding them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,14 +9,22 @@
 
 #include "core/data/import_cad_json.h"
 #include "core/data/import_loops.h"
+#include "tests/common/external_data.h"
 
 using namespace prismcad;
 
 namespace {
 
 const double kPi = 3.14159265358979323846;
-std::string deepcad(const char* n) { return std::string(PRISMCAD_SHARED_DIR) + "/data/deepcad/" + n + ".json"; }
-std::string fusion(const char* n) { return std::string(PRISMCAD_SHARED_DIR) + "/data/fusion360/" + n + ".json"; }
+using prismcad::testing::external_data_file;
+using prismcad::testing::external_data_missing;
+
+std::string fixture(const char* n) { return std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/cad_json/" + n; }
+
+// The third-party sample `rel` (under PRISMCAD_EXTERNAL_DATA), or GTEST_SKIP with the reason.
+#define EXTERNAL_SAMPLE(var, rel)                                          \
+  const std::string var = external_data_file(rel);                        \
+  if (var.empty()) GTEST_SKIP() << external_data_missing(rel)
 
 const SequenceProfile* find_profile(const CadSequence& s, const std::string& id) {
   for (const auto& e : s.extrudes)
@@ -52,106 +62,164 @@ std::string line(double x0, double y0, double x1, double y1) {
 }  // namespace
 
 TEST(ImportParse, DeepCadBushingRingsAndOps) {
-  auto s = read_cad_json(deepcad("00500129"), CadJsonFormat::DeepCad);
+  auto s = read_cad_json(fixture("deepcad_bushing.json"), CadJsonFormat::DeepCad);
   ASSERT_TRUE(s) << s.error().message;
   EXPECT_EQ(s->length_unit, "m");
   EXPECT_DOUBLE_EQ(s->mm_per_unit, 1000.0);
   ASSERT_EQ(s->extrudes.size(), 3u);
+  EXPECT_EQ(s->extrudes[0].name, "Extrude 1");  // "sequence" order, not the order of "entities"
   EXPECT_EQ(s->extrudes[0].operation, ExtrudeOperation::NewBody);
   EXPECT_EQ(s->extrudes[1].operation, ExtrudeOperation::Join);
   EXPECT_EQ(s->extrudes[2].operation, ExtrudeOperation::Cut);
-  EXPECT_EQ(s->extrudes[0].profiles.size(), 2u);
-  // Ring JGK: outer circle r = 0.0131 (listed second in the file), hole r = 0.0115, oriented.
-  const SequenceProfile* ring = find_profile(*s, "JGK");
+  EXPECT_EQ(s->extrudes[0].profiles.size(), 2u);  // the bore disk and the wall ring, separate profiles
+  // Ring "wall": outer circle r = 0.014 (listed second in the file, every loop is_outer), hole r = 0.010.
+  const SequenceProfile* ring = find_profile(*s, "wall");
   ASSERT_NE(ring, nullptr);
   ASSERT_EQ(ring->loops.size(), 2u);
-  EXPECT_NEAR(ring->loops[0].curves[0].radius, 0.0131, 1e-12);
-  EXPECT_NEAR(ring->loops[1].curves[0].radius, 0.0115, 1e-12);
+  EXPECT_NEAR(ring->loops[0].curves[0].radius, 0.014, 1e-12);
+  EXPECT_NEAR(ring->loops[1].curves[0].radius, 0.010, 1e-12);
   EXPECT_GT(ring->loops[0].signed_area, 0);
   EXPECT_LT(ring->loops[1].signed_area, 0);
-  EXPECT_NEAR(ring->loops[0].signed_area + ring->loops[1].signed_area, kPi * (0.0131 * 0.0131 - 0.0115 * 0.0115), 1e-12);
+  EXPECT_NEAR(ring->loops[0].signed_area + ring->loops[1].signed_area, kPi * (0.014 * 0.014 - 0.010 * 0.010), 1e-12);
+  // Ring "flange" lists its outer circle first: the same result.
+  const SequenceProfile* flange = find_profile(*s, "flange");
+  ASSERT_NE(flange, nullptr);
+  ASSERT_EQ(flange->loops.size(), 2u);
+  EXPECT_NEAR(flange->loops[0].curves[0].radius, 0.020, 1e-12);
+  EXPECT_NEAR(flange->loops[0].signed_area + flange->loops[1].signed_area, kPi * (0.020 * 0.020 - 0.014 * 0.014), 1e-12);
+  EXPECT_DOUBLE_EQ(s->extrudes[2].distance_one, 0.024);
   ASSERT_TRUE(s->reference.bounding_box);
-  EXPECT_NEAR(s->reference.bounding_box->hi.z, 0.025, 1e-12);
+  EXPECT_NEAR(s->reference.bounding_box->hi.z, 0.03, 1e-12);
   EXPECT_TRUE(s->axis_aligned());
+  EXPECT_TRUE(s->warnings.empty());
 }
 
 TEST(ImportParse, DeepCadEmptyExtrudeIsSkippedWithWarningOrRejectedWhenStrict) {
-  auto s = read_cad_json(deepcad("00100029"), CadJsonFormat::DeepCad);
+  auto s = read_cad_json(fixture("deepcad_keyhole.json"), CadJsonFormat::DeepCad);
   ASSERT_TRUE(s) << s.error().message;
   ASSERT_EQ(s->extrudes.size(), 1u);
-  EXPECT_EQ(s->extrudes[0].name, "Extrude 3");
-  EXPECT_TRUE(has_warning(*s, "extrude 'Extrude 2' (FTioXhXmcG8n5AH_0): no profiles, skipped"));
-  EXPECT_TRUE(has_warning(*s, "sketch 'Sketch 3' (F4wILq8QZOBwenW_0): no profiles, skipped"));
+  EXPECT_EQ(s->extrudes[0].name, "Extrude 2");
+  EXPECT_TRUE(has_warning(*s, "extrude 'Extrude 1' (FkeyExtEmpty_0): no profiles, skipped"));
+  EXPECT_TRUE(has_warning(*s, "sketch 'Sketch 3' (FkeySkEmpty_0): no profiles, skipped"));
+  // The keyhole: circle r = 0.01 united with the tab [-0.006, 0.006] x [-0.02, -0.008] (its arc goes
+  // the long way round, 2 pi - 2 atan(0.75) rad), extruded on two sides (d1 = 0.003, d2 = 0.002).
+  const auto& e = s->extrudes[0];
+  EXPECT_EQ(e.extent, ExtentType::TwoSides);
+  const auto span = extrude_span(e);
+  EXPECT_DOUBLE_EQ(span.first, -0.002);
+  EXPECT_DOUBLE_EQ(span.second, 0.003);
+  ASSERT_EQ(e.profiles.size(), 1u);
+  ASSERT_EQ(e.profiles[0].loops.size(), 1u);
+  const double area = kPi * 1e-4 - (1e-4 * std::acos(0.8) - 0.008 * 0.006) + 0.012 * 0.012;
+  EXPECT_NEAR(e.profiles[0].loops[0].signed_area, area, 1e-12);
+  for (const auto& c : e.profiles[0].loops[0].curves)
+    if (c.kind == SequenceCurveKind::Arc) {
+      EXPECT_NEAR(arc_sweep(c), 2 * kPi - 2 * std::atan(0.75), 1e-9);
+      EXPECT_NEAR(c.mid.y, 0.01, 1e-12);  // the middle of the long way is the top of the circle
+    }
 
   CadImportOptions strict;
   strict.skip_empty_features = false;
-  auto e = read_cad_json(deepcad("00100029"), CadJsonFormat::DeepCad, strict);
-  ASSERT_FALSE(e);
-  EXPECT_NE(e.error().message.find("00100029.json: extrude 'Extrude 2' (FTioXhXmcG8n5AH_0): no profiles (an empty extrude)"),
+  auto err = read_cad_json(fixture("deepcad_keyhole.json"), CadJsonFormat::DeepCad, strict);
+  ASSERT_FALSE(err);
+  EXPECT_NE(err.error().message.find("deepcad_keyhole.json: extrude 'Extrude 1' (FkeyExtEmpty_0): no profiles (an empty extrude)"),
             std::string::npos)
-      << e.error().message;
+      << err.error().message;
 }
 
 TEST(ImportParse, DeepCadLugArcsBulgeInwardAndSymmetricExtents) {
-  auto s = read_cad_json(deepcad("00100030"), CadJsonFormat::DeepCad);
+  auto s = read_cad_json(fixture("deepcad_lug.json"), CadJsonFormat::DeepCad);
   ASSERT_TRUE(s) << s.error().message;
   ASSERT_EQ(s->extrudes.size(), 3u);
+  EXPECT_EQ(s->extrudes[0].name, "Extrude 1");
   EXPECT_EQ(s->extrudes[0].extent, ExtentType::Symmetric);
   const auto span0 = extrude_span(s->extrudes[0]);
-  EXPECT_DOUBLE_EQ(span0.first, -0.04);  // d1 = 0.04 is the half length
-  EXPECT_DOUBLE_EQ(span0.second, 0.04);
-  const auto span2 = extrude_span(s->extrudes[2]);  // symmetric cut with d1 = -0.03
-  EXPECT_DOUBLE_EQ(span2.first, -0.03);
-  EXPECT_DOUBLE_EQ(span2.second, 0.03);
-  // The middle region JGa: its two half-circle arcs bulge towards the centre (SCHEMA.md 1.2), so its
+  EXPECT_DOUBLE_EQ(span0.first, -0.005);  // d1 = 0.005 is the half length
+  EXPECT_DOUBLE_EQ(span0.second, 0.005);
+  EXPECT_EQ(s->extrudes[2].operation, ExtrudeOperation::Cut);
+  EXPECT_EQ(s->extrudes[2].extent, ExtentType::Symmetric);
+  const auto span2 = extrude_span(s->extrudes[2]);  // symmetric cut with d1 = -0.004
+  EXPECT_DOUBLE_EQ(span2.first, -0.004);
+  EXPECT_DOUBLE_EQ(span2.second, 0.004);
+  // The plate: its two half-circle notch arcs (normal (0, 0, -1)) bulge towards the centre, so its
   // area is the rectangle minus two half disks; the opposite direction would add them.
-  const SequenceProfile* mid = find_profile(*s, "JGa");
+  const SequenceProfile* mid = find_profile(*s, "plate");
   ASSERT_NE(mid, nullptr);
   ASSERT_EQ(mid->loops.size(), 1u);
-  EXPECT_NEAR(mid->loops[0].signed_area, 0.11 * 0.05 - kPi * 0.025 * 0.025, 1e-12);
+  EXPECT_NEAR(mid->loops[0].signed_area, 0.06 * 0.04 - kPi * 0.01 * 0.01, 1e-12);
   int arcs = 0;
   for (const auto& c : mid->loops[0].curves) {
     if (c.kind != SequenceCurveKind::Arc) continue;
     ++arcs;
-    EXPECT_NEAR(std::abs(c.mid.x), 0.03, 1e-12);
+    EXPECT_NEAR(std::abs(c.mid.x), 0.02, 1e-12);
     EXPECT_NEAR(c.mid.y, 0.0, 1e-12);
   }
   EXPECT_EQ(arcs, 2);
-  // Head to tail with the outer loop counter-clockwise.
+  // Head to tail with the outer loop counter-clockwise, although the file flips half the curves.
   const auto& cs = mid->loops[0].curves;
+  EXPECT_EQ(cs.size(), 8u);
   for (size_t i = 0; i < cs.size(); ++i) EXPECT_EQ(cs[i].end, cs[(i + 1) % cs.size()].start);
-  // The XZ ("Front") sketch: normal (0, -1, 0).
+  // The rings around the notches: hole r = 0.005 (the disk inside is a profile of its own, not extruded).
+  for (const char* id : {"ring_right", "ring_left"}) {
+    const SequenceProfile* ring = find_profile(*s, id);
+    ASSERT_NE(ring, nullptr) << id;
+    ASSERT_EQ(ring->loops.size(), 2u) << id;
+    EXPECT_NEAR(ring->loops[0].curves[0].radius, 0.01, 1e-12) << id;
+    EXPECT_NEAR(ring->loops[1].curves[0].radius, 0.005, 1e-12) << id;
+  }
+  EXPECT_EQ(find_profile(*s, "disk_right"), nullptr);
+  // The Front sketch: normal (0, -1, 0); the Right sketch of the cut: normal (1, 0, 0).
   EXPECT_NEAR(s->extrudes[0].profiles[0].frame.z_axis.y, -1.0, 1e-12);
+  EXPECT_NEAR(s->extrudes[2].profiles[0].frame.z_axis.x, 1.0, 1e-12);
+  EXPECT_TRUE(s->axis_aligned());
 }
 
 TEST(ImportParse, FusionInvalidFileHasNoReferencePlane) {
-  auto e = read_cad_json(fusion("SingleSketchExtrude_Invalid"), CadJsonFormat::Fusion360);
+  auto e = read_cad_json(fixture("fusion_block_invalid.json"), CadJsonFormat::Fusion360);
   ASSERT_FALSE(e);
-  EXPECT_NE(e.error().message.find("SingleSketchExtrude_Invalid.json: sketch 'Sketch1' (2e22d546-79c4-11ea-b17a-acde48001122) has no reference_plane"),
+  EXPECT_NE(e.error().message.find("fusion_block_invalid.json: sketch 'Sketch1' (c0ad0b20-0000-4000-8000-000000000b20) has no reference_plane"),
             std::string::npos)
       << e.error().message;
   CadImportOptions lax;
   lax.require_reference_plane = false;
-  auto s = read_cad_json(fusion("SingleSketchExtrude_Invalid"), CadJsonFormat::Fusion360, lax);
+  auto s = read_cad_json(fixture("fusion_block_invalid.json"), CadJsonFormat::Fusion360, lax);
   ASSERT_TRUE(s) << s.error().message;
-  EXPECT_EQ(s->extrudes.size(), 1u);
+  ASSERT_EQ(s->extrudes.size(), 1u);
+  EXPECT_DOUBLE_EQ(s->extrudes[0].distance_one, 1.0);
+  EXPECT_NEAR(s->extrudes[0].profiles[0].loops[0].signed_area, 8.0, 1e-12);
 }
 
-TEST(ImportParse, FusionHexagonTimelineUnitsAndHoles) {
-  auto s = read_cad_json(fusion("Hexagon"), CadJsonFormat::Fusion360);
+TEST(ImportParse, FusionBracketTimelineUnitsAndHoles) {
+  auto s = read_cad_json(fixture("fusion_bracket.json"), CadJsonFormat::Fusion360);
   ASSERT_TRUE(s) << s.error().message;
   EXPECT_EQ(s->length_unit, "cm");
   EXPECT_DOUBLE_EQ(s->mm_per_unit, 10.0);
+  // Timeline order (the entities are keyed Extrude2, Sketch3, Extrude1, ...).
   ASSERT_EQ(s->extrudes.size(), 3u);
   EXPECT_EQ(s->extrudes[0].name, "Extrude1");
+  EXPECT_EQ(s->extrudes[0].operation, ExtrudeOperation::NewBody);
+  EXPECT_DOUBLE_EQ(s->extrudes[0].distance_one, 2.0);
+  EXPECT_EQ(s->extrudes[1].name, "Extrude2");
   EXPECT_EQ(s->extrudes[1].operation, ExtrudeOperation::Cut);
-  EXPECT_DOUBLE_EQ(s->extrudes[1].distance_one, -2.0);
+  EXPECT_DOUBLE_EQ(s->extrudes[1].distance_one, -1.0);
+  EXPECT_EQ(s->extrudes[2].name, "Extrude3");
   EXPECT_EQ(s->extrudes[2].operation, ExtrudeOperation::Join);
-  ASSERT_TRUE(s->reference.volume);
-  EXPECT_NEAR(*s->reference.volume, 20.648, 1e-6);
-  EXPECT_EQ(*s->reference.face_count, 19);
-  // Octagon area 14 cm².
-  EXPECT_NEAR(s->extrudes[0].profiles[0].loops[0].signed_area, 14.0, 1e-9);
+  EXPECT_DOUBLE_EQ(s->extrudes[2].distance_one, 0.5);
+  ASSERT_TRUE(s->reference.volume && s->reference.area && s->reference.face_count);
+  EXPECT_NEAR(*s->reference.volume, 46 - 2 * kPi, 1e-12);
+  EXPECT_NEAR(*s->reference.area, 98 + 2 * kPi, 1e-12);
+  EXPECT_EQ(*s->reference.face_count, 17);
+  // The plate: the bore (is_outer false, listed first) becomes the hole, the 6 x 4 rectangle the outer loop.
+  const auto& plate = s->extrudes[0].profiles[0];
+  ASSERT_EQ(plate.loops.size(), 2u);
+  EXPECT_NEAR(plate.loops[0].signed_area, 24.0, 1e-9);
+  EXPECT_NEAR(plate.loops[1].signed_area, -kPi, 1e-9);
+  EXPECT_EQ(plate.loops[1].curves[0].kind, SequenceCurveKind::Circle);
+  // The pocket's sketch: x axis (-1, 0, 0) on the top face z = 2.
+  const auto& pocket = s->extrudes[1].profiles[0];
+  EXPECT_NEAR(pocket.frame.x_axis.x, -1.0, 1e-12);
+  EXPECT_NEAR(pocket.frame.origin.z, 2.0, 1e-12);
+  EXPECT_NEAR(pocket.loops[0].signed_area, 3.0, 1e-12);
 }
 
 TEST(ImportParse, DeepCadArcDirectionFromReferenceVector) {
@@ -207,9 +275,17 @@ TEST(ImportParse, ExtentsTaperZeroLengthAndBrokenLoops) {
 
 TEST(ImportParse, FusionSymmetricFullLengthIsHalved) {
   {
-    auto bytes = read_cad_json(fusion("SingleSketchExtrude"), CadJsonFormat::Fusion360);
-    ASSERT_TRUE(bytes) << bytes.error().message;
-    EXPECT_DOUBLE_EQ(bytes->extrudes[0].distance_one, 1.0);
+    // The block fixture: is_full_length with 3 cm in total, 1.5 cm each side of the XZ plane.
+    auto block = read_cad_json(fixture("fusion_block_symmetric.json"), CadJsonFormat::Fusion360);
+    ASSERT_TRUE(block) << block.error().message;
+    ASSERT_EQ(block->extrudes.size(), 1u);
+    EXPECT_EQ(block->extrudes[0].extent, ExtentType::Symmetric);
+    EXPECT_DOUBLE_EQ(block->extrudes[0].distance_one, 1.5);
+    const auto span = extrude_span(block->extrudes[0]);
+    EXPECT_DOUBLE_EQ(span.first, -1.5);
+    EXPECT_DOUBLE_EQ(span.second, 1.5);
+    EXPECT_NEAR(block->extrudes[0].profiles[0].frame.z_axis.y, 1.0, 1e-12);  // Fusion's XZ plane: normal +y
+    EXPECT_NEAR(block->extrudes[0].profiles[0].frame.y_axis.z, -1.0, 1e-12);
   }
   const std::string j = R"({"timeline": [{"index": 0, "entity": "S"}, {"index": 1, "entity": "E"}], "entities": {
     "S": {"type": "Sketch", "name": "Sketch1", "reference_plane": {"type": "ConstructionPlane", "name": "XY"},
@@ -230,7 +306,7 @@ TEST(ImportParse, FusionSymmetricFullLengthIsHalved) {
   // Upper half disk (counter-clockwise from (2, 0) over +y): area 2 pi.
   EXPECT_NEAR(s->extrudes[0].profiles[0].loops[0].signed_area, 2 * kPi, 1e-9);
   for (const auto& c : s->extrudes[0].profiles[0].loops[0].curves)
-    if (c.kind == SequenceCurveKind::Arc) EXPECT_NEAR(c.mid.y, 2.0, 1e-9);
+    if (c.kind == SequenceCurveKind::Arc) { EXPECT_NEAR(c.mid.y, 2.0, 1e-9); }
 }
 
 TEST(ImportParse, HoleOutsideTheOuterLoopIsRejected) {
@@ -253,4 +329,119 @@ TEST(ImportParse, FormatNames) {
   EXPECT_EQ(*cad_json_format_from_name("deepcad"), CadJsonFormat::DeepCad);
   EXPECT_EQ(*cad_json_format_from_name("fusion"), CadJsonFormat::Fusion360);
   EXPECT_FALSE(cad_json_format_from_name("onshape"));
+}
+
+// --- Optional: the real third-party samples (PRISMCAD_EXTERNAL_DATA) -------------------------------------
+
+TEST(ImportParseExternal, DeepCad00500129BushingRingsAndOps) {
+  EXTERNAL_SAMPLE(path, "deepcad/00500129.json");
+  auto s = read_cad_json(path, CadJsonFormat::DeepCad);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->length_unit, "m");
+  EXPECT_DOUBLE_EQ(s->mm_per_unit, 1000.0);
+  ASSERT_EQ(s->extrudes.size(), 3u);
+  EXPECT_EQ(s->extrudes[0].operation, ExtrudeOperation::NewBody);
+  EXPECT_EQ(s->extrudes[1].operation, ExtrudeOperation::Join);
+  EXPECT_EQ(s->extrudes[2].operation, ExtrudeOperation::Cut);
+  EXPECT_EQ(s->extrudes[0].profiles.size(), 2u);
+  // Ring JGK: outer circle r = 0.0131 (listed second in the file), hole r = 0.0115, oriented.
+  const SequenceProfile* ring = find_profile(*s, "JGK");
+  ASSERT_NE(ring, nullptr);
+  ASSERT_EQ(ring->loops.size(), 2u);
+  EXPECT_NEAR(ring->loops[0].curves[0].radius, 0.0131, 1e-12);
+  EXPECT_NEAR(ring->loops[1].curves[0].radius, 0.0115, 1e-12);
+  EXPECT_GT(ring->loops[0].signed_area, 0);
+  EXPECT_LT(ring->loops[1].signed_area, 0);
+  EXPECT_NEAR(ring->loops[0].signed_area + ring->loops[1].signed_area, kPi * (0.0131 * 0.0131 - 0.0115 * 0.0115), 1e-12);
+  ASSERT_TRUE(s->reference.bounding_box);
+  EXPECT_NEAR(s->reference.bounding_box->hi.z, 0.025, 1e-12);
+  EXPECT_TRUE(s->axis_aligned());
+}
+
+TEST(ImportParseExternal, DeepCad00100029EmptyExtrudeIsSkippedWithWarningOrRejectedWhenStrict) {
+  EXTERNAL_SAMPLE(path, "deepcad/00100029.json");
+  auto s = read_cad_json(path, CadJsonFormat::DeepCad);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_EQ(s->extrudes.size(), 1u);
+  EXPECT_EQ(s->extrudes[0].name, "Extrude 3");
+  EXPECT_TRUE(has_warning(*s, "extrude 'Extrude 2' (FTioXhXmcG8n5AH_0): no profiles, skipped"));
+  EXPECT_TRUE(has_warning(*s, "sketch 'Sketch 3' (F4wILq8QZOBwenW_0): no profiles, skipped"));
+
+  CadImportOptions strict;
+  strict.skip_empty_features = false;
+  auto e = read_cad_json(path, CadJsonFormat::DeepCad, strict);
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("00100029.json: extrude 'Extrude 2' (FTioXhXmcG8n5AH_0): no profiles (an empty extrude)"),
+            std::string::npos)
+      << e.error().message;
+}
+
+TEST(ImportParseExternal, DeepCad00100030LugArcsBulgeInwardAndSymmetricExtents) {
+  EXTERNAL_SAMPLE(path, "deepcad/00100030.json");
+  auto s = read_cad_json(path, CadJsonFormat::DeepCad);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_EQ(s->extrudes.size(), 3u);
+  EXPECT_EQ(s->extrudes[0].extent, ExtentType::Symmetric);
+  const auto span0 = extrude_span(s->extrudes[0]);
+  EXPECT_DOUBLE_EQ(span0.first, -0.04);  // d1 = 0.04 is the half length
+  EXPECT_DOUBLE_EQ(span0.second, 0.04);
+  const auto span2 = extrude_span(s->extrudes[2]);  // symmetric cut with d1 = -0.03
+  EXPECT_DOUBLE_EQ(span2.first, -0.03);
+  EXPECT_DOUBLE_EQ(span2.second, 0.03);
+  // The middle region JGa: its two half-circle arcs bulge towards the centre, so its area is the
+  // rectangle minus two half disks; the opposite direction would add them.
+  const SequenceProfile* mid = find_profile(*s, "JGa");
+  ASSERT_NE(mid, nullptr);
+  ASSERT_EQ(mid->loops.size(), 1u);
+  EXPECT_NEAR(mid->loops[0].signed_area, 0.11 * 0.05 - kPi * 0.025 * 0.025, 1e-12);
+  int arcs = 0;
+  for (const auto& c : mid->loops[0].curves) {
+    if (c.kind != SequenceCurveKind::Arc) continue;
+    ++arcs;
+    EXPECT_NEAR(std::abs(c.mid.x), 0.03, 1e-12);
+    EXPECT_NEAR(c.mid.y, 0.0, 1e-12);
+  }
+  EXPECT_EQ(arcs, 2);
+  const auto& cs = mid->loops[0].curves;
+  for (size_t i = 0; i < cs.size(); ++i) EXPECT_EQ(cs[i].end, cs[(i + 1) % cs.size()].start);
+  EXPECT_NEAR(s->extrudes[0].profiles[0].frame.z_axis.y, -1.0, 1e-12);
+}
+
+TEST(ImportParseExternal, FusionSingleSketchExtrudeInvalidHasNoReferencePlane) {
+  EXTERNAL_SAMPLE(path, "fusion360/SingleSketchExtrude_Invalid.json");
+  auto e = read_cad_json(path, CadJsonFormat::Fusion360);
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("SingleSketchExtrude_Invalid.json: sketch 'Sketch1' (2e22d546-79c4-11ea-b17a-acde48001122) has no reference_plane"),
+            std::string::npos)
+      << e.error().message;
+  CadImportOptions lax;
+  lax.require_reference_plane = false;
+  auto s = read_cad_json(path, CadJsonFormat::Fusion360, lax);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->extrudes.size(), 1u);
+}
+
+TEST(ImportParseExternal, FusionHexagonTimelineUnitsAndHoles) {
+  EXTERNAL_SAMPLE(path, "fusion360/Hexagon.json");
+  auto s = read_cad_json(path, CadJsonFormat::Fusion360);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->length_unit, "cm");
+  EXPECT_DOUBLE_EQ(s->mm_per_unit, 10.0);
+  ASSERT_EQ(s->extrudes.size(), 3u);
+  EXPECT_EQ(s->extrudes[0].name, "Extrude1");
+  EXPECT_EQ(s->extrudes[1].operation, ExtrudeOperation::Cut);
+  EXPECT_DOUBLE_EQ(s->extrudes[1].distance_one, -2.0);
+  EXPECT_EQ(s->extrudes[2].operation, ExtrudeOperation::Join);
+  ASSERT_TRUE(s->reference.volume);
+  EXPECT_NEAR(*s->reference.volume, 20.648, 1e-6);
+  EXPECT_EQ(*s->reference.face_count, 19);
+  // Octagon area 14 cm².
+  EXPECT_NEAR(s->extrudes[0].profiles[0].loops[0].signed_area, 14.0, 1e-9);
+}
+
+TEST(ImportParseExternal, FusionSingleSketchExtrudeDistance) {
+  EXTERNAL_SAMPLE(path, "fusion360/SingleSketchExtrude.json");
+  auto s = read_cad_json(path, CadJsonFormat::Fusion360);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_DOUBLE_EQ(s->extrudes[0].distance_one, 1.0);
 }
