@@ -138,20 +138,20 @@ TEST(ImportParse, DeepCadLugArcsBulgeInwardAndSymmetricExtents) {
   EXPECT_DOUBLE_EQ(span0.second, 0.005);
   EXPECT_EQ(s->extrudes[2].operation, ExtrudeOperation::Cut);
   EXPECT_EQ(s->extrudes[2].extent, ExtentType::Symmetric);
-  const auto span2 = extrude_span(s->extrudes[2]);  // symmetric cut with d1 = -0.004
-  EXPECT_DOUBLE_EQ(span2.first, -0.004);
-  EXPECT_DOUBLE_EQ(span2.second, 0.004);
+  const auto span2 = extrude_span(s->extrudes[2]);  // symmetric cut with d1 = -0.002
+  EXPECT_DOUBLE_EQ(span2.first, -0.002);
+  EXPECT_DOUBLE_EQ(span2.second, 0.002);
   // The plate: its two half-circle notch arcs (normal (0, 0, -1)) bulge towards the centre, so its
   // area is the rectangle minus two half disks; the opposite direction would add them.
   const SequenceProfile* mid = find_profile(*s, "plate");
   ASSERT_NE(mid, nullptr);
   ASSERT_EQ(mid->loops.size(), 1u);
-  EXPECT_NEAR(mid->loops[0].signed_area, 0.06 * 0.04 - kPi * 0.01 * 0.01, 1e-12);
+  EXPECT_NEAR(mid->loops[0].signed_area, 0.04 * 0.04 - kPi * 0.01 * 0.01, 1e-12);
   int arcs = 0;
   for (const auto& c : mid->loops[0].curves) {
     if (c.kind != SequenceCurveKind::Arc) continue;
     ++arcs;
-    EXPECT_NEAR(std::abs(c.mid.x), 0.02, 1e-12);
+    EXPECT_NEAR(std::abs(c.mid.x), 0.01, 1e-12);  // notch centres x = +-0.02, r = 0.01: bulging in
     EXPECT_NEAR(c.mid.y, 0.0, 1e-12);
   }
   EXPECT_EQ(arcs, 2);
@@ -206,13 +206,13 @@ TEST(ImportParse, FusionBracketTimelineUnitsAndHoles) {
   EXPECT_EQ(s->extrudes[2].operation, ExtrudeOperation::Join);
   EXPECT_DOUBLE_EQ(s->extrudes[2].distance_one, 0.5);
   ASSERT_TRUE(s->reference.volume && s->reference.area && s->reference.face_count);
-  EXPECT_NEAR(*s->reference.volume, 46 - 2 * kPi, 1e-12);
-  EXPECT_NEAR(*s->reference.area, 98 + 2 * kPi, 1e-12);
+  EXPECT_NEAR(*s->reference.volume, 42 - 2 * kPi, 1e-12);
+  EXPECT_NEAR(*s->reference.area, 92 + 2 * kPi, 1e-12);
   EXPECT_EQ(*s->reference.face_count, 17);
-  // The plate: the bore (is_outer false, listed first) becomes the hole, the 6 x 4 rectangle the outer loop.
+  // The plate: the bore (is_outer false, listed first) becomes the hole, the 5.5 x 4 rectangle the outer loop.
   const auto& plate = s->extrudes[0].profiles[0];
   ASSERT_EQ(plate.loops.size(), 2u);
-  EXPECT_NEAR(plate.loops[0].signed_area, 24.0, 1e-9);
+  EXPECT_NEAR(plate.loops[0].signed_area, 22.0, 1e-9);
   EXPECT_NEAR(plate.loops[1].signed_area, -kPi, 1e-9);
   EXPECT_EQ(plate.loops[1].curves[0].kind, SequenceCurveKind::Circle);
   // The pocket's sketch: x axis (-1, 0, 0) on the top face z = 2.

@@ -130,44 +130,45 @@ def bushing():
 
 
 # --- DeepCAD: lug ----------------------------------------------------------------------------------------
-# Extrude 1 (new body, symmetric d1 = 0.005, so |y| <= 0.005): a rib, the triangle (-0.015, 0), (0.015, 0),
-# (0, 0.03) on the Front plane (x, z). Extrude 2 (join, 0.010 along +z) on XY: the plate
-# [-0.03, 0.03] x [-0.02, 0.02] with a half-disk notch of r = 0.01 at each end (centres (+-0.03, 0)); the
+# Extrude 1 (new body, symmetric d1 = 0.005, so |y| <= 0.005): a rib, the triangle (-0.008, 0), (0.008, 0),
+# (0, 0.024) on the Front plane (x, z). Extrude 2 (join, 0.010 along +z) on XY: the plate
+# [-0.02, 0.02] x [-0.02, 0.02] with a half-disk notch of r = 0.01 at each end (centres (+-0.02, 0)); the
 # notch arcs bulge inward (normal (0, 0, -1); the right one lists its points against its
 # counter-clockwise order), and the two rings 0.005..0.010 around the notch centres (the disks r < 0.005
-# inside them are profiles of their own and stay out: holes). Extrude 3 (cut, symmetric d1 = -0.004, so
-# |x| <= 0.004) on the Right plane (y, z): the rectangle |y| <= 0.01, 0.015 <= z <= 0.04 takes the tip of
-# the rib off, leaving two horns.
-#   plate layer  = (0.06 * 0.04 - pi * 0.01^2 + 2 * pi * (0.01^2 - 0.005^2)) * 0.01 = 2.4e-5 + pi * 5e-7
-#   rib          = 0.5 * 0.03 * 0.03 * 0.01 = 4.5e-6, of which 2.5e-6 inside the plate (z < 0.01)
-#   cut          = (0.007 * 0.008 + 0.5 * 0.008 * 0.008) * 0.01 = 8.8e-7
-#   volume       = 2.512e-5 + pi * 5e-7 m^3;  box = [-0.04, 0.04] x [-0.02, 0.02] x [0, 0.022]
+# inside them are profiles of their own and stay out: holes). Extrude 3 (cut, symmetric d1 = -0.002, so
+# |x| <= 0.002) on the Right plane (y, z): the rectangle |y| <= 0.01, 0.014 <= z <= 0.04 takes the tip of
+# the rib off, leaving two horns that end at z = 0.018. (Every size is a whole number of millimetres, and
+# the part's 60 mm length is the 60 voxels of the canonical grid: the grid resolves it well.)
+#   plate layer  = (0.04 * 0.04 - pi * 0.01^2 + 2 * pi * (0.01^2 - 0.005^2)) * 0.01 = 1.6e-5 + pi * 5e-7
+#   rib          = 0.5 * 0.016 * 0.024 * 0.01 = 1.92e-6, of which (0.016 * 0.01 - 0.01^2 / 3) * 0.01 inside the plate
+#   cut          = (0.004 * 0.004 + 0.5 * 0.004 * 0.006) * 0.01 = 2.8e-7
+#   volume       = 1.6e-5 + 1.92e-6 - 1.2666...e-6 - 2.8e-7 + pi * 5e-7 m^3;  box = [-0.03, 0.03] x [-0.02, 0.02] x [0, 0.018]
 def lug():
     sk_plate, sk_rib, sk_cut = "FlugSkPlate_0", "FlugSkRib_0", "FlugSkCut_0"
-    ring_r, ring_l = circle((0.03, 0), 0.01, "JLR"), circle((-0.03, 0), 0.01, "JLL")
-    disk_r, disk_l = circle((0.03, 0), 0.005, "JLr"), circle((-0.03, 0), 0.005, "JLl")
+    ring_r, ring_l = circle((0.02, 0), 0.01, "JLR"), circle((-0.02, 0), 0.01, "JLL")
+    disk_r, disk_l = circle((0.02, 0), 0.005, "JLr"), circle((-0.02, 0), 0.005, "JLl")
     # Counter-clockwise outline; the notch arcs run clockwise about their centres (they bulge inward).
-    notch_r = deepcad_arc((0.03, 0), 0.01, (0, 1), math.pi, (0.03, -0.01), (0.03, 0.01), "JLR", -1.0)
-    notch_l = deepcad_arc((-0.03, 0), 0.01, (0, -1), math.pi, (-0.03, -0.01), (-0.03, 0.01), "JLL", -1.0)
-    plate = [line((-0.03, -0.02), (0.03, -0.02), "JLa"), line((0.03, -0.01), (0.03, -0.02), "JLb"), notch_r,
-             line((0.03, 0.01), (0.03, 0.02), "JLc"), line((-0.03, 0.02), (0.03, 0.02), "JLd"),
-             line((-0.03, 0.02), (-0.03, 0.01), "JLe"), notch_l, line((-0.03, -0.02), (-0.03, -0.01), "JLf")]
+    notch_r = deepcad_arc((0.02, 0), 0.01, (0, 1), math.pi, (0.02, -0.01), (0.02, 0.01), "JLR", -1.0)
+    notch_l = deepcad_arc((-0.02, 0), 0.01, (0, -1), math.pi, (-0.02, -0.01), (-0.02, 0.01), "JLL", -1.0)
+    plate = [line((-0.02, -0.02), (0.02, -0.02), "JLa"), line((0.02, -0.01), (0.02, -0.02), "JLb"), notch_r,
+             line((0.02, 0.01), (0.02, 0.02), "JLc"), line((-0.02, 0.02), (0.02, 0.02), "JLd"),
+             line((-0.02, 0.02), (-0.02, 0.01), "JLe"), notch_l, line((-0.02, -0.02), (-0.02, -0.01), "JLf")]
     ents = {
-        "FlugCut_0": deepcad_extrude("Extrude 3", [(sk_cut, "slot")], "Cut", "Symmetric", -0.004),
+        "FlugCut_0": deepcad_extrude("Extrude 3", [(sk_cut, "slot")], "Cut", "Symmetric", -0.002),
         sk_plate: deepcad_sketch("Sketch 2", XY, {"disk_right": [[disk_r]], "plate": [plate],
                                                   "ring_right": [[disk_r], [ring_r]], "ring_left": [[ring_l], [disk_l]],
                                                   "disk_left": [[disk_l]]}),
         "FlugPlate_0": deepcad_extrude("Extrude 2", [(sk_plate, "ring_right"), (sk_plate, "plate"), (sk_plate, "ring_left")],
                                        "Join", "OneSide", 0.010),
-        sk_cut: deepcad_sketch("Sketch 3", RIGHT, {"slot": [polygon([(-0.01, 0.015), (0.01, 0.015), (0.01, 0.04), (-0.01, 0.04)],
+        sk_cut: deepcad_sketch("Sketch 3", RIGHT, {"slot": [polygon([(-0.01, 0.014), (0.01, 0.014), (0.01, 0.04), (-0.01, 0.04)],
                                                                   ["JSa", "JSb", "JSc", "JSd"], flip=(1,))]}),
         "FlugRib_0": deepcad_extrude("Extrude 1", [(sk_rib, "rib")], "NewBody", "Symmetric", 0.005),
-        sk_rib: deepcad_sketch("Sketch 1", FRONT, {"rib": [polygon([(-0.015, 0), (0.015, 0), (0, 0.03)],
+        sk_rib: deepcad_sketch("Sketch 1", FRONT, {"rib": [polygon([(-0.008, 0), (0.008, 0), (0, 0.024)],
                                                                  ["JRa", "JRb", "JRc"], flip=(2,))]}),
     }
     write("deepcad_lug.json",
           deepcad_file(ents, [sk_rib, "FlugRib_0", sk_plate, "FlugPlate_0", sk_cut, "FlugCut_0"],
-                       ((-0.04, -0.02, 0), (0.04, 0.02, 0.022))))
+                       ((-0.03, -0.02, 0), (0.03, 0.02, 0.018))))
 
 
 # --- DeepCAD: keyhole, with empty features ---------------------------------------------------------------
@@ -339,30 +340,31 @@ def block():
 
 
 # --- Fusion: bracket ---------------------------------------------------------------------------------------
-# Extrude1 (new body, 2 cm along +z) on XY: the plate [0, 6] x [0, 4] with a bore r = 1 about (1.5, 2)
+# Extrude1 (new body, 2 cm along +z) on XY: the plate [0, 5.5] x [0, 4] with a bore r = 1 about (1.5, 2)
 # (the hole loop is listed first, is_outer false). Extrude2 (cut, -1 cm) on the plate's top face, in a
 # sketch whose x axis is (-1, 0, 0) (origin (0, 0, 2), normal +z, so local (u, v) = (-x, -y)): the pocket
 # x in [3.5, 5], y in [1, 3], z in [1, 2]; that sketch also holds the face around the pocket as a
 # profile with an is_outer false loop, not extruded. Extrude3 (join, 0.5 cm along +x) on the plate's
-# end face x = 6: the boss y in [1, 3], z in [0.5, 1.5]. The entities are keyed in neither timeline
+# end face x = 5.5: the boss y in [1, 3], z in [0.5, 1.5]. The entities are keyed in neither timeline
 # order nor sorted timeline order (the cut's id sorts first: building in key order would fail).
-#   volume = 48 - 2 pi - 3 + 1 = 46 - 2 pi cm^3
-#   area   = 88 + 2 pi (bore) + 7 (pocket walls) + 3 (boss sides) = 98 + 2 pi cm^2
-#   faces  = 6 (plate) + 1 (bore) + 5 (pocket) + 5 (boss) = 17; box [0, 0, 0] .. [6.5, 4, 2]
+# (Every size is a multiple of 1 mm, and the part's 6 cm length is the 60 voxels of the canonical grid.)
+#   volume = 44 - 2 pi - 3 + 1 = 42 - 2 pi cm^3
+#   area   = 82 + 2 pi (bore) + 7 (pocket walls) + 3 (boss sides) = 92 + 2 pi cm^2
+#   faces  = 6 (plate) + 1 (bore) + 5 (pocket) + 5 (boss) = 17; box [0, 0, 0] .. [6, 4, 2]
 def bracket():
     ids = ids_from(0x300)
     s1 = FusionSketch("Sketch1", ((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)), construction_plane("XY", (0, 0, 1)), ids)
     bore = s1.circle((1.5, 2), 1.0)
-    plate = s1.profile([(False, bore), (True, s1.rect((0, 0), (6, 4)))])
+    plate = s1.profile([(False, bore), (True, s1.rect((0, 0), (5.5, 4)))])
     s1.profile([(True, bore)])  # the disk inside the bore circle: a profile nothing extrudes
 
     s2 = FusionSketch("Sketch2", ((0, 0, 2), (-1, 0, 0), (0, -1, 0), (0, 0, 1)), face_plane((3, 2, 2), (0, 0, 1)), ids)
     pocket_curves = s2.rect((-5, -3), (-3.5, -1))
     pocket = s2.profile([(True, pocket_curves)])
     s2.profile([(False, [dict(c, start_point=c["end_point"], end_point=c["start_point"]) for c in reversed(pocket_curves)]),
-                (True, s2.rect((-6, -4), (0, 0)))])
+                (True, s2.rect((-5.5, -4), (0, 0)))])
 
-    s3 = FusionSketch("Sketch3", ((6, 0, 0), (0, 1, 0), (0, 0, 1), (1, 0, 0)), face_plane((6, 2, 1), (1, 0, 0)), ids)
+    s3 = FusionSketch("Sketch3", ((5.5, 0, 0), (0, 1, 0), (0, 0, 1), (1, 0, 0)), face_plane((5.5, 2, 1), (1, 0, 0)), ids)
     boss = s3.profile([(True, s3.rect((1, 0.5), (3, 1.5)))])
 
     sk1, ex1, sk2, ex2, sk3, ex3 = uid(0x6001), uid(0x4001), uid(0x5001), uid(0x1001), uid(0x3001), uid(0x2001)
@@ -377,7 +379,7 @@ def bracket():
           {"metadata": {"parent_project": "prismcad_fixture_bracket", "component_name": "Bracket", "component_index": 0,
                         "identifier": "prismcad_fixture_bracket"},
            "timeline": [{"index": i, "entity": e} for i, e in enumerate(timeline)], "entities": ents,
-           "properties": fusion_properties(((0, 0, 0), (6.5, 4, 2)), 46 - 2 * math.pi, 98 + 2 * math.pi, 17),
+           "properties": fusion_properties(((0, 0, 0), (6, 4, 2)), 42 - 2 * math.pi, 92 + 2 * math.pi, 17),
            "sequence": fusion_sequence(timeline, ents, "prismcad_fixture_bracket")})
 
 
