@@ -9,6 +9,7 @@
 #include "core/eval/eval_inputs.h"
 #include "core/voxel/npy_io.h"
 #include "eval_test_util.h"
+#include "tests/common/external_data.h"
 
 namespace fs = std::filesystem;
 
@@ -122,7 +123,41 @@ TEST(LoadEvalInput, SyntheticSampleAsIsAndRounded) {
 }
 
 TEST(LoadEvalInput, DeepCadAndFusionFilesImportIntoTheCanonicalFrame) {
-  auto dc = load_eval_input({kShared + "/data/deepcad/00100029.json", 1.6, true});
+  // The repository's fixtures (tests/data/cad_json/README.md): the DeepCAD keyhole (two empty features
+  // skipped; circle r = 10 mm plus a tab, 5 mm thick), the Fusion symmetric block, the invalid block.
+  const std::string fixtures = std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/cad_json/";
+  auto dc = load_eval_input({fixtures + "deepcad_keyhole.json", 1.6, true});
+  ASSERT_TRUE(dc) << dc.error().message;
+  EXPECT_EQ(dc->source, "deepcad");
+  EXPECT_EQ(dc->target.nx(), 64);
+  EXPECT_TRUE(dc->gt_extrusions.has_value());
+  EXPECT_TRUE(dc->gt_axis_aligned.has_value());
+  size_t in_target = 0, in_input = 0;
+  for (size_t i = 0; i < dc->target.size(); ++i) {
+    in_target += dc->target[i] != 0;
+    in_input += dc->input_sdf[i] < 0;
+  }
+  // The 30 mm long part spans 60 voxels (0.5 mm each): 439.65 mm² x 5 mm = 2198 mm³ = 17586 voxels.
+  EXPECT_NEAR(double(in_target), 17586.0, 0.02 * 17586.0);
+  EXPECT_LE(in_input, in_target);  // rounding only removes material
+  EXPECT_LT(in_input, in_target);  // and a 1.6-voxel radius removes some
+  auto fu = load_eval_input({fixtures + "fusion_block_symmetric.json", 0, true});
+  ASSERT_TRUE(fu) << fu.error().message;
+  EXPECT_EQ(fu->source, "fusion");
+  auto invalid = load_eval_input({fixtures + "fusion_block_invalid.json", 0, true});
+  ASSERT_FALSE(invalid);
+  EXPECT_NE(invalid.error().message.find("has no reference_plane"), std::string::npos) << invalid.error().message;
+}
+
+// Optional: the same on the real third-party samples, when PRISMCAD_EXTERNAL_DATA names a folder holding them.
+TEST(LoadEvalInputExternal, DeepCadAndFusionSamplesImportIntoTheCanonicalFrame) {
+  const std::string deepcad = testing::external_data_file("deepcad/00100029.json");
+  const std::string fusion = testing::external_data_file("fusion360/SingleSketchExtrude.json");
+  const std::string invalid = testing::external_data_file("fusion360/SingleSketchExtrude_Invalid.json");
+  if (deepcad.empty()) GTEST_SKIP() << testing::external_data_missing("deepcad/00100029.json");
+  if (fusion.empty()) GTEST_SKIP() << testing::external_data_missing("fusion360/SingleSketchExtrude.json");
+  if (invalid.empty()) GTEST_SKIP() << testing::external_data_missing("fusion360/SingleSketchExtrude_Invalid.json");
+  auto dc = load_eval_input({deepcad, 1.6, true});
   ASSERT_TRUE(dc) << dc.error().message;
   EXPECT_EQ(dc->source, "deepcad");
   EXPECT_EQ(dc->target.nx(), 64);
@@ -135,11 +170,11 @@ TEST(LoadEvalInput, DeepCadAndFusionFilesImportIntoTheCanonicalFrame) {
   }
   EXPECT_GT(in_target, 1000u);
   EXPECT_LE(in_input, in_target);  // rounding only removes material
-  auto fu = load_eval_input({kShared + "/data/fusion360/SingleSketchExtrude.json", 0, true});
+  auto fu = load_eval_input({fusion, 0, true});
   ASSERT_TRUE(fu) << fu.error().message;
   EXPECT_EQ(fu->source, "fusion");
-  auto invalid = load_eval_input({kShared + "/data/fusion360/SingleSketchExtrude_Invalid.json", 0, true});
-  EXPECT_FALSE(invalid);
+  auto bad = load_eval_input({invalid, 0, true});
+  EXPECT_FALSE(bad);
 }
 
 TEST(LoadEvalInput, StepSolid) {
