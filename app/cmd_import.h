@@ -9,7 +9,7 @@
 //  - OUT_target.npy (--target): the unrounded occupancy (uint8, 1 inside) in the same frame;
 //  - OUT.step (--step): the built solid, in millimetres.
 // The canonical-to-mm transform, the solid's volume and validity and the file's reference values
-// are printed. Features skipped as SCHEMA.md allows (extrudes without profiles) are warnings, or
+// are printed. Features the importer skips (extrudes without profiles) are warnings, or
 // errors with --strict. Every output is written atomically, and when any step fails no output is
 // left behind: "prismcad: error: ..." on stderr and exit code 2 (an invalid solid is such a failure).
 

@@ -118,7 +118,7 @@ ProfileCurve read_curve(const json& c, CadJsonFormat format, double tol, const s
   };
   const double match_tol = std::max(tol, 1e-6 * out.radius) * 10;
   if (format == CadJsonFormat::DeepCad) {
-    // SCHEMA.md 1.2: counter-clockwise in local 2D from centre + r * reference_vector.
+    // Counter-clockwise in local 2D from centre + r * reference_vector (see the header).
     const Vec2d ref = normalized(local2(c, "reference_vector", path));
     if (!(norm(ref) > 0.5)) fail(ErrorKind::Format, what + ": reference_vector has zero length");
     const Vec2d s = out.center + ref * out.radius, m = out.center + rot(ref, sweep / 2) * out.radius,
