@@ -3,7 +3,8 @@
 
     python3 tests/data/cad_json/make_fixtures.py
 
-Python standard library only. The outputs are checked in (tests read them through PRISMCAD_SOURCE_DIR);
+Python standard library only. It also copies them as the fuzzers' seeds (tests/fuzz/corpus/deepcad_json
+and fusion_json). The outputs are checked in (tests read them through PRISMCAD_SOURCE_DIR);
 rerun the script only to change them, and update the analytic values in the tests and in README.md
 of this folder with it. Every part is made of boxes, prisms of triangles and cylinders, so its volume,
 area and bounding box have closed forms (given next to each part below and checked by the tests).
@@ -17,6 +18,7 @@ core/data/import_cad_json.h.
 import json
 import math
 import os
+import shutil
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -383,9 +385,19 @@ def bracket():
            "sequence": fusion_sequence(timeline, ents, "prismcad_fixture_bracket")})
 
 
+def copy_fuzz_seeds():
+    corpus = os.path.join(HERE, "..", "..", "fuzz", "corpus")
+    for name in sorted(os.listdir(HERE)):
+        target = "deepcad_json" if name.startswith("deepcad_") else "fusion_json" if name.startswith("fusion_") else None
+        if target and name.endswith(".json"):
+            os.makedirs(os.path.join(corpus, target), exist_ok=True)
+            shutil.copyfile(os.path.join(HERE, name), os.path.join(corpus, target, name))
+
+
 if __name__ == "__main__":
     bushing()
     lug()
     keyhole()
     block()
     bracket()
+    copy_fuzz_seeds()
