@@ -4,7 +4,7 @@ if(TARGET prismcad)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:prismcad> ${PRISMCAD_SOURCE_DIR} ${PRISMCAD_SHARED_DIR})
   # prismcad eval: fault injection, kill and resume, shards and merge (issues 7 and 9); about a minute.
   add_test(NAME cli_eval
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_cli.sh $<TARGET_FILE:prismcad> ${PRISMCAD_SOURCE_DIR} ${PRISMCAD_SHARED_DIR})
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_cli.sh $<TARGET_FILE:prismcad> ${PRISMCAD_SOURCE_DIR})
   set_tests_properties(cli_eval PROPERTIES TIMEOUT 600)
   # The viewer opens a real window: only where Xvfb is available (always in CI, installed by install-deps).
   find_program(XVFB_RUN xvfb-run)

@@ -4,9 +4,10 @@
 # processes every good input and records each failure with its reason; a run killed midway resumes
 # without redoing or duplicating lines; shards (one of them on two worker threads) merge to the same
 # table as one run.
-#   test_eval_cli.sh PRISMCAD_BINARY SOURCE_DIR SHARED_DIR
+# Every input is made here (synthetic samples and hand-written broken files): no data outside the repository.
+#   test_eval_cli.sh PRISMCAD_BINARY SOURCE_DIR
 set -u
-BIN="$1"; SRC="$2"; SHARED="$3"
+BIN="$1"; SRC="$2"
 T="$(mktemp -d)"
 CHILD=""
 trap '[ -n "$CHILD" ] && kill "$CHILD" 2>/dev/null; rm -rf "$T"' EXIT
