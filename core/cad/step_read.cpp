@@ -14,7 +14,22 @@
 #include <IFSelect_ReturnStatus.hxx>
 #include <Interface_Check.hxx>
 #include <Interface_CheckIterator.hxx>
+#include <Interface_EntityIterator.hxx>
+#include <Interface_Graph.hxx>
 #include <Interface_InterfaceModel.hxx>
+#include <StepBasic_ProductDefinition.hxx>
+#include <StepBasic_ProductDefinitionRelationship.hxx>
+#include <StepData_Protocol.hxx>
+#include <StepData_ReadWriteModule.hxx>
+#include <StepData_UndefinedEntity.hxx>
+#include <StepData_WriterLib.hxx>
+#include <StepRepr_ProductDefinitionShape.hxx>
+#include <StepRepr_Representation.hxx>
+#include <StepRepr_RepresentationRelationship.hxx>
+#include <StepShape_ContextDependentShapeRepresentation.hxx>
+#include <StepShape_ShapeDefinitionRepresentation.hxx>
+#include <StepShape_ShapeRepresentation.hxx>
+#include <TColStd_SequenceOfAsciiString.hxx>
 #include <TCollection_HAsciiString.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Reader.hxx>
@@ -29,6 +44,7 @@
 #include <TopoDS_Solid.hxx>
 #include <XSControl_WorkSession.hxx>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <exception>
@@ -137,6 +153,168 @@ std::string check_step_references(const std::string& text) {
   return "";
 }
 
+/// The STEP keyword of an entity as the file writes it ("SURFACE_STYLE_RENDERING_WITH_PROPERTIES", or
+/// "(LENGTH_UNIT NAMED_UNIT SI_UNIT)" for a complex entity); OCCT's class name when the protocol
+/// does not know the entity.
+std::string step_type_name(const Handle(Standard_Transient)& ent, StepData_WriterLib& lib) {
+  if (ent.IsNull()) return "(null)";
+  if (Handle(StepData_UndefinedEntity) u = Handle(StepData_UndefinedEntity)::DownCast(ent); !u.IsNull())
+    return u->StepType();
+  Handle(StepData_ReadWriteModule) module;
+  Standard_Integer cn = 0;
+  if (lib.Select(ent, module, cn) && !module.IsNull()) {
+    if (!module->IsComplex(cn)) return module->StepType(cn).ToCString();
+    TColStd_SequenceOfAsciiString types;
+    if (module->ComplexType(cn, types)) {
+      std::string s = "(";
+      for (int i = 1; i <= types.Length(); ++i) s += (i > 1 ? " " : "") + std::string(types(i).ToCString());
+      return s + ")";
+    }
+  }
+  return ent->DynamicType()->Name();
+}
+
+/// Entities the translator may read: the product structure and every shape representation, and all
+/// they refer to. STEPControl_Reader starts at each PRODUCT_DEFINITION and walks up (through the
+/// entities that refer to it) to PRODUCT_DEFINITION_SHAPE, SHAPE_DEFINITION_REPRESENTATION,
+/// NEXT_ASSEMBLY_USAGE_OCCURRENCE, CONTEXT_DEPENDENT_SHAPE_REPRESENTATION and the representation
+/// relationships of a shape representation, then down into the representations' items. So every
+/// entity of those kinds in the file is a start, and the set is closed under "refers to" (the
+/// graph's Shareds). Styling (STYLED_ITEM and what it refers to, presentation representations,
+/// layers) and property definitions refer to the geometry; the geometry never refers to them.
+bool is_shape_structure(const Handle(Standard_Transient)& ent) {
+  if (ent->IsKind(STANDARD_TYPE(StepBasic_ProductDefinition))) return true;
+  if (ent->IsKind(STANDARD_TYPE(StepBasic_ProductDefinitionRelationship))) return true;  // NAUO and kin
+  if (ent->IsKind(STANDARD_TYPE(StepRepr_ProductDefinitionShape))) return true;
+  if (ent->IsKind(STANDARD_TYPE(StepShape_ShapeDefinitionRepresentation))) return true;
+  if (ent->IsKind(STANDARD_TYPE(StepShape_ContextDependentShapeRepresentation))) return true;
+  if (ent->IsKind(STANDARD_TYPE(StepShape_ShapeRepresentation))) return true;
+  if (ent->IsKind(STANDARD_TYPE(StepRepr_RepresentationRelationship))) {
+    // A relationship between shape representations (SRR, with a transformation: an assembly
+    // placement); one that failed to load counts too. Relationships of presentation
+    // representations alone do not.
+    Handle(StepRepr_RepresentationRelationship) rr = Handle(StepRepr_RepresentationRelationship)::DownCast(ent);
+    if (rr->Rep1().IsNull() || rr->Rep2().IsNull()) return true;
+    return rr->Rep1()->IsKind(STANDARD_TYPE(StepShape_ShapeRepresentation)) ||
+           rr->Rep2()->IsKind(STANDARD_TYPE(StepShape_ShapeRepresentation));
+  }
+  return false;
+}
+
+struct FailedEntities {
+  std::vector<std::string> file;           ///< fails of the file as a whole ("Unresolved Reference ...")
+  std::vector<std::string> fatal;          ///< "entity #62 VECTOR: Parameter ...": the translator may reach it
+  std::vector<StepSkippedEntity> skipped;  ///< failed, but outside what the translator reads
+  bool sorted = true;                      ///< false: a fail of the file left every failed entity in `fatal`
+};
+
+/// Sorts the entities whose load failed (ModelCheckList's fails) into those the translator may reach
+/// (fatal) and the others (skipped). A fail attached to no entity (an unresolved reference) is a fail
+/// of the file, fatal too.
+FailedEntities classify_failed_entities(STEPControl_Reader& reader) {
+  FailedEntities out;
+  const Handle(XSControl_WorkSession)& ws = reader.WS();
+  Interface_CheckIterator checks = ws->ModelCheckList(Standard_True);
+  const Handle(Interface_InterfaceModel) model = ws->Model();
+  struct Failed {
+    Handle(Standard_Transient) ent;
+    Standard_Integer number;
+    std::string message;
+  };
+  std::vector<Failed> failed;
+  for (checks.Start(); checks.More(); checks.Next()) {
+    const Handle(Interface_Check)& c = checks.Value();
+    if (c.IsNull() || !c->HasFailed()) continue;
+    const std::string message = c->NbFails() > 0 ? c->CFail(1) : "failed to load";
+    const Handle(Standard_Transient)& ent = c->Entity();
+    const Standard_Integer number = (!ent.IsNull() && !model.IsNull()) ? model->Number(ent) : 0;
+    if (number <= 0) {
+      out.file.push_back(message);
+      continue;
+    }
+    failed.push_back({ent, number, message});
+  }
+  if (failed.empty()) return out;
+  StepData_WriterLib lib(Handle(StepData_Protocol)::DownCast(ws->Protocol()));
+  auto describe = [&](const Failed& f) {
+    const Handle(TCollection_HAsciiString) l = model->StringLabel(f.ent);
+    const std::string label = l.IsNull() ? "#" + std::to_string(f.number) : std::string(l->ToCString());
+    return StepSkippedEntity{label, step_type_name(f.ent, lib), f.message};
+  };
+  auto fatal = [](const StepSkippedEntity& d) { return "entity " + d.label + " " + d.type + ": " + d.reason; };
+  if (!out.file.empty()) {  // the graph itself is in doubt: refuse without sorting
+    out.sorted = false;
+    for (const Failed& f : failed) out.fatal.push_back(fatal(describe(f)));
+    return out;
+  }
+
+  const Interface_Graph& graph = ws->Graph();
+  const Standard_Integer n = model->NbEntities();
+  std::vector<char> reached(size_t(n) + 1, 0);
+  std::vector<Standard_Integer> stack;
+  for (Standard_Integer i = 1; i <= n; ++i) {
+    const Handle(Standard_Transient)& ent = model->Value(i);
+    if (!ent.IsNull() && is_shape_structure(ent)) {
+      reached[size_t(i)] = 1;
+      stack.push_back(i);
+    }
+  }
+  while (!stack.empty()) {
+    const Standard_Integer i = stack.back();
+    stack.pop_back();
+    for (Interface_EntityIterator it = graph.Shareds(model->Value(i)); it.More(); it.Next()) {
+      const Standard_Integer j = model->Number(it.Value());
+      if (j > 0 && j <= n && !reached[size_t(j)]) {
+        reached[size_t(j)] = 1;
+        stack.push_back(j);
+      }
+    }
+  }
+
+  for (const Failed& f : failed) {
+    StepSkippedEntity d = describe(f);
+    if (reached[size_t(f.number)])
+      out.fatal.push_back(fatal(d));
+    else
+      out.skipped.push_back(std::move(d));
+  }
+  return out;
+}
+
+/// One line for the warnings: how many entities were skipped, grouped by type and reason, a few ids
+/// of each group. "skipped 2 entities that no solid uses (they failed to load):
+/// SURFACE_STYLE_RENDERING_WITH_PROPERTIES #218, #225 (Parameter #1 (...) is not enumeration)".
+std::string skipped_summary(const std::vector<StepSkippedEntity>& skipped) {
+  struct Group {
+    std::string type, reason;
+    std::vector<std::string> labels;
+  };
+  std::vector<Group> groups;
+  for (const StepSkippedEntity& s : skipped) {
+    auto g = std::find_if(groups.begin(), groups.end(),
+                          [&](const Group& x) { return x.type == s.type && x.reason == s.reason; });
+    if (g == groups.end()) {
+      groups.push_back({s.type, s.reason, {}});
+      g = groups.end() - 1;
+    }
+    g->labels.push_back(s.label);
+  }
+  const size_t n = skipped.size();
+  std::string m = "skipped " + std::to_string(n) + " entit" + (n == 1 ? "y" : "ies") +
+                  " that no solid uses (" + (n == 1 ? "it" : "they") + " failed to load): ";
+  const size_t kGroups = 4, kLabels = 3;
+  for (size_t i = 0; i < groups.size() && i < kGroups; ++i) {
+    const Group& g = groups[i];
+    if (i > 0) m += "; ";
+    m += g.type + " ";
+    for (size_t k = 0; k < g.labels.size() && k < kLabels; ++k) m += (k > 0 ? ", " : "") + g.labels[k];
+    if (g.labels.size() > kLabels) m += " and " + std::to_string(g.labels.size() - kLabels) + " more";
+    m += " (" + g.reason + ")";
+  }
+  if (groups.size() > kGroups) m += "; " + std::to_string(groups.size() - kGroups) + " more kinds";
+  return m;
+}
+
 Expected<StepModel> read_step_impl(const std::string& path, const StepReadOptions& opts) {
   auto err = [&](ErrorKind k, const std::string& m) { return Error(k, path + ": " + m); };
   std::error_code ec;
@@ -161,30 +339,19 @@ Expected<StepModel> read_step_impl(const std::string& path, const StepReadOption
   STEPControl_Reader reader;
   const IFSelect_ReturnStatus st = reader.ReadFile(path.c_str());
   if (st != IFSelect_RetDone) return err(ErrorKind::Format, std::string("STEP reader: ") + status_name(st));
-  // An entity that failed to load (a reference to an entity of the wrong type, a missing parameter)
-  // is left as a null handle that OCCT's translator dereferences (a SIGSEGV, no exception): refuse the
-  // file before the transfer.
-  {
-    Interface_CheckIterator checks = reader.WS()->ModelCheckList(Standard_True);
-    int fails = 0;
-    std::string first;
-    for (checks.Start(); checks.More(); checks.Next()) {
-      const Handle(Interface_Check)& c = checks.Value();
-      if (c.IsNull() || !c->HasFailed()) continue;
-      if (fails++ == 0) {
-        Handle(Interface_InterfaceModel) m = reader.WS()->Model();
-        const Handle(Standard_Transient)& ent = c->Entity();
-        std::string label = "entity " + std::to_string(checks.Number());
-        if (!m.IsNull() && !ent.IsNull()) {
-          Handle(TCollection_HAsciiString) l = m->StringLabel(ent);
-          if (!l.IsNull()) label = "entity " + std::string(l->ToCString());
-        }
-        first = label + ": " + (c->NbFails() > 0 ? c->CFail(1) : "failed to load");
-      }
-    }
-    if (fails > 0)
-      return err(ErrorKind::Format, "malformed STEP data: " + std::to_string(fails) + " entit" +
-                                        (fails == 1 ? "y" : "ies") + " failed to load (" + first + ")");
+  // An entity that failed to load (a reference to an entity of the wrong type, an unset enumeration)
+  // keeps null fields, which OCCT's translator dereferences (a SIGSEGV, no exception) when it reaches
+  // the entity. Refuse the file when the shape's geometry or structure uses one; skip the others.
+  const FailedEntities failed = classify_failed_entities(reader);
+  if (!failed.file.empty() || !failed.fatal.empty()) {
+    std::string m = "malformed STEP data: ";
+    if (!failed.file.empty()) m += failed.file.front() + (failed.fatal.empty() ? "" : "; ");
+    if (const size_t n = failed.fatal.size(); n > 0)
+      m += std::to_string(n) + " entit" + (n == 1 ? "y" : "ies") + " failed to load (" + failed.fatal.front() + ")" +
+           (failed.sorted ? std::string(", and the shape uses ") + (n == 1 ? "it" : "them") : std::string());
+    if (!failed.skipped.empty())
+      m += " (and " + std::to_string(failed.skipped.size()) + " that no solid uses)";
+    return err(ErrorKind::Format, m);
   }
   const int roots = reader.NbRootsForTransfer();
   if (roots <= 0) return err(ErrorKind::Format, "the STEP file has no transferable roots (no shape)");
@@ -194,6 +361,8 @@ Expected<StepModel> read_step_impl(const std::string& path, const StepReadOption
   if (shape.IsNull()) return err(ErrorKind::Geometry, "the STEP transfer produced an empty shape");
 
   StepModel model;
+  model.skipped = failed.skipped;
+  if (!model.skipped.empty()) model.warnings.push_back(skipped_summary(model.skipped));
   BRep_Builder builder;
   TopoDS_Compound solids;
   builder.MakeCompound(solids);

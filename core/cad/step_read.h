@@ -9,6 +9,13 @@
 // flipped, so triangles face out of the solid. Faces are meshed separately, so coincident boundary
 // nodes are welded (tolerance relative to the diagonal) to give a closed mesh.
 // Only solids are taken: a file with shells or faces but no solid is an error naming the file.
+// Entities that fail to load (OCCT leaves their fields null: an unset enumeration, a reference to an
+// entity of an illegal type) are sorted by what uses them. One the translator may reach (the product
+// structure, the shape representations, their relationships and assembly placements, and everything
+// these refer to: items, topology, geometry, units) makes the file an error, as does a failure of
+// the file as a whole (an unresolved reference). The others (styling, presentation, layers, property
+// definitions: entities that refer to the geometry but that the geometry does not refer to) are
+// skipped: listed in StepModel::skipped and summed up in one warning.
 // OCCT exceptions (Standard_Failure) are caught here and become errors; nothing escapes.
 
 #include <string>
@@ -27,6 +34,14 @@ struct StepReadOptions {
   bool parallel = true;                ///< let BRepMesh mesh faces in parallel
 };
 
+/// An entity of the file that failed to load and that no solid uses (styling, presentation, layers,
+/// properties): skipped, the solid loads without it. See read_step.
+struct StepSkippedEntity {
+  std::string label;   ///< "#1684"
+  std::string type;    ///< the STEP keyword, "SURFACE_STYLE_RENDERING_WITH_PROPERTIES"
+  std::string reason;  ///< OCCT's message, "Parameter #1 (surface_style_rendering.rendering_method) is not enumeration"
+};
+
 struct StepModel {
   TriMesh mesh;              ///< triangles of every face of every solid, welded, facing outward (mm)
   double volume = 0;         ///< exact volume of the solids from the B-rep (GProp), mm³
@@ -35,7 +50,8 @@ struct StepModel {
   int solid_count = 0;
   int face_count = 0;
   EdgeReport edges;          ///< topology of the welded mesh (closed for a valid solid)
-  std::vector<std::string> warnings;  ///< e.g. faces without triangulation, an open mesh
+  std::vector<StepSkippedEntity> skipped;  ///< entities that failed to load and that no solid uses
+  std::vector<std::string> warnings;  ///< e.g. faces without triangulation, an open mesh, the skipped entities
 };
 
 /// Reads `path` and triangulates its solids. Errors name the file: missing or unreadable file, not
