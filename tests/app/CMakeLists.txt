@@ -1,7 +1,7 @@
 # End-to-end tests of the prismcad command line.
 if(TARGET prismcad)
   add_test(NAME cli_end_to_end
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:prismcad> ${PRISMCAD_SOURCE_DIR} ${PRISMCAD_SHARED_DIR})
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:prismcad> ${PRISMCAD_SOURCE_DIR})
   # prismcad eval: fault injection, kill and resume, shards and merge (issues 7 and 9); about a minute.
   add_test(NAME cli_eval
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_cli.sh $<TARGET_FILE:prismcad> ${PRISMCAD_SOURCE_DIR} ${PRISMCAD_SHARED_DIR})

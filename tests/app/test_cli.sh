@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # End-to-end tests of the prismcad command line: real files in, real files out, exit codes, messages,
 # and no output file left behind by a failing command.
-#   test_cli.sh PRISMCAD_BINARY SOURCE_DIR SHARED_DIR
+#   test_cli.sh PRISMCAD_BINARY SOURCE_DIR
+# With PRISMCAD_EXTERNAL_DATA naming a folder of third-party samples, the CAx-IF plate
+# step/bug3883_xr2-ct-214_plate.stp is read too (optional; said so when missing).
 set -u
-BIN="$1"; SRC="$2"; SHARED="$3"
+BIN="$1"; SRC="$2"
 T="$(mktemp -d)"
 trap 'rm -rf "$T"' EXIT
 pass=0; fail=0
@@ -26,7 +28,8 @@ no_file() { [ ! -e "$1" ] || { echo "$1 exists"; return 1; }; }
 only_files() { [ "$(ls -A "$1" | wc -l)" -eq "$2" ] || { echo "$1 holds:"; ls -A "$1"; return 1; }; }
 
 SAMPLE="$SRC/assets/samples/bracket.npy"
-PLATE="$SHARED/data/step/bug3883_xr2-ct-214_plate.stp"
+PLATE="$SRC/tests/data/step/plate_holes.step"  # 180 x 150 x 20 mm, five holes (tests/data/step/README.md)
+FUSION="$SRC/tests/data/step/fusion_style_unset_rendering.step"
 
 # info
 check "info on the sample" run 0 info "$SAMPLE"
@@ -35,6 +38,22 @@ check "info dims" out_has "dims:            64 x 64 x 64"
 check "info inside fraction" out_has "inside fraction: 0.1"
 check "info on STEP" run 0 info "$PLATE"
 check "info STEP closed" out_has "closed"
+check "info STEP volume" out_has "solid volume:    489735"
+check "info STEP no warning" bash -c "! grep -q warning '$T/out'"
+# Fusion 360's unset rendering methods: the solid loads, info says what was skipped.
+check "info on Fusion-style STEP" run 0 info "$FUSION"
+check "Fusion-style STEP volume" out_has "solid volume:    21989.4"
+check "Fusion-style STEP skipped" out_has "warning:         skipped 2 entities that no solid uses (they failed to load): SURFACE_STYLE_RENDERING_WITH_PROPERTIES #[0-9]*, #[0-9]* (Parameter #1 (surface_style_rendering.rendering_method) is not enumeration)"
+check "voxelize Fusion-style STEP" run 0 voxelize "$FUSION" -o "$T/fusion.npy" --res 32
+check "voxelize warns of the skipped entities" err_has "prismcad: warning: $FUSION: skipped 2 entities that no solid uses"
+EXT_PLATE="${PRISMCAD_EXTERNAL_DATA:-}/step/bug3883_xr2-ct-214_plate.stp"
+if [ -n "${PRISMCAD_EXTERNAL_DATA:-}" ] && [ -f "$EXT_PLATE" ]; then
+  check "info on the CAx-IF plate" run 0 info "$EXT_PLATE"
+  check "CAx-IF plate closed" out_has "closed"
+  check "CAx-IF plate volume" out_has "solid volume:    530575"
+else
+  echo "optional: set PRISMCAD_EXTERNAL_DATA to a folder holding step/bug3883_xr2-ct-214_plate.stp to read the CAx-IF plate"
+fi
 
 # mesh: marching cubes to each format, round trip through info
 for ext in stl ply obj; do

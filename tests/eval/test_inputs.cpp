@@ -9,6 +9,7 @@
 #include "core/eval/eval_inputs.h"
 #include "core/voxel/npy_io.h"
 #include "eval_test_util.h"
+#include "tests/common/external_data.h"
 
 namespace fs = std::filesystem;
 
@@ -143,11 +144,32 @@ TEST(LoadEvalInput, DeepCadAndFusionFilesImportIntoTheCanonicalFrame) {
 }
 
 TEST(LoadEvalInput, StepSolid) {
-  auto st = load_eval_input({kShared + "/data/step/bug3883_xr2-ct-214_plate.stp", 0, true});
+  // The plate of tests/data/step: 180 x 150 x 20 mm with five through holes.
+  auto st = load_eval_input({std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/step/plate_holes.step", 0, true});
   ASSERT_TRUE(st) << st.error().message;
   EXPECT_EQ(st->source, "step");
   EXPECT_EQ(st->target_sdf.origin(), (Vec3d{0, 0, 0}));
   EXPECT_FALSE(st->in_subset());  // no ground truth sequence
+  EXPECT_TRUE(st->warnings.empty()) << st->warnings.front();
+  // Canonical frame: the 180 mm side spans 60 voxels (3 mm each), so the solid holds
+  // (540000 - 16000 pi) / 27 = 18138 voxels; the 20 mm plate is under 7 voxels thick, so the count of
+  // voxel centres inside is near that, within a layer.
+  size_t inside = 0;
+  for (auto v : st->target.values()) inside += v ? 1 : 0;
+  const double expected = (540000.0 - 16000.0 * M_PI) / 27.0;
+  EXPECT_NEAR(double(inside) / expected, 1.0, 0.16) << inside << " voxels inside";
+}
+
+// The CAx-IF plate the test read before (optional, third-party: tests/common/external_data.h).
+TEST(LoadEvalInput, ThirdPartyStepSolid) {
+  const char* rel = "step/bug3883_xr2-ct-214_plate.stp";
+  const std::string p = prismcad::testing::external_data_file(rel);
+  if (p.empty()) GTEST_SKIP() << prismcad::testing::external_data_missing(rel);
+  auto st = load_eval_input({p, 0, true});
+  ASSERT_TRUE(st) << st.error().message;
+  EXPECT_EQ(st->source, "step");
+  EXPECT_EQ(st->target_sdf.origin(), (Vec3d{0, 0, 0}));
+  EXPECT_FALSE(st->in_subset());
 }
 
 TEST(LoadEvalInput, BrokenInputsFailWithTheirReason) {

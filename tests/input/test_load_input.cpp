@@ -7,13 +7,17 @@
 
 #include "core/mesh/mesh_io.h"
 #include "core/voxel/rounding.h"
+#include "tests/common/external_data.h"
 
 using namespace prismcad;
 namespace fs = std::filesystem;
 
 namespace {
 const std::string kSample = std::string(PRISMCAD_ASSETS_DIR) + "/samples/bracket.npy";
-const std::string kPlate = std::string(PRISMCAD_SHARED_DIR) + "/data/step/bug3883_xr2-ct-214_plate.stp";
+// 180 x 150 x 20 mm with five through holes (tests/data/step/README.md).
+const std::string kPlate = std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/step/plate_holes.step";
+// The CAx-IF plate of the same size (optional, third-party: tests/common/external_data.h).
+const char* kThirdPartyPlate = "step/bug3883_xr2-ct-214_plate.stp";
 
 fs::path temp_dir() {
   fs::path d = fs::temp_directory_path() / ("prismcad_input_" + std::to_string(::getpid()));
@@ -55,7 +59,30 @@ TEST(LoadInput, StepIsVoxelizedIntoTheCanonicalFrameInWorldUnits) {
   EXPECT_NEAR(b.center().x, 90.0, 1e-6);
   EXPECT_NEAR(b.center().z, 10.0, 1e-6);
   // The signed distance is in world units (mm): its sub-voxel volume matches the solid's.
+  EXPECT_NEAR(*in->solid_volume / (540000.0 - 16000.0 * M_PI), 1.0, 1e-6);
   EXPECT_NEAR(sdf_volume(in->sdf) / *in->solid_volume, 1.0, 0.02);
+  EXPECT_TRUE(in->warnings.empty()) << in->warnings.front();
+}
+
+TEST(LoadInput, ThirdPartyStepPlateIsVoxelizedInTheCanonicalFrame) {
+  const std::string p = prismcad::testing::external_data_file(kThirdPartyPlate);
+  if (p.empty()) GTEST_SKIP() << prismcad::testing::external_data_missing(kThirdPartyPlate);
+  auto in = load_input(p);
+  ASSERT_TRUE(in) << in.error().message;
+  ASSERT_TRUE(in->solid_volume);
+  EXPECT_NEAR(in->sdf.spacing().x, 180.0 / 60.0, 1e-6);
+  EXPECT_NEAR(in->sdf.bounds().center().x, 90.0, 1e-6);
+  EXPECT_NEAR(sdf_volume(in->sdf) / *in->solid_volume, 1.0, 0.02);
+}
+
+// Fusion 360's unset rendering methods: the solid loads, the skipped styling is a warning.
+TEST(LoadInput, StepWithSkippedStylingLoadsWithAWarning) {
+  auto in = load_input(std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/step/fusion_style_unset_rendering.step");
+  ASSERT_TRUE(in) << in.error().message;
+  ASSERT_TRUE(in->solid_volume);
+  EXPECT_NEAR(*in->solid_volume / (60.0 * 40 * 10 - M_PI * 8 * 8 * 10), 1.0, 1e-6);
+  ASSERT_EQ(in->warnings.size(), 1u);
+  EXPECT_EQ(in->warnings[0].rfind("skipped 2 entities that no solid uses", 0), 0u) << in->warnings[0];
 }
 
 TEST(LoadInput, ExplicitBoundsGiveTheRequestedFrame) {
