@@ -98,6 +98,28 @@ const Case kCases[] = {
 
 }  // namespace
 
+// The STEP seeds of the fuzzer (tests/fuzz/corpus/step/: OCCT-written parts, the CAx-IF plate, and
+// the Fusion-style, illegal-presentation and assembly fixtures of tests/data/step, whose failed
+// styling entities are skipped) all read as closed solids, single-threaded as fuzz_step reads them.
+TEST(RegressIssue9, StepCorpusSeedsReadAsClosedSolids) {
+  const std::filesystem::path dir = std::filesystem::path(PRISMCAD_SOURCE_DIR) / "tests/fuzz/corpus/step";
+  int files = 0, with_skipped = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    SCOPED_TRACE(e.path().filename().string());
+    StepReadOptions o;
+    o.parallel = false;
+    Expected<StepModel> m = read_step(e.path().string(), o);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_GE(m->solid_count, 1);
+    EXPECT_GT(m->volume, 0);
+    EXPECT_TRUE(m->edges.closed()) << m->edges.summary();
+    ++files;
+    with_skipped += m->skipped.empty() ? 0 : 1;
+  }
+  EXPECT_GE(files, 6);
+  EXPECT_GE(with_skipped, 2);
+}
+
 TEST(RegressIssue9, EveryFindingNowGivesACleanError) {
   for (const Case& c : kCases) {
     SCOPED_TRACE(std::string(c.reader) + " " + c.file);
