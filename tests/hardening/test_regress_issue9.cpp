@@ -86,6 +86,9 @@ const Case kCases[] = {
     {"step", "step_oriented_edge_cycle.step", "to undefined entities (the first to #"},
     // fuzz_step: a malformed DIRECTION; OCCT leaks its ratio array while loading (tests/fuzz/lsan.supp).
     {"step", "step_direction_leak.step", "malformed STEP data"},
+    // fuzz_step (seed presentation_illegal_type.step): "AX( IS2_PLACEMENT_3D" loads as an undefined
+    // entity whose content OCCT leaks (tests/fuzz/lsan.supp); the file's syntax fail refuses it.
+    {"step", "step_undefined_content_leak.step", "malformed STEP data: Undefined Parsing: Line 57: Incorrect syntax"},
     // The same crash with the cycle written out (an ORIENTED_EDGE whose edge element is itself).
     {"step", "step_oriented_edge_self.step", "refers back to itself through its edge elements"},
     // fuzz_vti: a corrupt zlib block. VTK leaks its array iterator (tests/fuzz/lsan.supp); the reader
