@@ -23,6 +23,10 @@
 #include <StepData_ReadWriteModule.hxx>
 #include <StepData_UndefinedEntity.hxx>
 #include <StepData_WriterLib.hxx>
+#include <StepGeom_Curve.hxx>
+#include <StepGeom_Pcurve.hxx>
+#include <StepRepr_DefinitionalRepresentation.hxx>
+#include <StepRepr_RepresentationItem.hxx>
 #include <StepRepr_ProductDefinitionShape.hxx>
 #include <StepRepr_Representation.hxx>
 #include <StepRepr_RepresentationRelationship.hxx>
@@ -315,6 +319,35 @@ std::string skipped_summary(const std::vector<StepSkippedEntity>& skipped) {
   return m;
 }
 
+/// The 2D curve of every PCURVE: OCCT's translator takes the first item of its
+/// DEFINITIONAL_REPRESENTATION as a curve without checking (StepToTopoDS_TranslateEdge::MakePCurve: a
+/// SIGSEGV when the item is, say, an ORIENTED_EDGE, which loads without a fail since any
+/// representation item is legal there). Returns a message, or "" when every PCURVE holds a curve.
+std::string check_pcurves(const Handle(Interface_InterfaceModel)& model, StepData_WriterLib& lib) {
+  for (Standard_Integer i = 1; i <= model->NbEntities(); ++i) {
+    Handle(StepGeom_Pcurve) pc = Handle(StepGeom_Pcurve)::DownCast(model->Value(i));
+    if (pc.IsNull()) continue;
+    const Handle(StepRepr_DefinitionalRepresentation) dr = pc->ReferenceToCurve();
+    auto label = [&](const Handle(Standard_Transient)& e) {
+      const Handle(TCollection_HAsciiString) l = model->StringLabel(e);
+      return l.IsNull() ? std::string("#?") : std::string(l->ToCString());
+    };
+    std::string problem;
+    if (dr.IsNull())
+      problem = "no DEFINITIONAL_REPRESENTATION";
+    else if (dr->Items().IsNull() || dr->NbItems() < 1)
+      problem = "an empty DEFINITIONAL_REPRESENTATION";
+    else if (const Handle(StepRepr_RepresentationItem) item = dr->ItemsValue(1);
+             item.IsNull() || !item->IsKind(STANDARD_TYPE(StepGeom_Curve)))
+      problem = "in its DEFINITIONAL_REPRESENTATION " + label(dr) + " " +
+                (item.IsNull() ? std::string("nothing") : step_type_name(item, lib) + " " + label(item)) +
+                " where a 2D curve belongs";
+    if (problem.empty()) continue;
+    return "PCURVE " + label(pc) + " has " + problem;
+  }
+  return "";
+}
+
 Expected<StepModel> read_step_impl(const std::string& path, const StepReadOptions& opts) {
   auto err = [&](ErrorKind k, const std::string& m) { return Error(k, path + ": " + m); };
   std::error_code ec;
@@ -352,6 +385,11 @@ Expected<StepModel> read_step_impl(const std::string& path, const StepReadOption
     if (!failed.skipped.empty())
       m += " (and " + std::to_string(failed.skipped.size()) + " that no solid uses)";
     return err(ErrorKind::Format, m);
+  }
+  {
+    StepData_WriterLib lib(Handle(StepData_Protocol)::DownCast(reader.WS()->Protocol()));
+    const std::string bad_pcurve = check_pcurves(reader.WS()->Model(), lib);
+    if (!bad_pcurve.empty()) return err(ErrorKind::Format, "malformed STEP data: " + bad_pcurve);
   }
   const int roots = reader.NbRootsForTransfer();
   if (roots <= 0) return err(ErrorKind::Format, "the STEP file has no transferable roots (no shape)");

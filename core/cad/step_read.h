@@ -15,7 +15,9 @@
 // these refer to: items, topology, geometry, units) makes the file an error, as does a failure of
 // the file as a whole (an unresolved reference). The others (styling, presentation, layers, property
 // definitions: entities that refer to the geometry but that the geometry does not refer to) are
-// skipped: listed in StepModel::skipped and summed up in one warning.
+// skipped: listed in StepModel::skipped and summed up in one warning. A PCURVE whose
+// DEFINITIONAL_REPRESENTATION does not start with a curve (it loads without a fail; the translator
+// would dereference it as one) is an error too.
 // OCCT exceptions (Standard_Failure) are caught here and become errors; nothing escapes.
 
 #include <string>

@@ -89,6 +89,10 @@ const Case kCases[] = {
     // fuzz_step (seed presentation_illegal_type.step): "AX( IS2_PLACEMENT_3D" loads as an undefined
     // entity whose content OCCT leaks (tests/fuzz/lsan.supp); the file's syntax fail refuses it.
     {"step", "step_undefined_content_leak.step", "malformed STEP data: Undefined Parsing: Line 57: Incorrect syntax"},
+    // Mutation sweep of the STEP seeds (plate.step, one reference changed): a DEFINITIONAL_REPRESENTATION
+    // whose item is an ORIENTED_EDGE loads without a fail; OCCT took it as the PCURVE's 2D curve and
+    // crashed (SIGSEGV in StepToGeom::MakeCurve2d). Now every PCURVE's curve is checked first.
+    {"step", "step_pcurve_not_a_curve.step", "PCURVE #372 has in its DEFINITIONAL_REPRESENTATION #373 ORIENTED_EDGE #387"},
     // The same crash with the cycle written out (an ORIENTED_EDGE whose edge element is itself).
     {"step", "step_oriented_edge_self.step", "refers back to itself through its edge elements"},
     // fuzz_vti: a corrupt zlib block. VTK leaks its array iterator (tests/fuzz/lsan.supp); the reader
