@@ -36,6 +36,7 @@
 #include <TColStd_SequenceOfAsciiString.hxx>
 #include <TCollection_HAsciiString.hxx>
 #include <Poly_Triangulation.hxx>
+#include <Precision.hxx>
 #include <STEPControl_Reader.hxx>
 #include <Standard_Failure.hxx>
 #include <TopAbs_Orientation.hxx>
@@ -50,6 +51,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -80,15 +82,19 @@ int count(const TopoDS_Shape& s, TopAbs_ShapeEnum what) {
   return n;
 }
 
-/// Checks the entity references of a STEP file's text before OCCT reads it. OCCT's reader resolves a
-/// reference to an undefined entity unpredictably, and its own checks (run inside ReadFile) recurse
-/// without bound through an ORIENTED_EDGE whose edge element leads back to an oriented edge of the
-/// chain (a stack overflow, no exception). Returns a message, or "" when the references are sound.
-/// One pass over the text; strings ('...') and comments are skipped.
+/// Checks the entity references and the numbers of a STEP file's text before OCCT reads it. OCCT's
+/// reader resolves a reference to an undefined entity unpredictably, and its own checks (run inside
+/// ReadFile) recurse without bound through an ORIENTED_EDGE whose edge element leads back to an
+/// oriented edge of the chain (a stack overflow, no exception). A number at or beyond OCCT's infinity
+/// (Precision::Infinite(), 2e100) is no length of a part, and one used as a circle's radius (1e200)
+/// crashed its shape healing (SIGSEGV in AppParCurves_MultiCurve::Degree). Returns a message, or ""
+/// when the text is sound. One pass over the text; strings ('...') and comments are skipped.
 std::string check_step_references(const std::string& text) {
   std::unordered_set<uint64_t> defined;
   std::unordered_map<uint64_t, uint64_t> oriented_edge;  // ORIENTED_EDGE id -> its edge element
   uint64_t current = 0, first_ref = 0, missing_example = 0;
+  size_t huge = 0;  // numbers OCCT takes for infinite (Precision::Infinite(), 2e100) or that overflow
+  std::string huge_example;
   bool at_start = true, want_keyword = false, is_oriented_edge = false;
   std::vector<uint64_t> refs;
   const size_t n = text.size();
@@ -137,8 +143,28 @@ std::string check_step_references(const std::string& text) {
       is_oriented_edge = text.compare(i, 14, "ORIENTED_EDGE(") == 0 || text.compare(i, 14, "ORIENTED_EDGE ") == 0;
       want_keyword = false;
     }
+    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {  // a keyword or an enumeration: no number in it
+      size_t j = i + 1;
+      while (j < n && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '_')) ++j;
+      i = j - 1;
+      at_start = false;
+      continue;
+    }
+    if (std::isdigit(static_cast<unsigned char>(c)) || (c == '-' && i + 1 < n && std::isdigit(static_cast<unsigned char>(text[i + 1])))) {
+      double v = 0;
+      const char* first = text.data() + i;
+      const auto [end, ec] = std::from_chars(first, text.data() + n, v);  // locale-independent
+      if ((ec == std::errc::result_out_of_range || !(std::fabs(v) < Precision::Infinite())) && huge++ == 0)
+        huge_example = std::string(first, std::min<size_t>(size_t(end - first), 40));
+      if (end > first) i += size_t(end - first) - 1;
+      at_start = false;
+      continue;
+    }
     at_start = false;
   }
+  if (huge > 0)
+    return "malformed STEP data: " + std::to_string(huge) + " number" + (huge == 1 ? "" : "s") +
+           " beyond OpenCASCADE's infinity (2e100; the first: " + huge_example + ")";
   size_t missing = 0;
   for (uint64_t r : refs)
     if (!defined.count(r) && missing++ == 0) missing_example = r;

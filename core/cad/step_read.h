@@ -17,7 +17,8 @@
 // definitions: entities that refer to the geometry but that the geometry does not refer to) are
 // skipped: listed in StepModel::skipped and summed up in one warning. A PCURVE whose
 // DEFINITIONAL_REPRESENTATION does not start with a curve (it loads without a fail; the translator
-// would dereference it as one) is an error too.
+// would dereference it as one) is an error too, and so, before OCCT reads the text, are references to
+// undefined entities, ORIENTED_EDGE cycles and numbers beyond OCCT's infinity (2e100).
 // OCCT exceptions (Standard_Failure) are caught here and become errors; nothing escapes.
 
 #include <string>

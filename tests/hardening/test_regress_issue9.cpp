@@ -93,6 +93,10 @@ const Case kCases[] = {
     // whose item is an ORIENTED_EDGE loads without a fail; OCCT took it as the PCURVE's 2D curve and
     // crashed (SIGSEGV in StepToGeom::MakeCurve2d). Now every PCURVE's curve is checked first.
     {"step", "step_pcurve_not_a_curve.step", "PCURVE #372 has in its DEFINITIONAL_REPRESENTATION #373 ORIENTED_EDGE #387"},
+    // Mutation sweep (fusion_style_unset_rendering.step, a circle's radius 8 -> 1.E300): OCCT's shape
+    // healing crashed (SIGSEGV in AppParCurves_MultiCurve::Degree; a radius of 1e150 still passed,
+    // 1e200 crashed). Now the text scan refuses numbers beyond Precision::Infinite() (2e100).
+    {"step", "step_huge_circle_radius.step", "1 number beyond OpenCASCADE's infinity (2e100; the first: 1.E300)"},
     // The same crash with the cycle written out (an ORIENTED_EDGE whose edge element is itself).
     {"step", "step_oriented_edge_self.step", "refers back to itself through its edge elements"},
     // fuzz_vti: a corrupt zlib block. VTK leaks its array iterator (tests/fuzz/lsan.supp); the reader
