@@ -86,6 +86,17 @@ const Case kCases[] = {
     {"step", "step_oriented_edge_cycle.step", "to undefined entities (the first to #"},
     // fuzz_step: a malformed DIRECTION; OCCT leaks its ratio array while loading (tests/fuzz/lsan.supp).
     {"step", "step_direction_leak.step", "malformed STEP data"},
+    // fuzz_step (seed presentation_illegal_type.step): "AX( IS2_PLACEMENT_3D" loads as an undefined
+    // entity whose content OCCT leaks (tests/fuzz/lsan.supp); the file's syntax fail refuses it.
+    {"step", "step_undefined_content_leak.step", "malformed STEP data: Undefined Parsing: Line 57: Incorrect syntax"},
+    // Mutation sweep of the STEP seeds (plate.step, one reference changed): a DEFINITIONAL_REPRESENTATION
+    // whose item is an ORIENTED_EDGE loads without a fail; OCCT took it as the PCURVE's 2D curve and
+    // crashed (SIGSEGV in StepToGeom::MakeCurve2d). Now every PCURVE's curve is checked first.
+    {"step", "step_pcurve_not_a_curve.step", "PCURVE #372 has in its DEFINITIONAL_REPRESENTATION #373 ORIENTED_EDGE #387"},
+    // Mutation sweep (fusion_style_unset_rendering.step, a circle's radius 8 -> 1.E300): OCCT's shape
+    // healing crashed (SIGSEGV in AppParCurves_MultiCurve::Degree; a radius of 1e150 still passed,
+    // 1e200 crashed). Now the text scan refuses numbers beyond Precision::Infinite() (2e100).
+    {"step", "step_huge_circle_radius.step", "1 number beyond OpenCASCADE's infinity (2e100; the first: 1.E300)"},
     // The same crash with the cycle written out (an ORIENTED_EDGE whose edge element is itself).
     {"step", "step_oriented_edge_self.step", "refers back to itself through its edge elements"},
     // fuzz_vti: a corrupt zlib block. VTK leaks its array iterator (tests/fuzz/lsan.supp); the reader
@@ -97,6 +108,28 @@ const Case kCases[] = {
 };
 
 }  // namespace
+
+// The STEP seeds of the fuzzer (tests/fuzz/corpus/step/: OCCT-written parts, the CAx-IF plate, and
+// the Fusion-style, illegal-presentation and assembly fixtures of tests/data/step, whose failed
+// styling entities are skipped) all read as closed solids, single-threaded as fuzz_step reads them.
+TEST(RegressIssue9, StepCorpusSeedsReadAsClosedSolids) {
+  const std::filesystem::path dir = std::filesystem::path(PRISMCAD_SOURCE_DIR) / "tests/fuzz/corpus/step";
+  int files = 0, with_skipped = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    SCOPED_TRACE(e.path().filename().string());
+    StepReadOptions o;
+    o.parallel = false;
+    Expected<StepModel> m = read_step(e.path().string(), o);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_GE(m->solid_count, 1);
+    EXPECT_GT(m->volume, 0);
+    EXPECT_TRUE(m->edges.closed()) << m->edges.summary();
+    ++files;
+    with_skipped += m->skipped.empty() ? 0 : 1;
+  }
+  EXPECT_GE(files, 6);
+  EXPECT_GE(with_skipped, 2);
+}
 
 TEST(RegressIssue9, EveryFindingNowGivesACleanError) {
   for (const Case& c : kCases) {
