@@ -52,7 +52,6 @@ include(PrismcadDeps)
 
 set(PRISMCAD_SOURCE_DIR ${CMAKE_SOURCE_DIR})
 set(PRISMCAD_ASSETS_DIR ${CMAKE_SOURCE_DIR}/assets)
-set(PRISMCAD_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared)
 
 if(PRISMCAD_BUILD_TESTS)
   enable_testing()

@@ -10,7 +10,6 @@ function(prismcad_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PRISMCAD_SOURCE_DIR="${PRISMCAD_SOURCE_DIR}"
-    PRISMCAD_SHARED_DIR="${PRISMCAD_SHARED_DIR}"
     PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endfunction()
@@ -23,7 +22,6 @@ function(prismcad_add_bench name)
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
     target_compile_definitions(${name} PRIVATE
       PRISMCAD_SOURCE_DIR="${PRISMCAD_SOURCE_DIR}"
-      PRISMCAD_SHARED_DIR="${PRISMCAD_SHARED_DIR}"
       PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
   endif()
 endfunction()

@@ -16,7 +16,6 @@ namespace fs = std::filesystem;
 namespace prismcad {
 namespace {
 
-const std::string kShared = PRISMCAD_SHARED_DIR;
 
 std::string temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("pc_evalin_" + name + "_" + std::to_string(::getpid()));
