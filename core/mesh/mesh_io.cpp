@@ -76,6 +76,75 @@ MeshFormat ply_format_from_header(const std::string& b) {
 
 }  // namespace
 
+namespace mesh_io_detail {
+
+void triangulate_polygon(const std::vector<Vec3d>& verts, const int* face, size_t n, std::array<int, 3>* out) {
+  auto fan = [&](const int* f, size_t k, std::array<int, 3>* o) {
+    for (size_t c = 1; c + 1 < k; ++c) *o++ = {f[0], f[c], f[c + 1]};
+  };
+  if (n <= 3 || n > 4096) return fan(face, n, out);  // triangles; huge polygons: ear clipping is O(n³)
+  // Newell normal; the polygon is projected along its dominant axis, counter-clockwise in 2D.
+  Vec3d nrm{0, 0, 0};
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3d& a = verts[size_t(face[i])];
+    const Vec3d& b = verts[size_t(face[(i + 1) % n])];
+    nrm.x += (a.y - b.y) * (a.z + b.z);
+    nrm.y += (a.z - b.z) * (a.x + b.x);
+    nrm.z += (a.x - b.x) * (a.y + b.y);
+  }
+  const double ax = std::abs(nrm.x), ay = std::abs(nrm.y), az = std::abs(nrm.z);
+  const int drop = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
+  if (!(std::abs(nrm[drop]) > 0)) return fan(face, n, out);  // no area: nothing to get right
+  const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+  const double flip = nrm[drop] > 0 ? 1.0 : -1.0;
+  std::vector<Vec2d> p(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3d& q = verts[size_t(face[i])];
+    p[i] = {q[u], flip * q[v]};
+  }
+  auto turn = [&](size_t a, size_t b, size_t c) {
+    return (p[b].x - p[a].x) * (p[c].y - p[b].y) - (p[b].y - p[a].y) * (p[c].x - p[b].x);
+  };
+  bool convex = true;
+  for (size_t i = 0; i < n && convex; ++i) convex = turn((i + n - 1) % n, i, (i + 1) % n) >= 0;
+  if (convex) return fan(face, n, out);
+  // Ear clipping over the remaining corners `left` (positions into face / p).
+  std::vector<size_t> left(n);
+  for (size_t i = 0; i < n; ++i) left[i] = i;
+  auto inside_or_on = [&](size_t m, size_t a, size_t b, size_t c) {
+    return turn(a, b, m) >= 0 && turn(b, c, m) >= 0 && turn(c, a, m) >= 0;
+  };
+  size_t start = 0;
+  while (left.size() > 3) {
+    const size_t k = left.size();
+    bool clipped = false;
+    for (size_t t = 0; t < k && !clipped; ++t) {
+      const size_t at = (start + t) % k;
+      const size_t a = left[(at + k - 1) % k], b = left[at], c = left[(at + 1) % k];
+      if (!(turn(a, b, c) > 0)) continue;  // reflex or flat corner: not an ear
+      bool ear = true;
+      for (size_t r = 0; r < k && ear; ++r) {
+        const size_t m = left[r];
+        if (m == a || m == b || m == c) continue;
+        const bool same_point = (p[m].x == p[a].x && p[m].y == p[a].y) || (p[m].x == p[b].x && p[m].y == p[b].y) ||
+                                (p[m].x == p[c].x && p[m].y == p[c].y);
+        if (!same_point && inside_or_on(m, a, b, c)) ear = false;
+      }
+      if (!ear) continue;
+      *out++ = {face[a], face[b], face[c]};
+      left.erase(left.begin() + std::ptrdiff_t(at));
+      start = at;
+      clipped = true;
+    }
+    if (!clipped) break;  // self-intersecting or degenerate: fan what is left
+  }
+  std::vector<int> rest(left.size());
+  for (size_t i = 0; i < left.size(); ++i) rest[i] = face[left[i]];
+  fan(rest.data(), rest.size(), out);
+}
+
+}  // namespace mesh_io_detail
+
 MeshFormat detect_mesh_format(const std::string& b, const std::string& path) {
   const std::string ext = lower_extension(path);
   if (b.empty()) {

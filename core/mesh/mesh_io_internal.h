@@ -2,6 +2,7 @@
 // Helpers shared by the hand-written mesh parsers and writers (stl_io.cpp, obj_io.cpp, ply_io.cpp).
 // Internal to pc_mesh: not part of the public API.
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -149,6 +150,34 @@ inline void store_f32le(std::string& s, float f) {
   std::memcpy(&u, &f, 4);
   store_u32le(s, u);
 }
+
+/// Triangulates the polygon face[0..n) (indices into `verts`, counter-clockwise seen from outside,
+/// n >= 3) into exactly n - 2 triangles written to out[0..n-2), keeping its orientation. A convex
+/// polygon (in the plane of its Newell normal) is fanned from face[0], as before; a non-convex one is
+/// ear-clipped in that plane: a fan from a vertex that does not see the whole polygon makes triangles
+/// that overlap each other and cover points outside the face (their parity is still right, but the
+/// surface and the distance to it are not). Degenerate or self-intersecting polygons, where no ear is
+/// found, fan their remaining vertices.
+void triangulate_polygon(const std::vector<Vec3d>& verts, const int* face, size_t n, std::array<int, 3>* out);
+
+/// Re-triangulates the polygons recorded while parsing: each was fanned into triangles [first,
+/// first + n - 2) of `m`; `corners` holds their vertex indices one polygon after the other.
+struct PendingPolygons {
+  std::vector<size_t> first_triangle;
+  std::vector<size_t> corner_start;
+  std::vector<int> corners;
+  void add(size_t first, const int* face, size_t n) {
+    first_triangle.push_back(first);
+    corner_start.push_back(corners.size());
+    corners.insert(corners.end(), face, face + n);
+  }
+  void apply(TriMesh& m) const {
+    for (size_t p = 0; p < first_triangle.size(); ++p) {
+      const size_t b = corner_start[p], e = p + 1 < corner_start.size() ? corner_start[p + 1] : corners.size();
+      triangulate_polygon(m.vertices, corners.data() + b, e - b, m.triangles.data() + first_triangle[p]);
+    }
+  }
+};
 
 // Per-format serialisers (bytes, checks already done by the caller).
 std::string serialize_stl_binary(const TriMesh& m, const std::string& header);

@@ -1,4 +1,5 @@
-// Wavefront OBJ reading and writing. Reads `v` and `f` records; polygons are fan-triangulated;
+// Wavefront OBJ reading and writing. Reads `v` and `f` records; polygons are triangulated (fanned
+// when convex, ear-clipped in their plane when not: see triangulate_polygon);
 // negative (relative) indices are resolved; `vt`, `vn`, groups, objects, materials, smoothing groups,
 // lines and points are ignored. See mesh_io.h.
 
@@ -18,6 +19,8 @@ Expected<TriMesh> parse_obj(const std::string& bytes, const std::string& name, c
   std::string_view line;
   std::vector<std::string_view> tok;
   std::vector<int64_t> face;
+  std::vector<int> polygon;
+  PendingPolygons polygons;  // faces with more than three corners
   TriMesh m;
   // Positive indices may refer to vertices defined later in the file; they are checked at the end.
   int64_t max_index = 0;
@@ -63,10 +66,17 @@ Expected<TriMesh> parse_obj(const std::string& bytes, const std::string& name, c
           face.push_back(idx - 1);
         }
       }
+      const size_t first = m.triangles.size();
       for (size_t c = 1; c + 1 < face.size(); ++c) {
         if (m.triangles.size() >= opts.max_triangles)
           return value_error(name, "more than " + std::to_string(opts.max_triangles) + " triangles");
         m.triangles.push_back({int(face[0]), int(face[c]), int(face[c + 1])});
+      }
+      if (face.size() > 3) {
+        // Fanned for now; triangulated properly once every vertex is known (a face may use vertices
+        // defined after it).
+        polygon.assign(face.begin(), face.end());
+        polygons.add(first, polygon.data(), polygon.size());
       }
     } else if (k == "vt" || k == "vn" || k == "vp" || k == "g" || k == "o" || k == "s" || k == "usemtl" ||
                k == "mtllib" || k == "l" || k == "p" || k == "cstype" || k == "deg" || k == "curv" ||
@@ -84,6 +94,7 @@ Expected<TriMesh> parse_obj(const std::string& bytes, const std::string& name, c
                                   std::to_string(m.vertices.size()) + " vertices");
   if (m.triangles.empty())
     return value_error(name, m.vertices.empty() ? "OBJ file has no vertices and no faces" : "OBJ file has no faces (no triangles)");
+  polygons.apply(m);
   return m;
 }
 

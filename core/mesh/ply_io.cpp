@@ -1,7 +1,8 @@
 // PLY reading and writing: ASCII, binary little endian and binary big endian. Any element and
 // property layout is parsed (unknown elements and properties are skipped); the mesh comes from the
 // `vertex` element's x, y, z (any scalar type) and the `face` element's `vertex_indices` (or
-// `vertex_index`) list, with polygons fan-triangulated. See mesh_io.h.
+// `vertex_index`) list, with polygons triangulated (fanned when convex, ear-clipped in their plane
+// when not: see triangulate_polygon). See mesh_io.h.
 
 #include <cmath>
 #include <cstring>
@@ -186,6 +187,8 @@ Expected<TriMesh> parse_ply(const std::string& bytes, const std::string& name, c
   m.vertices.resize(size_t(elements[vert_el].count));
   m.triangles.reserve(size_t(elements[face_el].count));
   std::vector<double> list_vals;
+  std::vector<int> polygon;
+  PendingPolygons polygons;  // faces with more than three corners
   const bool big = fmt == BinBE;
 
   // ASCII token cursor over the data region.
@@ -254,8 +257,14 @@ Expected<TriMesh> parse_ply(const std::string& bytes, const std::string& name, c
                                             (std::isfinite(v) && std::abs(v) < 1e18 ? std::to_string(int64_t(v)) : std::string("(not a number)")) +
                                             ", the file has " + std::to_string(m.vertices.size()) + " vertices");
           }
+          const size_t first = m.triangles.size();
           for (uint64_t c = 1; c + 1 < cnt; ++c)
             m.triangles.push_back({int(list_vals[0]), int(list_vals[c]), int(list_vals[c + 1])});
+          if (cnt > 3) {  // triangulated properly at the end (the vertex element may come later)
+            polygon.resize(size_t(cnt));
+            for (uint64_t c = 0; c < cnt; ++c) polygon[size_t(c)] = int(list_vals[c]);
+            polygons.add(first, polygon.data(), polygon.size());
+          }
         }
       }
       if (int(e) == vert_el) {
@@ -265,6 +274,7 @@ Expected<TriMesh> parse_ply(const std::string& bytes, const std::string& name, c
     }
   }
   if (m.triangles.empty()) return value_error(name, "PLY has no triangles");
+  polygons.apply(m);
   return m;
 }
 

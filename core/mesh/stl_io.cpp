@@ -53,6 +53,7 @@ Expected<TriMesh> parse_stl_ascii(const std::string& bytes, const std::string& n
   TriMesh m;
   bool seen_solid = false, in_loop = false;
   int loop_vertices = 0;
+  std::vector<int> loop;
   size_t facets = 0;
   auto at = [&](const std::string& msg) { return format_error(name, "line " + std::to_string(lines.line_number()) + ": " + msg); };
   while (lines.next(line)) {
@@ -82,9 +83,13 @@ Expected<TriMesh> parse_stl_ascii(const std::string& bytes, const std::string& n
     } else if (k == "endloop") {
       if (!in_loop) return at("'endloop' without 'outer loop'");
       if (loop_vertices < 3) return at("facet loop has " + std::to_string(loop_vertices) + " vertices, needs 3");
-      // Polygonal loops (rare) are fan-triangulated.
+      // Polygonal loops (rare) are triangulated like OBJ polygons (ear-clipped when not convex).
       int b = int(m.vertices.size()) - loop_vertices;
-      for (int c = 1; c + 1 < loop_vertices; ++c) m.triangles.push_back({b, b + c, b + c + 1});
+      loop.resize(size_t(loop_vertices));
+      for (int c = 0; c < loop_vertices; ++c) loop[size_t(c)] = b + c;
+      const size_t first = m.triangles.size();
+      m.triangles.resize(first + size_t(loop_vertices - 2));
+      triangulate_polygon(m.vertices, loop.data(), loop.size(), m.triangles.data() + first);
       in_loop = false;
     } else if (k == "endfacet" || k == "endsolid") {
       if (in_loop) return at("'" + std::string(k) + "' inside an open loop");

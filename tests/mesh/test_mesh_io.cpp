@@ -110,6 +110,82 @@ TEST(MeshIo, ReadsFixtures) {
   EXPECT_EQ(q->triangles[1], (std::array<int, 3>{0, 2, 3}));
 }
 
+TEST(MeshIo, NonConvexPolygonsAreTriangulatedInsideTheirOutline) {
+  // The L-shaped profile [0, 40] x [0, 10] ∪ [0, 10] x [10, 30] (area 600) as one polygon starting at
+  // (40, 0), a corner that does not see the whole L: a fan from it covers the notch. The triangles
+  // must tile the L: the same orientation as the polygon, total unsigned area 600, every centroid
+  // inside the L.
+  const double L[6][2] = {{40, 0}, {40, 10}, {10, 10}, {10, 30}, {0, 30}, {0, 0}};
+  auto in_l = [](double x, double y) { return (x > 0 && x < 40 && y > 0 && y < 10) || (x > 0 && x < 10 && y > 0 && y < 30); };
+  auto check = [&](const TriMesh& m, double z_sign, const char* what) {
+    SCOPED_TRACE(what);
+    ASSERT_EQ(m.triangles.size(), 4u);
+    double area = 0;
+    for (const auto& t : m.triangles) {
+      const Vec3d &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+      const Vec3d n = cross(b - a, c - a);
+      EXPECT_GT(n.z * z_sign, 0.0) << "a triangle is flipped relative to its polygon";
+      area += 0.5 * norm(n);
+      const Vec3d g = (a + b + c) * (1.0 / 3.0);
+      EXPECT_TRUE(in_l(g.x, g.y)) << "triangle centroid outside the polygon: " << g.x << " " << g.y;
+    }
+    EXPECT_NEAR(area, 600.0, 1e-9);
+  };
+  std::string obj, ply = "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\nproperty float z\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string stl = "solid l\nfacet normal 0 0 1\nouter loop\n";
+  for (const auto& p : L) {
+    obj += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " 5\n";
+    ply += std::to_string(p[0]) + " " + std::to_string(p[1]) + " 5\n";
+    stl += "vertex " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " 5\n";
+  }
+  stl += "endloop\nendfacet\nendsolid l\n";
+  ply += "6 0 1 2 3 4 5\n";
+  Expected<TriMesh> m = parse_mesh(obj + "f 1/1/1 2/2/1 3/3/1 4/4/1 5/5/1 6/6/1\n", "l.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  check(*m, 1.0, "obj");
+  // Reversed (facing -z), with negative indices.
+  m = parse_mesh(obj + "f -1 -2 -3 -4 -5 -6\n", "l.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  check(*m, -1.0, "obj reversed");
+  // The face before the vertices it uses (allowed by OBJ): triangulated once they are known.
+  m = parse_mesh("f 1 2 3 4 5 6\n" + obj, "l.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  check(*m, 1.0, "obj face first");
+  m = parse_mesh(ply, "l.ply");
+  ASSERT_TRUE(m) << m.error().message;
+  check(*m, 1.0, "ply");
+  Expected<TriMesh> s = parse_mesh(stl, "l.stl");
+  ASSERT_TRUE(s) << s.error().message;
+  check(*s, 1.0, "ascii stl polygon loop");
+
+  // The same L in the tilted plane z = x + y: its normal (-1, -1, 1) has no dominant axis, so it is
+  // projected along x (onto y, z); the triangles still tile the L (area 600 √3) facing that normal.
+  std::string tilted;
+  for (const auto& p : L) tilted += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[0] + p[1]) + "\n";
+  m = parse_mesh(tilted + "f 1 2 3 4 5 6\n", "tilted.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->triangles.size(), 4u);
+  double area = 0;
+  for (const auto& t : m->triangles) {
+    const Vec3d &a = m->vertices[t[0]], &b = m->vertices[t[1]], &c = m->vertices[t[2]];
+    const Vec3d n = cross(b - a, c - a);
+    EXPECT_GT(dot(n, Vec3d(-1, -1, 1)), 0.0);
+    area += 0.5 * norm(n);
+    const Vec3d g = (a + b + c) * (1.0 / 3.0);
+    EXPECT_TRUE(in_l(g.x, g.y)) << g.x << " " << g.y;
+  }
+  EXPECT_NEAR(area, 600.0 * std::sqrt(3.0), 1e-9);
+
+  // Convex polygons are still fanned from their first corner; degenerate ones (no area) do not fail.
+  m = parse_mesh("v 0 0 0\nv 2 0 0\nv 3 1 0\nv 2 2 0\nv 0 2 0\nf 1 2 3 4 5\n", "convex.obj");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->triangles[1], (std::array<int, 3>{0, 2, 3}));
+  m = parse_mesh("v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3 4\n", "flat.obj");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->triangles.size(), 2u);
+}
+
 TEST(MeshIo, BadFilesGiveClearErrors) {
   struct Case { const char* file; const char* needle; };
   const Case cases[] = {
