@@ -39,7 +39,7 @@ struct LoadedInput {
   bool from_occupancy = false;        ///< the grid came from occupancy (voxel files)
   TriMesh mesh;                       ///< the surface read or tessellated (meshes and STEP only)
   std::optional<double> solid_volume; ///< STEP: the B-Rep solid's volume (world units³)
-  std::vector<std::string> warnings;  ///< e.g. "mesh is not closed: 12 boundary edges"
+  std::vector<std::string> warnings;  ///< e.g. "mesh is not closed: 12 boundary edges (...)"
 };
 
 struct InputFormat {

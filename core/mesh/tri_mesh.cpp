@@ -67,7 +67,10 @@ EdgeReport edge_report(const TriMesh& mesh) {
   for (const auto& kv : edges) {
     int n = kv.second.forward + kv.second.backward;
     if (n == 1) ++r.boundary_edges;
-    else if (n > 2) ++r.non_manifold_edges;
+    else if (n > 2) {
+      ++r.non_manifold_edges;
+      if (n % 2 == 1) ++r.odd_non_manifold_edges;
+    }
     else if (kv.second.forward != 1) ++r.misoriented_edges;
   }
   return r;

@@ -42,11 +42,18 @@ struct EdgeReport {
   size_t non_manifold_edges = 0;  ///< used by three or more triangles
   size_t misoriented_edges = 0;   ///< used by two triangles that traverse it in the same direction
   size_t degenerate_triangles = 0;///< triangles with a repeated vertex index
+  /// Non-manifold edges used by an odd number of triangles (3, 5, ...): a surface ends there. Edges
+  /// used by 4, 6, ... triangles (solids touching along an edge) still bound a well-defined inside.
+  size_t odd_non_manifold_edges = 0;
   /// Closed: every edge is shared by exactly two triangles with opposite orientation.
   bool closed() const {
     return edges > 0 && boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0 &&
            degenerate_triangles == 0;
   }
+  /// Watertight: every edge is used by an even number of triangles (closed up to non-manifold edges
+  /// and orientation), so every ray crosses the surface an even number of times and the inside is
+  /// well defined by parity.
+  bool watertight() const { return edges > 0 && boundary_edges == 0 && odd_non_manifold_edges == 0; }
   std::string summary() const;  ///< e.g. "12 boundary edges, 0 non-manifold edges, ..."
 };
 EdgeReport edge_report(const TriMesh& mesh);

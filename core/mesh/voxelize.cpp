@@ -451,8 +451,28 @@ Expected<VoxelizeResult> voxelize(const TriMesh& mesh, const VoxelFrame& f, cons
 
   for (size_t at = 0; at < g.size(); ++at) res.inside_voxels += g[at] < 0;
 
-  if (!res.edges.closed())
-    res.warnings.push_back("mesh is not closed (" + res.edges.summary() + "): inside/outside may be approximate");
+  // Say what is wrong with the mesh, and what that means for the inside.
+  const EdgeReport& e = res.edges;
+  if (e.boundary_edges > 0)
+    res.warnings.push_back("mesh is not closed: " + std::to_string(e.boundary_edges) +
+                           " boundary edges (holes, cracks or unwelded seams): inside/outside may be approximate");
+  if (e.non_manifold_edges > 0)
+    res.warnings.push_back(
+        std::to_string(e.non_manifold_edges) +
+        " non-manifold edges (used by more than two triangles, e.g. solids touching along an edge)" +
+        (e.watertight() ? std::string(": every edge is used an even number of times, so the inside is still well defined")
+                        : ": " + std::to_string(e.odd_non_manifold_edges) +
+                              " of them by an odd number of triangles: inside/outside may be approximate"));
+  if (e.misoriented_edges > 0)
+    res.warnings.push_back(
+        std::to_string(e.misoriented_edges) +
+        " edges join triangles of opposite orientation (some triangles are flipped): " +
+        (res.winding_voxels == 0
+             ? std::string("the inside comes from ray parity, which orientation does not affect, so it is unaffected; "
+                           "the mesh's signed volume is not meaningful")
+             : std::string("voxels decided by winding number (below) depend on orientation and may be wrong")));
+  if (e.degenerate_triangles > 0)
+    res.warnings.push_back(std::to_string(e.degenerate_triangles) + " degenerate triangles (a repeated corner; they cover no area)");
   if (res.odd_scanlines > 0)
     res.warnings.push_back(std::to_string(res.odd_scanlines) + " scanlines crossed the surface an odd number of times (holes)");
   if (res.winding_voxels > 0)

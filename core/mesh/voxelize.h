@@ -91,7 +91,9 @@ struct VoxelizeResult {
   size_t odd_scanlines = 0;      ///< scanlines with an odd number of crossings (holes); they abstained
   size_t winding_voxels = 0;     ///< voxels whose sign came from the winding number fallback
   size_t inside_voxels = 0;      ///< voxels with sdf < 0
-  std::vector<std::string> warnings;  ///< human-readable: mesh not closed, holes, fallback use
+  /// Human-readable, one per problem and what it means for the inside: boundary edges (not closed),
+  /// non-manifold edges, flipped triangles, degenerate triangles, odd scanlines (holes), fallback use.
+  std::vector<std::string> warnings;
 };
 
 /// Voxelizes `mesh` in `frame`. Errors: no triangles, an index out of range, non-finite coordinates,

@@ -52,6 +52,21 @@ TEST(TriMesh, BoundaryMisorientedNonManifoldAndDegenerate) {
   fin.triangles.push_back({0, 1, 8});  // a third triangle on edge (0, 1)
   r = edge_report(fin);
   EXPECT_EQ(r.non_manifold_edges, 1u);
+  EXPECT_EQ(r.odd_non_manifold_edges, 1u);  // a fin: a surface ends on that edge
+  EXPECT_FALSE(r.watertight());
+  EXPECT_TRUE(edge_report(box).watertight());
+  EXPECT_FALSE(edge_report(open).watertight());
+  EXPECT_TRUE(edge_report(flipped).watertight());  // orientation does not matter to parity
+
+  // Two cubes touching along an edge (welded): four triangles on it, still watertight.
+  TriMesh pair = test::make_box({0, 0, 0}, {1, 1, 1});
+  append_mesh(pair, test::make_box({1, 1, 0}, {2, 2, 1}));
+  weld_vertices(pair);
+  r = edge_report(pair);
+  EXPECT_EQ(r.non_manifold_edges, 1u);
+  EXPECT_EQ(r.odd_non_manifold_edges, 0u);
+  EXPECT_FALSE(r.closed());
+  EXPECT_TRUE(r.watertight());
 
   TriMesh deg = box;
   deg.triangles.push_back({0, 0, 1});
