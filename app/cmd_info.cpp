@@ -2,9 +2,11 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <string>
 
 #include "app/cli_common.h"
 #include "core/input/load_input.h"
@@ -28,12 +30,22 @@ int run_info(const InfoArgs& a) {
   std::printf("file:            %s\n", a.file.c_str());
   std::printf("format:          %s%s\n", in->format.c_str(), in->from_occupancy ? " (occupancy, converted to signed distance)" : "");
   if (in->kind != InputKind::VoxelGrid) {
-    auto rep = edge_report(in->mesh);
+    // Topology as the voxelizer sees it: coincident vertices merged (OBJ and PLY exporters often
+    // repeat a corner per face or per normal; STL is welded on reading).
+    TriMesh welded = in->mesh;
+    const size_t merged = weld_vertices(welded, 0.0);
+    const EdgeReport rep = edge_report(welded);
     Box3d mb = mesh_bounds(in->mesh);
-    std::printf("triangles:       %zu (%zu vertices), %s\n", in->mesh.triangle_count(), in->mesh.vertex_count(),
-                rep.closed() ? "closed" : rep.summary().c_str());
+    std::string topo = rep.closed() ? std::string("closed") : rep.summary();
+    if (!rep.closed() && rep.watertight()) topo = "watertight (each edge used an even number of times): " + topo;
+    std::string verts = std::to_string(in->mesh.vertex_count()) + " vertices";
+    if (merged > 0) verts += ", " + std::to_string(welded.vertex_count()) + " distinct positions";
+    std::printf("triangles:       %zu (%s), %s\n", in->mesh.triangle_count(), verts.c_str(), topo.c_str());
     std::printf("mesh bounds:     [%g, %g, %g] .. [%g, %g, %g]\n", mb.lo.x, mb.lo.y, mb.lo.z, mb.hi.x, mb.hi.y, mb.hi.z);
-    std::printf("mesh volume:     %g\n", signed_volume(in->mesh));
+    const char* caveat = rep.misoriented_edges > 0 ? " (not meaningful: some triangles are flipped)"
+                         : rep.boundary_edges > 0  ? " (approximate: the mesh is not closed)"
+                                                   : "";
+    std::printf("mesh volume:     %g%s\n", signed_volume(in->mesh), caveat);
     if (in->solid_volume) std::printf("solid volume:    %g\n", *in->solid_volume);
     std::printf("voxelized as:    %dx%dx%d signed distance grid\n", g.nx(), g.ny(), g.nz());
   }
@@ -50,6 +62,9 @@ int run_info(const InfoArgs& a) {
   std::printf("value range:     [%g, %g]%s\n", lo, hi, nonfinite ? " (and non-finite values)" : "");
   if (nonfinite) std::printf("non-finite:      %zu values (NaN or Inf)\n", nonfinite);
   std::printf("inside fraction: %.6f\n", inside_fraction(g));
+  size_t inside = 0;
+  for (float v : g.values()) inside += v < 0;
+  std::printf("inside volume:   %g (%zu voxels)\n", double(inside) * g.spacing().x * g.spacing().y * g.spacing().z, inside);
   // World box of the inside voxels (their full extent, not their centres).
   VoxelBox vb = inside_voxel_bounds(g);
   Box3d ib;
@@ -57,10 +72,14 @@ int run_info(const InfoArgs& a) {
     ib.add(g.origin() + Vec3d{vb.lo[0] * g.spacing().x, vb.lo[1] * g.spacing().y, vb.lo[2] * g.spacing().z});
     ib.add(g.origin() + Vec3d{vb.hi[0] * g.spacing().x, vb.hi[1] * g.spacing().y, vb.hi[2] * g.spacing().z});
   }
+  // Voxel corners are origin + n * spacing: print a corner within rounding of zero as 0, not 1e-15.
+  const double extent = std::max({g.nx() * g.spacing().x, g.ny() * g.spacing().y, g.nz() * g.spacing().z});
+  auto tidy = [&](double v) { return std::abs(v) < 1e-12 * extent ? 0.0 : v; };
   if (ib.empty())
     std::printf("inside bounds:   (nothing inside)\n");
   else
-    std::printf("inside bounds:   [%g, %g, %g] .. [%g, %g, %g]\n", ib.lo.x, ib.lo.y, ib.lo.z, ib.hi.x, ib.hi.y, ib.hi.z);
+    std::printf("inside bounds:   [%g, %g, %g] .. [%g, %g, %g]\n", tidy(ib.lo.x), tidy(ib.lo.y), tidy(ib.lo.z), tidy(ib.hi.x),
+                tidy(ib.hi.y), tidy(ib.hi.z));
   for (const auto& w : in->warnings) std::printf("warning:         %s\n", w.c_str());
   return kExitOk;
 }

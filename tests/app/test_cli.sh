@@ -35,6 +35,19 @@ check "info dims" out_has "dims:            64 x 64 x 64"
 check "info inside fraction" out_has "inside fraction: 0.1"
 check "info on STEP" run 0 info "$PLATE"
 check "info STEP closed" out_has "closed"
+# info on untidy meshes (tests/data/mesh/README.md): topology after merging coincident vertices, the
+# voxelized volume, and warnings that say what is wrong
+MESHES="$SRC/tests/data/mesh"
+check "info on an OBJ with duplicated vertices" run 0 info "$MESHES/dup_vertices_holed_box.obj"
+check "info welds duplicates" out_has "128 vertices, 32 distinct positions), closed"
+check "info inside volume" out_has "inside volume:   22369.8 (75498 voxels)"
+check "info on flipped triangles" run 0 info "$MESHES/flipped_l_bracket.stl"
+check "info flags the signed volume" out_has "(not meaningful: some triangles are flipped)"
+check "info warns about flipped triangles" out_has "warning:         21 edges join triangles of opposite orientation"
+check "info on a non-manifold edge" run 0 info "$MESHES/nonmanifold_edge.stl"
+check "info says watertight" out_has "watertight (each edge used an even number of times)"
+check "info on an open sheet" run 2 info "$MESHES/quad_negative.obj"
+check "open sheet: nothing inside" err_has "voxelizing gave a grid with nothing inside"
 
 # mesh: marching cubes to each format, round trip through info
 for ext in stl ply obj; do
