@@ -3,16 +3,20 @@
 // default canonical 64³ frame, and checked against the part's analytic volume, against known interior
 // and exterior points, and for warnings that name what is wrong with the file.
 //
-// Volume tolerance: 3% of the analytic volume. The inside count times the voxel volume differs from
-// the true volume only through the voxels the surface cuts: a face of area A can move the count by at
-// most A / h² · (1/2) voxels (every centre within half a voxel of it rounded the same way), and on
-// these parts that worst case is 4 to 9% (holed box: A = 5800, h = 2/3, A·h/2 = 1933 of 22000). The
-// faces here are axis-aligned, so per face the error is one signed slab of fixed thickness (the
-// face's offset from the nearest plane of voxel-centre midpoints, at most h/2) and faces of opposite
-// sides partly cancel; the measured errors of the clean parts are 0 to 1.6% (printed below). 3% sits
-// above that with room for the faces' offsets, and below every failure seen: a mis-triangulated
-// n-gon or a shell decided by the wrong rule changes the volume by 10% or more, and the point checks
-// catch the rest (a wrong inside of a few voxels next to a crack or the hole).
+// Volume tolerance: 3% of the analytic volume at 64³ (the longest side spans 60 voxels; 3% is the
+// volume of a layer 0.13 to 0.26 voxels thick over these parts' surfaces). The inside count times
+// the voxel volume can differ from the true volume only through voxels the surface cuts. The faces
+// here are axis-aligned: a face between two planes of voxel centres contributes no error when it lies
+// half-way and at most half a voxel layer of its area otherwise; a face lying on a plane of voxel
+// centres (this frame puts y = 0, 10, 20, 30 and x = 15, 25 of the holed box and y = 0, 10, 30 of the
+// L-bracket on one) makes those centres ties, decided by rounding in the last bit, each tie layer
+// counting wholly in or out.
+// Measured: +1.68% for the holed box (its tie layers mostly fall inside), +1.11% for the L-bracket,
+// 0.00% for the cubes and the box with a void (all faces half-way between centres). 3% is above that
+// and below the failures it is there for: a shell or region decided by the wrong rule (the void
+// counted solid is +3.8%, one of the two bodies lost is -11%, the hole filled is +9%). The every-voxel
+// check below is the precise one: each voxel not on the surface must have the exact sign and, within
+// 0.01 voxels, the exact distance of the part.
 
 #include <gtest/gtest.h>
 
@@ -154,6 +158,33 @@ bool any_has(const std::vector<std::string>& w, const char* needle) {
   return false;
 }
 
+/// Every voxel against the exact signed distance of the part: the sign wherever the centre is not on
+/// the surface (a centre on a face, to rounding, is a tie), the distance everywhere within 0.01 voxels
+/// (the voxelizer is exact within its band and within 0.002 voxels beyond it; the crack moves the top
+/// face's edges by 0.002 units, 0.003 voxels). Returns the number of voxels wrong in either.
+size_t count_wrong_voxels(const Grid3f& g, const Lattice& part) {
+  const double dist_tol = 0.01 * std::max({g.spacing().x, g.spacing().y, g.spacing().z});
+  size_t wrong_sign = 0, wrong_distance = 0;
+  double worst = 0;
+  Vec3d worst_at;
+  for (int i = 0; i < g.nx(); ++i)
+    for (int j = 0; j < g.ny(); ++j)
+      for (int k = 0; k < g.nz(); ++k) {
+        const Vec3d p = g.voxel_center(i, j, k);
+        const double want = part.sdf(p), got = g(i, j, k);
+        const bool bad_sign = std::abs(want) > 1e-9 && (got < 0) != (want < 0);
+        const double err = std::abs(std::abs(got) - std::abs(want));
+        wrong_sign += bad_sign;
+        wrong_distance += err > dist_tol;
+        if (err > worst) { worst = err; worst_at = p; }
+      }
+  std::printf("  %dx%dx%d: %zu voxels of the wrong sign, %zu with a distance off by more than %.4f; worst %.4f at (%g, %g, %g)\n",
+              g.nx(), g.ny(), g.nz(), wrong_sign, wrong_distance, dist_tol, worst, worst_at.x, worst_at.y, worst_at.z);
+  EXPECT_EQ(wrong_sign, 0u);
+  EXPECT_EQ(wrong_distance, 0u);
+  return wrong_sign + wrong_distance;
+}
+
 }  // namespace
 
 TEST(UntidyMeshes, VolumeInsideAndWarnings) {
@@ -174,30 +205,61 @@ TEST(UntidyMeshes, VolumeInsideAndWarnings) {
     EXPECT_NEAR(vol / c.volume, 1.0, kVolumeTolerance);
     for (const Vec3d& p : c.inside) EXPECT_LT(value_at(g, p), 0.0f) << "should be inside: " << p.x << " " << p.y << " " << p.z;
     for (const Vec3d& p : c.outside) EXPECT_GT(value_at(g, p), 0.0f) << "should be outside: " << p.x << " " << p.y << " " << p.z;
-    // Every voxel against the exact signed distance of the part: the sign wherever the centre is not
-    // on the surface (a centre exactly on a face is a tie the ray perturbation decides), the distance
-    // everywhere (exact within the band, within 0.002 voxels beyond it; the crack moves the top face's
-    // edges by 0.002 units, 0.003 voxels).
-    const double h = g.spacing().x, dist_tol = 0.01 * h;
-    size_t wrong_sign = 0, wrong_distance = 0;
-    double worst = 0;
-    Vec3d worst_at;
-    for (int i = 0; i < g.nx(); ++i)
-      for (int j = 0; j < g.ny(); ++j)
-        for (int k = 0; k < g.nz(); ++k) {
-          const Vec3d p = g.voxel_center(i, j, k);
-          const double want = c.part->sdf(p), got = g(i, j, k);
-          if (std::abs(want) > 1e-9 && (got < 0) != (want < 0)) ++wrong_sign;
-          const double err = std::abs(std::abs(got) - std::abs(want));
-          if (err > dist_tol) ++wrong_distance;
-          if (err > worst) { worst = err; worst_at = p; }
-        }
-    std::printf("  %zu voxels of the wrong sign, %zu with a distance off by more than %.4f; worst %.4f at (%g, %g, %g)\n",
-                wrong_sign, wrong_distance, dist_tol, worst, worst_at.x, worst_at.y, worst_at.z);
-    EXPECT_EQ(wrong_sign, 0u);
-    EXPECT_EQ(wrong_distance, 0u);
+    EXPECT_EQ(count_wrong_voxels(g, *c.part), 0u);
     if (c.warn.empty()) EXPECT_TRUE(in->warnings.empty()) << "a well-formed part, no warning expected:" << joined(in->warnings);
     for (const char* w : c.warn) EXPECT_TRUE(any_has(in->warnings, w)) << "no warning says '" << w << "':" << joined(in->warnings);
     for (const char* w : c.no_warn) EXPECT_FALSE(any_has(in->warnings, w)) << "a warning says '" << w << "':" << joined(in->warnings);
   }
+}
+
+TEST(UntidyMeshes, ExactAtAnotherResolution) {
+  // 47³: no face on a plane of voxel centres, the crack between two of them (missed by every ray).
+  InputOptions opt;
+  opt.resolution = 47;
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.file);
+    auto in = load_input(kData + c.file, opt);
+    ASSERT_TRUE(in) << in.error().message;
+    ASSERT_EQ(in->sdf.nx(), 47);
+    std::printf("%s\n", c.file);
+    EXPECT_EQ(count_wrong_voxels(in->sdf, *c.part), 0u);
+  }
+}
+
+TEST(UntidyMeshes, RaysAlongTheNonManifoldEdge) {
+  // Voxel centres on integers: the z scanline at (20, 20) runs along the shared edge, and every x and
+  // y scanline at 20 crosses it. The watertight ray test still counts each surface once.
+  InputOptions opt;
+  Box3d b;
+  b.add({-0.5, -0.5, -0.5});
+  b.add({39.5, 39.5, 39.5});
+  opt.bounds = b;
+  opt.resolution = 40;
+  auto in = load_input(kData + "nonmanifold_edge.stl", opt);
+  ASSERT_TRUE(in) << in.error().message;
+  EXPECT_EQ(in->sdf.spacing(), Vec3d(1, 1, 1));
+  ASSERT_EQ(in->warnings.size(), 1u) << joined(in->warnings);
+  EXPECT_NE(in->warnings[0].find("1 non-manifold edges"), std::string::npos) << in->warnings[0];
+  EXPECT_EQ(count_wrong_voxels(in->sdf, kEdgeSharing), 0u);
+  EXPECT_LT(value_at(in->sdf, {19, 19, 10}), 0.0f);
+  EXPECT_LT(value_at(in->sdf, {21, 21, 10}), 0.0f);
+  EXPECT_GT(value_at(in->sdf, {21, 19, 10}), 0.0f);
+  EXPECT_GT(value_at(in->sdf, {19, 21, 10}), 0.0f);
+}
+
+TEST(UntidyMeshes, AnOpenSheetIsStillRejected) {
+  // A single open quad (not closed at all): it reads, voxelizes to nothing inside, and load_input
+  // refuses it as before; the voxelizer says why.
+  const std::string path = kData + "quad_negative.obj";
+  auto in = load_input(path);
+  ASSERT_FALSE(in);
+  EXPECT_NE(in.error().message.find(path + ": voxelizing gave a grid with nothing inside"), std::string::npos)
+      << in.error().message;
+  Expected<TriMesh> m = read_mesh(path);
+  ASSERT_TRUE(m) << m.error().message;
+  Expected<VoxelizeResult> r = voxelize_canonical(*m);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->inside_voxels, 0u);
+  EXPECT_TRUE(any_has(r->warnings, "mesh is not closed: 4 boundary edges")) << joined(r->warnings);
+  EXPECT_TRUE(any_has(r->warnings, "no voxel is inside the mesh")) << joined(r->warnings);
 }
