@@ -78,7 +78,8 @@ MeshFormat ply_format_from_header(const std::string& b) {
 
 namespace mesh_io_detail {
 
-void triangulate_polygon(const std::vector<Vec3d>& verts, const int* face, size_t n, std::array<int, 3>* out) {
+void triangulate_polygon(const std::vector<Vec3d>& verts, const int* face, size_t n, std::array<int, 3>* out,
+                         uint64_t* budget) {
   auto fan = [&](const int* f, size_t k, std::array<int, 3>* o) {
     for (size_t c = 1; c + 1 < k; ++c) *o++ = {f[0], f[c], f[c + 1]};
   };
@@ -122,6 +123,10 @@ void triangulate_polygon(const std::vector<Vec3d>& verts, const int* face, size_
       const size_t at = (start + t) % k;
       const size_t a = left[(at + k - 1) % k], b = left[at], c = left[(at + 1) % k];
       if (!(turn(a, b, c) > 0)) continue;  // reflex or flat corner: not an ear
+      if (budget) {
+        if (*budget < k) break;  // out of work for this file: fan the rest
+        *budget -= k;
+      }
       bool ear = true;
       for (size_t r = 0; r < k && ear; ++r) {
         const size_t m = left[r];

@@ -157,8 +157,16 @@ inline void store_f32le(std::string& s, float f) {
 /// ear-clipped in that plane: a fan from a vertex that does not see the whole polygon makes triangles
 /// that overlap each other and cover points outside the face (their parity is still right, but the
 /// surface and the distance to it are not). Degenerate or self-intersecting polygons, where no ear is
-/// found, fan their remaining vertices.
-void triangulate_polygon(const std::vector<Vec3d>& verts, const int* face, size_t n, std::array<int, 3>* out);
+/// found, fan their remaining vertices. Ear clipping costs up to O(n³) on adversarial polygons:
+/// `budget`, when given, counts the corner tests left for the whole file (each candidate ear costs
+/// the polygon's remaining corner count); once it runs out, polygons are fanned. Polygons of more
+/// than 4096 corners are always fanned.
+void triangulate_polygon(const std::vector<Vec3d>& verts, const int* face, size_t n, std::array<int, 3>* out,
+                         uint64_t* budget = nullptr);
+
+/// Corner tests allowed for ear clipping per file: under two seconds (about 2 ns a test), far more
+/// than real files need (a 6-gon costs under 40; 200 comb-shaped 2000-gons, 8e8).
+constexpr uint64_t kEarClipBudget = 1'000'000'000;
 
 /// Re-triangulates the polygons recorded while parsing: each was fanned into triangles [first,
 /// first + n - 2) of `m`; `corners` holds their vertex indices one polygon after the other.
@@ -172,9 +180,10 @@ struct PendingPolygons {
     corners.insert(corners.end(), face, face + n);
   }
   void apply(TriMesh& m) const {
+    uint64_t budget = kEarClipBudget;
     for (size_t p = 0; p < first_triangle.size(); ++p) {
       const size_t b = corner_start[p], e = p + 1 < corner_start.size() ? corner_start[p + 1] : corners.size();
-      triangulate_polygon(m.vertices, corners.data() + b, e - b, m.triangles.data() + first_triangle[p]);
+      triangulate_polygon(m.vertices, corners.data() + b, e - b, m.triangles.data() + first_triangle[p], &budget);
     }
   }
 };

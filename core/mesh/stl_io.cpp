@@ -54,6 +54,7 @@ Expected<TriMesh> parse_stl_ascii(const std::string& bytes, const std::string& n
   bool seen_solid = false, in_loop = false;
   int loop_vertices = 0;
   std::vector<int> loop;
+  uint64_t ear_budget = kEarClipBudget;
   size_t facets = 0;
   auto at = [&](const std::string& msg) { return format_error(name, "line " + std::to_string(lines.line_number()) + ": " + msg); };
   while (lines.next(line)) {
@@ -89,7 +90,7 @@ Expected<TriMesh> parse_stl_ascii(const std::string& bytes, const std::string& n
       for (int c = 0; c < loop_vertices; ++c) loop[size_t(c)] = b + c;
       const size_t first = m.triangles.size();
       m.triangles.resize(first + size_t(loop_vertices - 2));
-      triangulate_polygon(m.vertices, loop.data(), loop.size(), m.triangles.data() + first);
+      triangulate_polygon(m.vertices, loop.data(), loop.size(), m.triangles.data() + first, &ear_budget);
       in_loop = false;
     } else if (k == "endfacet" || k == "endsolid") {
       if (in_loop) return at("'" + std::string(k) + "' inside an open loop");

@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <cstdio>
 #include <fstream>
 
 #include "core/common/atomic_file.h"
 #include "core/mesh/mesh_io.h"
+#include "core/mesh/mesh_io_internal.h"
 #include "tests/mesh/mesh_fixtures.h"
 
 using namespace prismcad;
@@ -184,6 +186,66 @@ TEST(MeshIo, NonConvexPolygonsAreTriangulatedInsideTheirOutline) {
   m = parse_mesh("v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3 4\n", "flat.obj");
   ASSERT_TRUE(m);
   EXPECT_EQ(m->triangles.size(), 2u);
+}
+
+TEST(MeshIo, LargeNonConvexPolygonsStayValidAndBounded) {
+  // A comb: a spine along y = 0 with n teeth of height 10, one polygon of 4n corners (every tooth
+  // gap a reflex pair). The triangles must tile it (total area = polygon area, all facing +z).
+  const int teeth = 500;
+  std::string obj;
+  std::vector<std::pair<double, double>> pts = {{0, -1}, {2.0 * teeth, -1}};
+  for (int t = teeth - 1; t >= 0; --t) {
+    pts.push_back({2.0 * t + 1.0, 0});
+    pts.push_back({2.0 * t + 1.0, 10});
+    pts.push_back({2.0 * t, 10});
+    pts.push_back({2.0 * t, 0});
+  }
+  pts.pop_back();  // (0, 0) lies on the edge from (0, 10) to (0, -1)
+  for (const auto& p : pts) obj += "v " + std::to_string(p.first) + " " + std::to_string(p.second) + " 0\n";
+  std::string face = "f";
+  for (size_t i = 0; i < pts.size(); ++i) face += " " + std::to_string(i + 1);
+  Expected<TriMesh> m = parse_mesh(obj + face + "\n", "comb.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->triangles.size(), pts.size() - 2);
+  double area = 0, signed_area = 0;
+  for (const auto& t : m->triangles) {
+    const Vec3d n = cross(m->vertices[t[1]] - m->vertices[t[0]], m->vertices[t[2]] - m->vertices[t[0]]);
+    area += 0.5 * norm(n);
+    signed_area += 0.5 * n.z;
+  }
+  // The spine (2 teeth x 1, less the half unit its slanted right end (2n, -1) -> (2n - 1, 0) cuts
+  // off) and n teeth of 1 x 10.
+  const double want = 2.0 * teeth - 0.5 + teeth * 10.0;
+  EXPECT_NEAR(signed_area, want, 1e-6);
+  EXPECT_NEAR(area, want, 1e-6) << "overlapping triangles";
+  // Many large polygons: all ear-clipped within the per-file budget, in about a second.
+  std::string many = obj;
+  for (int r = 0; r < 200; ++r) many += face + "\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  m = parse_mesh(many, "combs.obj");
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_EQ(m->triangles.size(), 200 * (pts.size() - 2));
+  area = 0;
+  for (const auto& t : m->triangles)
+    area += 0.5 * norm(cross(m->vertices[t[1]] - m->vertices[t[0]], m->vertices[t[2]] - m->vertices[t[0]]));
+  EXPECT_NEAR(area, 200 * want, 1e-3) << "some polygons were fanned";
+  std::printf("200 comb polygons of %zu corners: %.2f s\n", pts.size(), s);
+  EXPECT_LT(s, 20.0);
+
+  // Out of budget, a polygon is fanned (valid n - 2 triangles, overlapping where not convex), and
+  // each candidate ear costs the corners left.
+  std::vector<Vec3d> l = {{40, 0, 0}, {40, 10, 0}, {10, 10, 0}, {10, 30, 0}, {0, 30, 0}, {0, 0, 0}};
+  const int f[6] = {0, 1, 2, 3, 4, 5};
+  std::array<int, 3> tris[4];
+  uint64_t none = 0;
+  mesh_io_detail::triangulate_polygon(l, f, 6, tris, &none);
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(tris[c], (std::array<int, 3>{0, c + 1, c + 2}));
+  uint64_t plenty = 1000;
+  mesh_io_detail::triangulate_polygon(l, f, 6, tris, &plenty);
+  EXPECT_LT(plenty, 1000u);
+  EXPECT_GT(plenty, 1000u - 40u);
+  EXPECT_NE(tris[1], (std::array<int, 3>{0, 2, 3})) << "ear-clipped, not fanned";
 }
 
 TEST(MeshIo, BadFilesGiveClearErrors) {
