@@ -150,7 +150,16 @@ void triangulate_polygon(const std::vector<Vec3d>& verts, const int* face, size_
 
 }  // namespace mesh_io_detail
 
+namespace {
+/// A UTF-8 byte order mark, as some Windows exporters put at the start of text files.
+bool has_bom(const std::string& b) { return b.size() >= 3 && b.compare(0, 3, "\xEF\xBB\xBF") == 0; }
+bool binary_stl_size(const std::string& b) {
+  return b.size() >= 84 && 84 + 50 * uint64_t(load_u32le(b.data() + 80)) == b.size();
+}
+}  // namespace
+
 MeshFormat detect_mesh_format(const std::string& b, const std::string& path) {
+  if (has_bom(b) && !binary_stl_size(b)) return detect_mesh_format(b.substr(3), path);
   const std::string ext = lower_extension(path);
   if (b.empty()) {
     if (ext == ".stl") return MeshFormat::StlBinary;
@@ -159,7 +168,7 @@ MeshFormat detect_mesh_format(const std::string& b, const std::string& path) {
     return MeshFormat::Unknown;
   }
   if (b.compare(0, 3, "ply") == 0 && b.size() > 3 && (b[3] == '\n' || b[3] == '\r')) return ply_format_from_header(b);
-  if (b.size() >= 84 && 84 + 50 * uint64_t(load_u32le(b.data() + 80)) == b.size()) return MeshFormat::StlBinary;
+  if (binary_stl_size(b)) return MeshFormat::StlBinary;
   const bool text = !has_nul(b, 1 << 16);
   if (text && starts_with_word(b, "solid")) return MeshFormat::StlAscii;
   if (text && looks_like_obj(b)) return MeshFormat::Obj;
@@ -171,7 +180,9 @@ MeshFormat detect_mesh_format(const std::string& b, const std::string& path) {
 
 Expected<TriMesh> parse_mesh(const std::string& bytes, const std::string& name, const MeshReadOptions& opts) {
   if (bytes.empty()) return format_error(name, "empty file (0 bytes), not a mesh");
-  switch (detect_mesh_format(bytes, name)) {
+  const MeshFormat format = detect_mesh_format(bytes, name);
+  if (has_bom(bytes) && format != MeshFormat::StlBinary) return parse_mesh(bytes.substr(3), name, opts);
+  switch (format) {
     case MeshFormat::StlAscii:
     case MeshFormat::StlBinary: return parse_stl(bytes, name, opts);
     case MeshFormat::Obj: return parse_obj(bytes, name, opts);

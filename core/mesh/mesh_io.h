@@ -10,7 +10,8 @@
 //
 // The format is detected from the content ("ply" magic; a binary STL's size matching 84 + 50 * count,
 // even when its header begins with "solid"; "solid ... facet" text; OBJ keyword lines); the
-// extension only breaks ties. Units are whatever the file uses; no scaling is applied.
+// extension only breaks ties. A UTF-8 byte order mark before a text format (as some Windows
+// exporters write) is skipped. Units are whatever the file uses; no scaling is applied.
 // Every writer is atomic (core/common/atomic_file.h): a failed write leaves no file behind.
 
 #include <cstddef>

@@ -248,6 +248,30 @@ TEST(MeshIo, LargeNonConvexPolygonsStayValidAndBounded) {
   EXPECT_NE(tris[1], (std::array<int, 3>{0, 2, 3})) << "ear-clipped, not fanned";
 }
 
+TEST(MeshIo, ByteOrderMarkBeforeTextIsSkipped) {
+  const std::string bom = "\xEF\xBB\xBF";
+  TriMesh s = test::make_box({0, 0, 0}, {1, 2, 3});
+  for (MeshFormat f : {MeshFormat::Obj, MeshFormat::StlAscii, MeshFormat::PlyAscii}) {
+    SCOPED_TRACE(mesh_format_name(f));
+    Expected<std::string> bytes = serialize_mesh(s, f);
+    ASSERT_TRUE(bytes);
+    EXPECT_EQ(detect_mesh_format(bom + *bytes, "noext"), f);
+    Expected<TriMesh> m = parse_mesh(bom + *bytes, "bom.txt");
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m->triangles.size(), 12u);
+    EXPECT_NEAR(signed_volume(*m), 6.0, 1e-12);
+  }
+  // A binary STL whose header happens to begin with those bytes is still binary, header and all.
+  Expected<std::string> bin = serialize_mesh(s, MeshFormat::StlBinary);
+  ASSERT_TRUE(bin);
+  std::string b = *bin;
+  b.replace(0, 3, bom);
+  EXPECT_EQ(detect_mesh_format(b, "noext"), MeshFormat::StlBinary);
+  Expected<TriMesh> m = parse_mesh(b, "bom.stl");
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_NEAR(signed_volume(*m), 6.0, 1e-6);
+}
+
 TEST(MeshIo, BadFilesGiveClearErrors) {
   struct Case { const char* file; const char* needle; };
   const Case cases[] = {

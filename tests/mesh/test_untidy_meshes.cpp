@@ -131,6 +131,8 @@ std::vector<Case> cases() {
       {"ngon_l_bracket.obj", &kLBracket, "obj", 12000, kLIn, kLOut, {}, {}},
       {"color_holed_box_binary.ply", &kHoledBox, "ply-binary-little-endian", 22000, kHoledIn, kHoledOut, {}, {}},
       {"color_l_bracket_ascii.ply", &kLBracket, "ply-ascii", 12000, kLIn, kLOut, {}, {}},
+      {"bom_crlf_l_bracket.obj", &kLBracket, "obj", 12000, kLIn, kLOut, {}, {}},
+      {"bom_crlf_holed_box.stl", &kHoledBox, "stl-ascii", 22000, kHoledIn, kHoledOut, {}, {}},
   };
 }
 
@@ -191,7 +193,10 @@ TEST(UntidyMeshes, VolumeInsideAndWarnings) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.file);
     auto in = load_input(kData + c.file);
-    ASSERT_TRUE(in) << in.error().message;
+    if (!in) {
+      ADD_FAILURE() << in.error().message;
+      continue;
+    }
     EXPECT_EQ(in->kind, InputKind::Mesh);
     EXPECT_EQ(in->format, c.format);
     const Grid3f& g = in->sdf;
@@ -219,7 +224,10 @@ TEST(UntidyMeshes, ExactAtAnotherResolution) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.file);
     auto in = load_input(kData + c.file, opt);
-    ASSERT_TRUE(in) << in.error().message;
+    if (!in) {
+      ADD_FAILURE() << in.error().message;
+      continue;
+    }
     ASSERT_EQ(in->sdf.nx(), 47);
     std::printf("%s\n", c.file);
     EXPECT_EQ(count_wrong_voxels(in->sdf, *c.part), 0u);

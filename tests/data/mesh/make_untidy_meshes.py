@@ -395,6 +395,19 @@ def make_ply():
     write("color_l_bracket_ascii.ply", "\n".join(s) + "\n")
 
 
+def make_windows():
+    # As some Windows exporters write text: a UTF-8 byte order mark, CRLF line ends, tabs.
+    bom = "\ufeff".encode("utf-8")
+    m = l_bracket_lattice()
+    s = ["# L-bracket 40 x 10 foot and 10 x 20 upright, extruded 20; volume 12000", "o\tl_bracket"]
+    s += ["v\t%s\t%s\t%s" % tuple(num(c) for c in p) for p in m.v]
+    s += ["f\t" + "\t".join(str(i + 1) for i in f) for f in m.f]
+    write("bom_crlf_l_bracket.obj", bom + ("\r\n".join(s) + "\r\n").encode("ascii"))
+    m = holed_box()
+    text = stl_ascii_solid("holed_box", tri_points(m)).replace("\n", "\r\n")
+    write("bom_crlf_holed_box.stl", bom + text.encode("ascii"))
+
+
 if __name__ == "__main__":
     make_dup_vertices()
     make_flipped()
@@ -404,3 +417,4 @@ if __name__ == "__main__":
     make_nonmanifold()
     make_ngon_obj()
     make_ply()
+    make_windows()
