@@ -32,20 +32,24 @@ int run_info(const InfoArgs& a) {
   if (in->kind != InputKind::VoxelGrid) {
     // Topology as the voxelizer sees it: coincident vertices merged (OBJ and PLY exporters often
     // repeat a corner per face or per normal; STL is welded on reading).
+    // Repeated triangles (a surface written twice) are left out, as the voxelizer leaves them out.
     TriMesh welded = in->mesh;
     const size_t merged = weld_vertices(welded, 0.0);
+    const std::vector<size_t> repeats = duplicate_triangles(welded);
+    remove_triangles(welded, repeats);
     const EdgeReport rep = edge_report(welded);
     Box3d mb = mesh_bounds(in->mesh);
     std::string topo = rep.closed() ? std::string("closed") : rep.summary();
     if (!rep.closed() && rep.watertight()) topo = "watertight (each edge used an even number of times): " + topo;
     std::string verts = std::to_string(in->mesh.vertex_count()) + " vertices";
     if (merged > 0) verts += ", " + std::to_string(welded.vertex_count()) + " distinct positions";
+    if (!repeats.empty()) verts += ", " + std::to_string(repeats.size()) + " repeated triangles left out";
     std::printf("triangles:       %zu (%s), %s\n", in->mesh.triangle_count(), verts.c_str(), topo.c_str());
     std::printf("mesh bounds:     [%g, %g, %g] .. [%g, %g, %g]\n", mb.lo.x, mb.lo.y, mb.lo.z, mb.hi.x, mb.hi.y, mb.hi.z);
     const char* caveat = rep.misoriented_edges > 0 ? " (not meaningful: some triangles are flipped)"
                          : rep.boundary_edges > 0  ? " (approximate: the mesh is not closed)"
                                                    : "";
-    std::printf("mesh volume:     %g%s\n", signed_volume(in->mesh), caveat);
+    std::printf("mesh volume:     %g%s\n", signed_volume(welded), caveat);
     if (in->solid_volume) std::printf("solid volume:    %g\n", *in->solid_volume);
     std::printf("voxelized as:    %dx%dx%d signed distance grid\n", g.nx(), g.ny(), g.nz());
   }

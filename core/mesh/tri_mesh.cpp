@@ -161,6 +161,51 @@ size_t weld_vertices(TriMesh& mesh, double tolerance) {
   return removed;
 }
 
+std::vector<size_t> duplicate_triangles(const TriMesh& m) {
+  const size_t n = m.triangles.size();
+  auto less_pt = [](const Vec3d& a, const Vec3d& b) {
+    return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+  };
+  // Each triangle's corners rotated to start at its smallest position (orientation kept).
+  std::vector<std::array<Vec3d, 3>> key(n);
+  for (size_t t = 0; t < n; ++t) {
+    const Vec3d p[3] = {m.vertices[size_t(m.triangles[t][0])], m.vertices[size_t(m.triangles[t][1])],
+                        m.vertices[size_t(m.triangles[t][2])]};
+    int s = 0;
+    if (less_pt(p[1], p[s])) s = 1;
+    if (less_pt(p[2], p[s])) s = 2;
+    key[t] = {p[s], p[(s + 1) % 3], p[(s + 2) % 3]};
+  }
+  auto less_key = [&](size_t a, size_t b) {
+    for (int c = 0; c < 3; ++c) {
+      if (less_pt(key[a][c], key[b][c])) return true;
+      if (less_pt(key[b][c], key[a][c])) return false;
+    }
+    return a < b;  // the first copy first
+  };
+  std::vector<size_t> order(n);
+  for (size_t t = 0; t < n; ++t) order[t] = t;
+  std::sort(order.begin(), order.end(), less_key);
+  std::vector<size_t> repeats;
+  for (size_t i = 1; i < n; ++i) {
+    const size_t a = order[i - 1], b = order[i];
+    bool same = true;
+    for (int c = 0; c < 3 && same; ++c) same = !less_pt(key[a][c], key[b][c]) && !less_pt(key[b][c], key[a][c]);
+    if (same) repeats.push_back(b);
+  }
+  std::sort(repeats.begin(), repeats.end());
+  return repeats;
+}
+
+void remove_triangles(TriMesh& mesh, const std::vector<size_t>& sorted_indices) {
+  size_t w = 0, k = 0;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (k < sorted_indices.size() && sorted_indices[k] == t) { ++k; continue; }
+    mesh.triangles[w++] = mesh.triangles[t];
+  }
+  mesh.triangles.resize(w);
+}
+
 void flip_orientation(TriMesh& mesh) {
   for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
 }

@@ -71,6 +71,14 @@ size_t weld_vertices(TriMesh& mesh, double tolerance = 0.0);
 /// given, receives the original index of every vertex of the result (per-vertex data follows it).
 TriMesh split_creases(const TriMesh& mesh, double crease_degrees = 30.0, std::vector<int>* source = nullptr);
 
+/// Triangles that repeat an earlier one: the same three corner positions in the same cyclic order
+/// (a surface or a body written twice). Ascending indices of the later copies. A triangle and its
+/// reverse are not repeats (two solids sharing a face).
+std::vector<size_t> duplicate_triangles(const TriMesh& mesh);
+
+/// Removes the triangles at `sorted_indices` (ascending), keeping the order of the others.
+void remove_triangles(TriMesh& mesh, const std::vector<size_t>& sorted_indices);
+
 /// Reverses the orientation of every triangle.
 void flip_orientation(TriMesh& mesh);
 

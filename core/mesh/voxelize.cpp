@@ -260,14 +260,14 @@ void sweep_nearest(const TriMesh& m, Grid3f& g, std::vector<int>& nearest, int t
 
 }  // namespace
 
-Expected<VoxelizeResult> voxelize(const TriMesh& mesh, const VoxelFrame& f, const VoxelizeOptions& opts) {
-  if (mesh.triangles.empty()) return Error(ErrorKind::InvalidValue, "voxelize: the mesh has no triangles");
-  const int nvtx = int(mesh.vertices.size());
-  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+Expected<VoxelizeResult> voxelize(const TriMesh& input, const VoxelFrame& f, const VoxelizeOptions& opts) {
+  if (input.triangles.empty()) return Error(ErrorKind::InvalidValue, "voxelize: the mesh has no triangles");
+  const int nvtx = int(input.vertices.size());
+  for (size_t t = 0; t < input.triangles.size(); ++t)
     for (int c = 0; c < 3; ++c)
-      if (mesh.triangles[t][c] < 0 || mesh.triangles[t][c] >= nvtx)
+      if (input.triangles[t][c] < 0 || input.triangles[t][c] >= nvtx)
         return Error(ErrorKind::InvalidValue, "voxelize: triangle " + std::to_string(t) + " has an index out of range");
-  for (const Vec3d& p : mesh.vertices)
+  for (const Vec3d& p : input.vertices)
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       return Error(ErrorKind::InvalidValue, "voxelize: the mesh has a NaN or infinite coordinate");
   for (int a = 0; a < 3; ++a) {
@@ -277,6 +277,16 @@ Expected<VoxelizeResult> voxelize(const TriMesh& mesh, const VoxelFrame& f, cons
   }
   const int nx = f.dims[0], ny = f.dims[1], nz = f.dims[2];
   VoxelizeResult res;
+  // A triangle written twice (same corners, same orientation) would cancel itself in the ray parity:
+  // keep the first copy only.
+  TriMesh deduplicated;
+  const std::vector<size_t> repeats = duplicate_triangles(input);
+  res.duplicate_triangles = repeats.size();
+  if (!repeats.empty()) {
+    deduplicated = input;
+    remove_triangles(deduplicated, repeats);
+  }
+  const TriMesh& mesh = repeats.empty() ? input : deduplicated;
   {
     TriMesh welded = mesh;
     weld_vertices(welded, 0.0);
@@ -471,6 +481,10 @@ Expected<VoxelizeResult> voxelize(const TriMesh& mesh, const VoxelFrame& f, cons
              ? std::string("the inside comes from ray parity, which orientation does not affect, so it is unaffected; "
                            "the mesh's signed volume is not meaningful")
              : std::string("voxels decided by winding number (below) depend on orientation and may be wrong")));
+  if (res.duplicate_triangles > 0)
+    res.warnings.push_back(std::to_string(res.duplicate_triangles) +
+                           " triangles repeat another triangle (same corners, same orientation; e.g. a surface or body "
+                           "written twice) and were ignored");
   if (e.degenerate_triangles > 0)
     res.warnings.push_back(std::to_string(e.degenerate_triangles) + " degenerate triangles (a repeated corner; they cover no area)");
   if (res.odd_scanlines > 0)

@@ -17,7 +17,8 @@
 // 2D edge functions are evaluated with the edge's endpoints in a canonical order and exact zeros are
 // broken by a fixed symbolic perturbation of the ray, so a ray through a shared edge or vertex of a
 // closed mesh counts exactly one crossing. Parity ignores triangle orientation, so flipped triangles do
-// not matter. A scanline that crosses the surface an odd number of times has passed through a hole:
+// not matter. A triangle that repeats another (same corners in the same cyclic order: a surface or a
+// whole body written twice) is dropped first, since the pair would cancel in the parity. A scanline that crosses the surface an odd number of times has passed through a hole:
 // it abstains for its whole column. Voxels left without a clear majority (fewer than two votes, or a
 // tie) are decided by the generalized winding number (hierarchical, > 0.5 is inside), which degrades
 // gracefully near holes. This is far cheaper than a winding number at every voxel (a few ms for 64³)
@@ -87,12 +88,15 @@ struct VoxelizeResult {
   /// Grid frame -> mesh frame: x_world = offset + scale * x_grid, d_world = scale * d_grid. Identity
   /// when voxelizing into a world frame; the canonical-to-world map for voxelize_canonical.
   CanonicalTransform transform;
-  EdgeReport edges;      ///< topology of the input mesh after welding bit-identical vertices
+  EdgeReport edges;      ///< topology of the input mesh after welding bit-identical vertices (and
+                         ///< without duplicate triangles)
   size_t odd_scanlines = 0;      ///< scanlines with an odd number of crossings (holes); they abstained
   size_t winding_voxels = 0;     ///< voxels whose sign came from the winding number fallback
+  size_t duplicate_triangles = 0;  ///< triangles repeating another (same corners and orientation), ignored
   size_t inside_voxels = 0;      ///< voxels with sdf < 0
   /// Human-readable, one per problem and what it means for the inside: boundary edges (not closed),
-  /// non-manifold edges, flipped triangles, degenerate triangles, odd scanlines (holes), fallback use.
+  /// non-manifold edges, flipped triangles, duplicate and degenerate triangles, odd scanlines
+  /// (holes), fallback use.
   std::vector<std::string> warnings;
 };
 

@@ -73,6 +73,21 @@ TEST(TriMesh, BoundaryMisorientedNonManifoldAndDegenerate) {
   EXPECT_EQ(edge_report(deg).degenerate_triangles, 1u);
 }
 
+TEST(TriMesh, DuplicateTrianglesAreTheSameCornersInTheSameCyclicOrder) {
+  TriMesh m = test::make_box({0, 0, 0}, {1, 1, 1});
+  m.triangles.push_back({m.triangles[3][1], m.triangles[3][2], m.triangles[3][0]});  // 12: rotated repeat of 3
+  m.triangles.push_back({m.triangles[5][0], m.triangles[5][2], m.triangles[5][1]});  // 13: reversed 5, kept
+  const Vec3d p = m.vertices[size_t(m.triangles[7][0])];
+  m.vertices.push_back(p);  // a coincident copy of a corner: repeats are found by position
+  m.triangles.push_back({int(m.vertices.size()) - 1, m.triangles[7][1], m.triangles[7][2]});  // 14
+  m.triangles.push_back(m.triangles[3]);  // 15: a third copy of 3
+  EXPECT_EQ(duplicate_triangles(m), (std::vector<size_t>{12, 14, 15}));
+  remove_triangles(m, duplicate_triangles(m));
+  ASSERT_EQ(m.triangles.size(), 13u);
+  EXPECT_TRUE(duplicate_triangles(m).empty());
+  EXPECT_EQ(m.triangles[12], (std::array<int, 3>{m.triangles[5][0], m.triangles[5][2], m.triangles[5][1]}));  // the reverse stays
+}
+
 TEST(TriMesh, SplitCreasesSharpensABoxAndKeepsASphereSmooth) {
   const TriMesh box = test::make_box({0, 0, 0}, {1, 2, 3});
   std::vector<int> src;

@@ -133,6 +133,7 @@ std::vector<Case> cases() {
       {"color_l_bracket_ascii.ply", &kLBracket, "ply-ascii", 12000, kLIn, kLOut, {}, {}},
       {"bom_crlf_l_bracket.obj", &kLBracket, "obj", 12000, kLIn, kLOut, {}, {}},
       {"bom_crlf_holed_box.stl", &kHoledBox, "stl-ascii", 22000, kHoledIn, kHoledOut, {}, {}},
+      {"doubled_l_bracket.stl", &kLBracket, "stl-ascii", 12000, kLIn, kLOut, {"28 triangles repeat another triangle"}, {"non-manifold"}},
   };
 }
 

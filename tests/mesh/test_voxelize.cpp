@@ -282,3 +282,21 @@ TEST(Voxelize, MeshPartlyOrWhollyOutsideTheGrid) {
   EXPECT_NEAR(r->sdf(63, 63, 63), norm(Vec3d(136.5, 136.5, 136.5)), 1e-3);
   ASSERT_FALSE(r->warnings.empty());
 }
+
+TEST(Voxelize, ABodyWrittenTwiceIsVoxelizedOnce) {
+  // Every triangle twice: parity alone would see an even number of crossings everywhere (nothing
+  // inside). Repeats are dropped, with a warning.
+  const Vec3d lo(10.3, 12.7, 8.1), hi(50.2, 40.9, 55.6);
+  TriMesh once = test::make_box(lo, hi);
+  TriMesh twice = once;
+  append_mesh(twice, once);
+  Expected<VoxelizeResult> a = voxelize(once, VoxelFrame{});
+  Expected<VoxelizeResult> b = voxelize(twice, VoxelFrame{});
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(b->duplicate_triangles, 12u);
+  EXPECT_EQ(b->inside_voxels, a->inside_voxels);
+  EXPECT_EQ(b->sdf.values(), a->sdf.values());
+  EXPECT_TRUE(b->edges.closed());
+  ASSERT_EQ(b->warnings.size(), 1u);
+  EXPECT_NE(b->warnings[0].find("12 triangles repeat another"), std::string::npos) << b->warnings[0];
+}

@@ -395,6 +395,14 @@ def make_ply():
     write("color_l_bracket_ascii.ply", "\n".join(s) + "\n")
 
 
+def make_doubled():
+    # The same L-bracket written twice (an assembly placing the part twice at the same spot): every
+    # triangle appears twice, in two `solid` blocks.
+    m = l_bracket_lattice()
+    tp = tri_points(m)
+    write("doubled_l_bracket.stl", stl_ascii_solid("l_bracket", tp) + stl_ascii_solid("l_bracket_copy", tp))
+
+
 def make_windows():
     # As some Windows exporters write text: a UTF-8 byte order mark, CRLF line ends, tabs.
     bom = "\ufeff".encode("utf-8")
@@ -418,3 +426,4 @@ if __name__ == "__main__":
     make_ngon_obj()
     make_ply()
     make_windows()
+    make_doubled()
