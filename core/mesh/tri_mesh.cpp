@@ -166,32 +166,52 @@ std::vector<size_t> duplicate_triangles(const TriMesh& m) {
   auto less_pt = [](const Vec3d& a, const Vec3d& b) {
     return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
   };
-  // Each triangle's corners rotated to start at its smallest position (orientation kept).
-  std::vector<std::array<Vec3d, 3>> key(n);
-  for (size_t t = 0; t < n; ++t) {
+  // Each triangle's corners rotated to start at its smallest position (orientation kept), hashed;
+  // triangles are sorted by hash and compared exactly only within a run of equal hashes.
+  auto corners = [&](size_t t, Vec3d out[3]) {
     const Vec3d p[3] = {m.vertices[size_t(m.triangles[t][0])], m.vertices[size_t(m.triangles[t][1])],
                         m.vertices[size_t(m.triangles[t][2])]};
     int s = 0;
     if (less_pt(p[1], p[s])) s = 1;
     if (less_pt(p[2], p[s])) s = 2;
-    key[t] = {p[s], p[(s + 1) % 3], p[(s + 2) % 3]};
-  }
-  auto less_key = [&](size_t a, size_t b) {
-    for (int c = 0; c < 3; ++c) {
-      if (less_pt(key[a][c], key[b][c])) return true;
-      if (less_pt(key[b][c], key[a][c])) return false;
-    }
-    return a < b;  // the first copy first
+    for (int c = 0; c < 3; ++c) out[c] = p[(s + c) % 3];
   };
-  std::vector<size_t> order(n);
-  for (size_t t = 0; t < n; ++t) order[t] = t;
-  std::sort(order.begin(), order.end(), less_key);
+  std::vector<std::pair<uint64_t, size_t>> keyed(n);
+  for (size_t t = 0; t < n; ++t) {
+    Vec3d q[3];
+    corners(t, q);
+    uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (int c = 0; c < 3; ++c)
+      for (int a = 0; a < 3; ++a) {
+        double v = q[c][a] == 0.0 ? 0.0 : q[c][a];  // -0 and +0 alike
+        uint64_t bits;
+        std::memcpy(&bits, &v, 8);
+        h = (h ^ bits) * 0x100000001B3ull;
+        h ^= h >> 29;
+      }
+    keyed[t] = {h, t};
+  }
+  std::sort(keyed.begin(), keyed.end());
   std::vector<size_t> repeats;
-  for (size_t i = 1; i < n; ++i) {
-    const size_t a = order[i - 1], b = order[i];
-    bool same = true;
-    for (int c = 0; c < 3 && same; ++c) same = !less_pt(key[a][c], key[b][c]) && !less_pt(key[b][c], key[a][c]);
-    if (same) repeats.push_back(b);
+  for (size_t i = 0; i < n;) {
+    size_t j = i + 1;
+    while (j < n && keyed[j].first == keyed[i].first) ++j;
+    // Within the run (in index order), a triangle repeats an earlier one with equal corners.
+    for (size_t b = i + 1; b < j; ++b) {
+      Vec3d qb[3];
+      corners(keyed[b].second, qb);
+      for (size_t a = i; a < b; ++a) {
+        Vec3d qa[3];
+        corners(keyed[a].second, qa);
+        bool same = true;
+        for (int c = 0; c < 3 && same; ++c) same = !less_pt(qa[c], qb[c]) && !less_pt(qb[c], qa[c]);
+        if (same) {
+          repeats.push_back(keyed[b].second);
+          break;
+        }
+      }
+    }
+    i = j;
   }
   std::sort(repeats.begin(), repeats.end());
   return repeats;
