@@ -289,8 +289,9 @@ Expected<VoxelizeResult> voxelize(const TriMesh& input, const VoxelFrame& f, con
   const TriMesh& mesh = repeats.empty() ? input : deduplicated;
   {
     TriMesh welded = mesh;
-    weld_vertices(welded, 0.0);
+    weld_vertices(welded, 0.0);  // also drops triangles whose corners coincide: count those
     res.edges = edge_report(welded);
+    res.edges.degenerate_triangles += mesh.triangles.size() - welded.triangles.size();
   }
   res.sdf = Grid3f(nx, ny, nz);
   res.sdf.set_origin(f.origin);
@@ -470,9 +471,10 @@ Expected<VoxelizeResult> voxelize(const TriMesh& input, const VoxelFrame& f, con
     res.warnings.push_back(
         std::to_string(e.non_manifold_edges) +
         " non-manifold edges (used by more than two triangles, e.g. solids touching along an edge)" +
-        (e.watertight() ? std::string(": every edge is used an even number of times, so the inside is still well defined")
-                        : ": " + std::to_string(e.odd_non_manifold_edges) +
-                              " of them by an odd number of triangles: inside/outside may be approximate"));
+        (e.odd_non_manifold_edges == 0
+             ? std::string(": each is used by an even number of triangles, so the inside is still well defined there")
+             : ": " + std::to_string(e.odd_non_manifold_edges) +
+                   " of them by an odd number of triangles (a surface ends there): inside/outside may be approximate"));
   if (e.misoriented_edges > 0)
     res.warnings.push_back(
         std::to_string(e.misoriented_edges) +

@@ -89,7 +89,8 @@ struct VoxelizeResult {
   /// when voxelizing into a world frame; the canonical-to-world map for voxelize_canonical.
   CanonicalTransform transform;
   EdgeReport edges;      ///< topology of the input mesh after welding bit-identical vertices (and
-                         ///< without duplicate triangles)
+                         ///< without duplicate triangles); degenerate_triangles counts those whose
+                         ///< corners coincide
   size_t odd_scanlines = 0;      ///< scanlines with an odd number of crossings (holes); they abstained
   size_t winding_voxels = 0;     ///< voxels whose sign came from the winding number fallback
   size_t duplicate_triangles = 0;  ///< triangles repeating another (same corners and orientation), ignored

@@ -300,3 +300,43 @@ TEST(Voxelize, ABodyWrittenTwiceIsVoxelizedOnce) {
   ASSERT_EQ(b->warnings.size(), 1u);
   EXPECT_NE(b->warnings[0].find("12 triangles repeat another"), std::string::npos) << b->warnings[0];
 }
+
+TEST(Voxelize, WarningsSayWhatIsWrong) {
+  auto has = [](const VoxelizeResult& r, const char* needle) {
+    for (const auto& w : r.warnings)
+      if (w.find(needle) != std::string::npos) return true;
+    return false;
+  };
+  const TriMesh box = test::make_box({10.3, 12.7, 8.1}, {50.2, 40.9, 55.6});
+  // A fin: a third triangle on one edge, a surface that ends there.
+  TriMesh fin = box;
+  fin.vertices.push_back({30, 26, 60});
+  fin.triangles.push_back({0, 1, 8});
+  Expected<VoxelizeResult> r = voxelize(fin, VoxelFrame{});
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(has(*r, "1 non-manifold edges")) << r->warnings[0];
+  EXPECT_TRUE(has(*r, "1 of them by an odd number of triangles"));
+  EXPECT_TRUE(has(*r, "mesh is not closed: 2 boundary edges"));
+  // Flipped triangles alone: parity is unaffected, and the warning says so.
+  TriMesh flipped = box;
+  std::swap(flipped.triangles[4][1], flipped.triangles[4][2]);
+  r = voxelize(flipped, VoxelFrame{});
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_NE(r->warnings[0].find("3 edges join triangles of opposite orientation"), std::string::npos) << r->warnings[0];
+  EXPECT_NE(r->warnings[0].find("unaffected"), std::string::npos);
+  // Flipped triangles and holes in two faces (z = lo and x = lo), so that some voxels lose two of their
+  // three votes: the winding-number fallback decides them, and it depends on orientation.
+  flipped.triangles.erase(flipped.triangles.begin() + 8);
+  flipped.triangles.erase(flipped.triangles.begin());
+  r = voxelize(flipped, VoxelFrame{});
+  ASSERT_TRUE(r);
+  ASSERT_GT(r->winding_voxels, 0u);
+  EXPECT_TRUE(has(*r, "depend on orientation and may be wrong"));
+  // A degenerate triangle.
+  TriMesh deg = box;
+  deg.triangles.push_back({0, 0, 1});
+  r = voxelize(deg, VoxelFrame{});
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(has(*r, "1 degenerate triangles"));
+}
