@@ -67,7 +67,10 @@ EdgeReport edge_report(const TriMesh& mesh) {
   for (const auto& kv : edges) {
     int n = kv.second.forward + kv.second.backward;
     if (n == 1) ++r.boundary_edges;
-    else if (n > 2) ++r.non_manifold_edges;
+    else if (n > 2) {
+      ++r.non_manifold_edges;
+      if (n % 2 == 1) ++r.odd_non_manifold_edges;
+    }
     else if (kv.second.forward != 1) ++r.misoriented_edges;
   }
   return r;
@@ -156,6 +159,71 @@ size_t weld_vertices(TriMesh& mesh, double tolerance) {
   mesh.vertices = std::move(kept);
   mesh.triangles = std::move(tris);
   return removed;
+}
+
+std::vector<size_t> duplicate_triangles(const TriMesh& m) {
+  const size_t n = m.triangles.size();
+  auto less_pt = [](const Vec3d& a, const Vec3d& b) {
+    return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+  };
+  // Each triangle's corners rotated to start at its smallest position (orientation kept), hashed;
+  // triangles are sorted by hash and compared exactly only within a run of equal hashes.
+  auto corners = [&](size_t t, Vec3d out[3]) {
+    const Vec3d p[3] = {m.vertices[size_t(m.triangles[t][0])], m.vertices[size_t(m.triangles[t][1])],
+                        m.vertices[size_t(m.triangles[t][2])]};
+    int s = 0;
+    if (less_pt(p[1], p[s])) s = 1;
+    if (less_pt(p[2], p[s])) s = 2;
+    for (int c = 0; c < 3; ++c) out[c] = p[(s + c) % 3];
+  };
+  std::vector<std::pair<uint64_t, size_t>> keyed(n);
+  for (size_t t = 0; t < n; ++t) {
+    Vec3d q[3];
+    corners(t, q);
+    uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (int c = 0; c < 3; ++c)
+      for (int a = 0; a < 3; ++a) {
+        double v = q[c][a] == 0.0 ? 0.0 : q[c][a];  // -0 and +0 alike
+        uint64_t bits;
+        std::memcpy(&bits, &v, 8);
+        h = (h ^ bits) * 0x100000001B3ull;
+        h ^= h >> 29;
+      }
+    keyed[t] = {h, t};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<size_t> repeats;
+  for (size_t i = 0; i < n;) {
+    size_t j = i + 1;
+    while (j < n && keyed[j].first == keyed[i].first) ++j;
+    // Within the run (in index order), a triangle repeats an earlier one with equal corners.
+    for (size_t b = i + 1; b < j; ++b) {
+      Vec3d qb[3];
+      corners(keyed[b].second, qb);
+      for (size_t a = i; a < b; ++a) {
+        Vec3d qa[3];
+        corners(keyed[a].second, qa);
+        bool same = true;
+        for (int c = 0; c < 3 && same; ++c) same = !less_pt(qa[c], qb[c]) && !less_pt(qb[c], qa[c]);
+        if (same) {
+          repeats.push_back(keyed[b].second);
+          break;
+        }
+      }
+    }
+    i = j;
+  }
+  std::sort(repeats.begin(), repeats.end());
+  return repeats;
+}
+
+void remove_triangles(TriMesh& mesh, const std::vector<size_t>& sorted_indices) {
+  size_t w = 0, k = 0;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (k < sorted_indices.size() && sorted_indices[k] == t) { ++k; continue; }
+    mesh.triangles[w++] = mesh.triangles[t];
+  }
+  mesh.triangles.resize(w);
 }
 
 void flip_orientation(TriMesh& mesh) {

@@ -42,11 +42,18 @@ struct EdgeReport {
   size_t non_manifold_edges = 0;  ///< used by three or more triangles
   size_t misoriented_edges = 0;   ///< used by two triangles that traverse it in the same direction
   size_t degenerate_triangles = 0;///< triangles with a repeated vertex index
+  /// Non-manifold edges used by an odd number of triangles (3, 5, ...): a surface ends there. Edges
+  /// used by 4, 6, ... triangles (solids touching along an edge) still bound a well-defined inside.
+  size_t odd_non_manifold_edges = 0;
   /// Closed: every edge is shared by exactly two triangles with opposite orientation.
   bool closed() const {
     return edges > 0 && boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0 &&
            degenerate_triangles == 0;
   }
+  /// Watertight: every edge is used by an even number of triangles (closed up to non-manifold edges
+  /// and orientation), so every ray crosses the surface an even number of times and the inside is
+  /// well defined by parity.
+  bool watertight() const { return edges > 0 && boundary_edges == 0 && odd_non_manifold_edges == 0; }
   std::string summary() const;  ///< e.g. "12 boundary edges, 0 non-manifold edges, ..."
 };
 EdgeReport edge_report(const TriMesh& mesh);
@@ -63,6 +70,14 @@ size_t weld_vertices(TriMesh& mesh, double tolerance = 0.0);
 /// on planar faces and sharp along a solid's edges, while curved faces stay smooth. `source`, when
 /// given, receives the original index of every vertex of the result (per-vertex data follows it).
 TriMesh split_creases(const TriMesh& mesh, double crease_degrees = 30.0, std::vector<int>* source = nullptr);
+
+/// Triangles that repeat an earlier one: the same three corner positions in the same cyclic order
+/// (a surface or a body written twice). Ascending indices of the later copies. A triangle and its
+/// reverse are not repeats (two solids sharing a face).
+std::vector<size_t> duplicate_triangles(const TriMesh& mesh);
+
+/// Removes the triangles at `sorted_indices` (ascending), keeping the order of the others.
+void remove_triangles(TriMesh& mesh, const std::vector<size_t>& sorted_indices);
 
 /// Reverses the orientation of every triangle.
 void flip_orientation(TriMesh& mesh);

@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <cstdio>
 #include <fstream>
 
 #include "core/common/atomic_file.h"
 #include "core/mesh/mesh_io.h"
+#include "core/mesh/mesh_io_internal.h"
 #include "tests/mesh/mesh_fixtures.h"
 
 using namespace prismcad;
@@ -108,6 +110,166 @@ TEST(MeshIo, ReadsFixtures) {
   EXPECT_NEAR(surface_area(*q), 1.0, 1e-12);
   EXPECT_EQ(q->triangles[0], (std::array<int, 3>{0, 1, 2}));
   EXPECT_EQ(q->triangles[1], (std::array<int, 3>{0, 2, 3}));
+}
+
+TEST(MeshIo, NonConvexPolygonsAreTriangulatedInsideTheirOutline) {
+  // The L-shaped profile [0, 40] x [0, 10] ∪ [0, 10] x [10, 30] (area 600) as one polygon starting at
+  // (40, 0), a corner that does not see the whole L: a fan from it covers the notch. The triangles
+  // must tile the L: the same orientation as the polygon, total unsigned area 600, every centroid
+  // inside the L.
+  const double L[6][2] = {{40, 0}, {40, 10}, {10, 10}, {10, 30}, {0, 30}, {0, 0}};
+  auto in_l = [](double x, double y) { return (x > 0 && x < 40 && y > 0 && y < 10) || (x > 0 && x < 10 && y > 0 && y < 30); };
+  auto check = [&](const TriMesh& m, double z_sign, const char* what) {
+    SCOPED_TRACE(what);
+    ASSERT_EQ(m.triangles.size(), 4u);
+    double area = 0;
+    for (const auto& t : m.triangles) {
+      const Vec3d &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+      const Vec3d n = cross(b - a, c - a);
+      EXPECT_GT(n.z * z_sign, 0.0) << "a triangle is flipped relative to its polygon";
+      area += 0.5 * norm(n);
+      const Vec3d g = (a + b + c) * (1.0 / 3.0);
+      EXPECT_TRUE(in_l(g.x, g.y)) << "triangle centroid outside the polygon: " << g.x << " " << g.y;
+    }
+    EXPECT_NEAR(area, 600.0, 1e-9);
+  };
+  std::string obj, ply = "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\nproperty float z\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string stl = "solid l\nfacet normal 0 0 1\nouter loop\n";
+  for (const auto& p : L) {
+    obj += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " 5\n";
+    ply += std::to_string(p[0]) + " " + std::to_string(p[1]) + " 5\n";
+    stl += "vertex " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " 5\n";
+  }
+  stl += "endloop\nendfacet\nendsolid l\n";
+  ply += "6 0 1 2 3 4 5\n";
+  Expected<TriMesh> m = parse_mesh(obj + "f 1/1/1 2/2/1 3/3/1 4/4/1 5/5/1 6/6/1\n", "l.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  check(*m, 1.0, "obj");
+  // Reversed (facing -z), with negative indices.
+  m = parse_mesh(obj + "f -1 -2 -3 -4 -5 -6\n", "l.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  check(*m, -1.0, "obj reversed");
+  // The face before the vertices it uses (allowed by OBJ): triangulated once they are known.
+  m = parse_mesh("f 1 2 3 4 5 6\n" + obj, "l.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  check(*m, 1.0, "obj face first");
+  m = parse_mesh(ply, "l.ply");
+  ASSERT_TRUE(m) << m.error().message;
+  check(*m, 1.0, "ply");
+  Expected<TriMesh> s = parse_mesh(stl, "l.stl");
+  ASSERT_TRUE(s) << s.error().message;
+  check(*s, 1.0, "ascii stl polygon loop");
+
+  // The same L in the tilted plane z = x + y: its normal (-1, -1, 1) has no dominant axis, so it is
+  // projected along x (onto y, z); the triangles still tile the L (area 600 √3) facing that normal.
+  std::string tilted;
+  for (const auto& p : L) tilted += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[0] + p[1]) + "\n";
+  m = parse_mesh(tilted + "f 1 2 3 4 5 6\n", "tilted.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->triangles.size(), 4u);
+  double area = 0;
+  for (const auto& t : m->triangles) {
+    const Vec3d &a = m->vertices[t[0]], &b = m->vertices[t[1]], &c = m->vertices[t[2]];
+    const Vec3d n = cross(b - a, c - a);
+    EXPECT_GT(dot(n, Vec3d(-1, -1, 1)), 0.0);
+    area += 0.5 * norm(n);
+    const Vec3d g = (a + b + c) * (1.0 / 3.0);
+    EXPECT_TRUE(in_l(g.x, g.y)) << g.x << " " << g.y;
+  }
+  EXPECT_NEAR(area, 600.0 * std::sqrt(3.0), 1e-9);
+
+  // Convex polygons are still fanned from their first corner; degenerate ones (no area) do not fail.
+  m = parse_mesh("v 0 0 0\nv 2 0 0\nv 3 1 0\nv 2 2 0\nv 0 2 0\nf 1 2 3 4 5\n", "convex.obj");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->triangles[1], (std::array<int, 3>{0, 2, 3}));
+  m = parse_mesh("v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3 4\n", "flat.obj");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->triangles.size(), 2u);
+}
+
+TEST(MeshIo, LargeNonConvexPolygonsStayValidAndBounded) {
+  // A comb: a spine along y = 0 with n teeth of height 10, one polygon of 4n corners (every tooth
+  // gap a reflex pair). The triangles must tile it (total area = polygon area, all facing +z).
+  const int teeth = 500;
+  std::string obj;
+  std::vector<std::pair<double, double>> pts = {{0, -1}, {2.0 * teeth, -1}};
+  for (int t = teeth - 1; t >= 0; --t) {
+    pts.push_back({2.0 * t + 1.0, 0});
+    pts.push_back({2.0 * t + 1.0, 10});
+    pts.push_back({2.0 * t, 10});
+    pts.push_back({2.0 * t, 0});
+  }
+  pts.pop_back();  // (0, 0) lies on the edge from (0, 10) to (0, -1)
+  for (const auto& p : pts) obj += "v " + std::to_string(p.first) + " " + std::to_string(p.second) + " 0\n";
+  std::string face = "f";
+  for (size_t i = 0; i < pts.size(); ++i) face += " " + std::to_string(i + 1);
+  Expected<TriMesh> m = parse_mesh(obj + face + "\n", "comb.obj");
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->triangles.size(), pts.size() - 2);
+  double area = 0, signed_area = 0;
+  for (const auto& t : m->triangles) {
+    const Vec3d n = cross(m->vertices[t[1]] - m->vertices[t[0]], m->vertices[t[2]] - m->vertices[t[0]]);
+    area += 0.5 * norm(n);
+    signed_area += 0.5 * n.z;
+  }
+  // The spine (2 teeth x 1, less the half unit its slanted right end (2n, -1) -> (2n - 1, 0) cuts
+  // off) and n teeth of 1 x 10.
+  const double want = 2.0 * teeth - 0.5 + teeth * 10.0;
+  EXPECT_NEAR(signed_area, want, 1e-6);
+  EXPECT_NEAR(area, want, 1e-6) << "overlapping triangles";
+  // Many large polygons: all ear-clipped within the per-file budget, in about a second.
+  std::string many = obj;
+  for (int r = 0; r < 200; ++r) many += face + "\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  m = parse_mesh(many, "combs.obj");
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_EQ(m->triangles.size(), 200 * (pts.size() - 2));
+  area = 0;
+  for (const auto& t : m->triangles)
+    area += 0.5 * norm(cross(m->vertices[t[1]] - m->vertices[t[0]], m->vertices[t[2]] - m->vertices[t[0]]));
+  EXPECT_NEAR(area, 200 * want, 1e-3) << "some polygons were fanned";
+  std::printf("200 comb polygons of %zu corners: %.2f s\n", pts.size(), s);
+  EXPECT_LT(s, 20.0);
+
+  // Out of budget, a polygon is fanned (valid n - 2 triangles, overlapping where not convex), and
+  // each candidate ear costs the corners left.
+  std::vector<Vec3d> l = {{40, 0, 0}, {40, 10, 0}, {10, 10, 0}, {10, 30, 0}, {0, 30, 0}, {0, 0, 0}};
+  const int f[6] = {0, 1, 2, 3, 4, 5};
+  std::array<int, 3> tris[4];
+  uint64_t none = 0;
+  mesh_io_detail::triangulate_polygon(l, f, 6, tris, &none);
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(tris[c], (std::array<int, 3>{0, c + 1, c + 2}));
+  uint64_t plenty = 1000;
+  mesh_io_detail::triangulate_polygon(l, f, 6, tris, &plenty);
+  EXPECT_LT(plenty, 1000u);
+  EXPECT_GT(plenty, 1000u - 40u);
+  EXPECT_NE(tris[1], (std::array<int, 3>{0, 2, 3})) << "ear-clipped, not fanned";
+}
+
+TEST(MeshIo, ByteOrderMarkBeforeTextIsSkipped) {
+  const std::string bom = "\xEF\xBB\xBF";
+  TriMesh s = test::make_box({0, 0, 0}, {1, 2, 3});
+  for (MeshFormat f : {MeshFormat::Obj, MeshFormat::StlAscii, MeshFormat::PlyAscii}) {
+    SCOPED_TRACE(mesh_format_name(f));
+    Expected<std::string> bytes = serialize_mesh(s, f);
+    ASSERT_TRUE(bytes);
+    EXPECT_EQ(detect_mesh_format(bom + *bytes, "noext"), f);
+    Expected<TriMesh> m = parse_mesh(bom + *bytes, "bom.txt");
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m->triangles.size(), 12u);
+    EXPECT_NEAR(signed_volume(*m), 6.0, 1e-12);
+  }
+  // A binary STL whose header happens to begin with those bytes is still binary, header and all.
+  Expected<std::string> bin = serialize_mesh(s, MeshFormat::StlBinary);
+  ASSERT_TRUE(bin);
+  std::string b = *bin;
+  b.replace(0, 3, bom);
+  EXPECT_EQ(detect_mesh_format(b, "noext"), MeshFormat::StlBinary);
+  Expected<TriMesh> m = parse_mesh(b, "bom.stl");
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_NEAR(signed_volume(*m), 6.0, 1e-6);
 }
 
 TEST(MeshIo, BadFilesGiveClearErrors) {

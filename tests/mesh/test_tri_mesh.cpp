@@ -52,10 +52,40 @@ TEST(TriMesh, BoundaryMisorientedNonManifoldAndDegenerate) {
   fin.triangles.push_back({0, 1, 8});  // a third triangle on edge (0, 1)
   r = edge_report(fin);
   EXPECT_EQ(r.non_manifold_edges, 1u);
+  EXPECT_EQ(r.odd_non_manifold_edges, 1u);  // a fin: a surface ends on that edge
+  EXPECT_FALSE(r.watertight());
+  EXPECT_TRUE(edge_report(box).watertight());
+  EXPECT_FALSE(edge_report(open).watertight());
+  EXPECT_TRUE(edge_report(flipped).watertight());  // orientation does not matter to parity
+
+  // Two cubes touching along an edge (welded): four triangles on it, still watertight.
+  TriMesh pair = test::make_box({0, 0, 0}, {1, 1, 1});
+  append_mesh(pair, test::make_box({1, 1, 0}, {2, 2, 1}));
+  weld_vertices(pair);
+  r = edge_report(pair);
+  EXPECT_EQ(r.non_manifold_edges, 1u);
+  EXPECT_EQ(r.odd_non_manifold_edges, 0u);
+  EXPECT_FALSE(r.closed());
+  EXPECT_TRUE(r.watertight());
 
   TriMesh deg = box;
   deg.triangles.push_back({0, 0, 1});
   EXPECT_EQ(edge_report(deg).degenerate_triangles, 1u);
+}
+
+TEST(TriMesh, DuplicateTrianglesAreTheSameCornersInTheSameCyclicOrder) {
+  TriMesh m = test::make_box({0, 0, 0}, {1, 1, 1});
+  m.triangles.push_back({m.triangles[3][1], m.triangles[3][2], m.triangles[3][0]});  // 12: rotated repeat of 3
+  m.triangles.push_back({m.triangles[5][0], m.triangles[5][2], m.triangles[5][1]});  // 13: reversed 5, kept
+  const Vec3d p = m.vertices[size_t(m.triangles[7][0])];
+  m.vertices.push_back(p);  // a coincident copy of a corner: repeats are found by position
+  m.triangles.push_back({int(m.vertices.size()) - 1, m.triangles[7][1], m.triangles[7][2]});  // 14
+  m.triangles.push_back(m.triangles[3]);  // 15: a third copy of 3
+  EXPECT_EQ(duplicate_triangles(m), (std::vector<size_t>{12, 14, 15}));
+  remove_triangles(m, duplicate_triangles(m));
+  ASSERT_EQ(m.triangles.size(), 13u);
+  EXPECT_TRUE(duplicate_triangles(m).empty());
+  EXPECT_EQ(m.triangles[12], (std::array<int, 3>{m.triangles[5][0], m.triangles[5][2], m.triangles[5][1]}));  // the reverse stays
 }
 
 TEST(TriMesh, SplitCreasesSharpensABoxAndKeepsASphereSmooth) {
