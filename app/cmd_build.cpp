@@ -59,7 +59,9 @@ int run_build(const BuildArgs& a) {
     std::printf("wrote %s (STL)\n", a.stl.c_str());
   }
   if (!a.freecad.empty()) {
-    if (Status s = write_freecad_script(a.freecad, built->model); !s) return report_error(s.error());
+    FreeCadExportOptions fo;
+    fo.solids = v.solids;
+    if (Status s = write_freecad_script(a.freecad, built->model, fo); !s) return report_error(s.error());
     std::printf("wrote %s (FreeCAD script)\n", a.freecad.c_str());
   }
   if (!a.json.empty()) {

@@ -124,7 +124,9 @@ int run_reconstruct(const ReconstructArgs& a) {
     written.push_back(a.json);
   }
   if (!a.freecad.empty()) {
-    if (auto st = write_freecad_script(a.freecad, res->model); !st) return fail(st.error());
+    FreeCadExportOptions fo;
+    fo.solids = res->solid.validity().solids;
+    if (auto st = write_freecad_script(a.freecad, res->model, fo); !st) return fail(st.error());
     written.push_back(a.freecad);
   }
   if (!a.stl.empty()) {

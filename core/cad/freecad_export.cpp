@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "core/common/atomic_file.h"
@@ -58,20 +59,25 @@ class SketchWriter {
  public:
   SketchWriter(std::ostringstream& os, std::ostringstream& post, int& cons, const std::string& sk,
                const ModelSketch& ms, double world_scale, const std::string& prefix)
-      : os_(os), post_(post), cons_(cons), sk_(sk), s_(ms.sketch), k_(ms.scale * world_scale), t_(ms.translation * world_scale),
-        prefix_(prefix) {}
+      : os_(os), post_(post), cons_(cons), sk_(sk), ms_(ms), s_(ms.sketch), k_(ms.scale * world_scale),
+        t_(ms.translation * world_scale), prefix_(prefix) {}
 
   Status write(int& geo_count) {
     geo_ = geo_count;
+    find_repaired_loops();
     add_geometry();
     find_tangent_joints();
     add_coincidences();
     Status st = add_constraints();
     if (!st) return st;
     add_anchor();
+    add_carried_loops();
     geo_count = geo_;
     return {};
   }
+
+  /// Profile loops the script carries as built (a repair the sketch's constraints do not express).
+  int carried() const { return int(carried_.size()); }
 
  private:
   Vec2d local(Vec2d p) const { return t_ + p * k_; }
@@ -81,12 +87,58 @@ class SketchWriter {
   }
   std::string cons_flag(bool c) const { return c ? "True" : "False"; }
 
+  // The solid is built from the profile (ModelSketch::profile), the sketch is the constrained
+  // template. Where a repair changed a loop of the profile without the sketch, the sketch's loop is
+  // emitted as construction geometry (its constraints and named dimensions stay) and the profile's
+  // loop is carried as built, each curve held by a Block constraint, so the script rebuilds the solid
+  // that was built.
+  void find_repaired_loops() {
+    const std::vector<int> src = profile_loop_sources(ms_);
+    std::vector<bool> used(s_.loops.size(), false);
+    for (size_t i = 0; i < src.size(); ++i) {
+      if (src[i] >= 0) used[size_t(src[i])] = true;
+      else carried_.push_back(i);
+    }
+    for (size_t j = 0; j < s_.loops.size(); ++j) {
+      if (used[j]) continue;
+      unused_loops_.push_back(j);
+      for (const EntityRef& c : s_.loops[j].curves) construction_.insert({int(c.kind), c.index});
+    }
+    if (!unused_loops_.empty() || !carried_.empty()) {
+      os_ << "# Repaired: the solid was built from a profile the template's constraints do not describe in full:";
+      for (size_t j : unused_loops_) os_ << " sketch loop " << j << " is construction geometry;";
+      for (size_t i : carried_) os_ << " profile loop " << i << " is carried as built (Block constraints);";
+      os_ << " see the reconstruction report's repairs.\n";
+    }
+  }
+  bool construction(EntityKind k, size_t i, bool flag) const { return flag || construction_.count({int(k), int(i)}); }
+
+  void add_carried_loops() {
+    for (size_t i : carried_) {
+      os_ << "# profile loop " << i << ": repaired geometry, as built\n";
+      for (const Curve2& c : ms_.profile.loops[i]) {
+        if (c.kind == CurveKind::Line) {
+          os_ << "geo.append(Part.LineSegment(" << vec(c.a) << ", " << vec(c.b) << ")); construction.append(False)\n";
+        } else if (c.kind == CurveKind::Circle) {
+          os_ << "geo.append(Part.Circle(" << vec(c.center) << ", V(0, 0, 1), " << num(c.radius * k_)
+              << ")); construction.append(False)\n";
+        } else {
+          const double a0 = c.sweep >= 0 ? c.angle0 : c.angle0 + c.sweep, a1 = a0 + std::fabs(c.sweep);
+          os_ << "geo.append(Part.ArcOfCircle(Part.Circle(" << vec(c.center) << ", V(0, 0, 1), " << num(c.radius * k_)
+              << "), " << num(a0) << ", " << num(a1) << ")); construction.append(False)\n";
+        }
+        emit("Sketcher.Constraint('Block', " + std::to_string(geo_) + ")", "");
+        ++geo_;
+      }
+    }
+  }
+
   void add_geometry() {
     auto note = [&](PointId p, int pos) { occ_[p.v].push_back({geo_, pos}); };
     for (size_t i = 0; i < s_.lines.size(); ++i) {
       const SketchLine& l = s_.lines[i];
       os_ << "geo.append(Part.LineSegment(" << vec(s_.pos(l.a)) << ", " << vec(s_.pos(l.b)) << ")); construction.append("
-          << cons_flag(l.construction) << ")  # " << s_.entity_name(LineId(int32_t(i))) << "\n";
+          << cons_flag(construction(EntityKind::Line, i, l.construction)) << ")  # " << s_.entity_name(LineId(int32_t(i))) << "\n";
       line_geo_[i] = geo_;
       note(l.a, 1);
       note(l.b, 2);
@@ -99,7 +151,8 @@ class SketchWriter {
       double a0 = std::atan2(p0.y - c.y, p0.x - c.x), a1 = std::atan2(p1.y - c.y, p1.x - c.x);
       while (a1 <= a0) a1 += 2 * kPi;
       os_ << "geo.append(Part.ArcOfCircle(Part.Circle(" << vec(c) << ", V(0, 0, 1), " << num(r) << "), "
-          << num(a0) << ", " << num(a1) << ")); construction.append(" << cons_flag(a.construction) << ")  # "
+          << num(a0) << ", " << num(a1) << ")); construction.append(" << cons_flag(construction(EntityKind::Arc, i, a.construction))
+          << ")  # "
           << s_.entity_name(ArcId(int32_t(i))) << "\n";
       arc_geo_[i] = geo_;
       note(a.start, 1);
@@ -110,7 +163,8 @@ class SketchWriter {
     for (size_t i = 0; i < s_.circles.size(); ++i) {
       const SketchCircle& c = s_.circles[i];
       os_ << "geo.append(Part.Circle(" << vec(s_.pos(c.center)) << ", V(0, 0, 1), " << num(c.radius * k_)
-          << ")); construction.append(" << cons_flag(c.construction) << ")  # " << s_.entity_name(CircleId(int32_t(i))) << "\n";
+          << ")); construction.append(" << cons_flag(construction(EntityKind::Circle, i, c.construction)) << ")  # "
+          << s_.entity_name(CircleId(int32_t(i))) << "\n";
       circle_geo_[i] = geo_;
       note(c.center, 3);
       ++geo_;
@@ -326,6 +380,7 @@ class SketchWriter {
   std::ostringstream& post_;
   int& cons_;
   std::string sk_;
+  const ModelSketch& ms_;
   const Sketch& s_;
   double k_;
   Vec2d t_;
@@ -335,6 +390,9 @@ class SketchWriter {
   std::map<size_t, int> line_geo_, arc_geo_, circle_geo_;
   std::map<std::string, bool> named_;
   std::map<size_t, std::pair<VertexRef, VertexRef>> tangent_at_;  // tangent constraint -> shared endpoint
+  std::vector<size_t> carried_;       // profile loops carried as built
+  std::vector<size_t> unused_loops_;  // sketch loops the profile no longer has
+  std::set<std::pair<int, int>> construction_;  // (kind, index) of their curves
 };
 
 // World placement of an extrusion's profile plane: columns u, v, axis (rotated), origin at (0, 0, start).
@@ -368,7 +426,9 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
   }
   // PartDesign bodies hold one solid: an intersection, or an extrusion with several (possibly disjoint)
   // components, goes through Part features instead.
-  const bool part_design = opt.prefer_part_design && !has_intersect && !several_components;
+  // A body holds one solid: a result of several solids (a join that does not touch the base, a cut
+  // that splits it) goes through Part features too.
+  const bool part_design = opt.prefer_part_design && !has_intersect && !several_components && opt.solids <= 1;
   std::ostringstream os;
   os << "# FreeCAD (0.20) script written by prismcad: rebuilds a parametric model as an editable part.\n"
      << "# Recipe " << rec.id << " (" << rec.extrusions_text << (rec.shared_text.empty() ? "" : "; " + rec.shared_text)
@@ -383,63 +443,80 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
   std::string prev;
   for (size_t i = 0; i < m.extrusions.size(); ++i) {
     const ModelExtrusion& e = m.extrusions[i];
-    const std::string sk = "sk" + std::to_string(i);
     const double length = (e.end - e.start) * m.transform.scale;
+    const bool several = e.sketches.size() > 1;
     os << "\n# Extrusion " << i << ": " << op_name(e.op) << " along " << axis_name(e.axis) << " from " << num(e.start)
-       << " to " << num(e.end) << " voxels\n";
-    os << sk << " = " << (part_design ? "body.newObject" : "doc.addObject") << "('Sketcher::SketchObject', 'Sketch"
-       << i << "')\n";
-    if (part_design) os << sk << ".MapMode = 'Deactivated'\n";
-    os << sk << ".Placement = " << placement(m, e) << "\n";
-    int geo = 0, cons = 0;
-    std::ostringstream post;
-    os << "geo, construction, cons = [], [], []\n";
+       << " to " << num(e.end) << " voxels" << (several ? ", " + std::to_string(e.sketches.size()) + " components" : "")
+       << "\n";
+    // One sketch per component: the components' regions are united (they may overlap, which one
+    // sketch's face maker would read as holes), so each is extruded on its own and the prisms fused.
+    std::vector<std::string> prisms;
     for (size_t k = 0; k < e.sketches.size(); ++k) {
       const ModelSketch& ms = e.sketches[k];
+      const std::string tag = std::to_string(i) + (several ? "_" + std::to_string(k) : "");
+      const std::string sk = "sk" + tag;
+      os << sk << " = " << (part_design ? "body.newObject" : "doc.addObject") << "('Sketcher::SketchObject', 'Sketch" << tag
+         << "')\n";
+      if (part_design) os << sk << ".MapMode = 'Deactivated'\n";
+      os << sk << ".Placement = " << placement(m, e) << "\n";
+      int geo = 0, cons = 0;
+      std::ostringstream post;
+      os << "geo, construction, cons = [], [], []\n";
       os << "# component " << k << ": template " << py_str(ms.template_name) << "\n";
-      SketchWriter w(os, post, cons, sk, ms, m.transform.scale, e.sketches.size() > 1 ? "s" + std::to_string(k) + "_" : "");
+      SketchWriter w(os, post, cons, sk, ms, m.transform.scale, several ? "s" + std::to_string(k) + "_" : "");
       Status st = w.write(geo);
       if (!st) return st.error();
-    }
-    os << "for g, c in zip(geo, construction):\n"
-       << "    " << sk << ".addGeometry(g, c)\n"
-       << sk << ".addConstraint(cons)\n"
-       << post.str();
-    const std::string f = "f" + std::to_string(i);
-    if (part_design) {
-      const bool cut = e.op == BoolOp::Cut;
-      os << f << " = body.newObject('PartDesign::" << (cut ? "Pocket" : "Pad") << "', '" << (cut ? "Pocket" : "Pad") << i
-         << "')\n"
-         << f << ".Profile = " << sk << "\n"
-         << f << ".Type = 'Length'\n"
-         << f << ".Length = " << num(length) << "\n";
-      if (cut) os << f << ".Reversed = True  # cut along the sketch normal, from the start plane up\n";
-      if (e.op == BoolOp::Join || e.op == BoolOp::New) os << f << ".Refine = True\n";
-      prev = "body";
-    } else {
-      os << f << " = doc.addObject('Part::Extrusion', 'Extrusion" << i << "')\n"
-         << f << ".Base = " << sk << "\n"
-         << f << ".DirMode = 'Normal'\n"
-         << f << ".LengthFwd = " << num(length) << "\n"
-         << f << ".Solid = True\n"
-         << f << ".FaceMakerClass = 'Part::FaceMakerBullseye'\n";
-      if (prev.empty()) {
-        prev = f;
+      os << "for g, c in zip(geo, construction):\n"
+         << "    " << sk << ".addGeometry(g, c)\n"
+         << sk << ".addConstraint(cons)\n"
+         << post.str();
+      if (part_design) {
+        const std::string f = "f" + tag;
+        const bool cut = e.op == BoolOp::Cut;
+        os << f << " = body.newObject('PartDesign::" << (cut ? "Pocket" : "Pad") << "', '" << (cut ? "Pocket" : "Pad") << tag
+           << "')\n"
+           << f << ".Profile = " << sk << "\n"
+           << f << ".Type = 'Length'\n"
+           << f << ".Length = " << num(length) << "\n";
+        if (cut) os << f << ".Reversed = True  # cut along the sketch normal, from the start plane up\n";
+        if (e.op == BoolOp::Join || e.op == BoolOp::New) os << f << ".Refine = True\n";
+        prev = "body";
       } else {
-        const char* type = e.op == BoolOp::Join ? "Fuse" : e.op == BoolOp::Cut ? "Cut" : "Common";
-        const std::string b = "b" + std::to_string(i);
-        os << b << " = doc.addObject('Part::" << type << "', '" << type << i << "')\n"
-           << b << ".Base = " << prev << "\n"
-           << b << ".Tool = " << f << "\n"
-           << b << ".Refine = True\n";
-        prev = b;
+        const std::string f = "x" + tag;
+        os << f << " = doc.addObject('Part::Extrusion', 'Extrusion" << tag << "')\n"
+           << f << ".Base = " << sk << "\n"
+           << f << ".DirMode = 'Normal'\n"
+           << f << ".LengthFwd = " << num(length) << "\n"
+           << f << ".Solid = True\n"
+           << f << ".FaceMakerClass = 'Part::FaceMakerBullseye'\n";
+        prisms.push_back(f);
       }
+    }
+    if (part_design) continue;
+    std::string f = prisms.front();
+    if (prisms.size() > 1) {
+      f = "u" + std::to_string(i);
+      os << f << " = doc.addObject('Part::MultiFuse', 'Components" << i << "')\n" << f << ".Shapes = [";
+      for (size_t k = 0; k < prisms.size(); ++k) os << (k ? ", " : "") << prisms[k];
+      os << "]\n" << f << ".Refine = True\n";
+    }
+    if (prev.empty()) {
+      prev = f;
+    } else {
+      const char* type = e.op == BoolOp::Join ? "Fuse" : e.op == BoolOp::Cut ? "Cut" : "Common";
+      const std::string b = "b" + std::to_string(i);
+      os << b << " = doc.addObject('Part::" << type << "', '" << type << i << "')\n"
+         << b << ".Base = " << prev << "\n"
+         << b << ".Tool = " << f << "\n"
+         << b << ".Refine = True\n";
+      prev = b;
     }
   }
   os << "\nresult = " << prev << "\n"
      << "doc.recompute()\n"
      << "shape = result.Shape\n"
-     << "print('prismcad: volume %.12g valid %s' % (shape.Volume, shape.isValid()))\n"
+     << "valid = not shape.isNull() and shape.isValid()\n"
+     << "print('prismcad: volume %.12g valid %s' % (shape.Volume if valid else 0.0, valid))\n"
      << "if os.environ.get('PRISMCAD_FCSTD'):\n"
      << "    doc.saveAs(os.environ['PRISMCAD_FCSTD'])\n";
   return os.str();

@@ -9,6 +9,10 @@
 //  * PartDesign (Body, Pad for new/join, Pocket for cut) when the recipe has no intersection and every
 //    extrusion has one component (a Body holds one solid; disjoint components would make several);
 //  * Part (Part::Extrusion of each sketch, Part::Fuse / Cut / Common) otherwise, or when asked.
+// The script describes the solid that was built (ModelSketch::profile): a repair the sketch carries
+// (core/model/model_repair.h) is in the sketch's dimensions already; where the profile has a loop the
+// sketch does not describe (profile_loop_sources), the sketch's loop is construction geometry and the
+// profile's loop is carried as built (each curve held by a Block constraint), with a comment.
 // Everything is in world units: the sketch placement carries the orientation and the offset, and
 // lengths are sketch units x placement scale x transform scale (angles unchanged).
 // Run headless: `freecadcmd script.py`; it prints "prismcad: volume V valid True" and, when the
@@ -25,6 +29,9 @@ namespace prismcad {
 struct FreeCadExportOptions {
   bool prefer_part_design = true;  ///< PartDesign Pad/Pocket when the recipe allows; false: Part features
   std::string document_name = "prismcad";  ///< FreeCAD document name
+  /// Solids of the built result (CadValidity::solids): a PartDesign body holds one, so with more the
+  /// script uses Part features.
+  int solids = 1;
 };
 
 /// The script text. Error (InvalidValue) when the model does not validate or a sketch uses an

@@ -712,7 +712,12 @@ Status Document::export_result(const cmd::Export& c) {
       case ExportFormat::Step: st = write_step(keep->result.solid, path); break;
       case ExportFormat::Stl: st = write_stl(keep->result.solid, path); break;
       case ExportFormat::ModelJson: st = write_model_file(path, keep->result.model); break;
-      case ExportFormat::FreeCad: st = write_freecad_script(path, keep->result.model); break;
+      case ExportFormat::FreeCad: {
+        FreeCadExportOptions fo;
+        if (keep->result.valid && !keep->result.solid.empty()) fo.solids = keep->result.solid.validity().solids;
+        st = write_freecad_script(path, keep->result.model, fo);
+        break;
+      }
     }
     return [this, st, path] {
       if (st) message_ = "wrote " + path;

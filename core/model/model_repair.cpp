@@ -2,10 +2,12 @@
 
 #include "core/model/model_repair.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "core/sketch/intersect.h"
+#include "core/sketch/solver.h"
 
 namespace prismcad {
 
@@ -52,6 +54,215 @@ void absorb(RepairReport& into, const RepairReport& r) {
   }
 }
 
+
+// --- Repairs expressed in the constrained sketch -------------------------------------------------
+//
+// The solid is built from ModelSketch::profile, the FreeCAD script and the editors work from
+// ModelSketch::sketch. A repair that changes one loop of the profile is first tried in the sketch: the
+// length values that move that loop alone (its driving dimensions and fixed lengths, found by nudging
+// each and solving) are solved for, Gauss-Newton on the loop's points, so that the solved loop is the
+// repaired one; the profile is then the sketch's own. When that fails (the loop shares a value with
+// another loop, or its shape cannot follow) the profile alone changes, and the action says so.
+
+// A length value of a sketch: a driving dimension (dim >= 0) or a fixed-value constraint (cons >= 0).
+struct LengthValue {
+  int dim = -1, cons = -1;
+  std::string name;
+  double get(const Sketch& k) const { return dim >= 0 ? k.dimensions[size_t(dim)].value : k.constraints[size_t(cons)].value; }
+  void set(Sketch& k, double v) const {
+    if (dim >= 0) k.dimensions[size_t(dim)].value = v;
+    else k.constraints[size_t(cons)].value = v;
+  }
+};
+
+bool fixed_length_kind(ConstraintKind k) {
+  return k == ConstraintKind::Distance || k == ConstraintKind::Diameter || k == ConstraintKind::Radius;
+}
+
+std::vector<Vec2d> samples(const Loop2& l) {
+  std::vector<Vec2d> out;
+  for (const Curve2& c : l) {
+    out.push_back(c.start());
+    for (double t : {0.25, 0.5, 0.75}) out.push_back(c.at(t));
+  }
+  return out;
+}
+
+// Solves `k` (warm, from its current geometry) and evaluates its loops; false when either fails.
+bool solve_loops(SketchSolver& solver, Sketch& k, Profile& out) {
+  const SolveReport r = solver.solve(k);
+  if (!r.solved()) return false;
+  Expected<Profile> p = sketch_profile(k);
+  if (!p) return false;
+  out = std::move(*p);
+  return true;
+}
+
+// Solves A x = b (n x n, row-major) by Gaussian elimination with partial pivoting.
+bool solve_linear(std::vector<double> a, std::vector<double> b, std::vector<double>& x) {
+  const size_t n = b.size();
+  for (size_t c = 0; c < n; ++c) {
+    size_t piv = c;
+    for (size_t r = c + 1; r < n; ++r)
+      if (std::fabs(a[r * n + c]) > std::fabs(a[piv * n + c])) piv = r;
+    if (!(std::fabs(a[piv * n + c]) > 1e-300)) return false;
+    for (size_t j = 0; j < n; ++j) std::swap(a[c * n + j], a[piv * n + j]);
+    std::swap(b[c], b[piv]);
+    for (size_t r = c + 1; r < n; ++r) {
+      const double f = a[r * n + c] / a[c * n + c];
+      for (size_t j = c; j < n; ++j) a[r * n + j] -= f * a[c * n + j];
+      b[r] -= f * b[c];
+    }
+  }
+  x.assign(n, 0.0);
+  for (size_t c = n; c-- > 0;) {
+    double v = b[c];
+    for (size_t j = c + 1; j < n; ++j) v -= a[c * n + j] * x[j];
+    x[c] = v / a[c * n + c];
+  }
+  return true;
+}
+
+}  // namespace
+
+Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loop2& target, double scale_guess) {
+  auto no = [&](const std::string& why) { return Error(ErrorKind::Geometry, why); };
+  if (l >= s.profile.loops.size()) return no("no such loop");
+  if (!sketch_describes_profile(s)) return no("the sketch does not describe the profile as it is");
+  Sketch k = s.sketch;
+  SolveOptions so;
+  so.find_failed = false;
+  Expected<SketchSolver> solver = SketchSolver::create(k, so);
+  if (!solver) return no(solver.error().message);
+  Profile base;
+  if (!solve_loops(*solver, k, base) || base.loops.size() != s.profile.loops.size()) return no("the sketch does not solve");
+  const Vec2d bsize = profile_bounds(base).size();
+  const double size = std::max({bsize.x, bsize.y, 1e-9});
+  const double tol = 1e-9 * size;
+  auto others_still = [&](const Profile& p) {
+    for (size_t o = 0; o < p.loops.size(); ++o)
+      if (o != l && !(loop_distance(p.loops[o], base.loops[o]) <= tol)) return false;
+    return true;
+  };
+  // The length values that move loop l and no other loop.
+  std::vector<LengthValue> params;
+  std::vector<LengthValue> all;
+  for (size_t d = 0; d < k.dimensions.size(); ++d)
+    if (k.dimensions[d].unit == DimensionUnit::Length) all.push_back({int(d), -1, k.dimensions[d].name});
+  for (size_t c = 0; c < k.constraints.size(); ++c)
+    if (k.constraints[c].dimension.empty() && fixed_length_kind(k.constraints[c].kind))
+      all.push_back({-1, int(c), "constraint " + std::to_string(c)});
+  for (const LengthValue& v : all) {
+    const double v0 = v.get(k);
+    if (!(v0 > 0)) continue;
+    Sketch t = k;
+    v.set(t, v0 * (1.0 + 1e-3));
+    Profile p;
+    if (!solve_loops(*solver, t, p) || p.loops.size() != base.loops.size()) continue;
+    if (loop_distance(p.loops[l], base.loops[l]) > 1e-6 * size && others_still(p)) params.push_back(v);
+  }
+  if (params.empty()) return no("no dimension of the sketch moves that loop alone");
+  const std::vector<Vec2d> want = samples(target);
+  const size_t n = params.size(), m = 2 * want.size();
+  std::vector<double> x(n);
+  for (size_t j = 0; j < n; ++j) x[j] = params[j].get(k) * scale_guess;
+  auto residual = [&](const std::vector<double>& xs, Sketch& t, std::vector<double>& r) {
+    t = k;
+    for (size_t j = 0; j < n; ++j) {
+      if (!(xs[j] > 0)) return false;
+      params[j].set(t, xs[j]);
+    }
+    Profile p;
+    if (!solve_loops(*solver, t, p) || p.loops.size() != base.loops.size() || p.loops[l].size() != target.size()) return false;
+    const std::vector<Vec2d> got = samples(p.loops[l]);
+    r.resize(m);
+    for (size_t i = 0; i < want.size(); ++i) {
+      r[2 * i] = got[i].x - want[i].x;
+      r[2 * i + 1] = got[i].y - want[i].y;
+    }
+    return true;
+  };
+  auto worst = [](const std::vector<double>& r) {
+    double w = 0;
+    for (double v : r) w = std::max(w, std::fabs(v));
+    return w;
+  };
+  Sketch cur;
+  std::vector<double> r;
+  if (!residual(x, cur, r)) return no("the sketch does not solve with its dimensions scaled");
+  for (int it = 0; it < 12 && worst(r) > tol; ++it) {
+    std::vector<double> jac(m * n);
+    for (size_t j = 0; j < n; ++j) {
+      std::vector<double> xh = x, rh;
+      const double h = 1e-6 * std::max(std::fabs(x[j]), 1e-3 * size);
+      xh[j] += h;
+      Sketch t;
+      if (!residual(xh, t, rh)) return no("the sketch does not solve near the repaired loop");
+      for (size_t i = 0; i < m; ++i) jac[i * n + j] = (rh[i] - r[i]) / h;
+    }
+    std::vector<double> a(n * n, 0.0), b(n, 0.0), dx;
+    for (size_t i = 0; i < m; ++i)
+      for (size_t j = 0; j < n; ++j) {
+        b[j] -= jac[i * n + j] * r[i];
+        for (size_t q = 0; q < n; ++q) a[j * n + q] += jac[i * n + j] * jac[i * n + q];
+      }
+    for (size_t j = 0; j < n; ++j) a[j * n + j] += 1e-12 * (a[j * n + j] + 1e-30);
+    if (!solve_linear(a, b, dx)) return no("the loop's dimensions are not independent");
+    std::vector<double> xn = x;
+    for (size_t j = 0; j < n; ++j) xn[j] += dx[j];
+    Sketch t;
+    std::vector<double> rn;
+    if (!residual(xn, t, rn) || !(worst(rn) < worst(r))) return no("the solved loop does not reach the repaired one");
+    x = xn;
+    r = rn;
+    cur = std::move(t);
+  }
+  if (worst(r) > tol) return no("the solved loop does not reach the repaired one");
+  Expected<Profile> fin = sketch_profile(cur);
+  if (!fin || !others_still(*fin) || !(loop_distance(fin->loops[l], target) <= 1e-7 * size))
+    return no("the solved sketch moves another loop");
+  std::string how;
+  for (size_t j = 0; j < n; ++j) {
+    const double v0 = params[j].get(k), v1 = params[j].get(cur);
+    if (params[j].dim >= 0) {
+      Dimension& d = cur.dimensions[size_t(params[j].dim)];
+      d.min = std::min(d.min, v1);
+      d.max = std::max(d.max, v1);
+    }
+    if (std::fabs(v1 - v0) > 1e-12 * size) how += (how.empty() ? "" : ", ") + params[j].name + " " + fmt(v0) + " -> " + fmt(v1);
+  }
+  s.sketch = std::move(cur);
+  for (auto& [name, value] : s.parameters) {
+    const DimensionId d = s.sketch.find_dimension(name);
+    if (d.valid()) value = s.sketch.dimensions[size_t(d.v)].value;
+  }
+  s.profile = std::move(*fin);
+  return how.empty() ? std::string("no dimension changed") : how;
+}
+
+bool drop_loop(ModelSketch& s, size_t l) {
+  if (l == 0 || l >= s.profile.loops.size()) return false;
+  const bool in_sync = sketch_describes_profile(s);
+  s.profile.loops.erase(s.profile.loops.begin() + long(l));
+  if (!in_sync) return false;
+  // The loop's curves stay in the sketch as construction geometry: the constraints that hold them keep
+  // their meaning, and neither the solid nor the script gets the hole.
+  for (const EntityRef& c : s.sketch.loops[l].curves) {
+    if (c.kind == EntityKind::Line) s.sketch.lines[size_t(c.index)].construction = true;
+    if (c.kind == EntityKind::Arc) s.sketch.arcs[size_t(c.index)].construction = true;
+    if (c.kind == EntityKind::Circle) s.sketch.circles[size_t(c.index)].construction = true;
+  }
+  s.sketch.loops.erase(s.sketch.loops.begin() + long(l));
+  return true;
+}
+
+namespace {
+// How a dropped loop reaches the sketch (", ..." to append to an action's text).
+std::string dropped_note(bool in_sketch) {
+  return in_sketch ? "; its curves are construction geometry in the sketch"
+                   : "; the sketch does not describe the profile, the FreeCAD script carries the profile's loops";
+}
+
 }  // namespace
 
 // curve_intersections with a positive tolerance is used directly: loops_touch() goes through
@@ -91,17 +302,19 @@ RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const
   for (size_t l = loops.size(); l-- > 1;) {
     const double a = std::fabs(loop_signed_area(loops[l])) * area_scale;
     if (a < opt.min_loop_area) {
+      const bool in_sketch = drop_loop(s, l);
       rep.actions.push_back({where + " loop " + std::to_string(l) + ": degenerate hole dropped (area " + fmt(a) +
-                                 " voxel²)",
+                                 " voxel²" + dropped_note(in_sketch) + ")",
                              std::sqrt(a)});
-      loops.erase(loops.begin() + long(l));
     }
   }
   // Holes outside the outer loop, then touching holes.
   for (size_t l = 1; l < loops.size();) {
     if (!loops_near(loops[0], loops[l], tol) && !inside_outer(loops[0], loops[l])) {
-      rep.actions.push_back({where + " loop " + std::to_string(l) + ": hole outside the outer loop dropped", 0.0});
-      loops.erase(loops.begin() + long(l));
+      const bool in_sketch = drop_loop(s, l);
+      rep.actions.push_back({where + " loop " + std::to_string(l) + ": hole outside the outer loop dropped" +
+                                 " (" + dropped_note(in_sketch).substr(2) + ")",
+                             0.0});
       continue;
     }
     auto touching = [&](const Loop2& h) -> int {
@@ -128,17 +341,26 @@ RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const
     }
     rep.tries += t;
     if (other < 0) {
+      // In the sketch when its dimensions can carry it (the solved loop then is the profile's).
+      Expected<std::string> how = express_loop_in_sketch(s, l, shrunk, f);
+      std::string note;
+      if (how) {
+        note = "; in the sketch: " + *how;
+      } else {
+        note = "; not expressible by the template's constraints (" + how.error().message +
+               "): the FreeCAD script carries the shrunk loop as built";
+        loops[l] = shrunk;
+      }
       rep.actions.push_back({where + " loop " + std::to_string(l) + ": touching hole shrunk to " + fmt(f) +
-                                 " of its size about its centre (" + std::to_string(t) +
-                                 " tries; not expressible by the template's constraints)",
+                                 " of its size about its centre (" + std::to_string(t) + " tries" + note + ")",
                              half * (1.0 - f)});
-      loops[l] = shrunk;
       ++l;
     } else if (opt.drop_uncleared_holes) {
+      const bool in_sketch = drop_loop(s, l);
       rep.actions.push_back({where + " loop " + std::to_string(l) + ": hole still touching loop " +
-                                 std::to_string(other) + " after " + std::to_string(t) + " tries, dropped",
+                                 std::to_string(other) + " after " + std::to_string(t) + " tries, dropped" +
+                                 " (" + dropped_note(in_sketch).substr(2) + ")",
                              half});
-      loops.erase(loops.begin() + long(l));
     } else {
       rep.clean = false;
       rep.remaining = where + " loop " + std::to_string(l) + " still touches loop " + std::to_string(other);
@@ -253,10 +475,18 @@ RepairReport snap_concentric_circles(ParametricModel& m, const SnapOptions& opt)
                                        fmt(norm(shift)) + ")",
                                    norm(shift)});
           } else {
-            loop[0] = transform_curve(loop[0], shift / s.scale, 1.0);
+            const Loop2 moved{transform_curve(loop[0], shift / s.scale, 1.0)};
+            Expected<std::string> how = express_loop_in_sketch(s, l, moved, 1.0);
+            std::string note;
+            if (how) {
+              note = "; in the sketch: " + *how;
+            } else {
+              note = "; not expressible by the template's constraints (" + how.error().message +
+                     "): the FreeCAD script carries the moved circle as built";
+              s.profile.loops[l] = moved;
+            }
             rep.actions.push_back({where + " loop " + std::to_string(l) +
-                                       ": hole circle made concentric with an earlier circle (moved by " + fmt(norm(shift)) +
-                                       "; not expressible by the template's constraints)",
+                                       ": hole circle made concentric with an earlier circle (moved by " + fmt(norm(shift)) + note + ")",
                                    norm(shift)});
           }
           seen.push_back({e.axis, near->center});

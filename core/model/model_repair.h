@@ -11,10 +11,14 @@
 // concentric circles concentric. Each returns a report of every change with its size (voxel units), so
 // its effect can be measured.
 //
-// Repairs edit `ModelSketch::profile` (the geometry that is built). A change of placement (moving a
-// whole sketch) keeps the constrained sketch consistent; a change inside one loop (a shrunk or moved
-// hole) cannot be expressed by the template's constraints, so the action says so in its text and the
-// sketch keeps its fitted dimensions.
+// The solid is built from `ModelSketch::profile`; the FreeCAD script, the JSON's sketch and the
+// editors work from `ModelSketch::sketch`. Repairs keep the two one: a change of placement (moving a
+// whole sketch) changes neither; a dropped loop becomes construction geometry of the sketch
+// (drop_loop); a change inside one loop (a shrunk or moved hole) is solved for in the sketch's own
+// dimensions (express_loop_in_sketch), and the action names the dimensions it changed. Only when the
+// template's constraints cannot carry it (the loop shares a value with another loop) does the profile
+// alone change; the action says so, and the FreeCAD export then carries that loop's geometry as built
+// (see core/cad/freecad_export.h).
 
 #include <string>
 #include <vector>
@@ -52,6 +56,19 @@ struct LoopRepairOptions {
   int max_tries = 20;            ///< shrink steps per hole; beyond this the hole is dropped
   bool drop_uncleared_holes = true;  ///< drop a hole still touching after max_tries (else report, clean=false)
 };
+
+/// Changes loop `l` of `s` to `target` through the sketch: the length values (driving dimensions and
+/// fixed lengths) that move loop l and no other loop are solved for (starting from their values times
+/// `scale_guess`), so that the solved loop equals `target` within 1e-7 of the profile's size. On success
+/// `s.sketch`, `s.parameters` and `s.profile` (the sketch's solved loops) change and the text lists the
+/// changed values ("hole1_diameter 10 -> 9.5"); a dimension's range is widened to hold its new value.
+/// Error (Geometry, `s` unchanged) when the sketch does not describe the profile as it is, no value
+/// moves that loop alone, or the solved loop cannot reach `target`.
+Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loop2& target, double scale_guess = 1.0);
+
+/// Drops hole loop `l` (> 0) of `s.profile`; when the sketch described the profile, its loop `l` goes
+/// too and its curves become construction geometry (true), else only the profile changes (false).
+bool drop_loop(ModelSketch& s, size_t l);
 
 /// Repairs the loops of one sketch (`where` prefixes the action texts). Holes are tested against the
 /// outer loop and against each other, and must lie inside the outer loop (else they are dropped).

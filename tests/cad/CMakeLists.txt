@@ -8,18 +8,33 @@ prismcad_add_test(test_cad_build SOURCES test_cad_build.cpp
   LIBS pc_cad pc_model pc_sketch pc_mesh)
 prismcad_add_test(test_freecad_export SOURCES test_freecad_export.cpp
   LIBS pc_cad pc_model pc_sketch)
-# The syntax check needs python3; the rebuild check runs FreeCAD's headless interpreter when installed
-# (Debian: apt-get install freecad-python3; not part of scripts/install-deps) and is skipped otherwise.
+# The syntax check needs python3; the rebuild checks run FreeCAD's headless interpreter, which is
+# required (Debian 12: freecad-python3, FreeCAD 0.20.2, installed by scripts/install-deps): without it
+# the configure fails here instead of the FreeCAD tests passing unrun.
 find_program(PRISMCAD_PYTHON3 NAMES python3)
 find_program(PRISMCAD_FREECADCMD NAMES freecadcmd FreeCADCmd)
 if(NOT PRISMCAD_PYTHON3)
   set(PRISMCAD_PYTHON3 "")
 endif()
 if(NOT PRISMCAD_FREECADCMD)
-  set(PRISMCAD_FREECADCMD "")
+  message(FATAL_ERROR "freecadcmd (FreeCAD's headless interpreter) not found: the FreeCAD tests "
+    "(tests/cad/test_freecad_export.cpp, freecad_roundtrip) need it. Install it with scripts/install-deps "
+    "(Debian 12 package freecad-python3), then configure again.")
 endif()
 target_compile_definitions(test_freecad_export PRIVATE
   PRISMCAD_PYTHON3="${PRISMCAD_PYTHON3}" PRISMCAD_FREECADCMD="${PRISMCAD_FREECADCMD}")
+
+# The FreeCAD round trip: parts reconstructed by `prismcad reconstruct --freecad` (the bundled samples
+# and held-out synthetic parts generated at test time) and models that need the loop repair built by
+# `prismcad build --freecad` (tests/data/freecad), every script run in one freecadcmd process
+# (freecad_roundtrip.py): sketches solve, the rebuilt solid's Boolean IoU with the STEP solid >= 0.999,
+# a named dimension edited by +10% recomputes to a valid solid.
+if(TARGET prismcad)
+  add_test(NAME freecad_roundtrip
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_freecad_roundtrip.sh $<TARGET_FILE:prismcad> ${PRISMCAD_FREECADCMD}
+            ${PRISMCAD_SOURCE_DIR})
+  set_tests_properties(freecad_roundtrip PROPERTIES TIMEOUT 600 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+endif()
 
 # `prismcad build` through a driver that registers only that subcommand (app/cmd_build.cpp).
 add_executable(prismcad-build-cli build_cli_main.cpp ${PRISMCAD_SOURCE_DIR}/app/cmd_build.cpp)
@@ -30,3 +45,9 @@ add_dependencies(test_build_cli prismcad-build-cli)
 
 prismcad_add_bench(bench_cad SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_cad.cpp
   LIBS pc_cad pc_model pc_sketch)
+
+# The model JSONs of tests/data/freecad (models that need the loop repair), written by hand when one
+# changes: ninja -C build prismcad-make-freecad-models && build/bin/prismcad-make-freecad-models tests/data/freecad
+add_executable(prismcad-make-freecad-models EXCLUDE_FROM_ALL ${PRISMCAD_SOURCE_DIR}/tests/data/freecad/make_models.cpp)
+target_link_libraries(prismcad-make-freecad-models PRIVATE pc_infer_geom pc_model pc_sketch)
+target_compile_definitions(prismcad-make-freecad-models PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")

@@ -1,6 +1,6 @@
-// FreeCAD script export: content, Python syntax (python3's ast), and, when FreeCAD's headless
-// interpreter is installed (freecadcmd, Debian package freecad-python3), a rebuild whose volume must
-// equal ours and whose named dimension can be edited.
+// FreeCAD script export: content, Python syntax (python3's ast), and a rebuild in FreeCAD's headless
+// interpreter (freecadcmd, Debian package freecad-python3, required: scripts/install-deps installs it)
+// whose volume must equal ours, repaired models included, and whose named dimension can be edited.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "core/cad/build_repair.h"
 #include "core/cad/cad_solid.h"
 #include "core/cad/freecad_export.h"
 #include "tests/model/model_fixtures.h"
@@ -68,6 +69,40 @@ ParametricModel all_templates_model() {
   return m;
 }
 
+// Two overlapping components in one extrusion (their regions are united), as a reconstruction that read
+// a recipe with fewer extrusions can give: one sketch with both would make the overlap a hole.
+ParametricModel overlapping_components() {
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fixtures::extrusion(
+      Axis::Z, BoolOp::New, 10, 20,
+      {fixtures::at_corner(fixtures::sketch("rectangle", {{"width", 30}, {"height", 20}}), 10, 10),
+       fixtures::at_corner(fixtures::sketch("circle", {{"diameter", 16}}), 32, 22)}));
+  return m;
+}
+
+// Models whose build needs the loop repair: a hole crossing the plate's sides (the shrink is in the
+// sketch's hole_diameter), and two holes driven by one diameter (not expressible: the script carries
+// the shrunk loops as built).
+ParametricModel touching_hole() {
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fixtures::extrusion(
+      Axis::Z, BoolOp::New, 10, 20,
+      {fixtures::at_corner(fixtures::sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 34}}, {0, 0}, 0.5), 12, 17)}));
+  return m;
+}
+ParametricModel shared_diameter_holes() {
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fixtures::extrusion(
+      Axis::Z, BoolOp::New, 10, 20,
+      {fixtures::at_corner(fixtures::sketch("plate_with_two_holes",
+                                            {{"width", 90}, {"height", 24}, {"hole_diameter", 26}, {"hole_spacing", 44}}, {0, 0}, 0.5),
+                           8, 20)}));
+  return m;
+}
+
 struct Named {
   const char* name;
   ParametricModel model;
@@ -79,7 +114,8 @@ std::vector<Named> models() {
   moved.transform = {{10, 20, -30}, 2.0};
   return {{"plate_with_hole", fixtures::plate_with_hole()}, {"boss_on_base", fixtures::boss_on_base()},
           {"cut_from_top", fixtures::cut_from_top()},       {"orthogonal_cut", fixtures::orthogonal_cut()},
-          {"intersection", intersection_model()},           {"moved_cut", moved}};
+          {"intersection", intersection_model()},           {"moved_cut", moved},
+          {"overlapping_components", overlapping_components()}};
 }
 
 TEST(FreeCadExport, ScriptCarriesSketchesConstraintsAndFeatures) {
@@ -143,19 +179,62 @@ bool parse_volume(const std::string& out, const std::string& tag, double& volume
   return true;
 }
 
-TEST(FreeCadRebuild, VolumeMatchesOurSolid) {
-  const std::string fc = PRISMCAD_FREECADCMD;
-  if (fc.empty() || !fs::exists(fc)) GTEST_SKIP() << "freecadcmd not installed (apt-get install freecad-python3)";
-  const std::string dir = temp_dir();
+TEST(FreeCadExport, RepairedLoopsReachTheScript) {
+  // Expressed in the sketch: the script's hole diameter is the shrunk one, nothing is carried.
+  Expected<RepairedBuild> a = build_solid_repaired(touching_hole());
+  ASSERT_TRUE(a) << a.error().message;
+  ASSERT_TRUE(a->repaired());
+  Expected<std::string> sa = freecad_script(a->model);
+  ASSERT_TRUE(sa) << sa.error().message;
+  const double d = a->model.extrusions[0].sketches[0].profile.loops[1][0].radius * 2 * 0.5;  // world units
+  EXPECT_LT(d, 15.0);
+  std::smatch dm;
+  ASSERT_TRUE(std::regex_search(*sa, dm, std::regex("Sketcher.Constraint\\('Diameter', 5, ([0-9.eE+-]+)\\)"))) << *sa;
+  EXPECT_NEAR(std::stod(dm[1].str()), d, 1e-7);
+  EXPECT_EQ(sa->find("Block"), std::string::npos);
+  // Not expressible: the template's holes are construction geometry, the shrunk loops are carried.
+  Expected<RepairedBuild> b = build_solid_repaired(shared_diameter_holes());
+  ASSERT_TRUE(b) << b.error().message;
+  Expected<std::string> sb = freecad_script(b->model);
+  ASSERT_TRUE(sb) << sb.error().message;
+  EXPECT_NE(sb->find("# Repaired: "), std::string::npos);
+  EXPECT_NE(sb->find("profile loop 1 is carried as built"), std::string::npos);
+  EXPECT_NE(sb->find("Sketcher.Constraint('Block', "), std::string::npos);
+  EXPECT_NE(sb->find("construction.append(True)  # c0"), std::string::npos);
+}
+
+// Every model, built as prismcad builds it (with repair), and its script (with the solid count).
+struct Built {
+  std::string name;
+  ParametricModel model;
+  CadSolid solid;
+};
+std::vector<Built> built_models() {
   std::vector<Named> all = models();
   all.push_back({"all_templates", all_templates_model()});
-  for (const Named& n : all) {
+  all.push_back({"touching_hole", touching_hole()});
+  all.push_back({"shared_diameter_holes", shared_diameter_holes()});
+  std::vector<Built> out;
+  for (Named& n : all) {
+    Expected<RepairedBuild> b = build_solid_repaired(n.model);
+    if (!b) throw std::runtime_error(std::string(n.name) + ": " + b.error().message);
+    out.push_back({n.name, b->model, b->solid});
+  }
+  return out;
+}
+
+TEST(FreeCadRebuild, VolumeMatchesOurSolid) {
+  const std::string fc = PRISMCAD_FREECADCMD;
+  ASSERT_TRUE(fs::exists(fc)) << "freecadcmd '" << fc << "' is not there (scripts/install-deps installs freecad-python3)";
+  const std::string dir = temp_dir();
+  for (const Built& n : built_models()) {
     SCOPED_TRACE(n.name);
-    Expected<CadSolid> ours = build_solid(n.model);
-    ASSERT_TRUE(ours) << ours.error().message;
+    const CadSolid* ours = &n.solid;
     ASSERT_TRUE(ours->validity().valid);
     const std::string path = dir + "/" + n.name + ".py";
-    ASSERT_TRUE(write_freecad_script(path, n.model));
+    FreeCadExportOptions fo;
+    fo.solids = ours->validity().solids;
+    ASSERT_TRUE(write_freecad_script(path, n.model, fo));
     std::string out;
     const int rc = run("cd '" + dir + "' && '" + fc + "' '" + path + "'", out);
     ASSERT_EQ(rc, 0) << out;
@@ -170,7 +249,7 @@ TEST(FreeCadRebuild, VolumeMatchesOurSolid) {
 
 TEST(FreeCadRebuild, NamedDimensionIsEditable) {
   const std::string fc = PRISMCAD_FREECADCMD;
-  if (fc.empty() || !fs::exists(fc)) GTEST_SKIP() << "freecadcmd not installed (apt-get install freecad-python3)";
+  ASSERT_TRUE(fs::exists(fc)) << "freecadcmd '" << fc << "' is not there (scripts/install-deps installs freecad-python3)";
   const std::string dir = temp_dir();
   const std::string path = dir + "/edit.py";
   Expected<std::string> s = freecad_script(fixtures::plate_with_hole());

@@ -190,6 +190,14 @@ TEST(ModelRepair, ShrinksATouchingHole) {
   EXPECT_LT(r1, 15.0 - 0.05 + 1e-9);
   EXPECT_GT(r1, 15.0 * 0.9);  // shrunk no more than needed (5% steps)
   EXPECT_GT(rep.actions[0].magnitude, r0 - 15.0);
+  // The shrink is in the sketch: its hole_diameter dimension, so the constrained sketch (what the
+  // FreeCAD script and the editors use) still describes the profile (what is built).
+  EXPECT_NE(rep.actions[0].what.find("in the sketch: hole_diameter 34 -> "), std::string::npos) << rep.actions[0].what;
+  EXPECT_TRUE(sketch_describes_profile(s));
+  EXPECT_NEAR(s.sketch.dimensions[size_t(s.sketch.find_dimension("hole_diameter").v)].value, 2 * r1, 1e-7);
+  bool mirrored = false;
+  for (const auto& [name, value] : s.parameters) mirrored |= name == "hole_diameter" && std::fabs(value - 2 * r1) < 1e-7;
+  EXPECT_TRUE(mirrored);
   // A clean sketch is left alone.
   ModelSketch ok = fixtures::sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 10}}, {0, 0});
   EXPECT_TRUE(repair_sketch_loops(ok, "ok").actions.empty());
@@ -201,6 +209,10 @@ TEST(ModelRepair, DropsDegenerateAndUnclearableHoles) {
   ASSERT_EQ(rep.actions.size(), 1u);
   EXPECT_NE(rep.actions[0].what.find("degenerate"), std::string::npos);
   EXPECT_EQ(s.profile.loops.size(), 1u);
+  // The sketch drops it too: its circle stays, as construction geometry.
+  EXPECT_TRUE(sketch_describes_profile(s));
+  ASSERT_EQ(s.sketch.circles.size(), 1u);
+  EXPECT_TRUE(s.sketch.circles[0].construction);
 
   ModelSketch t = fixtures::sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 60}}, {0, 0});
   LoopRepairOptions o;
@@ -213,6 +225,40 @@ TEST(ModelRepair, DropsDegenerateAndUnclearableHoles) {
   RepairReport r3 = repair_sketch_loops(t, "t", o);
   EXPECT_TRUE(r3.clean);
   EXPECT_EQ(t.profile.loops.size(), 1u);
+}
+
+TEST(ModelRepair, ShrinkTheSketchCannotCarryIsReported) {
+  // Two holes driven by one hole_diameter, both crossing the plate's long sides: shrinking one alone is
+  // not a change of any dimension of the sketch, so the profile alone changes and the action says so.
+  ModelSketch s = fixtures::sketch("plate_with_two_holes", {{"width", 90}, {"height", 24}, {"hole_diameter", 26}, {"hole_spacing", 44}});
+  const ModelSketch before = s;
+  RepairReport rep = repair_sketch_loops(s, "s");
+  ASSERT_EQ(rep.actions.size(), 2u) << rep.describe();
+  for (const RepairAction& a : rep.actions) {
+    EXPECT_NE(a.what.find("shrunk"), std::string::npos) << a.what;
+    EXPECT_NE(a.what.find("not expressible"), std::string::npos) << a.what;
+  }
+  EXPECT_FALSE(sketch_describes_profile(s));
+  EXPECT_EQ(profile_loop_sources(s), (std::vector<int>{0, -1, -1}));
+  EXPECT_EQ(s.sketch.dimensions[size_t(s.sketch.find_dimension("hole_diameter").v)].value, 26.0);
+  EXPECT_TRUE(sketch_describes_profile(before));
+}
+
+TEST(ModelRepair, ExpressesALoopChangeInTheSketch) {
+  // A hole moved by its own position dimensions: plate_with_hole centres it (no position dimension),
+  // so a move is refused; a diameter change is expressed.
+  ModelSketch s = fixtures::sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 10}});
+  Loop2 moved = s.profile.loops[1];
+  moved[0].center = moved[0].center + Vec2d{1, 0};
+  EXPECT_FALSE(express_loop_in_sketch(s, 1, moved));
+  EXPECT_TRUE(sketch_describes_profile(s));
+  Loop2 bigger = s.profile.loops[1];
+  bigger[0].radius = 6;
+  Expected<std::string> how = express_loop_in_sketch(s, 1, bigger);
+  ASSERT_TRUE(how) << how.error().message;
+  EXPECT_NE(how->find("hole_diameter 10 -> 12"), std::string::npos) << *how;
+  EXPECT_NEAR(s.profile.loops[1][0].radius, 6, 1e-7);
+  EXPECT_TRUE(sketch_describes_profile(s));
 }
 
 TEST(ModelRepair, SnapsPlanes) {

@@ -1,0 +1,96 @@
+// Writes the model JSONs of tests/data/freecad: parametric models whose build needs the loop repair
+// (core/cad/build_repair.h), for the FreeCAD round trip (tests/cad/test_freecad_roundtrip.sh). Each
+// unrepaired model gives no valid solid; `prismcad build` repairs it, and the FreeCAD script it writes
+// must rebuild the repaired solid. Run by hand (target prismcad-make-freecad-models, not built by
+// default) when a model changes:
+//   ninja -C build prismcad-make-freecad-models && build/bin/prismcad-make-freecad-models tests/data/freecad
+
+#include <cstdio>
+#include <string>
+
+#include "core/infer/compose_sketch.h"
+#include "core/model/model_json.h"
+#include "tests/model/model_fixtures.h"
+
+using namespace prismcad;
+using namespace prismcad::fixtures;
+
+namespace {
+
+ParametricModel one_extrusion(std::vector<ModelSketch> sketches, double start = 10, double end = 20) {
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(extrusion(Axis::Z, BoolOp::New, start, end, std::move(sketches)));
+  return m;
+}
+
+// A 40 x 15 plate (scale 0.5) whose 17 wide hole crosses both long sides: the hole's diameter is its
+// own dimension, so the shrink is expressed in the sketch.
+ParametricModel touching_hole() {
+  return one_extrusion({at_corner(sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 34}}, {0, 0}, 0.5), 12, 17)});
+}
+
+// Two holes driven by one diameter, both crossing the plate's sides: shrinking one hole alone is not
+// expressible by the template's constraints (hole_diameter moves both), so the script carries the
+// shrunk loops as built.
+ParametricModel shared_diameter_holes() {
+  return one_extrusion({at_corner(
+      sketch("plate_with_two_holes", {{"width", 90}, {"height", 24}, {"hole_diameter", 26}, {"hole_spacing", 44}}, {0, 0}, 0.5), 8,
+      20)});
+}
+
+// A rectangle with a circle hole merged into its sketch (as the reconstruction composes them), the hole
+// crossing the right side: its diameter and offsets hole1_dx / hole1_dy are its own dimensions.
+ParametricModel merged_hole_at_edge() {
+  ModelSketch outer = at_corner(sketch("rectangle", {{"width", 40}, {"height", 24}}), 10, 12);
+  ModelSketch hole = at_center(sketch("circle", {{"diameter", 12}}), 48.5, 20);
+  Expected<ModelSketch> merged = merge_hole_sketch(outer, hole, "hole1_");
+  if (!merged) throw std::runtime_error(merged.error().message);
+  return one_extrusion({std::move(*merged)});
+}
+
+// Two components in one extrusion (Part features, not a body): a plate with a touching hole, and a plate
+// with a hole too small to be a face (area under 0.25 voxel²), which the repair drops.
+ParametricModel two_components() {
+  ModelSketch a = at_corner(sketch("plate_with_hole", {{"width", 60}, {"height", 24}, {"hole_diameter", 26}}, {0, 0}, 0.5), 4, 8);
+  ModelSketch b = at_corner(sketch("plate_with_hole", {{"width", 40}, {"height", 40}, {"hole_diameter", 0.8}}, {0, 0}, 0.5), 40, 30);
+  return one_extrusion({std::move(a), std::move(b)}, 6, 14);
+}
+
+// A base plate with a boss on its top face (recipe B: z+, zu joined), the boss's hole crossing the
+// boss's long sides: the repair shrinks it in the second extrusion's sketch.
+ParametricModel boss_with_touching_hole() {
+  ParametricModel m;
+  m.recipe = 1;
+  m.extrusions.push_back(extrusion(Axis::Z, BoolOp::New, 10, 20, {base_plate()}));
+  m.extrusions.push_back(extrusion(
+      Axis::Z, BoolOp::Join, 20, 32,
+      {at_center(sketch("plate_with_hole", {{"width", 30}, {"height", 16}, {"hole_diameter", 18}}, {0, 0}, 0.5), 32, 32)}));
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: prismcad-make-freecad-models DIR\n");
+    return 1;
+  }
+  const std::string dir = argv[1];
+  const std::pair<const char*, ParametricModel (*)()> models[] = {
+      {"touching_hole", touching_hole},
+      {"shared_diameter_holes", shared_diameter_holes},
+      {"merged_hole_at_edge", merged_hole_at_edge},
+      {"two_components", two_components},
+      {"boss_with_touching_hole", boss_with_touching_hole},
+  };
+  for (const auto& [name, make] : models) {
+    const std::string path = dir + "/" + name + ".json";
+    if (Status st = write_model_file(path, make()); !st) {
+      std::fprintf(stderr, "prismcad-make-freecad-models: %s\n", st.error().message.c_str());
+      return 2;
+    }
+    std::printf("wrote %s\n", path.c_str());
+  }
+  return 0;
+}
