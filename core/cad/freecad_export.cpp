@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/common/atomic_file.h"
+#include "core/model/model_repair.h"
 
 namespace prismcad {
 

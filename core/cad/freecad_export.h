@@ -1,14 +1,16 @@
 #pragma once
 // FreeCAD export: a Python script that rebuilds a ParametricModel in FreeCAD (0.20) as an editable
-// part: one Sketcher sketch per extrusion (the extrusion's components side by side) carrying the
+// part: one Sketcher sketch per profile component of each extrusion (components may overlap: each is
+// extruded on its own and the prisms fused, as their regions are united) carrying the
 // template constraints (Coincident, Horizontal, Vertical, Parallel, Perpendicular, Tangent, Equal,
 // Symmetric, PointOnObject, DistanceX/DistanceY/Distance, Radius/Diameter, Angle), each driving
 // dimension a named constraint ("width", "hole_diameter"; further constraints driven by the same
 // dimension follow it by an expression), and the anchor point fixed by DistanceX/DistanceY, so the
 // sketch is fully constrained and a user edits a dimension by name. Features:
-//  * PartDesign (Body, Pad for new/join, Pocket for cut) when the recipe has no intersection and every
-//    extrusion has one component (a Body holds one solid; disjoint components would make several);
-//  * Part (Part::Extrusion of each sketch, Part::Fuse / Cut / Common) otherwise, or when asked.
+//  * PartDesign (Body, Pad for new/join, Pocket for cut) when the recipe has no intersection, every
+//    extrusion has one component and the built result is one solid (a Body holds one solid);
+//  * Part (Part::Extrusion of each sketch, Part::MultiFuse of an extrusion's components,
+//    Part::Fuse / Cut / Common) otherwise, or when asked.
 // The script describes the solid that was built (ModelSketch::profile): a repair the sketch carries
 // (core/model/model_repair.h) is in the sketch's dimensions already; where the profile has a loop the
 // sketch does not describe (profile_loop_sources), the sketch's loop is construction geometry and the

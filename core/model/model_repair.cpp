@@ -265,6 +265,49 @@ std::string dropped_note(bool in_sketch) {
 
 }  // namespace
 
+double loop_distance(const Loop2& a, const Loop2& b) {
+  if (a.size() != b.size()) return INFINITY;
+  double d = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].kind != b[i].kind) return INFINITY;
+    d = std::max(d, norm(a[i].start() - b[i].start()));
+    for (double t : {0.25, 0.5, 0.75}) d = std::max(d, norm(a[i].at(t) - b[i].at(t)));
+  }
+  return d;
+}
+
+std::vector<int> profile_loop_sources(const ModelSketch& s, double rel_tol) {
+  std::vector<int> src(s.profile.loops.size(), -1);
+  Expected<Profile> sk = sketch_profile(s.sketch);
+  if (!sk) return src;
+  const Vec2d size = profile_bounds(s.profile).size();
+  const double tol = rel_tol * std::max({size.x, size.y, 1e-9});
+  std::vector<bool> used(sk->loops.size(), false);
+  for (size_t i = 0; i < s.profile.loops.size(); ++i) {
+    // The same index first (the usual case), then any unused loop.
+    if (i < sk->loops.size() && loop_distance(s.profile.loops[i], sk->loops[i]) <= tol) {
+      src[i] = int(i);
+      used[i] = true;
+      continue;
+    }
+    for (size_t j = 0; j < sk->loops.size(); ++j)
+      if (!used[j] && loop_distance(s.profile.loops[i], sk->loops[j]) <= tol) {
+        src[i] = int(j);
+        used[j] = true;
+        break;
+      }
+  }
+  return src;
+}
+
+bool sketch_describes_profile(const ModelSketch& s, double rel_tol) {
+  if (s.sketch.loops.size() != s.profile.loops.size()) return false;
+  const std::vector<int> src = profile_loop_sources(s, rel_tol);
+  for (size_t i = 0; i < src.size(); ++i)
+    if (src[i] != int(i)) return false;
+  return true;
+}
+
 // curve_intersections with a positive tolerance is used directly: loops_touch() goes through
 // curve_distance(), whose exact (tolerance 0) crossing test can miss a crossing by rounding (a circle
 // crossing a segment at an irrational point) and then reports a positive distance.

@@ -27,6 +27,20 @@
 
 namespace prismcad {
 
+/// Largest distance between corresponding points of two loops (each curve's start and its points at
+/// t = 1/4, 1/2, 3/4), or infinity when they differ in curve count or kinds. Units of the loops.
+double loop_distance(const Loop2& a, const Loop2& b);
+
+/// For each loop of `s.profile` (the geometry that is built), the index of the loop of `s.sketch`
+/// (evaluated by sketch_profile) that it equals within `rel_tol` of the profile's size, or -1 when
+/// none does: a repair changed that loop of the profile in a way the constrained sketch does not
+/// carry. Every entry is -1 when the sketch does not evaluate.
+std::vector<int> profile_loop_sources(const ModelSketch& s, double rel_tol = 1e-7);
+
+/// True when the constrained sketch describes the profile exactly: as many loops, and loop i of the
+/// profile is loop i of the sketch (profile_loop_sources).
+bool sketch_describes_profile(const ModelSketch& s, double rel_tol = 1e-7);
+
 /// True when two loops come within `tol` of each other (touch or cross). Same units as the loops.
 bool loops_near(const Loop2& a, const Loop2& b, double tol);
 

@@ -2,7 +2,6 @@
 
 #include "core/model/parametric_model.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -157,49 +156,6 @@ bool models_equal(const ParametricModel& a, const ParametricModel& b) {
     for (size_t k = 0; k < x.sketches.size(); ++k)
       if (!sketches_model_equal(x.sketches[k], y.sketches[k])) return false;
   }
-  return true;
-}
-
-double loop_distance(const Loop2& a, const Loop2& b) {
-  if (a.size() != b.size()) return INFINITY;
-  double d = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (a[i].kind != b[i].kind) return INFINITY;
-    d = std::max(d, norm(a[i].start() - b[i].start()));
-    for (double t : {0.25, 0.5, 0.75}) d = std::max(d, norm(a[i].at(t) - b[i].at(t)));
-  }
-  return d;
-}
-
-std::vector<int> profile_loop_sources(const ModelSketch& s, double rel_tol) {
-  std::vector<int> src(s.profile.loops.size(), -1);
-  Expected<Profile> sk = sketch_profile(s.sketch);
-  if (!sk) return src;
-  const Vec2d size = profile_bounds(s.profile).size();
-  const double tol = rel_tol * std::max({size.x, size.y, 1e-9});
-  std::vector<bool> used(sk->loops.size(), false);
-  for (size_t i = 0; i < s.profile.loops.size(); ++i) {
-    // The same index first (the usual case), then any unused loop.
-    if (i < sk->loops.size() && loop_distance(s.profile.loops[i], sk->loops[i]) <= tol) {
-      src[i] = int(i);
-      used[i] = true;
-      continue;
-    }
-    for (size_t j = 0; j < sk->loops.size(); ++j)
-      if (!used[j] && loop_distance(s.profile.loops[i], sk->loops[j]) <= tol) {
-        src[i] = int(j);
-        used[j] = true;
-        break;
-      }
-  }
-  return src;
-}
-
-bool sketch_describes_profile(const ModelSketch& s, double rel_tol) {
-  if (s.sketch.loops.size() != s.profile.loops.size()) return false;
-  const std::vector<int> src = profile_loop_sources(s, rel_tol);
-  for (size_t i = 0; i < src.size(); ++i)
-    if (src[i] != int(i)) return false;
   return true;
 }
 

@@ -72,9 +72,10 @@ if [ "$parts" -lt "$MIN_PARTS" ]; then echo "FAIL: only $parts parts reach FreeC
 # freecadcmd takes the script as its argument (further arguments would be opened as files): the list
 # goes in the environment. The checker's exit status is the test's.
 set +e
-(cd "$T" && PRISMCAD_ROUNDTRIP_LIST="$list" "$FREECADCMD" "$SRC/tests/cad/freecad_roundtrip.py" 2>&1) | tee "$T/freecad.log" |
-  grep -E '^(PASS|FAIL|prismcad roundtrip|Traceback|  File|[A-Za-z]*Error)'
-rc=${PIPESTATUS[0]}
+# FreeCAD's recompute progress has no newline: the checker's lines are cut out of it.
+(cd "$T" && PRISMCAD_ROUNDTRIP_LIST="$list" "$FREECADCMD" "$SRC/tests/cad/freecad_roundtrip.py" 2>&1) >"$T/freecad.log"
+rc=$?
+grep -oE '(PASS|FAIL) [^ ]+: .*|prismcad roundtrip: .*|Traceback.*|[A-Za-z]*Error: .*' "$T/freecad.log" || true
 set -e
 if ! grep -q '^prismcad roundtrip: .* parts' "$T/freecad.log"; then
   echo "FAIL: the FreeCAD checker printed no summary (exit $rc):"; tail -n 30 "$T/freecad.log"; exit 1
