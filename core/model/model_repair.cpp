@@ -141,7 +141,7 @@ Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loo
   const double tol = 1e-9 * size;
   auto others_still = [&](const Profile& p) {
     for (size_t o = 0; o < p.loops.size(); ++o)
-      if (o != l && !(loop_distance(p.loops[o], base.loops[o]) <= tol)) return false;
+      if (o != l && !(loop_point_distance(p.loops[o], base.loops[o]) <= tol)) return false;
     return true;
   };
   // The length values that move loop l and no other loop.
@@ -159,7 +159,7 @@ Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loo
     v.set(t, v0 * (1.0 + 1e-3));
     Profile p;
     if (!solve_loops(*solver, t, p) || p.loops.size() != base.loops.size()) continue;
-    if (loop_distance(p.loops[l], base.loops[l]) > 1e-6 * size && others_still(p)) params.push_back(v);
+    if (loop_point_distance(p.loops[l], base.loops[l]) > 1e-6 * size && others_still(p)) params.push_back(v);
   }
   if (params.empty()) return no("no dimension of the sketch moves that loop alone");
   const std::vector<Vec2d> want = samples(target);
@@ -219,7 +219,7 @@ Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loo
   }
   if (worst(r) > tol) return no("the solved loop does not reach the repaired one");
   Expected<Profile> fin = sketch_profile(cur);
-  if (!fin || !others_still(*fin) || !(loop_distance(fin->loops[l], target) <= 1e-7 * size))
+  if (!fin || !others_still(*fin) || !(loop_point_distance(fin->loops[l], target) <= 1e-7 * size))
     return no("the solved sketch moves another loop");
   std::string how;
   for (size_t j = 0; j < n; ++j) {
@@ -229,7 +229,7 @@ Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loo
       d.min = std::min(d.min, v1);
       d.max = std::max(d.max, v1);
     }
-    if (std::fabs(v1 - v0) > 1e-12 * size) how += (how.empty() ? "" : ", ") + params[j].name + " " + fmt(v0) + " -> " + fmt(v1);
+    if (std::fabs(v1 - v0) > 1e-7 * size) how += (how.empty() ? "" : ", ") + params[j].name + " " + fmt(v0) + " -> " + fmt(v1);
   }
   s.sketch = std::move(cur);
   for (auto& [name, value] : s.parameters) {
@@ -265,7 +265,7 @@ std::string dropped_note(bool in_sketch) {
 
 }  // namespace
 
-double loop_distance(const Loop2& a, const Loop2& b) {
+double loop_point_distance(const Loop2& a, const Loop2& b) {
   if (a.size() != b.size()) return INFINITY;
   double d = 0;
   for (size_t i = 0; i < a.size(); ++i) {
@@ -285,13 +285,13 @@ std::vector<int> profile_loop_sources(const ModelSketch& s, double rel_tol) {
   std::vector<bool> used(sk->loops.size(), false);
   for (size_t i = 0; i < s.profile.loops.size(); ++i) {
     // The same index first (the usual case), then any unused loop.
-    if (i < sk->loops.size() && loop_distance(s.profile.loops[i], sk->loops[i]) <= tol) {
+    if (i < sk->loops.size() && loop_point_distance(s.profile.loops[i], sk->loops[i]) <= tol) {
       src[i] = int(i);
       used[i] = true;
       continue;
     }
     for (size_t j = 0; j < sk->loops.size(); ++j)
-      if (!used[j] && loop_distance(s.profile.loops[i], sk->loops[j]) <= tol) {
+      if (!used[j] && loop_point_distance(s.profile.loops[i], sk->loops[j]) <= tol) {
         src[i] = int(j);
         used[j] = true;
         break;

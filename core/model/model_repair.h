@@ -29,7 +29,7 @@ namespace prismcad {
 
 /// Largest distance between corresponding points of two loops (each curve's start and its points at
 /// t = 1/4, 1/2, 3/4), or infinity when they differ in curve count or kinds. Units of the loops.
-double loop_distance(const Loop2& a, const Loop2& b);
+double loop_point_distance(const Loop2& a, const Loop2& b);
 
 /// For each loop of `s.profile` (the geometry that is built), the index of the loop of `s.sketch`
 /// (evaluated by sketch_profile) that it equals within `rel_tol` of the profile's size, or -1 when

@@ -3,7 +3,7 @@
 # prismcad built.
 #   test_freecad_roundtrip.sh PRISMCAD FREECADCMD SOURCE_DIR
 # Parts, all from the repository:
-#   * the bundled samples (assets/samples/*.npy) and PRISMCAD_ROUNDTRIP_SYNTH (default 28) held-out
+#   * the bundled samples (assets/samples/*.npy) and PRISMCAD_ROUNDTRIP_SYNTH (default 34) held-out
 #     synthetic parts (`prismcad synth --seed 2000001`, generated here), each through
 #     `prismcad reconstruct IN -o OUT.step --freecad OUT.py` (two at a time);
 #   * the models of tests/data/freecad/*.json, which need the loop repair, through
@@ -15,7 +15,7 @@ set -euo pipefail
 PRISMCAD="$1"
 FREECADCMD="$2"
 SRC="$3"
-SYNTH="${PRISMCAD_ROUNDTRIP_SYNTH:-28}"
+SYNTH="${PRISMCAD_ROUNDTRIP_SYNTH:-34}"
 MIN_PARTS=30
 T="$(mktemp -d "${TMPDIR:-/tmp}/pc_fc_roundtrip.XXXXXX")"
 trap 'rm -rf "$T"' EXIT
@@ -80,5 +80,19 @@ set -e
 if ! grep -q '^prismcad roundtrip: .* parts' "$T/freecad.log"; then
   echo "FAIL: the FreeCAD checker printed no summary (exit $rc):"; tail -n 30 "$T/freecad.log"; exit 1
 fi
+
+# The checker must be able to fail: a script checked against another part's STEP file is a mismatch.
+control="$T/control.tsv"
+first="$(sed -n 1p "$list")"
+second="$(sed -n 2p "$list")"
+printf 'control_%s\t%s\t%s\n' "$(cut -f1 <<<"$first")" "$(cut -f2 <<<"$first")" "$(cut -f3 <<<"$second")" >"$control"
+set +e
+(cd "$T" && PRISMCAD_ROUNDTRIP_LIST="$control" "$FREECADCMD" "$SRC/tests/cad/freecad_roundtrip.py" 2>&1) >"$T/control.log"
+control_rc=$?
+set -e
+if [ "$control_rc" != 1 ] || ! grep -q 'FAIL control_' "$T/control.log"; then
+  echo "FAIL: the checker passed a script against another part's STEP file (exit $control_rc):"; tail -n 5 "$T/control.log"; exit 1
+fi
+echo "control: $(grep -oE 'FAIL control_[^ ]+: [^(]*' "$T/control.log")(as it must)"
 echo "total $(( $(date +%s) - start )) s"
 exit "$rc"

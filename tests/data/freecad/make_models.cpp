@@ -43,7 +43,7 @@ ParametricModel shared_diameter_holes() {
 // crossing the right side: its diameter and offsets hole1_dx / hole1_dy are its own dimensions.
 ParametricModel merged_hole_at_edge() {
   ModelSketch outer = at_corner(sketch("rectangle", {{"width", 40}, {"height", 24}}), 10, 12);
-  ModelSketch hole = at_center(sketch("circle", {{"diameter", 12}}), 48.5, 20);
+  ModelSketch hole = at_center(sketch("circle", {{"diameter", 12}}), 46, 20);
   Expected<ModelSketch> merged = merge_hole_sketch(outer, hole, "hole1_");
   if (!merged) throw std::runtime_error(merged.error().message);
   return one_extrusion({std::move(*merged)});
