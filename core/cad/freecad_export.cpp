@@ -77,9 +77,6 @@ class SketchWriter {
     return {};
   }
 
-  /// Profile loops the script carries as built (a repair the sketch's constraints do not express).
-  int carried() const { return int(carried_.size()); }
-
  private:
   Vec2d local(Vec2d p) const { return t_ + p * k_; }
   std::string vec(Vec2d p) const {
@@ -425,10 +422,9 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
     has_intersect |= e.op == BoolOp::Intersect;
     several_components |= e.sketches.size() > 1;
   }
-  // PartDesign bodies hold one solid: an intersection, or an extrusion with several (possibly disjoint)
-  // components, goes through Part features instead.
-  // A body holds one solid: a result of several solids (a join that does not touch the base, a cut
-  // that splits it) goes through Part features too.
+  // PartDesign bodies hold one solid: an intersection, an extrusion with several (possibly disjoint)
+  // components, or a result of several solids (a join that does not touch the base, a cut that splits
+  // it) goes through Part features instead.
   const bool part_design = opt.prefer_part_design && !has_intersect && !several_components && opt.solids <= 1;
   std::ostringstream os;
   os << "# FreeCAD (0.20) script written by prismcad: rebuilds a parametric model as an editable part.\n"
