@@ -125,10 +125,22 @@ bool solve_linear(std::vector<double> a, std::vector<double> b, std::vector<doub
 
 }  // namespace
 
-Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loop2& target, double scale_guess) {
+namespace {
+
+// express_loop_in_sketch for a set of loops `ls` (distinct, each < the loop count), changed together
+// to `targets`: the values that move some of them and no other loop are solved for.
+Expected<std::string> express_loops(ModelSketch& s, const std::vector<size_t>& ls, const std::vector<Loop2>& targets,
+                                    double scale_guess) {
   auto no = [&](const std::string& why) { return Error(ErrorKind::Geometry, why); };
-  if (l >= s.profile.loops.size()) return no("no such loop");
-  if (!sketch_describes_profile(s)) return no("the sketch does not describe the profile as it is");
+  auto in_set = [&](size_t o) { return std::find(ls.begin(), ls.end(), o) != ls.end(); };
+  for (size_t l : ls)
+    if (l >= s.profile.loops.size()) return no("no such loop");
+  if (s.sketch.loops.size() != s.profile.loops.size()) return no("the sketch does not describe the profile's other loops");
+  {
+    const std::vector<int> src = profile_loop_sources(s);
+    for (size_t o = 0; o < src.size(); ++o)
+      if (!in_set(o) && src[o] != int(o)) return no("the sketch does not describe the profile's other loops");
+  }
   Sketch k = s.sketch;
   SolveOptions so;
   so.find_failed = false;
@@ -141,10 +153,15 @@ Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loo
   const double tol = 1e-9 * size;
   auto others_still = [&](const Profile& p) {
     for (size_t o = 0; o < p.loops.size(); ++o)
-      if (o != l && !(loop_point_distance(p.loops[o], base.loops[o]) <= tol)) return false;
+      if (!in_set(o) && !(loop_point_distance(p.loops[o], base.loops[o]) <= tol)) return false;
     return true;
   };
-  // The length values that move loop l and no other loop.
+  auto moves_set = [&](const Profile& p) {
+    for (size_t l : ls)
+      if (loop_point_distance(p.loops[l], base.loops[l]) > 1e-6 * size) return true;
+    return false;
+  };
+  // The length values that move loops of the set and no other loop.
   std::vector<LengthValue> params;
   std::vector<LengthValue> all;
   for (size_t d = 0; d < k.dimensions.size(); ++d)
@@ -159,10 +176,13 @@ Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loo
     v.set(t, v0 * (1.0 + 1e-3));
     Profile p;
     if (!solve_loops(*solver, t, p) || p.loops.size() != base.loops.size()) continue;
-    if (loop_point_distance(p.loops[l], base.loops[l]) > 1e-6 * size && others_still(p)) params.push_back(v);
+    if (moves_set(p) && others_still(p)) params.push_back(v);
   }
-  if (params.empty()) return no("no dimension of the sketch moves that loop alone");
-  const std::vector<Vec2d> want = samples(target);
+  if (params.empty()) return no(ls.size() == 1 ? "no dimension of the sketch moves that loop alone"
+                                                : "no dimension of the sketch moves those loops alone");
+  std::vector<Vec2d> want;
+  for (const Loop2& t : targets)
+    for (Vec2d p : samples(t)) want.push_back(p);
   const size_t n = params.size(), m = 2 * want.size();
   std::vector<double> x(n);
   for (size_t j = 0; j < n; ++j) x[j] = params[j].get(k) * scale_guess;
@@ -173,8 +193,12 @@ Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loo
       params[j].set(t, xs[j]);
     }
     Profile p;
-    if (!solve_loops(*solver, t, p) || p.loops.size() != base.loops.size() || p.loops[l].size() != target.size()) return false;
-    const std::vector<Vec2d> got = samples(p.loops[l]);
+    if (!solve_loops(*solver, t, p) || p.loops.size() != base.loops.size()) return false;
+    std::vector<Vec2d> got;
+    for (size_t i = 0; i < ls.size(); ++i) {
+      if (p.loops[ls[i]].size() != targets[i].size()) return false;
+      for (Vec2d q : samples(p.loops[ls[i]])) got.push_back(q);
+    }
     r.resize(m);
     for (size_t i = 0; i < want.size(); ++i) {
       r[2 * i] = got[i].x - want[i].x;
@@ -219,8 +243,9 @@ Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loo
   }
   if (worst(r) > tol) return no("the solved loop does not reach the repaired one");
   Expected<Profile> fin = sketch_profile(cur);
-  if (!fin || !others_still(*fin) || !(loop_point_distance(fin->loops[l], target) <= 1e-7 * size))
-    return no("the solved sketch moves another loop");
+  if (!fin || !others_still(*fin)) return no("the solved sketch moves another loop");
+  for (size_t i = 0; i < ls.size(); ++i)
+    if (!(loop_point_distance(fin->loops[ls[i]], targets[i]) <= 1e-7 * size)) return no("the solved loop does not reach the repaired one");
   std::string how;
   for (size_t j = 0; j < n; ++j) {
     const double v0 = params[j].get(k), v1 = params[j].get(cur);
@@ -240,6 +265,12 @@ Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loo
   return how.empty() ? std::string("no dimension changed") : how;
 }
 
+}  // namespace
+
+Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loop2& target, double scale_guess) {
+  return express_loops(s, {l}, {target}, scale_guess);
+}
+
 bool drop_loop(ModelSketch& s, size_t l) {
   if (l == 0 || l >= s.profile.loops.size()) return false;
   const bool in_sync = sketch_describes_profile(s);
@@ -257,6 +288,11 @@ bool drop_loop(ModelSketch& s, size_t l) {
 }
 
 namespace {
+// The end of a shrink's action text when the sketch does not carry it.
+std::string not_expressible(const std::string& why) {
+  return "; not expressible by the template's constraints (" + why + "): the FreeCAD script carries the shrunk loop as built)";
+}
+
 // How a dropped loop reaches the sketch (", ..." to append to an action's text).
 std::string dropped_note(bool in_sketch) {
   return in_sketch ? "; its curves are construction geometry in the sketch"
@@ -352,6 +388,11 @@ RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const
     }
   }
   // Holes outside the outer loop, then touching holes.
+  struct Pending {
+    size_t loop, action;
+    std::string head, why;
+  };
+  std::vector<Pending> pending;  // shrinks the sketch did not take one by one
   for (size_t l = 1; l < loops.size();) {
     if (!loops_near(loops[0], loops[l], tol) && !inside_outer(loops[0], loops[l])) {
       const bool in_sketch = drop_loop(s, l);
@@ -384,19 +425,19 @@ RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const
     }
     rep.tries += t;
     if (other < 0) {
-      // In the sketch when its dimensions can carry it (the solved loop then is the profile's).
+      // In the sketch when its dimensions can carry it (the solved loop then is the profile's); else
+      // the profile alone for now, and the holes shrunk so are tried together at the end (one
+      // dimension may drive several of them).
       Expected<std::string> how = express_loop_in_sketch(s, l, shrunk, f);
-      std::string note;
+      const std::string head = where + " loop " + std::to_string(l) + ": touching hole shrunk to " + fmt(f) +
+                               " of its size about its centre (" + std::to_string(t) + " tries";
       if (how) {
-        note = "; in the sketch: " + *how;
+        rep.actions.push_back({head + "; in the sketch: " + *how + ")", half * (1.0 - f)});
       } else {
-        note = "; not expressible by the template's constraints (" + how.error().message +
-               "): the FreeCAD script carries the shrunk loop as built";
         loops[l] = shrunk;
+        pending.push_back({l, rep.actions.size(), head, how.error().message});
+        rep.actions.push_back({head + not_expressible(how.error().message), half * (1.0 - f)});
       }
-      rep.actions.push_back({where + " loop " + std::to_string(l) + ": touching hole shrunk to " + fmt(f) +
-                                 " of its size about its centre (" + std::to_string(t) + " tries" + note + ")",
-                             half * (1.0 - f)});
       ++l;
     } else if (opt.drop_uncleared_holes) {
       const bool in_sketch = drop_loop(s, l);
@@ -408,6 +449,21 @@ RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const
       rep.clean = false;
       rep.remaining = where + " loop " + std::to_string(l) + " still touches loop " + std::to_string(other);
       ++l;
+    }
+  }
+  if (pending.size() > 1) {
+    std::vector<size_t> ls;
+    std::vector<Loop2> targets;
+    for (const Pending& p : pending) {
+      ls.push_back(p.loop);
+      targets.push_back(loops[p.loop]);
+    }
+    Expected<std::string> how = express_loops(s, ls, targets, 1.0);
+    if (how) {
+      std::string together;
+      for (const Pending& p : pending) together += (together.empty() ? "" : ", ") + std::to_string(p.loop);
+      for (const Pending& p : pending)
+        rep.actions[p.action].what = p.head + "; in the sketch, with loops " + together + ": " + *how + ")";
     }
   }
   return rep;

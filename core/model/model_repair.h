@@ -76,8 +76,10 @@ struct LoopRepairOptions {
 /// `scale_guess`), so that the solved loop equals `target` within 1e-7 of the profile's size. On success
 /// `s.sketch`, `s.parameters` and `s.profile` (the sketch's solved loops) change and the text lists the
 /// changed values ("hole1_diameter 10 -> 9.5"); a dimension's range is widened to hold its new value.
-/// Error (Geometry, `s` unchanged) when the sketch does not describe the profile as it is, no value
-/// moves that loop alone, or the solved loop cannot reach `target`.
+/// Error (Geometry, `s` unchanged) when the sketch does not describe the profile's other loops, no
+/// value moves that loop alone, or the solved loop cannot reach `target`. repair_sketch_loops() tries
+/// the holes it could not shrink in the sketch one by one together at the end (one dimension may
+/// drive several holes).
 Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loop2& target, double scale_guess = 1.0);
 
 /// Drops hole loop `l` (> 0) of `s.profile`; when the sketch described the profile, its loop `l` goes

@@ -82,8 +82,8 @@ ParametricModel overlapping_components() {
 }
 
 // Models whose build needs the loop repair: a hole crossing the plate's sides (the shrink is in the
-// sketch's hole_diameter), and two holes driven by one diameter (not expressible: the script carries
-// the shrunk loops as built).
+// sketch's hole_diameter), and two overlapping holes driven by one diameter (only the first is shrunk,
+// which no dimension expresses: the script carries the shrunk loop as built).
 ParametricModel touching_hole() {
   ParametricModel m;
   m.recipe = 0;
@@ -92,13 +92,13 @@ ParametricModel touching_hole() {
       {fixtures::at_corner(fixtures::sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 34}}, {0, 0}, 0.5), 12, 17)}));
   return m;
 }
-ParametricModel shared_diameter_holes() {
+ParametricModel overlapping_holes() {
   ParametricModel m;
   m.recipe = 0;
   m.extrusions.push_back(fixtures::extrusion(
       Axis::Z, BoolOp::New, 10, 20,
       {fixtures::at_corner(fixtures::sketch("plate_with_two_holes",
-                                            {{"width", 90}, {"height", 24}, {"hole_diameter", 26}, {"hole_spacing", 44}}, {0, 0}, 0.5),
+                                            {{"width", 90}, {"height", 24}, {"hole_diameter", 16}, {"hole_spacing", 14}}, {0, 0}, 0.5),
                            8, 20)}));
   return m;
 }
@@ -193,7 +193,7 @@ TEST(FreeCadExport, RepairedLoopsReachTheScript) {
   EXPECT_NEAR(std::stod(dm[1].str()), d, 1e-7);
   EXPECT_EQ(sa->find("Block"), std::string::npos);
   // Not expressible: the template's holes are construction geometry, the shrunk loops are carried.
-  Expected<RepairedBuild> b = build_solid_repaired(shared_diameter_holes());
+  Expected<RepairedBuild> b = build_solid_repaired(overlapping_holes());
   ASSERT_TRUE(b) << b.error().message;
   Expected<std::string> sb = freecad_script(b->model);
   ASSERT_TRUE(sb) << sb.error().message;
@@ -213,7 +213,7 @@ std::vector<Built> built_models() {
   std::vector<Named> all = models();
   all.push_back({"all_templates", all_templates_model()});
   all.push_back({"touching_hole", touching_hole()});
-  all.push_back({"shared_diameter_holes", shared_diameter_holes()});
+  all.push_back({"overlapping_holes", overlapping_holes()});
   std::vector<Built> out;
   for (Named& n : all) {
     Expected<RepairedBuild> b = build_solid_repaired(n.model);

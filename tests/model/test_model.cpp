@@ -227,20 +227,32 @@ TEST(ModelRepair, DropsDegenerateAndUnclearableHoles) {
   EXPECT_EQ(t.profile.loops.size(), 1u);
 }
 
-TEST(ModelRepair, ShrinkTheSketchCannotCarryIsReported) {
+TEST(ModelRepair, HolesSharingADimensionShrinkTogether) {
   // Two holes driven by one hole_diameter, both crossing the plate's long sides: shrinking one alone is
-  // not a change of any dimension of the sketch, so the profile alone changes and the action says so.
+  // not a change of any dimension of the sketch, but both shrunk alike are: hole_diameter.
   ModelSketch s = fixtures::sketch("plate_with_two_holes", {{"width", 90}, {"height", 24}, {"hole_diameter", 26}, {"hole_spacing", 44}});
-  const ModelSketch before = s;
   RepairReport rep = repair_sketch_loops(s, "s");
   ASSERT_EQ(rep.actions.size(), 2u) << rep.describe();
   for (const RepairAction& a : rep.actions) {
     EXPECT_NE(a.what.find("shrunk"), std::string::npos) << a.what;
-    EXPECT_NE(a.what.find("not expressible"), std::string::npos) << a.what;
+    EXPECT_NE(a.what.find("in the sketch, with loops 1, 2: hole_diameter 26 -> 23.46"), std::string::npos) << a.what;
   }
+  EXPECT_TRUE(sketch_describes_profile(s));
+}
+
+TEST(ModelRepair, ShrinkTheSketchCannotCarryIsReported) {
+  // Two holes driven by one hole_diameter that overlap: the first is shrunk until it clears the second,
+  // which is then clear. Shrinking one alone is not a change of any dimension of the sketch, so the
+  // profile alone changes and the action says so.
+  ModelSketch s = fixtures::sketch("plate_with_two_holes", {{"width", 90}, {"height", 24}, {"hole_diameter", 16}, {"hole_spacing", 14}});
+  const ModelSketch before = s;
+  RepairReport rep = repair_sketch_loops(s, "s");
+  ASSERT_EQ(rep.actions.size(), 1u) << rep.describe();
+  EXPECT_NE(rep.actions[0].what.find("loop 1: touching hole shrunk"), std::string::npos) << rep.actions[0].what;
+  EXPECT_NE(rep.actions[0].what.find("not expressible"), std::string::npos) << rep.actions[0].what;
   EXPECT_FALSE(sketch_describes_profile(s));
-  EXPECT_EQ(profile_loop_sources(s), (std::vector<int>{0, -1, -1}));
-  EXPECT_EQ(s.sketch.dimensions[size_t(s.sketch.find_dimension("hole_diameter").v)].value, 26.0);
+  EXPECT_EQ(profile_loop_sources(s), (std::vector<int>{0, -1, 2}));
+  EXPECT_EQ(s.sketch.dimensions[size_t(s.sketch.find_dimension("hole_diameter").v)].value, 16.0);
   EXPECT_TRUE(sketch_describes_profile(before));
 }
 

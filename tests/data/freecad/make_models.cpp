@@ -30,12 +30,19 @@ ParametricModel touching_hole() {
   return one_extrusion({at_corner(sketch("plate_with_hole", {{"width", 80}, {"height", 30}, {"hole_diameter", 34}}, {0, 0}, 0.5), 12, 17)});
 }
 
-// Two holes driven by one diameter, both crossing the plate's sides: shrinking one hole alone is not
-// expressible by the template's constraints (hole_diameter moves both), so the script carries the
-// shrunk loops as built.
+// Two holes driven by one diameter, both crossing the plate's long sides: neither shrink alone is a
+// change of a dimension, both together are (hole_diameter).
 ParametricModel shared_diameter_holes() {
   return one_extrusion({at_corner(
       sketch("plate_with_two_holes", {{"width", 90}, {"height", 24}, {"hole_diameter", 26}, {"hole_spacing", 44}}, {0, 0}, 0.5), 8,
+      20)});
+}
+
+// Two overlapping holes driven by one diameter: the first is shrunk until it clears the second, which no
+// dimension of the template expresses, so the script carries the shrunk loop as built.
+ParametricModel overlapping_holes() {
+  return one_extrusion({at_corner(
+      sketch("plate_with_two_holes", {{"width", 90}, {"height", 24}, {"hole_diameter", 16}, {"hole_spacing", 14}}, {0, 0}, 0.5), 8,
       20)});
 }
 
@@ -80,6 +87,7 @@ int main(int argc, char** argv) {
   const std::pair<const char*, ParametricModel (*)()> models[] = {
       {"touching_hole", touching_hole},
       {"shared_diameter_holes", shared_diameter_holes},
+      {"overlapping_holes", overlapping_holes},
       {"merged_hole_at_edge", merged_hole_at_edge},
       {"two_components", two_components},
       {"boss_with_touching_hole", boss_with_touching_hole},
