@@ -17,7 +17,7 @@ FREECADCMD="$2"
 SRC="$3"
 SYNTH="${PRISMCAD_ROUNDTRIP_SYNTH:-34}"
 MIN_PARTS=30
-T="$(mktemp -d "${TMPDIR:-/tmp}/pc_fc_roundtrip.XXXXXX")"
+T="$(mktemp -d -t pc_fc_roundtrip.XXXXXX)"
 trap 'rm -rf "$T"' EXIT
 start=$(date +%s)
 
