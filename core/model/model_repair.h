@@ -11,10 +11,14 @@
 // concentric circles concentric. Each returns a report of every change with its size (voxel units), so
 // its effect can be measured.
 //
-// Repairs edit `ModelSketch::profile` (the geometry that is built). A change of placement (moving a
-// whole sketch) keeps the constrained sketch consistent; a change inside one loop (a shrunk or moved
-// hole) cannot be expressed by the template's constraints, so the action says so in its text and the
-// sketch keeps its fitted dimensions.
+// The solid is built from `ModelSketch::profile`; the FreeCAD script, the JSON's sketch and the
+// editors work from `ModelSketch::sketch`. Repairs keep the two one: a change of placement (moving a
+// whole sketch) changes neither; a dropped loop becomes construction geometry of the sketch
+// (drop_loop); a change inside one loop (a shrunk or moved hole) is solved for in the sketch's own
+// dimensions (express_loop_in_sketch), and the action names the dimensions it changed. Only when the
+// template's constraints cannot carry it (the loop shares a value with another loop) does the profile
+// alone change; the action says so, and the FreeCAD export then carries that loop's geometry as built
+// (see core/cad/freecad_export.h).
 
 #include <string>
 #include <vector>
@@ -22,6 +26,20 @@
 #include "core/model/parametric_model.h"
 
 namespace prismcad {
+
+/// Largest distance between corresponding points of two loops (each curve's start and its points at
+/// t = 1/4, 1/2, 3/4), or infinity when they differ in curve count or kinds. Units of the loops.
+double loop_point_distance(const Loop2& a, const Loop2& b);
+
+/// For each loop of `s.profile` (the geometry that is built), the index of the loop of `s.sketch`
+/// (evaluated by sketch_profile) that it equals within `rel_tol` of the profile's size, or -1 when
+/// none does: a repair changed that loop of the profile in a way the constrained sketch does not
+/// carry. Every entry is -1 when the sketch does not evaluate.
+std::vector<int> profile_loop_sources(const ModelSketch& s, double rel_tol = 1e-7);
+
+/// True when the constrained sketch describes the profile exactly: as many loops, and loop i of the
+/// profile is loop i of the sketch (profile_loop_sources).
+bool sketch_describes_profile(const ModelSketch& s, double rel_tol = 1e-7);
 
 /// True when two loops come within `tol` of each other (touch or cross). Same units as the loops.
 bool loops_near(const Loop2& a, const Loop2& b, double tol);
@@ -52,6 +70,21 @@ struct LoopRepairOptions {
   int max_tries = 20;            ///< shrink steps per hole; beyond this the hole is dropped
   bool drop_uncleared_holes = true;  ///< drop a hole still touching after max_tries (else report, clean=false)
 };
+
+/// Changes loop `l` of `s` to `target` through the sketch: the length values (driving dimensions and
+/// fixed lengths) that move loop l and no other loop are solved for (starting from their values times
+/// `scale_guess`), so that the solved loop equals `target` within 1e-7 of the profile's size. On success
+/// `s.sketch`, `s.parameters` and `s.profile` (the sketch's solved loops) change and the text lists the
+/// changed values ("hole1_diameter 10 -> 9.5"); a dimension's range is widened to hold its new value.
+/// Error (Geometry, `s` unchanged) when the sketch does not describe the profile's other loops, no
+/// value moves that loop alone, or the solved loop cannot reach `target`. repair_sketch_loops() tries
+/// the holes it could not shrink in the sketch one by one together at the end (one dimension may
+/// drive several holes).
+Expected<std::string> express_loop_in_sketch(ModelSketch& s, size_t l, const Loop2& target, double scale_guess = 1.0);
+
+/// Drops hole loop `l` (> 0) of `s.profile`; when the sketch described the profile, its loop `l` goes
+/// too and its curves become construction geometry (true), else only the profile changes (false).
+bool drop_loop(ModelSketch& s, size_t l);
 
 /// Repairs the loops of one sketch (`where` prefixes the action texts). Holes are tested against the
 /// outer loop and against each other, and must lie inside the outer loop (else they are dropped).
