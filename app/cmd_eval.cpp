@@ -11,6 +11,7 @@
 
 #include "app/asset_paths.h"
 #include "app/cli_common.h"
+#include "app/eval_gallery.h"
 #include "core/common/atomic_file.h"
 #include "core/eval/eval_batch.h"
 #include "core/eval/eval_job.h"
@@ -24,8 +25,12 @@ struct EvalArgs {
   std::vector<std::string> inputs, merge;
   std::vector<double> rounds;
   std::string out, table, shard, weights, profile_weights, index, orientations = "3", rank = "bce", title = "Evaluation";
+  std::string gallery;
+  int gallery_n = 12;
+  double timeout = 0;
   int jobs = 1;
   int chamfer_samples = 10000;
+  int cd_samples = 8192;
   int pairs = ReconstructOptions().compare_pairs;
   bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
 };
@@ -40,20 +45,66 @@ int print_table(const std::vector<EvalRecord>& records, const EvalArgs& a) {
   return kExitOk;
 }
 
+ReconstructAssets assets_of(const EvalArgs& a) {
+  ReconstructAssets assets;
+  assets.extrusion_weights = a.weights.empty() ? asset_path("weights/extrusion_net.pt") : a.weights;
+  assets.profile_weights = a.profile_weights.empty() ? asset_path("weights/profile_ae.pt") : a.profile_weights;
+  assets.retrieval_index = a.index.empty() ? asset_path("templates/retrieval_index.bin") : a.index;
+  assets.template_dir = asset_path("templates");
+  return assets;
+}
+
+Expected<EvalJobOptions> job_options(const EvalArgs& a) {
+  auto set = parse_orientation_set(a.orientations);
+  if (!set) return set.error();
+  auto rank = parse_rank_criterion(a.rank);
+  if (!rank) return rank.error();
+  EvalJobOptions jopt;
+  jopt.reconstruct.orientations = *set;
+  jopt.reconstruct.rank = *rank;
+  jopt.reconstruct.compare_pairs = a.pairs;
+  jopt.reconstruct.max_pairs = std::max(jopt.reconstruct.max_pairs, a.pairs);
+  jopt.reconstruct.refine = !a.no_refine;
+  jopt.reconstruct.snap = !a.no_snap;
+  jopt.reconstruct.input_profiles = !a.no_input_profiles;
+  jopt.chamfer.samples = a.chamfer_samples;
+  jopt.cd.samples = a.cd_samples;
+  jopt.timeout_s = a.timeout;
+  jopt.input.threads = 1;  // the workers are the parallelism
+  return jopt;
+}
+
+// --gallery: the worst results drawn again (app/eval_gallery.h), after the table.
+int write_gallery(const std::vector<EvalRecord>& records, const EvalArgs& a) {
+  if (a.gallery.empty()) return kExitOk;
+  auto jopt = job_options(a);
+  if (!jopt) return report_error(jopt.error());
+  auto rec = Reconstructor::load(assets_of(a));
+  if (!rec) return report_error(rec.error());
+  GalleryOptions go;
+  go.dir = a.gallery;
+  go.n = a.gallery_n;
+  auto g = write_eval_gallery(dedup_sorted(records), *rec, *jopt, go);
+  if (!g) return report_error(g.error());
+  std::fprintf(stderr, "prismcad eval: gallery %s/index.md: %d lines, %d images\n", a.gallery.c_str(), g->listed, g->images);
+  for (const std::string& n : g->notes) std::fprintf(stderr, "prismcad eval: gallery: %s\n", n.c_str());
+  return kExitOk;
+}
+
 int run_merge(const EvalArgs& a) {
   auto merged = merge_results(a.merge);
   if (!merged) return report_error(merged.error());
-  return print_table(*merged, a);
+  if (int rc = print_table(*merged, a); rc != kExitOk) return rc;
+  return write_gallery(*merged, a);
 }
 
 int run_eval(const EvalArgs& a) {
   if (!a.merge.empty()) return run_merge(a);
   if (a.inputs.empty()) return report_error(Error(ErrorKind::InvalidValue, "eval: no inputs (or use --merge FILES)"));
   if (a.out.empty()) return report_error(Error(ErrorKind::InvalidValue, "eval: --out results.jsonl is required"));
-  auto set = parse_orientation_set(a.orientations);
-  if (!set) return report_error(set.error());
-  auto rank = parse_rank_criterion(a.rank);
-  if (!rank) return report_error(rank.error());
+  auto jopt_or = job_options(a);
+  if (!jopt_or) return report_error(jopt_or.error());
+  const EvalJobOptions jopt = *jopt_or;
   std::pair<int, int> shard{0, 1};
   if (!a.shard.empty()) {
     auto s = parse_shard(a.shard);
@@ -65,21 +116,7 @@ int run_eval(const EvalArgs& a) {
   const std::vector<std::string> mine = shard_inputs(*inputs, shard.first, shard.second);
   const std::vector<EvalJob> jobs = make_jobs(mine, a.rounds);
 
-  ReconstructAssets assets;
-  assets.extrusion_weights = a.weights.empty() ? asset_path("weights/extrusion_net.pt") : a.weights;
-  assets.profile_weights = a.profile_weights.empty() ? asset_path("weights/profile_ae.pt") : a.profile_weights;
-  assets.retrieval_index = a.index.empty() ? asset_path("templates/retrieval_index.bin") : a.index;
-  assets.template_dir = asset_path("templates");
-  EvalJobOptions jopt;
-  jopt.reconstruct.orientations = *set;
-  jopt.reconstruct.rank = *rank;
-  jopt.reconstruct.compare_pairs = a.pairs;
-  jopt.reconstruct.max_pairs = std::max(jopt.reconstruct.max_pairs, a.pairs);
-  jopt.reconstruct.refine = !a.no_refine;
-  jopt.reconstruct.snap = !a.no_snap;
-  jopt.reconstruct.input_profiles = !a.no_input_profiles;
-  jopt.chamfer.samples = a.chamfer_samples;
-  jopt.input.threads = 1;  // the workers are the parallelism
+  const ReconstructAssets assets = assets_of(a);
 
   // Several workers: one torch thread each (LibTorch reads OMP_NUM_THREADS when a thread first runs an
   // operator; the Reconstructor leaves torch's thread count at its default). A value the user set wins.
@@ -95,12 +132,19 @@ int run_eval(const EvalArgs& a) {
   bopt.jobs = a.jobs;
   bopt.on_record = [&](const EvalRecord& r, size_t done, size_t total) {
     if (a.quiet) return;
-    if (r.error.empty())
-      std::fprintf(stderr, "eval %zu/%zu: %s (round %g): CAD IoU %.3f, voxel IoU %.3f, %.2f s\n", done, total, r.input.c_str(),
-                   r.round, r.cad_iou.value_or(0), r.voxel_iou.value_or(0), r.seconds);
-    else
-      std::fprintf(stderr, "eval %zu/%zu: %s (round %g): %s: %s\n", done, total, r.input.c_str(), r.round, r.stage.c_str(),
-                   r.error.c_str());
+    if (r.error.empty()) {
+      char exact[64] = "no solid ground truth";
+      if (r.exact_iou)
+        std::snprintf(exact, sizeof exact, "%.3f", *r.exact_iou);
+      else if (!r.exact_error.empty())
+        std::snprintf(exact, sizeof exact, "failed");
+      std::fprintf(stderr, "eval %zu/%zu: %s (round %g): exact IoU %s, CAD IoU %.3f, voxel IoU %.3f, CD x10^3 %.3f, %.2f s\n", done,
+                   total, r.input.c_str(), r.round, exact, r.cad_iou.value_or(0), r.voxel_iou.value_or(0), 1000 * r.cd.value_or(0),
+                   r.seconds);
+    } else {
+      std::fprintf(stderr, "eval %zu/%zu: %s (round %g): %s (%s): %s\n", done, total, r.input.c_str(), r.round, r.stage.c_str(),
+                   failure_cause(r).c_str(), r.error.c_str());
+    }
   };
   auto report = run_batch(jobs, a.out, factory, bopt);
   if (!report) return report_error(report.error());
@@ -111,7 +155,8 @@ int run_eval(const EvalArgs& a) {
     std::fprintf(stderr, "prismcad: warning: %s: %zu malformed lines ignored\n", a.out.c_str(), report->malformed_lines);
   auto all = read_results(a.out);
   if (!all) return report_error(all.error());
-  return print_table(all->records, a);
+  if (int rc = print_table(all->records, a); rc != kExitOk) return rc;
+  return write_gallery(all->records, a);
 }
 
 }  // namespace
@@ -135,6 +180,13 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--index", args->index, "Retrieval index (default: assets/templates/retrieval_index.bin)");
   cmd->add_option("--chamfer-samples", args->chamfer_samples, "Surface points per side for the Chamfer distance")
       ->check(CLI::Range(100, 10000000))->capture_default_str();
+  cmd->add_option("--cd-samples", args->cd_samples, "Surface points per side for CD (CAD-Recode's Chamfer distance)")
+      ->check(CLI::Range(100, 1000000))->capture_default_str();
+  cmd->add_option("--timeout", args->timeout, "Seconds a reconstruction may run before it counts as a timeout (0: no limit)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  cmd->add_option("--gallery", args->gallery, "Write PNGs of the worst results (target beside result) and DIR/index.md");
+  cmd->add_option("--gallery-n", args->gallery_n, "Worst results (and failures) drawn in the gallery")
+      ->check(CLI::Range(0, 10000))->capture_default_str();
   cmd->add_option("--pairs", args->pairs, "As prismcad reconstruct --pairs")->check(CLI::Range(1, 20))->capture_default_str();
   cmd->add_flag("--no-refine", args->no_refine, "As prismcad reconstruct --no-refine");
   cmd->add_flag("--no-input-profiles", args->no_input_profiles, "As prismcad reconstruct --no-input-profiles");

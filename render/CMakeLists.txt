@@ -14,6 +14,7 @@ add_library(pc_render STATIC
   mesh_renderer.cpp
   axes.cpp
   thumbnail.cpp
+  side_by_side.cpp
   texture.cpp
 )
 target_include_directories(pc_render SYSTEM PUBLIC ${STB_INCLUDE_DIR})

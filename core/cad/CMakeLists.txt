@@ -23,4 +23,9 @@ target_link_libraries(pc_cad PUBLIC pc_model PRIVATE
 target_sources(pc_cad PRIVATE
   sequence_build.cpp
 )
+
+# Exact IoU of two solids (Booleans and GProp volumes) for evaluation (solid_metrics).
+target_sources(pc_cad PRIVATE
+  solid_metrics.cpp
+)
 target_link_libraries(pc_cad PRIVATE TKPrim TKBO TKShHealing TKGeomAlgo TKSTEP TKSTEPBase TKXSBase)

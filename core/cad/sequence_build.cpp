@@ -3,6 +3,7 @@
 #include "core/cad/sequence_build.h"
 
 #include "core/cad/occt_mesh.h"
+#include "core/cad/occt_shape.h"
 
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
@@ -61,6 +62,8 @@ namespace prismcad {
 struct SequenceSolid::Shape {
   TopoDS_Shape shape;
 };
+
+const TopoDS_Shape& sequence_shape(const SequenceSolid& solid) { return solid.shape->shape; }
 
 namespace {
 

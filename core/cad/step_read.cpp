@@ -3,6 +3,7 @@
 #include "core/cad/step_read.h"
 
 #include "core/cad/occt_mesh.h"
+#include "core/cad/occt_shape.h"
 
 #include <BRepBndLib.hxx>
 #include <BRepGProp.hxx>
@@ -220,6 +221,7 @@ Expected<StepModel> read_step_impl(const std::string& path, const StepReadOption
   BRepGProp::SurfaceProperties(solids, sprops);
   model.volume = vprops.Mass();
   model.area = sprops.Mass();
+  model.solid = make_reference_solid(solids);
 
   auto meshed = mesh_shape(solids, std::max(1e-9, opts.relative_deflection) * diag, opts.angular_deflection,
                            opts.parallel, opts.relative_weld_tolerance * diag);

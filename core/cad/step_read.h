@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cad/solid_metrics.h"
 #include "core/common/expected.h"
 #include "core/common/vec.h"
 #include "core/mesh/tri_mesh.h"
@@ -36,6 +37,7 @@ struct StepModel {
   int face_count = 0;
   EdgeReport edges;          ///< topology of the welded mesh (closed for a valid solid)
   std::vector<std::string> warnings;  ///< e.g. faces without triangulation, an open mesh
+  ReferenceSolid solid;      ///< the solids themselves (a compound, mm), for exact scoring (solid_metrics.h)
 };
 
 /// Reads `path` and triangulates its solids. Errors name the file: missing or unreadable file, not

@@ -76,13 +76,23 @@ bool is_bare_canonical(const Grid3f& g, int res) {
   return g.nx() == res && g.ny() == res && g.nz() == res && g.origin() == Vec3d{0, 0, 0} && g.spacing() == Vec3d{1, 1, 1};
 }
 
+std::string vanishes_message(const std::string& name, int res) {
+  return name + ": nothing is inside once voxelized: the part is thinner than a voxel at " + std::to_string(res) +
+         "³ (it " + kVanishesAtVoxelization + ")";
+}
+
+std::string rounded_away_message(const std::string& name, double radius) {
+  return name + ": rounding by " + radius_text(radius) + " voxels " + kRoundedAway;
+}
+
 // Rounds the unrounded canonical SDF `out.target_sdf` into out.input_sdf and fills out.target.
 Status finish(EvalInput& out, double radius, const std::string& name) {
   out.target = occupancy_from_sdf(out.target_sdf);
+  if (inside_fraction(out.target_sdf) <= 0)
+    return Error(ErrorKind::InvalidValue, vanishes_message(name, out.target_sdf.nx()));
   out.input_sdf = radius > 0 ? round_sdf(out.target_sdf, radius) : out.target_sdf;
   if (inside_fraction(out.input_sdf) <= 0)
-    return Error(ErrorKind::InvalidValue, name + ": rounding by " + radius_text(radius) +
-                                              " voxels leaves nothing inside (the part is thinner than twice the radius)");
+    return Error(ErrorKind::InvalidValue, rounded_away_message(name, radius) + " (the part is thinner than twice the radius)");
   return {};
 }
 
@@ -112,10 +122,11 @@ Expected<EvalInput> load_sample(const EvalJob& job, const EvalInputOptions& opt)
   out.target_sdf = std::move(tg->sdf);
   out.target = occupancy_from_sdf(out.target_sdf);
   out.input_sdf = std::move(in->sdf);
+  if (inside_fraction(out.target_sdf) <= 0 && inside_fraction(out.input_sdf) <= 0)
+    return Error(ErrorKind::InvalidValue, vanishes_message(job.input, out.target_sdf.nx()));
   if (job.round_given && job.round > 0) {
     out.input_sdf = round_sdf(out.input_sdf, job.round);
-    if (inside_fraction(out.input_sdf) <= 0)
-      return Error(ErrorKind::InvalidValue, job.input + ": rounding by " + radius_text(job.round) + " voxels leaves nothing inside");
+    if (inside_fraction(out.input_sdf) <= 0) return Error(ErrorKind::InvalidValue, rounded_away_message(job.input, job.round));
   }
   return out;
 }
@@ -154,6 +165,12 @@ Expected<EvalInput> load_cad_json(const EvalJob& job, const EvalInputOptions& op
   out.warnings = solid->warnings;
   out.target_sdf = std::move(grids->input_sdf);
   if (auto st = finish(out, job.round, job.input); !st) return st.error();
+  auto ref = reference_solid(*solid);
+  if (!ref) return ref.error().context(job.input);
+  out.ground_truth = "solid";
+  out.gt_solid = std::move(*ref);
+  out.gt_surface = std::move(solid->mesh);
+  out.to_source = grids->transform;
   return out;
 }
 
@@ -183,6 +200,14 @@ Expected<EvalInput> load_other(const EvalJob& job, const EvalInputOptions& opt) 
     out.source = in->kind == InputKind::Step ? "step" : "mesh";
     Grid3f g = std::move(in->sdf);
     const double scale = g.spacing().x;
+    // Voxel centre i + 0.5 of the canonical grid is origin + (i + 0.5) * spacing in the source.
+    out.to_source = CanonicalTransform{g.origin(), scale};
+    out.gt_surface = std::move(in->mesh);
+    out.ground_truth = "mesh";
+    if (in->kind == InputKind::Step && !in->solid.empty()) {
+      out.ground_truth = "solid";
+      out.gt_solid = in->solid;
+    }
     for (float& v : g.values()) v = float(v / scale);
     g.set_origin({0, 0, 0});
     g.set_spacing(1.0);
@@ -247,10 +272,29 @@ std::vector<std::string> shard_inputs(const std::vector<std::string>& inputs, in
   return out;
 }
 
+std::string load_failure_cause(const std::string& message) {
+  if (message.find(kVanishesAtVoxelization) != std::string::npos) return "voxelization";
+  if (message.find(kRoundedAway) != std::string::npos) return "rounded_away";
+  return "load";
+}
+
 std::string input_source_guess(const std::string& path) {
   if (is_sample_dir(path)) return "synthetic";
   const std::string e = lower(fs::path(path).extension().string());
-  if (e == ".json") return "json";
+  if (e == ".json") {
+    auto text = read_file_bytes(path);
+    if (!text) return "json";
+    try {
+      const auto j = nlohmann::json::parse(*text);
+      if (j.is_object() && j.contains("timeline")) return "fusion";
+      if (j.is_object() && j.contains("sequence")) return "deepcad";
+      return "json";
+    } catch (const std::exception&) {
+    }
+    if (text->find("\"timeline\"") != std::string::npos) return "fusion";
+    if (text->find("\"sequence\"") != std::string::npos) return "deepcad";
+    return "json";
+  }
   if (e == ".step" || e == ".stp") return "step";
   if (e == ".stl" || e == ".obj" || e == ".ply") return "mesh";
   if (e == ".npy" || e == ".binvox" || e == ".vti") return "voxel";

@@ -15,17 +15,29 @@
 // .step, .stp, .npy, .binvox, .vti, .stl, .obj, .ply); hidden entries (a leading '.') are skipped, and
 // so is FILE.json beside FILE.npy (a grid's frame sidecar). A file named explicitly is always an input.
 //
-// Frame: everything is evaluated in the 64³ canonical frame (voxel units, origin 0, spacing 1), the
-// frame the network works in: input SDF (rounded by the job's radius), unrounded target SDF and
-// occupancy. Synthetic samples and imported JSON come in it; STEP and meshes are voxelized into it
-// (load_input's canonical frame, values converted to voxels); other grids are resampled into it
+// Frame: the grids are in the 64³ canonical frame (voxel units, origin 0, spacing 1), the frame the
+// network works in: input SDF (rounded by the job's radius), unrounded target SDF and occupancy.
+// Synthetic samples and imported JSON come in it; STEP and meshes are voxelized into it (load_input's
+// canonical frame, values converted to voxels); other grids are resampled into it
 // (core/voxel/normalize.h) unless they are already 64³ with origin 0 and spacing 1.
+// Ground truth in the source's frame: DeepCAD / Fusion JSON and STEP keep their exact solid and its
+// tessellation (millimetres), meshes their surface, each with `to_source`, the map from the canonical
+// frame to the source's (x_source = offset + scale * x_canonical), so that a reconstruction made in the
+// canonical frame can be moved onto the ground truth. Grids and synthetic samples have no solid.
+//
+// A part that nothing of is inside once voxelized at 64³ (thinner than a voxel) is an error whose
+// message says it vanishes at voxelization (kVanishesAtVoxelization), at every radius; a part that
+// voxelizes but that the job's rounding removes entirely says "rounding by R voxels leaves nothing
+// inside" (kRoundedAway). load_failure_cause tells the two apart from other load errors.
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/cad/solid_metrics.h"
 #include "core/common/expected.h"
+#include "core/mesh/tri_mesh.h"
+#include "core/voxel/canonical_transform.h"
 #include "core/voxel/grid.h"
 
 namespace prismcad {
@@ -65,6 +77,10 @@ struct EvalInput {
   std::optional<int> gt_extrusions;      ///< extrusions of the ground truth, where known
   std::optional<bool> gt_axis_aligned;   ///< every sketch plane normal to a world axis, where known
   std::vector<std::string> warnings;
+  std::string ground_truth = "grid";    ///< "solid" (gt_solid set), "mesh" (gt_surface only) or "grid"
+  ReferenceSolid gt_solid;              ///< JSON and STEP: the exact ground-truth solid, source units
+  TriMesh gt_surface;                   ///< JSON and STEP: gt_solid's tessellation; meshes: the mesh
+  CanonicalTransform to_source;         ///< canonical -> source frame (identity for grids)
   /// Ground truth says: axis-aligned sketch planes and at most three extrusions.
   bool in_subset() const { return gt_axis_aligned.value_or(false) && gt_extrusions && *gt_extrusions <= 3; }
 };
@@ -75,9 +91,18 @@ struct EvalInputOptions {
   int threads = 1;       ///< voxelization threads
 };
 
-/// The source of an input from its path alone ("synthetic", "json", "step", "mesh", "voxel", "file"):
-/// the label of a line whose input could not be loaded.
+/// The source of an input that could not be loaded, for its line's label: "synthetic", "step", "mesh",
+/// "voxel" or "file" from the path; a .json file is "deepcad" or "fusion" when its content says so (the
+/// top-level keys "sequence" / "timeline" as load_eval_input tells them apart, or, for text that does not
+/// parse, those keys appearing in it), else "json".
 std::string input_source_guess(const std::string& path);
+
+/// Phrases of the load errors load_failure_cause recognises (see above).
+inline constexpr const char* kVanishesAtVoxelization = "vanishes at voxelization";
+inline constexpr const char* kRoundedAway = "leaves nothing inside";
+
+/// The failure cause (eval_record.h) of a load error: "voxelization", "rounded_away" or "load".
+std::string load_failure_cause(const std::string& message);
 
 /// Loads the job's input (see above). Errors name the file and the stage: unreadable, truncated or
 /// NaN grids, JSON that is neither format or cannot be built, a STEP without a solid, a part that

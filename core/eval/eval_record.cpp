@@ -51,6 +51,12 @@ std::string record_to_json_line(const EvalRecord& r) {
   j["subset"] = r.subset;
   if (!r.stage.empty()) j["stage"] = r.stage;
   if (!r.error.empty()) j["error"] = r.error;
+  if (!r.ground_truth.empty()) j["ground_truth"] = r.ground_truth;
+  j["exact_iou"] = optional_number(r.exact_iou);
+  if (!r.exact_error.empty()) j["exact_error"] = r.exact_error;
+  j["cd"] = optional_number(r.cd);
+  if (!r.cd_reference.empty()) j["cd_reference"] = r.cd_reference;
+  if (!r.failure.empty()) j["failure"] = r.failure;
   // Invalid UTF-8 in a path or message must not make the line unwritable: replace it.
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
@@ -88,10 +94,43 @@ Expected<EvalRecord> record_from_json_line(const std::string& line) {
     r.subset = j.value("subset", false);
     r.stage = j.value("stage", std::string());
     r.error = j.value("error", std::string());
+    r.ground_truth = j.value("ground_truth", std::string());
+    r.exact_iou = read_optional_number(j, "exact_iou");
+    r.exact_error = j.value("exact_error", std::string());
+    r.cd = read_optional_number(j, "cd");
+    r.cd_reference = j.value("cd_reference", std::string());
+    r.failure = j.value("failure", std::string());
   } catch (const nlohmann::json::exception& e) {
     return Error(ErrorKind::Format, std::string("a field of the wrong type: ") + e.what());
   }
   return r;
+}
+
+std::string failure_cause(const EvalRecord& r) {
+  if (!r.failure.empty()) return r.failure;
+  if (r.valid && r.stage.empty()) return {};
+  auto has = [&](const char* t) { return r.error.find(t) != std::string::npos; };
+  if (r.stage == "input") {
+    if (has("vanishes at voxelization") || has("rounding by 0 voxels leaves nothing inside")) return "voxelization";
+    if (has("leaves nothing inside") || has("removes the whole part")) return "rounded_away";
+    return "load";
+  }
+  if (r.stage == "reconstruct") {
+    if (has("timed out") || has("cancelled")) return "timeout";
+    if (has("no retrieved template fits")) return "fit";
+    if (has("decodes no loop") || has("no pair decodes") || has("ranked no pair") || has("no inside voxel")) return "network";
+    return "cad";
+  }
+  if (r.stage == "score") return "score";
+  if (r.stage == "internal") return "internal";
+  return r.valid ? std::string() : "cad";
+}
+
+std::string ground_truth_of_source(const std::string& source) {
+  if (source == "deepcad" || source == "fusion" || source == "step" || source == "json") return "solid";
+  if (source == "mesh") return "mesh";
+  if (source == "synthetic" || source == "voxel") return "grid";
+  return {};
 }
 
 }  // namespace prismcad

@@ -8,9 +8,22 @@
 //                the input SDF
 //   source       "synthetic", "deepcad", "fusion", "step", "voxel" or "mesh"
 //   valid        a valid solid was made (BRepCheck)
-//   cad_iou      IoU of the solid's occupancy against the unrounded target, same frame (valid only)
+//   cad_iou      IoU of the solid's occupancy against the unrounded target, same frame (valid only),
+//                sampled at the 64³ voxel centres ("voxel CAD IoU")
 //   voxel_iou    IoU of the chosen pair's φ < 0 against the target
 //   chamfer      Chamfer distance, units of the target's bounding box diagonal (valid only)
+//   ground_truth what the input's ground truth is: "solid" (DeepCAD / Fusion JSON, STEP), "mesh"
+//                (STL, OBJ, PLY) or "grid" (voxel files, synthetic samples)
+//   exact_iou    V(result ∩ truth) / V(result ∪ truth) from OCCT Booleans, in the source's units
+//                (core/cad/solid_metrics.h); null where the ground truth is no solid or the Booleans
+//                failed (exact_error then says why; the line is not a failure)
+//   cd           CAD-Recode / cadrille Chamfer distance (core/eval/metrics.h point_chamfer_distance:
+//                unit-cube normalised by the ground truth, 8,192 points, squared, both directions summed)
+//   cd_reference the surface cd was measured against: "solid" (the ground-truth B-rep's tessellation),
+//                "mesh" (the input mesh) or "marching_cubes" (the target grid's surface, voxel inputs)
+//   failure      the cause of a line without a valid solid, one of kFailureCauses (see below); absent
+//                when a valid solid was made. Lines written before the field existed get it from stage
+//                and error (failure_cause)
 //   seconds      wall time of the whole evaluation of this line (load, reconstruct, score)
 //   timings      milliseconds: load, network, loops, retrieval, fit, cad, reconstruct, score
 //   recipe       the chosen head's recipe id (A..R); orientation: its index into all_orientations()
@@ -20,6 +33,13 @@
 //                but made no valid solid has stage "reconstruct" and the pipeline's last repair note
 //
 // Keys: a line is identified by (input, round); round is compared after rounding to 1e-6 voxels.
+//
+// Failure causes: "load" (the input cannot be read or its ground truth built), "voxelization" (the
+// part is thinner than a voxel at 64³: nothing of it is inside at voxelization, whatever the radius),
+// "rounded_away" (the rounding by the line's radius removes every inside voxel of a part that
+// voxelizes), "network" (no (head, orientation) pair decodes a loop in every extrusion), "fit" (no
+// template fits a decoded loop), "cad" (a model was made but no valid solid), "timeout" (the
+// reconstruction ran past --timeout), "score" (scoring failed), "internal" (the evaluator threw).
 
 #include <map>
 #include <optional>
@@ -45,10 +65,28 @@ struct EvalRecord {
   bool subset = false;
   std::string stage;  ///< empty when nothing failed
   std::string error;  ///< empty when nothing failed
+  std::string ground_truth;            ///< "solid", "mesh", "grid"; empty when unknown
+  std::optional<double> exact_iou;     ///< exact Boolean IoU (solid ground truth, valid result)
+  std::string exact_error;             ///< why exact_iou is missing for a valid result with a solid truth
+  std::optional<double> cd;            ///< CAD-Recode Chamfer distance (normalised units², not x 10³)
+  std::string cd_reference;            ///< "solid", "mesh", "marching_cubes"
+  std::string failure;                 ///< a kFailureCauses entry, empty for a valid solid
 
   /// True when the input could not be loaded (nothing was reconstructed).
   bool input_failed() const { return stage == "input"; }
 };
+
+/// The failure causes, in table order (see above).
+inline constexpr const char* kFailureCauses[] = {"load", "voxelization", "rounded_away", "network", "fit",
+                                                 "cad",  "timeout",      "score",        "internal"};
+
+/// The cause of a line without a valid solid: `failure` when set, else derived from stage and error
+/// (lines of older files); empty for a valid line.
+std::string failure_cause(const EvalRecord& r);
+
+/// The ground truth kind of a source label: "solid" for deepcad, fusion, step and json (a CAD JSON that
+/// did not load), "mesh" for mesh, "grid" for synthetic and voxel, empty otherwise.
+std::string ground_truth_of_source(const std::string& source);
 
 /// "input\tround" with the radius printed to 1e-6 voxels: the identity of a line.
 std::string record_key(const std::string& input, double round);

@@ -85,4 +85,51 @@ Expected<ChamferResult> chamfer_distance(const TriMesh& a, const TriMesh& b, con
   return r;
 }
 
+double mean_squared_nearest(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b) {
+  if (a.empty()) return 0.0;
+  if (b.empty()) return std::numeric_limits<double>::infinity();
+  // Brute force over structure-of-arrays copies: 8,192 x 8,192 pairs take a fraction of a second, and
+  // an exhaustive search has no approximation to get wrong.
+  std::vector<double> bx(b.size()), by(b.size()), bz(b.size());
+  for (size_t j = 0; j < b.size(); ++j) {
+    bx[j] = b[j].x;
+    by[j] = b[j].y;
+    bz[j] = b[j].z;
+  }
+  double sum = 0;
+  const size_t nb = b.size();
+  for (const Vec3d& p : a) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < nb; ++j) {
+      const double dx = bx[j] - p.x, dy = by[j] - p.y, dz = bz[j] - p.z;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      best = d2 < best ? d2 : best;
+    }
+    sum += best;
+  }
+  return sum / double(a.size());
+}
+
+Expected<PointChamferResult> point_chamfer_distance(const TriMesh& a, const TriMesh& gt, const PointChamferOptions& opt) {
+  if (a.empty()) return Error(ErrorKind::InvalidValue, "CD: the result surface has no triangles");
+  if (gt.empty()) return Error(ErrorKind::InvalidValue, "CD: the ground-truth surface has no triangles");
+  PointChamferResult r;
+  const Box3d box = mesh_bounds(gt);
+  const Vec3d size = box.size();
+  r.extent = std::max({size.x, size.y, size.z});
+  if (!(r.extent > 0) || !std::isfinite(r.extent)) return Error(ErrorKind::InvalidValue, "CD: the ground truth has zero size");
+  r.center = (box.lo + box.hi) * 0.5;
+  std::vector<Vec3d> pa = sample_surface(a, opt.samples, opt.seed);
+  std::vector<Vec3d> pb = sample_surface(gt, opt.samples, opt.seed + 1);
+  if (pa.empty()) return Error(ErrorKind::InvalidValue, "CD: the result surface has no area");
+  if (pb.empty()) return Error(ErrorKind::InvalidValue, "CD: the ground-truth surface has no area");
+  const double inv = 1.0 / r.extent;
+  for (Vec3d& p : pa) p = (p - r.center) * inv;
+  for (Vec3d& p : pb) p = (p - r.center) * inv;
+  r.a_to_b = mean_squared_nearest(pa, pb);
+  r.b_to_a = mean_squared_nearest(pb, pa);
+  r.cd = r.a_to_b + r.b_to_a;
+  return r;
+}
+
 }  // namespace prismcad

@@ -94,6 +94,92 @@ SampleStats stats_of(const Group& g, const std::function<bool(const EvalRecord&,
   return sample_stats(std::move(v));
 }
 
+
+std::string x1000(const SampleStats& s, bool use_median) {
+  if (s.n == 0) return "–";
+  return fmt("%.3f", 1000.0 * (use_median ? s.median : s.mean));
+}
+
+bool solid_truth(const EvalRecord& r) {
+  const std::string g = r.ground_truth.empty() ? ground_truth_of_source(r.source) : r.ground_truth;
+  return g == "solid";
+}
+
+// The metrics the field reports (exact IoU, CD, IR) and the failures by cause: see summary_table.h.
+std::string comparable_tables(const std::vector<Group>& groups, int d) {
+  std::string out = "\n#### Exact IoU, CD and invalid ratio\n\n";
+  out += "| set | inputs | valid solids | IR | IR without rounded away | exact IoU (valid) | exact IoU median | "
+         "exact IoU (failures as 0) | CD median x10³ | CD mean x10³ | CD against | voxel CAD IoU |\n";
+  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n";
+  for (const Group& g : groups) {
+    size_t valid = 0, rounded = 0, solid_lines = 0;
+    std::vector<double> exact_valid, exact_all;
+    std::map<std::string, size_t> refs;
+    for (const EvalRecord* r : g.lines) {
+      valid += r->valid;
+      rounded += !r->valid && failure_cause(*r) == "rounded_away";
+      if (r->valid && r->cd && !r->cd_reference.empty()) ++refs[r->cd_reference];
+      if (!solid_truth(*r)) continue;
+      ++solid_lines;
+      if (r->valid && r->exact_iou) {
+        exact_valid.push_back(*r->exact_iou);
+        exact_all.push_back(*r->exact_iou);
+      } else if (!r->valid) {
+        exact_all.push_back(0.0);
+      }  // a valid solid whose Booleans failed has no exact IoU either way (counted below)
+    }
+    const size_t n = g.lines.size();
+    const std::string ir = n ? fmt("%.1f%%", 100.0 * double(n - valid) / double(n)) : "–";
+    const size_t n2 = n - rounded;
+    const std::string ir2 = n2 ? fmt("%.1f%%", 100.0 * double(n2 - valid) / double(n2)) : "–";
+    const SampleStats ev = sample_stats(exact_valid), ea = sample_stats(exact_all);
+    const SampleStats cd = stats_of(g, [](const EvalRecord& r, double* x) {
+      if (!r.valid || !r.cd) return false;
+      *x = *r.cd;
+      return true;
+    });
+    const SampleStats cad = stats_of(g, [](const EvalRecord& r, double* x) {
+      if (!r.valid || !r.cad_iou) return false;
+      *x = *r.cad_iou;
+      return true;
+    });
+    std::string against;
+    for (const auto& [ref, k] : refs) {
+      const std::string name = ref == "marching_cubes" ? "marching cubes of the target" : ref == "solid" ? "solid" : ref;
+      against += (against.empty() ? "" : ", ") + name + (refs.size() > 1 ? " " + std::to_string(k) : std::string());
+    }
+    if (against.empty()) against = "–";
+    out += "| " + g.name + " | " + std::to_string(n) + " | " + std::to_string(valid) + " | " + ir + " | " + ir2 + " | ";
+    if (solid_lines == 0)
+      out += "no solid ground truth | no solid ground truth | no solid ground truth | ";
+    else
+      out += mean_sd(ev, d) + " | " + median(ev, d) + " | " + mean_sd(ea, d) + " | ";
+    out += x1000(cd, true) + " | " + x1000(cd, false) + " | " + against + " | " + mean_sd(cad, d) + " |\n";
+  }
+
+  out += "\n#### Lines without a valid solid, by cause\n\n";
+  out += "| set | no valid solid | load | vanishes at 64³ | rounded away | network | fit | CAD | timeout | internal | "
+         "score failed | exact IoU failed |\n";
+  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Group& g : groups) {
+    std::map<std::string, size_t> by;
+    size_t invalid = 0, score = 0, exact_failed = 0;
+    for (const EvalRecord* r : g.lines) {
+      if (!r->valid) {
+        ++invalid;
+        ++by[failure_cause(*r)];
+      }
+      score += r->valid && r->stage == "score";
+      exact_failed += r->valid && !r->exact_error.empty();
+    }
+    out += "| " + g.name + " | " + std::to_string(invalid) + " |";
+    for (const char* c : {"load", "voxelization", "rounded_away", "network", "fit", "cad", "timeout", "internal"})
+      out += " " + std::to_string(by[c]) + " |";
+    out += " " + std::to_string(score) + " | " + std::to_string(exact_failed) + " |\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string summary_markdown(const std::vector<EvalRecord>& input, const SummaryOptions& opt) {
@@ -148,6 +234,8 @@ std::string summary_markdown(const std::vector<EvalRecord>& input, const Summary
     }
     out += "\n";
   }
+
+  out += comparable_tables(groups, d);
 
   // Timings: measured, so they differ between runs; kept apart from the quality table.
   static const std::vector<std::pair<std::string, std::string>> stages = {

@@ -10,6 +10,19 @@
 //   - CAD IoU and Chamfer: over valid solids (an invalid result has no solid to score);
 //   - voxel IoU: over every line that has one (the network ran);
 //   - time: over reconstructed lines.
+// Then the metrics the field reports, per group (CAD-Recode, cadrille, the paper's Table 1):
+//   - IR, the invalid ratio: lines without a valid solid / all lines of the group, whatever failed
+//     (an input that fails to load counts); beside it the same without the lines whose part the
+//     rounding removed entirely (rounded away: nothing was left to reconstruct);
+//   - exact IoU (Boolean, in the source's units) over the lines whose ground truth is a solid: the
+//     mean ± sd and median over valid solids, and the mean with every line without a valid solid
+//     counted as 0 (a valid solid whose Booleans failed is left out of both and counted in the cause
+//     table); groups with no such line say "no solid ground truth";
+//   - CD x 10³ (median and mean over valid solids) and what it was measured against (the solid's
+//     tessellation, the input mesh, or the target's marching cubes for grids and synthetic samples);
+//   - voxel CAD IoU: cad_iou over valid solids, as in the first table;
+// and a table of the lines without a valid solid by cause (eval_record.h kFailureCauses), with the
+// valid lines whose scoring or exact IoU failed.
 // The text is a pure function of the records as a set: they are deduplicated and sorted first
 // (results_file.h dedup_sorted), so a merge of shards prints exactly what one run over the same inputs
 // would, timings aside (they are measured, and sit in their own section, after kTimingHeading).

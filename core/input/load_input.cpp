@@ -111,6 +111,7 @@ Expected<LoadedInput> load_input(const std::string& path, const InputOptions& op
     if (!s) return s.error();
     out.mesh = std::move(s->mesh);
     out.solid_volume = s->volume;
+    out.solid = s->solid;
     for (auto& w : s->warnings) out.warnings.push_back(std::move(w));
   } else {
     auto m = parse_mesh(*bytes, path, options.mesh);  // the bytes already read: no second read

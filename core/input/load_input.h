@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cad/solid_metrics.h"
 #include "core/common/expected.h"
 #include "core/mesh/mesh_io.h"
 #include "core/mesh/tri_mesh.h"
@@ -39,6 +40,7 @@ struct LoadedInput {
   bool from_occupancy = false;        ///< the grid came from occupancy (voxel files)
   TriMesh mesh;                       ///< the surface read or tessellated (meshes and STEP only)
   std::optional<double> solid_volume; ///< STEP: the B-Rep solid's volume (world units³)
+  ReferenceSolid solid;               ///< STEP: the B-Rep solids (world units), for exact scoring
   std::vector<std::string> warnings;  ///< e.g. "mesh is not closed: 12 boundary edges"
 };
 

@@ -1,0 +1,152 @@
+// Exact IoU of two B-rep solids with OCCT Booleans: see solid_metrics.h.
+#include "core/cad/solid_metrics.h"
+
+#include <BRepAlgoAPI_Common.hxx>
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBndLib.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
+#include <BRepGProp.hxx>
+#include <Bnd_Box.hxx>
+#include <GProp_GProps.hxx>
+#include <Message_Report.hxx>
+#include <Standard_Failure.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS_Shape.hxx>
+#include <gp_Pnt.hxx>
+#include <gp_Trsf.hxx>
+#include <gp_Vec.hxx>
+
+#include <cmath>
+#include <sstream>
+
+#include "core/cad/cad_solid.h"
+#include "core/cad/occt_shape.h"
+#include "core/cad/sequence_build.h"
+
+namespace prismcad {
+
+struct ReferenceSolid::Impl {
+  TopoDS_Shape shape;
+  double volume = 0;
+  Box3d bounds;
+};
+
+double ReferenceSolid::volume() const { return impl_ ? impl_->volume : 0.0; }
+const Box3d& ReferenceSolid::bounds() const {
+  static const Box3d kEmpty;
+  return impl_ ? impl_->bounds : kEmpty;
+}
+
+namespace {
+
+double shape_volume(const TopoDS_Shape& s) {
+  if (s.IsNull()) return 0;
+  GProp_GProps g;
+  BRepGProp::VolumeProperties(s, g);
+  return g.Mass();
+}
+
+std::string occt_failure(const Standard_Failure& e) {
+  const char* m = e.GetMessageString();
+  return std::string("OpenCASCADE error: ") + e.DynamicType()->Name() + (m && *m ? std::string(": ") + m : std::string());
+}
+
+template <typename Op>
+Expected<double> boolean_volume(const TopoDS_Shape& a, const TopoDS_Shape& b, const char* name, const ExactIouOptions& opt) {
+  Op op;
+  TopTools_ListOfShape args, tools;
+  args.Append(a);
+  tools.Append(b);
+  op.SetArguments(args);
+  op.SetTools(tools);
+  op.SetRunParallel(opt.parallel);
+  if (opt.fuzzy_value > 0) op.SetFuzzyValue(opt.fuzzy_value);
+  op.Build();
+  if (op.HasErrors()) {
+    std::ostringstream os;
+    op.DumpErrors(os);
+    std::string s = os.str();
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    return Error(ErrorKind::Geometry, std::string("exact IoU: ") + name + " failed: " + (s.empty() ? "no details" : s));
+  }
+  if (!op.IsDone()) return Error(ErrorKind::Geometry, std::string("exact IoU: ") + name + " did not complete");
+  const double v = shape_volume(op.Shape());  // an empty result (disjoint solids' common) has volume 0
+  if (!std::isfinite(v)) return Error(ErrorKind::Geometry, std::string("exact IoU: ") + name + " gave a non-finite volume");
+  return v;
+}
+
+}  // namespace
+
+ReferenceSolid make_reference_solid(const TopoDS_Shape& shape) {
+  auto impl = std::make_shared<ReferenceSolid::Impl>();
+  impl->shape = shape;
+  impl->volume = shape_volume(shape);
+  Bnd_Box box;
+  BRepBndLib::Add(shape, box);
+  if (!box.IsVoid()) {
+    double x0, y0, z0, x1, y1, z1;
+    box.Get(x0, y0, z0, x1, y1, z1);
+    impl->bounds.add({x0, y0, z0});
+    impl->bounds.add({x1, y1, z1});
+  }
+  return ReferenceSolid(impl);
+}
+
+Expected<ReferenceSolid> reference_solid(const SequenceSolid& solid) {
+  if (!solid.shape) return Error(ErrorKind::InvalidValue, "reference solid: the sequence was not built into a shape");
+  try {
+    return make_reference_solid(sequence_shape(solid));
+  } catch (const Standard_Failure& e) {
+    return Error(ErrorKind::Geometry, "reference solid: " + occt_failure(e));
+  }
+}
+
+Expected<ReferenceSolid> reference_solid(const CadSolid& solid, const CanonicalTransform& to_world) {
+  if (solid.empty()) return Error(ErrorKind::InvalidValue, "reference solid: the solid is empty");
+  if (!(to_world.scale > 0) || !std::isfinite(to_world.scale))
+    return Error(ErrorKind::InvalidValue, "reference solid: the transform's scale is not positive");
+  try {
+    const TopoDS_Shape& s = cad_shape(solid);
+    if (to_world.scale == 1.0 && to_world.offset == Vec3d{0, 0, 0}) return make_reference_solid(s);
+    gp_Trsf scale;
+    scale.SetScale(gp_Pnt(0, 0, 0), to_world.scale);
+    gp_Trsf move;
+    move.SetTranslation(gp_Vec(to_world.offset.x, to_world.offset.y, to_world.offset.z));
+    BRepBuilderAPI_Transform t(s, move * scale, /*copy=*/true);  // scale first, then move
+    if (!t.IsDone()) return Error(ErrorKind::Geometry, "reference solid: BRepBuilderAPI_Transform failed");
+    return make_reference_solid(t.Shape());
+  } catch (const Standard_Failure& e) {
+    return Error(ErrorKind::Geometry, "reference solid: " + occt_failure(e));
+  }
+}
+
+Expected<ExactIouResult> exact_iou(const ReferenceSolid& a, const ReferenceSolid& b, const ExactIouOptions& opt) {
+  if (a.empty() || b.empty()) return Error(ErrorKind::InvalidValue, "exact IoU: a solid is missing");
+  ExactIouResult r;
+  r.v_a = a.volume();
+  r.v_b = b.volume();
+  if (!(r.v_a > 0) || !(r.v_b > 0))
+    return Error(ErrorKind::Geometry, "exact IoU: a solid has no volume (" + std::to_string(r.v_a) + ", " + std::to_string(r.v_b) + ")");
+  try {
+    auto c = boolean_volume<BRepAlgoAPI_Common>(a.impl()->shape, b.impl()->shape, "BRepAlgoAPI_Common", opt);
+    if (!c) return c.error();
+    auto f = boolean_volume<BRepAlgoAPI_Fuse>(a.impl()->shape, b.impl()->shape, "BRepAlgoAPI_Fuse", opt);
+    if (!f) return f.error();
+    r.v_common = *c;
+    r.v_fuse = *f;
+  } catch (const Standard_Failure& e) {
+    return Error(ErrorKind::Geometry, "exact IoU: " + occt_failure(e));
+  }
+  if (!(r.v_fuse > 0)) return Error(ErrorKind::Geometry, "exact IoU: BRepAlgoAPI_Fuse gave no volume");
+  // The Booleans must agree with each other and with the solids' own volumes.
+  const double expect_fuse = r.v_a + r.v_b - r.v_common;
+  if (std::fabs(r.v_fuse - expect_fuse) > opt.consistency_tolerance * r.v_fuse || r.v_common < -opt.consistency_tolerance * r.v_fuse ||
+      r.v_common > std::min(r.v_a, r.v_b) * (1 + opt.consistency_tolerance))
+    return Error(ErrorKind::Geometry, "exact IoU: inconsistent Boolean volumes (common " + std::to_string(r.v_common) + ", fuse " +
+                                          std::to_string(r.v_fuse) + ", solids " + std::to_string(r.v_a) + " and " +
+                                          std::to_string(r.v_b) + ")");
+  r.iou = std::min(1.0, std::max(0.0, r.v_common / r.v_fuse));
+  return r;
+}
+
+}  // namespace prismcad

@@ -1,0 +1,68 @@
+#pragma once
+// Exact volumetric comparison of two B-rep solids, for evaluation (core/eval): the IoU of a
+// reconstructed solid with the ground-truth solid, V(A ∩ B) / V(A ∪ B), from OpenCASCADE Booleans
+// (BRepAlgoAPI_Common, BRepAlgoAPI_Fuse) and exact volumes (BRepGProp::VolumeProperties), in the
+// units the two solids share. No voxels: an error of any size counts, where an IoU sampled at voxel
+// centres forgives whatever stays within half a voxel.
+//
+// ReferenceSolid holds an OCCT shape behind a pointer (this header includes no OCCT; copies share the
+// same immutable shape), made from:
+//   - a ground truth built from DeepCAD / Fusion 360 JSON (core/cad/sequence_build.h), in its units (mm);
+//   - the solids of a STEP file (core/cad/step_read.h keeps them in StepModel::solid), mm;
+//   - a CadSolid (a reconstruction) mapped by a CanonicalTransform, x' = offset + scale * x: the
+//     reconstruction runs in the 64³ canonical frame (voxel units) and the transform that took the
+//     ground truth into that frame (canonical -> source) brings the solid back to the source's frame.
+//
+// Errors, never exceptions: a Boolean that reports errors, does not complete, or whose volumes
+// disagree (V(A ∪ B) must equal V(A) + V(B) - V(A ∩ B) within `consistency_tolerance` of V(A ∪ B))
+// is an error naming the operation; so is an empty or volumeless solid. A Standard_Failure is caught.
+
+#include <memory>
+#include <string>
+
+#include "core/common/expected.h"
+#include "core/common/vec.h"
+#include "core/voxel/canonical_transform.h"
+
+namespace prismcad {
+
+class CadSolid;
+struct SequenceSolid;
+
+class ReferenceSolid {
+ public:
+  struct Impl;  ///< defined in solid_metrics.cpp; holds the TopoDS_Shape
+  ReferenceSolid() = default;
+  explicit ReferenceSolid(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+  bool empty() const { return !impl_; }
+  double volume() const;        ///< exact B-rep volume (GProp), units³; 0 when empty
+  const Box3d& bounds() const;  ///< bounding box (BRepBndLib), units; empty when empty
+  const Impl* impl() const { return impl_.get(); }
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// The solid of an imported sequence (its build units). Error (InvalidValue): the build kept no shape.
+Expected<ReferenceSolid> reference_solid(const SequenceSolid& solid);
+
+/// A CadSolid moved by `to_world` (x' = offset + scale * x; the identity keeps the shape as it is).
+/// Errors (InvalidValue): an empty solid or a scale that is not positive and finite.
+Expected<ReferenceSolid> reference_solid(const CadSolid& solid, const CanonicalTransform& to_world = {});
+
+struct ExactIouOptions {
+  double fuzzy_value = 0.0;             ///< Boolean fuzzy tolerance, absolute units; 0: off
+  double consistency_tolerance = 1e-3;  ///< relative; see above
+  bool parallel = false;                ///< let the Booleans run in parallel (TBB)
+};
+
+struct ExactIouResult {
+  double iou = 0;                     ///< v_common / v_fuse, in [0, 1]
+  double v_common = 0, v_fuse = 0;    ///< units³
+  double v_a = 0, v_b = 0;            ///< the two solids' own volumes, units³
+};
+
+/// Exact IoU of `a` and `b` (see above). Both must be in the same frame and units.
+Expected<ExactIouResult> exact_iou(const ReferenceSolid& a, const ReferenceSolid& b, const ExactIouOptions& opt = {});
+
+}  // namespace prismcad
