@@ -30,3 +30,8 @@ add_dependencies(test_build_cli prismcad-build-cli)
 
 prismcad_add_bench(bench_cad SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_cad.cpp
   LIBS pc_cad pc_model pc_sketch)
+
+# Exact IoU of solids by OCCT Booleans (core/cad/solid_metrics.h) against analytic answers; the test
+# makes its boxes and cylinders with OCCT primitives.
+prismcad_add_test(test_solid_metrics SOURCES test_solid_metrics.cpp
+  LIBS pc_cad pc_model pc_sketch TKernel TKMath TKBRep TKPrim TKTopAlgo)

@@ -2,9 +2,14 @@
 prismcad_add_test(test_eval_metrics SOURCES test_metrics.cpp LIBS pc_eval pc_mesh pc_voxel)
 prismcad_add_test(test_eval_results SOURCES test_results.cpp LIBS pc_eval)
 prismcad_add_test(test_eval_inputs SOURCES test_inputs.cpp LIBS pc_eval pc_voxel)
+# Exact IoU, CD, IR and failure causes, the vanishing / rounded-away messages, content labels, frames.
+prismcad_add_test(test_eval_comparable SOURCES test_eval_comparable.cpp LIBS pc_eval pc_voxel nlohmann_json::nlohmann_json)
 # Scoring with real solids (pc_eval_job links pc_infer, hence LibTorch).
 if(TARGET pc_eval_job)
   prismcad_add_test(test_eval_job SOURCES test_eval_job.cpp LIBS pc_eval_job pc_cad pc_model pc_sketch)
+  # Exact IoU and CD against a solid ground truth in its own frame, failure causes, timeout.
+  prismcad_add_test(test_eval_exact_job SOURCES test_eval_exact_job.cpp
+    LIBS pc_eval_job pc_cad pc_model pc_sketch nlohmann_json::nlohmann_json)
   # Batch fault injection with CAD JSON whose OCCT Booleans leave no solid; kill (a forked child) and resume.
   prismcad_add_test(test_eval_batch_faults SOURCES test_eval_batch_faults.cpp LIBS pc_eval_job pc_cad pc_voxel)
 endif()
