@@ -322,7 +322,7 @@ TEST(EvalBooleanFaults, CadJsonWhoseBooleansLeaveNoSolidIsAnInputFailureWithItsR
   ASSERT_TRUE(rec) << rec.error().message;
   const EvalRecord r = evaluate_job(*rec, EvalJob{cut.string(), 0, false}, job_options());
   EXPECT_EQ(r.stage, "input");
-  EXPECT_EQ(r.source, "json");
+  EXPECT_EQ(r.source, "deepcad");  // labelled from its content, though it did not load
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.error, cut.string() + ": the result has no solid (the Booleans removed everything)");
   EXPECT_FALSE(r.voxel_iou);
