@@ -278,6 +278,22 @@ std::string load_failure_cause(const std::string& message) {
   return "load";
 }
 
+bool cad_json_ground_truth(const std::string& path, std::optional<int>* extrusions, std::optional<bool>* axis_aligned) {
+  const std::string source = input_source_guess(path);
+  if (source != "deepcad" && source != "fusion") return false;
+  auto text = read_file_bytes(path);
+  if (!text) return false;
+  try {
+    auto seq = parse_cad_json(*text, source == "deepcad" ? CadJsonFormat::DeepCad : CadJsonFormat::Fusion360, path);
+    if (!seq) return false;
+    *extrusions = int(seq->extrudes.size());
+    *axis_aligned = seq->axis_aligned();
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 std::string input_source_guess(const std::string& path) {
   if (is_sample_dir(path)) return "synthetic";
   const std::string e = lower(fs::path(path).extension().string());

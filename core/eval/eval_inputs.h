@@ -104,6 +104,12 @@ inline constexpr const char* kRoundedAway = "leaves nothing inside";
 /// The failure cause (eval_record.h) of a load error: "voxelization", "rounded_away" or "load".
 std::string load_failure_cause(const std::string& message);
 
+/// What a DeepCAD / Fusion JSON file's sequence says about the part without building it: its extrude
+/// features and whether every sketch plane is normal to a world axis; false (nothing set) for a file
+/// that is not such JSON. For lines whose part voxelized to nothing or was rounded away, so that they
+/// still count in the axis-aligned subset their ground truth belongs to.
+bool cad_json_ground_truth(const std::string& path, std::optional<int>* extrusions, std::optional<bool>* axis_aligned);
+
 /// Loads the job's input (see above). Errors name the file and the stage: unreadable, truncated or
 /// NaN grids, JSON that is neither format or cannot be built, a STEP without a solid, a part that
 /// the rounding removes entirely.

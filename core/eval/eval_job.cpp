@@ -147,6 +147,9 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
     rec.stage = "input";
     rec.error = in.error().message;
     rec.failure = load_failure_cause(rec.error);
+    // A part that voxelized to nothing or was rounded away still has the ground truth it came from.
+    if (rec.failure != "load" && cad_json_ground_truth(job.input, &rec.gt_extrusions, &rec.gt_axis_aligned))
+      rec.subset = *rec.gt_axis_aligned && *rec.gt_extrusions <= 3;
     rec.seconds = ms_since(t0) / 1000;
     return rec;
   }

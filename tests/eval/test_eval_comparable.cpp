@@ -215,6 +215,14 @@ TEST(ComparableInputs, VanishingAtVoxelizationIsNotCalledRounding) {
   EXPECT_NE(gone.error().message.find("rounding by 3.7 voxels leaves nothing inside"), std::string::npos) << gone.error().message;
   EXPECT_EQ(load_failure_cause(gone.error().message), "rounded_away");
   EXPECT_EQ(load_failure_cause("x.npy: truncated data"), "load");
+  // Its ground truth is still known without building it: one extrusion on an axis-aligned plane.
+  std::optional<int> ext;
+  std::optional<bool> aligned;
+  ASSERT_TRUE(cad_json_ground_truth(d + "/plate.json", &ext, &aligned));
+  EXPECT_EQ(ext, 1);
+  EXPECT_EQ(aligned, true);
+  ASSERT_TRUE(write_file_atomic(d + "/other.json", R"({"parts": []})"));
+  EXPECT_FALSE(cad_json_ground_truth(d + "/other.json", &ext, &aligned));
   fs::remove_all(d);
 }
 

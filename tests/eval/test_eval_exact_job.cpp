@@ -155,6 +155,18 @@ TEST(ExactScore, EndToEndDeepCadCylinderAndTimeout) {
   EXPECT_EQ(late.stage, "reconstruct");
   EXPECT_EQ(late.failure, "timeout");
   EXPECT_NE(late.error.find("timed out"), std::string::npos) << late.error;
+
+  // A 2 mm plate rounded away at 3.7 voxels: a failure of its own cause that stays in the subset.
+  const std::string plate = (d / "plate.json").string();
+  ASSERT_TRUE(write_file_atomic(plate, test::deepcad_cylinder_json(0.0115, 0.002)));
+  const EvalRecord gone = evaluate_job(*rec, {plate, 3.7, true}, opt);
+  EXPECT_FALSE(gone.valid);
+  EXPECT_EQ(gone.stage, "input");
+  EXPECT_EQ(gone.failure, "rounded_away");
+  EXPECT_EQ(gone.source, "deepcad");
+  EXPECT_EQ(gone.ground_truth, "solid");
+  EXPECT_TRUE(gone.subset);
+  EXPECT_EQ(gone.gt_extrusions, 1);
   fs::remove_all(d);
 }
 
