@@ -298,6 +298,9 @@ std::string input_source_guess(const std::string& path) {
   if (is_sample_dir(path)) return "synthetic";
   const std::string e = lower(fs::path(path).extension().string());
   if (e == ".json") {
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    if (ec || size > (64u << 20)) return "json";  // unreadable, or too large to read again for a label
     auto text = read_file_bytes(path);
     if (!text) return "json";
     try {

@@ -94,7 +94,7 @@ struct EvalInputOptions {
 /// The source of an input that could not be loaded, for its line's label: "synthetic", "step", "mesh",
 /// "voxel" or "file" from the path; a .json file is "deepcad" or "fusion" when its content says so (the
 /// top-level keys "sequence" / "timeline" as load_eval_input tells them apart, or, for text that does not
-/// parse, those keys appearing in it), else "json".
+/// parse, those keys appearing in it), else "json" (also for a file over 64 MiB, not read again).
 std::string input_source_guess(const std::string& path);
 
 /// Phrases of the load errors load_failure_cause recognises (see above).
@@ -112,7 +112,7 @@ bool cad_json_ground_truth(const std::string& path, std::optional<int>* extrusio
 
 /// Loads the job's input (see above). Errors name the file and the stage: unreadable, truncated or
 /// NaN grids, JSON that is neither format or cannot be built, a STEP without a solid, a part that
-/// the rounding removes entirely.
+/// vanishes at voxelization, a part that the rounding removes entirely.
 Expected<EvalInput> load_eval_input(const EvalJob& job, const EvalInputOptions& opt = {});
 
 }  // namespace prismcad
