@@ -51,3 +51,7 @@ prismcad_add_bench(bench_cad SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_ca
 add_executable(prismcad-make-freecad-models EXCLUDE_FROM_ALL ${PRISMCAD_SOURCE_DIR}/tests/data/freecad/make_models.cpp)
 target_link_libraries(prismcad-make-freecad-models PRIVATE pc_infer_geom pc_model pc_sketch)
 target_compile_definitions(prismcad-make-freecad-models PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
+# Exact IoU of solids by OCCT Booleans (core/cad/solid_metrics.h) against analytic answers; the test
+# makes its boxes and cylinders with OCCT primitives.
+prismcad_add_test(test_solid_metrics SOURCES test_solid_metrics.cpp
+  LIBS pc_cad pc_model pc_sketch TKernel TKMath TKBRep TKPrim TKTopAlgo)
