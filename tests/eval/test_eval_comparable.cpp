@@ -271,8 +271,7 @@ TEST(ComparableInputs, GroundTruthSolidStaysInTheSourceFrameWithTheMapFromTheCan
 }
 
 TEST(ComparableInputs, StepSolidIsTheGroundTruthInTheStepFrame) {
-  const std::string file = std::string(PRISMCAD_SHARED_DIR) + "/data/step/bug3883_xr2-ct-214_plate.stp";
-  if (!fs::exists(file)) GTEST_SKIP() << "no " << file;
+  const std::string file = std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/step/plate_holes.step";
   auto in = load_eval_input({file, 0, true});
   ASSERT_TRUE(in) << in.error().message;
   EXPECT_EQ(in->ground_truth, "solid");
