@@ -29,7 +29,7 @@ endfunction()
 if(PRISMCAD_TRAIN_ONLY)
   set(test_modules layering common voxel recipe data net)
 else()
-  set(test_modules layering common voxel mesh input recipe model sketch data data_import net infer cad eval
+  set(test_modules layering common voxel mesh align input recipe model sketch data data_import net infer cad eval
       document render ui screenshots app hardening)
 endif()
 foreach(mod ${test_modules})
