@@ -16,6 +16,7 @@ if(NOT PRISMCAD_TRAIN_ONLY)
     cmd_eval.cpp
     cmd_reconstruct.cpp
     cmd_bench2d.cpp
+    cmd_align.cpp
     asset_paths.cpp
   )
   target_compile_definitions(prismcad PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
@@ -24,6 +25,7 @@ if(NOT PRISMCAD_TRAIN_ONLY)
   target_link_libraries(prismcad PRIVATE pc_gui_cmd)
   target_include_directories(prismcad SYSTEM PRIVATE ${STB_INCLUDE_DIR})
   target_link_libraries(prismcad PRIVATE nlohmann_json::nlohmann_json)
+  target_link_libraries(prismcad PRIVATE pc_align)
   target_link_libraries(prismcad PRIVATE pc_eval_job pc_eval pc_infer pc_input pc_cad pc_model pc_data pc_mesh pc_voxel pc_sketch pc_common CLI11::CLI11)
 endif()
 # prismcad-train (app/train/) is added from core/net, the only place LibTorch is found and linked.

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# End-to-end test of `prismcad align`: a box turned by 25° about z (written here as ASCII STL) comes
+# back with the 25° turn undone; the STEP plate and the voxel sample are already aligned; JSON output;
+# exit code 2 and no JSON file for an unreadable input.
+#   test_align_cli.sh PRISMCAD_BINARY SOURCE_DIR
+set -u
+BIN="$1"; SRC="$2"
+T="$(mktemp -d)"
+trap 'rm -rf "$T"' EXIT
+pass=0; fail=0
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
+}
+run() {  # run EXPECTED_CODE ARGS...
+  local want="$1"; shift
+  "$BIN" "$@" >"$T/out" 2>"$T/err"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then echo "exit code $got, expected $want: prismcad $*"; cat "$T/err"; return 1; fi
+}
+out_has() { grep -q -- "$1" "$T/out" || { echo "stdout lacks '$1':"; cat "$T/out"; return 1; }; }
+err_has() { grep -q -- "$1" "$T/err" || { echo "stderr lacks '$1':"; cat "$T/err"; return 1; }; }
+
+# A 30 x 20 x 10 box turned by 25° about z, 12 outward triangles.
+awk 'BEGIN {
+  a = 25 * atan2(0, -1) / 180; c = cos(a); s = sin(a)
+  split("0 2 3 1 4 5 7 6 0 1 5 4 2 6 7 3 0 4 6 2 1 3 7 5", q, " ")
+  print "solid turned"
+  for (f = 0; f < 6; f++) for (t = 0; t < 2; t++) {
+    k[0] = q[4 * f + 1]; k[1] = q[4 * f + 2 + t]; k[2] = q[4 * f + 3 + t]
+    print " facet normal 0 0 0"; print "  outer loop"
+    for (i = 0; i < 3; i++) {
+      x = (k[i] % 2) ? 30 : 0; y = (int(k[i] / 2) % 2) ? 20 : 0; z = (int(k[i] / 4) % 2) ? 10 : 0
+      printf "   vertex %.12f %.12f %.12f\n", c * x - s * y, s * x + c * y, z
+    }
+    print "  endloop"; print " endfacet"
+  }
+  print "endsolid turned"
+}' > "$T/turned.stl"
+
+check "align a turned box" run 0 align "$T/turned.stl" --json "$T/frame.json"
+check "method normals" out_has "method:          normals (3 axes from the part)"
+check "the 25° turn" out_has "angle:           25.0000 degrees"
+check "all the area agrees" out_has "agreeing area:   100.00%"
+check "json written" test -s "$T/frame.json"
+check "json angle" grep -Eq '"angle_degrees": (24\.99999|25\.00000)' "$T/frame.json"
+check "json method" grep -q '"method": "normals"' "$T/frame.json"
+
+check "align the STEP plate" run 0 align "$SRC/tests/data/step/plate_holes.step"
+check "STEP plate is aligned" out_has "angle:           0.0000 degrees"
+check "align the voxel sample" run 0 align "$SRC/assets/samples/bracket.npy"
+check "voxel sample by normals" out_has "method:          normals"
+
+check "missing file" run 2 align "$T/missing.stl" --json "$T/missing.json"
+check "missing file named" err_has "missing.stl"
+check "no json for a failure" test ! -e "$T/missing.json"
+check "empty file" run 2 align "$SRC/tests/data/mesh/empty.stl"
+check "no file given" run 1 align
+
+echo "align cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
