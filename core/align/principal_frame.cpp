@@ -339,6 +339,10 @@ Status check_options(const PrincipalFrameOptions& o) {
     return make_error(ErrorKind::InvalidValue, "principal frame: snap_degrees must be finite and >= 0");
   if (o.histogram_bins < 2 || o.histogram_bins > 256)
     return make_error(ErrorKind::InvalidValue, "principal frame: histogram_bins must lie in [2, 256]");
+  if (!std::isfinite(o.tight_degrees) || !(o.tight_degrees > 0) || o.tight_degrees > o.refine_degrees ||
+      !std::isfinite(o.tight_share) || o.tight_share < 0 || o.tight_share > 1)
+    return make_error(ErrorKind::InvalidValue,
+                      "principal frame: tight_degrees must lie in (0°, refine_degrees] and tight_share in [0, 1]");
   if (o.refine_iterations < 0 || o.refine_iterations > 100)
     return make_error(ErrorKind::InvalidValue, "principal frame: refine_iterations must lie in [0, 100]");
   return {};
@@ -400,6 +404,17 @@ Expected<PrincipalFrame> principal_frame(const TriMesh& mesh, const PrincipalFra
     if (second_share >= opts.min_second_share) {
       out.found_axes = 3;  // the third is implied by the first two
       axes = refine_frame(facets, frame_rows(a1, a2), cos_refine, total, opts.refine_iterations);
+      // Clean, exactly planar faces (CAD tessellations): refit within the tight window, which leaves out
+      // the fillet and chamfer facets that lie near an axis on one side only.
+      const double cos_tight = std::cos(opts.tight_degrees * kDeg);
+      double tight = 0, wide = 0;
+      for (const Facet& t : facets) {
+        double best = 0;
+        for (int k = 0; k < 3; ++k) best = std::max(best, std::abs(dot(t.n, axes.row(k))));
+        if (best >= cos_refine) wide += t.a;
+        if (best >= cos_tight) tight += t.a;
+      }
+      if (tight >= opts.tight_share * wide) axes = refine_frame(facets, axes, cos_tight, total, opts.refine_iterations);
     } else {
       out.found_axes = 1;
       axes = frame_rows(a1, world_perpendicular(a1));

@@ -17,6 +17,11 @@
 //  4. Refinement: the rotation that best fits every normal within refine_degrees of ±an axis to that
 //     axis (area-weighted least squares, i.e. orthogonal Procrustes), repeated until it settles. The
 //     axes stay exactly orthonormal, and all three face directions inform each other.
+//  5. Clean input: where at least tight_share of that area lies within tight_degrees of the axes
+//     (exactly planar faces, as CAD tessellations have), the fit is repeated within tight_degrees,
+//     so the facets of a fillet or chamfer that come near an axis on one side only drop out and an
+//     axis-aligned part gives exactly the identity. Noisy input keeps the wider fit, which averages
+//     more normals.
 //  Holes, bosses and fillets add normals between the axes; they do not move the peaks, and noise
 //  spreads the peaks without shifting them.
 //
@@ -62,7 +67,9 @@ const char* frame_method_name(FrameMethod m);
 
 struct PrincipalFrameOptions {
   double cluster_degrees = 8.0;        ///< mean-shift window half-angle while finding an axis
-  double refine_degrees = 8.0;         ///< normals within this of ±an axis refine it
+  double refine_degrees = 12.0;        ///< normals within this of ±an axis refine it (wider: steadier under noise, but more pull from one-sided features near an axis)
+  double tight_degrees = 1.0;          ///< clean input: the window of the final refit (step 5)
+  double tight_share = 0.5;            ///< step 5 runs when this share of the refined area is that tight
   double agree_degrees = 5.0;          ///< normals within this of ±an axis agree with the frame
   double perpendicular_degrees = 10.0; ///< second axis: normals within this of perpendicular to the first
   /// Below this share of the area within agree_degrees of the dominant axis, no face direction

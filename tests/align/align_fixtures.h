@@ -143,6 +143,33 @@ inline TriMesh l_bracket() {
   return b.take();
 }
 
+/// 60 x 40 x 20 block (x, y, z) whose top slopes down by 2 over its last 20 mm in x (a face 5.7° off
+/// the top, on one side only: it pulls a wide refit towards it), with its long top edge there rounded
+/// to radius 3 (16 facets).
+inline TriMesh drafted_block() {
+  PartBuilder b;
+  std::vector<double> px{0, 60, 60}, pz{0, 0, 15};
+  for (int k = 1; k < 16; ++k) {  // the fillet, from the side (0°) to the sloped face's normal
+    const double a = (0.5 * kAlignPi - std::atan2(2.0, 20.0)) * k / 16;
+    px.push_back(57 + 3 * std::cos(a));
+    pz.push_back(15 + 3 * std::sin(a));
+  }
+  px.push_back(40);
+  pz.push_back(20);
+  px.push_back(0);
+  pz.push_back(20);
+  const size_t n = px.size();  // convex, counter-clockwise in x-z
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    const Vec3d out{pz[j] - pz[i], 0, -(px[j] - px[i])};
+    b.quad({px[i], 0, pz[i]}, {px[j], 0, pz[j]}, {px[j], 40, pz[j]}, {px[i], 40, pz[i]}, normalized(out));
+  }
+  for (double y : {0.0, 40.0})
+    for (size_t i = 1; i + 1 < n; ++i)
+      b.tri({px[0], y, pz[0]}, {px[i], y, pz[i]}, {px[i + 1], y, pz[i + 1]}, {0, y > 0 ? 1.0 : -1.0, 0});
+  return b.take();
+}
+
 /// 80 x 60 x 8 plate with a boss (radius 12, top at 24) bored through (radius 6).
 inline TriMesh plate_with_boss() {
   PartBuilder b;

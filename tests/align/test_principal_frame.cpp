@@ -73,7 +73,8 @@ struct Part {
 
 const std::vector<Part>& parts() {
   static const std::vector<Part> p = {
-      {"box_with_holes", box_with_holes}, {"l_bracket", l_bracket}, {"plate_with_boss", plate_with_boss}};
+      {"box_with_holes", box_with_holes}, {"l_bracket", l_bracket}, {"plate_with_boss", plate_with_boss},
+      {"drafted_block", drafted_block}};
   return p;
 }
 
@@ -87,6 +88,7 @@ TEST(AlignFixtures, PartsAreClosedAndOutward) {
   // The fixtures' volumes, so a wrongly built part cannot pass unnoticed.
   EXPECT_NEAR(signed_volume(l_bracket()), (50 * 8 + 8 * 32) * 30.0, 1e-6);
   EXPECT_TRUE(is_closed(l_bracket()));
+  EXPECT_TRUE(is_closed(drafted_block()));
   EXPECT_TRUE(is_closed(cylinder()));
   const double hole = 0.5 * 64 * 36 * std::sin(2 * kAlignPi / 64);  // 64-gon of radius 6
   EXPECT_NEAR(signed_volume(box_with_holes()), 60 * 40 * 12 - 2 * 12 * hole, 1e-6);
@@ -143,6 +145,19 @@ TEST(PrincipalFrame, RandomRotationsAreUndone) {
   }
   std::printf("clean: worst angular error %.2e degrees over %zu parts x 12 rotations\n", worst, parts().size());
   RecordProperty("clean_worst_error_deg", std::to_string(worst));
+}
+
+TEST(PrincipalFrame, TightRefitOnlyForCleanInput) {
+  // Without the tight refit the sloped face, 5.7° off the top on one side, pulls the frame off the
+  // identity; the tight refit leaves it out.
+  PrincipalFrameOptions wide_only;
+  wide_only.tight_share = 1.0;  // never tight enough
+  auto f = principal_frame(drafted_block(), wide_only);
+  ASSERT_TRUE(f);
+  EXPECT_GT(f->angle_degrees, 0.1);  // 0.75° when measured
+  auto g = principal_frame(drafted_block());
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->rotation, Mat3d::identity());
 }
 
 TEST(PrincipalFrame, SmallTurnGivesTheSmallRotation) {
