@@ -22,8 +22,10 @@
 //     so the facets of a fillet or chamfer that come near an axis on one side only drop out and an
 //     axis-aligned part gives exactly the identity. Noisy input keeps the wider fit, which averages
 //     more normals.
-//  Holes, bosses and fillets add normals between the axes; they do not move the peaks, and noise
-//  spreads the peaks without shifting them.
+//  Holes, bosses and symmetric fillets add normals between the axes or pull evenly on both sides;
+//  they do not move the peaks, and noise spreads the peaks without shifting them. A face within
+//  refine_degrees of an axis on one side only (a shallow draft) still pulls a noisy fit, by about its
+//  area share times its angle.
 //
 // Rules when a direction is not there:
 //  - No dominant face direction (the first axis holds less than min_dominant_share of the area: a

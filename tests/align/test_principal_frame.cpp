@@ -182,7 +182,9 @@ TEST(PrincipalFrame, QuarterTurnIsASymmetryOfTheFrame) {
 TEST(PrincipalFrame, NoisyAndIncompleteInput) {
   std::mt19937 rng(777);
   double worst = 0;
+  std::string per_part;
   for (const Part& part : parts()) {
+    double part_worst = 0;
     // Every triangle split into 4 (shared midpoints), so jitter also tilts the small facets.
     const TriMesh fine = subdivide(part.make(), 1);
     for (int trial = 0; trial < 8; ++trial) {
@@ -193,10 +195,12 @@ TEST(PrincipalFrame, NoisyAndIncompleteInput) {
       ASSERT_TRUE(f) << f.error().message;
       const double err = frame_error_deg(f->rotation, q);
       worst = std::max(worst, err);
+      part_worst = std::max(part_worst, err);
       EXPECT_LT(err, 2.0) << part.name << " trial " << trial;
     }
+    per_part += std::string(" ") + part.name + " " + std::to_string(part_worst);
   }
-  std::printf("noisy (sigma 0.5%%, 2%% removed): worst angular error %.3f degrees\n", worst);
+  std::printf("noisy (sigma 0.5%%, 2%% removed): worst angular error %.3f degrees;%s\n", worst, per_part.c_str());
   RecordProperty("noisy_worst_error_deg", std::to_string(worst));
 }
 
@@ -294,6 +298,21 @@ TEST(PrincipalFrame, SphereKeepsTheInputFrame) {
     EXPECT_EQ(f->rotation, Mat3d::identity());
     EXPECT_EQ(f->found_axes, 0);
     EXPECT_LT(f->agreeing_share, 0.05);
+  }
+}
+
+TEST(PrincipalFrame, NoisySphereIsDeterministic) {
+  // Noise breaks the sphere's symmetry a little: whatever frame comes out, never from normals (none
+  // dominates), and the same every time.
+  const TriMesh m = noisy(make_icosphere({0, 0, 0}, 10, 4), 0.005, 0.02, 31);
+  auto f = principal_frame(m);
+  ASSERT_TRUE(f);
+  EXPECT_NE(f->method, FrameMethod::Normals);
+  for (int i = 0; i < 3; ++i) {
+    auto g = principal_frame(m);
+    ASSERT_TRUE(g);
+    EXPECT_EQ(g->rotation, f->rotation);
+    EXPECT_EQ(g->method, f->method);
   }
 }
 
