@@ -176,9 +176,10 @@ Mat3d refine_frame(const std::vector<Facet>& f, Mat3d axes, double cos_w, double
 }
 
 /// Dominant axis within the plane perpendicular to `a1`: histogram of the doubled in-plane angle of
-/// the near-perpendicular normals, then mean shift of the doubled angle. Returns the share of the
-/// band's area within `agree` of the peak in `share` (0 when the band is empty).
-Vec3d second_axis(const std::vector<Facet>& f, const Vec3d& a1, const PrincipalFrameOptions& o, double& share) {
+/// the near-perpendicular normals, then mean shift of the doubled angle. Returns in `peak` the
+/// contrast of the fullest window of ±cluster_degrees over the emptiest, (full - empty) / full (0 for
+/// a uniform spread or an empty band).
+Vec3d second_axis(const std::vector<Facet>& f, const Vec3d& a1, const PrincipalFrameOptions& o, double& peak) {
   const Vec3d u = world_perpendicular(a1), v = cross(a1, u);
   const double sin_band = std::sin(o.perpendicular_degrees * kDeg);
   struct InPlane {
@@ -199,7 +200,7 @@ Vec3d second_axis(const std::vector<Facet>& f, const Vec3d& a1, const PrincipalF
     band.push_back({wrap(2.0 * std::atan2(y, x)), t.a});
     band_area += t.a;
   }
-  share = 0;
+  peak = 0;
   if (band.empty() || !(band_area > 0)) return u;
   const int bins = 180;  // 2° of doubled angle, 1° of axis angle
   std::vector<double> hist(bins, 0.0);
@@ -207,9 +208,9 @@ Vec3d second_axis(const std::vector<Facet>& f, const Vec3d& a1, const PrincipalF
     int b = int(std::floor((p.psi + kPi) / (2 * kPi) * bins));
     hist[std::clamp(b, 0, bins - 1)] += p.a;
   }
-  const int half = std::max(1, int(std::lround(2 * o.agree_degrees / 2.0)));  // bins within ±agree (doubled)
+  const int half = std::max(1, int(std::lround(o.cluster_degrees)));  // bins within ±cluster_degrees
   int best_bin = 0;
-  double best = -1;
+  double best = -1, floor = 1e300;
   for (int b = 0; b < bins; ++b) {
     double s = 0;
     for (int k = -half; k <= half; ++k) s += hist[(b + k + bins) % bins];
@@ -217,7 +218,11 @@ Vec3d second_axis(const std::vector<Facet>& f, const Vec3d& a1, const PrincipalF
       best = s;
       best_bin = b;
     }
+    floor = std::min(floor, s);
   }
+  // Contrast of the peak over the emptiest window: a uniform spread (a cylinder's sides, noise that
+  // scatters facets everywhere) fills every window alike; a face direction stands above its floor.
+  peak = best > 0 ? (best - floor) / best : 0;
   double psi = -kPi + (best_bin + 0.5) * (2 * kPi / bins);
   const double win = 2 * o.cluster_degrees * kDeg;
   for (int it = 0; it < 30; ++it) {
@@ -233,11 +238,6 @@ Vec3d second_axis(const std::vector<Facet>& f, const Vec3d& a1, const PrincipalF
     psi = next;
     if (settled) break;
   }
-  const double agree = 2 * o.agree_degrees * kDeg;
-  double in = 0;
-  for (const InPlane& p : band)
-    if (std::abs(wrap(p.psi - psi)) <= agree) in += p.a;
-  share = in / band_area;
   return normalized(u * std::cos(psi / 2) + v * std::sin(psi / 2));
 }
 
@@ -332,9 +332,11 @@ Status check_options(const PrincipalFrameOptions& o) {
     return make_error(ErrorKind::InvalidValue,
                       "principal frame: cluster, refine, agree and perpendicular angles must lie in (0°, 45°)");
   auto share_ok = [](double s) { return std::isfinite(s) && s >= 0 && s <= 1; };
-  if (!share_ok(o.min_dominant_share) || !share_ok(o.min_second_share) || !share_ok(o.isotropy_tolerance))
+  if (!share_ok(o.min_dominant_share) || !share_ok(o.isotropy_tolerance))
     return make_error(ErrorKind::InvalidValue,
-                      "principal frame: min_dominant_share, min_second_share and isotropy_tolerance must lie in [0, 1]");
+                      "principal frame: min_dominant_share and isotropy_tolerance must lie in [0, 1]");
+  if (!share_ok(o.min_second_peak))
+    return make_error(ErrorKind::InvalidValue, "principal frame: min_second_peak must lie in [0, 1]");
   if (!std::isfinite(o.snap_degrees) || o.snap_degrees < 0)
     return make_error(ErrorKind::InvalidValue, "principal frame: snap_degrees must be finite and >= 0");
   if (o.histogram_bins < 2 || o.histogram_bins > 256)
@@ -398,10 +400,10 @@ Expected<PrincipalFrame> principal_frame(const TriMesh& mesh, const PrincipalFra
   const Vec3d a1_seed = dominant_axis(facets, opts, dominant);
   if (dominant / total >= opts.min_dominant_share) {
     out.method = FrameMethod::Normals;
-    double second_share = 0;
+    double second_peak = 0;
     const Vec3d a1 = shift_axis(facets, a1_seed, cos_refine);
-    const Vec3d a2 = second_axis(facets, a1, opts, second_share);
-    if (second_share >= opts.min_second_share) {
+    const Vec3d a2 = second_axis(facets, a1, opts, second_peak);
+    if (second_peak >= opts.min_second_peak) {
       out.found_axes = 3;  // the third is implied by the first two
       axes = refine_frame(facets, frame_rows(a1, a2), cos_refine, total, opts.refine_iterations);
       // Clean, exactly planar faces (CAD tessellations): refit within the tight window, which leaves out

@@ -33,10 +33,11 @@
 //    of the surface) are used instead (FrameMethod::Inertia). If the moments are isotropic (all three
 //    within isotropy_tolerance) there is nothing to align: the identity (FrameMethod::Identity).
 //  - An axis without a second one (a cylinder: its end caps give the axis, its side faces no single
-//    direction; the peak in the perpendicular plane holds less than min_second_share of the area
-//    there), or an inertia axis with two equal moments about it: the second axis is the world axis
-//    most perpendicular to the first (the lowest index on a tie), projected onto the plane
-//    perpendicular to it. The result is deterministic and keeps the world axes where it can.
+//    direction: in the perpendicular plane, the fullest window of ±cluster_degrees stands less than
+//    min_second_peak above the emptiest, relative to itself), or an inertia axis with two equal
+//    moments about it: the second axis is the world axis most perpendicular to the first (the lowest
+//    index on a tie), projected onto the plane perpendicular to it. The result is deterministic and
+//    keeps the world axes where it can.
 //
 // Order and signs: the three axes are unordered and unsigned; of the 24 proper rotations that
 // permute and sign them, the result is the one closest to the identity (largest trace; the first in
@@ -69,7 +70,9 @@ const char* frame_method_name(FrameMethod m);
 
 struct PrincipalFrameOptions {
   double cluster_degrees = 8.0;        ///< mean-shift window half-angle while finding an axis
-  double refine_degrees = 12.0;        ///< normals within this of ±an axis refine it (wider: steadier under noise, but more pull from one-sided features near an axis)
+  /// Normals within this of ±an axis refine it: wider is steadier under noise (more normals averaged)
+  /// but lets a face near an axis on one side pull the fit (see tight_degrees for clean input).
+  double refine_degrees = 12.0;
   double tight_degrees = 1.0;          ///< clean input: the window of the final refit (step 5)
   double tight_share = 0.5;            ///< step 5 runs when this share of the refined area is that tight
   double agree_degrees = 5.0;          ///< normals within this of ±an axis agree with the frame
@@ -77,10 +80,12 @@ struct PrincipalFrameOptions {
   /// Below this share of the area within agree_degrees of the dominant axis, no face direction
   /// dominates and the inertia axes are used (a uniform sphere puts 1 - cos(5°) = 0.4% there).
   double min_dominant_share = 0.03;
-  /// Second axis: below this share of the perpendicular normals' area within agree_degrees of the
-  /// peak, the plane has no dominant direction (a 64-gon cylinder's sides put about 3-6% there) and
-  /// the second axis is completed from the world axes.
-  double min_second_share = 0.15;
+  /// Second axis: contrast (fullest - emptiest) / fullest of the windows of ±cluster_degrees over
+  /// the in-plane axes of the perpendicular normals' area. Below this the plane has no dominant
+  /// direction (a 64-gon cylinder's sides give 0.2-0.3; a 32-gon's facets already count as faces) and
+  /// the second axis is completed from the world axes. Noise that scatters facets everywhere raises
+  /// both windows alike, so a noisy box side still stands out.
+  double min_second_peak = 0.5;
   /// Inertia: two moments closer than this (relative to the largest) define no axis between them.
   double isotropy_tolerance = 0.01;
   /// A result within this angle of the identity is returned as exactly the identity (rounding in the

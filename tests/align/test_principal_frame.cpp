@@ -264,6 +264,19 @@ TEST(PrincipalFrame, CylinderGivesItsAxisDeterministically) {
   }
 }
 
+TEST(PrincipalFrame, CoarsePolygonalCylinderAlignsToAFacet) {
+  // A 32-gon's facets stand out from the floor between them: a face direction, and still the axis.
+  std::mt19937 rng(123);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Mat3d q = random_rotation(rng, 20, 45);
+    auto f = principal_frame(rotated(cylinder(32), q, {0, 0, 0}));
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->found_axes, 3);
+    const Vec3d axis = f->rotation * (q * Vec3d{0, 0, 1});
+    EXPECT_GT(std::max({std::abs(axis.x), std::abs(axis.y), std::abs(axis.z)}), std::cos(0.5 * kDegree));
+  }
+}
+
 TEST(PrincipalFrame, EllipsoidFallsBackToInertia) {
   const TriMesh m = ellipsoid(10, 13, 17);
   std::mt19937 rng(5);
