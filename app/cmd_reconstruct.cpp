@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "app/asset_paths.h"
 #include "app/cli_common.h"
@@ -36,7 +37,7 @@ namespace {
 
 struct ReconstructArgs {
   std::string input, step, json, freecad, stl, report, weights, profile_weights, index, orientations = "3", rank = "bce";
-  std::string head;
+  std::string head, align = "auto";
   int orientation = -1;
   int k = 10;
   int fit_candidates = 1;
@@ -57,6 +58,26 @@ Expected<int> parse_head(const std::string& s) {
   return Error(ErrorKind::InvalidValue, "--head '" + s + "': expected a recipe id A-R or an index 0-17");
 }
 
+/// The report's "alignment": what was asked, whether the part was turned, the rotation (input ->
+/// aligned, about `centre`), its angle and the surface area share that agrees with the frame.
+nlohmann::json alignment_json(const LoadedInput& in) {
+  const InputAlignment& al = in.alignment;
+  nlohmann::json j;
+  j["mode"] = in.kind == InputKind::VoxelGrid ? "none" : align_mode_name(al.mode);
+  j["rotated"] = al.rotated;
+  j["rotation"] = al.rotation.m;
+  j["centre"] = {al.centre.x, al.centre.y, al.centre.z};
+  j["angle_degrees"] = al.angle_degrees;
+  if (al.agreeing_share >= 0) j["agreeing_share"] = al.agreeing_share;
+  if (!al.method.empty()) j["method"] = al.method;
+  if (al.mode == AlignMode::Auto) {
+    j["found_axes"] = al.found_axes;
+    j["smoothed"] = al.smoothed;
+  }
+  j["ms"] = al.ms;
+  return j;
+}
+
 int run_reconstruct(const ReconstructArgs& a) {
   using Clock = std::chrono::steady_clock;
   auto t0 = Clock::now();
@@ -67,18 +88,34 @@ int run_reconstruct(const ReconstructArgs& a) {
   auto head = parse_head(a.head);
   if (!head) return report_error(head.error());
   if (a.orientation >= 0 && *head < 0) return report_error(Error(ErrorKind::InvalidValue, "--orientation needs --head"));
+  InputOptions io;
+  auto align = parse_align(a.align, &io.rotation);
+  if (!align) return report_error(align.error());
+  io.align = *align;
   const ReconstructAssets assets = default_reconstruct_assets(a.weights, a.profile_weights, a.index);
   for (const std::string& p : {assets.extrusion_weights, assets.profile_weights, assets.retrieval_index})
     if (!std::filesystem::exists(p))
       return report_error(Error(ErrorKind::Io, p + ": missing (train the networks with prismcad-train, build the index with "
                                                    "prismcad templates index, or pass the path)"));
 
-  auto in = load_input(a.input);
+  auto in = load_input(a.input, io);
   if (!in) return report_error(in.error());
+  if (in->kind == InputKind::VoxelGrid && io.align == AlignMode::Given)
+    return report_error(Error(ErrorKind::InvalidValue, a.input + ": --align with a rotation needs a mesh or STEP input "
+                                                       "(a voxel grid keeps its own frame)"));
   if (!a.quiet)
     for (const auto& w : in->warnings) std::cerr << "prismcad: warning: " << a.input << ": " << w << "\n";
+  const InputAlignment& al = in->alignment;
+  if (!a.quiet && al.mode != AlignMode::None && in->kind != InputKind::VoxelGrid)
+    std::fprintf(stderr, "prismcad reconstruct: alignment (%s): %s %.3f deg%s%s, %.0f ms\n", align_mode_name(al.mode),
+                 al.rotated ? "rotated by" : "not rotated, frame at", al.angle_degrees,
+                 al.method.empty() ? "" : (", method " + al.method).c_str(),
+                 al.agreeing_share < 0 ? "" : (", " + std::to_string(int(std::lround(100 * al.agreeing_share))) + "% of the area agrees").c_str(),
+                 al.ms);
   auto canon = to_canonical(in->sdf);
   if (!canon) return report_error(canon.error().context(a.input));
+  // The reconstruction runs in the aligned frame; its transform takes every output back to the input's pose.
+  const CanonicalTransform to_input = input_transform(*in, canon->transform);
   auto rec = Reconstructor::load(assets);
   if (!rec) return report_error(rec.error());
 
@@ -101,11 +138,14 @@ int run_reconstruct(const ReconstructArgs& a) {
     last_stage = stage;
     std::fprintf(stderr, "prismcad reconstruct: %3.0f%% %s\n", 100.0 * f, stage.c_str());
   });
-  auto res = rec->run(canon->sdf, canon->transform, opt, &progress);
+  auto res = rec->run(canon->sdf, to_input, opt, &progress);
   if (!res) return report_error(res.error().context(a.input));
 
-  if (!a.report.empty())
-    if (auto st = write_file_atomic(a.report, res->report_json()); !st) return report_error(st.error());
+  if (!a.report.empty()) {
+    nlohmann::json rj = nlohmann::json::parse(res->report_json());
+    rj["alignment"] = alignment_json(*in);
+    if (auto st = write_file_atomic(a.report, rj.dump(2) + "\n"); !st) return report_error(st.error());
+  }
   if (!res->valid) {
     std::cerr << "prismcad: error: " << a.input << ": no valid solid could be made\n";
     for (const auto& r : res->repairs) std::cerr << "  " << r << "\n";
@@ -200,6 +240,11 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--freecad", args->freecad, "Write a FreeCAD Python script that rebuilds the part with constrained sketches");
   cmd->add_option("--stl", args->stl, "Write the solid's tessellation (STL)");
   cmd->add_option("--report", args->report, "Write the report: chosen head, candidates, repairs, validity, timings (JSON)");
+  cmd->add_option("--align", args->align,
+                  "Meshes and STEP: turn the part into its own frame before voxelizing (auto), keep its pose (none), "
+                  "or turn it by a rotation input->aligned: 9 numbers row-major or axis-angle ax,ay,az,degrees. "
+                  "The outputs are turned back into the input's pose. Voxel grids keep their frame")
+      ->capture_default_str();
   cmd->add_option("--head", args->head, "Use this recipe (A-R or 0-17) instead of the best-ranked one");
   cmd->add_option("--orientation", args->orientation, "With --head: this orientation (0-11)")->check(CLI::Range(0, 11));
   cmd->add_option("--orientations", args->orientations, "Orientations the network tries: 3, 6 or 12")->capture_default_str();

@@ -245,7 +245,13 @@ gp_Trsf recipe_to_world(const ParametricModel& m) {
   scale.SetScale(gp_Pnt(0, 0, 0), m.transform.scale);
   gp_Trsf move;
   move.SetTranslation(gp_Vec(m.transform.offset.x, m.transform.offset.y, m.transform.offset.z));
-  return move * scale * orient;  // applied right to left
+  if (m.transform.axis_aligned()) return move * scale * orient;  // applied right to left
+  // An aligned input: the canonical frame is turned back into the input's pose (about the origin,
+  // after the scale, before the move), so the solid comes out where the input lay.
+  const Mat3d& q = m.transform.rotation;
+  gp_Trsf rot;
+  rot.SetValues(q(0, 0), q(0, 1), q(0, 2), 0, q(1, 0), q(1, 1), q(1, 2), 0, q(2, 0), q(2, 1), q(2, 2), 0);
+  return move * rot * scale * orient;
 }
 
 int count(const TopoDS_Shape& s, TopAbs_ShapeEnum what) {

@@ -401,8 +401,12 @@ std::string placement(const ParametricModel& m, const ModelExtrusion& e) {
     d[int(a)] = 1;
     return d;
   };
-  const Vec3d x = recipe_dir_to_input(unit(au), m.orientation), y = recipe_dir_to_input(unit(av), m.orientation),
-              z = recipe_dir_to_input(unit(e.axis), m.orientation);
+  // Directions go through the orientation, then the transform's rotation (the input's pose when it
+  // was aligned before voxelizing): each sketch stays in its own plane, turned with the part.
+  const CanonicalTransform& t = m.transform;
+  const Vec3d x = t.direction_to_world(recipe_dir_to_input(unit(au), m.orientation)),
+              y = t.direction_to_world(recipe_dir_to_input(unit(av), m.orientation)),
+              z = t.direction_to_world(recipe_dir_to_input(unit(e.axis), m.orientation));
   const Vec3d o = model_recipe_to_world(m, profile_point(e.axis, {0, 0}, e.start));
   std::string s = "App.Placement(App.Matrix(";
   for (int r = 0; r < 3; ++r)

@@ -107,12 +107,16 @@ Expected<ReferenceSolid> reference_solid(const CadSolid& solid, const CanonicalT
     return Error(ErrorKind::InvalidValue, "reference solid: the transform's scale is not positive");
   try {
     const TopoDS_Shape& s = cad_shape(solid);
-    if (to_world.scale == 1.0 && to_world.offset == Vec3d{0, 0, 0}) return make_reference_solid(s);
+    if (to_world.scale == 1.0 && to_world.offset == Vec3d{0, 0, 0} && to_world.axis_aligned()) return make_reference_solid(s);
     gp_Trsf scale;
     scale.SetScale(gp_Pnt(0, 0, 0), to_world.scale);
     gp_Trsf move;
     move.SetTranslation(gp_Vec(to_world.offset.x, to_world.offset.y, to_world.offset.z));
-    BRepBuilderAPI_Transform t(s, move * scale, /*copy=*/true);  // scale first, then move
+    const Mat3d& q = to_world.rotation;
+    gp_Trsf rot;
+    if (!to_world.axis_aligned())
+      rot.SetValues(q(0, 0), q(0, 1), q(0, 2), 0, q(1, 0), q(1, 1), q(1, 2), 0, q(2, 0), q(2, 1), q(2, 2), 0);
+    BRepBuilderAPI_Transform t(s, move * rot * scale, /*copy=*/true);  // scale, rotate, then move
     if (!t.IsDone()) return Error(ErrorKind::Geometry, "reference solid: BRepBuilderAPI_Transform failed");
     return make_reference_solid(t.Shape());
   } catch (const Standard_Failure& e) {

@@ -2,4 +2,4 @@
 add_library(pc_input STATIC
   load_input.cpp
 )
-target_link_libraries(pc_input PUBLIC pc_voxel pc_mesh pc_cad pc_common)
+target_link_libraries(pc_input PUBLIC pc_voxel pc_mesh pc_cad pc_align pc_common)

@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 
+#include "core/align/principal_frame.h"
 #include "core/cad/step_read.h"
 #include "core/common/atomic_file.h"
 #include "core/mesh/mesh_io.h"
@@ -37,6 +41,94 @@ Expected<std::string> read_all(const std::string& path) {
   if (!bytes) return bytes.error();
   if (bytes->empty()) return Error(ErrorKind::Format, path + ": the file is empty");
   return bytes;
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Taubin smoothing (lambda 0.5, mu -0.53, `rounds` pairs of steps) over the vertices' edge
+/// neighbours: averages vertex noise out of the normals while keeping the part's size. Only the frame
+/// is found on it; the mesh voxelized is the input's.
+TriMesh smoothed(const TriMesh& mesh, int rounds) {
+  const size_t n = mesh.vertices.size();
+  std::vector<std::vector<int>> nb(n);
+  for (const auto& t : mesh.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const int a = t[size_t(e)], b = t[size_t((e + 1) % 3)];
+      if (a < 0 || b < 0 || size_t(a) >= n || size_t(b) >= n) continue;
+      nb[size_t(a)].push_back(b);
+      nb[size_t(b)].push_back(a);
+    }
+  for (auto& v : nb) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+  TriMesh out = mesh;
+  std::vector<Vec3d> next(n);
+  for (int r = 0; r < 2 * rounds; ++r) {
+    const double f = (r % 2 == 0) ? 0.5 : -0.53;
+    for (size_t i = 0; i < n; ++i) {
+      if (nb[i].empty()) {
+        next[i] = out.vertices[i];
+        continue;
+      }
+      Vec3d mean{0, 0, 0};
+      for (int j : nb[i]) mean = mean + out.vertices[size_t(j)];
+      mean = mean / double(nb[i].size());
+      next[i] = out.vertices[i] + (mean - out.vertices[i]) * f;
+    }
+    out.vertices.swap(next);
+  }
+  return out;
+}
+
+/// The alignment stage: finds (Auto) or takes (Given) the rotation, and turns the mesh when there is
+/// one. `mesh` is replaced by the aligned copy only when it is rotated.
+Status align_input(const TriMesh& mesh, const InputOptions& options, LoadedInput& out, TriMesh& aligned) {
+  InputAlignment& al = out.alignment;
+  al.mode = options.align;
+  if (options.align == AlignMode::None) return {};
+  if (options.bounds) {
+    out.warnings.push_back(std::string("--align ") + align_mode_name(options.align) +
+                           " ignored: the mesh is voxelized into explicit bounds, in its own pose");
+    return {};
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  PrincipalFrame frame;
+  if (options.align == AlignMode::Auto) {
+    auto f = principal_frame(mesh);
+    if (!f) return f.error().context(out.path + ": alignment");
+    frame = *f;
+    // A scan's vertex noise on small triangles scatters the normals so far that few agree with any
+    // frame (a CAD tessellation's share is 0.8-0.95): the frame is then found on a smoothed copy,
+    // whose normals gather again. The rotation still applies to the input's own mesh.
+    if (frame.agreeing_share < options.smooth_below_share && options.smooth_rounds > 0) {
+      auto g = principal_frame(smoothed(mesh, options.smooth_rounds));
+      if (g && g->agreeing_share > frame.agreeing_share) {
+        const Vec3d centre = frame.centre;
+        frame = *g;
+        frame.centre = centre;  // the input's box centre (smoothing moves the box a little)
+        al.smoothed = true;
+      }
+    }
+    al.agreeing_share = frame.agreeing_share;
+    al.method = frame_method_name(frame.method);
+    al.found_axes = frame.found_axes;
+  } else {
+    frame.rotation = options.rotation;
+    frame.centre = mesh_bounds(mesh).center();
+    frame.angle_degrees = rotation_angle(options.rotation) * 180.0 / kPi;
+  }
+  al.centre = frame.centre;
+  al.angle_degrees = frame.angle_degrees;
+  const bool turn = options.align == AlignMode::Given ? !(frame.rotation == Mat3d::identity())
+                                                      : frame.angle_degrees >= options.min_align_degrees;
+  if (turn) {
+    al.rotated = true;
+    al.rotation = frame.rotation;
+    aligned = align_mesh(mesh, frame);
+  }
+  al.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return {};
 }
 
 /// Voxelizes a mesh into the requested frame: explicit bounds or the canonical frame in world units.
@@ -118,8 +210,79 @@ Expected<LoadedInput> load_input(const std::string& path, const InputOptions& op
     if (!m) return m.error();
     out.mesh = std::move(*m);
   }
-  if (auto st = voxelize_into(out.mesh, options, out); !st) return st.error();
+  TriMesh aligned;
+  if (auto st = align_input(out.mesh, options, out, aligned); !st) return st.error();
+  if (auto st = voxelize_into(out.alignment.rotated ? aligned : out.mesh, options, out); !st) return st.error();
   return out;
+}
+
+const char* align_mode_name(AlignMode m) {
+  switch (m) {
+    case AlignMode::None: return "none";
+    case AlignMode::Auto: return "auto";
+    case AlignMode::Given: return "given";
+  }
+  return "?";
+}
+
+Expected<AlignMode> parse_align(const std::string& text, Mat3d* rotation) {
+  std::string t = text;
+  std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (t == "auto") return AlignMode::Auto;
+  if (t == "none") return AlignMode::None;
+  auto bad = [&](const std::string& why) {
+    return Error(ErrorKind::InvalidValue, "--align '" + text + "': " + why +
+                                              " (expected auto, none, 9 numbers of a rotation matrix row-major, "
+                                              "or axis-angle ax,ay,az,degrees)");
+  };
+  std::replace(t.begin(), t.end(), ',', ' ');
+  std::istringstream is(t);
+  std::vector<double> v;
+  std::string tok;
+  while (is >> tok) {
+    try {
+      size_t used = 0;
+      const double x = std::stod(tok, &used);
+      if (used != tok.size() || !std::isfinite(x)) return bad("'" + tok + "' is not a finite number");
+      v.push_back(x);
+    } catch (const std::exception&) {
+      return bad("'" + tok + "' is not a number");
+    }
+  }
+  Mat3d r;
+  if (v.size() == 4) {
+    const Vec3d axis{v[0], v[1], v[2]};
+    if (!(norm(axis) > 0)) return bad("the axis is zero");
+    r = Mat3d::rotation(axis, v[3] * kPi / 180.0);
+  } else if (v.size() == 9) {
+    for (size_t k = 0; k < 9; ++k) r.m[k] = v[k];
+    const Mat3d rtr = r.transposed() * r;
+    double worst = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) worst = std::max(worst, std::abs(rtr(a, b) - (a == b ? 1.0 : 0.0)));
+    if (worst > 1e-6) return bad("the matrix is not orthonormal within 1e-6");
+    if (!(r.determinant() > 0)) return bad("the matrix is a mirror (determinant -1)");
+    // Re-orthonormalize (Gram-Schmidt on the rows) so that rounding in the text does not skew the part.
+    const Vec3d r0 = normalized(r.row(0));
+    const Vec3d r1 = normalized(r.row(1) - r0 * dot(r.row(1), r0));
+    r = Mat3d::from_rows(r0, r1, cross(r0, r1));
+  } else {
+    return bad(std::to_string(v.size()) + " numbers");
+  }
+  if (rotation) *rotation = r;
+  return AlignMode::Given;
+}
+
+CanonicalTransform InputAlignment::aligned_to_input() const {
+  if (!rotated) return {};
+  CanonicalTransform t;
+  t.rotation = rotation.transposed();
+  t.offset = centre - t.rotation * centre;
+  return t;
+}
+
+CanonicalTransform input_transform(const LoadedInput& input, const CanonicalTransform& canonical_to_grid) {
+  return input.alignment.aligned_to_input().compose(canonical_to_grid);
 }
 
 Status write_grid(const std::string& path, const Grid3f& sdf) {

@@ -6,6 +6,16 @@
 // and STEP solids are voxelized: into explicit world bounds when given (so two models can share one
 // grid), otherwise into the canonical frame (res³, the part centred, its longest side spanning
 // res - 2 * margin voxels), the grid's origin and spacing then being world coordinates.
+//
+// Alignment (InputOptions::align, meshes and STEP only, canonical frame only): a part lying at an
+// angle would voxelize into a staircase that no axis-aligned recipe fits. With AlignMode::Auto the
+// part's principal frame (core/align/principal_frame.h) is found from its surface and, when it is
+// at least min_align_degrees from the identity, the mesh is rotated into it (about the centre of
+// its bounding box) before voxelizing; AlignMode::Given applies a rotation the caller chose. The
+// grid then holds the aligned part: its origin and spacing are coordinates of the aligned frame, and
+// LoadedInput::alignment says how to turn it back (aligned_to_input, input_transform). `mesh`,
+// `solid` and `solid_volume` stay in the input's pose. Voxel grids are never rotated (their frame is
+// the file's), and neither is a mesh voxelized into explicit bounds.
 
 #include <optional>
 #include <string>
@@ -13,8 +23,10 @@
 
 #include "core/cad/solid_metrics.h"
 #include "core/common/expected.h"
+#include "core/common/mat3.h"
 #include "core/mesh/mesh_io.h"
 #include "core/mesh/tri_mesh.h"
+#include "core/voxel/canonical_transform.h"
 #include "core/voxel/grid.h"
 #include "core/voxel/voxel_format.h"
 
@@ -23,6 +35,22 @@ namespace prismcad {
 /// Values are stable (they may be written to files): never reuse one.
 enum class InputKind : int { VoxelGrid = 0, Mesh = 1, Step = 2 };
 
+/// How a mesh or STEP input is turned before voxelizing. Values are stable: never reuse one.
+enum class AlignMode : int {
+  None = 0,   ///< voxelize in the input's pose (the default of the library; grids always)
+  Auto = 1,   ///< the part's principal frame (core/align), when it is at least min_align_degrees away
+  Given = 2,  ///< InputOptions::rotation (input -> aligned, about the bounding-box centre)
+};
+
+/// "none", "auto", "given".
+const char* align_mode_name(AlignMode m);
+
+/// An --align value: "auto", "none", 9 numbers (a rotation matrix, row-major, input -> aligned) or 4
+/// numbers "ax,ay,az,degrees" (axis-angle, right-handed), separated by commas or spaces. A matrix
+/// must be a proper rotation within 1e-6 (it is then re-orthonormalized). `rotation` gets the matrix
+/// for Given.
+Expected<AlignMode> parse_align(const std::string& text, Mat3d* rotation);
+
 struct InputOptions {
   VoxelReadOptions voxel;            ///< limits and validation for voxel grids
   MeshReadOptions mesh;              ///< limits for mesh files
@@ -30,6 +58,33 @@ struct InputOptions {
   std::optional<Box3d> bounds;       ///< voxelize into these world bounds instead of the canonical frame
   double margin = 2.0;               ///< canonical frame: empty voxels around the part, per side
   double step_relative_deflection = 0.001;  ///< STEP tessellation: chord error / bounding box diagonal
+  AlignMode align = AlignMode::None;  ///< meshes and STEP without `bounds`: turn into the part's frame
+  Mat3d rotation;                     ///< AlignMode::Given: input -> aligned (a proper rotation)
+  /// AlignMode::Auto: a frame closer than this to the identity is noise, the input is not rotated.
+  double min_align_degrees = 0.1;
+  /// AlignMode::Auto: when less of the surface than this agrees with the frame found (scan noise on
+  /// small triangles scatters the normals), the frame is found again on a copy smoothed by
+  /// smooth_rounds of Taubin smoothing, and kept if more of that copy agrees. 0 rounds: never.
+  double smooth_below_share = 0.3;
+  int smooth_rounds = 10;
+};
+
+/// What the alignment stage did. Without a rotation (`rotated` false) the grid is in the input's
+/// pose and aligned_to_input() is the identity.
+struct InputAlignment {
+  AlignMode mode = AlignMode::None;  ///< as asked (Given and Auto may still leave `rotated` false)
+  bool rotated = false;              ///< the mesh was turned before voxelizing
+  Mat3d rotation;                    ///< input -> aligned, about `centre` (identity when not rotated)
+  Vec3d centre{0, 0, 0};             ///< input bounding-box centre (world units)
+  double angle_degrees = 0;          ///< angle of the frame found (Auto) or given, even when below the threshold
+  double agreeing_share = -1;        ///< Auto: area share whose normal agrees with the frame; -1 otherwise
+  std::string method;                ///< Auto: frame_method_name ("normals", "inertia", "identity")
+  int found_axes = 0;                ///< Auto: axes found from the part itself (principal_frame.h)
+  bool smoothed = false;             ///< Auto: the frame came from the smoothed copy (noisy input)
+  double ms = 0;                     ///< time of finding the frame and turning the mesh
+
+  /// Aligned frame -> input pose: q -> centre + Rᵀ (q - centre), as a CanonicalTransform (scale 1).
+  CanonicalTransform aligned_to_input() const;
 };
 
 struct LoadedInput {
@@ -42,7 +97,13 @@ struct LoadedInput {
   std::optional<double> solid_volume; ///< STEP: the B-Rep solid's volume (world units³)
   ReferenceSolid solid;               ///< STEP: the B-Rep solids (world units), for exact scoring
   std::vector<std::string> warnings;  ///< e.g. "mesh is not closed: 12 boundary edges (...)"
+  InputAlignment alignment;           ///< the frame `sdf` is in relative to the input's pose
 };
+
+/// The map from the canonical frame to the input's pose: `canonical_to_grid` (to_canonical's
+/// transform of input.sdf) followed by the alignment's way back. Give this to the reconstruction so
+/// every output (solid, model JSON, FreeCAD script) lies where the input did.
+CanonicalTransform input_transform(const LoadedInput& input, const CanonicalTransform& canonical_to_grid);
 
 struct InputFormat {
   InputKind kind = InputKind::VoxelGrid;

@@ -184,6 +184,14 @@ Expected<ParametricModel> parse_model(const Reader& r, const json& j) {
   }
   PC_TRY(tscale, r.number(*tf, "transform", "scale"));
   m.transform.scale = tscale;
+  if (tf->contains("rotation")) {  // written only when not the identity (an aligned input)
+    PC_TRY(rot, r.array(*tf, "transform", "rotation"));
+    if (rot->size() != 9) return r.fail("transform.rotation", "expected 9 numbers (row-major 3x3)");
+    for (size_t k = 0; k < 9; ++k) {
+      if (!(*rot)[k].is_number()) return r.fail("transform.rotation", "expected numbers");
+      m.transform.rotation.m[k] = (*rot)[k].get<double>();
+    }
+  }
   PC_TRY(exts, r.array(j, "", "extrusions"));
   for (size_t i = 0; i < exts->size(); ++i) {
     const json& ej = (*exts)[i];
@@ -239,6 +247,7 @@ json model_to_json(const ParametricModel& m) {
   j["grid_size"] = m.grid_size;
   j["transform"] = {{"offset", {m.transform.offset.x, m.transform.offset.y, m.transform.offset.z}},
                     {"scale", m.transform.scale}};
+  if (!m.transform.axis_aligned()) j["transform"]["rotation"] = m.transform.rotation.m;
   json exts = json::array();
   for (const ModelExtrusion& e : m.extrusions) {
     json ej;

@@ -2,6 +2,7 @@
 
 #include "core/model/parametric_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -56,6 +57,17 @@ Status validate_model(const ParametricModel& m, const std::string& source, const
   if (!std::isfinite(m.transform.offset.x) || !std::isfinite(m.transform.offset.y) ||
       !std::isfinite(m.transform.offset.z))
     return fail("transform.offset: not finite");
+  if (!m.transform.axis_aligned()) {
+    const Mat3d& q = m.transform.rotation;
+    for (double v : q.m)
+      if (!std::isfinite(v)) return fail("transform.rotation: not finite");
+    const Mat3d qtq = q.transposed() * q;
+    double worst = 0;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(qtq(r, c) - (r == c ? 1.0 : 0.0)));
+    if (worst > 1e-6) return fail("transform.rotation: not orthonormal (|R^T R - I| = " + std::to_string(worst) + ")");
+    if (!(q.determinant() > 0)) return fail("transform.rotation: a mirror (determinant -1); only rotations are allowed");
+  }
   if (m.extrusions.size() != size_t(r.num_extrusions()))
     return fail(std::string("extrusions: recipe ") + r.id + " has " + std::to_string(r.num_extrusions()) +
                 " extrusions, the model " + std::to_string(m.extrusions.size()));
@@ -145,6 +157,8 @@ bool models_equal(const ParametricModel& a, const ParametricModel& b) {
   if (a.recipe != b.recipe || !(a.orientation == b.orientation) || !bits_equal(a.grid_size, b.grid_size) ||
       !bits_equal(a.transform.scale, b.transform.scale) || !bits_equal(a.transform.offset.x, b.transform.offset.x) ||
       !bits_equal(a.transform.offset.y, b.transform.offset.y) || !bits_equal(a.transform.offset.z, b.transform.offset.z) ||
+      !std::equal(a.transform.rotation.m.begin(), a.transform.rotation.m.end(), b.transform.rotation.m.begin(),
+                  [](double x, double y) { return bits_equal(x, y); }) ||
       a.extrusions.size() != b.extrusions.size())
     return false;
   for (size_t i = 0; i < a.extrusions.size(); ++i) {

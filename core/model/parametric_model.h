@@ -18,7 +18,11 @@
 //        p_input[src[r]] = flip[r] ? n - p_recipe[r] : p_recipe[r]      (n = grid_size, 64).
 //    Only proper rotations (determinant +1, as all 12 orientations) are allowed: a mirror would turn
 //    the solid inside out.
-//  * world (input) frame: x_world = transform.offset + transform.scale * p_input (CanonicalTransform).
+//  * world (input) frame: x_world = transform.offset + transform.rotation * (transform.scale * p_input)
+//    (CanonicalTransform). The rotation is the identity unless the input was aligned into its
+//    principal frame before voxelizing (core/input/load_input.h); then it turns the model back into
+//    the input's pose. Model JSON writes it ("transform": {"rotation": [9 numbers, row-major]}) only
+//    when it is not the identity, so files without it read as before.
 //    For a bare .npy input the transform is the identity, so the solid lies in [0, 64]^3 voxel units.
 
 #include <string>

@@ -145,6 +145,13 @@ if [ -f "$SRC/assets/weights/profile_ae.pt" ] && [ -f "$SRC/assets/templates/ret
   check "no STEP without an index" no_file "$T/recX.step"
   check "reconstruct unreadable input" run 2 reconstruct "$T/none.npy" -o "$T/recY.step"
   check "no STEP for an unreadable input" no_file "$T/recY.step"
+  check "reconstruct a STEP plate (alignment auto)" run 0 reconstruct "$PLATE" -o "$T/plate.step" --report "$T/plate_report.json" -q
+  check "report gives the alignment" grep -q '"alignment"' "$T/plate_report.json"
+  check "an axis-aligned plate is not turned" grep -q '"rotated": false' "$T/plate_report.json"
+  check "report gives the agreeing share" grep -q '"agreeing_share"' "$T/plate_report.json"
+  check "a rotation for a voxel grid" run 2 reconstruct "$SAMPLE" -o "$T/recR.step" --align 0,0,1,30
+  check "rotation for a grid says why" err_has "needs a mesh or STEP"
+  check "no STEP for a grid rotation" no_file "$T/recR.step"
   check "templates index of one template" run 0 templates index --only circle -o "$T/idx.bin"
   check "index written" test -s "$T/idx.bin"
   check "index with an unknown template" run 2 templates index --only nosuchshape -o "$T/idx2.bin"
@@ -155,6 +162,8 @@ if [ -f "$SRC/assets/weights/profile_ae.pt" ] && [ -f "$SRC/assets/templates/ret
 fi
 check "reconstruct bad head" run 2 reconstruct "$SAMPLE" -o "$T/recZ.step" --head Z
 check "bad head says why" err_has "recipe id A-R"
+check "reconstruct bad align" run 2 reconstruct "$SAMPLE" -o "$T/recZ.step" --align sideways
+check "bad align says why" err_has "axis-angle"
 check "orientation needs head" run 2 reconstruct "$SAMPLE" -o "$T/recZ.step" --orientation 3
 check "no STEP after usage errors" no_file "$T/recZ.step"
 

@@ -2,6 +2,12 @@ if(TARGET pc_infer)
   prismcad_add_test(test_infer SOURCES test_head_selection.cpp test_retrieval.cpp LIBS pc_infer)
   # End to end with the shipped weights and index (core/infer/reconstruct.h).
   prismcad_add_test(test_reconstruct SOURCES test_reconstruct.cpp LIBS pc_infer pc_input pc_mesh nlohmann_json::nlohmann_json)
+  # Parts in any pose: rotated (19-45°) and scan-like copies of OCCT-built parts through load_input's
+  # alignment and the reconstruction, scored by exact IoU in the input's pose; FreeCAD rebuilds one.
+  find_program(PRISMCAD_FREECADCMD NAMES freecadcmd FreeCADCmd)
+  prismcad_add_test(test_reconstruct_pose SOURCES test_reconstruct_pose.cpp
+    LIBS pc_infer pc_input pc_cad pc_model pc_mesh nlohmann_json::nlohmann_json TKernel TKMath TKBRep TKPrim TKTopAlgo TKBO TKXSBase TKSTEP)
+  target_compile_definitions(test_reconstruct_pose PRIVATE PRISMCAD_FREECADCMD="${PRISMCAD_FREECADCMD}")
   # The shipped extrusion network on the first parts of the held-out test stream.
   prismcad_add_test(test_shipped_network SOURCES test_shipped_network.cpp LIBS pc_infer pc_data)
 endif()

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+
+#include <unistd.h>
 
 #include "core/mesh/mesh_io.h"
 #include "core/voxel/rounding.h"
@@ -97,6 +101,76 @@ TEST(LoadInput, ExplicitBoundsGiveTheRequestedFrame) {
   EXPECT_EQ(in->sdf.nx(), 40);
   EXPECT_NEAR(in->sdf.spacing().y, 5.0, 1e-9);
   EXPECT_NEAR(in->sdf.origin().z, -10.0, 1e-9);
+}
+
+TEST(LoadInput, AlignIsParsedFromAutoNoneAMatrixOrAxisAngle) {
+  Mat3d r;
+  ASSERT_TRUE(parse_align("auto", &r));
+  EXPECT_EQ(*parse_align("AUTO", &r), AlignMode::Auto);
+  EXPECT_EQ(*parse_align("none", &r), AlignMode::None);
+  ASSERT_EQ(*parse_align("0,0,1,90", &r), AlignMode::Given);
+  const Vec3d x = r * Vec3d{1, 0, 0};
+  EXPECT_NEAR(x.x, 0, 1e-12);
+  EXPECT_NEAR(x.y, 1, 1e-12);
+  ASSERT_EQ(*parse_align("0 -1 0  1 0 0  0 0 1", &r), AlignMode::Given);
+  EXPECT_NEAR((r * Vec3d{1, 0, 0}).y, 1, 1e-12);
+  for (const char* bad : {"", "sideways", "1,0,0", "1,0,0,0,1,0,0,0,2", "1,0,0,0,1,0,0,0,-1", "0,0,0,30", "1,0,0,nan"}) {
+    auto e = parse_align(bad, &r);
+    ASSERT_FALSE(e) << bad;
+    EXPECT_NE(e.error().message.find("--align"), std::string::npos);
+  }
+}
+
+TEST(LoadInput, AlignAutoTurnsARotatedStepAndLeavesAnAlignedOneAlone) {
+  // The plate is axis-aligned: Auto finds the identity and voxelizes as before, bit for bit.
+  InputOptions io;
+  io.align = AlignMode::Auto;
+  auto a = load_input(kPlate, io);
+  auto b = load_input(kPlate);
+  ASSERT_TRUE(a && b);
+  EXPECT_FALSE(a->alignment.rotated);
+  EXPECT_EQ(a->alignment.mode, AlignMode::Auto);
+  EXPECT_GT(a->alignment.agreeing_share, 0.9);
+  ASSERT_EQ(a->sdf.size(), b->sdf.size());
+  EXPECT_TRUE(std::equal(a->sdf.data(), a->sdf.data() + a->sdf.size(), b->sdf.data()));
+  EXPECT_TRUE(a->alignment.aligned_to_input().axis_aligned());
+  // The same plate's mesh turned by 30° about (1, 2, 3): Auto turns it back, and the way back maps
+  // the aligned grid's frame onto the input's pose.
+  const Mat3d q = Mat3d::rotation({1, 2, 3}, 30 * M_PI / 180);
+  TriMesh turned = a->mesh;
+  const Vec3d c = mesh_bounds(turned).center();
+  for (auto& v : turned.vertices) v = c + q * (v - c);
+  const std::string path = (std::filesystem::temp_directory_path() / ("pc_align_" + std::to_string(::getpid()) + ".stl")).string();
+  ASSERT_TRUE(write_mesh(path, turned));
+  auto t = load_input(path, io);
+  ASSERT_TRUE(t) << t.error().message;
+  EXPECT_TRUE(t->alignment.rotated);
+  EXPECT_NEAR(t->alignment.angle_degrees, 30, 0.05);
+  // The voxelized part has the plate's extent again (180 x 150 x 20 mm): the grid is in the aligned frame.
+  EXPECT_NEAR(t->sdf.spacing().x, 180.0 / 60.0, 0.01);
+  EXPECT_NEAR(sdf_volume(t->sdf) / *b->solid_volume, 1.0, 0.02);
+  const CanonicalTransform back = t->alignment.aligned_to_input();
+  const Vec3d aligned = t->alignment.centre + t->alignment.rotation * (turned.vertices[0] - t->alignment.centre);
+  EXPECT_NEAR(norm(back.to_world(aligned) - turned.vertices[0]), 0, 1e-9);
+  // None leaves it turned (the staircase); explicit bounds ignore the alignment with a warning.
+  auto none = load_input(path);
+  ASSERT_TRUE(none);
+  EXPECT_FALSE(none->alignment.rotated);
+  io.bounds = b->sdf.bounds();
+  auto inb = load_input(path, io);
+  ASSERT_TRUE(inb);
+  EXPECT_FALSE(inb->alignment.rotated);
+  EXPECT_FALSE(inb->warnings.empty());
+  // A given rotation turns the mesh by exactly that.
+  InputOptions given;
+  given.align = AlignMode::Given;
+  given.rotation = q.transposed();
+  auto g = load_input(path, given);
+  ASSERT_TRUE(g);
+  EXPECT_TRUE(g->alignment.rotated);
+  EXPECT_NEAR(g->alignment.angle_degrees, 30, 1e-9);
+  EXPECT_NEAR(sdf_volume(g->sdf) / *b->solid_volume, 1.0, 0.02);
+  std::filesystem::remove(path);
 }
 
 TEST(LoadInput, ErrorsNameTheFile) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -105,6 +106,70 @@ TEST(ModelJson, RoundTripIsExact) {
   ParametricModel a = rich_model(), b = rich_model();
   b.extrusions[1].sketches[0].profile.loops[0][0].radius += 1e-12;
   EXPECT_FALSE(models_equal(a, b));
+}
+
+TEST(ModelJson, RotationIsWrittenOnlyWhenNotTheIdentityAndReadsBack) {
+  // The identity (every model made before alignment existed): no "rotation" key, as before.
+  ParametricModel m = fixtures::plate_with_hole();
+  EXPECT_EQ(model_to_json(m)["transform"].count("rotation"), 0u);
+  // An aligned input's model: the rotation (canonical -> world) is written and read back bit for bit.
+  const double c = std::cos(0.4), s = std::sin(0.4);
+  m.transform.rotation.m = {c, -s, 0, s, c, 0, 0, 0, 1};
+  m.transform.offset = {3, -2, 1.5};
+  const json j = model_to_json(m);
+  ASSERT_EQ(j["transform"]["rotation"].size(), 9u);
+  EXPECT_DOUBLE_EQ(double(j["transform"]["rotation"][1]), -s);
+  Expected<ParametricModel> back = model_from_json(j, "mem.json");
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_TRUE(models_equal(m, *back));
+  EXPECT_FALSE(models_equal(fixtures::plate_with_hole(), *back));  // the rotation counts in the comparison
+  // Recipe points go to the world through the rotation: x_world = offset + R (scale p).
+  const Vec3d w = model_recipe_to_world(m, {1, 0, 0});
+  const Vec3d w0 = model_recipe_to_world(m, {0, 0, 0});
+  const Vec3d d = w - w0;
+  EXPECT_NEAR(norm(d), m.transform.scale, 1e-12);
+  // A rotation that is not orthonormal, or a mirror, is refused.
+  json bad = j;
+  bad["transform"]["rotation"] = {1, 0, 0, 0, 1, 0, 0, 0, 2};
+  Expected<ParametricModel> r1 = model_from_json(bad, "mem.json");
+  ASSERT_FALSE(r1);
+  EXPECT_NE(r1.error().message.find("transform.rotation"), std::string::npos);
+  bad["transform"]["rotation"] = {1, 0, 0, 0, 1, 0, 0, 0, -1};
+  Expected<ParametricModel> r2 = model_from_json(bad, "mem.json");
+  ASSERT_FALSE(r2);
+  EXPECT_NE(r2.error().message.find("mirror"), std::string::npos);
+  bad["transform"]["rotation"] = {1, 0, 0};
+  EXPECT_FALSE(model_from_json(bad, "mem.json"));
+}
+
+TEST(CanonicalTransform, RotationComposesAndInverts) {
+  CanonicalTransform t;
+  t.offset = {1, 2, 3};
+  t.scale = 2.5;
+  t.rotation = Mat3d::rotation({1, 2, -1}, 0.7);
+  const Vec3d p{4, -1, 7};
+  const Vec3d w = t.to_world(p);
+  const Vec3d back = t.to_canonical(w);
+  EXPECT_NEAR(norm(back - p), 0, 1e-12);
+  const Vec3d inv = t.inverse().to_world(w);
+  EXPECT_NEAR(norm(inv - p), 0, 1e-12);
+  CanonicalTransform u;
+  u.offset = {-5, 0, 1};
+  u.scale = 0.5;
+  u.rotation = Mat3d::rotation({0, 1, 1}, -0.3);
+  EXPECT_NEAR(norm(t.compose(u).to_world(p) - t.to_world(u.to_world(p))), 0, 1e-12);
+  // The box of a rotated box holds its 8 rotated corners.
+  Box3d b;
+  b.add({0, 0, 0});
+  b.add({1, 2, 3});
+  const Box3d wb = t.to_world(b);
+  const Vec3d corner = t.to_world(Vec3d{1, 0, 3});
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LE(wb.lo[a], corner[a] + 1e-12);
+    EXPECT_GE(wb.hi[a], corner[a] - 1e-12);
+  }
+  EXPECT_TRUE(CanonicalTransform{}.axis_aligned());
+  EXPECT_FALSE(t.axis_aligned());
 }
 
 TEST(ModelJson, SchemaFields) {
