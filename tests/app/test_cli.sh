@@ -149,6 +149,11 @@ if [ -f "$SRC/assets/weights/profile_ae.pt" ] && [ -f "$SRC/assets/templates/ret
   check "report gives the alignment" grep -q '"alignment"' "$T/plate_report.json"
   check "an axis-aligned plate is not turned" grep -q '"rotated": false' "$T/plate_report.json"
   check "report gives the agreeing share" grep -q '"agreeing_share"' "$T/plate_report.json"
+  # A given rotation (axis-angle) turns the plate before voxelizing; the outputs come back in its pose.
+  check "reconstruct with a given rotation" run 0 reconstruct "$PLATE" -o "$T/plate_r.step" --align 0,0,1,30 --json "$T/plate_r.json" --report "$T/plate_r_report.json" -q
+  check "a given rotation is applied" grep -q '"rotated": true' "$T/plate_r_report.json"
+  check "the model JSON carries the rotation" grep -q '"rotation"' "$T/plate_r.json"
+  check "a rotated model builds again" run 0 build "$T/plate_r.json" -o "$T/plate_r_rebuilt.step"
   check "a rotation for a voxel grid" run 2 reconstruct "$SAMPLE" -o "$T/recR.step" --align 0,0,1,30
   check "rotation for a grid says why" err_has "needs a mesh or STEP"
   check "no STEP for a grid rotation" no_file "$T/recR.step"

@@ -78,6 +78,16 @@ const std::string& temp_dir() {
   return d;
 }
 
+/// Removes this process's files when the tests end.
+class TempDirCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(fs::temp_directory_path() / ("pc_pose_" + std::to_string(::getpid())), ec);
+  }
+};
+const ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
+
 // ---- the parts (mm) ----
 
 TopoDS_Shape cylinder_z(double x, double y, double z0, double r, double h) {
