@@ -170,6 +170,22 @@ TEST(LoadInput, AlignAutoTurnsARotatedStepAndLeavesAnAlignedOneAlone) {
   EXPECT_TRUE(g->alignment.rotated);
   EXPECT_NEAR(g->alignment.angle_degrees, 30, 1e-9);
   EXPECT_NEAR(sdf_volume(g->sdf) / *b->solid_volume, 1.0, 0.02);
+  // Below min_align_degrees (0.1°) a frame is noise: found and said, but the mesh is not turned.
+  TriMesh nudged = a->mesh;
+  const Mat3d small = Mat3d::rotation({0, 1, 1}, 0.05 * M_PI / 180);
+  for (auto& v : nudged.vertices) v = c + small * (v - c);
+  ASSERT_TRUE(write_mesh(path, nudged));
+  InputOptions automatic;
+  automatic.align = AlignMode::Auto;
+  auto s = load_input(path, automatic);
+  ASSERT_TRUE(s);
+  EXPECT_FALSE(s->alignment.rotated);
+  EXPECT_NEAR(s->alignment.angle_degrees, 0.05, 0.005);
+  EXPECT_TRUE(s->alignment.aligned_to_input().axis_aligned());
+  automatic.min_align_degrees = 0.01;  // the threshold decides
+  auto s2 = load_input(path, automatic);
+  ASSERT_TRUE(s2);
+  EXPECT_TRUE(s2->alignment.rotated);
   std::filesystem::remove(path);
 }
 
