@@ -9,7 +9,7 @@
 // same immutable shape), made from:
 //   - a ground truth built from DeepCAD / Fusion 360 JSON (core/cad/sequence_build.h), in its units (mm);
 //   - the solids of a STEP file (core/cad/step_read.h keeps them in StepModel::solid), mm;
-//   - a CadSolid (a reconstruction) mapped by a CanonicalTransform, x' = offset + scale * x: the
+//   - a CadSolid (a reconstruction) mapped by a CanonicalTransform, x' = offset + R (scale * x): the
 //     reconstruction runs in the 64³ canonical frame (voxel units) and the transform that took the
 //     ground truth into that frame (canonical -> source) brings the solid back to the source's frame.
 //
@@ -46,7 +46,8 @@ class ReferenceSolid {
 /// The solid of an imported sequence (its build units). Error (InvalidValue): the build kept no shape.
 Expected<ReferenceSolid> reference_solid(const SequenceSolid& solid);
 
-/// A CadSolid moved by `to_world` (x' = offset + scale * x; the identity keeps the shape as it is).
+/// A CadSolid moved by `to_world` (x' = offset + R (scale * x), R the transform's rotation, the
+/// identity unless aligned; the identity transform keeps the shape as it is).
 /// Errors (InvalidValue): an empty solid or a scale that is not positive and finite.
 Expected<ReferenceSolid> reference_solid(const CadSolid& solid, const CanonicalTransform& to_world = {});
 
