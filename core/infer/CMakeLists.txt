@@ -22,6 +22,7 @@ add_library(pc_infer_geom STATIC
   fit_sketch.cpp
   compose_sketch.cpp
   refine_model.cpp
+  loop_choice.cpp
 )
 target_link_libraries(pc_infer_geom PUBLIC pc_sketch pc_model pc_recipe pc_voxel pc_common NLopt::nlopt)
 if(TARGET pc_infer)

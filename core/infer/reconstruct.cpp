@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "core/infer/compose_sketch.h"
 #include "core/infer/planes.h"
@@ -360,9 +361,39 @@ Expected<ParametricModel> assemble(const RankedHead& pair, const std::vector<Loo
   return m;
 }
 
-/// Loops of one profile image, embedded, retrieved and fitted (fit_one), tagged with extrusion e.
+/// The loop choice of loop_choice.h: the candidates within the IoU window of the best (the best-scored
+/// of each template, at most max_candidates) are refitted to `field` and scored; the lowest cost moves
+/// to the front (the others keep their order).
+void choose_by_boundary(LoopResult& lr, const Grid2f& field, const LoopChoiceOptions& opt) {
+  if (!opt.enabled || lr.candidates.empty()) return;
+  double best_iou = 0;
+  for (const LoopCandidate& c : lr.candidates) best_iou = std::max(best_iou, c.fitted_iou);
+  std::vector<size_t> pick;
+  std::set<std::string> seen;
+  for (size_t i = 0; i < lr.candidates.size() && int(pick.size()) < opt.max_candidates; ++i) {
+    const LoopCandidate& c = lr.candidates[i];
+    if (c.fitted_iou < best_iou - opt.iou_window || !seen.insert(c.template_name).second) continue;
+    pick.push_back(i);
+  }
+  std::vector<BoundaryScore> scores;
+  for (size_t i : pick) {
+    LoopCandidate& c = lr.candidates[i];
+    scores.push_back(score_boundary(c.sketch, field, opt));
+    c.boundary_rms = scores.back().rms;
+    c.boundary_cost = scores.back().cost;
+  }
+  const int k = choose_boundary(scores);
+  if (k < 0) return;
+  const size_t w = pick[size_t(k)];
+  std::rotate(lr.candidates.begin(), lr.candidates.begin() + long(w), lr.candidates.begin() + long(w) + 1);
+  lr.chosen = 0;
+}
+
+/// Loops of one profile image, embedded, retrieved and fitted (fit_one), tagged with extrusion e; with
+/// `field` (the input's, loop_choice.h) each loop's candidates are chosen by it.
 Expected<std::vector<LoopResult>> fit_image_loops(const Reconstructor::Impl& im, const Grid2f& image, const ProfileLoopOptions& lo,
-                                                  int e, const ReconstructOptions& opt, ReconstructTimings& t) {
+                                                  int e, const ReconstructOptions& opt, ReconstructTimings& t,
+                                                  const Grid2f* field = nullptr) {
   auto t0 = Clock::now();
   auto pl = extract_profile_loops(image, lo);
   if (!pl) return pl.error();
@@ -382,6 +413,11 @@ Expected<std::vector<LoopResult>> fit_image_loops(const Reconstructor::Impl& im,
     t.retrieval_ms += lt.search_ms;
     t.fit_ms += lt.fit_ms;
     if (lr.candidates.empty()) return std::vector<LoopResult>();  // a loop nothing fits: not usable
+    if (field) {
+      auto tc = Clock::now();
+      choose_by_boundary(lr, *field, opt.loop_choice);
+      t.fit_ms += ms_since(tc);
+    }
     lr.extrusion = e;
     lr.component = loop.component;
     lr.hole = loop.hole;
@@ -421,6 +457,7 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
   double current = vox->iou();
   const std::vector<int> keep = kept_extrusions(recipe_at(pair.result.recipe), loops);
   const ProfileLoopOptions lo = input_loop_options(opt);
+  const Grid3f recipe_sdf = to_recipe_frame(input, m->orientation);
   for (size_t ke = 0; ke < keep.size(); ++ke) {
     const std::vector<uint8_t> mask = vox->optimal_profile(int(ke));
     // Nothing to gain where the decoded loops already give the optimal profile.
@@ -433,7 +470,9 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
     Grid2f image(64, 64, 1.0f);
     for (size_t c = 0; c < mask.size(); ++c)
       if (mask[c]) image.data()[c] = -1.0f;
-    auto fitted = fit_image_loops(im, image, lo, keep[ke], opt, t);
+    const ModelExtrusion& xk = m->extrusions[ke];
+    auto field = extrusion_field(recipe_sdf, xk.axis, xk.start, xk.end, opt.loop_choice);
+    auto fitted = fit_image_loops(im, image, lo, keep[ke], opt, t, field ? &*field : nullptr);
     if (!fitted) return fitted.error().context("input profile of extrusion " + std::to_string(keep[ke]));
     bool outer = false;
     for (const auto& l : *fitted) outer = outer || !l.hole;
@@ -706,7 +745,8 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     Grid2f image(64, 64, 1.0f);
     for (size_t c = 0; c < mask.size(); ++c)
       if (mask[c]) image.data()[c] = -1.0f;
-    auto fitted_loops = fit_image_loops(im, image, input_loop_options(opt), 0, opt, res.timings);
+    auto field = extrusion_field(to_recipe_frame(canonical_sdf, m.orientation), Axis::Z, extent.lo[2], extent.hi[2], opt.loop_choice);
+    auto fitted_loops = fit_image_loops(im, image, input_loop_options(opt), 0, opt, res.timings, field ? &*field : nullptr);
     if (!fitted_loops) return fitted_loops.error().context(pair_tag(pair) + ": input profile");
     bool outer = false;
     for (auto& l : *fitted_loops) {

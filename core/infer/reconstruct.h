@@ -24,6 +24,7 @@
 #include "core/common/progress.h"
 #include "core/infer/fit_sketch.h"
 #include "core/infer/head_selection.h"
+#include "core/infer/loop_choice.h"
 #include "core/infer/profile_loops.h"
 #include "core/infer/refine_model.h"
 #include "core/model/parametric_model.h"
@@ -68,6 +69,11 @@ struct ReconstructOptions {
   /// Candidates are ranked by fitted IoU minus this much per driving dimension, so that of two fits
   /// about as good the simpler sketch wins (a circle over a pentagon fitted to a circle).
   double dimension_penalty = 0.002;
+  /// Loops taken from the input's profile (input_profiles, single_extrusion_pairs) choose between
+  /// their candidates by the distance of each boundary to the input's surface (loop_choice.h), not by
+  /// pixel IoU alone: the candidates within loop_choice.iou_window of the best are refitted to the
+  /// input's level set and the lowest cost wins (moved to the front).
+  LoopChoiceOptions loop_choice;
   ProfileLoopOptions loops = reconstruct_loop_options();
   RepairBuildOptions repair;
   int max_pairs = 3;          ///< (head, orientation) pairs fitted, in rank order, before giving up (a
@@ -110,10 +116,14 @@ struct LoopCandidate {
   bool fitted = false;            ///< got the full fit
   double fitted_iou = 0;          ///< IoU after the full fit (pose_iou when not fitted)
   double score = 0;               ///< fitted_iou - dimension_penalty * dimensions: the ranking key
+  double boundary_rms = -1;       ///< loop_choice.h: RMS distance of the boundary to the input's surface,
+                                  ///< voxels, after the boundary refit (-1: not compared)
+  double boundary_cost = -1;      ///< and its cost (the choice's key; -1: not compared)
   ModelSketch sketch;             ///< placed in the profile plane's (u, v), voxel units
 };
 
-/// A loop of one extrusion's profile and its candidates, best score first.
+/// A loop of one extrusion's profile and its candidates, best score first, except that a loop the
+/// loop choice compared (loop_choice.h; boundary_cost >= 0 on the front one) has its winner first.
 struct LoopResult {
   int extrusion = 0;
   int component = 0;

@@ -40,7 +40,8 @@ std::string ReconstructResult::report_json() const {
                     {"embedding_distance", c.embedding_distance},
                     {"pose_iou", c.pose_iou},
                     {"fitted", c.fitted},
-                    {"fitted_iou", c.fitted_iou}, {"score", c.score}});
+                    {"fitted_iou", c.fitted_iou}, {"score", c.score},
+                    {"boundary_rms", c.boundary_rms}, {"boundary_cost", c.boundary_cost}});
     ls.push_back({{"extrusion", l.extrusion},
                   {"component", l.component},
                   {"hole", l.hole},

@@ -2,6 +2,8 @@
 // solids that line up with their input, the report names what was chosen, overrides and swaps work.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -11,6 +13,7 @@
 #include "core/input/load_input.h"
 #include "core/mesh/voxelize.h"
 #include "core/sketch/constraint_eval.h"
+#include "core/sketch/geometry.h"
 #include "core/sketch/rasterize.h"
 #include "core/sketch/variations_io.h"
 #include "core/voxel/normalize.h"
@@ -92,7 +95,9 @@ TEST(Reconstruct, BundledSamplesGiveValidSolidsThatLineUpWithTheInput) {
     EXPECT_FALSE(res->loops.empty());
     for (const auto& l : res->loops) {
       ASSERT_FALSE(l.candidates.empty());
-      for (size_t i = 1; i < l.candidates.size(); ++i) EXPECT_GE(l.candidates[i - 1].score, l.candidates[i].score);
+      // Best score first, but for the loop choice's winner (loop_choice.h), moved to the front.
+      const size_t from = l.candidates[0].boundary_cost >= 0 ? 2 : 1;
+      for (size_t i = from; i < l.candidates.size(); ++i) EXPECT_GE(l.candidates[i - 1].score, l.candidates[i].score);
     }
     for (const auto& e : res->model.extrusions)
       for (const auto& s : e.sketches) EXPECT_LT(max_relative_residual(s.sketch), 1e-6) << name;  // constraints hold
@@ -110,6 +115,96 @@ TEST(Reconstruct, BundledSamplesGiveValidSolidsThatLineUpWithTheInput) {
     EXPECT_TRUE(j["timings_ms"].contains("fit"));
     EXPECT_TRUE(j["timings_ms"].contains("refine"));
     EXPECT_GE(double(j["refine"]["iou_after"]), double(j["refine"]["iou_before"]));
+  }
+}
+
+/// Diameters (placed, voxel units) of the circles of a model's sketches, ascending.
+std::vector<double> circle_diameters(const ParametricModel& m) {
+  std::vector<double> d;
+  for (const auto& e : m.extrusions)
+    for (const auto& s : e.sketches)
+      for (const Loop2& l : s.placed_profile().loops)
+        if (l.size() == 1 && l[0].kind == CurveKind::Circle) d.push_back(2 * l[0].radius);
+  std::sort(d.begin(), d.end());
+  return d;
+}
+
+TEST(Reconstruct, TheBracketsRoundHolesAreCircles) {
+  // The plate's two holes and the bore through it are round; a pixel IoU on their ~50-pixel masks
+  // chose a D shape and an octagon for two of them. By their boundaries' distance to the input's
+  // surface (loop_choice.h) all three are circles, the plate's two of one size.
+  const Canon c = canonical(asset("samples/bracket.npy"));
+  auto res = reconstructor().run(c.sdf, c.transform);
+  ASSERT_TRUE(res && res->valid);
+  int holes = 0;
+  for (const auto& l : res->loops) {
+    if (!l.hole) continue;
+    ++holes;
+    EXPECT_EQ(l.candidates[size_t(l.chosen)].template_name, "circle") << "hole of extrusion " << l.extrusion;
+    EXPECT_GE(l.candidates[size_t(l.chosen)].boundary_rms, 0.0);
+    EXPECT_LT(l.candidates[size_t(l.chosen)].boundary_rms, 0.1);  // measured 0.02 voxels
+  }
+  EXPECT_EQ(holes, 3);
+  const std::vector<double> d = circle_diameters(res->model);
+  ASSERT_EQ(d.size(), 3u);
+  for (double x : d) std::printf("bracket hole diameter %.3f\n", x);
+  // The two plate holes: within 2% of each other (measured 7.894 and 7.903); the bore is larger (8.420).
+  EXPECT_LT((d[1] - d[0]) / d[1], 0.02);
+  EXPECT_GT(d[2], d[1] * 1.03);
+}
+
+/// A plate (48 x 30 x 6 voxels, the proportions of an 80 x 50 x 10 part) with two holes through it
+/// along z, 7.2 voxels across (Ø12 at that scale), round or square: the exact SDF of the box minus
+/// the holes (max of the box's and the negated holes'), voxel centres at i + 0.5.
+Grid3f plate_with_holes(bool square) {
+  Grid3f g(64, 64, 64, 0.0f);
+  const double lo[3] = {8, 17, 29}, hi[3] = {56, 47, 35}, r = 3.6;
+  const double hx[2] = {20, 44}, hy = 32;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const double p[3] = {i + 0.5, j + 0.5, k + 0.5};
+        double q[3], out = 0, in = -1e9;
+        for (int a = 0; a < 3; ++a) {
+          q[a] = std::max(lo[a] - p[a], p[a] - hi[a]);
+          out += std::max(q[a], 0.0) * std::max(q[a], 0.0);
+          in = std::max(in, q[a]);
+        }
+        double d = std::sqrt(out) + std::min(in, 0.0);
+        for (double x : hx) {
+          double h;  // the hole's SDF (negative inside the hole)
+          if (square) {
+            const double ax = std::abs(p[0] - x) - r, ay = std::abs(p[1] - hy) - r;
+            h = std::hypot(std::max(ax, 0.0), std::max(ay, 0.0)) + std::min(std::max(ax, ay), 0.0);
+          } else {
+            h = std::hypot(p[0] - x, p[1] - hy) - r;
+          }
+          d = std::max(d, -h);
+        }
+        g(i, j, k) = float(d);
+      }
+  return g;
+}
+
+TEST(Reconstruct, APlatesRoundHolesAreCirclesAndItsSquareHolesRectangles) {
+  for (bool square : {false, true}) {
+    auto c = to_canonical(plate_with_holes(square));
+    ASSERT_TRUE(c);
+    auto res = reconstructor().run(c->sdf, c->transform);
+    ASSERT_TRUE(res && res->valid);
+    int holes = 0;
+    for (const auto& l : res->loops) {
+      if (!l.hole) continue;
+      ++holes;
+      const std::string& t = l.candidates[size_t(l.chosen)].template_name;
+      std::printf("%s hole: %s (boundary RMS %.3f)\n", square ? "square" : "round", t.c_str(), l.candidates[size_t(l.chosen)].boundary_rms);
+      if (square)
+        EXPECT_EQ(reconstructor().template_family(t), "rectangle") << t;
+      else
+        EXPECT_EQ(t, "circle");
+    }
+    EXPECT_EQ(holes, 2) << (square ? "square" : "round");
+    EXPECT_EQ(circle_diameters(res->model).size(), square ? 0u : 2u);
   }
 }
 
