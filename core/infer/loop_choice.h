@@ -43,6 +43,8 @@ struct LoopChoiceOptions {
   double per_edge = 0.01;       ///< cost of a curve beyond the first, voxels of RMS
   int refit_evaluations = 120;  ///< Nelder-Mead evaluations of the boundary refit (0: no refit)
   double refit_step = 0.05;     ///< its relative initial step (fit_sketch.h)
+  double place_rms = 0.15;      ///< the winner is placed by its boundary refit when that comes this
+                                ///< close (RMS, voxels); else it keeps its pixel fit
 };
 
 /// The field of an extrusion along `axis` (recipe frame) between planes start < end: per profile

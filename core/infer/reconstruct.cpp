@@ -376,14 +376,22 @@ void choose_by_boundary(LoopResult& lr, const Grid2f& field, const LoopChoiceOpt
     pick.push_back(i);
   }
   std::vector<BoundaryScore> scores;
+  std::vector<ModelSketch> pixel_fits;  // the sketches as the pixel fits left them
   for (size_t i : pick) {
     LoopCandidate& c = lr.candidates[i];
+    pixel_fits.push_back(c.sketch);
     scores.push_back(score_boundary(c.sketch, field, opt));
     c.boundary_rms = scores.back().rms;
     c.boundary_cost = scores.back().cost;
   }
   const int k = choose_boundary(scores);
   if (k < 0) return;
+  // The winner keeps its boundary refit when that explains the surface closely (RMS at most
+  // opt.place_rms: a sub-voxel placement, e.g. a hole's true diameter); the others, and a winner whose
+  // boundary stays far from the surface (a rounded input the template does not describe), keep their
+  // pixel fits (the refinement fits them to the model's IoU next).
+  for (size_t q = 0; q < pick.size(); ++q)
+    if (int(q) != k || scores[q].rms > opt.place_rms) lr.candidates[pick[q]].sketch = std::move(pixel_fits[q]);
   const size_t w = pick[size_t(k)];
   std::rotate(lr.candidates.begin(), lr.candidates.begin() + long(w), lr.candidates.begin() + long(w) + 1);
   lr.chosen = 0;
@@ -566,7 +574,8 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
   if (opt.snap) {
     const RepairReport pl = snap_planes(p.model, opt.repair.snap);
     const RepairReport ci = snap_concentric_circles(p.model, opt.repair.snap);
-    for (const RepairReport* r : {&pl, &ci})
+    const RepairReport eq = equal_circle_holes(p.model, opt.repair.snap);
+    for (const RepairReport* r : {&pl, &ci, &eq})
       for (const RepairAction& a : r->actions) p.notes.push_back("consistency: " + a.what);
   }
   if (input) {

@@ -100,7 +100,8 @@ struct ReconstructOptions {
   /// the planes; the input, not the blurred decoded image, gives the profile.
   bool input_profiles = true;
   /// Cross-loop consistency before building (model_repair.h): planes within repair.snap's tolerance
-  /// made equal, nearly concentric circles made concentric (after the refinement).
+  /// made equal, nearly concentric circles made concentric, hole circles of one sketch of nearly one
+  /// size made equal by an EqualRadius constraint (after the refinement).
   bool snap = true;
   bool keep_phi = true;       ///< keep φ of every ranked pair (the GUI's head gallery)
 };

@@ -598,4 +598,101 @@ RepairReport snap_concentric_circles(ParametricModel& m, const SnapOptions& opt)
   return rep;
 }
 
+namespace {
+
+/// A hole circle of a sketch driven by a dimension of its own.
+struct DrivenHole {
+  int circle = -1;      ///< index into sketch.circles
+  size_t constraint = 0;  ///< its Diameter / Radius constraint
+  std::string dimension;
+  double diameter = 0;  ///< sketch units
+};
+
+std::vector<DrivenHole> driven_holes(const Sketch& sk) {
+  std::vector<DrivenHole> out;
+  for (size_t l = 1; l < sk.loops.size(); ++l) {
+    const auto& curves = sk.loops[l].curves;
+    if (curves.size() != 1 || curves[0].kind != EntityKind::Circle) continue;
+    for (size_t k = 0; k < sk.constraints.size(); ++k) {
+      const Constraint& c = sk.constraints[k];
+      if ((c.kind != ConstraintKind::Diameter && c.kind != ConstraintKind::Radius) || c.refs.empty() || c.refs[0] != curves[0] ||
+          c.dimension.empty())
+        continue;
+      int uses = 0;
+      for (const Constraint& o : sk.constraints) uses += o.dimension == c.dimension;
+      if (uses != 1) break;
+      out.push_back({curves[0].index, k, c.dimension, 2.0 * sk.circles[size_t(curves[0].index)].radius});
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+RepairReport equal_circle_holes(ParametricModel& m, const SnapOptions& opt) {
+  RepairReport rep;
+  for (size_t i = 0; i < m.extrusions.size(); ++i) {
+    for (size_t k = 0; k < m.extrusions[i].sketches.size(); ++k) {
+      ModelSketch& s = m.extrusions[i].sketches[k];
+      if (!sketch_describes_profile(s)) continue;
+      const std::vector<DrivenHole> holes = driven_holes(s.sketch);
+      if (holes.size() < 2) continue;
+      std::vector<bool> used(holes.size(), false);
+      for (size_t a = 0; a < holes.size(); ++a) {
+        if (used[a]) continue;
+        std::vector<size_t> group{a};
+        for (size_t b = a + 1; b < holes.size(); ++b)
+          if (!used[b] && std::fabs(holes[b].diameter - holes[a].diameter) <= opt.equal_tolerance * std::max(holes[a].diameter, holes[b].diameter))
+            group.push_back(b);
+        if (group.size() < 2) continue;
+        ModelSketch trial = s;
+        Sketch& sk = trial.sketch;
+        double mean = 0;
+        for (size_t g : group) mean += holes[g].diameter / double(group.size());
+        const DrivenHole& first = holes[a];
+        const bool radius = sk.constraints[first.constraint].kind == ConstraintKind::Radius;
+        std::string names;
+        for (size_t gi = 1; gi < group.size(); ++gi) {
+          const DrivenHole& h = holes[group[gi]];
+          Constraint& c = sk.constraints[h.constraint];
+          c.kind = ConstraintKind::EqualRadius;
+          c.refs = {EntityRef(EntityKind::Circle, first.circle), EntityRef(EntityKind::Circle, h.circle)};
+          c.dimension.clear();
+          c.value = 0;
+          sk.dimensions.erase(std::remove_if(sk.dimensions.begin(), sk.dimensions.end(),
+                                             [&](const Dimension& d) { return d.name == h.dimension; }),
+                              sk.dimensions.end());
+          names += (names.empty() ? "" : ", ") + h.dimension;
+        }
+        const DimensionId id = sk.find_dimension(first.dimension);
+        if (!id.valid()) continue;
+        Dimension& d = sk.dimensions[size_t(id.v)];
+        d.value = radius ? 0.5 * mean : mean;
+        d.min = std::min(d.min, d.value);
+        d.max = std::max(d.max, d.value);
+        SolveOptions so;
+        so.find_failed = false;
+        auto solved = solve_sketch(sk, so);
+        if (!solved || !(solved->solved() || (solved->status == SolveStatus::Redundant && solved->max_residual <= so.residual_tolerance)))
+          continue;
+        auto prof = sketch_profile(sk);
+        if (!prof) continue;
+        trial.profile = std::move(*prof);
+        trial.parameters.clear();
+        for (const Dimension& dd : sk.dimensions) trial.parameters.emplace_back(dd.name, dd.value);
+        double moved = 0;
+        for (size_t g : group) moved = std::max(moved, 0.5 * std::fabs(holes[g].diameter - mean) * s.scale);
+        s = std::move(trial);
+        for (size_t g : group) used[g] = true;
+        rep.actions.push_back({"extrusions[" + std::to_string(i) + "].sketches[" + std::to_string(k) + "]: " + std::to_string(group.size()) +
+                                   " holes of nearly one size made equal (" + first.dimension + " " + fmt(mean) + " drives " + names +
+                                   "; radii moved by up to " + fmt(moved) + ")",
+                               moved});
+      }
+    }
+  }
+  return rep;
+}
+
 }  // namespace prismcad

@@ -97,6 +97,8 @@ RepairReport repair_model_loops(ParametricModel& m, const LoopRepairOptions& opt
 struct SnapOptions {
   double plane_tolerance = 0.5;    ///< voxel units: planes along one axis closer than this are made equal
   double center_tolerance = 0.75;  ///< voxel units: circle centres closer than this are made equal
+  double equal_tolerance = 0.03;   ///< hole circles of one sketch whose diameters differ by at most
+                                   ///< this fraction of the larger are made equal (equal_circle_holes)
 };
 
 /// Planes the recipe shares take the value of their first use (always, any distance: the recipe says
@@ -108,5 +110,13 @@ RepairReport snap_planes(ParametricModel& m, const SnapOptions& opt = {});
 /// are within center_tolerance of an earlier circle's centre are moved onto it: an outer circle by
 /// moving its sketch's placement, a hole by moving that loop.
 RepairReport snap_concentric_circles(ParametricModel& m, const SnapOptions& opt = {});
+
+/// Hole circles of one sketch of nearly equal size (diameters within equal_tolerance of the larger,
+/// each driven by a dimension of its own) are made equal in the constrained sketch: the first hole's
+/// diameter (or radius) dimension takes the group's mean and drives them all, each other's Diameter /
+/// Radius constraint becomes EqualRadius with the first and its dimension goes; the sketch is re-solved
+/// and its profile follows (placement unchanged). Sketches whose constrained sketch does not describe
+/// their profile (sketch_describes_profile) are left alone, and so is a sketch whose re-solve fails.
+RepairReport equal_circle_holes(ParametricModel& m, const SnapOptions& opt = {});
 
 }  // namespace prismcad

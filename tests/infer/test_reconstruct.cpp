@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/cad/cad_export.h"
+#include "core/cad/freecad_export.h"
 #include "core/infer/reconstruct.h"
 #include "core/input/load_input.h"
 #include "core/mesh/voxelize.h"
@@ -129,10 +130,22 @@ std::vector<double> circle_diameters(const ParametricModel& m) {
   return d;
 }
 
+/// EqualRadius constraints between two circles in the model's sketches.
+int equal_radius_constraints(const ParametricModel& m) {
+  int n = 0;
+  for (const auto& e : m.extrusions)
+    for (const auto& s : e.sketches)
+      for (const Constraint& c : s.sketch.constraints)
+        n += c.kind == ConstraintKind::EqualRadius && c.refs.size() == 2 && c.refs[0].kind == EntityKind::Circle &&
+             c.refs[1].kind == EntityKind::Circle;
+  return n;
+}
+
 TEST(Reconstruct, TheBracketsRoundHolesAreCircles) {
   // The plate's two holes and the bore through it are round; a pixel IoU on their ~50-pixel masks
   // chose a D shape and an octagon for two of them. By their boundaries' distance to the input's
-  // surface (loop_choice.h) all three are circles, the plate's two of one size.
+  // surface (loop_choice.h) all three are circles, the plate's two of one size (model_repair.h
+  // equal_circle_holes).
   const Canon c = canonical(asset("samples/bracket.npy"));
   auto res = reconstructor().run(c.sdf, c.transform);
   ASSERT_TRUE(res && res->valid);
@@ -148,9 +161,15 @@ TEST(Reconstruct, TheBracketsRoundHolesAreCircles) {
   const std::vector<double> d = circle_diameters(res->model);
   ASSERT_EQ(d.size(), 3u);
   for (double x : d) std::printf("bracket hole diameter %.3f\n", x);
-  // The two plate holes: within 2% of each other (measured 7.894 and 7.903); the bore is larger (8.420).
-  EXPECT_LT((d[1] - d[0]) / d[1], 0.02);
+  // The two plate holes (fitted 7.894 and 7.903) are one size by an EqualRadius constraint, one
+  // dimension driving both; the bore (8.420, 6% larger) keeps its own.
+  EXPECT_NEAR(d[0], d[1], 1e-6 * d[1]);
   EXPECT_GT(d[2], d[1] * 1.03);
+  EXPECT_EQ(equal_radius_constraints(res->model), 1);
+  // FreeCAD's sketch carries it as an Equal constraint between the two circles.
+  auto script = freecad_script(res->model);
+  ASSERT_TRUE(script) << script.error().message;
+  EXPECT_NE(script->find("Sketcher.Constraint('Equal'"), std::string::npos);
 }
 
 /// A plate (48 x 30 x 6 voxels, the proportions of an 80 x 50 x 10 part) with two holes through it
@@ -198,13 +217,20 @@ TEST(Reconstruct, APlatesRoundHolesAreCirclesAndItsSquareHolesRectangles) {
       ++holes;
       const std::string& t = l.candidates[size_t(l.chosen)].template_name;
       std::printf("%s hole: %s (boundary RMS %.3f)\n", square ? "square" : "round", t.c_str(), l.candidates[size_t(l.chosen)].boundary_rms);
-      if (square)
+      if (square) {
         EXPECT_EQ(reconstructor().template_family(t), "rectangle") << t;
-      else
+      } else {
         EXPECT_EQ(t, "circle");
+      }
     }
     EXPECT_EQ(holes, 2) << (square ? "square" : "round");
-    EXPECT_EQ(circle_diameters(res->model).size(), square ? 0u : 2u);
+    const std::vector<double> d = circle_diameters(res->model);
+    ASSERT_EQ(d.size(), square ? 0u : 2u);
+    if (!square) {
+      // Equal by constraint: one dimension drives both.
+      EXPECT_EQ(equal_radius_constraints(res->model), 1);
+      EXPECT_NEAR(d[0], d[1], 1e-6 * d[1]);
+    }
   }
 }
 
