@@ -1,6 +1,6 @@
 # FreeCAD GUI macro behind docs/images/freecad_sketch.png: runs the script that
 # `prismcad reconstruct --freecad` wrote (PRISMCAD_SCRIPT), makes the first hole 10 % larger through its
-# named dimension, recomputes, and opens Sketch0 for editing. To remake the picture:
+# named dimension (the second hole follows through its Equal constraint), recomputes, and opens Sketch0 for editing. To remake the picture:
 #   build/bin/prismcad synth -n 7 --seed 2000001 -o parts
 #   build/bin/prismcad reconstruct parts/sample_000006/input.npy -o plate.step --freecad plate.py
 #   PRISMCAD_SCRIPT=$PWD/plate.py QTWEBENGINE_CHROMIUM_FLAGS=--no-sandbox \
