@@ -1,4 +1,4 @@
-# One CMake target per folder. Dependencies run one way; see DESIGN.md section 3.
+# One CMake target per folder. Dependencies run one way; see docs/ARCHITECTURE.md section 2.
 add_subdirectory(common)
 if(PRISMCAD_TRAIN_ONLY)
   # prismcad-train needs LibTorch and these plain C++ pieces only (no OCCT, VTK, GL, slvs, NLopt).

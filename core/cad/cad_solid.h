@@ -1,5 +1,5 @@
 #pragma once
-// CAD solids from a parametric model (paper section 4.4, DESIGN.md section 1): each sketch's loops
+// CAD solids from a parametric model (paper section 4.4, docs/ARCHITECTURE.md section 1): each sketch's loops
 // become OpenCASCADE wires and a planar face with holes in the extrusion's start plane, the face is
 // extruded to the end plane (a prism), the prisms are combined with the recipe's Booleans in order,
 // coplanar faces are merged, and the solid is moved from the recipe frame to the input's canonical

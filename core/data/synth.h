@@ -1,5 +1,5 @@
 #pragma once
-// Synthetic training samples for the extrusion network (paper section 2 data, DESIGN.md section 2):
+// Synthetic training samples for the extrusion network (paper section 2 data; the recipes of core/recipe/recipe.cpp):
 // a recipe drawn with the DeepCAD shares (floored so that every head trains), a part designed for it
 // (synth_model.h), normalised into the canonical frame, checked against the rejection rules, and turned
 // into a core/net Sample:

@@ -4,7 +4,7 @@
 // its Boolean and its constrained sketches. The inference stage produces it, core/cad builds solids
 // from it, the document and the GUI edit it. Plain C++ (no OCCT, no torch).
 //
-// Frames (DESIGN.md section 2, brief "canonical frame"):
+// Frames (docs/ARCHITECTURE.md section 1, "Frames"):
 //  * recipe frame: voxel units, [0, 64]^3, extrusion 0 along z. Extrusion i runs along `axis` from the
 //    plane w = start to w = end (voxel units along that axis, start < end).
 //  * profile plane of an extrusion: coordinates (u, v) in voxel units of the recipe frame; u and v are

@@ -1,6 +1,6 @@
 #pragma once
 // Orientations: how a canonical input grid is turned into the recipe frame before it is encoded
-// (DESIGN.md section 2). Recipes put extrusion 0 along z and the second direction along x, but an input
+// (core/recipe/recipe.cpp). Recipes put extrusion 0 along z and the second direction along x, but an input
 // part can lie in any axis-aligned pose, so the network is run on several rotations of the input.
 //
 // An Orientation is a proper rotation (no mirror) that permutes and flips grid axes: recipe axis r is

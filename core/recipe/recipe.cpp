@@ -10,7 +10,7 @@
 namespace prismcad {
 namespace {
 
-// THE table (DESIGN.md section 2). Extrusions: axis letter then op: '+' new, 'u' join, '-' cut,
+// THE table of the 18 recipes (paper appendix A.1 names a-e; the rest are ours). Extrusions: axis letter then op: '+' new, 'u' join, '-' cut,
 // 'n' intersect. Shared planes: "<S|E><i>=<S|E><j>" with j < i (the later extrusion reuses the earlier
 // extrusion's plane). Shares are the paper's DeepCAD frequencies.
 struct Row {

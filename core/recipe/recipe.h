@@ -1,5 +1,5 @@
 #pragma once
-// The 18 extrusion recipes (DESIGN.md section 2, paper appendix A.1): hard-coded construction sequences
+// The 18 extrusion recipes (the table in recipe.cpp, paper appendix A.1): hard-coded construction sequences
 // that a decoder head of the extrusion network rebuilds a part from. A recipe is a list of extrusions,
 // each along one axis of the recipe frame (extrusion 0 always along z, the second direction that appears
 // is x) with a Boolean operation, plus shared planes: "S1=E0" means extrusion 1 starts where extrusion 0
@@ -60,7 +60,7 @@ struct EnvelopeArraySpec {
 struct Recipe {
   int index = 0;           ///< row in the table, 0..17 (the decoder head number)
   char id = 'A';           ///< 'A'..'R'
-  std::string extrusions_text;  ///< as in DESIGN.md, ASCII: "z+ zu" (u = join, - = cut, n = intersect)
+  std::string extrusions_text;  ///< as in the recipe table, ASCII: "z+ zu" (u = join, - = cut, n = intersect)
   std::string shared_text;      ///< e.g. "S1=E0, S2=E1"; empty when none
   std::string meaning;
   double deepcad_share = 0;     ///< fraction of DeepCAD models (paper), e.g. 0.567 for A

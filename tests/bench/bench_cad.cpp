@@ -1,4 +1,4 @@
-// CAD stage benchmark (DESIGN.md section 6 budget: CAD build + validity + STEP <= 50 ms): the four
+// CAD stage benchmark (docs/ARCHITECTURE.md section 5 budget: CAD build + validity + STEP <= 50 ms): the four
 // hand-built models of tests/model/model_fixtures.h, built (faces, prisms, Booleans, unify, transform,
 // BRepCheck) and written as STEP AP214. Separate rows for the build alone and for the STEP write.
 //   ninja -C build-cad bench_cad && build-cad/bin/bench_cad

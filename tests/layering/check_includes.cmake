@@ -1,5 +1,5 @@
 # Layering check (run by ctest): core/ must not include GL, GLFW or ImGui headers; heavy third-party
-# headers stay in the adapter folders that wrap them (DESIGN.md sections 3 and 4).
+# headers stay in the adapter folders that wrap them (docs/ARCHITECTURE.md sections 2 and 6).
 #   torch      only in core/net
 #   slvs.h     only in core/sketch/solver_slvs.cpp
 #   OCCT       only in core/cad

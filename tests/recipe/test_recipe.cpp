@@ -68,7 +68,7 @@ TEST(RecipeTable, SharedPlanesValid) {
     }
   }
   EXPECT_EQ(total_shared, 18);
-  // Spot checks against DESIGN.md: B's boss starts at the base's end, S1 = -E0.
+  // Spot checks against the recipe table: B's boss starts at the base's end, S1 = -E0.
   const Recipe& b = recipe_at(1);
   EXPECT_EQ(b.extrusions[1].start.array, b.extrusions[0].end.array);
   EXPECT_EQ(b.extrusions[1].start.sign, -1.0f);
