@@ -2,6 +2,7 @@
 
 #include "core/cad/cad_export.h"
 
+#include "core/cad/occt_ops.h"
 #include "core/cad/occt_mesh.h"
 
 #include <BRepBuilderAPI_Copy.hxx>
@@ -34,10 +35,7 @@ namespace prismcad {
 
 namespace {
 
-std::string occt_message(const Standard_Failure& e) {
-  const char* m = e.GetMessageString();
-  return std::string("OpenCASCADE ") + e.DynamicType()->Name() + (m && *m ? std::string(": ") + m : std::string());
-}
+std::string occt_message(const Standard_Failure& e) { return "OpenCASCADE " + occt_failure_text(e); }
 
 const char* status_name(IFSelect_ReturnStatus s) {
   switch (s) {

@@ -42,6 +42,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/cad/occt_ops.h"
 #include "core/cad/occt_shape.h"
 #include "core/model/model_repair.h"
 
@@ -79,10 +80,7 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-std::string occt_message(const Standard_Failure& e) {
-  const char* m = e.GetMessageString();
-  return std::string("OpenCASCADE ") + e.DynamicType()->Name() + (m && *m ? std::string(": ") + m : std::string());
-}
+std::string occt_message(const Standard_Failure& e) { return "OpenCASCADE " + occt_failure_text(e); }
 
 Error geom(const std::string& msg) { return Error(ErrorKind::Geometry, msg); }
 
@@ -202,30 +200,12 @@ Expected<TopoDS_Face> sketch_face(const ModelSketch& s, Axis axis, double w, con
   return face;
 }
 
-std::string boolean_errors(BRepAlgoAPI_BooleanOperation& op) {
-  std::ostringstream os;
-  op.DumpErrors(os);
-  std::string s = os.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s.empty() ? std::string("no details") : s;
-}
-
 template <typename Op>
 Expected<TopoDS_Shape> run_boolean(const TopoDS_Shape& a, const TopoDS_Shape& b, const char* name,
                                    const std::string& where, const CadBuildOptions& opt) {
-  Op op;
-  TopTools_ListOfShape args, tools;
-  args.Append(a);
-  tools.Append(b);
-  op.SetArguments(args);
-  op.SetTools(tools);
-  op.SetRunParallel(opt.parallel);
-  if (opt.fuzzy_value > 0) op.SetFuzzyValue(opt.fuzzy_value);
-  op.Build();
-  if (op.HasErrors()) return geom(where + ": " + name + " failed: " + boolean_errors(op));
-  if (!op.IsDone()) return geom(where + ": " + name + " did not complete");
-  TopoDS_Shape r = op.Shape();
-  if (r.IsNull()) return geom(where + ": " + name + " gave an empty shape");
+  auto r = occt_boolean<Op>(a, b, name, where + ": ", opt.parallel, opt.fuzzy_value);
+  if (!r) return r.error();
+  if (r->IsNull()) return geom(where + ": " + name + " gave an empty shape");
   return r;
 }
 

@@ -2,6 +2,7 @@
 
 #include "core/cad/sequence_build.h"
 
+#include "core/cad/occt_ops.h"
 #include "core/cad/occt_mesh.h"
 #include "core/cad/occt_shape.h"
 
@@ -255,10 +256,7 @@ SequenceSolid build_impl(const CadSequence& seq, const SequenceBuildOptions& o) 
   return out;
 }
 
-std::string occt_message(const Standard_Failure& e) {
-  const char* m = e.GetMessageString();
-  return std::string("OpenCASCADE error: ") + e.DynamicType()->Name() + (m && *m ? std::string(": ") + m : std::string());
-}
+std::string occt_message(const Standard_Failure& e) { return "OpenCASCADE error: " + occt_failure_text(e); }
 
 }  // namespace
 

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "core/cad/cad_solid.h"
+#include "core/cad/occt_ops.h"
 #include "core/cad/occt_shape.h"
 #include "core/cad/sequence_build.h"
 
@@ -46,31 +47,13 @@ double shape_volume(const TopoDS_Shape& s) {
   return g.Mass();
 }
 
-std::string occt_failure(const Standard_Failure& e) {
-  const char* m = e.GetMessageString();
-  return std::string("OpenCASCADE error: ") + e.DynamicType()->Name() + (m && *m ? std::string(": ") + m : std::string());
-}
+std::string occt_failure(const Standard_Failure& e) { return "OpenCASCADE error: " + occt_failure_text(e); }
 
 template <typename Op>
 Expected<double> boolean_volume(const TopoDS_Shape& a, const TopoDS_Shape& b, const char* name, const ExactIouOptions& opt) {
-  Op op;
-  TopTools_ListOfShape args, tools;
-  args.Append(a);
-  tools.Append(b);
-  op.SetArguments(args);
-  op.SetTools(tools);
-  op.SetRunParallel(opt.parallel);
-  if (opt.fuzzy_value > 0) op.SetFuzzyValue(opt.fuzzy_value);
-  op.Build();
-  if (op.HasErrors()) {
-    std::ostringstream os;
-    op.DumpErrors(os);
-    std::string s = os.str();
-    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-    return Error(ErrorKind::Geometry, std::string("exact IoU: ") + name + " failed: " + (s.empty() ? "no details" : s));
-  }
-  if (!op.IsDone()) return Error(ErrorKind::Geometry, std::string("exact IoU: ") + name + " did not complete");
-  const double v = shape_volume(op.Shape());  // an empty result (disjoint solids' common) has volume 0
+  auto r = occt_boolean<Op>(a, b, name, "exact IoU: ", opt.parallel, opt.fuzzy_value);
+  if (!r) return r.error();
+  const double v = shape_volume(*r);  // an empty result (disjoint solids' common) has volume 0
   if (!std::isfinite(v)) return Error(ErrorKind::Geometry, std::string("exact IoU: ") + name + " gave a non-finite volume");
   return v;
 }

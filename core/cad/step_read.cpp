@@ -2,6 +2,7 @@
 
 #include "core/cad/step_read.h"
 
+#include "core/cad/occt_ops.h"
 #include "core/cad/occt_mesh.h"
 #include "core/cad/occt_shape.h"
 
@@ -475,9 +476,7 @@ Expected<StepModel> read_step(const std::string& path, const StepReadOptions& op
   try {
     return read_step_impl(path, opts);
   } catch (const Standard_Failure& e) {
-    const char* m = e.GetMessageString();
-    return Error(ErrorKind::Geometry, path + ": OpenCASCADE error: " + e.DynamicType()->Name() +
-                                          (m && *m ? std::string(": ") + m : std::string()));
+    return Error(ErrorKind::Geometry, path + ": OpenCASCADE error: " + occt_failure_text(e));
   } catch (const std::exception& e) {
     return Error(ErrorKind::Generic, path + ": error while reading STEP: " + e.what());
   } catch (...) {
