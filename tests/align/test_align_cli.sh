@@ -8,18 +8,7 @@ BIN="$1"; SRC="$2"
 T="$(mktemp -d)"
 trap 'rm -rf "$T"' EXIT
 pass=0; fail=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
-}
-run() {  # run EXPECTED_CODE ARGS...
-  local want="$1"; shift
-  "$BIN" "$@" >"$T/out" 2>"$T/err"
-  local got=$?
-  if [ "$got" -ne "$want" ]; then echo "exit code $got, expected $want: prismcad $*"; cat "$T/err"; return 1; fi
-}
-out_has() { grep -q -- "$1" "$T/out" || { echo "stdout lacks '$1':"; cat "$T/out"; return 1; }; }
-err_has() { grep -q -- "$1" "$T/err" || { echo "stderr lacks '$1':"; cat "$T/err"; return 1; }; }
+. "$SRC/tests/common/cli_checks.sh"  # check, run, out_has, err_has
 
 # A 30 x 20 x 10 box turned by 25° about z, 12 outward triangles.
 awk 'BEGIN {

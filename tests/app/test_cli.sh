@@ -10,22 +10,7 @@ T="$(mktemp -d)"
 trap 'rm -rf "$T"' EXIT
 pass=0; fail=0
 
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
-}
-run() {  # run EXPECTED_CODE ARGS... : runs the binary, keeps stdout/stderr in $T/out $T/err
-  local want="$1"; shift
-  "$BIN" "$@" >"$T/out" 2>"$T/err"
-  local got=$?
-  if [ "$got" -ne "$want" ]; then
-    echo "exit code $got, expected $want: prismcad $*"; cat "$T/err"; return 1
-  fi
-}
-err_has() { grep -q -- "$1" "$T/err" || { echo "stderr lacks '$1':"; cat "$T/err"; return 1; }; }
-out_has() { grep -q -- "$1" "$T/out" || { echo "stdout lacks '$1':"; cat "$T/out"; return 1; }; }
-no_file() { [ ! -e "$1" ] || { echo "$1 exists"; return 1; }; }
-only_files() { [ "$(ls -A "$1" | wc -l)" -eq "$2" ] || { echo "$1 holds:"; ls -A "$1"; return 1; }; }
+. "$SRC/tests/common/cli_checks.sh"  # check, run, out_has, err_has, no_file, only_files
 
 SAMPLE="$SRC/assets/samples/bracket.npy"
 PLATE="$SRC/tests/data/step/plate_holes.step"  # 180 x 150 x 20 mm, five holes (tests/data/step/README.md)

@@ -13,10 +13,7 @@ CHILD=""
 trap '[ -n "$CHILD" ] && kill "$CHILD" 2>/dev/null; rm -rf "$T"' EXIT
 export OPENBLAS_NUM_THREADS=1
 pass=0; fail=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
-}
+. "$SRC/tests/common/cli_checks.sh"  # check
 lines() { if [ -f "$1" ]; then wc -l <"$1"; else echo 0; fi; }
 # keys FILE: the distinct (input, round) pairs of a results file
 keys() { sed -E 's/.*"input":"([^"]*)".*"round":([-0-9.e+]*).*/\1 \2/' "$1" | sort -u | wc -l; }  # keys are written sorted
