@@ -66,7 +66,6 @@ std::string reconstruct_failure(const ReconstructResult& r) {
 // The exact IoU and CD of a valid solid (see eval_job.h); missing pieces are noted, never fatal.
 void score_against_ground_truth(const ReconstructResult& r, const TriMesh& result_mesh, const TriMesh* mc_surface,
                                 const EvalInput& in, const EvalJobOptions& opt, EvalRecord& rec) {
-  rec.ground_truth = in.ground_truth;
   if (in.ground_truth == "solid" && !in.gt_solid.empty()) {
     auto moved = reference_solid(r.solid, in.to_source);
     Expected<ExactIouResult> e = moved ? exact_iou(*moved, in.gt_solid, opt.exact) : Expected<ExactIouResult>(moved.error());
