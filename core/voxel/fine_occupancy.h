@@ -1,0 +1,45 @@
+#pragma once
+// FineOccupancy: the input's inside at a resolution finer than the network's 64³ grid, in the same
+// canonical frame (voxel units, the grid covers [0, 64]³). The network needs 64³; the stages that fit
+// the model against the input (planes, profiles, sketches, refinement) need not, and with a fine
+// input a plane can sit where the part's face is instead of on the nearest voxel boundary.
+//
+// Cells: n per axis (a multiple of 64: 128, 256, 512), each 64 / n canonical voxels wide; cell
+// (i, j, k) covers [i, i + 1] x [j, j + 1] x [k, k + 1] * cell() and is inside when its centre is.
+// Bits are packed along z: bit (k % 64) of word ((i * n + j) * (n / 64) + k / 64) is cell (i, j, k),
+// so a z column is n / 64 consecutive words (the layout of the 64³ ModelVoxelizer, n / 64 times).
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace prismcad {
+
+struct FineOccupancy {
+  int n = 0;                   ///< cells per axis (0: no fine input); a multiple of 64
+  std::vector<uint64_t> bits;  ///< n² columns of n / 64 words (see above)
+
+  FineOccupancy() = default;
+  explicit FineOccupancy(int cells) : n(cells), bits(size_t(cells) * size_t(cells) * size_t(cells / 64), 0) {}
+
+  bool empty() const { return n == 0; }
+  int words_per_column() const { return n / 64; }
+  double cell() const { return 64.0 / double(n); }  ///< cell size, canonical voxels
+  size_t word(int i, int j, int k) const { return (size_t(i) * size_t(n) + size_t(j)) * size_t(n / 64) + size_t(k / 64); }
+  bool at(int i, int j, int k) const { return (bits[word(i, j, k)] >> (k % 64)) & 1u; }
+  void set(int i, int j, int k, bool inside = true) {
+    const uint64_t b = uint64_t(1) << (k % 64);
+    if (inside)
+      bits[word(i, j, k)] |= b;
+    else
+      bits[word(i, j, k)] &= ~b;
+  }
+  /// Cells inside.
+  long count() const {
+    long c = 0;
+    for (uint64_t w : bits) c += long(__builtin_popcountll(w));
+    return c;
+  }
+};
+
+}  // namespace prismcad
