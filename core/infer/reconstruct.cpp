@@ -641,12 +641,14 @@ Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, i
 }  // namespace
 
 Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, const CanonicalTransform& transform,
-                                               const ReconstructOptions& opt, const Progress* progress) const {
+                                               const ReconstructOptions& opt, const Progress* progress,
+                                               std::shared_ptr<const FineOccupancy> fine) const {
   const Impl& im = *impl_;
   auto t0 = Clock::now();
   ReconstructResult res;
   res.transform = transform;
   res.input = std::make_shared<const Grid3f>(canonical_sdf);
+  res.fine = std::move(fine);
   if (canonical_sdf.nx() != 64 || canonical_sdf.ny() != 64 || canonical_sdf.nz() != 64)
     return Error(ErrorKind::InvalidValue, "reconstruct: the canonical grid must be 64^3");
   if (std::none_of(canonical_sdf.data(), canonical_sdf.data() + canonical_sdf.size(), [](float v) { return v < 0; }))
@@ -816,6 +818,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       ReconstructResult trial;
       trial.transform = transform;
       trial.input = res.input;
+      trial.fine = res.fine;
       trial.pair = t.pair;
       trial.loops = std::move(t.loops);
       std::swap(trial.ranking, res.ranking);

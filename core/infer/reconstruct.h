@@ -27,6 +27,7 @@
 #include "core/infer/loop_choice.h"
 #include "core/infer/profile_loops.h"
 #include "core/infer/refine_model.h"
+#include "core/voxel/fine_occupancy.h"
 #include "core/model/parametric_model.h"
 #include "core/voxel/canonical_transform.h"
 #include "core/voxel/grid.h"
@@ -150,6 +151,9 @@ struct ReconstructResult {
   double model_iou = 0;           ///< model_input_iou of the model (run(); 0 when there is none)
   RefineReport refine;            ///< the refinement of the model built (iou_before == iou_after == 0: none)
   std::shared_ptr<const Grid3f> input;  ///< the canonical input run() was given (rebuilds refine against it)
+  /// The fine input run() was given (core/voxel/fine_occupancy.h), or null: the fine refinement and
+  /// rebuilds fit against it.
+  std::shared_ptr<const FineOccupancy> fine;
   std::vector<std::string> repairs;  ///< every attempt and change, in order
   ReconstructTimings timings;
   CanonicalTransform transform;   ///< canonical -> world, as given to run()
@@ -173,9 +177,11 @@ class Reconstructor {
 
   /// Reconstructs a canonical 64³ SDF. Error (Cancelled) when `progress` is cancelled; an input the
   /// network decodes to nothing, or for which no valid solid is made, is NOT an error: the result says
-  /// valid = false and `repairs` says why (so a report can still be written).
+  /// valid = false and `repairs` says why (so a report can still be written). `fine`, when given, is
+  /// the same input at a finer resolution in the same canonical frame (core/voxel/fine_occupancy.h).
   Expected<ReconstructResult> run(const Grid3f& canonical_sdf, const CanonicalTransform& transform,
-                                  const ReconstructOptions& opt = {}, const Progress* progress = nullptr) const;
+                                  const ReconstructOptions& opt = {}, const Progress* progress = nullptr,
+                                  std::shared_ptr<const FineOccupancy> fine = nullptr) const;
 
   /// Milliseconds spent on one loop, by stage.
   struct LoopTimings {
