@@ -32,7 +32,7 @@ struct EvalArgs {
   int chamfer_samples = 10000;
   int cd_samples = 8192;
   int pairs = ReconstructOptions().compare_pairs;
-  bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
+  bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false, fillets = false;
 };
 
 int print_table(const std::vector<EvalRecord>& records, const EvalArgs& a) {
@@ -70,6 +70,7 @@ Expected<EvalJobOptions> job_options(const EvalArgs& a) {
   jopt.chamfer.samples = a.chamfer_samples;
   jopt.cd.samples = a.cd_samples;
   jopt.timeout_s = a.timeout;
+  jopt.fillets = a.fillets;
   jopt.input.threads = 1;  // the workers are the parallelism
   return jopt;
 }
@@ -184,6 +185,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(100, 1000000))->capture_default_str();
   cmd->add_option("--timeout", args->timeout, "Seconds a reconstruction may run before it counts as a timeout (0: no limit)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  cmd->add_flag("--fillets", args->fillets, "As prismcad reconstruct --fillets: score the solid with the edges the input shows round filleted");
   cmd->add_option("--gallery", args->gallery, "Write PNGs of the worst results (target beside result) and DIR/index.md");
   cmd->add_option("--gallery-n", args->gallery_n, "Worst results (and failures) drawn in the gallery")
       ->check(CLI::Range(0, 10000))->capture_default_str();

@@ -12,6 +12,7 @@
 #include "app/asset_paths.h"
 #include "app/cli_common.h"
 #include "core/cad/cad_export.h"
+#include "core/cad/fillets.h"
 #include "core/cad/freecad_export.h"
 #include "core/common/atomic_file.h"
 #include "core/infer/retrieval.h"
@@ -42,7 +43,8 @@ struct ReconstructArgs {
   int k = 10;
   int fit_candidates = 1;
   int pairs = ReconstructOptions().compare_pairs;
-  bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
+  bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false, fillets = false;
+  double fillet_radius = 0;
 };
 
 Expected<int> parse_head(const std::string& s) {
@@ -141,9 +143,35 @@ int run_reconstruct(const ReconstructArgs& a) {
   auto res = rec->run(canon->sdf, to_input, opt, &progress);
   if (!res) return report_error(res.error().context(a.input));
 
+  // Fillets where the input shows its convex edges round (core/cad/fillets.h).
+  CadSolid solid = res->solid;
+  nlohmann::json fillets_json;
+  FreeCadExportOptions fo;
+  if ((a.fillets || a.fillet_radius > 0) && res->valid) {
+    FilletOptions fopt;
+    fopt.radius = a.fillet_radius;
+    auto plan = plan_fillets(res->solid, FilletInput{res->input, to_input}, fopt);
+    if (!plan) return report_error(plan.error().context(a.input));
+    auto filleted = apply_fillets(res->solid, *plan);
+    if (!filleted) return report_error(filleted.error().context(a.input));
+    solid = filleted->solid;
+    fo.fillet_radius = filleted->filleted > 0 ? plan->radius : 0;
+    fo.fillet_points = filleted->points;
+    fillets_json = {{"radius", plan->radius},
+                    {"estimated", plan->estimated},
+                    {"estimate_voxels", plan->estimate_voxels},
+                    {"edges", plan->edges},
+                    {"convex_edges", plan->convex_edges},
+                    {"planned", plan->edge_indices.size()},
+                    {"filleted", filleted->filleted},
+                    {"left_sharp", filleted->failed},
+                    {"note", filleted->note}};
+    if (!a.quiet) std::fprintf(stderr, "prismcad reconstruct: fillets: %s\n", filleted->note.c_str());
+  }
   if (!a.report.empty()) {
     nlohmann::json rj = nlohmann::json::parse(res->report_json());
     rj["alignment"] = alignment_json(*in);
+    if (!fillets_json.is_null()) rj["fillets"] = fillets_json;
     if (auto st = write_file_atomic(a.report, rj.dump(2) + "\n"); !st) return report_error(st.error());
   }
   if (!res->valid) {
@@ -157,26 +185,25 @@ int run_reconstruct(const ReconstructArgs& a) {
     for (const auto& p : written) std::filesystem::remove(p);
     return report_error(e);
   };
-  if (auto st = write_step(res->solid, a.step); !st) return fail(st.error());
+  if (auto st = write_step(solid, a.step); !st) return fail(st.error());
   written.push_back(a.step);
   if (!a.json.empty()) {
     if (auto st = write_model_file(a.json, res->model); !st) return fail(st.error());
     written.push_back(a.json);
   }
   if (!a.freecad.empty()) {
-    FreeCadExportOptions fo;
     fo.solids = res->solid.validity().solids;
     if (auto st = write_freecad_script(a.freecad, res->model, fo); !st) return fail(st.error());
     written.push_back(a.freecad);
   }
   if (!a.stl.empty()) {
-    if (auto st = write_stl(res->solid, a.stl); !st) return fail(st.error());
+    if (auto st = write_stl(solid, a.stl); !st) return fail(st.error());
     written.push_back(a.stl);
   }
   const RankedHead& p = res->ranking.pairs[size_t(res->pair)];
   const auto& t = res->timings;
   std::printf("%s: recipe %c, orientation %d (%s), %zu loops, volume %.6g, valid\n", a.input.c_str(), recipe_at(p.result.recipe).id,
-              p.orientation_index, p.result.orient.name().c_str(), res->loops.size(), res->solid.volume());
+              p.orientation_index, p.result.orient.name().c_str(), res->loops.size(), solid.volume());
   std::printf("timings: network %.0f ms, loops %.0f ms, retrieval %.0f ms, fit %.0f ms, refine %.0f ms, cad %.0f ms, "
               "pipeline %.0f ms, total %.0f ms\n",
               t.network_ms, t.loops_ms, t.retrieval_ms, t.fit_ms, t.refine_ms, t.cad_ms, t.total_ms,
@@ -260,6 +287,11 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-refine", args->no_refine, "Do not refine planes and sketches against the input (the paper's pipeline)");
   cmd->add_flag("--no-input-profiles", args->no_input_profiles, "Fit sketches to the decoded profile images only, not also to the input's optimal profiles");
   cmd->add_flag("--no-snap", args->no_snap, "Do not snap nearly coincident planes and nearly concentric circles before building");
+  cmd->add_flag("--fillets", args->fillets,
+                "Fillet the convex edges the input shows round, with the rounding radius estimated from the input "
+                "(STEP, STL and the FreeCAD script; the model JSON stays sharp)");
+  cmd->add_option("--fillet-radius", args->fillet_radius, "Fillet with this radius (input units) instead of the estimated one (implies --fillets)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or repair lines on stderr");
   cmd->callback([args, &exit_code] { exit_code = run_reconstruct(*args); });
 }

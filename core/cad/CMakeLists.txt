@@ -18,6 +18,12 @@ target_sources(pc_cad PRIVATE
 target_link_libraries(pc_cad PUBLIC pc_model PRIVATE
   TKPrim TKBO TKShHealing TKGeomAlgo)
 
+# Fillets of the convex edges a rounded input shows round (fillets, `--fillets`).
+target_sources(pc_cad PRIVATE
+  fillets.cpp
+)
+target_link_libraries(pc_cad PRIVATE TKFillet TKGeomAlgo)
+
 # Imported DeepCAD / Fusion 360 Gallery sequences (core/data/cad_sequence.h, header only) built into
 # solids, written as STEP and voxelized into the canonical frame (sequence_build).
 target_sources(pc_cad PRIVATE

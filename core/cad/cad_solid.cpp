@@ -404,6 +404,17 @@ Expected<CadSolid> build_impl(const ParametricModel& m, const CadBuildOptions& o
 
 }  // namespace
 
+CadSolid make_cad_solid(const TopoDS_Shape& shape) {
+  auto impl = std::make_shared<CadSolid::Impl>();
+  impl->shape = shape;
+  CadBuildOptions opt;
+  opt.shape_fix_invalid = false;
+  const auto t0 = Clock::now();
+  check(*impl, opt);
+  impl->timings.check_ms = ms_since(t0);
+  return CadSolid(std::move(impl));
+}
+
 Expected<CadSolid> build_solid(const ParametricModel& m, const CadBuildOptions& opt) {
   Status ok = validate_model(m);
   if (!ok) return ok.error();

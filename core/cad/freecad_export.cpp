@@ -513,8 +513,27 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
       prev = b;
     }
   }
-  os << "\nresult = " << prev << "\n"
-     << "doc.recompute()\n"
+  os << "\nresult = " << prev << "\n";
+  if (opt.fillet_radius > 0 && !opt.fillet_points.empty()) {
+    os << "\n# Fillets: the convex edges the rounded input shows round (prismcad --fillets). Edit fillet_r and\n"
+       << "# recompute; delete the Fillet object for the sharp part.\n"
+       << "doc.recompute()\n"
+       << "fillet_r = " << num(opt.fillet_radius) << "\n"
+       << "fillet_at = [";
+    for (size_t k = 0; k < opt.fillet_points.size(); ++k) {
+      const Vec3d& p = opt.fillet_points[k];
+      os << (k ? ", " : "") << "V(" << num(p.x) << ", " << num(p.y) << ", " << num(p.z) << ")";
+    }
+    os << "]\n"
+       << "fillet_tol = " << num(1e-3 * m.transform.scale) << "\n"
+       << "fillet = doc.addObject('Part::Fillet', 'Fillet')\n"
+       << "fillet.Base = result\n"
+       << "fillet.Edges = [(i + 1, fillet_r, fillet_r) for i, e in enumerate(result.Shape.Edges)\n"
+       << "                if min(e.distToShape(Part.Vertex(p))[0] for p in fillet_at) < fillet_tol]\n"
+       << "result.Visibility = False\n"
+       << "result = fillet\n";
+  }
+  os << "doc.recompute()\n"
      << "shape = result.Shape\n"
      << "valid = not shape.isNull() and shape.isValid()\n"
      << "print('prismcad: volume %.12g valid %s' % (shape.Volume if valid else 0.0, valid))\n"

@@ -17,13 +17,17 @@
 // profile's loop is carried as built (each curve held by a Block constraint), with a comment.
 // Everything is in world units: the sketch placement carries the orientation and the offset, and
 // lengths are sketch units x placement scale x transform scale (angles unchanged).
+// Fillets, when given, follow as one Part::Fillet on the result, its radius a variable at the top
+// of the block and its edges found by the points given (an edge of the rebuilt solid through one).
 // Run headless: `freecadcmd script.py`; it prints "prismcad: volume V valid True" and, when the
 // environment variable PRISMCAD_FCSTD names a file, saves the document there.
 // Plain C++ (no OCCT): the script is text.
 
 #include <string>
+#include <vector>
 
 #include "core/common/expected.h"
+#include "core/common/vec.h"
 #include "core/model/parametric_model.h"
 
 namespace prismcad {
@@ -34,6 +38,10 @@ struct FreeCadExportOptions {
   /// Solids of the built result (CadValidity::solids): a PartDesign body holds one, so with more the
   /// script uses Part features.
   int solids = 1;
+  /// Fillets (core/cad/fillets.h, `--fillets`): a Part::Fillet of this radius (world units) on the
+  /// edges of the result that pass through these points (world units), found when the script runs.
+  double fillet_radius = 0;
+  std::vector<Vec3d> fillet_points;
 };
 
 /// The script text. Error (InvalidValue) when the model does not validate or a sketch uses an

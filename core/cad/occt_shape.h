@@ -14,6 +14,10 @@ struct SequenceSolid;
 /// The solid's shape (world units). Precondition: !solid.empty().
 const TopoDS_Shape& cad_shape(const CadSolid& solid);
 
+/// A CadSolid holding `shape` (world units), measured and checked as build_solid checks its result
+/// (no ShapeFix).
+CadSolid make_cad_solid(const TopoDS_Shape& shape);
+
 /// The shape of an imported sequence's solid (its build units). Precondition: solid.shape is set.
 const TopoDS_Shape& sequence_shape(const SequenceSolid& solid);
 

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/cad/cad_export.h"
+#include "core/cad/fillets.h"
 #include "core/infer/head_selection.h"
 #include "core/mesh/marching_cubes.h"
 #include "core/recipe/recipe.h"
@@ -191,6 +192,19 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   rec.timings_ms["refine"] = t.refine_ms;
   rec.timings_ms["cad"] = t.cad_ms;
 
+  if (opt.fillets && r->valid && !r->solid.empty()) {
+    const auto tf = Clock::now();
+    auto plan = plan_fillets(r->solid, FilletInput{r->input, r->transform});
+    if (plan) {
+      rec.fillet_radius = plan->estimate_voxels;
+      auto done = apply_fillets(r->solid, *plan);
+      if (done && done->filleted > 0) {
+        r->solid = done->solid;
+        rec.fillets = done->filleted;
+      }
+    }
+    rec.timings_ms["fillets"] = ms_since(tf);
+  }
   const auto t2 = Clock::now();
   score_reconstruction(*r, *in, opt, rec);
   rec.timings_ms["score"] = ms_since(t2);

@@ -40,6 +40,7 @@ struct EvalJobOptions {
   ExactIouOptions exact;           ///< exact IoU Booleans
   EvalInputOptions input;          ///< canonical resolution and margin, voxelization threads
   double timeout_s = 0;            ///< > 0: a reconstruction running past this many seconds is a timeout
+  bool fillets = false;            ///< fillet the edges the input shows round (core/cad/fillets.h) before scoring
 };
 
 /// Scores a reconstruction of `in` into `rec` (valid, cad_iou, voxel_iou, chamfer, exact_iou, cd,

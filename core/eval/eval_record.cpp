@@ -57,6 +57,10 @@ std::string record_to_json_line(const EvalRecord& r) {
   j["cd"] = optional_number(r.cd);
   if (!r.cd_reference.empty()) j["cd_reference"] = r.cd_reference;
   if (!r.failure.empty()) j["failure"] = r.failure;
+  if (r.fillet_radius) {
+    j["fillet_radius"] = *r.fillet_radius;
+    j["fillets"] = r.fillets;
+  }
   // Invalid UTF-8 in a path or message must not make the line unwritable: replace it.
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
@@ -100,6 +104,8 @@ Expected<EvalRecord> record_from_json_line(const std::string& line) {
     r.cd = read_optional_number(j, "cd");
     r.cd_reference = j.value("cd_reference", std::string());
     r.failure = j.value("failure", std::string());
+    r.fillet_radius = read_optional_number(j, "fillet_radius");
+    r.fillets = j.value("fillets", 0);
   } catch (const nlohmann::json::exception& e) {
     return Error(ErrorKind::Format, std::string("a field of the wrong type: ") + e.what());
   }

@@ -29,6 +29,8 @@
 //   recipe       the chosen head's recipe id (A..R); orientation: its index into all_orientations()
 //   gt_recipe, gt_extrusions, gt_axis_aligned  what the ground truth says, where it says it
 //   subset       ground truth with only axis-aligned sketch planes and at most three extrusions
+//   fillet_radius, fillets  with --fillets: the rounding radius estimated from the input (voxels; 0
+//                when the input shows none) and the edges filleted; the scores are of the filleted solid
 //   stage, error where it failed ("input", "reconstruct", "score") and why; a reconstruction that ran
 //                but made no valid solid has stage "reconstruct" and the pipeline's last repair note
 //
@@ -71,6 +73,8 @@ struct EvalRecord {
   std::optional<double> cd;            ///< CAD-Recode Chamfer distance (normalised units², not x 10³)
   std::string cd_reference;            ///< "solid", "mesh", "marching_cubes"
   std::string failure;                 ///< a kFailureCauses entry, empty for a valid solid
+  std::optional<double> fillet_radius; ///< --fillets: estimated rounding radius, voxels (0: none shown)
+  int fillets = 0;                     ///< --fillets: edges filleted
 
   /// True when the input could not be loaded (nothing was reconstructed).
   bool input_failed() const { return stage == "input"; }

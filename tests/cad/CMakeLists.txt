@@ -43,6 +43,10 @@ prismcad_add_test(test_build_cli SOURCES test_build_cli.cpp LIBS pc_cad pc_model
 target_compile_definitions(test_build_cli PRIVATE PRISMCAD_BUILD_CLI="$<TARGET_FILE:prismcad-build-cli>")
 add_dependencies(test_build_cli prismcad-build-cli)
 
+# Fillets for rounded inputs (core/cad/fillets.h): radius estimate, edge choice, OCCT fillets.
+prismcad_add_test(test_fillets SOURCES test_fillets.cpp
+  LIBS pc_cad pc_model TKernel TKMath TKBRep TKPrim TKTopAlgo)
+
 prismcad_add_bench(bench_cad SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_cad.cpp
   LIBS pc_cad pc_model pc_sketch)
 

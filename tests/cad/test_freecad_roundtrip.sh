@@ -6,6 +6,7 @@
 #   * the bundled samples (assets/samples/*.npy) and PRISMCAD_ROUNDTRIP_SYNTH (default 34) held-out
 #     synthetic parts (`prismcad synth --seed 2000001`, generated here), each through
 #     `prismcad reconstruct IN -o OUT.step --freecad OUT.py` (two at a time);
+#   * the rounded bracket sample again with --fillets (its script ends in a Part::Fillet);
 #   * the models of tests/data/freecad/*.json, which need the loop repair, through
 #     `prismcad build MODEL.json -o OUT.step --freecad OUT.py` (each must report a repair).
 # Then one freecadcmd process runs tests/cad/freecad_roundtrip.py on all of them (sketches solve, IoU
@@ -61,6 +62,18 @@ for model in "$SRC"/tests/data/freecad/*.json; do
   grep '^repair: ' "$T/parts/$name.log" | sed "s/^/$name: /"
   printf '%s\t%s\t%s\n' "$name" "$T/parts/$name.py" "$T/parts/$name.step" >>"$list"
 done
+
+# The rounded bracket again with --fillets: the script's Part::Fillet must find the same edges and
+# rebuild the filleted solid.
+name="bracket_fillets"
+if ! "$PRISMCAD" reconstruct "$SRC/assets/samples/bracket.npy" -o "$T/parts/$name.step" --freecad "$T/parts/$name.py" \
+    --report "$T/parts/$name.json" --fillets -q >"$T/parts/$name.log" 2>&1; then
+  echo "FAIL: prismcad reconstruct --fillets bracket:"; cat "$T/parts/$name.log"; exit 1
+fi
+if ! grep -q "Part::Fillet" "$T/parts/$name.py"; then
+  echo "FAIL: the rounded bracket's script has no fillet (report: $(grep -A9 '"fillets"' "$T/parts/$name.json" | tr -s ' \n' ' '))"; exit 1
+fi
+printf '%s\t%s\t%s\n' "$name" "$T/parts/$name.py" "$T/parts/$name.step" >>"$list"
 
 # Which parts the repair changed (the reconstructions' reports list their repairs).
 grep -l 'shrunk\|dropped\|concentric' "$T"/parts/*.report.json 2>/dev/null | sed 's|.*/||; s|\.report\.json$||; s|^|repaired in reconstruction: |' || true
