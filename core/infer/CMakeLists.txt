@@ -15,13 +15,14 @@ endif()
 # Geometry side of inference (no LibTorch): profile image -> loops, envelope arrays -> planes, sketch
 # fitting by Nelder-Mead over template dimensions and pose with libslvs re-solves, sketch composition
 # (quarter turns, holes merged into their outer sketch), refinement of an assembled model against the
-# input occupancy (refine_model.h).
+# input occupancy (refine_model.h) and against a fine input (fine_refine.h).
 add_library(pc_infer_geom STATIC
   profile_loops.cpp
   planes.cpp
   fit_sketch.cpp
   compose_sketch.cpp
   refine_model.cpp
+  fine_refine.cpp
   loop_choice.cpp
 )
 target_link_libraries(pc_infer_geom PUBLIC pc_sketch pc_model pc_recipe pc_voxel pc_common NLopt::nlopt)

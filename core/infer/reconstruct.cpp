@@ -548,7 +548,8 @@ struct PreparedModel {
 };
 
 Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<LoopResult>& loops, const CanonicalTransform& tr,
-                                      const Grid3f* input, const ReconstructOptions& opt, ReconstructTimings& t) {
+                                      const Grid3f* input, const ReconstructOptions& opt, ReconstructTimings& t,
+                                      const FineOccupancy* fine = nullptr) {
   PreparedModel p;
   auto tc = Clock::now();
   auto m = assemble(pair, loops, tr, &p.notes);
@@ -569,6 +570,19 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
     } else {
       p.notes.push_back("refinement skipped: " + rr.error().message);
       p.model = p.unrefined;
+    }
+  }
+  if (fine && !fine->empty() && opt.fine_refine.enabled) {
+    auto tf = Clock::now();
+    auto fr = fine_refine(p.model, *fine, opt.fine_refine);
+    t.fine_ms += ms_since(tf);
+    if (fr) {
+      p.refine.fine = *fr;
+      p.refined = p.refined || !fr->changes.empty();
+      p.notes.push_back("fine refinement (" + std::to_string(fr->n) + "^3): fine IoU " + std::to_string(fr->iou_before) + " -> " +
+                        std::to_string(fr->iou_after) + " (" + std::to_string(fr->changes.size()) + " changes)");
+    } else {
+      p.notes.push_back("fine refinement skipped: " + fr.error().message);
     }
   }
   if (opt.snap) {
@@ -601,7 +615,7 @@ Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, i
   const RankedHead& pair = res.ranking.pairs[size_t(res.pair)];
   const std::string tag = pair_tag(pair);
   for (int attempt = 0; attempt <= swaps; ++attempt) {
-    Expected<PreparedModel> prep = prepare_model(pair, res.loops, res.transform, res.input.get(), opt, res.timings);
+    Expected<PreparedModel> prep = prepare_model(pair, res.loops, res.transform, res.input.get(), opt, res.timings, res.fine.get());
     if (!prep) {
       res.repairs.push_back(tag + ": " + prep.error().message);
       return {};  // planes failed: no swap of sketches helps

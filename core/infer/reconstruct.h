@@ -94,6 +94,10 @@ struct ReconstructOptions {
   /// model that gives no valid solid falls back to the unrefined one.
   bool refine = true;
   RefineOptions refine_options;
+  /// With a fine input (run()'s `fine`): after the refinement above, the planes and sketches of the
+  /// model built are refined against it (fine_refine.h); fine_refine.enabled = false skips it (the
+  /// results are then those without a fine input). Not run for the quick preparation that ranks pairs.
+  FineRefineOptions fine_refine;
   /// Profiles from the input (refine_model.h ModelVoxelizer::optimal_profile): after the loops of the
   /// decoded profile images are fitted, each extrusion's IoU-optimal profile given the input and the
   /// other extrusions is split into loops and fitted the same way; it replaces the decoded loops of
@@ -139,6 +143,7 @@ struct LoopResult {
 
 struct ReconstructTimings {
   double network_ms = 0, loops_ms = 0, retrieval_ms = 0, fit_ms = 0, refine_ms = 0, cad_ms = 0, total_ms = 0;
+  double fine_ms = 0;  ///< the fine refinement (fine_refine.h; 0 without a fine input)
 };
 
 struct ReconstructResult {

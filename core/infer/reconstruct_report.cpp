@@ -55,6 +55,10 @@ std::string ReconstructResult::report_json() const {
   j["repairs"] = repairs;
   j["refine"] = {{"iou_before", refine.iou_before}, {"iou_after", refine.iou_after}, {"evaluations", refine.evaluations},
                  {"rounds", refine.rounds}, {"ms", refine.ms}, {"changes", refine.changes}};
+  if (refine.fine.n > 0)
+    j["refine"]["fine"] = {{"n", refine.fine.n},           {"iou_before", refine.fine.iou_before}, {"iou_after", refine.fine.iou_after},
+                           {"evaluations", refine.fine.evaluations}, {"rounds", refine.fine.rounds}, {"ms", refine.fine.ms},
+                           {"changes", refine.fine.changes}};
   if (!solid.empty()) {
     const CadValidity& v = solid.validity();
     const Box3d& b = solid.bounds();
@@ -68,6 +72,7 @@ std::string ReconstructResult::report_json() const {
   }
   j["timings_ms"] = {{"network", timings.network_ms}, {"loops", timings.loops_ms}, {"retrieval", timings.retrieval_ms},
                      {"fit", timings.fit_ms},         {"refine", timings.refine_ms}, {"cad", timings.cad_ms},     {"total", timings.total_ms}};
+  if (timings.fine_ms > 0) j["timings_ms"]["fine"] = timings.fine_ms;
   return j.dump(2) + "\n";
 }
 

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "core/common/expected.h"
+#include "core/infer/fine_refine.h"
 #include "core/model/parametric_model.h"
 #include "core/voxel/grid.h"
 
@@ -113,6 +114,7 @@ struct RefineReport {
   int rounds = 0;                ///< rounds run
   double ms = 0;                 ///< wall time
   std::vector<std::string> changes;  ///< one line per kept change, e.g. "extrusion 1 end 40.5 -> 42"
+  FineRefineReport fine;         ///< the fine refinement after it (fine_refine.h; n == 0: none ran)
 };
 
 /// Refines `m` in place as the header says. The model's recipe, orientation, template names and

@@ -1,0 +1,477 @@
+#include "core/infer/fine_refine.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "core/infer/fit_sketch.h"
+#include "core/sketch/rasterize.h"
+
+namespace prismcad {
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+uint64_t reverse_bits(uint64_t v) {
+  v = ((v >> 1) & 0x5555555555555555ull) | ((v & 0x5555555555555555ull) << 1);
+  v = ((v >> 2) & 0x3333333333333333ull) | ((v & 0x3333333333333333ull) << 2);
+  v = ((v >> 4) & 0x0F0F0F0F0F0F0F0Full) | ((v & 0x0F0F0F0F0F0F0F0Full) << 4);
+  v = ((v >> 8) & 0x00FF00FF00FF00FFull) | ((v & 0x00FF00FF00FF00FFull) << 8);
+  v = ((v >> 16) & 0x0000FFFF0000FFFFull) | ((v & 0x0000FFFF0000FFFFull) << 16);
+  return (v >> 32) | (v << 32);
+}
+
+/// Words of the slices k along an axis whose cell centre (k + 0.5) h lies in [start, end].
+std::vector<uint64_t> slab_words(int n, double start, double end) {
+  const double h = 64.0 / double(n);
+  std::vector<uint64_t> w(size_t(n / 64), 0);
+  for (int k = 0; k < n; ++k) {
+    const double c = (k + 0.5) * h;
+    if (c >= start && c <= end) w[size_t(k / 64)] |= uint64_t(1) << (k % 64);
+  }
+  return w;
+}
+
+/// Words of one extrusion (column (i, j) of the recipe frame is words [(i n + j) W, + W)): profile
+/// `p` (n², by u) between the planes, along `axis`; the layout of refine_model.cpp's, n / 64 words deep.
+void extrusion_words(int n, int axis, const std::vector<uint8_t>& p, double start, double end, std::vector<uint64_t>& words) {
+  const size_t W = size_t(n / 64), cols = size_t(n) * size_t(n);
+  words.assign(cols * W, 0);
+  const std::vector<uint64_t> slab = slab_words(n, start, end);
+  const auto inside = [&](int k) { return (slab[size_t(k / 64)] >> (k % 64)) & 1u; };
+  if (axis == int(Axis::Z)) {  // (u, v) = (x, y)
+    for (size_t c = 0; c < cols; ++c)
+      if (p[c]) std::copy(slab.begin(), slab.end(), words.begin() + long(c * W));
+    return;
+  }
+  // Along x the profile is (u, v) = (y, z): a column's bits are profile row u = j; along y it is
+  // (z, x): the column's bits are the profile cells (k, i).
+  std::vector<uint64_t> col(size_t(n) * W, 0);
+  for (int a = 0; a < n; ++a)
+    for (int k = 0; k < n; ++k) {
+      const size_t pi = axis == int(Axis::X) ? size_t(a) * size_t(n) + size_t(k) : size_t(k) * size_t(n) + size_t(a);
+      if (p[pi]) col[size_t(a) * W + size_t(k / 64)] |= uint64_t(1) << (k % 64);
+    }
+  for (int s = 0; s < n; ++s) {
+    if (!inside(s)) continue;
+    for (int t = 0; t < n; ++t) {
+      // X: slab along i (s), column j = t reads col[t]; Y: slab along j (s), column i = t reads col[t].
+      const size_t c = axis == int(Axis::X) ? size_t(s) * size_t(n) + size_t(t) : size_t(t) * size_t(n) + size_t(s);
+      std::copy(col.begin() + long(size_t(t) * W), col.begin() + long(size_t(t + 1) * W), words.begin() + long(c * W));
+    }
+  }
+}
+
+void apply_op(int op, const std::vector<uint64_t>& w, std::vector<uint64_t>& m) {
+  const size_t n = m.size();
+  switch (BoolOp(op)) {
+    case BoolOp::New:
+    case BoolOp::Join:
+      for (size_t c = 0; c < n; ++c) m[c] |= w[c];
+      break;
+    case BoolOp::Cut:
+      for (size_t c = 0; c < n; ++c) m[c] &= ~w[c];
+      break;
+    case BoolOp::Intersect:
+      for (size_t c = 0; c < n; ++c) m[c] &= w[c];
+      break;
+  }
+}
+
+}  // namespace
+
+FineOccupancy fine_to_recipe_frame(const FineOccupancy& in, const Orientation& o) {
+  if (o.is_identity() || in.empty()) return in;
+  const int n = in.n;
+  const size_t W = size_t(in.words_per_column());
+  FineOccupancy out(n);
+  // Input coordinate along input axis src[r] for recipe coordinate p: p or n - 1 - p.
+  auto input_cell = [&](int r, int p) { return o.flip[size_t(r)] ? n - 1 - p : p; };
+  if (o.src[2] == 2) {  // recipe z is input z: whole columns, reversed when flipped
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        std::array<int, 3> q{0, 0, 0};
+        q[size_t(o.src[0])] = input_cell(0, i);
+        q[size_t(o.src[1])] = input_cell(1, j);
+        const uint64_t* src = in.bits.data() + in.word(q[0], q[1], 0);
+        uint64_t* dst = out.bits.data() + out.word(i, j, 0);
+        for (size_t w = 0; w < W; ++w) dst[w] = o.flip[2] ? reverse_bits(src[W - 1 - w]) : src[w];
+      }
+    return out;
+  }
+  // Recipe z runs along input x or y: the bits are gathered. Input z is recipe axis rz; iterating it
+  // innermost on the input side reads whole words.
+  int rz = 0;
+  for (int r = 0; r < 3; ++r)
+    if (o.src[size_t(r)] == 2) rz = r;
+  std::array<int, 3> p{0, 0, 0}, q{0, 0, 0};
+  for (p[2] = 0; p[2] < n; ++p[2]) {
+    q[size_t(o.src[2])] = input_cell(2, p[2]);
+    const int ra = rz == 0 ? 1 : 0;  // the recipe axis (of x, y) that is not rz
+    for (p[size_t(ra)] = 0; p[size_t(ra)] < n; ++p[size_t(ra)]) {
+      q[size_t(o.src[size_t(ra)])] = input_cell(ra, p[size_t(ra)]);
+      q[2] = 0;
+      const uint64_t* src = in.bits.data() + in.word(q[0], q[1], 0);
+      for (size_t w = 0; w < W; ++w) {
+        uint64_t v = src[w];
+        while (v) {
+          const int b = __builtin_ctzll(v);
+          v &= v - 1;
+          const int qz = int(w) * 64 + b;
+          p[size_t(rz)] = o.flip[size_t(rz)] ? n - 1 - qz : qz;
+          out.set(p[0], p[1], p[2]);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+Expected<FineModelVoxelizer> FineModelVoxelizer::create(const ParametricModel& m, const FineOccupancy& fine) {
+  if (fine.empty() || fine.n % 64 != 0 || fine.n < 64)
+    return Error(ErrorKind::InvalidValue, "fine voxelization: the fine input must have n a positive multiple of 64 (n = " +
+                                              std::to_string(fine.n) + ")");
+  const size_t expect = size_t(fine.n) * size_t(fine.n) * size_t(fine.n / 64);
+  if (fine.bits.size() != expect)
+    return Error(ErrorKind::InvalidValue, "fine voxelization: the fine input holds " + std::to_string(fine.bits.size()) +
+                                              " words, not the " + std::to_string(expect) + " of n = " + std::to_string(fine.n));
+  if (m.recipe < 0 || m.recipe >= recipe_count()) return Error(ErrorKind::InvalidValue, "fine voxelization: recipe out of range");
+  const Recipe& recipe = m.recipe_row();
+  if (int(m.extrusions.size()) != recipe.num_extrusions())
+    return Error(ErrorKind::InvalidValue, "fine voxelization: " + std::to_string(m.extrusions.size()) + " extrusions for recipe " +
+                                              recipe.id + " of " + std::to_string(recipe.num_extrusions()));
+  FineModelVoxelizer v;
+  v.n_ = fine.n;
+  v.input_ = fine_to_recipe_frame(fine, m.orientation);
+  for (size_t e = 0; e < m.extrusions.size(); ++e) {
+    const ModelExtrusion& mx = m.extrusions[e];
+    Extrusion x;
+    x.axis = int(mx.axis);
+    x.op = int(mx.op);
+    x.start = mx.start;
+    x.end = mx.end;
+    x.mask = extrusion_mask(mx, v.n_);
+    v.x_.push_back(std::move(x));
+    v.rebuild(int(e));
+  }
+  return v;
+}
+
+void FineModelVoxelizer::add_profile(const Profile& placed, int n, std::vector<uint8_t>& mask) {
+  const double h = 64.0 / double(n);
+  mask.resize(size_t(n) * size_t(n), 0);
+  const auto polys = flatten_profile(placed, 0.05 * h);
+  std::vector<double> xs;
+  for (int j = 0; j < n; ++j) {
+    scanline_crossings(polys, (j + 0.5) * h, xs);
+    for (size_t k = 0; k + 1 < xs.size(); k += 2) {
+      // Cell centres (i + 0.5) h in [x0, x1).
+      const int i0 = std::max(0, int(std::ceil(xs[k] / h - 0.5)));
+      const int i1 = std::min(n, int(std::ceil(xs[k + 1] / h - 0.5)));
+      for (int i = i0; i < i1; ++i) mask[size_t(i) * size_t(n) + size_t(j)] = 1;
+    }
+  }
+}
+
+std::vector<uint8_t> FineModelVoxelizer::extrusion_mask(const ModelExtrusion& x, int n) {
+  std::vector<uint8_t> mask(size_t(n) * size_t(n), 0);
+  for (const ModelSketch& s : x.sketches) add_profile(s.placed_profile(), n, mask);
+  return mask;
+}
+
+void FineModelVoxelizer::rebuild(int e) {
+  Extrusion& x = x_[size_t(e)];
+  extrusion_words(n_, x.axis, x.mask, x.start, x.end, x.words);
+  dirty_ = true;
+}
+
+void FineModelVoxelizer::combine() const {
+  if (!dirty_) return;
+  model_.assign(input_.bits.size(), 0);
+  for (const Extrusion& x : x_) apply_op(x.op, x.words, model_);
+  dirty_ = false;
+}
+
+std::pair<long, long> FineModelVoxelizer::counts() const {
+  combine();
+  long inter = 0, uni = 0;
+  const uint64_t* in = input_.bits.data();
+  for (size_t c = 0; c < model_.size(); ++c) {
+    inter += __builtin_popcountll(model_[c] & in[c]);
+    uni += __builtin_popcountll(model_[c] | in[c]);
+  }
+  return {inter, uni};
+}
+
+double FineModelVoxelizer::iou() const {
+  const auto [inter, uni] = counts();
+  return uni ? double(inter) / double(uni) : 1.0;
+}
+
+void FineModelVoxelizer::set_profile(int e, const std::vector<uint8_t>& mask) {
+  x_[size_t(e)].mask = mask;
+  rebuild(e);
+}
+
+void FineModelVoxelizer::set_planes(int e, double start, double end) {
+  x_[size_t(e)].start = start;
+  x_[size_t(e)].end = end;
+  rebuild(e);
+}
+
+FineOccupancy FineModelVoxelizer::occupancy() const {
+  combine();
+  FineOccupancy out(n_);
+  out.bits = model_;
+  return out;
+}
+
+FineModelVoxelizer::ColumnGains FineModelVoxelizer::column_gains(int e) const {
+  const Extrusion& xe = x_[size_t(e)];
+  const size_t cells = size_t(n_) * size_t(n_), W = size_t(n_ / 64), words = cells * W;
+  std::vector<uint64_t> full, on(words, 0), off(words, 0);
+  extrusion_words(n_, xe.axis, std::vector<uint8_t>(cells, 1), xe.start, xe.end, full);
+  for (size_t i = 0; i < x_.size(); ++i) {
+    apply_op(x_[i].op, int(i) == e ? full : x_[i].words, on);
+    if (int(i) != e) apply_op(x_[i].op, x_[i].words, off);
+    else if (BoolOp(x_[i].op) == BoolOp::Intersect) std::fill(off.begin(), off.end(), 0);  // an empty intersection keeps nothing
+  }
+  ColumnGains g;
+  g.di.assign(cells, 0);
+  g.du.assign(cells, 0);
+  const uint64_t* in = input_.bits.data();
+  for (size_t w = 0; w < words; ++w) {
+    g.inter += __builtin_popcountll(off[w] & in[w]);
+    g.uni += __builtin_popcountll(off[w] | in[w]);
+  }
+  for (size_t c = 0; c < cells; ++c) {
+    for (size_t w = 0; w < W; ++w) {
+      const size_t a = c * W + w;
+      const uint64_t oi = on[a] & in[a], fi = off[a] & in[a], ou = on[a] | in[a], fu = off[a] | in[a];
+      if (xe.axis == int(Axis::Z)) {
+        g.di[c] += __builtin_popcountll(oi) - __builtin_popcountll(fi);
+        g.du[c] += __builtin_popcountll(ou) - __builtin_popcountll(fu);
+        continue;
+      }
+      uint64_t diff = (oi ^ fi) | (ou ^ fu);
+      if (!diff) continue;
+      const int i = int(c / size_t(n_)), j = int(c % size_t(n_));
+      while (diff) {
+        const int b = __builtin_ctzll(diff);
+        diff &= diff - 1;
+        const int k = int(w) * 64 + b;
+        // Along x the column is (u, v) = (j, k); along y it is (k, i).
+        const size_t p = xe.axis == int(Axis::X) ? size_t(j) * size_t(n_) + size_t(k) : size_t(k) * size_t(n_) + size_t(i);
+        g.di[p] += int(((oi >> b) & 1u)) - int(((fi >> b) & 1u));
+        g.du[p] += int(((ou >> b) & 1u)) - int(((fu >> b) & 1u));
+      }
+    }
+  }
+  return g;
+}
+
+std::vector<uint8_t> FineModelVoxelizer::optimal_profile(int e) const {
+  const ColumnGains g = column_gains(e);
+  const size_t cells = g.di.size();
+  std::vector<uint8_t> mask(cells, 0), best(cells, 0);
+  double lambda = g.uni ? double(g.inter) / double(g.uni) : 0.0, best_iou = lambda;
+  for (int it = 0; it < 30; ++it) {
+    long inter = g.inter, uni = g.uni;
+    for (size_t c = 0; c < cells; ++c) {
+      mask[c] = double(g.di[c]) - lambda * double(g.du[c]) > 0 ? 1 : 0;
+      if (mask[c]) {
+        inter += g.di[c];
+        uni += g.du[c];
+      }
+    }
+    const double iou = uni ? double(inter) / double(uni) : 1.0;
+    if (!(iou > best_iou + 1e-12)) break;
+    best_iou = lambda = iou;
+    best = mask;
+  }
+  return best;
+}
+
+namespace {
+
+struct PlaneUse {
+  int e = 0;
+  bool end = false;
+};
+
+/// The fine IoU of extrusion e with one sketch's placed profile added to the fixed mask of its other
+/// sketches, from the column gains (see the header): per-row prefix sums of the gains of the columns
+/// the others leave free.
+class SketchObjective {
+ public:
+  SketchObjective(const FineModelVoxelizer::ColumnGains& g, const std::vector<uint8_t>& others, int n) : n_(n) {
+    inter_ = g.inter;
+    uni_ = g.uni;
+    const size_t N = size_t(n);
+    pi_.assign(N * (N + 1), 0);
+    pu_.assign(N * (N + 1), 0);
+    for (size_t j = 0; j < N; ++j) {
+      long* ri = &pi_[j * (N + 1)];
+      long* ru = &pu_[j * (N + 1)];
+      for (size_t i = 0; i < N; ++i) {
+        const size_t c = i * N + j;
+        const bool taken = others[c] != 0;
+        if (taken) {
+          inter_ += g.di[c];
+          uni_ += g.du[c];
+        }
+        ri[i + 1] = ri[i] + (taken ? 0 : g.di[c]);
+        ru[i + 1] = ru[i] + (taken ? 0 : g.du[c]);
+      }
+    }
+  }
+  double operator()(const Profile& placed) {
+    const double h = 64.0 / double(n_);
+    const size_t N = size_t(n_);
+    const auto polys = flatten_profile(placed, 0.05 * h);
+    long inter = inter_, uni = uni_;
+    for (int j = 0; j < n_; ++j) {
+      scanline_crossings(polys, (j + 0.5) * h, xs_);
+      const long* ri = &pi_[size_t(j) * (N + 1)];
+      const long* ru = &pu_[size_t(j) * (N + 1)];
+      for (size_t k = 0; k + 1 < xs_.size(); k += 2) {
+        const int i0 = std::clamp(int(std::ceil(xs_[k] / h - 0.5)), 0, n_);
+        const int i1 = std::clamp(int(std::ceil(xs_[k + 1] / h - 0.5)), 0, n_);
+        if (i1 <= i0) continue;
+        inter += ri[i1] - ri[i0];
+        uni += ru[i1] - ru[i0];
+      }
+    }
+    return uni ? double(inter) / double(uni) : 1.0;
+  }
+
+ private:
+  int n_;
+  long inter_ = 0, uni_ = 0;
+  std::vector<long> pi_, pu_;
+  std::vector<double> xs_;
+};
+
+}  // namespace
+
+Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& fine, const FineRefineOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto created = FineModelVoxelizer::create(m, fine);
+  if (!created) return created.error().context("fine refinement");
+  FineModelVoxelizer& vox = *created;
+  const int n = vox.n();
+  const double h = vox.cell();
+  FineRefineReport rep;
+  rep.n = n;
+  rep.iou_before = vox.iou();
+  const Recipe& recipe = m.recipe_row();
+  std::map<int, std::vector<PlaneUse>> planes;
+  for (int e = 0; e < recipe.num_extrusions(); ++e) {
+    planes[recipe.extrusions[size_t(e)].start.array].push_back({e, false});
+    planes[recipe.extrusions[size_t(e)].end.array].push_back({e, true});
+  }
+  double best = rep.iou_before;
+  int sketch_evaluations = 0;
+  const int range = std::max(1, int(std::ceil(opt.plane_range / h)));
+  for (int round = 0; round < opt.rounds; ++round) {
+    const double round_start = best;
+    ++rep.rounds;
+    if (opt.planes) {
+      for (const auto& [array, uses] : planes) {
+        const PlaneUse& u0 = uses.front();
+        const double cur = u0.end ? m.extrusions[size_t(u0.e)].end : m.extrusions[size_t(u0.e)].start;
+        double keep = cur;
+        auto apply = [&](double value) {
+          for (const PlaneUse& u : uses) {
+            ModelExtrusion& x = m.extrusions[size_t(u.e)];
+            (u.end ? x.end : x.start) = value;
+            vox.set_planes(u.e, x.start, x.end);
+          }
+        };
+        auto valid = [&](double value) {
+          for (const PlaneUse& u : uses) {
+            const ModelExtrusion& x = m.extrusions[size_t(u.e)];
+            const double s = u.end ? x.start : value, t = u.end ? value : x.end;
+            if (t - s < h - 1e-9) return false;
+          }
+          return true;
+        };
+        // Only a fine cell centre crossed changes the cells: the boundaries are all the choices.
+        const long b0 = std::lround(cur / h);
+        for (long b = std::max(0L, b0 - range); b <= std::min(long(n), b0 + range); ++b) {
+          const double c = double(b) * h;
+          if (c == cur || !valid(c)) continue;
+          apply(c);
+          ++rep.evaluations;
+          const double iou = vox.iou();
+          if (iou > best + 1e-12) {
+            best = iou;
+            keep = c;
+          }
+        }
+        apply(keep);
+        if (keep != cur) {
+          std::string name;
+          for (const PlaneUse& u : uses)
+            name += (name.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");
+          rep.changes.push_back(name + " " + fmt(cur) + " -> " + fmt(keep));
+        }
+      }
+    }
+    if (opt.sketches) {
+      for (size_t e = 0; e < m.extrusions.size(); ++e) {
+        ModelExtrusion& x = m.extrusions[e];
+        if (x.sketches.empty()) continue;
+        const FineModelVoxelizer::ColumnGains gains = vox.column_gains(int(e));
+        for (size_t si = 0; si < x.sketches.size(); ++si) {
+          const int left = opt.max_sketch_evaluations - sketch_evaluations;
+          if (left < 20) break;
+          std::vector<uint8_t> others(size_t(n) * size_t(n), 0);
+          for (size_t o = 0; o < x.sketches.size(); ++o)
+            if (o != si) FineModelVoxelizer::add_profile(x.sketches[o].placed_profile(), n, others);
+          SketchObjective objective(gains, others, n);
+          const double start = objective(x.sketches[si].placed_profile());
+          const PlacedProfileScore score = [&](const Profile& p, Vec2d t, double s) { return objective(transform_profile(p, t, s)); };
+          const Vec2d size = profile_bounds(x.sketches[si].placed_profile()).size();
+          const double smallest = std::max(1e-3, std::min(size.x, size.y));
+          FitOptions fo;
+          fo.max_evaluations = std::min(opt.sketch_evaluations, left);
+          fo.restarts = 1;
+          fo.initial_step = std::clamp(opt.step_voxels / smallest, 0.002, 0.3);
+          fo.fit_scale = false;
+          fo.xtol_rel = 1e-6;
+          fo.ftol_abs = 1e-7;
+          fo.stop_iou = 2.0;  // no early stop
+          auto r = refit_sketch(x.sketches[si], score, fo);
+          if (r) {
+            rep.evaluations += r->evaluations;
+            sketch_evaluations += r->evaluations;
+          }
+          if (r && r->iou > start + 1e-12) {
+            const double fitted = x.sketches[si].fitted_iou;
+            rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" +
+                                  x.sketches[si].template_name + "): fine IoU " + fmt(start) + " -> " + fmt(r->iou));
+            x.sketches[si] = std::move(r->sketch);
+            x.sketches[si].fitted_iou = fitted;
+          }
+        }
+        vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+        best = vox.iou();
+      }
+    }
+    if (best - round_start < opt.min_gain) break;
+  }
+  rep.iou_after = vox.iou();
+  rep.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+}  // namespace prismcad

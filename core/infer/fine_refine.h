@@ -1,0 +1,118 @@
+#pragma once
+// Refinement of a model against a fine input (core/voxel/fine_occupancy.h): the stage after
+// refine_model.h's 64³ refinement when the input is also given at n³ (n = 128, 256, ...).
+//
+// At 64³ a plane can only go to a voxel boundary and a sketch edge is only seen at voxel centres, so a
+// face lands up to half a voxel from the part's face (a part with voxel IoU 0.999 can have exact IoU
+// 0.946). Against the fine input every fine cell boundary is a candidate: planes and edges move in
+// steps of 64 / n voxels.
+//  * FineModelVoxelizer: the model's exact point-sampled voxelization at fine cell centres (the rule of
+//    refine_model.h's ModelVoxelizer: the recipe's Booleans of "the profile contains the cell centre in
+//    (u, v) and start <= centre <= end along the axis"), bit-packed along recipe-frame z in n / 64 words
+//    per column, against the fine input permuted into the recipe frame.
+//  * Planes: each plane (the planes the recipe shares move together) is searched over the fine cell
+//    boundaries within `plane_range` voxels of its value.
+//  * Sketches: each sketch is re-fitted with Nelder-Mead (fit_sketch.h refit_sketch: dimensions and
+//    placement through libslvs, constraints kept, the sketch stays editable) against the fine IoU of the
+//    WHOLE model. One evaluation does not rebuild the model: with the other extrusions and the planes
+//    held, a profile column (u, v) of the extrusion controls exactly its own cells between the planes,
+//    so the column's change of intersection and union is computed once per sketch (column_gains) and an
+//    evaluation is a scan conversion of the solved profile summing those gains over per-row prefix sums
+//    (n rows, a few crossings each).
+//  * The two alternate for `rounds` rounds or until a round gains less than `min_gain`; a change is
+//    kept only when it raises the fine IoU.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/model/parametric_model.h"
+#include "core/recipe/orientation.h"
+#include "core/sketch/geometry.h"
+#include "core/voxel/fine_occupancy.h"
+
+namespace prismcad {
+
+/// `in` (canonical frame) in the recipe frame of `o`: recipe cell (i, j, k) is the input cell that
+/// to_recipe_frame reads for it (input axis src[r], reversed where flip[r]).
+FineOccupancy fine_to_recipe_frame(const FineOccupancy& in, const Orientation& o);
+
+/// A model's voxelization at n³ compared with a fine input (see the header). Profiles are n² masks, one
+/// byte per (u, v) cell column, row-major by u (mask[u * n + v]), as ModelVoxelizer's at 64².
+class FineModelVoxelizer {
+ public:
+  /// Error (InvalidValue) for an empty fine input, n not a positive multiple of 64, a recipe out of
+  /// range or extrusions that do not match the recipe.
+  static Expected<FineModelVoxelizer> create(const ParametricModel& m, const FineOccupancy& fine);
+
+  int n() const { return n_; }
+  double cell() const { return 64.0 / double(n_); }
+  double iou() const;
+  std::pair<long, long> counts() const;  ///< intersection and union cell counts
+  void set_profile(int e, const std::vector<uint8_t>& mask);
+  const std::vector<uint8_t>& profile(int e) const { return x_[size_t(e)].mask; }
+  void set_planes(int e, double start, double end);
+  /// The n² mask of a placed profile (cell centres inside, even-odd), ORed into `mask`.
+  static void add_profile(const Profile& placed, int n, std::vector<uint8_t>& mask);
+  static std::vector<uint8_t> extrusion_mask(const ModelExtrusion& x, int n);
+
+  /// Extrusion e's profile columns as the objective sees them (see the header): the model's
+  /// intersection and union with e's profile empty, and per column the change of each when the column
+  /// is on. IoU(mask) = (inter + sum di) / (uni + sum du) over the mask's columns.
+  struct ColumnGains {
+    long inter = 0, uni = 0;
+    std::vector<int32_t> di, du;  ///< n², mask layout
+  };
+  ColumnGains column_gains(int e) const;
+  /// The IoU-optimal n² profile of extrusion e given the rest (Dinkelbach, as ModelVoxelizer's).
+  std::vector<uint8_t> optimal_profile(int e) const;
+  /// The model's cells, recipe frame (tests and views).
+  FineOccupancy occupancy() const;
+  /// The input's cells, recipe frame.
+  const FineOccupancy& input() const { return input_; }
+
+ private:
+  void rebuild(int e);
+  void combine() const;
+  struct Extrusion {
+    int axis = 2, op = 0;
+    double start = 0, end = 0;
+    std::vector<uint8_t> mask;
+    std::vector<uint64_t> words;
+  };
+  int n_ = 0;
+  std::vector<Extrusion> x_;
+  FineOccupancy input_;
+  mutable std::vector<uint64_t> model_;
+  mutable bool dirty_ = true;
+};
+
+struct FineRefineOptions {
+  bool enabled = true;           ///< run the stage when a fine input is given (false: the 64³ result)
+  int rounds = 3;                ///< plane search + sketch refits, at most this many times
+  double min_gain = 1e-4;        ///< stop when a round raises the fine IoU by less than this
+  double plane_range = 1.5;      ///< voxels searched on each side of each plane (fine cell boundaries)
+  int sketch_evaluations = 150;  ///< Nelder-Mead evaluations per sketch per round
+  int max_sketch_evaluations = 900;  ///< sketch evaluations in all
+  double step_voxels = 0.5;      ///< first simplex step, voxels of the sketch's smaller side
+  bool planes = true;            ///< search the planes
+  bool sketches = true;          ///< refit the sketches
+};
+
+struct FineRefineReport {
+  int n = 0;                     ///< fine cells per axis
+  double iou_before = 0, iou_after = 0;  ///< model vs fine input
+  int evaluations = 0;
+  int rounds = 0;
+  double ms = 0;
+  std::vector<std::string> changes;  ///< one line per kept change
+};
+
+/// Refines `m` in place against `fine` as the header says (recipe, orientation, templates and
+/// constraints kept; dimension values, placements and plane values change). Error as
+/// FineModelVoxelizer::create.
+Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& fine, const FineRefineOptions& opt = {});
+
+}  // namespace prismcad

@@ -1,0 +1,239 @@
+// Refinement against a fine input (core/infer/fine_refine.h): the n³ voxelization agrees with the
+// 64³ one at n = 64 in every orientation, the fine input is permuted into the recipe frame as grids
+// are, the column gains predict the IoU, and fine_refine puts a plane, a plate's edges and a hole's
+// diameter that lie between voxel boundaries within one fine cell of where they are, keeping the
+// sketch's constraints. The fine inputs are set cell by cell from analytic shapes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/infer/fine_refine.h"
+#include "core/infer/refine_model.h"
+#include "core/recipe/orientation.h"
+#include "core/sketch/solver.h"
+#include "tests/model/model_fixtures.h"
+
+using namespace prismcad;
+namespace fx = prismcad::fixtures;
+
+namespace {
+
+/// Recipe N (z+ xu yu): a plate with a rib along x and one along y, joins along all three axes.
+ParametricModel three_axes() {
+  ParametricModel m;
+  m.recipe = 13;
+  m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 10, 20, {fx::base_plate()}));
+  m.extrusions.push_back(fx::extrusion(Axis::X, BoolOp::Join, 14, 50,
+                                       {fx::at_corner(fx::sketch("rectangle", {{"width", 6}, {"height", 12}}), 29, 18)}));
+  m.extrusions.push_back(fx::extrusion(Axis::Y, BoolOp::Join, 20, 44,
+                                       {fx::at_corner(fx::sketch("rectangle", {{"width", 8}, {"height", 5}}), 18, 40)}));
+  return m;
+}
+
+std::vector<ParametricModel> models() {
+  return {fx::plate_with_hole(), fx::boss_on_base(), fx::cut_from_top(), fx::orthogonal_cut(), three_axes()};
+}
+
+/// The 64³ model voxelization (refine_model.h) as a 64³ FineOccupancy in the canonical frame of the
+/// model's orientation.
+struct Inputs {
+  FineOccupancy fine{64};
+};
+Inputs inputs_of(const ParametricModel& m) {
+  Inputs in;
+  Grid3f blank(64, 64, 64, 1.0f);
+  auto v = ModelVoxelizer::create(m, blank);
+  EXPECT_TRUE(v);
+  const Grid3u8 canon = from_recipe_frame(v->occupancy(), m.orientation);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k)
+        if (canon(i, j, k)) in.fine.set(i, j, k);
+  return in;
+}
+
+/// A fine input (canonical = recipe frame) holding the cells whose centres `inside` accepts.
+template <typename F>
+FineOccupancy analytic(int n, F inside) {
+  FineOccupancy f(n);
+  const double h = 64.0 / n;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        if (inside((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h)) f.set(i, j, k);
+  return f;
+}
+
+}  // namespace
+
+TEST(FineToRecipeFrame, PermutesAsGridsArePermuted) {
+  std::mt19937 rng(7);
+  FineOccupancy f(64);
+  Grid3u8 g(64, 64, 64, 0);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k)
+        if (rng() % 3 == 0) {
+          f.set(i, j, k);
+          g(i, j, k) = 1;
+        }
+  for (const Orientation& o : all_orientations()) {
+    const FineOccupancy fr = fine_to_recipe_frame(f, o);
+    const Grid3u8 gr = to_recipe_frame(g, o);
+    long diff = 0;
+    for (int i = 0; i < 64; ++i)
+      for (int j = 0; j < 64; ++j)
+        for (int k = 0; k < 64; ++k) diff += fr.at(i, j, k) != (gr(i, j, k) != 0);
+    EXPECT_EQ(diff, 0) << o.name();
+    EXPECT_EQ(fr.count(), f.count()) << o.name();
+  }
+}
+
+TEST(FineModelVoxelizer, AtSixtyFourMatchesTheVoxelModelInEveryOrientation) {
+  for (const ParametricModel& base : models()) {
+    for (const Orientation& o : all_orientations()) {
+      ParametricModel m = base;
+      m.orientation = o;
+      const Inputs in = inputs_of(m);
+      auto v = FineModelVoxelizer::create(m, in.fine);
+      ASSERT_TRUE(v) << v.error().message;
+      EXPECT_DOUBLE_EQ(v->iou(), 1.0) << "recipe " << m.recipe_row().id << " " << o.name();
+      EXPECT_GT(v->occupancy().count(), 1000);
+    }
+  }
+}
+
+TEST(FineModelVoxelizer, ColumnGainsPredictTheIouAndGiveTheOptimalProfile) {
+  for (const ParametricModel& truth : models()) {
+    const Inputs in = inputs_of(truth);
+    for (size_t e = 0; e < truth.extrusions.size(); ++e) {
+      ParametricModel wrong = truth;
+      wrong.extrusions[e].sketches = {fx::at_corner(fx::sketch("rectangle", {{"width", 4}, {"height", 4}}), 2, 2)};
+      auto v = FineModelVoxelizer::create(wrong, in.fine);
+      ASSERT_TRUE(v);
+      const auto g = v->column_gains(int(e));
+      long inter = g.inter, uni = g.uni;
+      const std::vector<uint8_t>& p = v->profile(int(e));
+      for (size_t c = 0; c < p.size(); ++c)
+        if (p[c]) {
+          inter += g.di[c];
+          uni += g.du[c];
+        }
+      const auto [vi, vu] = v->counts();
+      EXPECT_EQ(inter, vi) << "recipe " << truth.recipe_row().id << " extrusion " << e;
+      EXPECT_EQ(uni, vu) << "recipe " << truth.recipe_row().id << " extrusion " << e;
+      v->set_profile(int(e), v->optimal_profile(int(e)));
+      EXPECT_DOUBLE_EQ(v->iou(), 1.0) << "recipe " << truth.recipe_row().id << " extrusion " << e;
+    }
+  }
+}
+
+TEST(FineModelVoxelizer, RejectsWrongInputs) {
+  ParametricModel m = fx::plate_with_hole();
+  EXPECT_FALSE(FineModelVoxelizer::create(m, FineOccupancy()));
+  FineOccupancy bad(128);
+  bad.bits.resize(10);
+  auto b = FineModelVoxelizer::create(m, bad);
+  ASSERT_FALSE(b);
+  EXPECT_NE(b.error().message.find("words"), std::string::npos);
+  m.extrusions.push_back(m.extrusions.front());
+  auto v = FineModelVoxelizer::create(m, FineOccupancy(128));
+  ASSERT_FALSE(v);
+  EXPECT_NE(v.error().message.find("extrusions"), std::string::npos);
+}
+
+TEST(FineRefine, PutsATopFaceBetweenVoxelBoundariesWithinAFineCell) {
+  // A box whose faces lie between voxel boundaries; the model is where a 64³ refinement leaves it
+  // (every plane and edge on a voxel boundary).
+  const double x0 = 12.3, x1 = 51.6, y0 = 17.2, y1 = 46.9, z0 = 10.0, z1 = 40.37;
+  const int n = 256;
+  const double h = 64.0 / n;
+  const FineOccupancy fine =
+      analytic(n, [&](double x, double y, double z) { return x >= x0 && x <= x1 && y >= y0 && y <= y1 && z >= z0 && z <= z1; });
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 10, 40, {fx::at_corner(fx::sketch("rectangle", {{"width", 39}, {"height", 30}}), 12, 17)}));
+  auto rep = fine_refine(m, fine);
+  ASSERT_TRUE(rep) << rep.error().message;
+  EXPECT_EQ(rep->n, n);
+  EXPECT_LT(rep->iou_before, 0.985);
+  EXPECT_GT(rep->iou_after, 0.998);
+  EXPECT_FALSE(rep->changes.empty());
+  const ModelExtrusion& x = m.extrusions[0];
+  EXPECT_NEAR(x.end, z1, h);
+  EXPECT_NEAR(x.start, z0, h);
+  const Box2d b = profile_bounds(x.sketches[0].placed_profile());
+  EXPECT_NEAR(b.lo.x, x0, h);
+  EXPECT_NEAR(b.hi.x, x1, h);
+  EXPECT_NEAR(b.lo.y, y0, h);
+  EXPECT_NEAR(b.hi.y, y1, h);
+  // The report's IoU is the model's.
+  auto v = FineModelVoxelizer::create(m, fine);
+  ASSERT_TRUE(v);
+  EXPECT_DOUBLE_EQ(v->iou(), rep->iou_after);
+}
+
+TEST(FineRefine, FitsAHoleDiameterBetweenVoxelsAndKeepsTheConstraints) {
+  // plate_with_hole (hole at the plate's centre): 39.7 x 29.5 voxels, hole diameter 10.7, z in
+  // [10.6, 20.2]; the model starts from the fixture's 40 x 30, hole 10, z in [10, 20].
+  const double x0 = 12.4, x1 = 52.1, y0 = 17.3, y1 = 46.8, z0 = 10.6, z1 = 20.2, d = 10.7;
+  const double cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  for (int n : {128, 256}) {
+    const double h = 64.0 / n;
+    const FineOccupancy fine = analytic(n, [&](double x, double y, double z) {
+      return x >= x0 && x <= x1 && y >= y0 && y <= y1 && z >= z0 && z <= z1 && std::hypot(x - cx, y - cy) > d / 2;
+    });
+    ParametricModel m = fx::plate_with_hole();
+    const ModelSketch start = m.extrusions[0].sketches[0];
+    auto rep = fine_refine(m, fine);
+    ASSERT_TRUE(rep) << rep.error().message;
+    EXPECT_GT(rep->iou_after, rep->iou_before);
+    EXPECT_GT(rep->iou_after, 0.995) << "n " << n;
+    const ModelExtrusion& x = m.extrusions[0];
+    EXPECT_NEAR(x.start, z0, h) << "n " << n;
+    EXPECT_NEAR(x.end, z1, h) << "n " << n;
+    const ModelSketch& s = x.sketches[0];
+    double width = 0, height = 0, hole = 0;
+    for (const auto& [name, value] : s.parameters) {
+      if (name == "width") width = value * s.scale;
+      if (name == "height") height = value * s.scale;
+      if (name == "hole_diameter") hole = value * s.scale;
+    }
+    // Each edge within a fine cell of the part's (the cells fix it no closer), so a size within two.
+    const Box2d b = profile_bounds(s.placed_profile());
+    EXPECT_NEAR(b.lo.x, x0, h) << "n " << n;
+    EXPECT_NEAR(b.hi.x, x1, h) << "n " << n;
+    EXPECT_NEAR(b.lo.y, y0, h) << "n " << n;
+    EXPECT_NEAR(b.hi.y, y1, h) << "n " << n;
+    EXPECT_NEAR(width, x1 - x0, 2 * h) << "n " << n;
+    EXPECT_NEAR(height, y1 - y0, 2 * h) << "n " << n;
+    EXPECT_NEAR(hole, d, 2 * h) << "n " << n;
+    EXPECT_GT(std::abs(hole - 10.0), 0.4) << "n " << n;  // the start's diameter moved toward 10.7
+    // Still the template with its constraints, and it solves.
+    EXPECT_EQ(s.template_name, start.template_name);
+    EXPECT_EQ(s.sketch.constraints.size(), start.sketch.constraints.size());
+    Sketch copy = s.sketch;
+    auto solver = SketchSolver::create(copy);
+    ASSERT_TRUE(solver);
+    EXPECT_TRUE(solver->solve(copy).solved());
+  }
+}
+
+TEST(FineRefine, KeepsAModelThatIsAlreadyRight) {
+  // The fine input of the model's own n = 128 voxelization: nothing can raise its IoU of 1.
+  ParametricModel truth = fx::boss_on_base();
+  auto own = FineModelVoxelizer::create(truth, FineOccupancy(128));
+  ASSERT_TRUE(own);
+  const FineOccupancy fine = own->occupancy();
+  ParametricModel m = truth;
+  auto rep = fine_refine(m, fine);
+  ASSERT_TRUE(rep);
+  EXPECT_DOUBLE_EQ(rep->iou_before, 1.0);
+  EXPECT_DOUBLE_EQ(rep->iou_after, 1.0);
+  EXPECT_TRUE(rep->changes.empty());
+  for (size_t e = 0; e < m.extrusions.size(); ++e) {
+    EXPECT_EQ(m.extrusions[e].start, truth.extrusions[e].start);
+    EXPECT_EQ(m.extrusions[e].end, truth.extrusions[e].end);
+  }
+}
