@@ -13,3 +13,10 @@ if(TARGET pc_eval_job)
   # Batch fault injection with CAD JSON whose OCCT Booleans leave no solid; kill (a forked child) and resume.
   prismcad_add_test(test_eval_batch_faults SOURCES test_eval_batch_faults.cpp LIBS pc_eval_job pc_cad pc_voxel)
 endif()
+# A measurement tool, not a test (not run by ctest): exact IoU without and with the fine refinement
+# (core/infer/fine_refine.h) on inputs with a solid ground truth, the fine input voxelized from it.
+if(TARGET pc_eval_job)
+  add_executable(fine_refine_dev fine_refine_dev.cpp)
+  target_link_libraries(fine_refine_dev PRIVATE pc_eval_job pc_mesh nlohmann_json::nlohmann_json)
+  target_compile_definitions(fine_refine_dev PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
+endif()

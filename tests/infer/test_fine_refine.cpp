@@ -11,6 +11,7 @@
 #include "core/infer/fine_refine.h"
 #include "core/infer/refine_model.h"
 #include "core/recipe/orientation.h"
+#include "core/sketch/geometry.h"
 #include "core/sketch/solver.h"
 #include "tests/model/model_fixtures.h"
 
@@ -69,24 +70,26 @@ FineOccupancy analytic(int n, F inside) {
 
 TEST(FineToRecipeFrame, PermutesAsGridsArePermuted) {
   std::mt19937 rng(7);
-  FineOccupancy f(64);
-  Grid3u8 g(64, 64, 64, 0);
-  for (int i = 0; i < 64; ++i)
-    for (int j = 0; j < 64; ++j)
-      for (int k = 0; k < 64; ++k)
-        if (rng() % 3 == 0) {
-          f.set(i, j, k);
-          g(i, j, k) = 1;
-        }
-  for (const Orientation& o : all_orientations()) {
-    const FineOccupancy fr = fine_to_recipe_frame(f, o);
-    const Grid3u8 gr = to_recipe_frame(g, o);
-    long diff = 0;
-    for (int i = 0; i < 64; ++i)
-      for (int j = 0; j < 64; ++j)
-        for (int k = 0; k < 64; ++k) diff += fr.at(i, j, k) != (gr(i, j, k) != 0);
-    EXPECT_EQ(diff, 0) << o.name();
-    EXPECT_EQ(fr.count(), f.count()) << o.name();
+  for (int n : {64, 128}) {
+    FineOccupancy f(n);
+    Grid3u8 g(n, n, n, 0);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k)
+          if (rng() % 3 == 0) {
+            f.set(i, j, k);
+            g(i, j, k) = 1;
+          }
+    for (const Orientation& o : all_orientations()) {
+      const FineOccupancy fr = fine_to_recipe_frame(f, o);
+      const Grid3u8 gr = to_recipe_frame(g, o);
+      long diff = 0;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          for (int k = 0; k < n; ++k) diff += fr.at(i, j, k) != (gr(i, j, k) != 0);
+      EXPECT_EQ(diff, 0) << o.name() << " n " << n;
+      EXPECT_EQ(fr.count(), f.count()) << o.name() << " n " << n;
+    }
   }
 }
 
@@ -101,6 +104,46 @@ TEST(FineModelVoxelizer, AtSixtyFourMatchesTheVoxelModelInEveryOrientation) {
       EXPECT_DOUBLE_EQ(v->iou(), 1.0) << "recipe " << m.recipe_row().id << " " << o.name();
       EXPECT_GT(v->occupancy().count(), 1000);
     }
+  }
+}
+
+TEST(FineModelVoxelizer, AtOneTwentyEightIsThePointSampledModel) {
+  // Each cell centre tested against each extrusion's placed profiles (point_in_profile) and planes,
+  // combined by the recipe's Booleans, for models along every axis (columns of two words).
+  const int n = std::getenv("FINE_N") ? std::atoi(std::getenv("FINE_N")) : 128;
+  const double h = 64.0 / n;
+  for (const ParametricModel& m : models()) {
+    auto v = FineModelVoxelizer::create(m, FineOccupancy(n));
+    ASSERT_TRUE(v);
+    const FineOccupancy got = v->occupancy();
+    long diff = 0, inside = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) {
+          const double p[3] = {(i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h};
+          bool in = false;
+          for (const ModelExtrusion& x : m.extrusions) {
+            const int a = int(x.axis);
+            const Vec2d uv = a == int(Axis::Z) ? Vec2d{p[0], p[1]} : a == int(Axis::X) ? Vec2d{p[1], p[2]} : Vec2d{p[2], p[0]};
+            bool e = p[a] >= x.start && p[a] <= x.end;
+            if (e) {
+              bool any = false;
+              for (const ModelSketch& s : x.sketches) any = any || point_in_profile(s.placed_profile(), uv);
+              e = any;
+            }
+            switch (x.op) {
+              case BoolOp::New:
+              case BoolOp::Join: in = in || e; break;
+              case BoolOp::Cut: in = in && !e; break;
+              case BoolOp::Intersect: in = in && e; break;
+            }
+          }
+          inside += in;
+          diff += in != got.at(i, j, k);
+        }
+    EXPECT_GT(inside, 10000) << "recipe " << m.recipe_row().id;
+    // Cells whose centre lies within the flattening tolerance of a curved edge may differ.
+    EXPECT_LE(diff, inside / 500) << "recipe " << m.recipe_row().id;
   }
 }
 
