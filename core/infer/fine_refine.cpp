@@ -14,6 +14,44 @@ namespace prismcad {
 
 namespace {
 
+// The objective is bit counts over n³ / 64 words: without -mpopcnt (the default x86-64 target) each
+// __builtin_popcountll is a library call, three quarters of the time at n = 256. The counting loops
+// are compiled twice and the hardware instruction used where the processor has it.
+#if defined(__x86_64__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define PC_POPCNT_CLONES __attribute__((target_clones("popcnt", "default")))
+#endif
+#endif
+#ifndef PC_POPCNT_CLONES
+#define PC_POPCNT_CLONES
+#endif
+
+/// Intersection and union bit counts of two word arrays.
+PC_POPCNT_CLONES void count_and_or(const uint64_t* a, const uint64_t* b, size_t words, long& inter, long& uni) {
+  long i = 0, u = 0;
+  for (size_t w = 0; w < words; ++w) {
+    i += __builtin_popcountll(a[w] & b[w]);
+    u += __builtin_popcountll(a[w] | b[w]);
+  }
+  inter = i;
+  uni = u;
+}
+
+/// Per column of W words: the change of intersection and union with `in` from `off` to `on`.
+PC_POPCNT_CLONES void column_deltas(const uint64_t* on, const uint64_t* off, const uint64_t* in, size_t cols, size_t W, int32_t* di,
+                                    int32_t* du) {
+  for (size_t c = 0; c < cols; ++c) {
+    int32_t a = 0, b = 0;
+    for (size_t w = 0; w < W; ++w) {
+      const size_t x = c * W + w;
+      a += __builtin_popcountll(on[x] & in[x]) - __builtin_popcountll(off[x] & in[x]);
+      b += __builtin_popcountll(on[x] | in[x]) - __builtin_popcountll(off[x] | in[x]);
+    }
+    di[c] += a;
+    du[c] += b;
+  }
+}
+
 std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4g", v);
@@ -203,11 +241,7 @@ void FineModelVoxelizer::combine() const {
 std::pair<long, long> FineModelVoxelizer::counts() const {
   combine();
   long inter = 0, uni = 0;
-  const uint64_t* in = input_.bits.data();
-  for (size_t c = 0; c < model_.size(); ++c) {
-    inter += __builtin_popcountll(model_[c] & in[c]);
-    uni += __builtin_popcountll(model_[c] | in[c]);
-  }
+  count_and_or(model_.data(), input_.bits.data(), model_.size(), inter, uni);
   return {inter, uni};
 }
 
@@ -248,19 +282,15 @@ FineModelVoxelizer::ColumnGains FineModelVoxelizer::column_gains(int e) const {
   g.di.assign(cells, 0);
   g.du.assign(cells, 0);
   const uint64_t* in = input_.bits.data();
-  for (size_t w = 0; w < words; ++w) {
-    g.inter += __builtin_popcountll(off[w] & in[w]);
-    g.uni += __builtin_popcountll(off[w] | in[w]);
+  count_and_or(off.data(), in, words, g.inter, g.uni);
+  if (xe.axis == int(Axis::Z)) {
+    column_deltas(on.data(), off.data(), in, cells, W, g.di.data(), g.du.data());
+    return g;
   }
   for (size_t c = 0; c < cells; ++c) {
     for (size_t w = 0; w < W; ++w) {
       const size_t a = c * W + w;
       const uint64_t oi = on[a] & in[a], fi = off[a] & in[a], ou = on[a] | in[a], fu = off[a] | in[a];
-      if (xe.axis == int(Axis::Z)) {
-        g.di[c] += __builtin_popcountll(oi) - __builtin_popcountll(fi);
-        g.du[c] += __builtin_popcountll(ou) - __builtin_popcountll(fu);
-        continue;
-      }
       uint64_t diff = (oi ^ fi) | (ou ^ fu);
       if (!diff) continue;
       const int i = int(c / size_t(n_)), j = int(c % size_t(n_));
@@ -416,6 +446,15 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
             best = iou;
             keep = c;
           }
+        }
+        // Every value strictly between the fine cell centres on either side of the best boundary gives
+        // its cells: with nearest_consistent, the value of that range closest to the current one (the
+        // earlier stages' sub-voxel estimate, moved no further than the fine cells require).
+        if (keep != cur && opt.nearest_consistent) {
+          const double margin = 0.01 * h;
+          const double near = std::clamp(cur, keep - 0.5 * h + margin, keep + 0.5 * h - margin);
+          apply(near);
+          if (valid(near) && vox.iou() == best) keep = near;
         }
         apply(keep);
         if (keep != cur) {

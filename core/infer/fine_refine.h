@@ -11,7 +11,10 @@
 //    (u, v) and start <= centre <= end along the axis"), bit-packed along recipe-frame z in n / 64 words
 //    per column, against the fine input permuted into the recipe frame.
 //  * Planes: each plane (the planes the recipe shares move together) is searched over the fine cell
-//    boundaries within `plane_range` voxels of its value.
+//    boundaries within `plane_range` voxels of its value. The cells fix a plane only to within the
+//    half cells on either side of a boundary: a plane that must move goes to the nearest value in that
+//    range (nearest_consistent), so an earlier stage's sub-voxel estimate is kept where the fine input
+//    allows it.
 //  * Sketches: each sketch is re-fitted with Nelder-Mead (fit_sketch.h refit_sketch: dimensions and
 //    placement through libslvs, constraints kept, the sketch stays editable) against the fine IoU of the
 //    WHOLE model. One evaluation does not rebuild the model: with the other extrusions and the planes
@@ -94,6 +97,9 @@ struct FineRefineOptions {
   int rounds = 3;                ///< plane search + sketch refits, at most this many times
   double min_gain = 1e-4;        ///< stop when a round raises the fine IoU by less than this
   double plane_range = 1.5;      ///< voxels searched on each side of each plane (fine cell boundaries)
+  /// A plane that moves goes to the value nearest its current one that has the best boundary's cells
+  /// (within half a fine cell of it); false: to the boundary itself (the middle of that range).
+  bool nearest_consistent = true;
   int sketch_evaluations = 150;  ///< Nelder-Mead evaluations per sketch per round
   int max_sketch_evaluations = 900;  ///< sketch evaluations in all
   double step_voxels = 0.5;      ///< first simplex step, voxels of the sketch's smaller side

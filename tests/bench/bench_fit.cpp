@@ -3,13 +3,17 @@
 // Counters: iou (of the last fit), evals (objective evaluations per fit), ms_per_eval.
 // The refinement against the input (core/infer/refine_model.h): one objective evaluation of the
 // bit-packed model IoU after a profile change, an optimal profile, and refine_model of a plate with a
-// hole whose planes and sketch are off by a few voxels.
+// hole whose planes and sketch are off by a few voxels. The fine refinement (core/infer/fine_refine.h):
+// fine_refine of a plate with a hole whose faces and hole lie between voxel boundaries, at n = 128 and
+// 256, from the model a 64³ refinement leaves (planes and edges on voxel boundaries).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
 
+#include "core/infer/fine_refine.h"
 #include "core/infer/fit_sketch.h"
 #include "core/infer/refine_model.h"
 #include "core/sketch/solver.h"
@@ -207,6 +211,47 @@ void BM_RefinePlate(benchmark::State& st) {
   st.counters["evals"] = last.evaluations;
 }
 BENCHMARK(BM_RefinePlate)->Unit(benchmark::kMillisecond);
+
+/// plate_with_hole 39.7 x 29.5 voxels, hole 10.7, z in [10.6, 20.2], set cell by cell at n³.
+FineOccupancy fine_plate(int n) {
+  const double x0 = 12.4, x1 = 52.1, y0 = 17.3, y1 = 46.8, z0 = 10.6, z1 = 20.2, d = 10.7;
+  const double cx = (x0 + x1) / 2, cy = (y0 + y1) / 2, h = 64.0 / n;
+  FineOccupancy f(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const double x = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
+        if (x >= x0 && x <= x1 && y >= y0 && y <= y1 && z >= z0 && z <= z1 && std::hypot(x - cx, y - cy) > d / 2) f.set(i, j, k);
+      }
+  return f;
+}
+
+void BM_FineRefinePlate(benchmark::State& st) {
+  const int n = int(st.range(0));
+  const FineOccupancy fine = fine_plate(n);
+  const Sketch* t = library().find("plate_with_hole");
+  auto inst = instantiate_template(*t, {{"width", 80}, {"height", 60}, {"hole_diameter", 20}});
+  auto ms = make_model_sketch(*inst, {12, 17}, 0.5, -1);  // 40 x 30 voxels at [12, 52] x [17, 47], hole 10
+  ParametricModel start;
+  start.recipe = 0;
+  ModelExtrusion x;
+  x.axis = Axis::Z;
+  x.op = BoolOp::New;
+  x.start = 10;
+  x.end = 20;
+  x.sketches = {*ms};
+  start.extrusions = {x};
+  FineRefineReport last;
+  for (auto _ : st) {
+    ParametricModel m = start;
+    auto r = fine_refine(m, fine);
+    if (r) last = *r;
+  }
+  st.counters["iou_before"] = last.iou_before;
+  st.counters["iou_after"] = last.iou_after;
+  st.counters["evals"] = last.evaluations;
+}
+BENCHMARK(BM_FineRefinePlate)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace prismcad

@@ -7,7 +7,7 @@
 //  * reconstructs without and with the fine input and scores both as `prismcad eval` does (exact
 //    Boolean IoU against the ground-truth solid, voxel IoU),
 // and writes one JSON line per input. Usage:
-//   fine_refine_dev [--n 256] [--voxelizer parity|mesh] [--limit K] [--shard i/N] [--out FILE.jsonl] INPUT...
+//   fine_refine_dev [--n 256] [--voxelizer parity|mesh] [--midpoint] [--planes-only] [--limit K] [--shard i/N] [--out FILE.jsonl] INPUT...
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -25,7 +25,6 @@
 #include "core/infer/fine_refine.h"
 #include "core/infer/reconstruct.h"
 #include "core/mesh/voxelize.h"
-#include "core/sketch/geometry.h"
 
 using namespace prismcad;
 
@@ -38,7 +37,8 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 /// The ground truth's surface voxelized at n³ cell centres of the canonical frame: with
 /// `--voxelizer mesh` by core/mesh's voxelizer (sdf < 0), else by ray parity along z through the cell
 /// centres (closed tessellations only; each triangle's projection covers the centres inside it by the
-/// top-left rule, so a centre on an edge shared by two triangles counts once), which is ~100x faster.
+/// top-left rule, so a centre on an edge shared by two triangles counts once), which is ~100x faster;
+/// a part with a ray that crosses an odd number of times falls back to the mesh voxelizer.
 bool g_mesh_voxelizer = false;
 Expected<FineOccupancy> fine_input(const EvalInput& in, int n) {
   if (in.gt_surface.triangles.empty()) return Error(ErrorKind::InvalidValue, "no ground-truth surface");
@@ -111,7 +111,12 @@ Expected<FineOccupancy> fine_input(const EvalInput& in, int n) {
         for (int k = k0; k <= k1; ++k) out.set(i, j, k);
       }
     }
-  if (odd > 0) return Error(ErrorKind::InvalidValue, std::to_string(odd) + " rays crossed the surface an odd number of times");
+  if (odd > 0) {  // a ray through a vertex or a gap: the mesh voxelizer's votes decide instead
+    g_mesh_voxelizer = true;
+    auto v = fine_input(in, n);
+    g_mesh_voxelizer = false;
+    return v;
+  }
   return out;
 }
 
@@ -138,12 +143,15 @@ nlohmann::json scored(const ReconstructResult& r, const EvalInput& in, const Eva
 
 int main(int argc, char** argv) {
   int n = 256, limit = -1, shard = 0, shards = 1;
+  bool midpoint = false, planes_only = false;
   std::string out_path;
   std::vector<std::string> args;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     if (s == "--n" && a + 1 < argc) n = std::stoi(argv[++a]);
     else if (s == "--voxelizer" && a + 1 < argc) g_mesh_voxelizer = std::string(argv[++a]) == "mesh";
+    else if (s == "--midpoint") midpoint = true;
+    else if (s == "--planes-only") planes_only = true;
     else if (s == "--limit" && a + 1 < argc) limit = std::stoi(argv[++a]);
     else if (s == "--out" && a + 1 < argc) out_path = argv[++a];
     else if (s == "--shard" && a + 1 < argc) {
@@ -174,6 +182,8 @@ int main(int argc, char** argv) {
   std::ofstream out;
   if (!out_path.empty()) out.open(out_path, std::ios::app);
   EvalJobOptions opt;
+  opt.reconstruct.fine_refine.nearest_consistent = !midpoint;
+  opt.reconstruct.fine_refine.sketches = !planes_only;
   for (const std::string& file : files) {
     nlohmann::json line;
     line["input"] = file;
@@ -190,121 +200,28 @@ int main(int argc, char** argv) {
         line["error"] = "fine input: " + fine.error().message;
       } else {
         line["fine_cells"] = fine->count();
-        if (std::getenv("FINE_DEBUG")) {
-          const int q = n / 64;
-          long inter = 0, uni = 0;
-          std::array<double, 3> lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9}, flo = lo, fhi = hi;
-          for (int i = 0; i < 64; ++i)
-            for (int j = 0; j < 64; ++j)
-              for (int k = 0; k < 64; ++k) {
-                const bool a = in->target(i, j, k) != 0, b = fine->at(q * i + q / 2, q * j + q / 2, q * k + q / 2);
-                inter += a && b;
-                uni += a || b;
-                if (a) {
-                  const double p[3] = {double(i), double(j), double(k)};
-                  for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], p[d]), hi[d] = std::max(hi[d], p[d] + 1);
-                }
-              }
-          for (int i = 0; i < n; ++i)
-            for (int j = 0; j < n; ++j)
-              for (int k = 0; k < n; ++k)
-                if (fine->at(i, j, k)) {
-                  const double p[3] = {i * 64.0 / n, j * 64.0 / n, k * 64.0 / n};
-                  for (int d = 0; d < 3; ++d) flo[d] = std::min(flo[d], p[d]), fhi[d] = std::max(fhi[d], p[d] + 64.0 / n);
-                }
-          line["debug"] = {{"iou64", double(inter) / double(uni)}, {"lo", lo}, {"hi", hi}, {"flo", flo}, {"fhi", fhi}};
-        }
         const auto shared = std::make_shared<const FineOccupancy>(std::move(*fine));
         auto t1 = std::chrono::steady_clock::now();
-        auto a = rec->run(in->input_sdf, CanonicalTransform{}, opt.reconstruct);
-        const double ms_a = ms_since(t1);
+        auto r0 = rec->run(in->input_sdf, CanonicalTransform{}, opt.reconstruct);
+        const double ms0 = ms_since(t1);
         auto t2 = std::chrono::steady_clock::now();
-        auto b = rec->run(in->input_sdf, CanonicalTransform{}, opt.reconstruct, nullptr, shared);
-        const double ms_b = ms_since(t2);
-        if (a && std::getenv("FINE_DEBUG")) {
-          for (int m : {64, 128, 256}) {
-            auto fm = fine_input(*in, m);
-            auto vv = FineModelVoxelizer::create(a->model, *fm);
-            line["debug"]["model_fine_iou_" + std::to_string(m)] = vv ? vv->iou() : -1.0;
-            line["debug"]["cells_" + std::to_string(m)] = fm->count() * std::pow(64.0 / m, 3);
-            line["debug"]["model_cells_" + std::to_string(m)] = vv->occupancy().count() * std::pow(64.0 / m, 3);
-          }
-          {
-            auto vv = FineModelVoxelizer::create(a->model, FineOccupancy(256));
-            const FineOccupancy got = vv->occupancy();
-            const ModelExtrusion& x = a->model.extrusions[0];
-            long diff = 0, extra = 0;
-            int dlo[3] = {999, 999, 999}, dhi[3] = {-1, -1, -1};
-            for (int i = 0; i < 256; ++i)
-              for (int j = 0; j < 256; ++j) {
-                bool inp = false;
-                for (const ModelSketch& sk : x.sketches) inp = inp || point_in_profile(sk.placed_profile(), {(i + 0.5) / 4, (j + 0.5) / 4});
-                for (int k = 0; k < 256; ++k) {
-                  const double z = (k + 0.5) / 4;
-                  const bool e = inp && z >= x.start && z <= x.end;
-                  if (e != got.at(i, j, k)) {
-                    ++diff;
-                    extra += got.at(i, j, k);
-                    const int p[3] = {i, j, k};
-                    for (int d = 0; d < 3; ++d) dlo[d] = std::min(dlo[d], p[d]), dhi[d] = std::max(dhi[d], p[d]);
-                  }
-                }
-              }
-            line["debug"]["diff"] = diff;
-            line["debug"]["extra"] = extra;
-            line["debug"]["dlo"] = dlo;
-            line["debug"]["dhi"] = dhi;
-            line["debug"]["planes"] = {x.start, x.end};
-            line["debug"]["sketches"] = x.sketches.size();
-            line["debug"]["template"] = x.sketches[0].template_name;
-            line["debug"]["area"] = std::abs(profile_area(x.sketches[0].placed_profile()));
-          }
-          {
-            auto f1 = fine_input(*in, 128);
-            auto f2 = fine_input(*in, 256);
-            auto vv = FineModelVoxelizer::create(a->model, FineOccupancy(256));
-            const FineOccupancy mo = vv->occupancy();
-            long inter = 0, uni = 0, mi = 0, mu = 0, mi1 = 0, mu1 = 0;
-            for (int i = 0; i < 256; ++i)
-              for (int j = 0; j < 256; ++j)
-                for (int k = 0; k < 256; ++k) {
-                  const bool a1 = f1->at(i / 2, j / 2, k / 2), a2 = f2->at(i, j, k), m2 = mo.at(i, j, k);
-                  inter += a1 && a2;
-                  uni += a1 || a2;
-                  mi += m2 && a2;
-                  mu += m2 || a2;
-                  mi1 += m2 && a1;
-                  mu1 += m2 || a1;
-                }
-            line["debug"]["f128_vs_f256"] = double(inter) / double(uni);
-            line["debug"]["model_vs_f256"] = double(mi) / double(mu);
-            line["debug"]["model_vs_f128up"] = double(mi1) / double(mu1);
-          }
-          line["debug"]["recipe"] = a->model.recipe_row().id;
-          line["debug"]["orientation"] = a->model.orientation.name();
+        auto r1 = rec->run(in->input_sdf, CanonicalTransform{}, opt.reconstruct, nullptr, shared);
+        const double ms1 = ms_since(t2);
+        if (r0) {
+          line["without"] = scored(*r0, *in, opt, ms0);
+          // The model built without the fine input, scored against it (what the fine stage starts from
+          // when the same pair is built).
+          auto v = FineModelVoxelizer::create(r0->model, *shared);
+          line["without"]["fine_iou"] = v ? v->iou() : -1.0;
+        } else {
+          line["without"] = {{"error", r0.error().message}};
         }
-        if (a) line["without"] = scored(*a, *in, opt, ms_a);
-        else line["without"] = {{"error", a.error().message}};
-        if (b) line["with"] = scored(*b, *in, opt, ms_b);
-        if (b && std::getenv("FINE_DEBUG")) {
-          auto vv = FineModelVoxelizer::create(b->model, *shared);
-          line["debug"]["final_model_fine_iou"] = vv ? vv->iou() : -1.0;
-          line["debug"]["changes"] = b->refine.fine.changes;
-          if (a) {
-            auto va = FineModelVoxelizer::create(a->model, *shared);
-            line["debug"]["without_model_fine_iou"] = va ? va->iou() : -1.0;
-          }
-          line["debug"]["repairs"] = b->repairs;
-          std::array<double, 3> lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
-          for (const Vec3d& v : in->gt_surface.vertices) {
-            const Vec3d c = (v - in->to_source.offset) * (1.0 / in->to_source.scale);
-            for (int d = 0; d < 3; ++d) lo[size_t(d)] = std::min(lo[size_t(d)], c[d]), hi[size_t(d)] = std::max(hi[size_t(d)], c[d]);
-          }
-          line["debug"]["gt_lo"] = lo;
-          line["debug"]["gt_hi"] = hi;
-          line["debug"]["with_planes"] = {b->model.extrusions[0].start, b->model.extrusions[0].end};
+        if (r1) {
+          line["with"] = scored(*r1, *in, opt, ms1);
+          if (std::getenv("FINE_DEBUG")) line["with"]["changes"] = r1->refine.fine.changes;
+        } else {
+          line["with"] = {{"error", r1.error().message}};
         }
-        else line["with"] = {{"error", b.error().message}};
       }
     }
     const std::string text = line.dump();
