@@ -218,7 +218,24 @@ int main(int argc, char** argv) {
         }
         if (r1) {
           line["with"] = scored(*r1, *in, opt, ms1);
-          if (std::getenv("FINE_DEBUG")) line["with"]["changes"] = r1->refine.fine.changes;
+          auto v = FineModelVoxelizer::create(r1->model, *shared);
+          line["with"]["fine_iou_final"] = v ? v->iou() : -1.0;  // after snapping and the build's repairs
+          if (std::getenv("FINE_DEBUG")) {
+            line["with"]["changes"] = r1->refine.fine.changes;
+            line["with"]["repairs"] = r1->repairs;
+            std::array<double, 3> lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+            for (const Vec3d& q : in->gt_surface.vertices) {
+              const Vec3d c = (q - in->to_source.offset) * (1.0 / in->to_source.scale);
+              for (int d = 0; d < 3; ++d) lo[size_t(d)] = std::min(lo[size_t(d)], c[d]), hi[size_t(d)] = std::max(hi[size_t(d)], c[d]);
+            }
+            line["with"]["gt_lo"] = lo;
+            line["with"]["gt_hi"] = hi;
+            line["with"]["orientation"] = r1->model.orientation.name();
+            line["with"]["model"] = r1->model.extrusions.size();
+            line["with"]["planes"] = {r1->model.extrusions[0].start, r1->model.extrusions[0].end};
+            const Box3d b = r1->solid.bounds();
+            line["with"]["solid_bounds"] = {b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z};
+          }
         } else {
           line["with"] = {{"error", r1.error().message}};
         }

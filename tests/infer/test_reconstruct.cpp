@@ -10,8 +10,10 @@
 
 #include "core/cad/cad_export.h"
 #include "core/cad/freecad_export.h"
+#include "core/infer/fine_refine.h"
 #include "core/infer/reconstruct.h"
 #include "core/input/load_input.h"
+#include "core/model/model_json.h"
 #include "core/mesh/voxelize.h"
 #include "core/sketch/constraint_eval.h"
 #include "core/sketch/geometry.h"
@@ -262,6 +264,69 @@ TEST(Reconstruct, RefinementAndInputProfilesBringTheModelCloserToTheInput) {
   auto again = rebuild_with_candidate(*full, 0, full->loops[0].chosen);
   ASSERT_TRUE(again && again->valid);
   EXPECT_NEAR(*model_input_iou(again->model, c.sdf), full->model_iou, 0.02);
+}
+
+TEST(Reconstruct, AFineInputRefinesTheModelAndWithoutItNothingChanges) {
+  // A box whose faces lie between voxel boundaries: its exact 64³ SDF, and its cells at 256³.
+  const double lo[3] = {12.3, 17.2, 20.0}, hi[3] = {51.6, 46.9, 40.37};
+  Grid3f sdf(64, 64, 64, 0.0f);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const double p[3] = {i + 0.5, j + 0.5, k + 0.5};
+        double out2 = 0, in = -1e9;
+        for (int a = 0; a < 3; ++a) {
+          const double d = std::max(lo[a] - p[a], p[a] - hi[a]);
+          if (d > 0) out2 += d * d;
+          in = std::max(in, d);
+        }
+        sdf(i, j, k) = float(out2 > 0 ? std::sqrt(out2) : in);
+      }
+  const int n = 256;
+  auto fine = std::make_shared<FineOccupancy>(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const double p[3] = {(i + 0.5) / 4, (j + 0.5) / 4, (k + 0.5) / 4};
+        bool in = true;
+        for (int a = 0; a < 3; ++a) in = in && p[a] >= lo[a] && p[a] <= hi[a];
+        if (in) fine->set(i, j, k);
+      }
+  auto plain = reconstructor().run(sdf, CanonicalTransform{});
+  ASSERT_TRUE(plain && plain->valid);
+  EXPECT_EQ(plain->refine.fine.n, 0);
+  EXPECT_EQ(plain->timings.fine_ms, 0.0);
+  // Switched off, the fine input changes nothing.
+  ReconstructOptions off;
+  off.fine_refine.enabled = false;
+  auto same = reconstructor().run(sdf, CanonicalTransform{}, off, nullptr, fine);
+  ASSERT_TRUE(same && same->valid);
+  EXPECT_EQ(same->refine.fine.n, 0);
+  EXPECT_EQ(model_to_json_text(same->model), model_to_json_text(plain->model));
+  // On (the default), the model built is refined against it: every face within a fine cell.
+  auto refined = reconstructor().run(sdf, CanonicalTransform{}, ReconstructOptions{}, nullptr, fine);
+  ASSERT_TRUE(refined && refined->valid);
+  EXPECT_EQ(refined->refine.fine.n, n);
+  EXPECT_GT(refined->timings.fine_ms, 0.0);
+  EXPECT_GE(refined->refine.fine.iou_after, refined->refine.fine.iou_before);
+  EXPECT_GT(refined->refine.fine.iou_after, 0.995);
+  auto v = FineModelVoxelizer::create(refined->model, *fine);
+  ASSERT_TRUE(v);
+  EXPECT_GT(v->iou(), 0.995);
+  auto v0 = FineModelVoxelizer::create(plain->model, *fine);
+  ASSERT_TRUE(v0);
+  EXPECT_GE(v->iou(), v0->iou());
+  const Box3d b = refined->solid.bounds();
+  EXPECT_NEAR(b.lo.x, lo[0], 0.25);
+  EXPECT_NEAR(b.lo.y, lo[1], 0.25);
+  EXPECT_NEAR(b.lo.z, lo[2], 0.25);
+  EXPECT_NEAR(b.hi.x, hi[0], 0.25);
+  EXPECT_NEAR(b.hi.y, hi[1], 0.25);
+  EXPECT_NEAR(b.hi.z, hi[2], 0.25);
+  const auto report = nlohmann::json::parse(refined->report_json());
+  ASSERT_TRUE(report["refine"].contains("fine"));
+  EXPECT_EQ(report["refine"]["fine"]["n"], n);
+  EXPECT_TRUE(report["timings_ms"].contains("fine"));
 }
 
 TEST(Reconstruct, HeadOverrideIsHonouredAndOrientationsOutsideTheSetAreDecoded) {
