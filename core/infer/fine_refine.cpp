@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include "core/infer/fit_sketch.h"
 #include "core/sketch/rasterize.h"
@@ -337,6 +338,35 @@ struct PlaneUse {
   bool end = false;
 };
 
+/// A face along `axis` near `value` in the 64³ SDF (recipe frame): in every voxel column along the
+/// axis, the linear zero crossing between neighbouring voxel centres nearest `value` (within a voxel);
+/// the median of those crossings when at least `min_columns` columns have one. An exact SDF is linear
+/// across a planar face away from its edges, so the crossings there are the face's position.
+std::optional<double> sdf_plane(const Grid3f& r, int axis, double value, int min_columns = 8) {
+  const int n = r.nx();
+  const int k0 = int(std::floor(value - 0.5));
+  std::vector<double> zs;
+  for (int p = 0; p < n; ++p)
+    for (int q = 0; q < n; ++q) {
+      auto at = [&](int k) { return axis == 0 ? r(k, p, q) : axis == 1 ? r(p, k, q) : r(p, q, k); };
+      double bestz = 0, bestd = 1.0;
+      for (int k = k0 - 1; k <= k0 + 1; ++k) {
+        if (k < 0 || k + 1 >= n) continue;
+        const double s0 = at(k), s1 = at(k + 1);
+        if ((s0 < 0) == (s1 < 0)) continue;
+        const double z = k + 0.5 + s0 / (s0 - s1);
+        if (std::abs(z - value) < bestd) {
+          bestd = std::abs(z - value);
+          bestz = z;
+        }
+      }
+      if (bestd < 1.0) zs.push_back(bestz);
+    }
+  if (int(zs.size()) < min_columns) return std::nullopt;
+  std::nth_element(zs.begin(), zs.begin() + long(zs.size() / 2), zs.end());
+  return zs[zs.size() / 2];
+}
+
 /// The fine IoU of extrusion e with one sketch's placed profile added to the fixed mask of its other
 /// sketches, from the column gains (see the header): per-row prefix sums of the gains of the columns
 /// the others leave free.
@@ -392,8 +422,12 @@ class SketchObjective {
 
 }  // namespace
 
-Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& fine, const FineRefineOptions& opt) {
+Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& fine, const FineRefineOptions& opt,
+                                       const Grid3f* canonical_sdf) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (canonical_sdf && (canonical_sdf->nx() != 64 || canonical_sdf->ny() != 64 || canonical_sdf->nz() != 64))
+    return Error(ErrorKind::InvalidValue, "fine refinement: the input SDF must be 64^3");
+  const Grid3f recipe_sdf = canonical_sdf && opt.sdf_planes ? to_recipe_frame(*canonical_sdf, m.orientation) : Grid3f();
   auto created = FineModelVoxelizer::create(m, fine);
   if (!created) return created.error().context("fine refinement");
   FineModelVoxelizer& vox = *created;
@@ -447,17 +481,27 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
             keep = c;
           }
         }
-        // Every value strictly between the fine cell centres on either side of the best boundary gives
-        // its cells: with nearest_consistent, the value of that range closest to the current one (the
-        // earlier stages' sub-voxel estimate, moved no further than the fine cells require).
-        if (keep != cur && opt.nearest_consistent) {
+        // Every value strictly between the fine cell centres on either side of the chosen boundary (or
+        // of the current value, when it stays) gives the same cells: within that range the plane goes to
+        // the input SDF's face (sdf_planes), else with nearest_consistent to the value closest to the
+        // current one (an earlier stage's estimate, moved no further than the cells require), else it
+        // stays on the boundary (the middle of the range).
+        {
+          const double lo_c = keep != cur ? keep - 0.5 * h : (std::floor(cur / h - 0.5) + 0.5) * h;
           const double margin = 0.01 * h;
-          const double near = std::clamp(cur, keep - 0.5 * h + margin, keep + 0.5 * h - margin);
-          apply(near);
-          if (valid(near) && vox.iou() == best) keep = near;
+          std::optional<double> target;
+          if (!recipe_sdf.empty() && opt.sdf_planes) target = sdf_plane(recipe_sdf, int(m.extrusions[size_t(u0.e)].axis), keep);
+          if (!target && keep != cur && opt.nearest_consistent) target = cur;
+          if (target) {
+            const double v = std::clamp(*target, lo_c + margin, lo_c + h - margin);
+            if (v != keep && valid(v)) {
+              apply(v);
+              if (vox.iou() == best) keep = v;
+            }
+          }
         }
         apply(keep);
-        if (keep != cur) {
+        if (std::abs(keep - cur) > 1e-9) {
           std::string name;
           for (const PlaneUse& u : uses)
             name += (name.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");

@@ -35,6 +35,7 @@
 #include "core/recipe/orientation.h"
 #include "core/sketch/geometry.h"
 #include "core/voxel/fine_occupancy.h"
+#include "core/voxel/grid.h"
 
 namespace prismcad {
 
@@ -100,6 +101,10 @@ struct FineRefineOptions {
   /// A plane that moves goes to the value nearest its current one that has the best boundary's cells
   /// (within half a fine cell of it); false: to the boundary itself (the middle of that range).
   bool nearest_consistent = true;
+  /// Within that range, with the 64³ input SDF given: the plane goes to the face the SDF's zero
+  /// crossings put there (the median over the voxel columns crossing it), also when it does not move
+  /// otherwise. Clamped to the range, so the fine IoU is the same.
+  bool sdf_planes = true;
   int sketch_evaluations = 150;  ///< Nelder-Mead evaluations per sketch per round
   int max_sketch_evaluations = 900;  ///< sketch evaluations in all
   double step_voxels = 0.5;      ///< first simplex step, voxels of the sketch's smaller side
@@ -119,6 +124,9 @@ struct FineRefineReport {
 /// Refines `m` in place against `fine` as the header says (recipe, orientation, templates and
 /// constraints kept; dimension values, placements and plane values change). Error as
 /// FineModelVoxelizer::create.
-Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& fine, const FineRefineOptions& opt = {});
+/// `canonical_sdf` (optional, 64³, canonical frame, negative inside): the input the fine input was
+/// made with, for sdf_planes. Error (InvalidValue) also for an SDF of another size.
+Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& fine, const FineRefineOptions& opt = {},
+                                       const Grid3f* canonical_sdf = nullptr);
 
 }  // namespace prismcad

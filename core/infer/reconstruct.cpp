@@ -574,7 +574,7 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
   }
   if (fine && !fine->empty() && opt.fine_refine.enabled) {
     auto tf = Clock::now();
-    auto fr = fine_refine(p.model, *fine, opt.fine_refine);
+    auto fr = fine_refine(p.model, *fine, opt.fine_refine, input);
     t.fine_ms += ms_since(tf);
     if (fr) {
       p.refine.fine = *fr;
