@@ -32,6 +32,8 @@ struct EvalArgs {
   int chamfer_samples = 10000;
   int cd_samples = 8192;
   int pairs = ReconstructOptions().compare_pairs;
+  int fine = EvalInputOptions().fine_resolution;
+  std::string thin_grid = "downsample";
   bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
 };
 
@@ -71,6 +73,12 @@ Expected<EvalJobOptions> job_options(const EvalArgs& a) {
   jopt.cd.samples = a.cd_samples;
   jopt.timeout_s = a.timeout;
   jopt.input.threads = 1;  // the workers are the parallelism
+  if (a.fine != 0 && (a.fine < 64 || a.fine > 1024 || a.fine % 64 != 0))
+    return Error(ErrorKind::InvalidValue, "--fine " + std::to_string(a.fine) + ": expected 0 (off) or a multiple of 64 in [64, 1024]");
+  jopt.input.fine_resolution = a.fine;
+  auto thin_grid = parse_thin_grid(a.thin_grid);
+  if (!thin_grid) return thin_grid.error().context("--thin-grid");
+  jopt.input.thin.grid = *thin_grid;
   return jopt;
 }
 
@@ -187,6 +195,9 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--gallery", args->gallery, "Write PNGs of the worst results (target beside result) and DIR/index.md");
   cmd->add_option("--gallery-n", args->gallery_n, "Worst results (and failures) drawn in the gallery")
       ->check(CLI::Range(0, 10000))->capture_default_str();
+  cmd->add_option("--fine", args->fine, "As prismcad reconstruct --fine: the fine input's cells per axis (0: off, as before it)")
+      ->capture_default_str();
+  cmd->add_option("--thin-grid", args->thin_grid, "As prismcad reconstruct --thin-grid (downsample or offset)")->capture_default_str();
   cmd->add_option("--pairs", args->pairs, "As prismcad reconstruct --pairs")->check(CLI::Range(1, 20))->capture_default_str();
   cmd->add_flag("--no-refine", args->no_refine, "As prismcad reconstruct --no-refine");
   cmd->add_flag("--no-input-profiles", args->no_input_profiles, "As prismcad reconstruct --no-input-profiles");

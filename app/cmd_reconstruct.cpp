@@ -42,6 +42,8 @@ struct ReconstructArgs {
   int k = 10;
   int fit_candidates = 1;
   int pairs = ReconstructOptions().compare_pairs;
+  int fine = InputOptions().fine_resolution;
+  std::string thin_grid = "downsample";
   bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
 };
 
@@ -92,6 +94,12 @@ int run_reconstruct(const ReconstructArgs& a) {
   auto align = parse_align(a.align, &io.rotation);
   if (!align) return report_error(align.error());
   io.align = *align;
+  if (a.fine != 0 && (a.fine < 64 || a.fine > 1024 || a.fine % 64 != 0))
+    return report_error(Error(ErrorKind::InvalidValue, "--fine " + std::to_string(a.fine) + ": expected 0 (off) or a multiple of 64 in [64, 1024]"));
+  io.fine_resolution = a.fine;
+  auto thin_grid = parse_thin_grid(a.thin_grid);
+  if (!thin_grid) return report_error(thin_grid.error().context("--thin-grid"));
+  io.thin.grid = *thin_grid;
   const ReconstructAssets assets = default_reconstruct_assets(a.weights, a.profile_weights, a.index);
   for (const std::string& p : {assets.extrusion_weights, assets.profile_weights, assets.retrieval_index})
     if (!std::filesystem::exists(p))
@@ -112,8 +120,11 @@ int run_reconstruct(const ReconstructArgs& a) {
                  al.method.empty() ? "" : (", method " + al.method).c_str(),
                  al.agreeing_share < 0 ? "" : (", " + std::to_string(int(std::lround(100 * al.agreeing_share))) + "% of the area agrees").c_str(),
                  al.ms);
-  auto canon = to_canonical(in->sdf);
-  if (!canon) return report_error(canon.error().context(a.input));
+  if (!a.quiet && in->fine)
+    std::fprintf(stderr, "prismcad reconstruct: fine input %d³, %ld cells inside, %.0f ms%s%s\n", in->fine->n, in->fine->count(),
+                 in->fine_ms, in->thin.thin ? "; thin part: " : "", in->thin.reason.c_str());
+  auto canon = canonical_grid(*in);
+  if (!canon) return report_error(canon.error());
   // The reconstruction runs in the aligned frame; its transform takes every output back to the input's pose.
   const CanonicalTransform to_input = input_transform(*in, canon->transform);
   auto rec = Reconstructor::load(assets);
@@ -138,12 +149,25 @@ int run_reconstruct(const ReconstructArgs& a) {
     last_stage = stage;
     std::fprintf(stderr, "prismcad reconstruct: %3.0f%% %s\n", 100.0 * f, stage.c_str());
   });
-  auto res = rec->run(canon->sdf, to_input, opt, &progress);
+  auto res = rec->run(canon->sdf, to_input, opt, &progress, in->fine);
   if (!res) return report_error(res.error().context(a.input));
 
   if (!a.report.empty()) {
     nlohmann::json rj = nlohmann::json::parse(res->report_json());
     rj["alignment"] = alignment_json(*in);
+    nlohmann::json fj;
+    fj["resolution"] = in->fine ? in->fine->n : 0;
+    if (in->fine) {
+      fj["inside_cells"] = in->fine->count();
+      fj["ms"] = in->fine_ms;
+      fj["thin"] = in->thin.thin;
+      if (in->thin.thin) {
+        fj["thin_reason"] = in->thin.reason;
+        fj["thin_grid"] = thin_grid_name(io.thin.grid);
+      }
+      fj["thinnest_extent_voxels"] = in->thin.thinnest_extent;
+    }
+    rj["fine"] = fj;
     if (auto st = write_file_atomic(a.report, rj.dump(2) + "\n"); !st) return report_error(st.error());
   }
   if (!res->valid) {
@@ -244,6 +268,14 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
                   "Meshes and STEP: turn the part into its own frame before voxelizing (auto), keep its pose (none), "
                   "or turn it by a rotation input->aligned: 9 numbers row-major or axis-angle ax,ay,az,degrees. "
                   "The outputs are turned back into the input's pose. Voxel grids keep their frame")
+      ->capture_default_str();
+  cmd->add_option("--fine", args->fine,
+                  "Cells per axis of the fine input (a multiple of 64; 0: off, the 64³ grid only). Thin parts get a 64³ grid "
+                  "made from it")
+      ->capture_default_str();
+  cmd->add_option("--thin-grid", args->thin_grid,
+                  "How a thin part's 64³ grid is made from the fine input: downsample (a voxel is inside when any of its fine "
+                  "cells is) or offset (the 64³ distance moved outward by 0.75 voxels)")
       ->capture_default_str();
   cmd->add_option("--head", args->head, "Use this recipe (A-R or 0-17) instead of the best-ranked one");
   cmd->add_option("--orientation", args->orientation, "With --head: this orientation (0-11)")->check(CLI::Range(0, 11));

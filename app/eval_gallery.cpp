@@ -138,7 +138,7 @@ Expected<GalleryReport> write_eval_gallery(const std::vector<EvalRecord>& record
         picture = "(input no longer loads: " + cell(in.error().message) + ")";
       } else {
         auto target = marching_cubes(in->target_sdf);
-        auto res = reconstructor.run(in->input_sdf, CanonicalTransform{}, opt.reconstruct);
+        auto res = reconstructor.run(in->input_sdf, CanonicalTransform{}, opt.reconstruct, nullptr, in->fine);
         Expected<TriMesh> result_mesh = Error(ErrorKind::Generic, "no valid solid on the re-run");
         if (res && res->valid && !res->solid.empty()) {
           result_mesh = tessellate(res->solid);

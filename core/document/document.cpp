@@ -295,7 +295,7 @@ void Document::refresh_recon() {
     Expected<ReconstructResult> r = Error(ErrorKind::Generic, "reconstruction did not run");
     ensure_reconstructor(*slot, assets, pr);
     if (slot->error) r = *slot->error;
-    else r = slot->rec->run(gallery->canonical.sdf, gallery->canonical.transform, ro, &pr);
+    else r = slot->rec->run(gallery->canonical.sdf, gallery->canonical.transform, ro, &pr, gallery->fine);
     std::shared_ptr<const ReconstructResult> value;
     std::optional<Error> err;
     if (r) {
@@ -400,7 +400,7 @@ void Document::refresh_heads() {
     }
     if (slot->error) r = *slot->error;
     else if (pr.cancelled()) r = Error(ErrorKind::Cancelled, "head ranking cancelled");
-    else r = compute_head_gallery(*slot->net, model->sdf, ho, pr);
+    else r = compute_head_gallery(*slot->net, model->sdf, ho, pr, model->canonical ? &*model->canonical : nullptr, model->fine);
     return [this, key, r = std::move(r)] {
       if (stages_.heads.key != key) return;  // stale: another model meanwhile
       stages_.heads.pending = false;

@@ -15,9 +15,11 @@ int HeadGallery::find(int recipe, int orientation) const {
 
 Expected<std::shared_ptr<const HeadGallery>> compute_head_gallery(const ExtrusionNet& net, const Grid3f& sdf,
                                                                   const HeadStageOptions& opt,
-                                                                  const Progress& progress) {
+                                                                  const Progress& progress,
+                                                                  const CanonicalGrid* canonical,
+                                                                  std::shared_ptr<const FineOccupancy> fine) {
   progress.report(0.0, "canonical grid");
-  auto canon = to_canonical(sdf);
+  auto canon = canonical ? Expected<CanonicalGrid>(*canonical) : to_canonical(sdf);
   if (!canon) return canon.error().context("head ranking: canonical grid");
   if (progress.cancelled()) return Error(ErrorKind::Cancelled, "head ranking cancelled");
   progress.report(0.05, "network");
@@ -32,6 +34,7 @@ Expected<std::shared_ptr<const HeadGallery>> compute_head_gallery(const Extrusio
   if (progress.cancelled()) return Error(ErrorKind::Cancelled, "head ranking cancelled");
   auto g = std::make_shared<HeadGallery>();
   g->canonical = std::move(*canon);
+  g->fine = std::move(fine);
   g->ranking = std::move(*ranking);
   if (opt.surfaces) {
     auto t0 = std::chrono::steady_clock::now();

@@ -26,6 +26,7 @@
 #include "core/infer/profile_loops.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/net/extrusion_net.h"
+#include "core/voxel/fine_occupancy.h"
 #include "core/voxel/normalize.h"
 
 namespace prismcad {
@@ -39,6 +40,7 @@ struct HeadStageOptions {
 /// The ranked pairs of one model and their surfaces.
 struct HeadGallery {
   CanonicalGrid canonical;        ///< the network's input (canonical SDF and its transform)
+  std::shared_ptr<const FineOccupancy> fine;  ///< the fine input in `canonical`'s frame, or null
   HeadRanking ranking;            ///< best first; φ and profiles kept
   std::vector<TriMesh> surfaces;  ///< per ranking.pairs entry: φ < 0 in the model's frame (may be empty)
   double surface_seconds = 0;     ///< wall time of the marching cubes
@@ -48,9 +50,13 @@ struct HeadGallery {
 };
 
 /// Ranks every pair for `sdf` (a Model's grid, any frame) with `net`. Errors name the stage.
+/// `canonical`, when given, is `sdf`'s canonical grid already made (load_input's, which a thin part's
+/// fine input may have made), used instead of resampling `sdf`; `fine` is kept in the gallery.
 Expected<std::shared_ptr<const HeadGallery>> compute_head_gallery(const ExtrusionNet& net, const Grid3f& sdf,
                                                                   const HeadStageOptions& opt,
-                                                                  const Progress& progress);
+                                                                  const Progress& progress,
+                                                                  const CanonicalGrid* canonical = nullptr,
+                                                                  std::shared_ptr<const FineOccupancy> fine = nullptr);
 
 /// One extrusion of the chosen pair.
 struct ExtrusionProfile {

@@ -35,6 +35,8 @@ Expected<std::shared_ptr<const Model>> load_model(const std::string& path, uint6
     m->bounds.add(g.origin() + Vec3d{g.nx() * g.spacing().x, g.ny() * g.spacing().y, g.nz() * g.spacing().z});
   }
   m->warnings = std::move(in->warnings);
+  m->canonical = std::move(in->canonical);
+  m->fine = std::move(in->fine);
   progress.report(1.0, "done");
   return std::shared_ptr<const Model>(std::move(m));
 }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,9 @@
 #include "core/common/progress.h"
 #include "core/common/vec.h"
 #include "core/mesh/tri_mesh.h"
+#include "core/voxel/fine_occupancy.h"
 #include "core/voxel/grid.h"
+#include "core/voxel/normalize.h"
 
 namespace prismcad {
 
@@ -23,6 +26,11 @@ struct Model {
   TriMesh surface;               ///< marching cubes of sdf at 0, same frame
   Box3d bounds;                  ///< of the surface (of the grid when empty): what "fit" frames
   std::vector<std::string> warnings;
+  /// The network's 64³ canonical grid and the fine input in its frame, when load_input made them
+  /// (core/input/load_input.h: fine_resolution > 0); the head stage then uses these instead of
+  /// resampling `sdf`.
+  std::optional<CanonicalGrid> canonical;
+  std::shared_ptr<const FineOccupancy> fine;
 };
 
 /// Reads `path` with the input loader (core/input) and extracts its surface. Reports to and polls

@@ -5,12 +5,15 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "core/cad/sequence_build.h"
 #include "core/common/atomic_file.h"
 #include "core/data/import_cad_json.h"
 #include "core/input/load_input.h"
+#include "core/mesh/fine_voxelize.h"
 #include "core/voxel/normalize.h"
 #include "core/voxel/npy_io.h"
 #include "core/voxel/occupancy.h"
@@ -85,14 +88,59 @@ std::string rounded_away_message(const std::string& name, double radius) {
   return name + ": rounding by " + radius_text(radius) + " voxels " + kRoundedAway;
 }
 
-// Rounds the unrounded canonical SDF `out.target_sdf` into out.input_sdf and fills out.target.
-Status finish(EvalInput& out, double radius, const std::string& name) {
+/// Makes the unrounded fine input, or null when there is none to make; called only when needed.
+using FineMaker = std::function<Expected<std::shared_ptr<const FineOccupancy>>()>;
+
+// Rounds the unrounded canonical SDF `out.target_sdf` into out.input_sdf and fills out.target. With a
+// fine input (opt.fine_resolution > 0) `make_fine` gives the unrounded one from the ground truth (a
+// surface or a grid finer than 64³; null: only the 64³ grid, whose trilinear inside is used): a thin
+// part at rounding 0 gets its 64³ grid from it, and out.fine is set (see eval_inputs.h).
+Status finish(EvalInput& out, double radius, const std::string& name, const EvalInputOptions& opt = {},
+              const FineMaker& make_fine = nullptr) {
+  const bool use_fine = opt.fine_resolution > 0;
+  std::shared_ptr<const FineOccupancy> fine;
+  bool fine_made = false;
+  auto unrounded_fine = [&]() -> Status {
+    if (fine_made || !make_fine) return {};
+    fine_made = true;
+    auto f = make_fine();
+    if (!f) return f.error().context(name);
+    fine = std::move(*f);
+    return {};
+  };
+  const bool empty = inside_fraction(out.target_sdf) <= 0;
+  if (use_fine && (radius <= 0 || empty)) {
+    if (auto st = unrounded_fine(); !st) return st;
+    if (fine && fine->count() > 0) {
+      if (empty && radius > 0)
+        return Error(ErrorKind::InvalidValue, rounded_away_message(name, radius) +
+                                                  " (the part is thinner than a voxel at " + std::to_string(out.target_sdf.nx()) + "³)");
+      const ThinAssessment a = assess_thin(out.target_sdf, *fine, opt.thin);
+      if (a.thin) {
+        auto g = thin_part_grid(out.target_sdf, *fine, opt.thin);
+        if (!g) return g.error().context(name);
+        out.target_sdf = std::move(*g);
+        out.thin = true;
+        out.warnings.push_back("thin part (" + a.reason + "): the 64³ grid is made from the " + std::to_string(fine->n) +
+                               "³ fine input (" + thin_grid_name(opt.thin.grid) + ")");
+      }
+    }
+  }
   out.target = occupancy_from_sdf(out.target_sdf);
   if (inside_fraction(out.target_sdf) <= 0)
     return Error(ErrorKind::InvalidValue, vanishes_message(name, out.target_sdf.nx()));
   out.input_sdf = radius > 0 ? round_sdf(out.target_sdf, radius) : out.target_sdf;
   if (inside_fraction(out.input_sdf) <= 0)
     return Error(ErrorKind::InvalidValue, rounded_away_message(name, radius) + " (the part is thinner than twice the radius)");
+  if (use_fine) {
+    if (radius <= 0 && fine) {
+      out.fine = std::move(fine);
+    } else {
+      auto f = fine_from_sdf(out.input_sdf, opt.fine_resolution);
+      if (!f) return f.error().context(name);
+      out.fine = std::make_shared<const FineOccupancy>(std::move(*f));
+    }
+  }
   return {};
 }
 
@@ -127,6 +175,11 @@ Expected<EvalInput> load_sample(const EvalJob& job, const EvalInputOptions& opt)
   if (job.round_given && job.round > 0) {
     out.input_sdf = round_sdf(out.input_sdf, job.round);
     if (inside_fraction(out.input_sdf) <= 0) return Error(ErrorKind::InvalidValue, rounded_away_message(job.input, job.round));
+  }
+  if (opt.fine_resolution > 0) {
+    auto f = fine_from_sdf(out.input_sdf, opt.fine_resolution);
+    if (!f) return f.error().context(job.input);
+    out.fine = std::make_shared<const FineOccupancy>(std::move(*f));
   }
   return out;
 }
@@ -164,7 +217,13 @@ Expected<EvalInput> load_cad_json(const EvalJob& job, const EvalInputOptions& op
   out.gt_axis_aligned = seq->axis_aligned();
   out.warnings = solid->warnings;
   out.target_sdf = std::move(grids->input_sdf);
-  if (auto st = finish(out, job.round, job.input); !st) return st.error();
+  const CanonicalTransform to_source = grids->transform;
+  FineMaker fine = [&]() -> Expected<std::shared_ptr<const FineOccupancy>> {
+    auto f = fine_occupancy_from_mesh(solid->mesh, to_source, opt.fine_resolution);
+    if (!f) return f.error();
+    return std::make_shared<const FineOccupancy>(std::move(f->fine));
+  };
+  if (auto st = finish(out, job.round, job.input, opt, fine); !st) return st.error();
   auto ref = reference_solid(*solid);
   if (!ref) return ref.error().context(job.input);
   out.ground_truth = "solid";
@@ -178,10 +237,13 @@ Expected<EvalInput> load_other(const EvalJob& job, const EvalInputOptions& opt) 
   InputOptions io;
   io.resolution = opt.resolution;
   io.margin = opt.margin;
+  io.fine_resolution = 0;  // the evaluation's canonical frame is its own (below), and so is its fine input
+  io.keep_empty = opt.fine_resolution > 0;
   auto in = load_input(job.input, io);
   if (!in) return in.error();
   EvalInput out;
   out.warnings = in->warnings;
+  FineMaker fine;
   if (in->kind == InputKind::VoxelGrid) {
     out.source = "voxel";
     if (is_bare_canonical(in->sdf, opt.resolution)) {
@@ -193,6 +255,14 @@ Expected<EvalInput> load_other(const EvalJob& job, const EvalInputOptions& opt) 
       auto c = to_canonical(in->sdf, no);
       if (!c) return c.error().context(job.input);
       out.target_sdf = std::move(c->sdf);
+      if (in->sdf.nx() > opt.resolution || in->sdf.ny() > opt.resolution || in->sdf.nz() > opt.resolution) {
+        const CanonicalTransform to_grid = c->transform;
+        fine = [&in, to_grid, &opt]() -> Expected<std::shared_ptr<const FineOccupancy>> {
+          auto f = fine_from_grid(in->sdf, to_grid, opt.fine_resolution);
+          if (!f) return f.error();
+          return std::make_shared<const FineOccupancy>(std::move(*f));
+        };
+      }
     }
   } else {
     // load_input voxelized the surface into the canonical frame in world units: the same samples in
@@ -212,8 +282,14 @@ Expected<EvalInput> load_other(const EvalJob& job, const EvalInputOptions& opt) 
     g.set_origin({0, 0, 0});
     g.set_spacing(1.0);
     out.target_sdf = std::move(g);
+    const CanonicalTransform to_source = out.to_source;
+    fine = [&out, to_source, &opt]() -> Expected<std::shared_ptr<const FineOccupancy>> {
+      auto f = fine_occupancy_from_mesh(out.gt_surface, to_source, opt.fine_resolution);
+      if (!f) return f.error();
+      return std::make_shared<const FineOccupancy>(std::move(f->fine));
+    };
   }
-  if (auto st = finish(out, job.round, job.input); !st) return st.error();
+  if (auto st = finish(out, job.round, job.input, opt, fine); !st) return st.error();
   return out;
 }
 

@@ -25,11 +25,22 @@
 // frame to the source's (x_source = offset + scale * x_canonical), so that a reconstruction made in the
 // canonical frame can be moved onto the ground truth. Grids and synthetic samples have no solid.
 //
-// A part that nothing of is inside once voxelized at 64³ (thinner than a voxel) is an error whose
-// message says it vanishes at voxelization (kVanishesAtVoxelization), at every radius; a part that
+// Fine input (EvalInputOptions::fine_resolution > 0, core/voxel/fine_occupancy.h), in the same
+// canonical frame: at rounding 0, for DeepCAD / Fusion JSON, STEP and meshes the ground truth's
+// surface at fine_resolution³ (core/mesh/fine_voxelize.h), for voxel files with more than 64 cells
+// per axis their own cells (core/voxel/fine_grid.h fine_from_grid), for other grids and synthetic
+// samples the trilinear inside of the 64³ SDF; at a radius r > 0 the trilinear inside of the rounded
+// 64³ SDF (the input is the paper's rounded grid). A thin part at rounding 0 (fine_grid.h assess_thin;
+// not for 64³ grids, which have nothing finer) gets its 64³ grid from the fine input (thin_part_grid):
+// input and target are then that grid (the exact IoU against the solid is the measure that counts).
+//
+// Without a fine input, a part that nothing of is inside once voxelized at 64³ (thinner than a voxel)
+// is an error whose message says it vanishes at voxelization (kVanishesAtVoxelization), at every
+// radius; with one, such a part runs at rounding 0, and at r > 0 it is rounded away. A part that
 // voxelizes but that the job's rounding removes entirely says "rounding by R voxels leaves nothing
 // inside" (kRoundedAway). load_failure_cause tells the two apart from other load errors.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +49,8 @@
 #include "core/common/expected.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/voxel/canonical_transform.h"
+#include "core/voxel/fine_grid.h"
+#include "core/voxel/fine_occupancy.h"
 #include "core/voxel/grid.h"
 
 namespace prismcad {
@@ -81,6 +94,8 @@ struct EvalInput {
   ReferenceSolid gt_solid;              ///< JSON and STEP: the exact ground-truth solid, source units
   TriMesh gt_surface;                   ///< JSON and STEP: gt_solid's tessellation; meshes: the mesh
   CanonicalTransform to_source;         ///< canonical -> source frame (identity for grids)
+  std::shared_ptr<const FineOccupancy> fine;  ///< the fine input (see above), or null
+  bool thin = false;                    ///< the 64³ grid was made from the fine input (a thin part)
   /// Ground truth says: axis-aligned sketch planes and at most three extrusions.
   bool in_subset() const { return gt_axis_aligned.value_or(false) && gt_extrusions && *gt_extrusions <= 3; }
 };
@@ -89,6 +104,8 @@ struct EvalInputOptions {
   int resolution = 64;   ///< canonical grid size (the network's)
   double margin = 2.0;   ///< canonical frame margin, voxels per side (as import and synth)
   int threads = 1;       ///< voxelization threads
+  int fine_resolution = 256;  ///< fine input cells per axis (see above); 0: none, the behaviour before it
+  ThinPartOptions thin;       ///< when a part is thin and how its 64³ grid is made
 };
 
 /// The source of an input that could not be loaded, for its line's label: "synthetic", "step", "mesh",

@@ -165,7 +165,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   {
     Progress progress;
     Watchdog watchdog(progress, opt.timeout_s);
-    r = reconstructor.run(in->input_sdf, CanonicalTransform{}, opt.reconstruct, opt.timeout_s > 0 ? &progress : nullptr);
+    r = reconstructor.run(in->input_sdf, CanonicalTransform{}, opt.reconstruct, opt.timeout_s > 0 ? &progress : nullptr, in->fine);
     timed_out = watchdog.fired();
   }
   rec.timings_ms["reconstruct"] = ms_since(t1);

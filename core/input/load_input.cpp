@@ -10,6 +10,7 @@
 #include "core/align/principal_frame.h"
 #include "core/cad/step_read.h"
 #include "core/common/atomic_file.h"
+#include "core/mesh/fine_voxelize.h"
 #include "core/mesh/mesh_io.h"
 #include "core/mesh/voxelize.h"
 #include "core/mesh/vti_io.h"
@@ -131,6 +132,9 @@ Status align_input(const TriMesh& mesh, const InputOptions& options, LoadedInput
   return {};
 }
 
+/// A fine input goes with the network's canonical frame only: 64³, no explicit bounds.
+bool fine_wanted(const InputOptions& o) { return o.fine_resolution > 0 && !o.bounds && o.resolution == 64; }
+
 /// Voxelizes a mesh into the requested frame: explicit bounds or the canonical frame in world units.
 Status voxelize_into(const TriMesh& mesh, const InputOptions& options, LoadedInput& out) {
   Expected<VoxelizeResult> vox = Error("unset");
@@ -144,8 +148,77 @@ Status voxelize_into(const TriMesh& mesh, const InputOptions& options, LoadedInp
   if (!vox) return vox.error().context(out.path);
   out.sdf = std::move(vox->sdf);
   for (auto& w : vox->warnings) out.warnings.push_back(std::move(w));
-  if (vox->inside_voxels == 0)
+  // With a fine input the part may still be thin rather than empty: fine_input decides.
+  const bool fine = fine_wanted(options);
+  if (vox->inside_voxels == 0 && !fine && !options.keep_empty)
     return Error(ErrorKind::InvalidValue, out.path + ": voxelizing gave a grid with nothing inside (an open or inside-out mesh?)");
+  return {};
+}
+
+/// The canonical grid, the fine input and, for a thin part, its 64³ grid (see load_input.h). `mesh`:
+/// the surface in the frame of out.sdf (aligned), or null for voxel files.
+Status fine_input(const TriMesh* mesh, const InputOptions& options, LoadedInput& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = options.fine_resolution;
+  bool any_inside = false;
+  for (float v : out.sdf.values()) any_inside = any_inside || v < 0;
+  const NormalizeOptions no;  // canonical_grid()'s: the network's 64³ frame
+  CanonicalGrid canon;
+  if (any_inside) {
+    auto c = to_canonical(out.sdf, no);
+    if (!c) return mesh ? c.error().context(out.path) : Status{};  // a grid: canonical_grid says why later
+    canon = std::move(*c);
+  } else if (mesh) {
+    // Nothing inside at 64³: the frame of the voxelized grid (the mesh's bounding box), its distances.
+    auto frame = canonical_frame(mesh_bounds(*mesh), 64, options.margin);
+    if (!frame) return frame.error().context(out.path);
+    canon.transform = frame->transform;
+    canon.source_bounds = mesh_bounds(*mesh);
+    canon.sdf = out.sdf;
+    const float inv = float(1.0 / canon.transform.scale);
+    for (float& v : canon.sdf.values()) v *= inv;
+    canon.sdf.set_origin({0, 0, 0});
+    canon.sdf.set_spacing(1.0);
+  } else {
+    return {};  // an empty grid: to_canonical's error, later
+  }
+  std::shared_ptr<FineOccupancy> fine;
+  if (mesh) {
+    auto f = fine_occupancy_from_mesh(*mesh, canon.transform, n);
+    if (!f) return f.error().context(out.path);
+    for (auto& w : f->warnings) out.warnings.push_back(std::move(w));
+    fine = std::make_shared<FineOccupancy>(std::move(f->fine));
+  } else {
+    const bool fine_grid = out.sdf.nx() > 64 || out.sdf.ny() > 64 || out.sdf.nz() > 64;
+    auto f = fine_grid ? fine_from_grid(out.sdf, canon.transform, n) : fine_from_sdf(canon.sdf, n);
+    if (!f) return f.error().context(out.path);
+    fine = std::make_shared<FineOccupancy>(std::move(*f));
+  }
+  if (fine->count() == 0) {
+    if (mesh) return Error(ErrorKind::InvalidValue, out.path + ": voxelizing gave a grid with nothing inside (an open or inside-out mesh?)");
+    return {};
+  }
+  out.thin = assess_thin(canon.sdf, *fine, options.thin);
+  // A 64³ grid from a coarser file has nothing finer to say: only meshes and fine grids are thin.
+  const bool finer = mesh || out.sdf.nx() > 64 || out.sdf.ny() > 64 || out.sdf.nz() > 64;
+  if (out.thin.thin && finer) {
+    auto g = thin_part_grid(canon.sdf, *fine, options.thin);
+    if (!g) return g.error().context(out.path);
+    canon.sdf = std::move(*g);
+    // `sdf` becomes the same grid in world units (the canonical frame's voxels, origin and spacing).
+    out.sdf = canon.sdf;
+    for (float& v : out.sdf.values()) v = float(v * canon.transform.scale);
+    out.sdf.set_origin(canon.transform.offset);
+    out.sdf.set_spacing(canon.transform.scale);
+    out.from_occupancy = false;
+    out.warnings.push_back("thin part (" + out.thin.reason + "): the network's 64³ grid is made from the " + std::to_string(n) +
+                           "³ fine input (" + thin_grid_name(options.thin.grid) + ")");
+  } else {
+    out.thin.thin = false;
+  }
+  out.canonical = std::move(canon);
+  out.fine = std::move(fine);
+  out.fine_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return {};
 }
 
@@ -183,6 +256,8 @@ Expected<LoadedInput> load_input(const std::string& path, const InputOptions& op
     if (!g) return g.error();
     out.sdf = std::move(g->sdf);
     out.from_occupancy = g->from_occupancy;
+    if (fine_wanted(options))
+      if (auto st = fine_input(nullptr, options, out); !st) return st.error();
     return out;
   }
   if (out.format == "vti") {
@@ -194,6 +269,8 @@ Expected<LoadedInput> load_input(const std::string& path, const InputOptions& op
     if (!g) return g.error();
     out.sdf = std::move(g->sdf);
     out.from_occupancy = g->from_occupancy;
+    if (fine_wanted(options))
+      if (auto st = fine_input(nullptr, options, out); !st) return st.error();
     return out;
   }
   if (out.kind == InputKind::Step) {
@@ -212,7 +289,10 @@ Expected<LoadedInput> load_input(const std::string& path, const InputOptions& op
   }
   TriMesh aligned;
   if (auto st = align_input(out.mesh, options, out, aligned); !st) return st.error();
-  if (auto st = voxelize_into(out.alignment.rotated ? aligned : out.mesh, options, out); !st) return st.error();
+  const TriMesh& voxelized = out.alignment.rotated ? aligned : out.mesh;
+  if (auto st = voxelize_into(voxelized, options, out); !st) return st.error();
+  if (fine_wanted(options))
+    if (auto st = fine_input(&voxelized, options, out); !st) return st.error();
   return out;
 }
 
@@ -279,6 +359,13 @@ CanonicalTransform InputAlignment::aligned_to_input() const {
   t.rotation = rotation.transposed();
   t.offset = centre - t.rotation * centre;
   return t;
+}
+
+Expected<CanonicalGrid> canonical_grid(const LoadedInput& input) {
+  if (input.canonical) return *input.canonical;
+  auto c = to_canonical(input.sdf);
+  if (!c) return c.error().context(input.path);
+  return c;
 }
 
 CanonicalTransform input_transform(const LoadedInput& input, const CanonicalTransform& canonical_to_grid) {

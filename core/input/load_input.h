@@ -16,7 +16,19 @@
 // LoadedInput::alignment says how to turn it back (aligned_to_input, input_transform). `mesh`,
 // `solid` and `solid_volume` stay in the input's pose. Voxel grids are never rotated (their frame is
 // the file's), and neither is a mesh voxelized into explicit bounds.
+//
+// Fine input (InputOptions::fine_resolution > 0, the default 256; 0 = off, the behaviour before it):
+// when the input goes into the canonical frame (no `bounds`), load_input also makes the network's 64³
+// canonical grid (LoadedInput::canonical, to_canonical of `sdf`) and the fine input in the same frame
+// (LoadedInput::fine, core/voxel/fine_occupancy.h): for meshes and STEP the (aligned) surface's inside
+// at fine_resolution³ (core/mesh/fine_voxelize.h); for voxel files with more than 64 cells along some
+// axis their own cells resampled into the canonical frame, for others the trilinear inside of the 64³
+// SDF (core/voxel/fine_grid.h). A thin part (fine_grid.h assess_thin: nothing inside at 64³, a side
+// under 3 voxels, or most of its volume lost) then gets a 64³ grid made from the fine input
+// (thin_part_grid, InputOptions::thin), and `sdf` is that grid in world units, so a mesh or STEP with a
+// solid never ends with "nothing inside". Use canonical_grid() to get the network's grid either way.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +38,9 @@
 #include "core/common/mat3.h"
 #include "core/mesh/mesh_io.h"
 #include "core/mesh/tri_mesh.h"
+#include "core/voxel/fine_grid.h"
+#include "core/voxel/fine_occupancy.h"
+#include "core/voxel/normalize.h"
 #include "core/voxel/canonical_transform.h"
 #include "core/voxel/grid.h"
 #include "core/voxel/voxel_format.h"
@@ -67,6 +82,12 @@ struct InputOptions {
   /// smooth_rounds of Taubin smoothing, and kept if more of that copy agrees. 0 rounds: never.
   double smooth_below_share = 0.3;
   int smooth_rounds = 10;
+  /// Fine input cells per axis (a multiple of 64; 0: no fine input, no thin-part grid). See above.
+  int fine_resolution = 256;
+  /// Without a fine input: a mesh or STEP that voxelizes to nothing inside is not an error (the caller
+  /// makes its own fine input from `mesh`, as the evaluation does); `sdf` then has nothing inside.
+  bool keep_empty = false;
+  ThinPartOptions thin;  ///< when a part is thin, and how its 64³ grid is made (core/voxel/fine_grid.h)
 };
 
 /// What the alignment stage did. Without a rotation (`rotated` false) the grid is in the input's
@@ -98,7 +119,17 @@ struct LoadedInput {
   ReferenceSolid solid;               ///< STEP: the B-Rep solids (world units), for exact scoring
   std::vector<std::string> warnings;  ///< e.g. "mesh is not closed: 12 boundary edges (...)"
   InputAlignment alignment;           ///< the frame `sdf` is in relative to the input's pose
+  /// With a fine input (see above): the network's 64³ grid and its canonical -> grid transform.
+  std::optional<CanonicalGrid> canonical;
+  /// The fine input in `canonical`'s frame, or null (fine_resolution 0, explicit bounds).
+  std::shared_ptr<const FineOccupancy> fine;
+  ThinAssessment thin;                ///< whether `canonical` was made from the fine input, and why
+  double fine_ms = 0;                 ///< time of the fine input and the thin-part grid
 };
+
+/// The network's 64³ canonical grid of a loaded input: `canonical` when load_input made it, else
+/// to_canonical(input.sdf) (the behaviour without a fine input). Errors name the file.
+Expected<CanonicalGrid> canonical_grid(const LoadedInput& input);
 
 /// The map from the canonical frame to the input's pose: `canonical_to_grid` (to_canonical's
 /// transform of input.sdf) followed by the alignment's way back. Give this to the reconstruction so

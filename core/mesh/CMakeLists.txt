@@ -9,6 +9,8 @@ add_library(pc_mesh STATIC
   vti_io.cpp
   triangle_bvh.cpp
   voxelize.cpp
+  scanline_crossings.cpp
+  fine_voxelize.cpp
 )
 target_link_libraries(pc_mesh PUBLIC pc_common pc_voxel PRIVATE
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOCore VTK::IOXML)

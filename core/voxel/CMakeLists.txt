@@ -10,5 +10,6 @@ add_library(pc_voxel STATIC
   normalize.cpp
   axis_permutation.cpp
   occupancy.cpp
+  fine_grid.cpp
 )
 target_link_libraries(pc_voxel PUBLIC pc_common PRIVATE nlohmann_json::nlohmann_json)

@@ -200,6 +200,22 @@ def keyhole():
                        ((-0.01, -0.02, -0.002), (0.01, 0.01, 0.003))))
 
 
+# --- DeepCAD: thin plate -------------------------------------------------------------------------------
+# A sheet thinner than a voxel at 64³: a 0.060 x 0.040 m plate 0.0006 m thick (0.6 canonical voxels:
+# the longest side spans 60) on XY, with a round hole r = 0.008 m at (0.015, 0) cut through it.
+#   volume = (0.060 * 0.040 - pi * 0.008^2) * 0.0006 m^3
+#   box    = [-0.03, 0.03] x [-0.02, 0.02] x [0, 0.0006]
+def thin_plate():
+    ents = {
+        "FthinSkPlate_0": deepcad_sketch("Sketch 1", XY, {"plate": [
+            polygon([(-0.03, -0.02), (0.03, -0.02), (0.03, 0.02), (-0.03, 0.02)], ["JTa", "JTb", "JTc", "JTd"]),
+            [circle((0.015, 0), 0.008, "JTh")]]}),
+        "FthinExtrude_0": deepcad_extrude("Extrude 1", [("FthinSkPlate_0", "plate")], "NewBody", "OneSide", 0.0006),
+    }
+    write("deepcad_thin_plate.json",
+          deepcad_file(ents, ["FthinSkPlate_0", "FthinExtrude_0"], ((-0.03, -0.02, 0), (0.03, 0.02, 0.0006))))
+
+
 # --- Fusion 360 Gallery ---------------------------------------------------------------------------------
 
 def uid(n):
@@ -398,6 +414,7 @@ if __name__ == "__main__":
     bushing()
     lug()
     keyhole()
+    thin_plate()
     block()
     bracket()
     copy_fuzz_seeds()
