@@ -158,6 +158,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   rec.gt_extrusions = in->gt_extrusions;
   rec.gt_axis_aligned = in->gt_axis_aligned;
   rec.subset = in->in_subset();
+  rec.thin = in->thin;
 
   const auto t1 = Clock::now();
   Expected<ReconstructResult> r = Error(ErrorKind::Generic, "not run");

@@ -49,6 +49,7 @@ std::string record_to_json_line(const EvalRecord& r) {
   if (r.gt_extrusions) j["gt_extrusions"] = *r.gt_extrusions;
   if (r.gt_axis_aligned) j["gt_axis_aligned"] = *r.gt_axis_aligned;
   j["subset"] = r.subset;
+  if (r.thin) j["thin"] = true;
   if (!r.stage.empty()) j["stage"] = r.stage;
   if (!r.error.empty()) j["error"] = r.error;
   if (!r.ground_truth.empty()) j["ground_truth"] = r.ground_truth;
@@ -92,6 +93,7 @@ Expected<EvalRecord> record_from_json_line(const std::string& line) {
     if (auto e = j.find("gt_extrusions"); e != j.end() && e->is_number_integer()) r.gt_extrusions = e->get<int>();
     if (auto a = j.find("gt_axis_aligned"); a != j.end() && a->is_boolean()) r.gt_axis_aligned = a->get<bool>();
     r.subset = j.value("subset", false);
+    r.thin = j.value("thin", false);
     r.stage = j.value("stage", std::string());
     r.error = j.value("error", std::string());
     r.ground_truth = j.value("ground_truth", std::string());

@@ -29,6 +29,8 @@
 //   recipe       the chosen head's recipe id (A..R); orientation: its index into all_orientations()
 //   gt_recipe, gt_extrusions, gt_axis_aligned  what the ground truth says, where it says it
 //   subset       ground truth with only axis-aligned sketch planes and at most three extrusions
+//   thin         written only when true: a thin part whose 64³ grid was made from the fine input
+//                (eval_inputs.h)
 //   stage, error where it failed ("input", "reconstruct", "score") and why; a reconstruction that ran
 //                but made no valid solid has stage "reconstruct" and the pipeline's last repair note
 //
@@ -63,6 +65,7 @@ struct EvalRecord {
   std::optional<int> gt_extrusions;
   std::optional<bool> gt_axis_aligned;
   bool subset = false;
+  bool thin = false;  ///< the 64³ grid was made from the fine input (eval_inputs.h)
   std::string stage;  ///< empty when nothing failed
   std::string error;  ///< empty when nothing failed
   std::string ground_truth;            ///< "solid", "mesh", "grid"; empty when unknown

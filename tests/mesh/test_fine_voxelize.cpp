@@ -1,0 +1,162 @@
+// The fine input from a mesh (core/mesh/fine_voxelize.h): analytic box and cylinder within a cell,
+// frames that scale, shift and rotate, cracks and repeated triangles, argument errors.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/mesh/fine_voxelize.h"
+#include "tests/mesh/mesh_fixtures.h"
+
+using namespace prismcad;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Closed cylinder about the z axis through (cx, cy): `segments` sides, radius r (to the corners), z in [z0, z1].
+TriMesh make_cylinder(double cx, double cy, double r, double z0, double z1, int segments) {
+  TriMesh m;
+  for (int s = 0; s < segments; ++s) {
+    const double a = 2 * kPi * s / segments;
+    m.vertices.push_back({cx + r * std::cos(a), cy + r * std::sin(a), z0});
+    m.vertices.push_back({cx + r * std::cos(a), cy + r * std::sin(a), z1});
+  }
+  const int bottom = int(m.vertices.size()), top = bottom + 1;
+  m.vertices.push_back({cx, cy, z0});
+  m.vertices.push_back({cx, cy, z1});
+  for (int s = 0; s < segments; ++s) {
+    const int a0 = 2 * s, a1 = 2 * s + 1, b0 = 2 * ((s + 1) % segments), b1 = b0 + 1;
+    m.triangles.push_back({a0, b0, b1});
+    m.triangles.push_back({a0, b1, a1});
+    m.triangles.push_back({bottom, b0, a0});
+    m.triangles.push_back({top, a1, b1});
+  }
+  return m;
+}
+
+Vec3d centre(const FineOccupancy& f, int i, int j, int k) {
+  const double h = f.cell();
+  return {(i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h};
+}
+
+/// Cells where `fine` disagrees with `inside` (canonical point -> bool) while the centre is farther
+/// than `band` (canonical voxels) from the surface given by `distance` (|signed distance|).
+template <class Inside, class Distance>
+long disagreements(const FineOccupancy& f, Inside inside, Distance distance, double band, long* near = nullptr) {
+  long bad = 0, close = 0;
+  for (int i = 0; i < f.n; ++i)
+    for (int j = 0; j < f.n; ++j)
+      for (int k = 0; k < f.n; ++k) {
+        const Vec3d c = centre(f, i, j, k);
+        if (f.at(i, j, k) == inside(c)) continue;
+        if (distance(c) > band) ++bad;
+        else ++close;
+      }
+  if (near) *near = close;
+  return bad;
+}
+
+double box_distance(const Vec3d& p, const Vec3d& lo, const Vec3d& hi) {
+  const Vec3d c = (lo + hi) * 0.5, h = (hi - lo) * 0.5;
+  const Vec3d q(std::abs(p.x - c.x) - h.x, std::abs(p.y - c.y) - h.y, std::abs(p.z - c.z) - h.z);
+  const Vec3d qp(std::max(q.x, 0.0), std::max(q.y, 0.0), std::max(q.z, 0.0));
+  return std::abs(norm(qp) + std::min(std::max(q.x, std::max(q.y, q.z)), 0.0));
+}
+
+}  // namespace
+
+TEST(FineVoxelize, BoxInCanonicalFrameIsExactAtCellCentres) {
+  // World = canonical * 2 + (10, -4, 3): the box [8.3, 52.71] x [20.05, 40.9] x [31.6, 32.2] in canonical voxels.
+  CanonicalTransform t;
+  t.scale = 2.0;
+  t.offset = {10, -4, 3};
+  const Vec3d lo{8.3, 20.05, 31.6}, hi{52.71, 40.9, 32.2};  // 0.6 voxels thick: a sheet at 64³
+  const TriMesh m = test::make_box(t.to_world(lo), t.to_world(hi));
+  auto r = fine_occupancy_from_mesh(m, t, 256);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->fine.n, 256);
+  EXPECT_EQ(r->odd_columns, 0u);
+  EXPECT_TRUE(r->warnings.empty());
+  auto inside = [&](const Vec3d& c) { return c.x > lo.x && c.x < hi.x && c.y > lo.y && c.y < hi.y && c.z > lo.z && c.z < hi.z; };
+  // No cell centre lies on a face (they are at multiples of 0.25 plus 0.125): parity is exact.
+  EXPECT_EQ(disagreements(r->fine, inside, [&](const Vec3d& c) { return box_distance(c, lo, hi); }, 1e-9), 0);
+  const double h = r->fine.cell();
+  auto cells = [&](int a) { return long(std::floor(hi[a] / h - 0.5) - std::floor(lo[a] / h - 0.5)); };
+  EXPECT_EQ(r->fine.count(), cells(0) * cells(1) * cells(2));
+  EXPECT_EQ(cells(2), 3);  // 0.6 voxels: centres 31.625, 31.875, 32.125
+}
+
+TEST(FineVoxelize, CylinderWithinACell) {
+  // A 256-sided cylinder r = 17.3 voxels about (31, 33), z in [10.2, 50.7], in canonical voxels (identity).
+  const TriMesh m = make_cylinder(31, 33, 17.3, 10.2, 50.7, 256);
+  auto r = fine_occupancy_from_mesh(m, CanonicalTransform{}, 128);
+  ASSERT_TRUE(r) << r.error().message;
+  const double sag = 17.3 * (1 - std::cos(kPi / 256));  // the polygon lies inside the circle by at most this
+  auto inside = [&](const Vec3d& c) { return std::hypot(c.x - 31, c.y - 33) < 17.3 && c.z > 10.2 && c.z < 50.7; };
+  auto distance = [&](const Vec3d& c) {
+    const double radial = std::abs(std::hypot(c.x - 31, c.y - 33) - 17.3);
+    return std::min(radial, std::min(std::abs(c.z - 10.2), std::abs(c.z - 50.7)));
+  };
+  long near = 0;
+  EXPECT_EQ(disagreements(r->fine, inside, distance, sag + 1e-6, &near), 0);
+  const double cell3 = std::pow(r->fine.cell(), 3);
+  const double volume = kPi * 17.3 * 17.3 * (50.7 - 10.2);
+  EXPECT_NEAR(double(r->fine.count()) * cell3, volume, volume * 0.01);
+}
+
+TEST(FineVoxelize, RotatedFrameFollowsTheTransform) {
+  // The canonical box [20, 44]^3, its world copy turned by 30 degrees about z: the fine input is the box again.
+  CanonicalTransform t;
+  t.scale = 0.5;
+  t.offset = {1, 2, 3};
+  t.rotation = Mat3d::rotation({0, 0, 1}, kPi / 6);
+  const Vec3d lo{20.1, 20.1, 20.1}, hi{43.9, 43.9, 43.9};
+  TriMesh m = test::make_box(lo, hi);
+  for (Vec3d& v : m.vertices) v = t.to_world(v);
+  auto r = fine_occupancy_from_mesh(m, t, 128);
+  ASSERT_TRUE(r) << r.error().message;
+  auto inside = [&](const Vec3d& c) { return c.x > lo.x && c.x < hi.x && c.y > lo.y && c.y < hi.y && c.z > lo.z && c.z < hi.z; };
+  EXPECT_EQ(disagreements(r->fine, inside, [&](const Vec3d& c) { return box_distance(c, lo, hi); }, 1e-6), 0);
+}
+
+TEST(FineVoxelize, CrackedAndRepeatedTrianglesStillGiveTheInside) {
+  const Vec3d lo{10.3, 12.2, 14.1}, hi{50.6, 40.4, 30.9};
+  TriMesh cracked = test::make_box(lo, hi);
+  cracked.triangles.erase(cracked.triangles.begin());  // a hole in the bottom face (z = lo.z)
+  auto r = fine_occupancy_from_mesh(cracked, CanonicalTransform{}, 128);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_GT(r->odd_columns, 0u);
+  ASSERT_FALSE(r->warnings.empty());
+  EXPECT_NE(r->warnings[0].find("odd number of times"), std::string::npos);
+  auto inside = [&](const Vec3d& c) { return c.x > lo.x && c.x < hi.x && c.y > lo.y && c.y < hi.y && c.z > lo.z && c.z < hi.z; };
+  auto dist = [&](const Vec3d& c) { return box_distance(c, lo, hi); };
+  // The x and y scanlines of the cracked columns are even: they decide, exactly.
+  EXPECT_EQ(disagreements(r->fine, inside, dist, 1e-9), 0);
+
+  TriMesh doubled = test::make_box(lo, hi);
+  const TriMesh copy = doubled;
+  const int base = int(doubled.vertices.size());
+  doubled.vertices.insert(doubled.vertices.end(), copy.vertices.begin(), copy.vertices.end());
+  for (auto t : copy.triangles) doubled.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  auto d = fine_occupancy_from_mesh(doubled, CanonicalTransform{}, 128);
+  ASSERT_TRUE(d) << d.error().message;
+  EXPECT_EQ(d->duplicate_triangles, 12u);
+  EXPECT_EQ(disagreements(d->fine, inside, dist, 1e-9), 0);
+}
+
+TEST(FineVoxelize, Errors) {
+  const TriMesh box = test::make_box({1, 1, 1}, {2, 2, 2});
+  auto bad_n = fine_occupancy_from_mesh(box, CanonicalTransform{}, 100);
+  ASSERT_FALSE(bad_n);
+  EXPECT_NE(bad_n.error().message.find("multiple of 64"), std::string::npos);
+  auto empty = fine_occupancy_from_mesh(TriMesh{}, CanonicalTransform{}, 128);
+  ASSERT_FALSE(empty);
+  EXPECT_NE(empty.error().message.find("no triangles"), std::string::npos);
+  TriMesh nan = box;
+  nan.vertices[0].x = std::nan("");
+  EXPECT_FALSE(fine_occupancy_from_mesh(nan, CanonicalTransform{}, 128));
+  TriMesh out_of_range = box;
+  out_of_range.triangles[0][1] = 99;
+  EXPECT_FALSE(fine_occupancy_from_mesh(out_of_range, CanonicalTransform{}, 128));
+}
