@@ -142,6 +142,26 @@ if [ -f "$SRC/assets/weights/profile_ae.pt" ] && [ -f "$SRC/assets/templates/ret
   check "a rotation for a voxel grid" run 2 reconstruct "$SAMPLE" -o "$T/recR.step" --align 0,0,1,30
   check "rotation for a grid says why" err_has "needs a mesh or STEP"
   check "no STEP for a grid rotation" no_file "$T/recR.step"
+  # Thin parts (issue 20): a sheet 0.48 voxels thick at 64³ as STL, and the DeepCAD thin plate (0.6 voxels,
+  # a hole) as a STEP that OCCT writes (prismcad import --step): the fine input gives them a 64³ grid.
+  THIN_STL="$SRC/tests/data/mesh/thin_sheet.stl"
+  check "reconstruct a sheet thinner than a voxel" run 0 reconstruct "$THIN_STL" -o "$T/sheet.step" --report "$T/sheet_report.json"
+  check "the sheet gives a valid solid" out_has "valid"
+  check "the sheet is said to be thin" err_has "thin part (nothing is inside at 64³)"
+  check "the report says thin" grep -q '"thin": true' "$T/sheet_report.json"
+  check "the sheet's STEP" test -s "$T/sheet.step"
+  check "the sheet's STEP reads back" run 0 info "$T/sheet.step"
+  check "without the fine input the sheet has nothing inside" run 2 reconstruct "$THIN_STL" -o "$T/sheet0.step" --fine 0
+  check "nothing inside said" err_has "nothing inside"
+  check "no STEP without the fine input" no_file "$T/sheet0.step"
+  check "a fine resolution not a multiple of 64" run 2 reconstruct "$THIN_STL" -o "$T/sheetX.step" --fine 100
+  check "fine resolution error" err_has "multiple of 64"
+  check "unknown thin grid" run 2 reconstruct "$THIN_STL" -o "$T/sheetX.step" --thin-grid thick
+  check "no STEP for bad fine options" no_file "$T/sheetX.step"
+  check "import the DeepCAD thin plate as STEP" run 0 import deepcad "$SRC/tests/data/cad_json/deepcad_thin_plate.json" -o "$T/thin_plate.npy" --step "$T/thin_plate.step"
+  check "reconstruct the thin plate STEP" run 0 reconstruct "$T/thin_plate.step" -o "$T/thin_plate_rec.step" --thin-grid offset --report "$T/thin_plate_report.json" -q
+  check "the thin plate gives a valid solid" out_has "valid"
+  check "the thin plate report says thin" grep -q '"thin": true' "$T/thin_plate_report.json"
   check "templates index of one template" run 0 templates index --only circle -o "$T/idx.bin"
   check "index written" test -s "$T/idx.bin"
   check "index with an unknown template" run 2 templates index --only nosuchshape -o "$T/idx2.bin"

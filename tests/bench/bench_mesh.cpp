@@ -1,4 +1,5 @@
-// Benchmarks of core/mesh: marching cubes 64³ (sphere), voxelize a 20k-triangle mesh to 64³, read STL.
+// Benchmarks of core/mesh: marching cubes 64³ (sphere), voxelize a 20k-triangle mesh to 64³, read STL,
+// the fine input (fine_voxelize.h) at 256³ of a DeepCAD-like plate with holes and of the 20k CAD-like mesh.
 // Run: build-*/bin/bench_mesh
 
 #include <benchmark/benchmark.h>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <unistd.h>
 
+#include "core/mesh/fine_voxelize.h"
 #include "core/mesh/marching_cubes.h"
 #include "core/mesh/mesh_io.h"
 #include "core/mesh/voxelize.h"
@@ -116,5 +118,52 @@ void BM_ReadAsciiStl20k(benchmark::State& st) {
 BENCHMARK(BM_ReadAsciiStl20k)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+/// A DeepCAD-like part as OCCT tessellates one: a 60 x 40 x 10 plate (canonical voxels) with four
+/// through holes of 128 segments. The holes are closed cylinders inside the box's surface: the parity
+/// of the two surfaces is the plate less the holes. About 2k triangles.
+TriMesh plate_with_holes() {
+  TriMesh m = test::make_box({2, 12, 27}, {62, 52, 37});
+  const double pi = 3.14159265358979323846;
+  const int seg = 128;
+  for (const auto& c : {Vec3d{12, 22, 0}, Vec3d{52, 22, 0}, Vec3d{12, 42, 0}, Vec3d{52, 42, 0}}) {
+    const int base = int(m.vertices.size());
+    for (int s = 0; s < seg; ++s) {
+      const double a = 2 * pi * s / seg;
+      m.vertices.push_back({c.x + 4 * std::cos(a), c.y + 4 * std::sin(a), 27});
+      m.vertices.push_back({c.x + 4 * std::cos(a), c.y + 4 * std::sin(a), 37});
+    }
+    m.vertices.push_back({c.x, c.y, 27});
+    m.vertices.push_back({c.x, c.y, 37});
+    const int bottom = base + 2 * seg, top = bottom + 1;
+    for (int s = 0; s < seg; ++s) {
+      const int a0 = base + 2 * s, a1 = a0 + 1, b0 = base + 2 * ((s + 1) % seg), b1 = b0 + 1;
+      m.triangles.push_back({a0, b0, b1});
+      m.triangles.push_back({a0, b1, a1});
+      m.triangles.push_back({bottom, b0, a0});
+      m.triangles.push_back({top, a1, b1});
+    }
+  }
+  // World = canonical * 1.7 mm + an offset, as the canonical transform of a part in millimetres.
+  for (Vec3d& v : m.vertices) v = v * 1.7 + Vec3d(-50, 20, 3);
+  return m;
+}
+
+void BM_FineOccupancyPlate256(benchmark::State& st) {
+  const TriMesh m = plate_with_holes();
+  CanonicalTransform t;
+  t.scale = 1.7;
+  t.offset = {-50, 20, 3};
+  for (auto _ : st) benchmark::DoNotOptimize(fine_occupancy_from_mesh(m, t, int(st.range(0)))->fine.bits.data());
+  st.counters["triangles"] = double(m.triangles.size());
+}
+BENCHMARK(BM_FineOccupancyPlate256)->Arg(256)->Arg(128)->Unit(benchmark::kMillisecond);
+
+void BM_FineOccupancyCadLike20k256(benchmark::State& st) {
+  const TriMesh m = cad_like_mesh();
+  for (auto _ : st) benchmark::DoNotOptimize(fine_occupancy_from_mesh(m, CanonicalTransform{}, 256)->fine.bits.data());
+  st.counters["triangles"] = double(m.triangles.size());
+}
+BENCHMARK(BM_FineOccupancyCadLike20k256)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

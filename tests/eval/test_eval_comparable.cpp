@@ -195,12 +195,62 @@ TEST(ComparableTables, GridInputsSayThereIsNoSolidGroundTruth) {
 
 // --- loading ---------------------------------------------------------------------------------------------
 
+TEST(ComparableInputs, ThinPartRunsWithItsFineInputAndIsRoundedAwayAtARadius) {
+  // tests/data/cad_json/deepcad_thin_plate.json: 60 x 40 mm, 0.6 mm (0.6 voxels) thick, a round hole.
+  const std::string plate = std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/cad_json/deepcad_thin_plate.json";
+  auto in = load_eval_input({plate, 0, true});
+  ASSERT_TRUE(in) << in.error().message;
+  EXPECT_TRUE(in->thin);
+  ASSERT_TRUE(in->fine);
+  EXPECT_EQ(in->fine->n, 256);
+  EXPECT_EQ(in->ground_truth, "solid");
+  long inside = 0;
+  for (uint8_t v : in->target.values()) inside += v;
+  EXPECT_GT(inside, 50L * 30);  // the plate less its hole, at least a voxel thick
+  // The fine input holds the plate's volume: (60 x 40 - pi 8²) x 0.6 mm³ in canonical voxels (1 mm).
+  const double s = in->to_source.scale, cell = in->fine->cell();
+  const double volume = double(in->fine->count()) * cell * cell * cell * s * s * s;
+  EXPECT_NEAR(volume, (2400 - 3.14159265 * 64) * 0.6, 0.25 * 1320);  // 2 or 3 cells of 0.25 voxel for 0.6
+  bool said = false;
+  for (const auto& w : in->warnings) said = said || w.find("thin part") != std::string::npos;
+  EXPECT_TRUE(said);
+  // At a radius the input is the paper's rounded 64³ grid: the plate is rounded away, not a failure.
+  auto rounded = load_eval_input({plate, 1.6, true});
+  ASSERT_FALSE(rounded);
+  EXPECT_EQ(load_failure_cause(rounded.error().message), "rounded_away") << rounded.error().message;
+  EXPECT_NE(rounded.error().message.find("thinner than a voxel"), std::string::npos) << rounded.error().message;
+  // Without a fine input it vanishes at voxelization, as before.
+  EvalInputOptions no_fine;
+  no_fine.fine_resolution = 0;
+  auto before = load_eval_input({plate, 0, true}, no_fine);
+  ASSERT_FALSE(before);
+  EXPECT_EQ(load_failure_cause(before.error().message), "voxelization");
+  // A part that is not thin keeps its grid, with the fine input beside it; at a radius the fine input
+  // is the trilinear inside of the rounded grid.
+  const std::string lug = std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/cad_json/deepcad_lug.json";
+  auto a = load_eval_input({lug, 0, true}), b = load_eval_input({lug, 0, true}, no_fine);
+  ASSERT_TRUE(a && b);
+  EXPECT_FALSE(a->thin);
+  ASSERT_TRUE(a->fine);
+  EXPECT_FALSE(b->fine);
+  EXPECT_EQ(a->input_sdf.values(), b->input_sdf.values());
+  auto r = load_eval_input({lug, 1.6, true});
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_TRUE(r->fine);
+  auto expected = fine_from_sdf(r->input_sdf, 256);
+  ASSERT_TRUE(expected);
+  EXPECT_EQ(r->fine->bits, expected->bits);
+}
+
 TEST(ComparableInputs, VanishingAtVoxelizationIsNotCalledRounding) {
   const std::string d = temp_dir("thin");
   // A 23 mm disc 0.05 mm thick: a voxel of the 64³ frame is 23 / 60 mm, so nothing of it is inside.
+  // Without a fine input (as before it) that is the part vanishing at voxelization, at every radius.
   ASSERT_TRUE(write_file_atomic(d + "/thin.json", test::deepcad_cylinder_json(0.0115, 0.00005)));
+  EvalInputOptions no_fine;
+  no_fine.fine_resolution = 0;
   for (double r : {0.0, 1.6}) {
-    auto thin = load_eval_input({d + "/thin.json", r, true});
+    auto thin = load_eval_input({d + "/thin.json", r, true}, no_fine);
     ASSERT_FALSE(thin);
     EXPECT_NE(thin.error().message.find("thinner than a voxel at 64³"), std::string::npos) << thin.error().message;
     EXPECT_EQ(thin.error().message.find("rounding by"), std::string::npos) << thin.error().message;
