@@ -197,7 +197,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0, 10000))->capture_default_str();
   cmd->add_option("--fine", args->fine, "As prismcad reconstruct --fine: the fine input's cells per axis (0: off, as before it)")
       ->capture_default_str();
-  cmd->add_option("--thin-grid", args->thin_grid, "As prismcad reconstruct --thin-grid (downsample or offset)")->capture_default_str();
+  cmd->add_option("--thin-grid", args->thin_grid, "As prismcad reconstruct --thin-grid (downsample, offset or union)")->capture_default_str();
   cmd->add_option("--pairs", args->pairs, "As prismcad reconstruct --pairs")->check(CLI::Range(1, 20))->capture_default_str();
   cmd->add_flag("--no-refine", args->no_refine, "As prismcad reconstruct --no-refine");
   cmd->add_flag("--no-input-profiles", args->no_input_profiles, "As prismcad reconstruct --no-input-profiles");

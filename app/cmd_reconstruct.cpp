@@ -275,7 +275,8 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--thin-grid", args->thin_grid,
                   "How a thin part's 64³ grid is made from the fine input: downsample (a voxel is inside when any of its fine "
-                  "cells is) or offset (the 64³ distance moved outward by 0.75 voxels)")
+                  "cells is), offset (the 64³ distance moved outward by 0.75 voxels) or union (the 64³ grid plus the walls it "
+                  "lost)")
       ->capture_default_str();
   cmd->add_option("--head", args->head, "Use this recipe (A-R or 0-17) instead of the best-ranked one");
   cmd->add_option("--orientation", args->orientation, "With --head: this orientation (0-11)")->check(CLI::Range(0, 11));

@@ -121,13 +121,52 @@ Grid3u8 downsample_fine(const FineOccupancy& f, double min_share) {
   return occ;
 }
 
-const char* thin_grid_name(ThinGrid g) { return g == ThinGrid::Offset ? "offset" : "downsample"; }
+const char* thin_grid_name(ThinGrid g) {
+  switch (g) {
+    case ThinGrid::Downsample: return "downsample";
+    case ThinGrid::Offset: return "offset";
+    case ThinGrid::Union: return "union";
+  }
+  return "?";
+}
 
 Expected<ThinGrid> parse_thin_grid(const std::string& text) {
   if (text == "downsample") return ThinGrid::Downsample;
   if (text == "offset") return ThinGrid::Offset;
-  return Error(ErrorKind::InvalidValue, "thin grid '" + text + "': expected downsample or offset");
+  if (text == "union") return ThinGrid::Union;
+  return Error(ErrorKind::InvalidValue, "thin grid '" + text + "': expected downsample, offset or union");
 }
+
+namespace {
+
+/// ThinGrid::Union (see fine_grid.h).
+Grid3f union_grid(const Grid3f& sdf, const FineOccupancy& f) {
+  const bool has_sdf = sdf.nx() == 64 && sdf.ny() == 64 && sdf.nz() == 64;
+  const Grid3u8 any = downsample_fine(f, 0.0);
+  const Grid3u8 half = downsample_fine(f, 0.5 - 1e-9);  // share >= 0.5
+  Grid3u8 keep(64, 64, 64, 0);
+  for (size_t at = 0; at < keep.size(); ++at) keep.data()[at] = uint8_t(half.data()[at] || (has_sdf && sdf.data()[at] < 0));
+  Grid3u8 occ = keep;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        if (!any(i, j, k) || keep(i, j, k)) continue;
+        bool near = false;
+        for (int a = -1; a <= 1 && !near; ++a)
+          for (int b = -1; b <= 1 && !near; ++b)
+            for (int c = -1; c <= 1 && !near; ++c)
+              near = keep.in_bounds(i + a, j + b, k + c) && keep(i + a, j + b, k + c);
+        if (!near) occ(i, j, k) = 1;
+      }
+  Grid3f g = signed_distance_from_occupancy(occ);
+  if (has_sdf)
+    for (size_t at = 0; at < g.size(); ++at) g.data()[at] = std::min(g.data()[at], sdf.data()[at]);
+  g.set_origin({0, 0, 0});
+  g.set_spacing(1.0);
+  return g;
+}
+
+}  // namespace
 
 ThinAssessment assess_thin(const Grid3f& sdf, const FineOccupancy& f, const ThinPartOptions& o) {
   ThinAssessment a;
@@ -177,6 +216,7 @@ Expected<Grid3f> thin_part_grid(const Grid3f& sdf, const FineOccupancy& f, const
       return g;
     }
   }
+  if (o.grid == ThinGrid::Union) return union_grid(sdf, f);
   Grid3u8 occ = downsample_fine(f, o.min_cell_share);
   bool any = false;
   for (size_t at = 0; at < occ.size() && !any; ++at) any = occ.data()[at] != 0;

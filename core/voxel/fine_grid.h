@@ -19,7 +19,13 @@
 //     that occupancy (distance_transform.h);
 //   - ThinGrid::Offset: the 64³ SDF moved outward by offset_voxels (every wall offset_voxels thicker
 //     on each side). It needs a 64³ grid with distances (a voxelized mesh); without one, or when the
-//     offset still leaves nothing inside, Downsample.
+//     offset still leaves nothing inside, Downsample;
+//   - ThinGrid::Union: only what the 64³ grid lost is added. Kept: the voxels inside at 64³ and those
+//     with at least half their fine cells inside; lost: voxels with some fine cells inside, not kept,
+//     and with no kept voxel among their 26 neighbours (a wall that no kept voxel stands for). The SDF
+//     is the 64³ one where it is, united (min) with the exact signed distance of kept + lost, so the
+//     part's faces that the 64³ grid already has keep their sub-voxel distances and a lost wall comes
+//     back one or two voxels thick instead of every wall growing.
 // The 64³ stages fit the thickened part; the fine refinement moves faces back to the fine input.
 
 #include <string>
@@ -46,8 +52,8 @@ Expected<FineOccupancy> fine_from_grid(const Grid3f& sdf, const CanonicalTransfo
 Grid3u8 downsample_fine(const FineOccupancy& fine, double min_cell_share = 0.0);
 
 /// Values are stable (they may be written to files): never reuse one.
-enum class ThinGrid : int { Downsample = 0, Offset = 1 };
-const char* thin_grid_name(ThinGrid g);          ///< "downsample", "offset"
+enum class ThinGrid : int { Downsample = 0, Offset = 1, Union = 2 };
+const char* thin_grid_name(ThinGrid g);          ///< "downsample", "offset", "union"
 Expected<ThinGrid> parse_thin_grid(const std::string& text);
 
 struct ThinPartOptions {

@@ -129,7 +129,7 @@ TEST(FineGrid, ThinSheetGetsAReadableGrid) {
   EXPECT_EQ(a.reason, "nothing is inside at 64³");
   EXPECT_NEAR(a.thinnest_extent, 0.5, 1e-12);
   EXPECT_NEAR(a.fine_volume, 56.0 * 56 * 0.5, 1e-9);
-  for (ThinGrid mode : {ThinGrid::Downsample, ThinGrid::Offset}) {
+  for (ThinGrid mode : {ThinGrid::Downsample, ThinGrid::Offset, ThinGrid::Union}) {
     ThinPartOptions o;
     o.grid = mode;
     auto g = thin_part_grid(sdf, f, o);
@@ -156,6 +156,39 @@ TEST(FineGrid, ThinSheetGetsAReadableGrid) {
   EXPECT_FALSE(assess_thin(block, fb).thin);
   EXPECT_FALSE(assess_thin(block, FineOccupancy{}).thin);
   EXPECT_FALSE(thin_part_grid(block, FineOccupancy(128)));  // nothing inside the fine input
+}
+
+TEST(FineGrid, UnionAddsOnlyTheLostWall) {
+  // A block the 64³ grid holds (x, y, z in [10, 30]) and a fin 0.5 voxels thick that it lost (x in
+  // [40, 40.5], y, z in [10, 30]): Union keeps the block's SDF as it was and adds the fin, one voxel
+  // thick; Downsample thickens the block too.
+  auto block = [](const Vec3d& p) { return std::max({std::abs(p.x - 20) - 10, std::abs(p.y - 20) - 10, std::abs(p.z - 20) - 10}); };
+  auto fin = [](const Vec3d& p) { return std::max({std::abs(p.x - 40.25) - 0.25, std::abs(p.y - 20) - 10, std::abs(p.z - 20) - 10}); };
+  const Grid3f sdf = canonical_grid([&](const Vec3d& p) { return std::min(block(p), fin(p)); });
+  FineOccupancy f(256);
+  for (int i = 0; i < 256; ++i)
+    for (int j = 0; j < 256; ++j)
+      for (int k = 0; k < 256; ++k) {
+        const Vec3d c = centre(f, i, j, k);
+        if (std::min(block(c), fin(c)) < 0) f.set(i, j, k);
+      }
+  ThinPartOptions o;
+  o.grid = ThinGrid::Union;
+  auto g = thin_part_grid(sdf, f, o);
+  ASSERT_TRUE(g) << g.error().message;
+  long block_changed = 0, fin_voxels = 0, elsewhere = 0;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const bool in = (*g)(i, j, k) < 0;
+        // The block: the same inside, and outside it the same distances (within reach of the fin's own).
+        if (i < 36) block_changed += in != (sdf(i, j, k) < 0) || (!in && i < 33 && (*g)(i, j, k) != sdf(i, j, k));
+        else if (i == 40) fin_voxels += in;
+        else elsewhere += in;
+      }
+  EXPECT_EQ(block_changed, 0);
+  EXPECT_EQ(fin_voxels, 20L * 20);
+  EXPECT_EQ(elsewhere, 0);
 }
 
 TEST(FineGrid, ArgumentErrors) {
