@@ -50,6 +50,21 @@ Expected<FineVoxelizeResult> fine_occupancy_from_mesh(const TriMesh& input, cons
   FineOccupancy& f = res.fine;
   const int wpc = f.words_per_column();
 
+  // A segment inside along `axis` that holds no cell centre: the cell of its midpoint (thin_walls).
+  // (a, b): the column's two other cell indices in the scanline layout of scanline_crossings.
+  auto short_segment = [&](int a, int b, int axis, double x0, double x1) {
+    const double mid = 0.5 * (x0 + x1);
+    if (!(mid >= 0 && mid < 64.0)) return;
+    const int m = std::min(n - 1, int(mid / h));
+    int c[3];
+    c[axis] = m;
+    c[(axis + 1) % 3] = a;
+    c[(axis + 2) % 3] = b;
+    if (!f.at(c[0], c[1], c[2])) {
+      f.set(c[0], c[1], c[2]);
+      ++res.thin_wall_cells;
+    }
+  };
   std::vector<std::vector<double>> cz;
   detail::scanline_crossings(mesh, frame, 2, cz);  // column i * n + j: the layout of the bits
   std::vector<size_t> odd;
@@ -66,6 +81,7 @@ Expected<FineVoxelizeResult> fine_occupancy_from_mesh(const TriMesh& input, cons
       // Inside: the cells whose centre c satisfies xs[p] < c <= xs[p + 1] (voxelize.cpp's rule).
       const int k0 = std::max(0, int(std::floor(xs[p] / h - 0.5)) + 1);
       const int k1 = std::min(n - 1, int(std::floor(xs[p + 1] / h - 0.5)));
+      if (k0 > k1 && opt.thin_walls) short_segment(int(col / size_t(n)), int(col % size_t(n)), 2, xs[p], xs[p + 1]);
       for (int k = k0; k <= k1;) {
         const int word = k / 64, b0 = k % 64;
         const int b1 = std::min(63, b0 + (k1 - k));
@@ -76,13 +92,24 @@ Expected<FineVoxelizeResult> fine_occupancy_from_mesh(const TriMesh& input, cons
     }
   }
   res.odd_columns = odd.size();
-  if (!odd.empty()) {
-    // Cracks: the cells of odd z columns by the x and y scanlines through them, then winding number.
-    std::vector<std::vector<double>> cx, cy;
+  std::vector<std::vector<double>> cx, cy;
+  if (!odd.empty() || opt.thin_walls) {
     detail::scanline_crossings(mesh, frame, 0, cx);  // column j * n + k
     detail::scanline_crossings(mesh, frame, 1, cy);  // column k * n + i
     for (auto& xs : cx) std::sort(xs.begin(), xs.end());
     for (auto& xs : cy) std::sort(xs.begin(), xs.end());
+  }
+  if (opt.thin_walls)
+    for (int axis : {0, 1})
+      for (size_t col = 0; col < (axis == 0 ? cx : cy).size(); ++col) {
+        const std::vector<double>& xs = (axis == 0 ? cx : cy)[col];
+        if (xs.size() % 2 == 1) continue;
+        for (size_t p = 0; p + 1 < xs.size(); p += 2)
+          if (std::floor(xs[p] / h - 0.5) == std::floor(xs[p + 1] / h - 0.5))  // no centre in (x0, x1]
+            short_segment(int(col / size_t(n)), int(col % size_t(n)), axis, xs[p], xs[p + 1]);
+      }
+  if (!odd.empty()) {
+    // Cracks: the cells of odd z columns by the x and y scanlines through them, then winding number.
     std::unique_ptr<TriangleBvh> bvh;
     for (size_t col : odd) {
       const int i = int(col / size_t(n)), j = int(col % size_t(n));

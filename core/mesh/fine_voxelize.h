@@ -10,8 +10,12 @@
 // crossing, third and fourth, ... are inside. A column whose scanline crosses the surface an odd number
 // of times has passed through a crack: its cells are decided by the scanlines along x and y through
 // them (both must be even and agree), and what is left by the generalized winding number (> 0.5).
-// A watertight mesh therefore costs one scanline pass; only cracked meshes pay for the other two axes
-// (and the winding number only where those do not decide).
+// Walls thinner than a cell (FineVoxelizeOptions::thin_walls, on by default): a scanline segment inside
+// the mesh (between two crossings, along any of the three axes) that holds no cell centre marks the
+// cell holding its midpoint, so a wall thinner than a cell keeps one cell instead of vanishing (a sheet
+// 0.003 voxels thick still has cells); that is the only place where a cell may be inside without its
+// centre being, within a cell of the surface. Cost: three scanline passes (one without thin_walls, for
+// a watertight mesh; the other two only for the cells of cracked columns then).
 
 #include <string>
 #include <vector>
@@ -26,6 +30,7 @@ namespace prismcad {
 struct FineVoxelizeOptions {
   bool winding_fallback = true;  ///< decide cells no scanline decides by winding number (else: outside)
   double winding_beta = 2.0;     ///< far-field accuracy of the hierarchical winding number
+  bool thin_walls = true;        ///< a wall thinner than a cell keeps one cell (see above)
 };
 
 struct FineVoxelizeResult {
@@ -33,6 +38,7 @@ struct FineVoxelizeResult {
   size_t duplicate_triangles = 0;  ///< triangles repeating another (same corners and orientation), ignored
   size_t odd_columns = 0;          ///< z columns that crossed the surface an odd number of times (cracks)
   size_t winding_cells = 0;        ///< cells whose inside came from the winding number
+  size_t thin_wall_cells = 0;      ///< cells inside for a wall thinner than a cell (thin_walls)
   std::vector<std::string> warnings;  ///< one per problem found (cracks, repeats, nothing inside)
 };
 

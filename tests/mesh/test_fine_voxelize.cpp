@@ -99,7 +99,14 @@ TEST(FineVoxelize, CylinderWithinACell) {
     return std::min(radial, std::min(std::abs(c.z - 10.2), std::abs(c.z - 50.7)));
   };
   long near = 0;
-  EXPECT_EQ(disagreements(r->fine, inside, distance, sag + 1e-6, &near), 0);
+  // Within a cell of the surface: the polygon's chord error, and the cells that grazing scanlines mark
+  // (thin_walls); without thin_walls, within the chord error alone.
+  EXPECT_EQ(disagreements(r->fine, inside, distance, r->fine.cell(), &near), 0);
+  FineVoxelizeOptions exact;
+  exact.thin_walls = false;
+  auto centres = fine_occupancy_from_mesh(m, CanonicalTransform{}, 128, exact);
+  ASSERT_TRUE(centres);
+  EXPECT_EQ(disagreements(centres->fine, inside, distance, sag + 1e-6), 0);
   const double cell3 = std::pow(r->fine.cell(), 3);
   const double volume = kPi * 17.3 * 17.3 * (50.7 - 10.2);
   EXPECT_NEAR(double(r->fine.count()) * cell3, volume, volume * 0.01);
@@ -143,6 +150,34 @@ TEST(FineVoxelize, CrackedAndRepeatedTrianglesStillGiveTheInside) {
   ASSERT_TRUE(d) << d.error().message;
   EXPECT_EQ(d->duplicate_triangles, 12u);
   EXPECT_EQ(disagreements(d->fine, inside, dist, 1e-9), 0);
+}
+
+TEST(FineVoxelize, WallsThinnerThanACellKeepACell) {
+  // Sheets 0.01 voxels thick normal to each axis, at 256³ (cells of 0.25): no cell centre is inside
+  // them, yet each keeps one layer of cells, where it is.
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3d lo{10.3, 12.2, 14.1}, hi{50.6, 40.4, 30.9};
+    lo[axis] = 31.51;
+    hi[axis] = 31.52;
+    auto r = fine_occupancy_from_mesh(test::make_box(lo, hi), CanonicalTransform{}, 256);
+    ASSERT_TRUE(r) << r.error().message;
+    const FineOccupancy& f = r->fine;
+    long cells = 0, wrong_layer = 0;
+    for (int i = 0; i < 256; ++i)
+      for (int j = 0; j < 256; ++j)
+        for (int k = 0; k < 256; ++k)
+          if (f.at(i, j, k)) {
+            ++cells;
+            const int layer[3] = {i, j, k};
+            wrong_layer += layer[axis] != 126;  // 31.515 / 0.25
+          }
+    EXPECT_GT(cells, 0) << "axis " << axis;
+    EXPECT_EQ(wrong_layer, 0) << "axis " << axis;
+    EXPECT_EQ(long(r->thin_wall_cells), cells);
+    FineVoxelizeOptions off;
+    off.thin_walls = false;
+    EXPECT_EQ(fine_occupancy_from_mesh(test::make_box(lo, hi), CanonicalTransform{}, 256, off)->fine.count(), 0);
+  }
 }
 
 TEST(FineVoxelize, Errors) {
