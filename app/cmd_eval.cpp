@@ -33,7 +33,7 @@ struct EvalArgs {
   int cd_samples = 8192;
   int pairs = ReconstructOptions().compare_pairs;
   int fine = EvalInputOptions().fine_resolution;
-  std::string thin_grid = "downsample";
+  std::string thin_grid = "union";
   bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
 };
 

@@ -43,7 +43,7 @@ struct ReconstructArgs {
   int fit_candidates = 1;
   int pairs = ReconstructOptions().compare_pairs;
   int fine = InputOptions().fine_resolution;
-  std::string thin_grid = "downsample";
+  std::string thin_grid = "union";
   bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
 };
 

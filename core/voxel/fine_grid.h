@@ -14,8 +14,8 @@
 // Thin parts: a plate, a frame or a bracket whose walls are under a voxel thick at 64³ voxelizes to
 // nothing, or to a grid that lost most of the part. assess_thin says so from the 64³ grid and the fine
 // input; thin_part_grid then makes a 64³ SDF the network can read from them:
-//   - ThinGrid::Downsample: a voxel is inside when at least min_cell_share of its fine cells are (the
-//     default, any cell, keeps every wall at least a voxel thick), then the exact signed distance of
+//   - ThinGrid::Downsample: a voxel is inside when more than min_cell_share of its fine cells are (the
+//     default 0, any cell, keeps every wall at least a voxel thick), then the exact signed distance of
 //     that occupancy (distance_transform.h);
 //   - ThinGrid::Offset: the 64³ SDF moved outward by offset_voxels (every wall offset_voxels thicker
 //     on each side). It needs a 64³ grid with distances (a voxelized mesh); without one, or when the
@@ -25,7 +25,7 @@
 //     and with no kept voxel among their 26 neighbours (a wall that no kept voxel stands for). The SDF
 //     is the 64³ one where it is, united (min) with the exact signed distance of kept + lost, so the
 //     part's faces that the 64³ grid already has keep their sub-voxel distances and a lost wall comes
-//     back one or two voxels thick instead of every wall growing.
+//     back one or two voxels thick instead of every wall growing. The default.
 // The 64³ stages fit the thickened part; the fine refinement moves faces back to the fine input.
 
 #include <string>
@@ -61,7 +61,7 @@ struct ThinPartOptions {
   double min_extent_voxels = 3.0;
   /// Thin when the 64³ grid holds less than this share of the fine input's volume (walls lost).
   double min_volume_share = 0.5;
-  ThinGrid grid = ThinGrid::Downsample;
+  ThinGrid grid = ThinGrid::Union;  ///< measured best of the three on the DeepCAD dev set's thin parts
   double min_cell_share = 0.0;  ///< Downsample: see downsample_fine
   double offset_voxels = 0.75;  ///< Offset: outward offset of the 64³ SDF, canonical voxels
 };
