@@ -159,6 +159,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   rec.gt_extrusions = in->gt_extrusions;
   rec.gt_axis_aligned = in->gt_axis_aligned;
   rec.subset = in->in_subset();
+  rec.thin = in->thin;
 
   const auto t1 = Clock::now();
   Expected<ReconstructResult> r = Error(ErrorKind::Generic, "not run");
@@ -166,7 +167,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   {
     Progress progress;
     Watchdog watchdog(progress, opt.timeout_s);
-    r = reconstructor.run(in->input_sdf, CanonicalTransform{}, opt.reconstruct, opt.timeout_s > 0 ? &progress : nullptr);
+    r = reconstructor.run(in->input_sdf, CanonicalTransform{}, opt.reconstruct, opt.timeout_s > 0 ? &progress : nullptr, in->fine);
     timed_out = watchdog.fired();
   }
   rec.timings_ms["reconstruct"] = ms_since(t1);

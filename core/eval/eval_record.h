@@ -31,6 +31,8 @@
 //   subset       ground truth with only axis-aligned sketch planes and at most three extrusions
 //   fillet_radius, fillets  with --fillets: the rounding radius estimated from the input (voxels; 0
 //                when the input shows none) and the edges filleted; the scores are of the filleted solid
+//   thin         written only when true: a thin part whose 64³ grid was made from the fine input
+//                (eval_inputs.h)
 //   stage, error where it failed ("input", "reconstruct", "score") and why; a reconstruction that ran
 //                but made no valid solid has stage "reconstruct" and the pipeline's last repair note
 //
@@ -65,6 +67,7 @@ struct EvalRecord {
   std::optional<int> gt_extrusions;
   std::optional<bool> gt_axis_aligned;
   bool subset = false;
+  bool thin = false;  ///< the 64³ grid was made from the fine input (eval_inputs.h)
   std::string stage;  ///< empty when nothing failed
   std::string error;  ///< empty when nothing failed
   std::string ground_truth;            ///< "solid", "mesh", "grid"; empty when unknown
