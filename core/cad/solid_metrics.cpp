@@ -1,6 +1,7 @@
 // Exact IoU of two B-rep solids with OCCT Booleans: see solid_metrics.h.
 #include "core/cad/solid_metrics.h"
 
+#include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBndLib.hxx>
@@ -10,7 +11,12 @@
 #include <GProp_GProps.hxx>
 #include <Message_Report.hxx>
 #include <Standard_Failure.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
 #include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <gp_Cylinder.hxx>
 #include <TopoDS_Shape.hxx>
 #include <gp_Pnt.hxx>
 #include <gp_Trsf.hxx>
@@ -134,6 +140,38 @@ Expected<ExactIouResult> exact_iou(const ReferenceSolid& a, const ReferenceSolid
                                           std::to_string(r.v_b) + ")");
   r.iou = std::min(1.0, std::max(0.0, r.v_common / r.v_fuse));
   return r;
+}
+
+Expected<SolidFeatures> solid_features(const ReferenceSolid& s) {
+  if (s.empty()) return Error(ErrorKind::InvalidValue, "solid features: the solid is missing");
+  try {
+    const TopoDS_Shape& shape = s.impl()->shape;
+    SolidFeatures out;
+    auto count = [&](TopAbs_ShapeEnum kind) {
+      TopTools_IndexedMapOfShape map;
+      TopExp::MapShapes(shape, kind, map);
+      return map.Extent();
+    };
+    out.vertices = count(TopAbs_VERTEX);
+    out.edges = count(TopAbs_EDGE);
+    out.faces = count(TopAbs_FACE);
+    out.wires = count(TopAbs_WIRE);
+    out.shells = count(TopAbs_SHELL);
+    out.through_holes = out.shells - (out.vertices - out.edges + 2 * out.faces - out.wires) / 2;
+    TopTools_IndexedMapOfShape faces;
+    TopExp::MapShapes(shape, TopAbs_FACE, faces);
+    for (int i = 1; i <= faces.Extent(); ++i) {
+      BRepAdaptor_Surface surface(TopoDS::Face(faces(i)));
+      if (surface.GetType() != GeomAbs_Cylinder) continue;
+      const gp_Cylinder c = surface.Cylinder();
+      const gp_Pnt p = c.Location();
+      const gp_Dir d = c.Axis().Direction();
+      out.cylinders.push_back({{p.X(), p.Y(), p.Z()}, {d.X(), d.Y(), d.Z()}, c.Radius()});
+    }
+    return out;
+  } catch (const Standard_Failure& e) {
+    return Error(ErrorKind::Geometry, "solid features: " + occt_failure(e));
+  }
 }
 
 }  // namespace prismcad

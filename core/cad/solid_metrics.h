@@ -19,6 +19,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/common/expected.h"
 #include "core/common/vec.h"
@@ -65,5 +66,28 @@ struct ExactIouResult {
 
 /// Exact IoU of `a` and `b` (see above). Both must be in the same frame and units.
 Expected<ExactIouResult> exact_iou(const ReferenceSolid& a, const ReferenceSolid& b, const ExactIouOptions& opt = {});
+
+/// One cylindrical face of a B-rep (BRepAdaptor_Surface, GeomAbs_Cylinder), in the solid's units: a
+/// point of its axis, the unit axis direction and the radius. A cylinder the kernel split into two
+/// half faces is two entries (the design-intent score, core/eval/intent_score.h, merges them).
+struct SolidCylinder {
+  Vec3d point{0, 0, 0}, axis{0, 0, 1};
+  double radius = 0;
+};
+
+/// The analytic features of a solid that the design-intent score compares (core/eval/intent_score.h):
+/// its cylindrical faces and its topology, counted with TopExp::MapShapes (each shared sub-shape
+/// once): vertices, edges, faces, wires (face boundaries: one outer per face, the rest inner) and
+/// shells; `through_holes` is the genus from the Euler–Poincaré formula for solids,
+/// V − E + F − (W − F) = 2 (S − G), i.e. G = S − (V − E + 2F − W) / 2 (a cylinder's seam edge counts
+/// once, as OCCT stores it); a box with one through hole has G = 1, a blind hole or a boss G = 0.
+struct SolidFeatures {
+  std::vector<SolidCylinder> cylinders;
+  int vertices = 0, edges = 0, faces = 0, wires = 0, shells = 0;
+  int through_holes = 0;
+};
+
+/// The features of `s` (see above). Errors (InvalidValue): an empty solid; (Geometry): OCCT failed.
+Expected<SolidFeatures> solid_features(const ReferenceSolid& s);
 
 }  // namespace prismcad

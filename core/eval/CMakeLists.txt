@@ -8,8 +8,9 @@ add_library(pc_eval STATIC
   summary_table.cpp
   eval_inputs.cpp
   eval_batch.cpp
+  intent_score.cpp
 )
-target_link_libraries(pc_eval PUBLIC pc_cad pc_data pc_input pc_mesh pc_voxel pc_common
+target_link_libraries(pc_eval PUBLIC pc_cad pc_model pc_data pc_input pc_mesh pc_voxel pc_common
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
 # One job end to end with the Reconstructor: pc_eval_job (pc_infer needs LibTorch through pc_net). A

@@ -171,6 +171,11 @@ Expected<EvalInput> load_cad_json(const EvalJob& job, const EvalInputOptions& op
   out.gt_solid = std::move(*ref);
   out.gt_surface = std::move(solid->mesh);
   out.to_source = grids->transform;
+  auto truth = intent_truth(*seq, *solid);
+  if (truth)
+    out.intent_truth = std::move(*truth);
+  else
+    out.warnings.push_back(job.input + ": no design-intent score: " + truth.error().message);
   return out;
 }
 
@@ -291,6 +296,26 @@ bool cad_json_ground_truth(const std::string& path, std::optional<int>* extrusio
     return true;
   } catch (const std::exception&) {
     return false;
+  }
+}
+
+std::optional<IntentTruth> cad_json_intent_truth(const std::string& path) {
+  const std::string source = input_source_guess(path);
+  if (source != "deepcad" && source != "fusion") return std::nullopt;
+  auto text = read_file_bytes(path);
+  if (!text) return std::nullopt;
+  try {
+    auto seq = parse_cad_json(*text, source == "deepcad" ? CadJsonFormat::DeepCad : CadJsonFormat::Fusion360, path);
+    if (!seq) return std::nullopt;
+    SequenceBuildOptions bo;
+    bo.tessellate = false;
+    auto solid = build_sequence(*seq, bo);
+    if (!solid || !solid->valid) return std::nullopt;
+    auto truth = intent_truth(*seq, *solid);
+    if (!truth) return std::nullopt;
+    return std::move(*truth);
+  } catch (const std::exception&) {
+    return std::nullopt;
   }
 }
 

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "core/cad/solid_metrics.h"
+#include "core/eval/intent_score.h"
 #include "core/common/expected.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/voxel/canonical_transform.h"
@@ -81,6 +82,9 @@ struct EvalInput {
   ReferenceSolid gt_solid;              ///< JSON and STEP: the exact ground-truth solid, source units
   TriMesh gt_surface;                   ///< JSON and STEP: gt_solid's tessellation; meshes: the mesh
   CanonicalTransform to_source;         ///< canonical -> source frame (identity for grids)
+  /// DeepCAD / Fusion JSON: the design intent of the ground truth (intent_score.h), in gt_solid's
+  /// frame; absent for every other input, and when the B-rep cannot be analysed (a warning says so).
+  std::optional<IntentTruth> intent_truth;
   /// Ground truth says: axis-aligned sketch planes and at most three extrusions.
   bool in_subset() const { return gt_axis_aligned.value_or(false) && gt_extrusions && *gt_extrusions <= 3; }
 };
@@ -109,6 +113,11 @@ std::string load_failure_cause(const std::string& message);
 /// that is not such JSON. For lines whose part voxelized to nothing or was rounded away, so that they
 /// still count in the axis-aligned subset their ground truth belongs to.
 bool cad_json_ground_truth(const std::string& path, std::optional<int>* extrusions, std::optional<bool>* axis_aligned);
+
+/// The design intent of a DeepCAD / Fusion JSON file's ground truth (parsed and built again), for lines
+/// whose part voxelized to nothing or was rounded away: they are misses of that truth. Absent for a
+/// file that is not such JSON or does not build.
+std::optional<IntentTruth> cad_json_intent_truth(const std::string& path);
 
 /// Loads the job's input (see above). Errors name the file and the stage: unreadable, truncated or
 /// NaN grids, JSON that is neither format or cannot be built, a STEP without a solid, a part that

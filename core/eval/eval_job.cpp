@@ -96,6 +96,17 @@ void score_against_ground_truth(const ReconstructResult& r, const TriMesh& resul
 
 }  // namespace
 
+void score_intent_into(const ReconstructResult& r, const EvalInput& in, const IntentOptions& opt, EvalRecord& rec) {
+  if (!in.intent_truth) return;
+  if (!r.valid || r.solid.empty()) {
+    rec.intent = score_intent(*in.intent_truth, nullptr, opt);
+    return;
+  }
+  auto moved = reference_solid(r.solid, in.to_source);
+  const IntentGeometry g = model_intent(r.model, in.to_source, moved ? &*moved : nullptr);
+  rec.intent = score_intent(*in.intent_truth, &g, opt);
+}
+
 void score_reconstruction(const ReconstructResult& r, const EvalInput& in, const EvalJobOptions& opt, EvalRecord& rec) {
   rec.ground_truth = in.ground_truth;
   if (r.pair >= 0 && size_t(r.pair) < r.ranking.pairs.size()) {
@@ -108,6 +119,7 @@ void score_reconstruction(const ReconstructResult& r, const EvalInput& in, const
     }
   }
   rec.valid = r.valid && !r.solid.empty();
+  score_intent_into(r, in, opt.intent, rec);
   if (!rec.valid) {
     rec.stage = "reconstruct";
     rec.error = "no valid solid";
@@ -147,8 +159,10 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
     rec.error = in.error().message;
     rec.failure = load_failure_cause(rec.error);
     // A part that voxelized to nothing or was rounded away still has the ground truth it came from.
-    if (rec.failure != "load" && cad_json_ground_truth(job.input, &rec.gt_extrusions, &rec.gt_axis_aligned))
+    if (rec.failure != "load" && cad_json_ground_truth(job.input, &rec.gt_extrusions, &rec.gt_axis_aligned)) {
       rec.subset = *rec.gt_axis_aligned && *rec.gt_extrusions <= 3;
+      if (auto truth = cad_json_intent_truth(job.input)) rec.intent = score_intent(*truth, nullptr, opt.intent);
+    }
     rec.seconds = ms_since(t0) / 1000;
     return rec;
   }
@@ -180,6 +194,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
       rec.error = r.error().message;
       rec.failure = r.error().kind == ErrorKind::Cancelled ? std::string("timeout") : failure_cause(rec);
     }
+    if (in->intent_truth) rec.intent = score_intent(*in->intent_truth, nullptr, opt.intent);
     rec.seconds = ms_since(t0) / 1000;
     return rec;
   }

@@ -17,6 +17,10 @@
 //   - cd: the CAD-Recode / cadrille Chamfer distance (metrics.h point_chamfer_distance) in the source's
 //     frame, against the ground truth's tessellation (solids), the input mesh (meshes) or, for grids
 //     and synthetic samples, which have no solid, the target's marching-cubes surface (cd_reference).
+//   - intent (inputs whose ground truth has curves: DeepCAD / Fusion JSON): the design-intent score
+//     (intent_score.h), the model's sketches and the solid moved by to_source against the sequence's
+//     curves and the ground-truth B-rep; a line without a valid solid, or whose part vanished or was
+//     rounded away, misses every item.
 // A line without a valid solid records its failure cause (eval_record.h): load, voxelization and
 // rounded_away from the loader's message (eval_inputs.h load_failure_cause); network when no pair
 // gave a model (no loop decoded), fit when a decoded loop matched no template, cad when a model was
@@ -39,6 +43,7 @@ struct EvalJobOptions {
   PointChamferOptions cd;          ///< CD: points per surface (8,192), seed
   ExactIouOptions exact;           ///< exact IoU Booleans
   EvalInputOptions input;          ///< canonical resolution and margin, voxelization threads
+  IntentOptions intent;            ///< design-intent score tolerances (intent_score.h)
   double timeout_s = 0;            ///< > 0: a reconstruction running past this many seconds is a timeout
 };
 
@@ -46,6 +51,10 @@ struct EvalJobOptions {
 /// ground_truth, recipe, orientation, and stage/error/failure when the solid is missing or cannot be
 /// scored). `r.solid` must be in the canonical frame (run() with the identity transform).
 void score_reconstruction(const ReconstructResult& r, const EvalInput& in, const EvalJobOptions& opt, EvalRecord& rec);
+
+/// The design-intent score of `r` against `in.intent_truth` into `rec.intent` (nothing when the input
+/// has no such truth); a result without a valid solid misses every item. Part of score_reconstruction.
+void score_intent_into(const ReconstructResult& r, const EvalInput& in, const IntentOptions& opt, EvalRecord& rec);
 
 /// Loads, reconstructs and scores one job (see above).
 EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, const EvalJobOptions& opt = {});

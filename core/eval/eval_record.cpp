@@ -57,6 +57,15 @@ std::string record_to_json_line(const EvalRecord& r) {
   j["cd"] = optional_number(r.cd);
   if (!r.cd_reference.empty()) j["cd_reference"] = r.cd_reference;
   if (!r.failure.empty()) j["failure"] = r.failure;
+  if (r.intent) {
+    const IntentScore& s = *r.intent;
+    auto opt_int = [](const std::optional<int>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+    j["intent"] = {{"gt_circles", s.gt_circles},       {"circles", s.circles},
+                   {"gt_cylinders", s.gt_cylinders},   {"cylinders", s.cylinders},
+                   {"gt_extrusions", s.gt_extrusions}, {"extrusions", opt_int(s.extrusions)},
+                   {"gt_holes", opt_int(s.gt_holes)},  {"holes", opt_int(s.holes)},
+                   {"gt_equal_pairs", s.gt_equal_pairs}, {"equal_pairs", s.equal_pairs}};
+  }
   // Invalid UTF-8 in a path or message must not make the line unwritable: replace it.
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
@@ -100,6 +109,25 @@ Expected<EvalRecord> record_from_json_line(const std::string& line) {
     r.cd = read_optional_number(j, "cd");
     r.cd_reference = j.value("cd_reference", std::string());
     r.failure = j.value("failure", std::string());
+    if (auto it = j.find("intent"); it != j.end() && it->is_object()) {
+      auto count = [&](const char* k) {
+        auto f = it->find(k);
+        if (f == it->end() || !f->is_number_integer()) return std::optional<int>();
+        return std::optional<int>(f->get<int>());
+      };
+      IntentScore s;
+      s.gt_circles = count("gt_circles").value_or(0);
+      s.circles = count("circles").value_or(0);
+      s.gt_cylinders = count("gt_cylinders").value_or(0);
+      s.cylinders = count("cylinders").value_or(0);
+      s.gt_extrusions = count("gt_extrusions").value_or(0);
+      s.extrusions = count("extrusions");
+      s.gt_holes = count("gt_holes");
+      s.holes = count("holes");
+      s.gt_equal_pairs = count("gt_equal_pairs").value_or(0);
+      s.equal_pairs = count("equal_pairs").value_or(0);
+      r.intent = s;
+    }
   } catch (const nlohmann::json::exception& e) {
     return Error(ErrorKind::Format, std::string("a field of the wrong type: ") + e.what());
   }

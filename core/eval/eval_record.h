@@ -29,6 +29,11 @@
 //   recipe       the chosen head's recipe id (A..R); orientation: its index into all_orientations()
 //   gt_recipe, gt_extrusions, gt_axis_aligned  what the ground truth says, where it says it
 //   subset       ground truth with only axis-aligned sketch planes and at most three extrusions
+//   intent       the design-intent score (core/eval/intent_score.h), only for inputs whose ground truth
+//                has curves (DeepCAD / Fusion JSON): an object of counts, gt_circles / circles (found),
+//                gt_cylinders / cylinders, gt_extrusions / extrusions, gt_holes / holes (through holes),
+//                gt_equal_pairs / equal_pairs (kept); a line without a valid solid has found = 0 and
+//                extrusions, holes null
 //   stage, error where it failed ("input", "reconstruct", "score") and why; a reconstruction that ran
 //                but made no valid solid has stage "reconstruct" and the pipeline's last repair note
 //
@@ -48,6 +53,17 @@
 #include "core/common/expected.h"
 
 namespace prismcad {
+
+/// The design-intent counts of one line (core/eval/intent_score.h): ground-truth items and how many came
+/// back. Result counts are absent for a line without a valid solid (a failure misses everything).
+struct IntentScore {
+  int gt_circles = 0, circles = 0;        ///< ground-truth circles, found
+  int gt_cylinders = 0, cylinders = 0;    ///< ground-truth cylindrical faces (merged), found
+  int gt_extrusions = 0;
+  std::optional<int> extrusions;          ///< the result's extrusions
+  std::optional<int> gt_holes, holes;     ///< through holes (genus) of the truth and of the result
+  int gt_equal_pairs = 0, equal_pairs = 0;  ///< equal ground-truth circle pairs, kept equal
+};
 
 struct EvalRecord {
   std::string input;
@@ -71,6 +87,7 @@ struct EvalRecord {
   std::optional<double> cd;            ///< CAD-Recode Chamfer distance (normalised units², not x 10³)
   std::string cd_reference;            ///< "solid", "mesh", "marching_cubes"
   std::string failure;                 ///< a kFailureCauses entry, empty for a valid solid
+  std::optional<IntentScore> intent;   ///< design intent (ground truth with curves only)
 
   /// True when the input could not be loaded (nothing was reconstructed).
   bool input_failed() const { return stage == "input"; }

@@ -180,6 +180,57 @@ std::string comparable_tables(const std::vector<Group>& groups, int d) {
   return out;
 }
 
+// "k / n (p %)", or "–" for n = 0.
+std::string share(long k, long n) {
+  if (n <= 0) return "–";
+  return std::to_string(k) + " / " + std::to_string(n) + " (" + fmt("%.1f%%", 100.0 * double(k) / double(n)) + ")";
+}
+
+// The design-intent score per group (intent_score.h): see summary_table.h.
+std::string intent_table(const std::vector<Group>& groups) {
+  bool any = false;
+  for (const Group& g : groups)
+    for (const EvalRecord* r : g.lines) any = any || r->intent.has_value();
+  if (!any) return {};
+  std::string out = "\n#### Design intent\n\n";
+  out += "| set | parts scored | circles found | circles, parts with ≤ 8 | cylindrical faces found | extrusion count right | "
+         "multi-extrusion parts multi | through-hole count right | equal pairs kept |\n";
+  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Group& g : groups) {
+    long parts = 0, c = 0, cn = 0, sc = 0, scn = 0, cy = 0, cyn = 0, ex = 0, multi = 0, multi_n = 0, holes = 0, holes_n = 0,
+         eq = 0, eqn = 0;
+    for (const EvalRecord* r : g.lines) {
+      if (!r->intent) continue;
+      const IntentScore& s = *r->intent;
+      ++parts;
+      c += s.circles;
+      cn += s.gt_circles;
+      if (s.gt_circles <= 8) {
+        sc += s.circles;
+        scn += s.gt_circles;
+      }
+      cy += s.cylinders;
+      cyn += s.gt_cylinders;
+      ex += s.extrusions && *s.extrusions == s.gt_extrusions;
+      if (s.gt_extrusions > 1) {
+        ++multi_n;
+        multi += s.extrusions && *s.extrusions > 1;
+      }
+      if (s.gt_holes) {
+        ++holes_n;
+        holes += s.holes && *s.holes == *s.gt_holes;
+      }
+      eq += s.equal_pairs;
+      eqn += s.gt_equal_pairs;
+    }
+    if (parts == 0) continue;
+    out += "| " + g.name + " | " + std::to_string(parts) + " | " + share(c, cn) + " | " + share(sc, scn) + " | " + share(cy, cyn) +
+           " | " + share(ex, parts) + " | " + share(multi, multi_n) + " | " + share(holes, holes_n) + " | " + share(eq, eqn) + " |\n";
+  }
+  out += "\nShares over the parts whose ground truth has curves; lines without a valid solid count as misses.\n";
+  return out;
+}
+
 }  // namespace
 
 std::string summary_markdown(const std::vector<EvalRecord>& input, const SummaryOptions& opt) {
@@ -236,6 +287,7 @@ std::string summary_markdown(const std::vector<EvalRecord>& input, const Summary
   }
 
   out += comparable_tables(groups, d);
+  out += intent_table(groups);
 
   // Timings: measured, so they differ between runs; kept apart from the quality table.
   static const std::vector<std::pair<std::string, std::string>> stages = {

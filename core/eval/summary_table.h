@@ -23,6 +23,11 @@
 //   - voxel CAD IoU: cad_iou over valid solids, as in the first table;
 // and a table of the lines without a valid solid by cause (eval_record.h kFailureCauses), with the
 // valid lines whose scoring or exact IoU failed.
+// Then, where any line has one, the design-intent score (core/eval/intent_score.h) per group, over the
+// lines with an intent score (lines without one, e.g. grids, are left out; failures are misses):
+// ground-truth circles found (all parts, and parts with at most 8 circles), cylindrical faces found,
+// parts with the extrusion count right, multi-extrusion parts that come back with more than one,
+// parts with the through-hole count right, equal circle pairs kept equal; each "found / total (%)".
 // The text is a pure function of the records as a set: they are deduplicated and sorted first
 // (results_file.h dedup_sorted), so a merge of shards prints exactly what one run over the same inputs
 // would, timings aside (they are measured, and sit in their own section, after kTimingHeading).

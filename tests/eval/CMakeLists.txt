@@ -11,5 +11,7 @@ if(TARGET pc_eval_job)
   prismcad_add_test(test_eval_exact_job SOURCES test_eval_exact_job.cpp
     LIBS pc_eval_job pc_cad pc_model pc_sketch nlohmann_json::nlohmann_json)
   # Batch fault injection with CAD JSON whose OCCT Booleans leave no solid; kill (a forked child) and resume.
+  # The design-intent score on hand-made DeepCAD fixtures with known scores (issue 19).
+  prismcad_add_test(test_intent_score SOURCES test_intent_score.cpp LIBS pc_eval_job pc_cad pc_model pc_sketch)
   prismcad_add_test(test_eval_batch_faults SOURCES test_eval_batch_faults.cpp LIBS pc_eval_job pc_cad pc_voxel)
 endif()

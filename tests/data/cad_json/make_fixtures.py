@@ -200,6 +200,26 @@ def keyhole():
                        ((-0.01, -0.02, -0.002), (0.01, 0.01, 0.003))))
 
 
+# --- DeepCAD: plate with two holes --------------------------------------------------------------------
+# The design-intent score's fixture (core/eval/intent_score.h, tests/eval/test_intent_score.cpp): one
+# sketch on XY, the plate [0, 0.070] x [0, 0.035] with two equal holes r = 0.005 at (0.015, 0.0175) and
+# (0.055, 0.0175) as inner loops of one profile (the second hole's circle listed clockwise), extruded
+# once (new body, 0.010). Two circles (one equal pair), two cylindrical faces, one extrusion, two through
+# holes (genus 2): what the template plate_with_two_holes (width 70, height 35, hole diameter 10,
+# spacing 40, in mm) rebuilds exactly.
+#   volume = (0.070 * 0.035 - 2 * pi * 0.005^2) * 0.010 = 2.45e-5 - pi * 5e-7 m^3
+#   box    = [0, 0.07] x [0, 0.035] x [0, 0.01]
+def plate_holes():
+    sk = "FplateSk_0"
+    outline = polygon([(0, 0), (0.07, 0), (0.07, 0.035), (0, 0.035)], ["JPa", "JPb", "JPc", "JPd"])
+    holes = [[circle((0.015, 0.0175), 0.005, "JPh")], [circle((0.055, 0.0175), 0.005, "JPk", normal_z=-1.0)]]
+    ents = {
+        sk: deepcad_sketch("Sketch 1", XY, {"plate": [outline] + holes}),
+        "FplateBody_0": deepcad_extrude("Extrude 1", [(sk, "plate")], "NewBody", "OneSide", 0.010),
+    }
+    write("deepcad_plate_holes.json", deepcad_file(ents, [sk, "FplateBody_0"], ((0, 0, 0), (0.07, 0.035, 0.01))))
+
+
 # --- Fusion 360 Gallery ---------------------------------------------------------------------------------
 
 def uid(n):
@@ -398,6 +418,7 @@ if __name__ == "__main__":
     bushing()
     lug()
     keyhole()
+    plate_holes()
     block()
     bracket()
     copy_fuzz_seeds()
