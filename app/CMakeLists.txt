@@ -17,6 +17,7 @@ if(NOT PRISMCAD_TRAIN_ONLY)
     eval_gallery.cpp
     cmd_reconstruct.cpp
     cmd_bench2d.cpp
+    cmd_bench_equal.cpp
     cmd_align.cpp
     asset_paths.cpp
   )

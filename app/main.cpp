@@ -17,6 +17,7 @@
 #include "app/cmd_heads.h"
 #include "app/cmd_reconstruct.h"
 #include "app/cmd_bench2d.h"
+#include "app/cmd_bench_equal.h"
 #include "app/cmd_align.h"
 #include "app/asset_paths.h"
 
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
   register_eval_command(app, exit_code);
   register_reconstruct_command(app, exit_code);
   register_bench2d_command(app, exit_code);
+  register_bench_equal_command(app, exit_code);
   register_align_command(app, exit_code);
   register_gui_command(app, exit_code);
 
