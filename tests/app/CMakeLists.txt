@@ -6,6 +6,10 @@ if(TARGET prismcad)
   add_test(NAME cli_eval
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_cli.sh $<TARGET_FILE:prismcad> ${PRISMCAD_SOURCE_DIR})
   set_tests_properties(cli_eval PROPERTIES TIMEOUT 600)
+  # prismcad eval's design-intent score on DeepCAD fixtures and a synthetic sample (issue 19).
+  add_test(NAME cli_eval_intent
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_intent_cli.sh $<TARGET_FILE:prismcad> ${PRISMCAD_SOURCE_DIR})
+  set_tests_properties(cli_eval_intent PROPERTIES TIMEOUT 600)
   # The viewer opens a real window: only where Xvfb is available (always in CI, installed by install-deps).
   find_program(XVFB_RUN xvfb-run)
   if(XVFB_RUN)
