@@ -106,6 +106,13 @@ Expected<IntentTruth> intent_truth(const CadSequence& seq, const SequenceSolid& 
   t.size = std::max({ext.x, ext.y, ext.z});
   if (!(t.size > 0)) return Error(ErrorKind::Geometry, "intent score: the ground-truth solid has no extent");
   const double s = solid.scale;
+  // A circle the solid shows has a cylindrical face on its axis line with its radius; one that the
+  // construction hid (a disk extruded into the hole of the profile beside it) does not.
+  auto visible = [&](const IntentCircle& c) {
+    for (const SolidCylinder& f : features->cylinders)
+      if (same_axis_and_radius(f.point, f.axis, f.radius, c.center, c.normal, c.radius, t.size, opt)) return true;
+    return false;
+  };
   for (const ExtrudeFeature& f : seq.extrudes)
     for (const SequenceProfile& p : f.profiles)
       for (const SequenceLoop& loop : p.loops) {
@@ -114,6 +121,7 @@ Expected<IntentTruth> intent_truth(const CadSequence& seq, const SequenceSolid& 
             [](const ProfileCurve& k) { return k.kind == SequenceCurveKind::Arc; }, sequence_arc_sweep);
         if (!c) continue;
         const IntentCircle ic{p.frame.to_world(c->first) * s, normalized(p.frame.z_axis), c->second * s};
+        if (!visible(ic)) continue;
         bool seen = false;
         for (const IntentCircle& o : t.geometry.circles)
           seen = seen || same_axis_and_radius(o.center, o.normal, o.radius, ic.center, ic.normal, ic.radius, t.size, opt);

@@ -14,7 +14,9 @@
 //  - circles: the ground truth's circular loops (a Circle curve, or a loop of arcs on one centre and
 //    radius) of the extruded profiles, each one an axis line (centre and sketch normal) and a radius:
 //    the same circle sketched twice (a DeepCAD ring and the disk inside it, a hole cut again on the
-//    same axis) is one. A ground-truth circle is found when the result has a circular loop (a sketch
+//    same axis) is one, and only circles the solid shows count: those with a cylindrical face of the
+//    ground-truth B-rep on their axis line with their radius (within merge_tolerance; a disk extruded
+//    back into the hole of the profile around it leaves none). A ground-truth circle is found when the result has a circular loop (a sketch
 //    circle or a loop of arcs, any extrusion, any sketch) on a parallel plane (normals within
 //    `parallel_degrees`), whose centre lies within `center_tolerance` · size of the truth's axis line
 //    (measured in the plane: the result may sketch from the other end of the extrusion) and whose radius

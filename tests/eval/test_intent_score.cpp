@@ -93,6 +93,17 @@ TEST(IntentScore, BushingTruthMergesOneCircleSketchedTwice) {
   EXPECT_EQ(none.gt_equal_pairs, 0);
 }
 
+TEST(IntentScore, ACircleTheSolidDoesNotShowIsNoCircle) {
+  // A square with a hole and the disk that fills it, extruded one after the other: a box.
+  const EvalInput in = load_fixture("deepcad_filled_hole.json");
+  ASSERT_TRUE(in.intent_truth);
+  const IntentGeometry& g = in.intent_truth->geometry;
+  EXPECT_TRUE(g.circles.empty());
+  EXPECT_TRUE(g.cylinders.empty());
+  EXPECT_EQ(g.extrusions, 2);
+  EXPECT_EQ(g.through_holes, 0);
+}
+
 TEST(IntentScore, TheRightTemplateFindsEverything) {
   const EvalInput in = load_fixture("deepcad_plate_holes.json");
   ASSERT_TRUE(in.intent_truth);

@@ -220,6 +220,24 @@ def plate_holes():
     write("deepcad_plate_holes.json", deepcad_file(ents, [sk, "FplateBody_0"], ((0, 0, 0), (0.07, 0.035, 0.01))))
 
 
+# --- DeepCAD: filled hole -----------------------------------------------------------------------------
+# A circle the solid does not show: on XY the square [-0.02, 0.02]^2 with a hole r = 0.01 ("frame") and
+# the disk inside it ("disk"), extruded one after the other by 0.010 (new body, then join): a plain
+# box, no cylindrical face, so the design-intent score has no circle to look for.
+#   volume = 0.04^2 * 0.01 = 1.6e-5 m^3;  box = [-0.02, 0.02]^2 x [0, 0.01]
+def filled_hole():
+    sk = "FfillSk_0"
+    disk = circle((0, 0), 0.01, "JFc")
+    square = polygon([(-0.02, -0.02), (0.02, -0.02), (0.02, 0.02), (-0.02, 0.02)], ["JFa", "JFb", "JFd", "JFe"])
+    ents = {
+        sk: deepcad_sketch("Sketch 1", XY, {"frame": [[disk], square], "disk": [[disk]]}),
+        "FfillFrame_0": deepcad_extrude("Extrude 1", [(sk, "frame")], "NewBody", "OneSide", 0.010),
+        "FfillDisk_0": deepcad_extrude("Extrude 2", [(sk, "disk")], "Join", "OneSide", 0.010),
+    }
+    write("deepcad_filled_hole.json",
+          deepcad_file(ents, [sk, "FfillFrame_0", "FfillDisk_0"], ((-0.02, -0.02, 0), (0.02, 0.02, 0.01))))
+
+
 # --- Fusion 360 Gallery ---------------------------------------------------------------------------------
 
 def uid(n):
@@ -419,6 +437,7 @@ if __name__ == "__main__":
     lug()
     keyhole()
     plate_holes()
+    filled_hole()
     block()
     bracket()
     copy_fuzz_seeds()
