@@ -3,7 +3,8 @@
 # tests/data/cad_json (a plate with two equal holes, a bushing) and a synthetic sample evaluated in one
 # run; the JSON lines of the DeepCAD parts carry an "intent" object with the ground-truth counts known
 # for these parts and result counts, the sample's line none (a grid has no curves); the table has the
-# design-intent section with its columns, and --merge prints the same section again.
+# design-intent section with its columns, and --merge prints the same section again; bench-equal runs
+# on two synthetic parts and writes consistent counts.
 #   test_eval_intent_cli.sh PRISMCAD_BINARY SOURCE_DIR
 set -u
 BIN="$1"; SRC="$2"
@@ -41,6 +42,19 @@ check "two parts scored, five circles" grep -qE '^\| all \| 2 \| [0-5] / 5 ' "$T
 "$BIN" eval --merge "$T/r.jsonl" >"$T/merged.md" 2>/dev/null
 check "merge prints the same intent section" cmp -s <(intent_section "$T/r.md") <(intent_section "$T/merged.md")
 check "merged intent section not empty" test -n "$(intent_section "$T/merged.md")"
+
+# bench-equal on two synthetic parts with two circles or more: the counts add up and are written.
+"$BIN" bench-equal --n 2 --json "$T/eq.json" >"$T/eq.out" 2>"$T/eq.err"
+check "bench-equal exits 0" test $? -eq 0
+check "bench-equal prints the rate" grep -q 'false-fire rate' "$T/eq.out"
+check "bench-equal JSON counts add up" python3 -c "
+import json, sys
+j = json.load(open('$T/eq.json'))
+assert j['parts'] == 2 and 0 <= j['reconstructed'] <= 2 and j['drawn'] >= 2, j
+assert j['right'] >= 0 and j['false'] == len(j['false_pairs']) and j['unmatched'] >= 0, j
+"
+"$BIN" bench-equal --n 0 >/dev/null 2>&1
+check "bench-equal rejects --n 0" test $? -ne 0
 
 echo "eval intent CLI: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
