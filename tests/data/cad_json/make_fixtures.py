@@ -216,6 +216,44 @@ def thin_plate():
           deepcad_file(ents, ["FthinSkPlate_0", "FthinExtrude_0"], ((-0.03, -0.02, 0), (0.03, 0.02, 0.0006))))
 
 
+# --- DeepCAD: plate with two holes --------------------------------------------------------------------
+# The design-intent score's fixture (core/eval/intent_score.h, tests/eval/test_intent_score.cpp): one
+# sketch on XY, the plate [0, 0.070] x [0, 0.035] with two equal holes r = 0.005 at (0.015, 0.0175) and
+# (0.055, 0.0175) as inner loops of one profile (the second hole's circle listed clockwise), extruded
+# once (new body, 0.010). Two circles (one equal pair), two cylindrical faces, one extrusion, two through
+# holes (genus 2): what the template plate_with_two_holes (width 70, height 35, hole diameter 10,
+# spacing 40, in mm) rebuilds exactly.
+#   volume = (0.070 * 0.035 - 2 * pi * 0.005^2) * 0.010 = 2.45e-5 - pi * 5e-7 m^3
+#   box    = [0, 0.07] x [0, 0.035] x [0, 0.01]
+def plate_holes():
+    sk = "FplateSk_0"
+    outline = polygon([(0, 0), (0.07, 0), (0.07, 0.035), (0, 0.035)], ["JPa", "JPb", "JPc", "JPd"])
+    holes = [[circle((0.015, 0.0175), 0.005, "JPh")], [circle((0.055, 0.0175), 0.005, "JPk", normal_z=-1.0)]]
+    ents = {
+        sk: deepcad_sketch("Sketch 1", XY, {"plate": [outline] + holes}),
+        "FplateBody_0": deepcad_extrude("Extrude 1", [(sk, "plate")], "NewBody", "OneSide", 0.010),
+    }
+    write("deepcad_plate_holes.json", deepcad_file(ents, [sk, "FplateBody_0"], ((0, 0, 0), (0.07, 0.035, 0.01))))
+
+
+# --- DeepCAD: filled hole -----------------------------------------------------------------------------
+# A circle the solid does not show: on XY the square [-0.02, 0.02]^2 with a hole r = 0.01 ("frame") and
+# the disk inside it ("disk"), extruded one after the other by 0.010 (new body, then join): a plain
+# box, no cylindrical face, so the design-intent score has no circle to look for.
+#   volume = 0.04^2 * 0.01 = 1.6e-5 m^3;  box = [-0.02, 0.02]^2 x [0, 0.01]
+def filled_hole():
+    sk = "FfillSk_0"
+    disk = circle((0, 0), 0.01, "JFc")
+    square = polygon([(-0.02, -0.02), (0.02, -0.02), (0.02, 0.02), (-0.02, 0.02)], ["JFa", "JFb", "JFd", "JFe"])
+    ents = {
+        sk: deepcad_sketch("Sketch 1", XY, {"frame": [[disk], square], "disk": [[disk]]}),
+        "FfillFrame_0": deepcad_extrude("Extrude 1", [(sk, "frame")], "NewBody", "OneSide", 0.010),
+        "FfillDisk_0": deepcad_extrude("Extrude 2", [(sk, "disk")], "Join", "OneSide", 0.010),
+    }
+    write("deepcad_filled_hole.json",
+          deepcad_file(ents, [sk, "FfillFrame_0", "FfillDisk_0"], ((-0.02, -0.02, 0), (0.02, 0.02, 0.01))))
+
+
 # --- Fusion 360 Gallery ---------------------------------------------------------------------------------
 
 def uid(n):
@@ -415,6 +453,8 @@ if __name__ == "__main__":
     lug()
     keyhole()
     thin_plate()
+    plate_holes()
+    filled_hole()
     block()
     bracket()
     copy_fuzz_seeds()
