@@ -32,7 +32,7 @@ struct EvalArgs {
   int chamfer_samples = 10000;
   int cd_samples = 8192;
   int pairs = ReconstructOptions().compare_pairs;
-  bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
+  bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false;
 };
 
 int print_table(const std::vector<EvalRecord>& records, const EvalArgs& a) {
@@ -66,6 +66,7 @@ Expected<EvalJobOptions> job_options(const EvalArgs& a) {
   jopt.reconstruct.max_pairs = std::max(jopt.reconstruct.max_pairs, a.pairs);
   jopt.reconstruct.refine = !a.no_refine;
   jopt.reconstruct.snap = !a.no_snap;
+  jopt.reconstruct.relations = !a.no_relations;
   jopt.reconstruct.input_profiles = !a.no_input_profiles;
   jopt.chamfer.samples = a.chamfer_samples;
   jopt.cd.samples = a.cd_samples;
@@ -191,6 +192,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-refine", args->no_refine, "As prismcad reconstruct --no-refine");
   cmd->add_flag("--no-input-profiles", args->no_input_profiles, "As prismcad reconstruct --no-input-profiles");
   cmd->add_flag("--no-snap", args->no_snap, "As prismcad reconstruct --no-snap");
+  cmd->add_flag("--no-relations", args->no_relations, "As prismcad reconstruct --no-relations");
   cmd->add_flag("-q,--quiet", args->quiet, "No line per finished input on stderr");
   cmd->callback([args, &exit_code] { exit_code = run_eval(*args); });
 }

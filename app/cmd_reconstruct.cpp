@@ -42,7 +42,7 @@ struct ReconstructArgs {
   int k = 10;
   int fit_candidates = 1;
   int pairs = ReconstructOptions().compare_pairs;
-  bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
+  bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false;
 };
 
 Expected<int> parse_head(const std::string& s) {
@@ -130,6 +130,7 @@ int run_reconstruct(const ReconstructArgs& a) {
   opt.max_pairs = std::max(opt.max_pairs, a.pairs);
   opt.refine = !a.no_refine;
   opt.snap = !a.no_snap;
+  opt.relations = !a.no_relations;
   opt.input_profiles = !a.no_input_profiles;
   opt.keep_phi = false;
   std::string last_stage;
@@ -260,6 +261,9 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-refine", args->no_refine, "Do not refine planes and sketches against the input (the paper's pipeline)");
   cmd->add_flag("--no-input-profiles", args->no_input_profiles, "Fit sketches to the decoded profile images only, not also to the input's optimal profiles");
   cmd->add_flag("--no-snap", args->no_snap, "Do not snap nearly coincident planes and nearly concentric circles before building");
+  cmd->add_flag("--no-relations", args->no_relations,
+                "Do not turn design intent (symmetric, aligned, equally edge-distant holes; bores concentric with bosses; "
+                "through holes) into constraints");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or repair lines on stderr");
   cmd->callback([args, &exit_code] { exit_code = run_reconstruct(*args); });
 }

@@ -351,6 +351,7 @@ class SketchWriter {
         }
           break;
       }
+      cons_of_[ci] = cons_;
       emit(e, c.dimension);
     }
     return {};
@@ -371,9 +372,23 @@ class SketchWriter {
       else
         emit("Sketcher.Constraint('" + kind + "', " + vr(ref) + ", -1, 1, " + num(-d) + ")", "");
       this->name(cons_ - 1, name);
+      anchor_cons_[axis] = cons_ - 1;
     }
   }
 
+  std::map<size_t, int> cons_of_;  // model constraint -> FreeCAD constraint index
+  int anchor_cons_[2] = {-1, -1};  // DistanceX / DistanceY of the anchor
+
+ public:
+  // What the cross-sketch bindings need (valid after write()).
+  int circle_geo(size_t i) const { return circle_geo_.count(i) ? circle_geo_.at(i) : -1; }
+  int constraint_index(size_t ci) const { return cons_of_.count(ci) ? cons_of_.at(ci) : -1; }
+  int anchor_constraint(int axis) const { return anchor_cons_[axis]; }
+  PointId anchor() const { return s_.anchor.valid() ? s_.anchor : PointId(0); }
+  Vec2d local_point(Vec2d p) const { return local(p); }
+  const std::string& prefix() const { return prefix_; }
+
+ private:
   std::ostringstream& os_;
   std::ostringstream& post_;
   int& cons_;
@@ -414,6 +429,158 @@ std::string placement(const ParametricModel& m, const ModelExtrusion& e) {
   return s + "0, 0, 0, 1))";
 }
 
+// A sketch as written, for the bindings across extrusions.
+struct WrittenSketch {
+  std::string var, object, prefix;
+  size_t extrusion = 0;
+  const ModelExtrusion* e = nullptr;
+  const ModelSketch* ms = nullptr;
+  std::map<size_t, int> circle_geo;  // sketch circle index -> geometry id
+  std::map<size_t, int> cons_of;     // model constraint -> FreeCAD constraint index
+  int anchor_cons[2] = {-1, -1};
+  PointId anchor;
+  double k = 1;  // local = t + k * p_sketch
+  Vec2d t;
+  Vec2d local(Vec2d p) const { return t + p * k; }
+};
+
+// A circle loop of a written sketch, with its role (design_intent.h: a boss adds material, a cutter
+// removes it).
+struct WrittenCircle {
+  size_t sketch = 0;  // index into the written sketches
+  size_t circle = 0;  // sketch circle index
+  Vec2d centre_vox;   // (u, v), voxels
+  double r_vox = 0;
+  bool boss = false, cutter = false;
+};
+
+std::vector<WrittenCircle> written_circles(const std::vector<WrittenSketch>& ws) {
+  std::vector<WrittenCircle> out;
+  for (size_t i = 0; i < ws.size(); ++i) {
+    const ModelSketch& ms = *ws[i].ms;
+    if (!sketch_describes_profile(ms)) continue;
+    const bool adds = ws[i].e->op == BoolOp::New || ws[i].e->op == BoolOp::Join;
+    for (size_t l = 0; l < ms.sketch.loops.size(); ++l) {
+      const auto& cs = ms.sketch.loops[l].curves;
+      if (cs.size() != 1 || cs[0].kind != EntityKind::Circle) continue;
+      const SketchCircle& c = ms.sketch.circle(CircleId(cs[0].index));
+      WrittenCircle w;
+      w.sketch = i;
+      w.circle = size_t(cs[0].index);
+      w.centre_vox = ms.translation + ms.sketch.pos(c.center) * ms.scale;
+      w.r_vox = c.radius * ms.scale;
+      w.boss = l == 0 && adds;
+      w.cutter = (l == 0 && ws[i].e->op == BoolOp::Cut) || (l > 0 && adds);
+      out.push_back(w);
+    }
+  }
+  return out;
+}
+
+// The Diameter / Radius constraint of circle `c` of a sketch, or -1.
+int size_constraint(const Sketch& s, size_t c) {
+  for (size_t ci = 0; ci < s.constraints.size(); ++ci) {
+    const Constraint& k = s.constraints[ci];
+    if ((k.kind == ConstraintKind::Diameter || k.kind == ConstraintKind::Radius) && !k.refs.empty() &&
+        k.refs[0] == EntityRef(EntityKind::Circle, int32_t(c)))
+      return int(ci);
+  }
+  return -1;
+}
+
+std::string plus_mm(double v) {
+  if (v == 0) return "";
+  return (v > 0 ? " + " : " - ") + num(std::fabs(v)) + " mm";
+}
+
+// Circles that coincide exactly across extrusions along one axis (design_intent.h: a bore concentric
+// with a boss, a through hole's two circles): the later sketch's anchor follows the earlier circle's
+// centre by expressions, and a through hole's later diameter follows the earlier one.
+std::string cross_bindings(const std::vector<WrittenSketch>& ws) {
+  const std::vector<WrittenCircle> cs = written_circles(ws);
+  std::ostringstream os;
+  std::set<size_t> bound_anchor;
+  std::set<std::string> referenced;
+  for (const WrittenCircle& x : cs) {
+    const WrittenSketch& X = ws[x.sketch];
+    for (const WrittenCircle& y : cs) {
+      const WrittenSketch& Y = ws[y.sketch];
+      if (Y.extrusion >= X.extrusion || Y.e->axis != X.e->axis) continue;
+      if (!((x.cutter && y.cutter) || (x.cutter && y.boss) || (x.boss && y.cutter))) continue;
+      if (norm(x.centre_vox - y.centre_vox) > 1e-6) continue;
+      const bool through = x.cutter && y.cutter && std::fabs(x.r_vox - y.r_vox) <= 1e-6;
+      const std::string xn = X.ms->sketch.entity_name(CircleId(int32_t(x.circle)));
+      const std::string yn = Y.ms->sketch.entity_name(CircleId(int32_t(y.circle)));
+      os << "# " << X.object << " circle " << xn << (through ? " and " : " is concentric with ") << Y.object << " circle " << yn
+         << (through ? " are one through hole" : "") << "\n";
+      // Centre: X's anchor follows Y's circle centre.
+      if (bound_anchor.count(x.sketch) || X.anchor_cons[0] < 0 || X.anchor_cons[1] < 0) {
+        os << "#   (" << X.object << "'s position already follows another feature: not bound)\n";
+      } else {
+        bound_anchor.insert(x.sketch);
+        const Sketch& ys = Y.ms->sketch;
+        const PointId yc = ys.circle(CircleId(int32_t(y.circle))).center;
+        const Vec2d cy = Y.local(ys.pos(yc));
+        const Sketch& xs = X.ms->sketch;
+        const Vec2d ax = X.local(xs.pos(X.anchor)), cx = X.local(xs.pos(xs.circle(CircleId(int32_t(x.circle))).center));
+        for (int axis = 0; axis < 2; ++axis) {
+          const char* kind = axis == 0 ? "DistanceX" : "DistanceY";
+          const double sy = cy[axis] >= 0 ? 1.0 : -1.0, sx = ax[axis] >= 0 ? 1.0 : -1.0;
+          std::string ref;
+          if (yc == Y.anchor && Y.anchor_cons[axis] >= 0) {
+            ref = Y.object + ".Constraints." + Y.prefix + (axis == 0 ? "anchor_x" : "anchor_y");
+          } else {
+            const std::string name = Y.prefix + "centre_" + identifier(yn) + (axis == 0 ? "_x" : "_y");
+            ref = Y.object + ".Constraints." + name;
+            if (!referenced.count(Y.object + name)) {
+              referenced.insert(Y.object + name);
+              const std::string v = std::to_string(Y.circle_geo.at(y.circle)) + ", 3";
+              os << "i = " << Y.var << ".addConstraint(Sketcher.Constraint('" << kind << "', "
+                 << (sy > 0 ? "-1, 1, " + v : v + ", -1, 1") << ", " << num(std::fabs(cy[axis])) << "))\n"
+                 << Y.var << ".setDriving(i, False)\n"
+                 << Y.var << ".renameConstraint(i, " << py_str(name) << ")\n";
+            }
+          }
+          // X's anchor (signed) = Y's centre (signed) + (anchor - centre) of X.
+          const double off = ax[axis] - cx[axis];
+          os << X.var << ".setExpression('Constraints[" << X.anchor_cons[axis] << "]', "
+             << py_str((sx * sy > 0 ? "" : "-") + ref + plus_mm(sx * off)) << ")\n";
+        }
+      }
+      // Diameter of a through hole.
+      if (through) {
+        const int kx = size_constraint(X.ms->sketch, x.circle), ky = size_constraint(Y.ms->sketch, y.circle);
+        if (kx < 0 || ky < 0 || !X.cons_of.count(size_t(kx)) || !Y.cons_of.count(size_t(ky))) {
+          os << "#   (the diameter of " << xn << " is not driven by a constraint of its own: not bound)\n";
+        } else {
+          const Constraint& ckx = X.ms->sketch.constraints[size_t(kx)];
+          const Constraint& cky = Y.ms->sketch.constraints[size_t(ky)];
+          std::string name;
+          if (!cky.dimension.empty()) {
+            name = Y.prefix + identifier(cky.dimension);
+          } else {
+            name = Y.prefix + "diameter_" + identifier(yn);
+            if (!referenced.count(Y.object + name)) {
+              referenced.insert(Y.object + name);
+              os << Y.var << ".renameConstraint(" << Y.cons_of.at(size_t(ky)) << ", " << py_str(name) << ")\n";
+            }
+          }
+          const bool xd = ckx.kind == ConstraintKind::Diameter, yd = cky.kind == ConstraintKind::Diameter;
+          std::string expr = Y.object + ".Constraints." + name;
+          if (xd && !yd) expr = "2 * " + expr;
+          if (!xd && yd) expr = expr + " / 2";
+          os << X.var << ".setExpression('Constraints[" << X.cons_of.at(size_t(kx)) << "]', " << py_str(expr) << ")\n";
+        }
+      }
+      break;  // one source per circle
+    }
+  }
+  const std::string body = os.str();
+  if (body.empty()) return body;
+  return "\n# Design intent across extrusions: features that are one in the model are bound by expressions, so an\n"
+         "# edit of the earlier sketch moves the later one.\n" + body;
+}
+
 }  // namespace
 
 Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExportOptions& opt) {
@@ -442,6 +609,7 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
      << "doc = App.newDocument(" << py_str(identifier(opt.document_name)) << ")\n";
   if (part_design) os << "body = doc.addObject('PartDesign::Body', 'Body')\n";
   std::string prev;
+  std::vector<WrittenSketch> written;
   for (size_t i = 0; i < m.extrusions.size(); ++i) {
     const ModelExtrusion& e = m.extrusions[i];
     const double length = (e.end - e.start) * m.transform.scale;
@@ -467,6 +635,25 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
       SketchWriter w(os, post, cons, sk, ms, m.transform.scale, several ? "s" + std::to_string(k) + "_" : "");
       Status st = w.write(geo);
       if (!st) return st.error();
+      {
+        WrittenSketch ws;
+        ws.var = sk;
+        ws.object = "Sketch" + tag;
+        ws.prefix = several ? "s" + std::to_string(k) + "_" : "";
+        ws.extrusion = i;
+        ws.e = &e;
+        ws.ms = &ms;
+        for (size_t c = 0; c < ms.sketch.circles.size(); ++c)
+          if (w.circle_geo(c) >= 0) ws.circle_geo[c] = w.circle_geo(c);
+        for (size_t c = 0; c < ms.sketch.constraints.size(); ++c)
+          if (w.constraint_index(c) >= 0) ws.cons_of[c] = w.constraint_index(c);
+        ws.anchor_cons[0] = w.anchor_constraint(0);
+        ws.anchor_cons[1] = w.anchor_constraint(1);
+        ws.anchor = w.anchor();
+        ws.k = ms.scale * m.transform.scale;
+        ws.t = ms.translation * m.transform.scale;
+        written.push_back(std::move(ws));
+      }
       os << "for g, c in zip(geo, construction):\n"
          << "    " << sk << ".addGeometry(g, c)\n"
          << sk << ".addConstraint(cons)\n"
@@ -513,6 +700,7 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
       prev = b;
     }
   }
+  os << cross_bindings(written);
   os << "\nresult = " << prev << "\n"
      << "doc.recompute()\n"
      << "shape = result.Shape\n"

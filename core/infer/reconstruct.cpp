@@ -545,7 +545,27 @@ struct PreparedModel {
   bool refined = false;
   double iou = -1;                 ///< model_input_iou of `model`
   std::vector<std::string> notes;  ///< what assembly, refinement and snapping did
+  std::vector<std::string> relations;  ///< design-intent relations applied to `model`
 };
+
+/// Applies the design-intent relations to `m`, guarded by its IoU with the input; notes what it did.
+std::vector<std::string> relations_for(ParametricModel& m, const Grid3f* input, const DesignIntentOptions& o,
+                                       std::vector<std::string>& notes) {
+  ModelScore score;
+  if (input)
+    score = [input](const ParametricModel& x) {
+      Expected<double> v = model_input_iou(x, *input);
+      return v ? *v : 0.0;
+    };
+  const DesignIntentReport di = apply_design_intent(m, o, score);
+  std::vector<std::string> out;
+  for (const AppliedRelation& a : di.applied) {
+    out.push_back(a.rule + ": " + a.what);
+    notes.push_back("relation " + out.back());
+  }
+  for (const std::string& r : di.rejected) notes.push_back("relation " + r);
+  return out;
+}
 
 Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<LoopResult>& loops, const CanonicalTransform& tr,
                                       const Grid3f* input, const ReconstructOptions& opt, ReconstructTimings& t) {
@@ -578,6 +598,7 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
     for (const RepairReport* r : {&pl, &ci, &eq})
       for (const RepairAction& a : r->actions) p.notes.push_back("consistency: " + a.what);
   }
+  if (opt.relations) p.relations = relations_for(p.model, input, opt.relation_options, p.notes);
   if (input) {
     auto iou = model_input_iou(p.model, *input);
     p.iou = iou ? *iou : 0.0;
@@ -623,6 +644,7 @@ Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, i
       res.model = b->model;
       res.solid = b->solid;
       res.valid = true;
+      res.relations = built == &prep->model ? prep->relations : std::vector<std::string>{};
       return {};
     }
     res.model = *built;

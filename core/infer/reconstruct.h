@@ -28,6 +28,7 @@
 #include "core/infer/profile_loops.h"
 #include "core/infer/refine_model.h"
 #include "core/voxel/fine_occupancy.h"
+#include "core/model/design_intent.h"
 #include "core/model/parametric_model.h"
 #include "core/voxel/canonical_transform.h"
 #include "core/voxel/grid.h"
@@ -104,6 +105,12 @@ struct ReconstructOptions {
   /// made equal, nearly concentric circles made concentric, hole circles of one sketch of nearly one
   /// size made equal by an EqualRadius constraint (after the refinement).
   bool snap = true;
+  /// Design intent (core/model/design_intent.h), after the snapping: symmetric, aligned and equally
+  /// edge-distant holes become constraints of their sketch, bores concentric with bosses and through
+  /// holes one feature; a relation that lowers the model's IoU with the input by more than
+  /// relation_options.max_iou_drop is not applied. false: the model as before (prismcad --no-relations).
+  bool relations = true;
+  DesignIntentOptions relation_options;
   bool keep_phi = true;       ///< keep φ of every ranked pair (the GUI's head gallery)
 };
 
@@ -155,6 +162,7 @@ struct ReconstructResult {
   /// rebuilds fit against it.
   std::shared_ptr<const FineOccupancy> fine;
   std::vector<std::string> repairs;  ///< every attempt and change, in order
+  std::vector<std::string> relations;  ///< design-intent relations applied to the model built ("rule: what")
   ReconstructTimings timings;
   CanonicalTransform transform;   ///< canonical -> world, as given to run()
   /// The report as JSON text: chosen head and orientation, candidates, repairs, validity, timings.

@@ -53,6 +53,7 @@ std::string ReconstructResult::report_json() const {
   }
   j["loops"] = ls;
   j["repairs"] = repairs;
+  j["relations"] = relations;
   j["refine"] = {{"iou_before", refine.iou_before}, {"iou_after", refine.iou_after}, {"evaluations", refine.evaluations},
                  {"rounds", refine.rounds}, {"ms", refine.ms}, {"changes", refine.changes}};
   if (!solid.empty()) {

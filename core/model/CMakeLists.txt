@@ -5,5 +5,6 @@ add_library(pc_model STATIC
   parametric_model.cpp
   model_json.cpp
   model_repair.cpp
+  design_intent.cpp
 )
 target_link_libraries(pc_model PUBLIC pc_recipe pc_sketch_geom PRIVATE pc_sketch nlohmann_json::nlohmann_json)
