@@ -15,6 +15,12 @@
 // (core/model/model_repair.h) is in the sketch's dimensions already; where the profile has a loop the
 // sketch does not describe (profile_loop_sources), the sketch's loop is construction geometry and the
 // profile's loop is carried as built (each curve held by a Block constraint), with a comment.
+// Circles that coincide exactly across extrusions along one axis (a bore made concentric with a
+// boss, a through hole's two circles: core/model/design_intent.h) are bound at the end of the script
+// ("# Design intent across extrusions"): the later sketch's anchor_x / anchor_y follow the earlier
+// circle's centre by expressions (the earlier sketch's anchor constraints when that centre is its
+// anchor, else reference constraints "centre_<circle>_x" / "_y" added to it, setDriving False), and
+// for two cutting circles of one size the later diameter follows the earlier one.
 // Everything is in world units: the sketch placement carries the orientation and the offset, and
 // lengths are sketch units x placement scale x transform scale (angles unchanged).
 // Run headless: `freecadcmd script.py`; it prints "prismcad: volume V valid True" and, when the

@@ -865,6 +865,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
         res.valid = trial.valid;
         res.model_iou = trial.model_iou;
         res.refine = trial.refine;
+        res.relations = std::move(trial.relations);
         have = true;
       }
       if (trial.valid) {

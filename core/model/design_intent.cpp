@@ -107,7 +107,20 @@ struct SketchRelation {
 /// circle about its reference, with the dimension's meaning changed. On success
 /// returns the names of the values taken out and sets `out` (sketch solved, profile, parameters) and
 /// `moved` (sketch units).
+bool swap_in_once(const ModelSketch& s, const SketchRelation& rel, ModelSketch& out, std::string& removed, double& moved);
+
+/// swap_in_once with the relation's own holes movable, then with every hole movable (a hole bound to
+/// a moved one by an earlier relation, e.g. its mirror image, follows it).
 bool swap_in(const ModelSketch& s, const SketchRelation& rel, ModelSketch& out, std::string& removed, double& moved) {
+  if (swap_in_once(s, rel, out, removed, moved)) return true;
+  SketchRelation all = rel;
+  for (size_t l = 1; l < s.profile.loops.size(); ++l)
+    if (std::find(all.movable.begin(), all.movable.end(), l) == all.movable.end()) all.movable.push_back(l);
+  if (all.movable.size() == rel.movable.size()) return false;
+  return swap_in_once(s, all, out, removed, moved);
+}
+
+bool swap_in_once(const ModelSketch& s, const SketchRelation& rel, ModelSketch& out, std::string& removed, double& moved) {
   Sketch base = rel.base;
   int dof0 = 0;
   if (!solve_exact(base, dof0)) return false;
@@ -388,7 +401,7 @@ DesignIntentReport apply_design_intent(ParametricModel& m, const DesignIntentOpt
             const HoleCircle& ha = hs[a];
             const HoleCircle& hb = hs[b];
             const double tol = opt.symmetric_tolerance / s.scale;
-            if (std::fabs(ha.r - hb.r) > opt.symmetric_size * std::max(ha.r, hb.r)) continue;
+            if (std::fabs(ha.r - hb.r) > std::max(opt.symmetric_size * std::max(ha.r, hb.r), tol)) continue;
             const double size = profile_size(s.profile);
             const Box2d box = profile_bounds(Profile{{s.profile.loops[0]}});
             const Vec2d mid = (ha.c + hb.c) * 0.5;
@@ -447,6 +460,33 @@ DesignIntentReport apply_design_intent(ParametricModel& m, const DesignIntentOpt
               const char* detail[] = {"vertical", "horizontal", "point", "point"};
               done = attempt(std::move(rel), "symmetric", what, detail[kind], {ha.loop, hb.loop}, {});
             }
+          }
+        }
+      }
+      // Single holes on a centre line (symmetric with themselves).
+      if (opt.symmetric) {
+        const size_t n = hole_circles(current_sketch().sketch).size();
+        for (size_t a = 0; a < n; ++a) {
+          for (int kind = 0; kind < 2; ++kind) {
+            const ModelSketch& s = current_sketch();
+            if (outer_circle_centre(s.sketch).valid()) break;
+            const HoleCircle h = hole_circles(s.sketch)[a];
+            const double tol = opt.symmetric_tolerance / s.scale;
+            const Box2d box = profile_bounds(Profile{{s.profile.loops[0]}});
+            const int across = kind == 0 ? 0 : 1;
+            if (std::fabs(h.c[across] - box.center()[across]) > tol) continue;
+            SketchRelation rel;
+            rel.base = s.sketch;
+            rel.movable = {h.loop};
+            rel.movable_points = {h.centre};
+            rel.k = 1;
+            rel.max_move = tol;
+            const LineId line = centre_line(rel.base, s.profile, kind == 0);
+            if (!line.valid()) continue;
+            rel.add.push_back({ConstraintKind::PointOnLine, {h.centre, line}, "", 0.0});
+            attempt(std::move(rel), "symmetric",
+                    "hole " + std::to_string(h.loop) + " on the " + (kind == 0 ? "vertical" : "horizontal") + " centre line",
+                    kind == 0 ? "on_vertical" : "on_horizontal", {h.loop}, {});
           }
         }
       }

@@ -10,7 +10,8 @@
 //    sketch, held by two Midpoint constraints); with an outer circle, a Midpoint constraint makes its
 //    centre the midpoint of the two hole centres (symmetry about the point); with both centre lines,
 //    a pair mirrored through the outer loop's centre (their crossing, a construction point held on
-//    both) is symmetric about that point;
+//    both) is symmetric about that point; a single hole centre near a centre line is put on it
+//    (PointOnLine);
 //  * aligned: two hole circle centres on a nearly common horizontal (vertical) line get a Horizontal
 //    (Vertical) constraint between the centres;
 //  * edge distance: two hole centres (or one centre to two perpendicular edges) at nearly equal
@@ -49,6 +50,7 @@ struct DesignIntentOptions {
   bool symmetric = true, aligned = true, edge_distance = true, concentric = true, through_holes = true;
   double symmetric_tolerance = 0.5;   ///< voxels: each centre within this of the mirror of the other
   double symmetric_size = 0.1;        ///< mirrored holes' radii differ by at most this fraction of the larger
+                                      ///< (or by symmetric_tolerance, whichever is more)
   double align_tolerance = 0.5;       ///< voxels: centres' coordinates differ by at most this
   double edge_tolerance = 0.5;        ///< voxels: edge distances differ by at most this
   double concentric_tolerance = 0.75; ///< voxels: bore centre within this of the boss centre
@@ -61,7 +63,8 @@ struct AppliedRelation {
   std::string what;        ///< e.g. "extrusions[0].sketches[0]: holes 1, 2 symmetric about the vertical centre line"
   double magnitude = 0;    ///< largest distance a loop moved, voxels
   double score_change = 0; ///< change of the score (0 without a score)
-  /// What it binds, for measurements: "vertical" / "horizontal" / "point" (symmetric), "horizontal" /
+  /// What it binds, for measurements: "vertical" / "horizontal" / "point" / "on_vertical" /
+  /// "on_horizontal" (symmetric: a pair, or one hole on a centre line), "horizontal" /
   /// "vertical" (aligned); the features as (extrusion, sketch, loop), in the rule's order; for
   /// edge_distance the outer loop's line indices, one per feature.
   std::string detail;

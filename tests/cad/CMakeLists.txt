@@ -7,7 +7,7 @@ prismcad_add_test(test_step_read SOURCES test_step_read.cpp
 prismcad_add_test(test_cad_build SOURCES test_cad_build.cpp
   LIBS pc_cad pc_model pc_sketch pc_mesh)
 prismcad_add_test(test_freecad_export SOURCES test_freecad_export.cpp
-  LIBS pc_cad pc_model pc_sketch)
+  LIBS pc_cad pc_infer_geom pc_model pc_sketch)
 # The syntax check needs python3; the rebuild checks run FreeCAD's headless interpreter, which is
 # required (Debian 12: freecad-python3, FreeCAD 0.20.2, installed by scripts/install-deps): without it
 # the configure fails here instead of the FreeCAD tests passing unrun.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 
 #include <unistd.h>
@@ -15,6 +16,8 @@
 #include "core/cad/build_repair.h"
 #include "core/cad/cad_solid.h"
 #include "core/cad/freecad_export.h"
+#include "core/infer/compose_sketch.h"
+#include "core/model/design_intent.h"
 #include "tests/model/model_fixtures.h"
 
 namespace prismcad {
@@ -107,6 +110,60 @@ struct Named {
   const char* name;
   ParametricModel model;
 };
+
+// Models with design-intent relations (core/model/design_intent.h), as a reconstruction leaves them:
+// holes merged into the plate's sketch (compose_sketch.h), nearly related, then apply_design_intent.
+ModelSketch plate_with_holes(const std::vector<std::pair<Vec2d, double>>& holes) {
+  ModelSketch s = fixtures::at_corner(fixtures::sketch("rectangle", {{"width", 80}, {"height", 60}}, {0, 0}, 0.5), 12, 17);
+  int i = 1;
+  for (const auto& [c, d] : holes) {
+    ModelSketch h = fixtures::at_center(fixtures::sketch("circle", {{"diameter", 2 * d}}, {0, 0}, 0.5), c.x, c.y);
+    Expected<ModelSketch> m = merge_hole_sketch(s, h, "hole" + std::to_string(i++) + "_");
+    if (!m) throw std::runtime_error(m.error().message);
+    s = std::move(*m);
+  }
+  return s;
+}
+ParametricModel with_relations(ParametricModel m, const std::vector<std::string>& rules) {
+  const DesignIntentReport r = apply_design_intent(m);
+  for (const std::string& rule : rules)
+    if (r.count(rule) == 0) throw std::runtime_error("relation " + rule + " did not fire: " + r.describe());
+  return m;
+}
+// A bolt pattern: four holes nearly symmetric about both centre lines, and a fifth hole at nearly the
+// same distance from the left and bottom edges (one edge-distance dimension).
+ParametricModel bolt_pattern() {
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fixtures::extrusion(
+      Axis::Z, BoolOp::New, 10, 20,
+      {plate_with_holes({{{18.1, 23.0}, 3.0}, {{45.8, 23.2}, 3.0}, {{18.0, 41.1}, 3.0}, {{46.1, 40.8}, 3.0}, {{25.9, 32.0}, 2.0}})}));
+  return with_relations(m, {"symmetric"});
+}
+// Hole 1 6 voxels from the left edge, hole 2 6.2 from the right edge: one hole_edge_distance.
+ParametricModel edge_distance_plate() {
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fixtures::extrusion(Axis::Z, BoolOp::New, 10, 20, {plate_with_holes({{{18.0, 38.0}, 3.0}, {{45.8, 21.0}, 3.0}})}));
+  return with_relations(m, {"edge_distance"});
+}
+// Recipe C: a round boss z in [10, 30], a bore cut from its top z in [20, 30], nearly concentric.
+ParametricModel boss_with_bore() {
+  ParametricModel m;
+  m.recipe = 2;
+  m.extrusions.push_back(fixtures::extrusion(Axis::Z, BoolOp::New, 10, 30, {fixtures::at_center(fixtures::sketch("circle", {{"diameter", 20}}), 32, 32)}));
+  m.extrusions.push_back(fixtures::extrusion(Axis::Z, BoolOp::Cut, 20, 30, {fixtures::at_center(fixtures::sketch("circle", {{"diameter", 8}}), 32.5, 31.7)}));
+  return with_relations(m, {"concentric"});
+}
+// Recipe C: the plate z in [10, 30] with a hole, and a cut circle z in [20, 30] of nearly its size and
+// centre: one through hole.
+ParametricModel through_hole() {
+  ParametricModel m;
+  m.recipe = 2;
+  m.extrusions.push_back(fixtures::extrusion(Axis::Z, BoolOp::New, 10, 30, {plate_with_holes({{{30, 33}, 6}})}));
+  m.extrusions.push_back(fixtures::extrusion(Axis::Z, BoolOp::Cut, 20, 30, {fixtures::at_center(fixtures::sketch("circle", {{"diameter", 6.4}}), 30.3, 33.1)}));
+  return with_relations(m, {"through_hole"});
+}
 
 std::vector<Named> models() {
   ParametricModel moved = fixtures::cut_from_top();
@@ -214,6 +271,10 @@ std::vector<Built> built_models() {
   all.push_back({"all_templates", all_templates_model()});
   all.push_back({"touching_hole", touching_hole()});
   all.push_back({"overlapping_holes", overlapping_holes()});
+  all.push_back({"bolt_pattern", bolt_pattern()});
+  all.push_back({"edge_distance_plate", edge_distance_plate()});
+  all.push_back({"boss_with_bore", boss_with_bore()});
+  all.push_back({"through_hole", through_hole()});
   std::vector<Built> out;
   for (Named& n : all) {
     Expected<RepairedBuild> b = build_solid_repaired(n.model);
@@ -266,6 +327,90 @@ TEST(FreeCadRebuild, NamedDimensionIsEditable) {
   EXPECT_TRUE(valid);
   EXPECT_NEAR(v, (1500.0 - 25.0 * fixtures::kPi) * 10.0, 1e-6 * 15000);
   fs::remove_all(dir);
+}
+
+// Runs `script` with `edit` appended and the circles of every sketch printed (sketch-local
+// coordinates: the voxel (u, v) of these models), and returns them as name -> list of (x, y, r).
+std::map<std::string, std::vector<std::array<double, 3>>> circles_after(const std::string& script, const std::string& edit,
+                                                                       double* volume = nullptr) {
+  const std::string fc = PRISMCAD_FREECADCMD;
+  const std::string dir = temp_dir();
+  const std::string path = dir + "/edit_relations.py";
+  std::ofstream(path) << script << edit << "doc.recompute()\n"
+                      << "for o in doc.Objects:\n"
+                      << "    if o.TypeId == 'Sketcher::SketchObject':\n"
+                      << "        for i, g in enumerate(o.Geometry):\n"
+                      << "            if type(g).__name__ == 'Circle' and not o.getConstruction(i):\n"
+                      << "                print('prismcad: circle %s %.12g %.12g %.12g' % (o.Name, g.Center.x, g.Center.y, g.Radius))\n"
+                      << "print('prismcad: edited %.12g valid %s' % (result.Shape.Volume, result.Shape.isValid()))\n";
+  std::string out;
+  const int rc = run("cd '" + dir + "' && '" + fc + "' '" + path + "'", out);
+  fs::remove_all(dir);
+  if (rc != 0) throw std::runtime_error(out);
+  std::map<std::string, std::vector<std::array<double, 3>>> cs;
+  const std::regex re("prismcad: circle (\\S+) ([-+0-9.eE]+) ([-+0-9.eE]+) ([-+0-9.eE]+)");
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it)
+    cs[(*it)[1].str()].push_back({std::stod((*it)[2].str()), std::stod((*it)[3].str()), std::stod((*it)[4].str())});
+  bool valid = false;
+  double v = 0;
+  if (!parse_volume(out, "edited", v, valid) || !valid) throw std::runtime_error("no valid edited solid: " + out);
+  if (volume) *volume = v;
+  return cs;
+}
+
+TEST(FreeCadRebuild, RelationsDriveTheBoundFeatures) {
+  ASSERT_TRUE(fs::exists(PRISMCAD_FREECADCMD));
+  {
+    // One edge distance drives both holes: 5 world units from the left and the right edge.
+    Expected<std::string> s = freecad_script(edge_distance_plate());
+    ASSERT_TRUE(s) << s.error().message;
+    EXPECT_TRUE(std::regex_search(*s, std::regex("renameConstraint\\([0-9]+, 'hole_edge_distance'\\)")));
+    auto c = circles_after(*s, "sk0.setDatum('hole_edge_distance', App.Units.Quantity('5 mm'))\n");
+    ASSERT_EQ(c["Sketch0"].size(), 2u);
+    EXPECT_NEAR(c["Sketch0"][0][0], 17.0, 1e-6);
+    EXPECT_NEAR(c["Sketch0"][1][0], 47.0, 1e-6);
+  }
+  {
+    // Symmetric about the centre lines: widening the plate by 10 keeps each pair mirrored about x = 37.
+    Expected<std::string> s = freecad_script(bolt_pattern());
+    ASSERT_TRUE(s) << s.error().message;
+    EXPECT_NE(s->find("Sketcher.Constraint('Symmetric'"), std::string::npos);
+    auto c = circles_after(*s, "sk0.setDatum('width', App.Units.Quantity('50 mm'))\n");
+    const auto& h = c["Sketch0"];
+    ASSERT_EQ(h.size(), 5u);
+    EXPECT_NEAR(h[0][0] + h[1][0], 74.0, 1e-6);
+    EXPECT_NEAR(h[0][1], h[1][1], 1e-6);
+    EXPECT_NEAR(h[2][0] + h[3][0], 74.0, 1e-6);
+    EXPECT_NEAR(h[0][1] + h[2][1], 64.0, 1e-6);
+  }
+  {
+    // The bore follows the boss: moving the boss's centre by 3 moves the bore's by 3.
+    const ParametricModel m = boss_with_bore();
+    Expected<std::string> s = freecad_script(m);
+    ASSERT_TRUE(s) << s.error().message;
+    EXPECT_NE(s->find("sk1.setExpression('Constraints["), std::string::npos);
+    EXPECT_NE(s->find("Sketch0.Constraints.anchor_x"), std::string::npos) << *s;
+    auto c0 = circles_after(*s, "");
+    auto c = circles_after(*s, "sk0.setDatum('anchor_x', App.Units.Quantity('" + std::to_string(c0["Sketch0"][0][0] + 3.0) + " mm'))\n");
+    ASSERT_EQ(c["Sketch1"].size(), 1u);
+    EXPECT_NEAR(c["Sketch0"][0][0], 35.0, 1e-6);
+    EXPECT_NEAR(c["Sketch1"][0][0], 35.0, 1e-6);
+    EXPECT_NEAR(c["Sketch1"][0][1], 32.0, 1e-6);
+  }
+  {
+    // A through hole: the cut's circle takes the plate hole's diameter and follows its position.
+    Expected<std::string> s = freecad_script(through_hole());
+    ASSERT_TRUE(s) << s.error().message;
+    auto c = circles_after(*s, "sk0.setDatum('hole1_diameter', App.Units.Quantity('8 mm'))\n"
+                               "sk0.setDatum('hole1_dx', sk0.getDatum('hole1_dx') + App.Units.Quantity('2 mm'))\n");
+    ASSERT_EQ(c["Sketch0"].size(), 1u);
+    ASSERT_EQ(c["Sketch1"].size(), 1u);
+    EXPECT_NEAR(c["Sketch0"][0][2], 4.0, 1e-6);
+    EXPECT_NEAR(c["Sketch1"][0][2], 4.0, 1e-6);
+    EXPECT_NEAR(c["Sketch1"][0][0], c["Sketch0"][0][0], 1e-6);
+    EXPECT_NEAR(c["Sketch1"][0][1], c["Sketch0"][0][1], 1e-6);
+    EXPECT_NEAR(c["Sketch0"][0][0], 32.0, 1e-6);
+  }
 }
 
 }  // namespace

@@ -7,9 +7,13 @@
 // measured model from the same geometry with every circle's centre coordinates and radius perturbed by
 // Gaussian noise of SIGMA voxels (the fitting error a reconstruction leaves). A relation fired on the
 // measured model is wrong when the truth does not have it (centres / distances / radii equal within
-// 1e-6 voxels). Truth relations are also counted, so the share found can be read off.
+// 1e-6 voxels). Truth relations are also counted, so the share found can be read off ("symmetric":
+// pairs mirrored through the outer loop's centre, as the generator makes them; "on_centre_line": the
+// symmetric rule's single holes on a centre line, e.g. a template's own centred hole; "aligned":
+// pairs on a common line, most of them symmetric pairs, which the symmetric rule binds first).
 //
-// Build: ninja -C build prismcad-measure-relations; run: build/bin/prismcad-measure-relations 400 0.2
+// Build: ninja -C build prismcad-measure-relations; run: build/bin/prismcad-measure-relations N SIGMA
+// [TOLERANCE [plant]] (TOLERANCE: every rule's, concentric 1.5x; plant: see plant()).
 
 #include <cmath>
 #include <cstdio>
@@ -141,7 +145,10 @@ bool truth_has(const ParametricModel& t, const AppliedRelation& a) {
     return std::fabs(circle_centre(t, f[0])[axis] - circle_centre(t, f[1])[axis]) <= eps;
   }
   if (a.rule == "symmetric") {
-    const Vec2d ca = circle_centre(t, f[0]), cb = circle_centre(t, f[1]), o = outer_centre(t, f[0][0]);
+    const Vec2d o = outer_centre(t, f[0][0]);
+    if (a.detail == "on_vertical") return std::fabs(circle_centre(t, f[0]).x - o.x) <= eps;
+    if (a.detail == "on_horizontal") return std::fabs(circle_centre(t, f[0]).y - o.y) <= eps;
+    const Vec2d ca = circle_centre(t, f[0]), cb = circle_centre(t, f[1]);
     if (a.detail == "point") return norm(ca + cb - o * 2.0) <= eps;
     const int across = a.detail == "vertical" ? 0 : 1;
     return std::fabs(ca[1 - across] - cb[1 - across]) <= eps && std::fabs(ca[across] + cb[across] - 2 * o[across]) <= eps;
@@ -176,6 +183,11 @@ std::map<std::string, int> truth_relations(const ParametricModel& t) {
       all.push_back({f, circle_centre(t, f), circle_radius(t, f), l == 0 && adds, (l == 0 && x.op == BoolOp::Cut) || (l > 0 && adds), x.axis});
     }
   }
+  for (const C& a : all)
+    if (a.f[2] > 0 && t.extrusions[a.f[0]].sketches[0].profile.loops[0].size() == 4) {  // a hole of a rectangle
+      const Vec2d o = outer_centre(t, a.f[0]);
+      n["on_centre_line"] += (std::fabs(a.c.x - o.x) <= eps) + (std::fabs(a.c.y - o.y) <= eps);
+    }
   for (size_t i = 0; i < all.size(); ++i)
     for (size_t j = i + 1; j < all.size(); ++j) {
       const C &a = all[i], &b = all[j];
@@ -191,12 +203,49 @@ std::map<std::string, int> truth_relations(const ParametricModel& t) {
   return n;
 }
 
+// With PLANT: each cutting extrusion whose outer loop is a circle is moved onto an earlier boss circle
+// along its axis that is larger (a bore in a boss), else made equal to an earlier circle hole (one hole
+// through two extrusions), so that the cross-extrusion rules have true relations to find. Returns the
+// number planted.
+int plant(SynthModel& m) {
+  const Recipe& r = recipe_at(m.recipe);
+  int n = 0;
+  for (size_t e = 0; e < m.extrusions.size(); ++e) {
+    if (r.extrusions[e].op != BoolOp::Cut || m.extrusions[e].loops.empty()) continue;
+    Loop2& cut = m.extrusions[e].loops.front().loop;
+    if (cut.size() != 1 || cut[0].kind != CurveKind::Circle) continue;
+    bool done = false;
+    for (size_t b = 0; b < e && !done; ++b) {
+      if (r.extrusions[b].axis != r.extrusions[e].axis || r.extrusions[b].op == BoolOp::Cut) continue;
+      const Loop2& boss = m.extrusions[b].loops.front().loop;
+      if (boss.size() == 1 && boss[0].kind == CurveKind::Circle && boss[0].radius > cut[0].radius) {
+        cut[0].center = boss[0].center;
+        done = true;
+      }
+    }
+    for (size_t b = 0; b < e && !done; ++b) {
+      if (r.extrusions[b].axis != r.extrusions[e].axis || r.extrusions[b].op == BoolOp::Cut) continue;
+      for (size_t l = 1; l < m.extrusions[b].loops.size() && !done; ++l) {
+        const Loop2& h = m.extrusions[b].loops[l].loop;
+        if (m.extrusions[b].loops[l].hole && h.size() == 1 && h[0].kind == CurveKind::Circle) {
+          cut[0].center = h[0].center;
+          cut[0].radius = h[0].radius;
+          done = true;
+        }
+      }
+    }
+    n += done;
+  }
+  return n;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int count = argc > 1 ? std::atoi(argv[1]) : 200;
   const double sigma = argc > 2 ? std::atof(argv[2]) : 0.2;
   DesignIntentOptions opt;
+  const bool planting = argc > 4 && std::string(argv[4]) == "plant";
   if (argc > 3) {  // one tolerance for the in-sketch rules and through holes (concentric: 1.5x)
     const double t = std::atof(argv[3]);
     opt.symmetric_tolerance = opt.align_tolerance = opt.edge_tolerance = opt.through_tolerance = t;
@@ -215,7 +264,7 @@ int main(int argc, char** argv) {
   }
   std::mt19937_64 noise_rng(12345);
   std::map<std::string, int> fired, wrong, truth, found;
-  int parts = 0, holes = 0, skipped = 0;
+  int parts = 0, holes = 0, skipped = 0, planted = 0;
   for (int i = 0; i < count; ++i) {
     SynthRng rng(sample_seed(kTestSeed, uint64_t(i)));
     Expected<SynthModel> sm = design_model(i % 18, **loops, rng);
@@ -224,6 +273,7 @@ int main(int argc, char** argv) {
       continue;
     }
     normalize_model(*sm);
+    if (planting) planted += plant(*sm);
     int h = 0, h2 = 0;
     Expected<ParametricModel> t = to_model(*sm, {&noise_rng, 0.0}, h);
     Expected<ParametricModel> m = to_model(*sm, {&noise_rng, sigma}, h2);
@@ -236,18 +286,20 @@ int main(int argc, char** argv) {
     for (const auto& [rule, n] : truth_relations(*t)) truth[rule] += n;
     const DesignIntentReport r = apply_design_intent(*m, opt);
     for (const AppliedRelation& a : r.applied) {
-      ++fired[a.rule];
+      const std::string key = a.detail.rfind("on_", 0) == 0 ? "on_centre_line" : a.rule;
+      ++fired[key];
       const bool ok = truth_has(*t, a);
-      if (!ok) ++wrong[a.rule];
-      else ++found[a.rule];
+      if (!ok) ++wrong[key];
+      else ++found[key];
     }
   }
   std::printf("parts %d (skipped %d), circle holes %d, sigma %.3g voxels, tolerances: symmetric %.3g aligned %.3g edge %.3g "
               "concentric %.3g through %.3g\n",
               parts, skipped, holes, sigma, opt.symmetric_tolerance, opt.align_tolerance, opt.edge_tolerance, opt.concentric_tolerance,
               opt.through_tolerance);
+  if (planting) std::printf("planted cross-extrusion relations: %d\n", planted);
   std::printf("%-14s %8s %8s %8s %8s\n", "rule", "truth", "fired", "right", "wrong");
-  for (const char* rule : {"symmetric", "aligned", "edge_distance", "concentric", "through_hole"})
+  for (const char* rule : {"symmetric", "on_centre_line", "aligned", "edge_distance", "concentric", "through_hole"})
     std::printf("%-14s %8d %8d %8d %8d\n", rule, truth[rule], fired[rule], found[rule], wrong[rule]);
   return 0;
 }
