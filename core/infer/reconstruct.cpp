@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -560,7 +561,9 @@ std::vector<std::string> relations_for(ParametricModel& m, const Grid3f* input, 
   const DesignIntentReport di = apply_design_intent(m, o, score);
   std::vector<std::string> out;
   for (const AppliedRelation& a : di.applied) {
-    out.push_back(a.rule + ": " + a.what);
+    char iou[48] = "";
+    if (score) std::snprintf(iou, sizeof(iou), " [model IoU %+.2g]", a.score_change);
+    out.push_back(a.rule + ": " + a.what + iou);
     notes.push_back("relation " + out.back());
   }
   for (const std::string& r : di.rejected) notes.push_back("relation " + r);

@@ -48,11 +48,11 @@ namespace prismcad {
 
 struct DesignIntentOptions {
   bool symmetric = true, aligned = true, edge_distance = true, concentric = true, through_holes = true;
-  double symmetric_tolerance = 0.5;   ///< voxels: each centre within this of the mirror of the other
+  double symmetric_tolerance = 0.75;   ///< voxels: each centre within this of the mirror of the other
   double symmetric_size = 0.1;        ///< mirrored holes' radii differ by at most this fraction of the larger
                                       ///< (or by symmetric_tolerance, whichever is more)
-  double align_tolerance = 0.5;       ///< voxels: centres' coordinates differ by at most this
-  double edge_tolerance = 0.5;        ///< voxels: edge distances differ by at most this
+  double align_tolerance = 0.75;      ///< voxels: centres' coordinates differ by at most this
+  double edge_tolerance = 0.75;       ///< voxels: edge distances differ by at most this
   double concentric_tolerance = 0.75; ///< voxels: bore centre within this of the boss centre
   double through_tolerance = 0.5;     ///< voxels: centres and radii of a through hole's circles
   double max_iou_drop = 0.002;        ///< a relation may lower the score (IoU) by at most this

@@ -13,7 +13,7 @@
 // pairs on a common line, most of them symmetric pairs, which the symmetric rule binds first).
 //
 // Build: ninja -C build prismcad-measure-relations; run: build/bin/prismcad-measure-relations N SIGMA
-// [TOLERANCE [plant]] (TOLERANCE: every rule's, concentric 1.5x; plant: see plant()).
+// [TOLERANCE [plant]] (TOLERANCE: every rule's; plant: see plant()).
 
 #include <cmath>
 #include <cstdio>
@@ -246,10 +246,9 @@ int main(int argc, char** argv) {
   const double sigma = argc > 2 ? std::atof(argv[2]) : 0.2;
   DesignIntentOptions opt;
   const bool planting = argc > 4 && std::string(argv[4]) == "plant";
-  if (argc > 3) {  // one tolerance for the in-sketch rules and through holes (concentric: 1.5x)
+  if (argc > 3) {  // one tolerance for every rule
     const double t = std::atof(argv[3]);
-    opt.symmetric_tolerance = opt.align_tolerance = opt.edge_tolerance = opt.through_tolerance = t;
-    opt.concentric_tolerance = 1.5 * t;
+    opt.symmetric_tolerance = opt.align_tolerance = opt.edge_tolerance = opt.through_tolerance = opt.concentric_tolerance = t;
   }
   Expected<TemplateLibrary> lib = load_template_library(std::string(PRISMCAD_ASSETS_DIR) + "/templates");
   if (!lib) {

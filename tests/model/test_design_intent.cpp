@@ -91,12 +91,27 @@ TEST(DesignIntent, SymmetricHolesAboutTheCentreLine) {
 }
 
 TEST(DesignIntent, NoSymmetryWhenThePairIsOffTheCentreLine) {
-  ParametricModel m = plate_model({{{22.0, 27.0}, 5.0}, {{43.5, 27.3}, 5.0}});  // midpoint 0.75 off the centre
+  ParametricModel m = plate_model({{{22.0, 27.0}, 5.0}, {{44.0, 27.3}, 5.0}});  // midpoint 1 voxel off the centre
   const DesignIntentReport r = apply_design_intent(m, only("symmetric"));
   EXPECT_EQ(r.count("symmetric"), 0) << r.describe();
   // Nor for holes of different sizes.
   ParametricModel d = plate_model({{{22.0, 27.2}, 5.0}, {{42.3, 27.0}, 8.0}});
   EXPECT_EQ(apply_design_intent(d, only("symmetric")).count("symmetric"), 0);
+}
+
+TEST(DesignIntent, HoleOnTheCentreLine) {
+  // A hole 0.3 voxel right of the plate's vertical centre line (u = 32) goes on it; one 1.2 voxels off does not.
+  ParametricModel m = plate_model({{{32.3, 25.0}, 4.0}, {{20.0, 40.0}, 3.0}, {{33.2, 41.0}, 3.0}});
+  const DesignIntentReport r = apply_design_intent(m, only("symmetric"));
+  ASSERT_EQ(r.count("symmetric"), 1) << r.describe();
+  EXPECT_EQ(r.applied[0].detail, "on_vertical");
+  std::vector<Vec2d> c = hole_centres(m);
+  EXPECT_NEAR(c[0].x, 32.0, 1e-7);
+  EXPECT_NEAR(c[2].x, 33.2, 1e-7);
+  edit(m, "width", 100);  // the centre line moves to u = 37, the hole with it
+  c = hole_centres(m);
+  EXPECT_NEAR(c[0].x, 37.0, 1e-6);
+  EXPECT_NEAR(c[1].x, 20.0, 1e-6);
 }
 
 TEST(DesignIntent, AlignedCentres) {
