@@ -45,7 +45,7 @@ struct ReconstructArgs {
   int pairs = ReconstructOptions().compare_pairs;
   int fine = InputOptions().fine_resolution;
   std::string thin_grid = "union";
-  bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false, fillets = false;
+  bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false, fillets = false;
   double fillet_radius = 0;
 };
 
@@ -143,6 +143,7 @@ int run_reconstruct(const ReconstructArgs& a) {
   opt.max_pairs = std::max(opt.max_pairs, a.pairs);
   opt.refine = !a.no_refine;
   opt.snap = !a.no_snap;
+  opt.relations = !a.no_relations;
   opt.input_profiles = !a.no_input_profiles;
   opt.keep_phi = false;
   std::string last_stage;
@@ -325,6 +326,9 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
                 "(STEP, STL and the FreeCAD script; the model JSON stays sharp)");
   cmd->add_option("--fillet-radius", args->fillet_radius, "Fillet with this radius (input units) instead of the estimated one (implies --fillets)")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-relations", args->no_relations,
+                "Do not turn design intent (symmetric, aligned, equally edge-distant holes; bores concentric with bosses; "
+                "through holes) into constraints");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or repair lines on stderr");
   cmd->callback([args, &exit_code] { exit_code = run_reconstruct(*args); });
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -545,7 +546,29 @@ struct PreparedModel {
   bool refined = false;
   double iou = -1;                 ///< model_input_iou of `model`
   std::vector<std::string> notes;  ///< what assembly, refinement and snapping did
+  std::vector<std::string> relations;  ///< design-intent relations applied to `model`
 };
+
+/// Applies the design-intent relations to `m`, guarded by its IoU with the input; notes what it did.
+std::vector<std::string> relations_for(ParametricModel& m, const Grid3f* input, const DesignIntentOptions& o,
+                                       std::vector<std::string>& notes) {
+  ModelScore score;
+  if (input)
+    score = [input](const ParametricModel& x) {
+      Expected<double> v = model_input_iou(x, *input);
+      return v ? *v : 0.0;
+    };
+  const DesignIntentReport di = apply_design_intent(m, o, score);
+  std::vector<std::string> out;
+  for (const AppliedRelation& a : di.applied) {
+    char iou[48] = "";
+    if (score) std::snprintf(iou, sizeof(iou), " [model IoU %+.2g]", a.score_change);
+    out.push_back(a.rule + ": " + a.what + iou);
+    notes.push_back("relation " + out.back());
+  }
+  for (const std::string& r : di.rejected) notes.push_back("relation " + r);
+  return out;
+}
 
 Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<LoopResult>& loops, const CanonicalTransform& tr,
                                       const Grid3f* input, const ReconstructOptions& opt, ReconstructTimings& t,
@@ -592,6 +615,7 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
     for (const RepairReport* r : {&pl, &ci, &eq})
       for (const RepairAction& a : r->actions) p.notes.push_back("consistency: " + a.what);
   }
+  if (opt.relations) p.relations = relations_for(p.model, input, opt.relation_options, p.notes);
   if (input) {
     auto iou = model_input_iou(p.model, *input);
     p.iou = iou ? *iou : 0.0;
@@ -637,6 +661,7 @@ Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, i
       res.model = b->model;
       res.solid = b->solid;
       res.valid = true;
+      res.relations = built == &prep->model ? prep->relations : std::vector<std::string>{};
       return {};
     }
     res.model = *built;
@@ -857,6 +882,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
         res.valid = trial.valid;
         res.model_iou = trial.model_iou;
         res.refine = trial.refine;
+        res.relations = std::move(trial.relations);
         have = true;
       }
       if (trial.valid) {
