@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct EvalArgs {
   int chamfer_samples = 10000;
   int cd_samples = 8192;
   int pairs = ReconstructOptions().compare_pairs;
+  std::optional<uint64_t> rotate;
   bool quiet = false, no_refine = false, no_snap = false, no_input_profiles = false;
 };
 
@@ -114,7 +116,8 @@ int run_eval(const EvalArgs& a) {
   auto inputs = expand_inputs(a.inputs);
   if (!inputs) return report_error(inputs.error());
   const std::vector<std::string> mine = shard_inputs(*inputs, shard.first, shard.second);
-  const std::vector<EvalJob> jobs = make_jobs(mine, a.rounds);
+  std::vector<EvalJob> jobs = make_jobs(mine, a.rounds);
+  for (EvalJob& j : jobs) j.rotate = a.rotate;
 
   const ReconstructAssets assets = assets_of(a);
 
@@ -132,15 +135,17 @@ int run_eval(const EvalArgs& a) {
   bopt.jobs = a.jobs;
   bopt.on_record = [&](const EvalRecord& r, size_t done, size_t total) {
     if (a.quiet) return;
+    char turned[96] = "";
+    if (r.rotate && r.align_error) std::snprintf(turned, sizeof turned, ", turned: frame error %.2f deg", *r.align_error);
     if (r.error.empty()) {
       char exact[64] = "no solid ground truth";
       if (r.exact_iou)
         std::snprintf(exact, sizeof exact, "%.3f", *r.exact_iou);
       else if (!r.exact_error.empty())
         std::snprintf(exact, sizeof exact, "failed");
-      std::fprintf(stderr, "eval %zu/%zu: %s (round %g): exact IoU %s, CAD IoU %.3f, voxel IoU %.3f, CD x10^3 %.3f, %.2f s\n", done,
+      std::fprintf(stderr, "eval %zu/%zu: %s (round %g): exact IoU %s, CAD IoU %.3f, voxel IoU %.3f, CD x10^3 %.3f, %.2f s%s\n", done,
                    total, r.input.c_str(), r.round, exact, r.cad_iou.value_or(0), r.voxel_iou.value_or(0), 1000 * r.cd.value_or(0),
-                   r.seconds);
+                   r.seconds, turned);
     } else {
       std::fprintf(stderr, "eval %zu/%zu: %s (round %g): %s (%s): %s\n", done, total, r.input.c_str(), r.round, r.stage.c_str(),
                    failure_cause(r).c_str(), r.error.c_str());
@@ -191,6 +196,10 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-refine", args->no_refine, "As prismcad reconstruct --no-refine");
   cmd->add_flag("--no-input-profiles", args->no_input_profiles, "As prismcad reconstruct --no-input-profiles");
   cmd->add_flag("--no-snap", args->no_snap, "As prismcad reconstruct --no-snap");
+  cmd->add_option("--rotate", args->rotate,
+                  "Turn each input (CAD JSON, STEP, mesh) by a random rotation from this seed and its file name before "
+                  "voxelizing, reconstruct it with --align auto and score it against the equally turned ground truth; "
+                  "the lines carry the rotation and the frame's angular error. --merge with an unturned run compares the two");
   cmd->add_flag("-q,--quiet", args->quiet, "No line per finished input on stderr");
   cmd->callback([args, &exit_code] { exit_code = run_eval(*args); });
 }

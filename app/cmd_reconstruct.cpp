@@ -38,6 +38,7 @@ namespace {
 struct ReconstructArgs {
   std::string input, step, json, freecad, stl, report, weights, profile_weights, index, orientations = "3", rank = "bce";
   std::string head, align = "auto";
+  bool align_given = false;  ///< --align was on the command line (voxel grids are aligned only then)
   int orientation = -1;
   int k = 10;
   int fit_candidates = 1;
@@ -63,7 +64,7 @@ Expected<int> parse_head(const std::string& s) {
 nlohmann::json alignment_json(const LoadedInput& in) {
   const InputAlignment& al = in.alignment;
   nlohmann::json j;
-  j["mode"] = in.kind == InputKind::VoxelGrid ? "none" : align_mode_name(al.mode);
+  j["mode"] = align_mode_name(al.mode);
   j["rotated"] = al.rotated;
   j["rotation"] = al.rotation.m;
   j["centre"] = {al.centre.x, al.centre.y, al.centre.z};
@@ -92,6 +93,7 @@ int run_reconstruct(const ReconstructArgs& a) {
   auto align = parse_align(a.align, &io.rotation);
   if (!align) return report_error(align.error());
   io.align = *align;
+  io.align_grids = a.align_given;  // grids are aligned only when asked: the default keeps their frame
   const ReconstructAssets assets = default_reconstruct_assets(a.weights, a.profile_weights, a.index);
   for (const std::string& p : {assets.extrusion_weights, assets.profile_weights, assets.retrieval_index})
     if (!std::filesystem::exists(p))
@@ -100,13 +102,10 @@ int run_reconstruct(const ReconstructArgs& a) {
 
   auto in = load_input(a.input, io);
   if (!in) return report_error(in.error());
-  if (in->kind == InputKind::VoxelGrid && io.align == AlignMode::Given)
-    return report_error(Error(ErrorKind::InvalidValue, a.input + ": --align with a rotation needs a mesh or STEP input "
-                                                       "(a voxel grid keeps its own frame)"));
   if (!a.quiet)
     for (const auto& w : in->warnings) std::cerr << "prismcad: warning: " << a.input << ": " << w << "\n";
   const InputAlignment& al = in->alignment;
-  if (!a.quiet && al.mode != AlignMode::None && in->kind != InputKind::VoxelGrid)
+  if (!a.quiet && al.mode != AlignMode::None)
     std::fprintf(stderr, "prismcad reconstruct: alignment (%s): %s %.3f deg%s%s, %.0f ms\n", align_mode_name(al.mode),
                  al.rotated ? "rotated by" : "not rotated, frame at", al.angle_degrees,
                  al.method.empty() ? "" : (", method " + al.method).c_str(),
@@ -243,8 +242,10 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--align", args->align,
                   "Meshes and STEP: turn the part into its own frame before voxelizing (auto), keep its pose (none), "
                   "or turn it by a rotation input->aligned: 9 numbers row-major or axis-angle ax,ay,az,degrees. "
-                  "The outputs are turned back into the input's pose. Voxel grids keep their frame")
-      ->capture_default_str();
+                  "The outputs are turned back into the input's pose. Voxel grids keep their frame unless --align is "
+                  "given: then the frame is found on the grid's surface (auto) and the grid resampled into it")
+      ->capture_default_str()
+      ->each([args](const std::string&) { args->align_given = true; });
   cmd->add_option("--head", args->head, "Use this recipe (A-R or 0-17) instead of the best-ranked one");
   cmd->add_option("--orientation", args->orientation, "With --head: this orientation (0-11)")->check(CLI::Range(0, 11));
   cmd->add_option("--orientations", args->orientations, "Orientations the network tries: 3, 6 or 12")->capture_default_str();

@@ -84,12 +84,12 @@ Expected<ReferenceSolid> reference_solid(const SequenceSolid& solid) {
   }
 }
 
-Expected<ReferenceSolid> reference_solid(const CadSolid& solid, const CanonicalTransform& to_world) {
-  if (solid.empty()) return Error(ErrorKind::InvalidValue, "reference solid: the solid is empty");
+namespace {
+
+Expected<ReferenceSolid> moved_shape(const TopoDS_Shape& s, const CanonicalTransform& to_world) {
   if (!(to_world.scale > 0) || !std::isfinite(to_world.scale))
     return Error(ErrorKind::InvalidValue, "reference solid: the transform's scale is not positive");
   try {
-    const TopoDS_Shape& s = cad_shape(solid);
     if (to_world.scale == 1.0 && to_world.offset == Vec3d{0, 0, 0} && to_world.axis_aligned()) return make_reference_solid(s);
     gp_Trsf scale;
     scale.SetScale(gp_Pnt(0, 0, 0), to_world.scale);
@@ -105,6 +105,22 @@ Expected<ReferenceSolid> reference_solid(const CadSolid& solid, const CanonicalT
   } catch (const Standard_Failure& e) {
     return Error(ErrorKind::Geometry, "reference solid: " + occt_failure(e));
   }
+}
+
+}  // namespace
+
+Expected<ReferenceSolid> reference_solid(const CadSolid& solid, const CanonicalTransform& to_world) {
+  if (solid.empty()) return Error(ErrorKind::InvalidValue, "reference solid: the solid is empty");
+  try {
+    return moved_shape(cad_shape(solid), to_world);
+  } catch (const Standard_Failure& e) {
+    return Error(ErrorKind::Geometry, "reference solid: " + occt_failure(e));
+  }
+}
+
+Expected<ReferenceSolid> transformed(const ReferenceSolid& solid, const CanonicalTransform& to_world) {
+  if (solid.empty()) return Error(ErrorKind::InvalidValue, "reference solid: the solid is empty");
+  return moved_shape(solid.impl()->shape, to_world);
 }
 
 Expected<ExactIouResult> exact_iou(const ReferenceSolid& a, const ReferenceSolid& b, const ExactIouOptions& opt) {

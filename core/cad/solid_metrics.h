@@ -51,6 +51,10 @@ Expected<ReferenceSolid> reference_solid(const SequenceSolid& solid);
 /// Errors (InvalidValue): an empty solid or a scale that is not positive and finite.
 Expected<ReferenceSolid> reference_solid(const CadSolid& solid, const CanonicalTransform& to_world = {});
 
+/// `solid` moved by `to_world` as above (a copy; `solid` is unchanged). For turning a ground truth
+/// (the rotated evaluation, core/eval). Errors (InvalidValue): an empty solid, a bad scale.
+Expected<ReferenceSolid> transformed(const ReferenceSolid& solid, const CanonicalTransform& to_world);
+
 struct ExactIouOptions {
   double fuzzy_value = 0.0;             ///< Boolean fuzzy tolerance, absolute units; 0: off
   double consistency_tolerance = 1e-3;  ///< relative; see above

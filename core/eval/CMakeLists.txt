@@ -7,6 +7,7 @@ add_library(pc_eval STATIC
   results_file.cpp
   summary_table.cpp
   eval_inputs.cpp
+  eval_rotation.cpp
   eval_batch.cpp
 )
 target_link_libraries(pc_eval PUBLIC pc_cad pc_data pc_input pc_mesh pc_voxel pc_common

@@ -26,7 +26,7 @@ Expected<BatchReport> run_batch(const std::vector<EvalJob>& jobs, const std::str
   std::vector<const EvalJob*> todo;
   std::set<std::string> queued;  // the same (input, round) named twice on the command line runs once
   for (const EvalJob& j : jobs) {
-    const std::string k = record_key(j.input, j.round);
+    const std::string k = record_key(j.input, j.round, j.rotate);
     if (done.count(k)) {
       ++report.skipped;
       continue;

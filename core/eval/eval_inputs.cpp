@@ -8,8 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "core/cad/sequence_build.h"
+#include "core/cad/step_read.h"
 #include "core/common/atomic_file.h"
 #include "core/data/import_cad_json.h"
+#include "core/eval/eval_rotation.h"
+#include "core/mesh/mesh_io.h"
 #include "core/input/load_input.h"
 #include "core/voxel/normalize.h"
 #include "core/voxel/npy_io.h"
@@ -96,6 +99,76 @@ Status finish(EvalInput& out, double radius, const std::string& name) {
   return {};
 }
 
+// The rotated evaluation (EvalJob::rotate): turns `surface` and `solid` (the ground truth, source
+// units; may be empty for a mesh) by the job's rotation about the surface's box centre, aligns the
+// turned surface (AlignMode::Auto) and voxelizes it into the canonical frame as load_input does.
+// Fills the grids, the ground truth, to_source (canonical -> turned source) and the alignment.
+Status load_turned(const EvalJob& job, const EvalInputOptions& opt, InputKind kind, const std::string& format,
+                   TriMesh surface, const ReferenceSolid& solid, EvalInput& out) {
+  const Mat3d turn = seeded_rotation(*job.rotate, job.input);
+  const Vec3d c = mesh_bounds(surface).center();
+  CanonicalTransform t;
+  t.rotation = turn;
+  t.offset = c - turn * c;
+  for (Vec3d& v : surface.vertices) v = t.to_world(v);
+  out.rotation = turn;
+  out.ground_truth = "mesh";
+  if (!solid.empty()) {
+    auto turned = transformed(solid, t);
+    if (!turned) return turned.error().context(job.input + ": turning the ground truth");
+    out.gt_solid = std::move(*turned);
+    out.ground_truth = "solid";
+  }
+  LoadedInput li;
+  li.path = job.input;
+  li.kind = kind;
+  li.format = format;
+  li.mesh = std::move(surface);
+  InputOptions io;
+  io.resolution = opt.resolution;
+  io.margin = opt.margin;
+  io.align = AlignMode::Auto;
+  if (auto st = voxelize_surface(li, io); !st) {
+    if (st.error().message.find("nothing inside") != std::string::npos)
+      return Error(ErrorKind::InvalidValue, vanishes_message(job.input, opt.resolution));
+    return st.error();
+  }
+  for (auto& w : li.warnings) out.warnings.push_back(std::move(w));
+  out.alignment = li.alignment;
+  out.align_error_degrees = frame_error_degrees(li.alignment.rotation, turn);
+  Grid3f g = std::move(li.sdf);
+  const double scale = g.spacing().x;
+  out.to_source = input_transform(li, CanonicalTransform{g.origin(), scale, Mat3d::identity()});
+  for (float& v : g.values()) v = float(v / scale);
+  g.set_origin({0, 0, 0});
+  g.set_spacing(1.0);
+  out.target_sdf = std::move(g);
+  out.gt_surface = std::move(li.mesh);
+  return finish(out, job.round, job.input);
+}
+
+// --rotate on a STEP file or a mesh: read the surface (and STEP's solid) without voxelizing it.
+Expected<EvalInput> load_other_turned(const EvalJob& job, const EvalInputOptions& opt) {
+  auto fmt = detect_input_format(job.input);
+  if (!fmt) return fmt.error();
+  EvalInput out;
+  if (fmt->kind == InputKind::VoxelGrid)
+    return Error(ErrorKind::InvalidValue, job.input + ": --rotate needs a part with a surface (CAD JSON, STEP or a mesh); a voxel grid has none to turn");
+  if (fmt->kind == InputKind::Step) {
+    auto m = read_step(job.input);
+    if (!m) return m.error();
+    out.source = "step";
+    out.warnings = m->warnings;
+    if (auto st = load_turned(job, opt, InputKind::Step, fmt->name, std::move(m->mesh), m->solid, out); !st) return st.error();
+    return out;
+  }
+  auto m = read_mesh(job.input);
+  if (!m) return m.error();
+  out.source = "mesh";
+  if (auto st = load_turned(job, opt, InputKind::Mesh, fmt->name, std::move(*m), ReferenceSolid{}, out); !st) return st.error();
+  return out;
+}
+
 Expected<EvalInput> load_sample(const EvalJob& job, const EvalInputOptions& opt) {
   const fs::path dir(job.input);
   EvalInput out;
@@ -152,6 +225,17 @@ Expected<EvalInput> load_cad_json(const EvalJob& job, const EvalInputOptions& op
   auto solid = build_sequence(*seq);
   if (!solid) return solid.error();
   if (!solid->valid) return Error(ErrorKind::Geometry, job.input + ": the built solid is not valid: " + solid->failed_check);
+  if (job.rotate) {
+    EvalInput out;
+    out.source = format == CadJsonFormat::DeepCad ? "deepcad" : "fusion";
+    out.gt_extrusions = solid->features_built;
+    out.gt_axis_aligned = seq->axis_aligned();
+    out.warnings = solid->warnings;
+    auto ref = reference_solid(*solid);
+    if (!ref) return ref.error().context(job.input);
+    if (auto st = load_turned(job, opt, InputKind::Mesh, out.source, solid->mesh, *ref, out); !st) return st.error();
+    return out;
+  }
   ImportGridOptions gopt;
   gopt.resolution = opt.resolution;
   gopt.margin = opt.margin;
@@ -201,7 +285,7 @@ Expected<EvalInput> load_other(const EvalJob& job, const EvalInputOptions& opt) 
     Grid3f g = std::move(in->sdf);
     const double scale = g.spacing().x;
     // Voxel centre i + 0.5 of the canonical grid is origin + (i + 0.5) * spacing in the source.
-    out.to_source = CanonicalTransform{g.origin(), scale};
+    out.to_source = CanonicalTransform{g.origin(), scale, Mat3d::identity()};
     out.gt_surface = std::move(in->mesh);
     out.ground_truth = "mesh";
     if (in->kind == InputKind::Step && !in->solid.empty()) {
@@ -242,10 +326,10 @@ std::vector<EvalJob> make_jobs(const std::vector<std::string>& inputs, const std
   std::vector<EvalJob> jobs;
   for (const std::string& in : inputs) {
     if (rounds.empty()) {
-      jobs.push_back({in, is_sample_dir(in) ? sample_radius(in) : 0.0, false});
+      jobs.push_back({in, is_sample_dir(in) ? sample_radius(in) : 0.0, false, std::nullopt});
       continue;
     }
-    for (double r : rounds) jobs.push_back({in, r, true});
+    for (double r : rounds) jobs.push_back({in, r, true, std::nullopt});
   }
   return jobs;
 }
@@ -322,12 +406,16 @@ std::string input_source_guess(const std::string& path) {
 
 Expected<EvalInput> load_eval_input(const EvalJob& job, const EvalInputOptions& opt) {
   try {
-    if (is_sample_dir(job.input)) return load_sample(job, opt);
+    if (is_sample_dir(job.input)) {
+      if (job.rotate)
+        return Error(ErrorKind::InvalidValue, job.input + ": --rotate needs a part with a surface (CAD JSON, STEP or a mesh); a synthetic sample is a grid");
+      return load_sample(job, opt);
+    }
     std::error_code ec;
     if (fs::is_directory(job.input, ec))
       return Error(ErrorKind::Format, job.input + ": a directory without input.npy is not a sample");
     if (lower(fs::path(job.input).extension().string()) == ".json") return load_cad_json(job, opt);
-    return load_other(job, opt);
+    return job.rotate ? load_other_turned(job, opt) : load_other(job, opt);
   } catch (const std::exception& e) {  // allocation failures and the like: a failed input, not a crash
     return Error(ErrorKind::Generic, job.input + ": " + e.what());
   }

@@ -30,12 +30,15 @@
 // voxelizes but that the job's rounding removes entirely says "rounding by R voxels leaves nothing
 // inside" (kRoundedAway). load_failure_cause tells the two apart from other load errors.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/cad/solid_metrics.h"
 #include "core/common/expected.h"
+#include "core/common/mat3.h"
+#include "core/input/load_input.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/voxel/canonical_transform.h"
 #include "core/voxel/grid.h"
@@ -47,6 +50,10 @@ struct EvalJob {
   std::string input;
   double round = 0;          ///< radius in voxels (the sample's own radius when !round_given)
   bool round_given = false;  ///< false: a synthetic sample is used as it is (its own rounding)
+  /// --rotate SEED: the input's surface (CAD JSON, STEP, mesh) is turned by seeded_rotation(seed,
+  /// input) (eval_rotation.h) before it is aligned (AlignMode::Auto) and voxelized, and the ground
+  /// truth is turned alike. Grids and synthetic samples have no surface to turn: a load error.
+  std::optional<uint64_t> rotate;
 };
 
 /// Expands command-line arguments into inputs (see above), in argument order, directories sorted.
@@ -81,6 +88,12 @@ struct EvalInput {
   ReferenceSolid gt_solid;              ///< JSON and STEP: the exact ground-truth solid, source units
   TriMesh gt_surface;                   ///< JSON and STEP: gt_solid's tessellation; meshes: the mesh
   CanonicalTransform to_source;         ///< canonical -> source frame (identity for grids)
+  /// Rotated jobs (EvalJob::rotate): the turn applied (true frame -> turned input, about the ground
+  /// truth's box centre), the alignment of the turned input and its angular error (eval_rotation.h).
+  /// The ground truth (gt_solid, gt_surface) and to_source are then in the turned pose.
+  std::optional<Mat3d> rotation;
+  InputAlignment alignment;
+  std::optional<double> align_error_degrees;
   /// Ground truth says: axis-aligned sketch planes and at most three extrusions.
   bool in_subset() const { return gt_axis_aligned.value_or(false) && gt_extrusions && *gt_extrusions <= 3; }
 };

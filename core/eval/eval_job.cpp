@@ -138,6 +138,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   EvalRecord rec;
   rec.input = job.input;
   rec.round = job.round;
+  rec.rotate = job.rotate;
   auto in = load_eval_input(job, opt.input);
   rec.timings_ms["load"] = ms_since(t0);
   if (!in) {
@@ -158,6 +159,13 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   rec.gt_extrusions = in->gt_extrusions;
   rec.gt_axis_aligned = in->gt_axis_aligned;
   rec.subset = in->in_subset();
+  if (in->rotation) {
+    rec.rotation = in->rotation->m;
+    rec.align_error = in->align_error_degrees;
+    rec.align_angle = in->alignment.angle_degrees;
+    rec.align_method = in->alignment.method;
+    rec.timings_ms["align"] = in->alignment.ms;
+  }
 
   const auto t1 = Clock::now();
   Expected<ReconstructResult> r = Error(ErrorKind::Generic, "not run");

@@ -7,10 +7,12 @@
 
 namespace prismcad {
 
-std::string record_key(const std::string& input, double round) {
+std::string record_key(const std::string& input, double round, const std::optional<uint64_t>& rotate) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "\t%.6f", std::round(round * 1e6) / 1e6 + 0.0);  // + 0.0: no "-0"
-  return input + buf;
+  std::string k = input + buf;
+  if (rotate) k += "\trotate " + std::to_string(*rotate);
+  return k;
 }
 
 namespace {
@@ -57,6 +59,11 @@ std::string record_to_json_line(const EvalRecord& r) {
   j["cd"] = optional_number(r.cd);
   if (!r.cd_reference.empty()) j["cd_reference"] = r.cd_reference;
   if (!r.failure.empty()) j["failure"] = r.failure;
+  if (r.rotate) j["rotate"] = *r.rotate;
+  if (r.rotation) j["rotation"] = *r.rotation;
+  if (r.align_error) j["align_error"] = optional_number(r.align_error);
+  if (r.align_angle) j["align_angle"] = optional_number(r.align_angle);
+  if (!r.align_method.empty()) j["align_method"] = r.align_method;
   // Invalid UTF-8 in a path or message must not make the line unwritable: replace it.
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
@@ -100,6 +107,15 @@ Expected<EvalRecord> record_from_json_line(const std::string& line) {
     r.cd = read_optional_number(j, "cd");
     r.cd_reference = j.value("cd_reference", std::string());
     r.failure = j.value("failure", std::string());
+    if (auto t = j.find("rotate"); t != j.end() && t->is_number_unsigned()) r.rotate = t->get<uint64_t>();
+    if (auto t = j.find("rotation"); t != j.end() && t->is_array() && t->size() == 9) {
+      std::array<double, 9> m{};
+      for (size_t k = 0; k < 9; ++k) m[k] = (*t)[k].get<double>();
+      r.rotation = m;
+    }
+    r.align_error = read_optional_number(j, "align_error");
+    r.align_angle = read_optional_number(j, "align_angle");
+    r.align_method = j.value("align_method", std::string());
   } catch (const nlohmann::json::exception& e) {
     return Error(ErrorKind::Format, std::string("a field of the wrong type: ") + e.what());
   }

@@ -29,10 +29,15 @@
 //   recipe       the chosen head's recipe id (A..R); orientation: its index into all_orientations()
 //   gt_recipe, gt_extrusions, gt_axis_aligned  what the ground truth says, where it says it
 //   subset       ground truth with only axis-aligned sketch planes and at most three extrusions
+//   rotate       --rotate: the seed the input was turned by (eval_rotation.h); absent for unturned lines
+//   rotation     --rotate: the turn, 9 numbers row-major (true frame -> turned input)
+//   align_error  --rotate: angular error of the frame found, degrees, modulo the box frame's symmetries
+//   align_angle, align_method  --rotate: the angle of the frame found and how it was found (load_input)
 //   stage, error where it failed ("input", "reconstruct", "score") and why; a reconstruction that ran
 //                but made no valid solid has stage "reconstruct" and the pipeline's last repair note
 //
-// Keys: a line is identified by (input, round); round is compared after rounding to 1e-6 voxels.
+// Keys: a line is identified by (input, round, rotate); round is compared after rounding to 1e-6
+// voxels, and a turned line (rotate set) never replaces an unturned one of the same input.
 //
 // Failure causes: "load" (the input cannot be read or its ground truth built), "voxelization" (the
 // part is thinner than a voxel at 64³: nothing of it is inside at voxelization, whatever the radius),
@@ -41,6 +46,8 @@
 // template fits a decoded loop), "cad" (a model was made but no valid solid), "timeout" (the
 // reconstruction ran past --timeout), "score" (scoring failed), "internal" (the evaluator threw).
 
+#include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -71,6 +78,11 @@ struct EvalRecord {
   std::optional<double> cd;            ///< CAD-Recode Chamfer distance (normalised units², not x 10³)
   std::string cd_reference;            ///< "solid", "mesh", "marching_cubes"
   std::string failure;                 ///< a kFailureCauses entry, empty for a valid solid
+  std::optional<uint64_t> rotate;      ///< --rotate seed (turned lines only)
+  std::optional<std::array<double, 9>> rotation;  ///< the turn, row-major (turned lines only)
+  std::optional<double> align_error;   ///< degrees (turned lines only)
+  std::optional<double> align_angle;   ///< degrees (turned lines only)
+  std::string align_method;            ///< turned lines only
 
   /// True when the input could not be loaded (nothing was reconstructed).
   bool input_failed() const { return stage == "input"; }
@@ -88,9 +100,10 @@ std::string failure_cause(const EvalRecord& r);
 /// did not load), "mesh" for mesh, "grid" for synthetic and voxel, empty otherwise.
 std::string ground_truth_of_source(const std::string& source);
 
-/// "input\tround" with the radius printed to 1e-6 voxels: the identity of a line.
-std::string record_key(const std::string& input, double round);
-inline std::string record_key(const EvalRecord& r) { return record_key(r.input, r.round); }
+/// "input\tround" with the radius printed to 1e-6 voxels (and "\trotate SEED" for a turned line):
+/// the identity of a line.
+std::string record_key(const std::string& input, double round, const std::optional<uint64_t>& rotate = std::nullopt);
+inline std::string record_key(const EvalRecord& r) { return record_key(r.input, r.round, r.rotate); }
 
 /// One line of JSON (no newline).
 std::string record_to_json_line(const EvalRecord& r);

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "core/eval/eval_rotation.h"
 #include "core/eval/results_file.h"
 
 namespace prismcad {
@@ -65,8 +66,10 @@ std::vector<Group> make_groups(const std::vector<EvalRecord>& recs) {
   std::map<std::string, Group> by_source;
   std::map<double, Group> by_round;
   Group subset{"axis-aligned, ≤ 3 extrusions", {}};
+  Group turned{"turned (--rotate)", {}}, unturned{"not turned", {}};
   for (const EvalRecord& r : recs) {
     all.lines.push_back(&r);
+    (r.rotate ? turned : unturned).lines.push_back(&r);
     Group& s = by_source[r.source];
     s.name = r.source.empty() ? "(unknown source)" : r.source;
     s.lines.push_back(&r);
@@ -82,6 +85,10 @@ std::vector<Group> make_groups(const std::vector<EvalRecord>& recs) {
   if (by_round.size() > 1)
     for (auto& [k, g] : by_round) groups.push_back(std::move(g));
   if (!subset.lines.empty()) groups.push_back(std::move(subset));
+  if (!turned.lines.empty() && !unturned.lines.empty()) {
+    groups.push_back(std::move(unturned));
+    groups.push_back(std::move(turned));
+  }
   return groups;
 }
 
@@ -236,6 +243,7 @@ std::string summary_markdown(const std::vector<EvalRecord>& input, const Summary
   }
 
   out += comparable_tables(groups, d);
+  out += rotation_summary_markdown(recs, d);  // empty unless some lines were turned (--rotate)
 
   // Timings: measured, so they differ between runs; kept apart from the quality table.
   static const std::vector<std::pair<std::string, std::string>> stages = {

@@ -10,11 +10,13 @@
 #include "core/align/principal_frame.h"
 #include "core/cad/step_read.h"
 #include "core/common/atomic_file.h"
+#include "core/mesh/marching_cubes.h"
 #include "core/mesh/mesh_io.h"
 #include "core/mesh/voxelize.h"
 #include "core/mesh/vti_io.h"
 #include "core/voxel/binvox_io.h"
 #include "core/voxel/grid_validate.h"
+#include "core/voxel/normalize.h"
 #include "core/voxel/npy_io.h"
 
 namespace prismcad {
@@ -87,7 +89,7 @@ Status align_input(const TriMesh& mesh, const InputOptions& options, LoadedInput
   InputAlignment& al = out.alignment;
   al.mode = options.align;
   if (options.align == AlignMode::None) return {};
-  if (options.bounds) {
+  if (options.bounds && out.kind != InputKind::VoxelGrid) {
     out.warnings.push_back(std::string("--align ") + align_mode_name(options.align) +
                            " ignored: the mesh is voxelized into explicit bounds, in its own pose");
     return {};
@@ -128,6 +130,48 @@ Status align_input(const TriMesh& mesh, const InputOptions& options, LoadedInput
     aligned = align_mesh(mesh, frame);
   }
   al.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return {};
+}
+
+/// Voxel grids with InputOptions::align_grids: the frame is found (Auto) on the grid's marching-cubes
+/// surface, and the grid is resampled into the aligned frame (trilinear, sample_extrapolated), with
+/// the same spacing, over the aligned surface's bounding box plus `margin` voxels per side. The
+/// grid's origin and spacing are then coordinates of the aligned frame, as for an aligned mesh.
+Status align_grid(const InputOptions& options, LoadedInput& out) {
+  if (!options.align_grids || options.align == AlignMode::None) return {};
+  out.alignment.mode = options.align;
+  if (!out.sdf.isotropic())
+    return Error(ErrorKind::InvalidValue, out.path + ": --align on a voxel grid needs equal spacing on x, y and z");
+  auto surface = marching_cubes(out.sdf);
+  if (!surface) return surface.error().context(out.path + ": alignment surface");
+  if (surface->triangles.empty())
+    return Error(ErrorKind::InvalidValue, out.path + ": alignment: the grid has no surface (nothing inside, or everything)");
+  TriMesh aligned;
+  if (auto st = align_input(*surface, options, out, aligned); !st) return st.error();
+  if (!out.alignment.rotated) return {};
+  const auto t0 = std::chrono::steady_clock::now();
+  const double h = out.sdf.spacing().x;
+  Box3d box = mesh_bounds(aligned);
+  const Vec3d pad{h * options.margin, h * options.margin, h * options.margin};
+  box.lo = box.lo - pad;
+  box.hi = box.hi + pad;
+  std::array<int, 3> dims{};
+  const Vec3d size = box.hi - box.lo;
+  for (int a = 0; a < 3; ++a) dims[size_t(a)] = std::max(2, int(std::ceil((a == 0 ? size.x : a == 1 ? size.y : size.z) / h)));
+  const size_t voxels = size_t(dims[0]) * size_t(dims[1]) * size_t(dims[2]);
+  if (voxels > options.voxel.max_voxels)
+    return Error(ErrorKind::InvalidValue, out.path + ": alignment: the aligned grid would have " + std::to_string(voxels) +
+                                              " voxels, over the limit of " + std::to_string(options.voxel.max_voxels));
+  const Mat3d back = out.alignment.rotation.transposed();
+  const Vec3d c = out.alignment.centre;
+  Grid3f g(dims[0], dims[1], dims[2]);
+  g.set_origin(box.lo);
+  g.set_spacing(h);
+  for (int i = 0; i < dims[0]; ++i)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int k = 0; k < dims[2]; ++k) g(i, j, k) = float(sample_extrapolated(out.sdf, c + back * (g.voxel_center(i, j, k) - c)));
+  out.sdf = std::move(g);
+  out.alignment.ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return {};
 }
 
@@ -183,6 +227,7 @@ Expected<LoadedInput> load_input(const std::string& path, const InputOptions& op
     if (!g) return g.error();
     out.sdf = std::move(g->sdf);
     out.from_occupancy = g->from_occupancy;
+    if (auto st = align_grid(options, out); !st) return st.error();
     return out;
   }
   if (out.format == "vti") {
@@ -194,6 +239,7 @@ Expected<LoadedInput> load_input(const std::string& path, const InputOptions& op
     if (!g) return g.error();
     out.sdf = std::move(g->sdf);
     out.from_occupancy = g->from_occupancy;
+    if (auto st = align_grid(options, out); !st) return st.error();
     return out;
   }
   if (out.kind == InputKind::Step) {
@@ -210,10 +256,15 @@ Expected<LoadedInput> load_input(const std::string& path, const InputOptions& op
     if (!m) return m.error();
     out.mesh = std::move(*m);
   }
-  TriMesh aligned;
-  if (auto st = align_input(out.mesh, options, out, aligned); !st) return st.error();
-  if (auto st = voxelize_into(out.alignment.rotated ? aligned : out.mesh, options, out); !st) return st.error();
+  if (auto st = voxelize_surface(out, options); !st) return st.error();
   return out;
+}
+
+Status voxelize_surface(LoadedInput& out, const InputOptions& options) {
+  out.alignment = InputAlignment{};
+  TriMesh aligned;
+  if (auto st = align_input(out.mesh, options, out, aligned); !st) return st;
+  return voxelize_into(out.alignment.rotated ? aligned : out.mesh, options, out);
 }
 
 const char* align_mode_name(AlignMode m) {

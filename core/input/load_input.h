@@ -14,8 +14,12 @@
 // its bounding box) before voxelizing; AlignMode::Given applies a rotation the caller chose. The
 // grid then holds the aligned part: its origin and spacing are coordinates of the aligned frame, and
 // LoadedInput::alignment says how to turn it back (aligned_to_input, input_transform). `mesh`,
-// `solid` and `solid_volume` stay in the input's pose. Voxel grids are never rotated (their frame is
-// the file's), and neither is a mesh voxelized into explicit bounds.
+// `solid` and `solid_volume` stay in the input's pose. A mesh voxelized into explicit bounds is never
+// rotated. Voxel grids keep the file's frame unless InputOptions::align_grids is set: then the frame
+// is found (Auto) on the grid's marching-cubes surface (core/mesh/marching_cubes.h, smoothed as a
+// mesh's when its normals scatter) and the grid is resampled into it (trilinear, same spacing, over
+// the aligned surface's box plus `margin` voxels), so the grid's origin and spacing are coordinates
+// of the aligned frame, as for a mesh. LoadedInput::mesh stays empty for grids.
 
 #include <optional>
 #include <string>
@@ -59,6 +63,10 @@ struct InputOptions {
   double margin = 2.0;               ///< canonical frame: empty voxels around the part, per side
   double step_relative_deflection = 0.001;  ///< STEP tessellation: chord error / bounding box diagonal
   AlignMode align = AlignMode::None;  ///< meshes and STEP without `bounds`: turn into the part's frame
+  /// Voxel grids follow `align` only when this is set (a bare 64³ grid is usually in its own frame
+  /// already, so `prismcad reconstruct` sets it only for an --align given on the command line): the
+  /// frame is found on the grid's marching-cubes surface and the grid is resampled into it.
+  bool align_grids = false;
   Mat3d rotation;                     ///< AlignMode::Given: input -> aligned (a proper rotation)
   /// AlignMode::Auto: a frame closer than this to the identity is noise, the input is not rotated.
   double min_align_degrees = 0.1;
@@ -115,6 +123,12 @@ Expected<InputFormat> detect_input_format(const std::string& path);
 
 /// Reads any supported input as a signed distance grid. Errors name the file and the problem.
 Expected<LoadedInput> load_input(const std::string& path, const InputOptions& options = {});
+
+/// The alignment and voxelization of load_input for a surface already in memory: `in` holds path,
+/// kind (Mesh or Step), format and mesh (and for STEP the solid); its alignment, sdf and warnings are
+/// set as load_input sets them. For callers that change the surface first (the rotated evaluation,
+/// core/eval). Errors as load_input's.
+Status voxelize_surface(LoadedInput& in, const InputOptions& options);
 
 /// Writes a grid in the format named by the extension of `path` (.npy, .binvox, .vti), atomically.
 /// .npy also gets a sidecar FILE.json with the grid's frame unless it is the bare frame (origin 0,
