@@ -14,6 +14,7 @@ add_library(pc_ui STATIC
   sketch_glyphs.cpp
   export_panel.cpp
   interpolation_panel.cpp
+  frame_panel.cpp
   shortcuts.cpp
 )
 target_link_libraries(pc_ui PUBLIC pc_document pc_render PkgConfig::IMGUI)

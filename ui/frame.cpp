@@ -54,6 +54,7 @@ std::vector<Command> frame(const Document& doc, UiState& st) {
   if (doc.panel_open(PanelId::Parameters)) parameters_panel(doc, st, top, bottom, out);
   if (doc.panel_open(PanelId::Export)) export_panel(doc, st, out);
   if (doc.panel_open(PanelId::Interpolation)) interpolation_panel(doc, st, out);
+  if (doc.panel_open(PanelId::Frame)) frame_panel(doc, st, out);
   if (doc.panel_open(PanelId::HelpKeys)) help_keys_panel(doc, st, out);
   error_dialog(doc, st, out);
   if (!st.options.headless) keyboard_shortcuts(doc, st, out);

@@ -43,7 +43,7 @@ float main_menu_bar(const Document& doc, UiState& st, Commands& out) {
   if (ImGui::BeginMenu("Pipeline")) {
     const struct { const char* label; PanelId p; } panels[] = {{"Heads", PanelId::Heads}, {"Profiles", PanelId::Profiles},
         {"Sketches", PanelId::Sketches}, {"Parameters", PanelId::Parameters}, {"Export", PanelId::Export},
-        {"Interpolation", PanelId::Interpolation}};
+        {"Interpolation", PanelId::Interpolation}, {"Frame", PanelId::Frame}};
     for (const auto& p : panels)
       if (ImGui::MenuItem(p.label, nullptr, doc.panel_open(p.p))) out.push_back(cmd::Panel{p.p, !doc.panel_open(p.p)});
     ImGui::EndMenu();

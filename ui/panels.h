@@ -28,6 +28,7 @@ void sketches_panel(const Document& doc, UiState& st, float top, float bottom, C
 void parameters_panel(const Document& doc, UiState& st, float top, float bottom, Commands& out);
 void export_panel(const Document& doc, UiState& st, Commands& out);
 void interpolation_panel(const Document& doc, UiState& st, Commands& out);
+void frame_panel(const Document& doc, UiState& st, Commands& out);
 /// Shows the reconstruction's progress or error, or nothing when it is there; true when it is there.
 bool reconstruction_ready(const Document& doc);
 /// Deviation colour map: signed distance d (world units) over the symmetric range +-range: blue
@@ -50,6 +51,12 @@ struct SketchView {
 /// Draws the constraint glyphs and dimension names of `s` (placed: translation + scale) over its
 /// curves drawn in `view` (ui/sketch_glyphs.cpp).
 void draw_sketch_glyphs(ImDrawList* dl, const ModelSketch& s, const SketchView& view);
+
+/// The face normal for "snap z to a face": the first triangle of `surface` hit by the ray from `eye`
+/// along `dir`, its normal averaged (area-weighted) over the triangles within `radius` of the hit that
+/// face the same way within 30°, so a voxel surface's facets give the face's direction. nullopt when
+/// the ray misses.
+std::optional<Vec3d> pick_face_normal(const TriMesh& surface, const Vec3d& eye, const Vec3d& dir, double radius);
 
 /// Sets the camera for a preset (fit frames `bounds`, keeping the direction).
 void apply_view_preset(render::OrbitCamera& cam, ViewPreset preset, const Box3d* bounds);

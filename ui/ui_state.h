@@ -117,6 +117,7 @@ struct UiState {
   uint64_t seen_view_serial = 0;   ///< last ViewRequest applied to the camera
   uint64_t framed_model_id = 0;    ///< model the camera was last fitted to
   float rounding_slider = 0;       ///< slider value while dragging (committed on release)
+  bool frame_pick = false;         ///< frame panel: the next click on the viewer snaps z to that face
   FileBrowserState browser;
   std::unique_ptr<ViewerGl> gl;    ///< null until init_gl()
   std::unique_ptr<HeadsGl> heads_gl;

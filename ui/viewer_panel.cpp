@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include "render/axes.h"
 #include "render/gl.h"
@@ -33,6 +35,46 @@ void apply_view_preset(render::OrbitCamera& cam, ViewPreset preset, const Box3d*
     case ViewPreset::Fit: break;
   }
   if (bounds && !bounds->empty()) cam.fit(*bounds);
+}
+
+std::optional<Vec3d> pick_face_normal(const TriMesh& surface, const Vec3d& eye, const Vec3d& dir, double radius) {
+  double best = 1e300;
+  int hit = -1;
+  const auto& V = surface.vertices;
+  for (size_t t = 0; t < surface.triangles.size(); ++t) {
+    const auto& tri = surface.triangles[t];
+    const Vec3d a = V[size_t(tri[0])], e1 = V[size_t(tri[1])] - a, e2 = V[size_t(tri[2])] - a;
+    const Vec3d pv = cross(dir, e2);
+    const double det = dot(e1, pv);
+    if (std::abs(det) < 1e-18) continue;
+    const Vec3d tv = eye - a;
+    const double u = dot(tv, pv) / det;
+    if (u < 0 || u > 1) continue;
+    const Vec3d qv = cross(tv, e1);
+    const double v = dot(dir, qv) / det;
+    if (v < 0 || u + v > 1) continue;
+    const double d = dot(e2, qv) / det;
+    if (d > 0 && d < best) {
+      best = d;
+      hit = int(t);
+    }
+  }
+  if (hit < 0) return std::nullopt;
+  auto normal_of = [&](size_t t) {
+    const auto& tri = surface.triangles[t];
+    return cross(V[size_t(tri[1])] - V[size_t(tri[0])], V[size_t(tri[2])] - V[size_t(tri[0])]);  // |n| = 2 area
+  };
+  const Vec3d p = eye + dir * best, n0 = normalized(normal_of(size_t(hit)));
+  Vec3d sum{0, 0, 0};
+  for (size_t t = 0; t < surface.triangles.size(); ++t) {
+    const auto& tri = surface.triangles[t];
+    const Vec3d c = (V[size_t(tri[0])] + V[size_t(tri[1])] + V[size_t(tri[2])]) / 3.0;
+    if (norm(c - p) > radius) continue;
+    const Vec3d n = normal_of(t);
+    if (norm(n) > 0 && dot(normalized(n), n0) > std::cos(30.0 * M_PI / 180.0)) sum = sum + n;
+  }
+  if (!(norm(sum) > 0)) return n0;
+  return normalized(sum);
 }
 
 namespace {
@@ -176,6 +218,53 @@ void axes_overlay(const UiState& st, ImVec2 lo, ImVec2 hi) {
   }
 }
 
+/// Screen position of world point p (nullopt behind the camera).
+std::optional<ImVec2> project(const render::Mat4& pv, const Vec3d& p, ImVec2 lo, ImVec2 hi) {
+  float c[4];
+  for (int r = 0; r < 4; ++r) c[r] = pv(r, 0) * float(p.x) + pv(r, 1) * float(p.y) + pv(r, 2) * float(p.z) + pv(r, 3);
+  if (!(c[3] > 1e-6f)) return std::nullopt;
+  const float x = c[0] / c[3], y = c[1] / c[3];
+  return ImVec2(lo.x + (x * 0.5f + 0.5f) * (hi.x - lo.x), lo.y + (0.5f - y * 0.5f) * (hi.y - lo.y));
+}
+
+/// The part's frame drawn on it (frame panel open): its three axes from the centre of the part's box,
+/// x red, y green, z blue, each as long as the box's largest half side. The viewer shows the part in
+/// its frame, so the axes are the view's x, y, z; a frame edit turns the part under them.
+void frame_axes_overlay(const Document& doc, const UiState& st, ImVec2 lo, ImVec2 hi) {
+  const Model* m = doc.model();
+  if (!m || m->bounds.empty() || !doc.panel_open(PanelId::Frame)) return;
+  const double w = double(hi.x - lo.x), h = double(hi.y - lo.y);
+  const render::Mat4 pv = st.camera.projection(w / std::max(1.0, h)) * st.camera.view();
+  const Vec3d c = m->bounds.center(), half = (m->bounds.hi - m->bounds.lo) * 0.5;
+  const double len = 1.25 * std::max({half.x, half.y, half.z});
+  auto o = project(pv, c, lo, hi);
+  if (!o) return;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImU32 colors[3] = {IM_COL32(235, 70, 60, 255), IM_COL32(80, 210, 80, 255), IM_COL32(80, 140, 250, 255)};
+  const char* labels[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    Vec3d e{0, 0, 0};
+    (a == 0 ? e.x : a == 1 ? e.y : e.z) = len;
+    auto t = project(pv, c + e, lo, hi);
+    if (!t) continue;
+    dl->AddLine(*o, *t, colors[a], 3.0f);
+    dl->AddCircleFilled(*t, 4.0f, colors[a]);
+    dl->AddText(ImVec2(t->x + 6, t->y - 8), colors[a], labels[a]);
+  }
+  dl->AddCircleFilled(*o, 4.5f, IM_COL32(240, 240, 240, 255));
+}
+
+/// The ray through screen point `at` of the viewport [lo, hi] (world frame): eye and unit direction.
+std::pair<Vec3d, Vec3d> view_ray(const UiState& st, ImVec2 at, ImVec2 lo, ImVec2 hi) {
+  const double w = double(hi.x - lo.x), h = double(hi.y - lo.y);
+  const render::Mat4 v = st.camera.view(), p = st.camera.projection(w / std::max(1.0, h));
+  const double nx = 2.0 * double(at.x - lo.x) / std::max(1.0, w) - 1.0, ny = 1.0 - 2.0 * double(at.y - lo.y) / std::max(1.0, h);
+  // The view matrix's rows are the camera's right, up and backward axes; P(0,0), P(1,1) the focal scales.
+  const Vec3d right{v(0, 0), v(0, 1), v(0, 2)}, up{v(1, 0), v(1, 1), v(1, 2)}, back{v(2, 0), v(2, 1), v(2, 2)};
+  const Vec3d dir = normalized(right * (nx / double(p(0, 0))) + up * (ny / double(p(1, 1))) - back);
+  return {st.camera.eye(), dir};
+}
+
 void toolbar(const Document& doc, UiState& st, Commands& out) {
   const struct { const char* label; ViewPreset p; } views[] = {{"Fit", ViewPreset::Fit}, {"Top", ViewPreset::Top},
       {"Front", ViewPreset::Front}, {"Side", ViewPreset::Side}, {"Iso", ViewPreset::Iso}};
@@ -254,8 +343,20 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
     else if (panning) st.camera.pan(io.MouseDelta.x, io.MouseDelta.y, double(h));
     if (zooming) st.camera.zoom(io.MouseWheel);
     st.view_interacting = orbiting || panning || zooming;
+    // Frame panel, "snap z to a clicked face": a click (no drag) on the part picks the face.
+    if (st.frame_pick && doc.model() && ImGui::IsItemDeactivated() && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
+        io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.0f) {
+      const Model* m = doc.model();
+      auto [eye, dir] = view_ray(st, io.MousePos, lo, hi);
+      const double voxel = m->sdf.empty() ? 1.0 : m->sdf.spacing().x;
+      if (auto n = pick_face_normal(m->surface, eye, dir, 2.0 * voxel)) {
+        out.push_back(cmd::SnapFrame{{n->x, n->y, n->z}});
+        st.frame_pick = false;
+      }
+    }
 
     axes_overlay(st, lo, hi);
+    frame_axes_overlay(doc, st, lo, hi);
     deviation_bar(doc, lo, hi);
     ImDrawList* dl = ImGui::GetWindowDrawList();
     if (!doc.model()) {

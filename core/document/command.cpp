@@ -23,6 +23,9 @@ CommandKind kind_of(const Command& c) {
     CommandKind operator()(const cmd::Interpolate&) const { return CommandKind::Interpolate; }
     CommandKind operator()(const cmd::PreviewParameter&) const { return CommandKind::PreviewParameter; }
     CommandKind operator()(const cmd::ExportInterpolation&) const { return CommandKind::ExportInterpolation; }
+    CommandKind operator()(const cmd::TurnFrame&) const { return CommandKind::TurnFrame; }
+    CommandKind operator()(const cmd::SnapFrame&) const { return CommandKind::SnapFrame; }
+    CommandKind operator()(const cmd::SetFrame&) const { return CommandKind::SetFrame; }
   };
   return std::visit(V{}, c);
 }
@@ -48,6 +51,9 @@ const char* command_name(CommandKind k) {
     case CommandKind::Interpolate: return "interpolate";
     case CommandKind::PreviewParameter: return "preview_parameter";
     case CommandKind::ExportInterpolation: return "export_interpolation";
+    case CommandKind::TurnFrame: return "turn_frame";
+    case CommandKind::SnapFrame: return "snap_frame";
+    case CommandKind::SetFrame: return "set_frame";
   }
   return "?";
 }
@@ -63,6 +69,7 @@ const char* panel_name(PanelId p) {
     case PanelId::Parameters: return "parameters";
     case PanelId::Export: return "export";
     case PanelId::Interpolation: return "interpolation";
+    case PanelId::Frame: return "frame";
   }
   return "?";
 }

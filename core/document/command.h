@@ -5,6 +5,7 @@
 // name it); pipeline stages append their commands (select head, swap sketch, set parameter,
 // interpolate, export) as new alternatives and new kinds, never reusing a value.
 
+#include <array>
 #include <string>
 #include <variant>
 #include <vector>
@@ -32,6 +33,9 @@ enum class CommandKind : int {
   Interpolate = 16,
   PreviewParameter = 17,
   ExportInterpolation = 18,
+  TurnFrame = 19,
+  SnapFrame = 20,
+  SetFrame = 21,
 };
 
 /// Panels the UI can show. Stable values; later stages add theirs.
@@ -45,6 +49,7 @@ enum class PanelId : int {
   Parameters = 6,     ///< the chosen sketches' dimensions
   Export = 7,
   Interpolation = 8,
+  Frame = 9,          ///< the part's frame (alignment): angle, agreeing share, turns, snap to a face
 };
 
 /// How the viewer shows the CAD result over the target. Stable values.
@@ -123,21 +128,40 @@ struct ExportInterpolation {
   std::string dir;
   int frames = 10;
 };
+/// Turns the part's frame by `quarters` quarter turns (right-handed) about its own axis `axis` (0 x,
+/// 1 y, 2 z, as the viewer shows them): the input is aligned again with the new frame and the pipeline
+/// reruns. Meshes and STEP only. Edit (undoable).
+struct TurnFrame {
+  int axis = 2;
+  int quarters = 1;
+};
+/// Snaps the frame's z to `normal` (a face normal in the viewer's frame, e.g. the clicked face's):
+/// the smallest turn that takes `normal` to +z. Meshes and STEP only. Edit (undoable).
+struct SnapFrame {
+  std::array<double, 3> normal{0, 0, 1};
+};
+/// Sets the frame as `prismcad reconstruct --align` does: "auto" (the frame found), "none" (the
+/// input's pose) or a rotation input -> aligned (9 numbers row-major, or axis-angle ax,ay,az,degrees).
+/// Meshes and STEP only. Edit (undoable).
+struct SetFrame {
+  std::string align = "auto";
+};
 }  // namespace cmd
 
 using Command = std::variant<cmd::Open, cmd::Frames, cmd::SetRoundingPreview, cmd::Panel, cmd::View,
                              cmd::SetWireframe, cmd::SetTransparency, cmd::Undo, cmd::Redo, cmd::Cancel,
                              cmd::DismissError, cmd::SelectHead, cmd::SwapSketch, cmd::SetParameter,
                              cmd::SetCadOverlay, cmd::Export, cmd::Interpolate, cmd::PreviewParameter,
-                             cmd::ExportInterpolation>;
+                             cmd::ExportInterpolation, cmd::TurnFrame, cmd::SnapFrame, cmd::SetFrame>;
 
 CommandKind kind_of(const Command& c);
 /// Script name of a kind: "open", "frames", "rounding_preview", "panel", "view", "wireframe",
 /// "transparency", "undo", "redo", "cancel", "dismiss_error", "select_head", "swap_sketch", "set_parameter",
-/// "cad_overlay", "export", "interpolate", "preview_parameter", "export_interpolation".
+/// "cad_overlay", "export", "interpolate", "preview_parameter", "export_interpolation", "turn_frame",
+/// "snap_frame", "set_frame".
 const char* command_name(CommandKind k);
 /// "file_browser", "help_keys", "viewer", "heads", "profiles", "sketches", "parameters", "export",
-/// "interpolation".
+/// "interpolation", "frame".
 const char* panel_name(PanelId p);
 const char* view_preset_name(ViewPreset v);  ///< "top", "front", "side", "iso", "fit"
 const char* cad_overlay_name(CadOverlay o);  ///< "off", "solid", "deviation"

@@ -12,7 +12,7 @@ using nlohmann::json;
 
 Expected<PanelId> panel_from(const std::string& s) {
   std::string names;
-  for (int i = 0; i <= int(PanelId::Interpolation); ++i) {
+  for (int i = 0; i <= int(PanelId::Frame); ++i) {
     PanelId p = PanelId(i);
     if (s == panel_name(p)) return p;
     names += std::string(names.empty() ? "" : ", ") + panel_name(p);
@@ -163,6 +163,32 @@ Expected<Command> parse_one(const json& e) {
     }
     return Command{c};
   }
+  if (key == "turn_frame") {
+    if (auto s = want(v.is_object() && v.contains("axis") && v["axis"].is_string() &&
+                          (!v.contains("quarters") || v["quarters"].is_number_integer()),
+                      "{\"axis\": \"x\"|\"y\"|\"z\", \"quarters\": int (default 1)}");
+        !s)
+      return s.error();
+    const std::string a = v["axis"].get<std::string>();
+    if (a != "x" && a != "y" && a != "z")
+      return Error(ErrorKind::InvalidValue, "\"turn_frame\": unknown axis '" + a + "' (x, y, z)");
+    cmd::TurnFrame c;
+    c.axis = a[0] - 'x';
+    if (v.contains("quarters")) c.quarters = v["quarters"].get<int>();
+    return Command{c};
+  }
+  if (key == "snap_frame") {
+    if (auto s = want(v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() && v[2].is_number(),
+                      "a face normal [x, y, z]");
+        !s)
+      return s.error();
+    return Command{cmd::SnapFrame{{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()}}};
+  }
+  if (key == "set_frame") {
+    if (auto s = want(v.is_string(), "\"auto\", \"none\" or a rotation (9 numbers, or ax,ay,az,degrees) as text"); !s)
+      return s.error();
+    return Command{cmd::SetFrame{v.get<std::string>()}};
+  }
   if (key == "undo") return Command{cmd::Undo{}};
   if (key == "redo") return Command{cmd::Redo{}};
   if (key == "cancel") return Command{cmd::Cancel{}};
@@ -224,6 +250,12 @@ std::string command_to_json(const Command& c) {
       return json{{"loop", p.loop}, {"name", p.name}, {"value", p.value}};
     }
     json operator()(const cmd::ExportInterpolation& e) const { return json{{"dir", e.dir}, {"frames", e.frames}}; }
+    json operator()(const cmd::TurnFrame& t) const {
+      const char* axes[] = {"x", "y", "z"};
+      return json{{"axis", t.axis >= 0 && t.axis < 3 ? axes[t.axis] : "?"}, {"quarters", t.quarters}};
+    }
+    json operator()(const cmd::SnapFrame& f) const { return json::array({f.normal[0], f.normal[1], f.normal[2]}); }
+    json operator()(const cmd::SetFrame& f) const { return f.align; }
   };
   j[name] = std::visit(V{}, c);
   return j.dump();

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/cad/cad_export.h"
+#include "core/cad/cad_solid.h"
 #include "core/cad/freecad_export.h"
 #include "core/mesh/marching_cubes.h"
 #include "core/model/model_json.h"
@@ -499,8 +500,11 @@ Status Document::open(const std::string& path) {
   }
   uint64_t id = next_model_id_++;
   opening_ = true;
-  worker_.submit("opening " + file_name(path), [this, path, id](const Progress& pr) -> Worker::Completion {
-    auto loaded = load_model(path, id, pr);
+  const DocumentOptions opts = opts_;
+  worker_.submit("opening " + file_name(path), [this, path, id, opts](const Progress& pr) -> Worker::Completion {
+    InputOptions io;
+    io.align = opts.align;
+    auto loaded = load_model(path, id, pr, io);
     return [this, path, loaded = std::move(loaded)]() mutable {
       opening_ = false;
       if (!loaded) {
@@ -531,6 +535,91 @@ Status Document::open(const std::string& path) {
   message_ = "opening " + file_name(path);
   ++revision_;
   return {};
+}
+
+Status Document::set_frame(AlignMode mode, const Mat3d& rotation, const std::string& what) {
+  if (!state_.model) return fail(Error(ErrorKind::InvalidValue, "frame: no model is open"));
+  std::shared_ptr<const Model> model = state_.model;
+  if (!model->source)
+    return fail(Error(ErrorKind::InvalidValue, "frame: " + file_name(model->path) +
+                                                   " is a voxel grid, which keeps its file's frame (prismcad reconstruct --align turns grids)"));
+  uint64_t id = next_model_id_++;
+  opening_ = true;
+  InputOptions io;
+  io.align = mode;
+  io.rotation = rotation;
+  worker_.submit("aligning " + file_name(model->path), [this, model, io, id, what](const Progress& pr) -> Worker::Completion {
+    auto loaded = realign_model(*model, io, id, pr);
+    return [this, what, loaded = std::move(loaded)]() mutable {
+      opening_ = false;
+      if (!loaded) {
+        if (loaded.error().kind == ErrorKind::Cancelled) {
+          message_ = "frame change cancelled";
+          ++revision_;
+        } else {
+          (void)fail(loaded.error());
+        }
+        return;
+      }
+      push_undo();
+      EditState s = state_;
+      s.model = std::move(*loaded);
+      s.head_recipe = s.head_orientation = -1;  // the pairs and sketches belong to the old frame
+      s.sketch_edits = {};
+      s.edits_id = 0;
+      interp_active_ = false;
+      error_.reset();
+      char buf[96];
+      std::snprintf(buf, sizeof buf, ": %.2f deg from the input's pose", s.model->alignment.rotated ? s.model->alignment.angle_degrees : 0.0);
+      message_ = "frame " + what + buf;
+      set_state(std::move(s));
+    };
+  });
+  message_ = "aligning: " + what;
+  ++revision_;
+  return {};
+}
+
+namespace {
+
+/// The rotation the open model's grid is in (input -> aligned), the identity when not turned.
+Mat3d current_rotation(const Model& m) { return m.alignment.rotated ? m.alignment.rotation : Mat3d::identity(); }
+
+}  // namespace
+
+Status Document::turn_frame(const cmd::TurnFrame& c) {
+  if (c.axis < 0 || c.axis > 2)
+    return fail(Error(ErrorKind::InvalidValue, "turn frame: axis " + std::to_string(c.axis) + " is not 0 (x), 1 (y) or 2 (z)"));
+  if (!state_.model) return fail(Error(ErrorKind::InvalidValue, "frame: no model is open"));
+  const int q = ((c.quarters % 4) + 4) % 4;
+  if (q == 0) return {};
+  Vec3d axis{0, 0, 0};
+  (c.axis == 0 ? axis.x : c.axis == 1 ? axis.y : axis.z) = 1;
+  // A quarter turn about an aligned axis, rounded to its exact 0 / ±1 entries (no drift over turns).
+  Mat3d turn = Mat3d::rotation(axis, q * 1.5707963267948966);
+  for (double& v : turn.m) v = std::round(v);
+  const char* names[] = {"x", "y", "z"};
+  return set_frame(AlignMode::Given, turn * current_rotation(*state_.model),
+                   "turned " + std::to_string(90 * q) + " deg about " + names[c.axis]);
+}
+
+Status Document::snap_frame(const cmd::SnapFrame& c) {
+  const Vec3d n{c.normal[0], c.normal[1], c.normal[2]};
+  if (!(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z)) || !(norm(n) > 1e-12))
+    return fail(Error(ErrorKind::InvalidValue, "snap frame: the face normal is zero or not finite"));
+  if (!state_.model) return fail(Error(ErrorKind::InvalidValue, "frame: no model is open"));
+  const Vec3d u = normalized(n), z{0, 0, 1};
+  // The smallest turn taking u to +z (about u x z); u = -z turns half way round x.
+  Mat3d snap;
+  const Vec3d axis = cross(u, z);
+  const double angle = std::atan2(norm(axis), dot(u, z));
+  if (norm(axis) > 1e-12)
+    snap = Mat3d::rotation(axis, angle);
+  else if (dot(u, z) < 0)
+    snap = Mat3d::from_rows({1, 0, 0}, {0, -1, 0}, {0, 0, -1});
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "snapped to a face (%.2f deg)", angle * 180.0 / 3.14159265358979323846);
+  return set_frame(AlignMode::Given, snap * current_rotation(*state_.model), buf);
 }
 
 Status Document::set_rounding(double r) {
@@ -706,16 +795,31 @@ Status Document::export_result(const cmd::Export& c) {
   std::shared_ptr<const CadPreview> keep = stages_.cad.value;
   const std::string path = c.path;
   const ExportFormat fmt = c.format;
-  worker_.submit("exporting " + file_name(path), [this, keep, path, fmt](const Progress&) -> Worker::Completion {
+  const InputAlignment alignment = state_.model ? state_.model->alignment : InputAlignment{};
+  worker_.submit("exporting " + file_name(path), [this, keep, path, fmt, alignment](const Progress&) -> Worker::Completion {
     Status st;
-    switch (fmt) {
-      case ExportFormat::Step: st = write_step(keep->result.solid, path); break;
-      case ExportFormat::Stl: st = write_stl(keep->result.solid, path); break;
-      case ExportFormat::ModelJson: st = write_model_file(path, keep->result.model); break;
+    // An aligned model is shown in its frame; the files lie where the input did (its pose).
+    ParametricModel model = keep->result.model;
+    const CadSolid* solid = &keep->result.solid;
+    CadSolid turned;
+    if (alignment.rotated) {
+      model.transform = alignment.aligned_to_input().compose(model.transform);
+      if (fmt == ExportFormat::Step || fmt == ExportFormat::Stl) {
+        auto b = build_solid(model);
+        if (!b) st = b.error().context("export: turning the solid back into the input's pose");
+        else if (!b->validity().valid) st = Error(ErrorKind::Geometry, "export: the solid turned back into the input's pose is not valid");
+        else turned = std::move(*b);
+        solid = &turned;
+      }
+    }
+    if (st) switch (fmt) {
+      case ExportFormat::Step: st = write_step(*solid, path); break;
+      case ExportFormat::Stl: st = write_stl(*solid, path); break;
+      case ExportFormat::ModelJson: st = write_model_file(path, model); break;
       case ExportFormat::FreeCad: {
         FreeCadExportOptions fo;
         if (keep->result.valid && !keep->result.solid.empty()) fo.solids = keep->result.solid.validity().solids;
-        st = write_freecad_script(path, keep->result.model, fo);
+        st = write_freecad_script(path, model, fo);
         break;
       }
     }
@@ -800,6 +904,14 @@ Status Document::apply(const Command& c) {
     Status operator()(const cmd::SetParameter& p) { return d.set_parameter(p); }
     Status operator()(const cmd::PreviewParameter& p) { return d.preview_parameter(p); }
     Status operator()(const cmd::ExportInterpolation& e) { return d.export_interpolation(e); }
+    Status operator()(const cmd::TurnFrame& t) { return d.turn_frame(t); }
+    Status operator()(const cmd::SnapFrame& f) { return d.snap_frame(f); }
+    Status operator()(const cmd::SetFrame& f) {
+      Mat3d r;
+      auto mode = parse_align(f.align, &r);
+      if (!mode) return d.fail(mode.error().context("set frame"));
+      return d.set_frame(*mode, r, std::string("set to ") + align_mode_name(*mode));
+    }
     Status operator()(const cmd::DismissError&) {
       d.error_.reset();
       ++d.revision_;

@@ -18,7 +18,12 @@
 // sketch edits (swap_sketch, set_parameter) applied (core/document/reconstruct_stage.h). A stage's key includes its upstream key, so an
 // override recomputes everything after the ranking and nothing before it.
 //
-// Undo: every edit command (open, rounding preview, wireframe, transparency, select head) pushes the EditState it
+// Frame: meshes and STEP open in their own frame (DocumentOptions::align, core/input load_input.h);
+// Model::alignment says how it lies in the input's pose, the viewer shows the part in it, and exports
+// (STEP, STL, model JSON, FreeCAD) are turned back into the input's pose. turn_frame, snap_frame and
+// set_frame voxelize the input's surface again in the new frame (a new Model: every stage reruns).
+//
+// Undo: every edit command (open, rounding preview, wireframe, transparency, select head, frame) pushes the EditState it
 // replaces; models are shared, so a snapshot is cheap. A failed command (a file that cannot be read, a
 // value out of range) sets error() and leaves the document as it was.
 
@@ -52,6 +57,10 @@ struct DocumentOptions {
   /// true: reconstruct as soon as the ranking is in; false: only while something shows the result
   /// (the sketches, parameters or export panel, or the CAD overlay), as the GUI does.
   bool reconstruct_on_open = true;
+  /// How meshes and STEP open: AlignMode::Auto turns them into their own frame (core/align) before
+  /// voxelizing, as `prismcad reconstruct` does by default; None keeps the input's pose. Voxel grids
+  /// always keep the file's frame. The frame commands (turn_frame, snap_frame, set_frame) change it.
+  AlignMode align = AlignMode::Auto;
 };
 
 /// Everything an undo restores.
@@ -183,6 +192,11 @@ class Document {
   Status interpolate(const cmd::Interpolate& c);
   Status preview_parameter(const cmd::PreviewParameter& c);
   Status export_interpolation(const cmd::ExportInterpolation& c);
+  /// The frame edits: realign the open model's surface with `mode` / `rotation` on the worker; the
+  /// new model replaces the open one as one undoable edit (`what` words the status line).
+  Status set_frame(AlignMode mode, const Mat3d& rotation, const std::string& what);
+  Status turn_frame(const cmd::TurnFrame& c);
+  Status snap_frame(const cmd::SnapFrame& c);
   void refresh_interpolation();
   uint64_t interpolation_key() const;
   bool reconstruction_wanted() const;

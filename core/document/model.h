@@ -10,6 +10,7 @@
 #include "core/common/expected.h"
 #include "core/common/progress.h"
 #include "core/common/vec.h"
+#include "core/input/load_input.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/voxel/grid.h"
 
@@ -19,15 +20,29 @@ struct Model {
   uint64_t id = 0;               ///< unique per load within a Document (cache keys)
   std::string path;
   std::string format;            ///< "npy", "binvox", "vti", "stl", "obj", "ply", "step"
-  Grid3f sdf;                    ///< signed distance, the grid's world frame, negative inside
+  InputKind kind = InputKind::VoxelGrid;
+  Grid3f sdf;                    ///< signed distance, the aligned frame (the grid's world frame), negative inside
   TriMesh surface;               ///< marching cubes of sdf at 0, same frame
   Box3d bounds;                  ///< of the surface (of the grid when empty): what "fit" frames
   std::vector<std::string> warnings;
+  /// The frame `sdf` is in relative to the input's pose (core/input load_input.h): the viewer shows
+  /// the part in it, exports are turned back by alignment.aligned_to_input().
+  InputAlignment alignment;
+  /// Meshes and STEP: the input's surface in its own pose, shared by every re-alignment of it (a frame
+  /// edit voxelizes it again); null for voxel grids.
+  std::shared_ptr<const LoadedInput> source;
 };
 
 /// Reads `path` with the input loader (core/input) and extracts its surface. Reports to and polls
-/// `progress`; errors name the file (ErrorKind::Cancelled when cancelled).
-Expected<std::shared_ptr<const Model>> load_model(const std::string& path, uint64_t id, const Progress& progress);
+/// `progress`; errors name the file (ErrorKind::Cancelled when cancelled). `input` says how meshes and
+/// STEP are aligned (the Document opens them with AlignMode::Auto, voxel grids keep their frame).
+Expected<std::shared_ptr<const Model>> load_model(const std::string& path, uint64_t id, const Progress& progress,
+                                                  const InputOptions& input = {});
+
+/// The same input aligned again (`input.align`, `input.rotation`: a frame edit) as a new Model with
+/// id `id`. Error (InvalidValue) for a voxel grid (no surface of its own to turn).
+Expected<std::shared_ptr<const Model>> realign_model(const Model& model, const InputOptions& input, uint64_t id,
+                                                     const Progress& progress);
 
 /// Extensions the loader opens (lower case, with the dot): .npy .binvox .vti .stl .obj .ply .step .stp .json
 const std::vector<std::string>& supported_extensions();
