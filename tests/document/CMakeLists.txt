@@ -8,3 +8,4 @@ prismcad_add_test(test_document_stress_pipeline SOURCES test_document_stress_pip
 if(PRISMCAD_SANITIZE)
   target_compile_definitions(test_document_stress_pipeline PRIVATE PRISMCAD_STRESS_COMMANDS=2000)
 endif()
+prismcad_add_test(test_document_frame SOURCES test_document_frame.cpp LIBS pc_document)
