@@ -164,6 +164,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
     rec.align_error = in->align_error_degrees;
     rec.align_angle = in->alignment.angle_degrees;
     rec.align_method = in->alignment.method;
+    rec.align_axes = in->alignment.found_axes;
     rec.timings_ms["align"] = in->alignment.ms;
   }
 

@@ -64,6 +64,7 @@ std::string record_to_json_line(const EvalRecord& r) {
   if (r.align_error) j["align_error"] = optional_number(r.align_error);
   if (r.align_angle) j["align_angle"] = optional_number(r.align_angle);
   if (!r.align_method.empty()) j["align_method"] = r.align_method;
+  if (r.align_axes) j["align_axes"] = *r.align_axes;
   // Invalid UTF-8 in a path or message must not make the line unwritable: replace it.
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
@@ -116,6 +117,7 @@ Expected<EvalRecord> record_from_json_line(const std::string& line) {
     r.align_error = read_optional_number(j, "align_error");
     r.align_angle = read_optional_number(j, "align_angle");
     r.align_method = j.value("align_method", std::string());
+    if (auto t = j.find("align_axes"); t != j.end() && t->is_number_integer()) r.align_axes = t->get<int>();
   } catch (const nlohmann::json::exception& e) {
     return Error(ErrorKind::Format, std::string("a field of the wrong type: ") + e.what());
   }

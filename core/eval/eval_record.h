@@ -32,7 +32,8 @@
 //   rotate       --rotate: the seed the input was turned by (eval_rotation.h); absent for unturned lines
 //   rotation     --rotate: the turn, 9 numbers row-major (true frame -> turned input)
 //   align_error  --rotate: angular error of the frame found, degrees, modulo the box frame's symmetries
-//   align_angle, align_method  --rotate: the angle of the frame found and how it was found (load_input)
+//   align_angle, align_method, align_axes  --rotate: the angle of the frame found, how it was found and
+//                how many of its axes came from the part (load_input's InputAlignment)
 //   stage, error where it failed ("input", "reconstruct", "score") and why; a reconstruction that ran
 //                but made no valid solid has stage "reconstruct" and the pipeline's last repair note
 //
@@ -83,6 +84,7 @@ struct EvalRecord {
   std::optional<double> align_error;   ///< degrees (turned lines only)
   std::optional<double> align_angle;   ///< degrees (turned lines only)
   std::string align_method;            ///< turned lines only
+  std::optional<int> align_axes;       ///< turned lines: axes found from the part (3 box, 1 cylinder)
 
   /// True when the input could not be loaded (nothing was reconstructed).
   bool input_failed() const { return stage == "input"; }

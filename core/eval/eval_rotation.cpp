@@ -108,16 +108,17 @@ std::string rotation_summary_markdown(const std::vector<EvalRecord>& records, in
   std::string out = "\n#### Turned inputs (--rotate)\n\n";
   out += "Exact IoU over the lines with both a turned and an unturned result (a line without a valid solid counts as 0 "
          "in the mean; the median is over valid solids). Angular error of the frame found, modulo the box frame's "
-         "symmetries.\n\n";
+         "symmetries: over the box frames (axis-aligned ground truth, all three axes found from the part) and over all "
+         "turned lines (a part with one axis found, a cylinder, may turn freely about it: its error there is no error).\n\n";
   out += "| seed | turned lines | paired | exact IoU turned | median | exact IoU unturned | median | "
-         "error median (axis-aligned) | p90 | ≤ 1° | error median (all) | p90 | ≤ 1° |\n";
-  out += "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+         "box frames | error median | p90 | ≤ 1° | error median (all) | p90 | ≤ 1° |\n";
+  out += "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& [seed, lines] : by_seed) {
     std::vector<double> turned0, unturned0, turned_valid, unturned_valid, err_aligned, err_all;
     for (const EvalRecord* r : lines) {
       if (r->align_error) {
         err_all.push_back(*r->align_error);
-        if (r->gt_axis_aligned.value_or(false)) err_aligned.push_back(*r->align_error);
+        if (r->gt_axis_aligned.value_or(false) && r->align_axes.value_or(3) == 3) err_aligned.push_back(*r->align_error);
       }
       auto u = unturned.find(record_key(r->input, r->round));
       if (u == unturned.end()) continue;
@@ -132,7 +133,8 @@ std::string rotation_summary_markdown(const std::vector<EvalRecord>& records, in
     };
     out += "| " + std::to_string(seed) + " | " + std::to_string(lines.size()) + " | " + std::to_string(turned0.size()) +
            " | " + cell(turned0, false) + " | " + cell(turned_valid, true) + " | " + cell(unturned0, false) + " | " +
-           cell(unturned_valid, true) + " | " + error_cells(err_aligned) + " | " + error_cells(err_all) + " |\n";
+           cell(unturned_valid, true) + " | " + std::to_string(err_aligned.size()) + " | " + error_cells(err_aligned) + " | " +
+           error_cells(err_all) + " |\n";
   }
   return out;
 }

@@ -2,6 +2,7 @@
 prismcad_add_test(test_eval_metrics SOURCES test_metrics.cpp LIBS pc_eval pc_mesh pc_voxel)
 prismcad_add_test(test_eval_results SOURCES test_results.cpp LIBS pc_eval)
 prismcad_add_test(test_eval_inputs SOURCES test_inputs.cpp LIBS pc_eval pc_voxel)
+prismcad_add_test(test_eval_rotation SOURCES test_eval_rotation.cpp LIBS pc_eval pc_voxel)
 # Exact IoU, CD, IR and failure causes, the vanishing / rounded-away messages, content labels, frames.
 prismcad_add_test(test_eval_comparable SOURCES test_eval_comparable.cpp LIBS pc_eval pc_voxel nlohmann_json::nlohmann_json)
 # Scoring with real solids (pc_eval_job links pc_infer, hence LibTorch).
