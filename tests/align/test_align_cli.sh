@@ -46,5 +46,18 @@ check "no json for a failure" test ! -e "$T/missing.json"
 check "empty file" run 2 align "$SRC/tests/data/mesh/empty.stl"
 check "no file given" run 1 align
 
+# scripts/scan_like.py (the README's scan-like example): the STEP plate's 128³ marching cubes, turned
+# 25° about z, jittered by 0.5 % of its size, 2 % of the triangles removed; the frame found undoes the turn.
+check "voxelize the plate at 128" run 0 voxelize "$SRC/tests/data/step/plate_holes.step" -o "$T/plate128.npy" --res 128
+check "marching cubes" run 0 mesh "$T/plate128.npy" -o "$T/plate128.stl"
+check "scan-like copy" sh -c "python3 '$SRC/scripts/scan_like.py' '$T/plate128.stl' -o '$T/scan.stl' --rotate 0,0,1,25 --seed 3 >/dev/null"
+python3 "$SRC/scripts/scan_like.py" "$T/plate128.stl" -o "$T/scan.stl" --rotate 0,0,1,25 --seed 3 > "$T/scan.txt"
+kept=$(awk '{print $2}' "$T/scan.txt"); all=$(awk '{print $4}' "$T/scan.txt")
+check "about 2 % of the triangles removed" awk -v k="$kept" -v n="$all" 'BEGIN { exit !(k < n && k > 0.97 * n) }'
+check "the same seed, the same file" sh -c "python3 '$SRC/scripts/scan_like.py' '$T/plate128.stl' -o '$T/scan2.stl' --rotate 0,0,1,25 --seed 3 >/dev/null && cmp -s '$T/scan.stl' '$T/scan2.stl'"
+check "align the scan" run 0 align "$T/scan.stl"
+check "the 25° turn found in the scan" grep -Eq "angle: +2[45]\.[0-9]+ degrees" "$T/out"
+check "bad scan_like input" sh -c "! python3 '$SRC/scripts/scan_like.py' '$T/missing.stl' -o '$T/x.stl' 2>/dev/null"
+
 echo "align cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

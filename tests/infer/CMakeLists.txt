@@ -8,6 +8,9 @@ if(TARGET pc_infer)
   prismcad_add_test(test_reconstruct_pose SOURCES test_reconstruct_pose.cpp
     LIBS pc_infer pc_input pc_cad pc_model pc_mesh nlohmann_json::nlohmann_json TKernel TKMath TKBRep TKPrim TKTopAlgo TKBO TKXSBase TKSTEP)
   target_compile_definitions(test_reconstruct_pose PRIVATE PRISMCAD_FREECADCMD="${PRISMCAD_FREECADCMD}")
+  # A DeepCAD part with tilted sketch planes reconstructs in its own pose as well as axis aligned.
+  prismcad_add_test(test_reconstruct_tilted_deepcad SOURCES test_reconstruct_tilted_deepcad.cpp
+    LIBS pc_infer pc_input pc_cad pc_data nlohmann_json::nlohmann_json)
   # The shipped extrusion network on the first parts of the held-out test stream.
   prismcad_add_test(test_shipped_network SOURCES test_shipped_network.cpp LIBS pc_infer pc_data)
 endif()

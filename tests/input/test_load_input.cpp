@@ -218,3 +218,64 @@ TEST(LoadInput, WriteGridRoundTripsEveryFormatWithItsFrame) {
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.error().kind, ErrorKind::Unsupported);
 }
+
+// --align on a voxel grid (InputOptions::align_grids): the frame is found on the grid's surface and the
+// grid resampled into it; without align_grids a grid keeps its frame whatever `align` says.
+TEST(LoadInput, GridAlignsOnlyWhenAskedAndThenResamplesIntoItsFrame) {
+  // A grid of a part lying 25 degrees off (the turned L-bracket of the screenshot fixtures, voxelized
+  // in its pose), written with its frame.
+  const std::string stl = std::string(PRISMCAD_SOURCE_DIR) + "/tests/screenshots/data/turned_bracket.stl";
+  auto posed = load_input(stl);
+  ASSERT_TRUE(posed) << posed.error().message;
+  const std::string npy = (std::filesystem::temp_directory_path() / "prismcad_turned_grid.npy").string();
+  ASSERT_TRUE(write_grid(npy, posed->sdf));
+
+  InputOptions io;
+  io.align = AlignMode::Auto;
+  auto kept = load_input(npy, io);
+  ASSERT_TRUE(kept) << kept.error().message;
+  EXPECT_FALSE(kept->alignment.rotated);
+  EXPECT_EQ(kept->sdf.dims(), posed->sdf.dims());
+
+  io.align_grids = true;
+  auto turned = load_input(npy, io);
+  ASSERT_TRUE(turned) << turned.error().message;
+  const InputAlignment& al = turned->alignment;
+  EXPECT_EQ(al.mode, AlignMode::Auto);
+  ASSERT_TRUE(al.rotated);
+  EXPECT_NEAR(al.angle_degrees, 25.0, 1.5);  // from a voxel surface: within a degree or so
+  EXPECT_TRUE(turned->sdf.isotropic());
+  EXPECT_DOUBLE_EQ(turned->sdf.spacing().x, posed->sdf.spacing().x);
+  // The same part, in its own box: about the same inside volume, and a tight box of 40 x 24 x 16.
+  auto inside_volume = [](const Grid3f& g) {
+    size_t n = 0;
+    for (float v : g.values()) n += v < 0;
+    return double(n) * g.spacing().x * g.spacing().y * g.spacing().z;
+  };
+  EXPECT_NEAR(inside_volume(turned->sdf) / inside_volume(posed->sdf), 1.0, 0.03);
+  Box3d box;
+  for (int i = 0; i < turned->sdf.nx(); ++i)
+    for (int j = 0; j < turned->sdf.ny(); ++j)
+      for (int k = 0; k < turned->sdf.nz(); ++k)
+        if (turned->sdf(i, j, k) < 0) box.add(turned->sdf.voxel_center(i, j, k));
+  double e[3] = {box.hi.x - box.lo.x, box.hi.y - box.lo.y, box.hi.z - box.lo.z};
+  std::sort(e, e + 3);
+  const double h = turned->sdf.spacing().x;
+  EXPECT_NEAR(e[0], 16, 2 * h);
+  EXPECT_NEAR(e[1], 24, 2 * h);
+  EXPECT_NEAR(e[2], 40, 2 * h);
+  // The way back: the aligned part's centroid (inside voxel centres) returns to the posed part's.
+  auto centroid = [](const Grid3f& g) {
+    Vec3d sum{0, 0, 0};
+    double n = 0;
+    for (int i = 0; i < g.nx(); ++i)
+      for (int j = 0; j < g.ny(); ++j)
+        for (int k = 0; k < g.nz(); ++k)
+          if (g(i, j, k) < 0) sum = sum + g.voxel_center(i, j, k), n += 1;
+    return sum / n;
+  };
+  const Vec3d back = input_transform(*turned, CanonicalTransform{}).to_world(centroid(turned->sdf));
+  EXPECT_LT(norm(back - centroid(posed->sdf)), 0.5 * h);
+  std::filesystem::remove(npy);
+  std::filesystem::remove(npy + ".json");
+}
