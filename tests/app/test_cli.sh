@@ -139,9 +139,14 @@ if [ -f "$SRC/assets/weights/profile_ae.pt" ] && [ -f "$SRC/assets/templates/ret
   check "a given rotation is applied" grep -q '"rotated": true' "$T/plate_r_report.json"
   check "the model JSON carries the rotation" grep -q '"rotation"' "$T/plate_r.json"
   check "a rotated model builds again" run 0 build "$T/plate_r.json" -o "$T/plate_r_rebuilt.step"
-  check "a rotation for a voxel grid" run 2 reconstruct "$SAMPLE" -o "$T/recR.step" --align 0,0,1,30
-  check "rotation for a grid says why" err_has "needs a mesh or STEP"
-  check "no STEP for a grid rotation" no_file "$T/recR.step"
+  # Voxel grids keep their frame by default and are aligned only for an explicit --align: a rotation
+  # resamples the grid turned, auto finds the (here: the grid's own) frame on its surface.
+  check "a grid keeps its frame by default" run 0 reconstruct "$SAMPLE" -o "$T/recD.step" --report "$T/recD.json" -q
+  check "default grid alignment is none" grep -q '"mode": "none"' "$T/recD.json"
+  check "a rotation for a voxel grid" run 0 reconstruct "$SAMPLE" -o "$T/recR.step" --align 0,0,1,30 --report "$T/recR.json" -q
+  check "the grid is turned" grep -q '"rotated": true' "$T/recR.json"
+  check "--align auto on a grid" run 0 reconstruct "$SAMPLE" -o "$T/recA.step" --align auto --report "$T/recA.json" -q
+  check "grid frame found from its surface" grep -q '"method": "normals"' "$T/recA.json"
   check "templates index of one template" run 0 templates index --only circle -o "$T/idx.bin"
   check "index written" test -s "$T/idx.bin"
   check "index with an unknown template" run 2 templates index --only nosuchshape -o "$T/idx2.bin"
