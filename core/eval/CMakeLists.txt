@@ -7,6 +7,7 @@ add_library(pc_eval STATIC
   results_file.cpp
   summary_table.cpp
   eval_inputs.cpp
+  eval_rotation.cpp
   eval_batch.cpp
   intent_score.cpp
 )

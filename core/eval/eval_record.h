@@ -38,10 +38,16 @@
 //                gt_cylinders / cylinders, gt_extrusions / extrusions, gt_holes / holes (through holes),
 //                gt_equal_pairs / equal_pairs (kept); a line without a valid solid has found = 0 and
 //                extrusions, holes null
+//   rotate       --rotate: the seed the input was turned by (eval_rotation.h); absent for unturned lines
+//   rotation     --rotate: the turn, 9 numbers row-major (true frame -> turned input)
+//   align_error  --rotate: angular error of the frame found, degrees, modulo the box frame's symmetries
+//   align_angle, align_method, align_axes  --rotate: the angle of the frame found, how it was found and
+//                how many of its axes came from the part (load_input's InputAlignment)
 //   stage, error where it failed ("input", "reconstruct", "score") and why; a reconstruction that ran
 //                but made no valid solid has stage "reconstruct" and the pipeline's last repair note
 //
-// Keys: a line is identified by (input, round); round is compared after rounding to 1e-6 voxels.
+// Keys: a line is identified by (input, round, rotate); round is compared after rounding to 1e-6
+// voxels, and a turned line (rotate set) never replaces an unturned one of the same input.
 //
 // Failure causes: "load" (the input cannot be read or its ground truth built), "voxelization" (the
 // part is thinner than a voxel at 64³: nothing of it is inside at voxelization, whatever the radius),
@@ -50,6 +56,8 @@
 // template fits a decoded loop), "cad" (a model was made but no valid solid), "timeout" (the
 // reconstruction ran past --timeout), "score" (scoring failed), "internal" (the evaluator threw).
 
+#include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -95,6 +103,12 @@ struct EvalRecord {
   std::optional<double> fillet_radius; ///< --fillets: estimated rounding radius, voxels (0: none shown)
   int fillets = 0;                     ///< --fillets: edges filleted
   std::optional<IntentScore> intent;   ///< design intent (ground truth with curves only)
+  std::optional<uint64_t> rotate;      ///< --rotate seed (turned lines only)
+  std::optional<std::array<double, 9>> rotation;  ///< the turn, row-major (turned lines only)
+  std::optional<double> align_error;   ///< degrees (turned lines only)
+  std::optional<double> align_angle;   ///< degrees (turned lines only)
+  std::string align_method;            ///< turned lines only
+  std::optional<int> align_axes;       ///< turned lines: axes found from the part (3 box, 1 cylinder)
 
   /// True when the input could not be loaded (nothing was reconstructed).
   bool input_failed() const { return stage == "input"; }
@@ -112,9 +126,10 @@ std::string failure_cause(const EvalRecord& r);
 /// did not load), "mesh" for mesh, "grid" for synthetic and voxel, empty otherwise.
 std::string ground_truth_of_source(const std::string& source);
 
-/// "input\tround" with the radius printed to 1e-6 voxels: the identity of a line.
-std::string record_key(const std::string& input, double round);
-inline std::string record_key(const EvalRecord& r) { return record_key(r.input, r.round); }
+/// "input\tround" with the radius printed to 1e-6 voxels (and "\trotate SEED" for a turned line):
+/// the identity of a line.
+std::string record_key(const std::string& input, double round, const std::optional<uint64_t>& rotate = std::nullopt);
+inline std::string record_key(const EvalRecord& r) { return record_key(r.input, r.round, r.rotate); }
 
 /// One line of JSON (no newline).
 std::string record_to_json_line(const EvalRecord& r);
