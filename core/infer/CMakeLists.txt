@@ -6,6 +6,11 @@ if(TARGET pc_net)
     head_selection.cpp
     retrieval.cpp
     reconstruct.cpp
+    pair_search.cpp
+    profile_fitting.cpp
+    intent.cpp
+    assembly.cpp
+    repair.cpp
     reconstruct_report.cpp
   )
   target_link_libraries(pc_infer PUBLIC pc_net pc_cad pc_recipe pc_voxel pc_common

@@ -1,0 +1,59 @@
+// Intent, the third stage of Reconstructor::run (reconstruct_stages.h): the choices that make the
+// model read as designed rather than as fitted: a loop's candidate chosen by the input's surface
+// (loop_choice.h), and cross-loop consistency (model_repair.h: planes, concentric circles, equal holes).
+#include <algorithm>
+#include <set>
+
+#include "core/infer/reconstruct_stages.h"
+#include "core/model/model_repair.h"
+
+namespace prismcad {
+namespace reconstruct_stages {
+
+/// The loop choice of loop_choice.h: the candidates within the IoU window of the best (the best-scored
+/// of each template, at most max_candidates) are refitted to `field` and scored; the lowest cost moves
+/// to the front (the others keep their order).
+void choose_by_boundary(LoopResult& lr, const Grid2f& field, const LoopChoiceOptions& opt) {
+  if (!opt.enabled || lr.candidates.empty()) return;
+  double best_iou = 0;
+  for (const LoopCandidate& c : lr.candidates) best_iou = std::max(best_iou, c.fitted_iou);
+  std::vector<size_t> pick;
+  std::set<std::string> seen;
+  for (size_t i = 0; i < lr.candidates.size() && int(pick.size()) < opt.max_candidates; ++i) {
+    const LoopCandidate& c = lr.candidates[i];
+    if (c.fitted_iou < best_iou - opt.iou_window || !seen.insert(c.template_name).second) continue;
+    pick.push_back(i);
+  }
+  std::vector<BoundaryScore> scores;
+  std::vector<ModelSketch> pixel_fits;  // the sketches as the pixel fits left them
+  for (size_t i : pick) {
+    LoopCandidate& c = lr.candidates[i];
+    pixel_fits.push_back(c.sketch);
+    scores.push_back(score_boundary(c.sketch, field, opt));
+    c.boundary_rms = scores.back().rms;
+    c.boundary_cost = scores.back().cost;
+  }
+  const int k = choose_boundary(scores);
+  if (k < 0) return;
+  // The winner keeps its boundary refit when that explains the surface closely (RMS at most
+  // opt.place_rms: a sub-voxel placement, e.g. a hole's true diameter); the others, and a winner whose
+  // boundary stays far from the surface (a rounded input the template does not describe), keep their
+  // pixel fits (the refinement fits them to the model's IoU next).
+  for (size_t q = 0; q < pick.size(); ++q)
+    if (int(q) != k || scores[q].rms > opt.place_rms) lr.candidates[pick[q]].sketch = std::move(pixel_fits[q]);
+  const size_t w = pick[size_t(k)];
+  std::rotate(lr.candidates.begin(), lr.candidates.begin() + long(w), lr.candidates.begin() + long(w) + 1);
+  lr.chosen = 0;
+}
+
+void apply_design_intent(ParametricModel& m, const ReconstructOptions& opt, std::vector<std::string>& notes) {
+  if (!opt.snap) return;
+  const RepairReport pl = snap_planes(m, opt.repair.snap);
+  const RepairReport ci = snap_concentric_circles(m, opt.repair.snap);
+  const RepairReport eq = equal_circle_holes(m, opt.repair.snap);
+  for (const RepairReport* r : {&pl, &ci, &eq})
+    for (const RepairAction& a : r->actions) notes.push_back("consistency: " + a.what);
+}
+
+}  // namespace reconstruct_stages
+}  // namespace prismcad

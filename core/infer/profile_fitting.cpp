@@ -1,0 +1,292 @@
+// Profile fitting, the second stage of Reconstructor::run (reconstruct_stages.h): the loops of a pair's
+// decoded profile images and of the input's optimal profiles, embedded, retrieved and fitted.
+#include <algorithm>
+#include <cmath>
+
+#include "core/infer/planes.h"
+#include "core/infer/reconstruct_stages.h"
+#include "core/infer/refine_model.h"
+#include "core/recipe/orientation.h"
+
+namespace prismcad {
+namespace reconstruct_stages {
+
+bool better(const LoopCandidate& a, const LoopCandidate& b) {
+  if (a.score != b.score) return a.score > b.score;
+  return a.embedding_distance < b.embedding_distance;
+}
+
+/// Search and fits of one loop whose embedding is `emb`.
+LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
+                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t) {
+  auto tl = Clock::now();
+  LoopResult lr;
+  auto hits = nearest_entries(im.index, emb, opt.retrieval_k);
+  const size_t retrieved_count = hits.size();
+  for (const std::string& name : opt.always_try) {
+    auto it = im.default_entry.find(name);
+    if (it == im.default_entry.end()) continue;
+    bool present = false;
+    for (const auto& h : hits)
+      present = present || (im.index.entries[size_t(h.entry)].template_name == name && im.index.entries[size_t(h.entry)].quarter_turns == 0);
+    if (present) continue;
+    double d = 0;
+    const float* e = im.index.embedding(size_t(it->second));
+    for (int j = 0; j < im.index.dim && size_t(j) < emb.size(); ++j) d += (double(e[j]) - emb[size_t(j)]) * (double(e[j]) - emb[size_t(j)]);
+    hits.push_back({it->second, std::sqrt(d)});
+  }
+  t.search_ms += ms_since(tl);
+  auto tf = Clock::now();
+  FitOptions pose = opt.fit;
+  pose.fit_dimensions = false;
+  pose.max_evaluations = opt.pose_evaluations;
+  pose.restarts = 1;
+  std::vector<size_t> entry_of;
+  for (const RetrievalHit& h : hits) {
+    const RetrievalEntry& e = im.index.entries[size_t(h.entry)];
+    auto fr = fit_sketch(*im.entry_template[size_t(h.entry)], im.entry_values[size_t(h.entry)], mask, frame, pose);
+    if (!fr) continue;  // a variation that does not solve as given: not a candidate
+    LoopCandidate c;
+    c.template_name = e.template_name;
+    c.variation = e.variation;
+    c.quarter_turns = e.quarter_turns;
+    c.embedding_distance = h.distance;
+    c.retrieved = size_t(&h - hits.data()) < retrieved_count;
+    c.pose_iou = c.fitted_iou = fr->iou;
+    c.sketch = std::move(fr->sketch);
+    c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
+    lr.candidates.push_back(std::move(c));
+    entry_of.push_back(size_t(h.entry));
+  }
+  // The best by pose-only IoU get the full fit.
+  std::vector<size_t> order(lr.candidates.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return better(lr.candidates[a], lr.candidates[b]); });
+  const size_t nfit = std::min<size_t>(size_t(std::max(0, opt.fit_candidates)), order.size());
+  for (size_t oi = 0; oi < nfit; ++oi) {
+    LoopCandidate& c = lr.candidates[order[oi]];
+    const size_t entry = entry_of[order[oi]];
+    auto fr = fit_sketch(*im.entry_template[entry], im.entry_values[entry], mask, frame, opt.fit);
+    if (!fr || fr->iou < c.pose_iou) continue;  // keep the pose-only fit when the full fit does no better
+    c.fitted = true;
+    c.fitted_iou = fr->iou;
+    c.sketch = std::move(fr->sketch);
+    c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
+  }
+  std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
+  t.fit_ms += ms_since(tf);
+  lr.seconds = ms_since(tl) / 1000.0;
+  return lr;
+}
+
+/// Loops, retrieval and fits of one pair.
+Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& pair, const ReconstructOptions& opt,
+                               ReconstructTimings& t, const Progress* progress) {
+  PairAttempt out;
+  const HeadResult& r = pair.result;
+  const Recipe& recipe = recipe_at(r.recipe);
+  auto t0 = Clock::now();
+  std::vector<ProfileLoop> loops;
+  std::vector<int> loop_extrusion, empty;
+  for (int e = 0; e < recipe.num_extrusions(); ++e) {
+    if (size_t(e) >= r.profiles.size()) return Error(ErrorKind::InvalidValue, "reconstruct: the pair kept no profile images");
+    auto pl = extract_profile_loops(r.profiles[size_t(e)], opt.loops);
+    if (!pl) return pl.error().context("extrusion " + std::to_string(e));
+    if (pl->loops.empty()) {
+      empty.push_back(e);
+      continue;
+    }
+    for (auto& l : pl->loops) {
+      loops.push_back(std::move(l));
+      loop_extrusion.push_back(e);
+    }
+  }
+  t.loops_ms += ms_since(t0);
+  if (!empty.empty()) {
+    std::vector<int> keep;
+    for (int e = 0; e < recipe.num_extrusions(); ++e)
+      if (std::find(empty.begin(), empty.end(), e) == empty.end()) keep.push_back(e);
+    if (reduced_recipe_of(recipe, keep) < 0) {
+      out.failure = "extrusion " + std::to_string(empty.front()) + " decodes no loop" +
+                    (empty.front() == 0 ? "" : " (and no recipe is the same without it)");
+      return out;
+    }
+  }
+
+  auto t1 = Clock::now();
+  std::vector<Grid2f> sdfs;
+  for (const auto& l : loops) sdfs.push_back(l.query_sdf);
+  auto emb = im.ae.encode(sdfs);
+  if (!emb) return emb.error().context("reconstruct: embedding loops");
+  t.retrieval_ms += ms_since(t1);
+
+  for (size_t li = 0; li < loops.size(); ++li) {
+    if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
+    const ProfileLoop& loop = loops[li];
+    Reconstructor::LoopTimings lt;
+    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt);
+    t.retrieval_ms += lt.search_ms;
+    t.fit_ms += lt.fit_ms;
+    lr.extrusion = loop_extrusion[li];
+    lr.component = loop.component;
+    lr.hole = loop.hole;
+    lr.pixels = loop.pixels;
+    if (lr.candidates.empty()) {
+      out.failure = "extrusion " + std::to_string(lr.extrusion) + ": no retrieved template fits a loop";
+      return out;
+    }
+    out.loops.push_back(std::move(lr));
+  }
+  return out;
+}
+
+/// Loops of one profile image, embedded, retrieved and fitted (fit_one), tagged with extrusion e; with
+/// `field` (the input's, loop_choice.h) each loop's candidates are chosen by it.
+Expected<std::vector<LoopResult>> fit_image_loops(const Reconstructor::Impl& im, const Grid2f& image, const ProfileLoopOptions& lo,
+                                                  int e, const ReconstructOptions& opt, ReconstructTimings& t,
+                                                  const Grid2f* field) {
+  auto t0 = Clock::now();
+  auto pl = extract_profile_loops(image, lo);
+  if (!pl) return pl.error();
+  t.loops_ms += ms_since(t0);
+  std::vector<LoopResult> out;
+  if (pl->loops.empty()) return out;
+  auto t1 = Clock::now();
+  std::vector<Grid2f> sdfs;
+  for (const auto& l : pl->loops) sdfs.push_back(l.query_sdf);
+  auto emb = im.ae.encode(sdfs);
+  if (!emb) return emb.error().context("embedding loops");
+  t.retrieval_ms += ms_since(t1);
+  for (size_t li = 0; li < pl->loops.size(); ++li) {
+    const ProfileLoop& loop = pl->loops[li];
+    Reconstructor::LoopTimings lt;
+    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt);
+    t.retrieval_ms += lt.search_ms;
+    t.fit_ms += lt.fit_ms;
+    if (lr.candidates.empty()) return std::vector<LoopResult>();  // a loop nothing fits: not usable
+    if (field) {
+      auto tc = Clock::now();
+      choose_by_boundary(lr, *field, opt.loop_choice);
+      t.fit_ms += ms_since(tc);
+    }
+    lr.extrusion = e;
+    lr.component = loop.component;
+    lr.hole = loop.hole;
+    lr.pixels = loop.pixels;
+    out.push_back(std::move(lr));
+  }
+  return out;
+}
+
+/// Loop extraction from an optimal profile (64², one pixel per voxel column, -1 inside).
+ProfileLoopOptions input_loop_options(const ReconstructOptions& opt) {
+  ProfileLoopOptions lo = opt.loops;
+  lo.image_origin = 0.0;  // pixel p covers [p, p + 1]
+  lo.image_spacing = 1.0;
+  // Specks under 8 voxel columns are where a rounded input and the prisms disagree, not features.
+  lo.min_pixels = std::max(8, opt.loops.min_pixels / 4);
+  lo.threshold = 0.0f;
+  lo.inside_below = true;
+  return lo;
+}
+
+/// The input-profile stage (ReconstructOptions::input_profiles): extrusion by extrusion, the loops of
+/// the IoU-optimal profile given the input replace the decoded ones when the model gets closer to the
+/// input. The planes are first searched against the input (refine_model, planes only) so that the
+/// optimal profiles are taken between planes where the part is.
+Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair, std::vector<LoopResult>& loops,
+                           const Grid3f& input, const CanonicalTransform& tr, const ReconstructOptions& opt,
+                           ReconstructTimings& t, std::vector<std::string>& notes) {
+  auto m = assemble(pair, loops, tr, nullptr);
+  if (!m) return {};  // the build reports it
+  RefineOptions planes_only = opt.refine_options;
+  planes_only.sketches = false;
+  planes_only.rounds = 1;
+  if (auto r = refine_model(*m, input, planes_only); !r) return {};
+  auto vox = ModelVoxelizer::create(*m, input);
+  if (!vox) return {};
+  double current = vox->iou();
+  const std::vector<int> keep = kept_extrusions(recipe_at(pair.result.recipe), loops);
+  const ProfileLoopOptions lo = input_loop_options(opt);
+  const Grid3f recipe_sdf = to_recipe_frame(input, m->orientation);
+  for (size_t ke = 0; ke < keep.size(); ++ke) {
+    const std::vector<uint8_t> mask = vox->optimal_profile(int(ke));
+    // Nothing to gain where the decoded loops already give the optimal profile.
+    long same = 0, either = 0;
+    for (size_t c = 0; c < mask.size(); ++c) {
+      same += mask[c] && vox->profile(int(ke))[c];
+      either += mask[c] || vox->profile(int(ke))[c];
+    }
+    if (either == 0 || double(same) / double(either) >= opt.input_profile_skip_iou) continue;
+    Grid2f image(64, 64, 1.0f);
+    for (size_t c = 0; c < mask.size(); ++c)
+      if (mask[c]) image.data()[c] = -1.0f;
+    const ModelExtrusion& xk = m->extrusions[ke];
+    auto field = extrusion_field(recipe_sdf, xk.axis, xk.start, xk.end, opt.loop_choice);
+    auto fitted = fit_image_loops(im, image, lo, keep[ke], opt, t, field ? &*field : nullptr);
+    if (!fitted) return fitted.error().context("input profile of extrusion " + std::to_string(keep[ke]));
+    bool outer = false;
+    for (const auto& l : *fitted) outer = outer || !l.hole;
+    if (!outer) continue;
+    std::vector<LoopResult> trial;
+    for (const auto& l : loops)
+      if (l.extrusion != keep[ke]) trial.push_back(l);
+    for (auto& l : *fitted) {
+      l.from_input = true;
+      trial.push_back(l);
+    }
+    std::stable_sort(trial.begin(), trial.end(), [](const LoopResult& a, const LoopResult& b) { return a.extrusion < b.extrusion; });
+    auto m2 = assemble(pair, trial, tr, nullptr);
+    if (!m2 || m2->recipe != m->recipe) continue;
+    for (size_t x = 0; x < m2->extrusions.size(); ++x) {
+      m2->extrusions[x].start = m->extrusions[x].start;
+      m2->extrusions[x].end = m->extrusions[x].end;
+    }
+    auto v2 = ModelVoxelizer::create(*m2, input);
+    if (!v2) continue;
+    const double iou = v2->iou();
+    if (iou > current + 1e-4) {
+      notes.push_back("extrusion " + std::to_string(keep[ke]) + ": loops from the input's profile (model IoU " + std::to_string(current) +
+                      " -> " + std::to_string(iou) + ")");
+      loops = std::move(trial);
+      *m = std::move(*m2);
+      *vox = std::move(*v2);
+      current = iou;
+    }
+  }
+  return {};
+}
+
+Expected<std::vector<LoopResult>> fit_single(const Reconstructor::Impl& im, const RankedHead& pair, const Grid3f& canonical_sdf,
+                                             const CanonicalTransform& tr, const ReconstructOptions& opt, ReconstructTimings& t) {
+  ParametricModel m;
+  m.recipe = 0;
+  m.orientation = pair.result.orient;
+  m.transform = tr;
+  ModelExtrusion x;
+  x.axis = Axis::Z;
+  x.op = BoolOp::New;
+  m.extrusions.push_back(x);
+  auto vox = ModelVoxelizer::create(m, canonical_sdf);
+  if (!vox) return vox.error();
+  const OccupancyExtent extent = occupancy_extent(to_recipe_frame(ModelVoxelizer::input_occupancy(canonical_sdf), m.orientation));
+  if (extent.empty()) return std::vector<LoopResult>();
+  vox->set_planes(0, extent.lo[2], extent.hi[2]);
+  const std::vector<uint8_t> mask = vox->optimal_profile(0);
+  Grid2f image(64, 64, 1.0f);
+  for (size_t c = 0; c < mask.size(); ++c)
+    if (mask[c]) image.data()[c] = -1.0f;
+  auto field = extrusion_field(to_recipe_frame(canonical_sdf, m.orientation), Axis::Z, extent.lo[2], extent.hi[2], opt.loop_choice);
+  auto fitted_loops = fit_image_loops(im, image, input_loop_options(opt), 0, opt, t, field ? &*field : nullptr);
+  if (!fitted_loops) return fitted_loops.error().context(pair_tag(pair) + ": input profile");
+  bool outer = false;
+  for (auto& l : *fitted_loops) {
+    l.from_input = true;
+    outer = outer || !l.hole;
+  }
+  if (!outer) return std::vector<LoopResult>();
+  return fitted_loops;
+}
+
+}  // namespace reconstruct_stages
+}  // namespace prismcad
