@@ -20,8 +20,9 @@ constexpr int kExitError = 2;
 
 /// Help of the --rank option of the commands that rank (head, orientation) pairs.
 inline constexpr const char* kRankOptionHelp =
-    "What selects the (head, orientation) pair: bce (the paper: BCE with the input's occupancy) or iou "
-    "(IoU with it, 0.01 less per extrusion beyond the first)";
+    "What selects the (head, orientation) pair: bce (the paper: BCE with the input's occupancy), iou "
+    "(IoU with it, 0.01 less per extrusion beyond the first) or synthesis (reconstruct and eval: every "
+    "recipe x orientation synthesised from the input and ranked by description length, core/infer/pair_search.h)";
 
 /// Prints "prismcad: error: <message>" on stderr and returns kExitError.
 inline int report_error(const Error& e) {

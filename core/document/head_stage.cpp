@@ -1,8 +1,12 @@
 #include "core/document/head_stage.h"
 
+#include <algorithm>
 #include <chrono>
+#include <map>
 
+#include "core/infer/pair_search.h"
 #include "core/mesh/marching_cubes.h"
+#include "core/recipe/orientation.h"
 #include "core/recipe/recipe.h"
 
 namespace prismcad {
@@ -29,6 +33,25 @@ Expected<std::shared_ptr<const HeadGallery>> compute_head_gallery(const Extrusio
   // rank_heads runs the whole batch at once: cancellation is seen when it returns.
   auto ranking = rank_heads(net, canon->sdf, hs);
   if (!ranking) return ranking.error();
+  if (progress.cancelled()) return Error(ErrorKind::Cancelled, "head ranking cancelled");
+  // Every pair's synthesis score (core/infer/pair_search.h) beside its BCE; under
+  // RankCriterion::Synthesis the gallery is ordered by it (BCE breaking ties).
+  if (opt.synthesis) {
+    progress.report(0.5, "pair search");
+    const auto& orients = all_orientations();
+    std::vector<std::vector<double>> bce(size_t(recipe_count()), std::vector<double>(orients.size(), -1.0));
+    for (const RankedHead& p : ranking->pairs) bce[size_t(p.result.recipe)][size_t(p.orientation_index)] = p.result.bce;
+    auto scored = synthesize_pairs(canon->sdf, {}, bce);
+    if (!scored) return scored.error().context("head ranking: pair search");
+    std::map<std::pair<int, int>, double> bits;
+    for (const PairSynthesis& q : *scored) bits[{q.recipe, q.orientation}] = q.bits;
+    for (RankedHead& p : ranking->pairs) p.synthesis_bits = bits[{p.result.recipe, p.orientation_index}];
+    if (opt.rank == RankCriterion::Synthesis)
+      std::stable_sort(ranking->pairs.begin(), ranking->pairs.end(), [](const RankedHead& a, const RankedHead& b) {
+        if (a.synthesis_bits != b.synthesis_bits) return a.synthesis_bits < b.synthesis_bits;
+        return a.result.bce < b.result.bce;
+      });
+  }
   if (progress.cancelled()) return Error(ErrorKind::Cancelled, "head ranking cancelled");
   auto g = std::make_shared<HeadGallery>();
   g->canonical = std::move(*canon);

@@ -3,7 +3,9 @@
 //
 // Head stage (paper section 4.3): the opened model is resampled onto the canonical 64³ grid
 // (core/voxel/normalize.h), every (head, orientation) pair of the set is decoded and ranked by
-// BCE(φ, input occupancy) (core/infer/head_selection.h rank_heads, φ kept), and each pair's φ is mapped
+// BCE(φ, input occupancy) (core/infer/head_selection.h rank_heads, φ kept) or, under
+// RankCriterion::Synthesis, by the description length of its synthesis from the input (pair_search.h;
+// every pair's is kept beside its BCE), and each pair's φ is mapped
 // back to the input frame and turned into a marching-cubes surface for its gallery thumbnail. Frames:
 // surfaces are in the model's own (world) frame and units, like Model::surface.
 //
@@ -34,6 +36,9 @@ struct HeadStageOptions {
   OrientationSet orientations = OrientationSet::Permutations6;  ///< pairs tried: 18 heads x this set
   RankCriterion rank = RankCriterion::Bce;                       ///< what orders them
   bool surfaces = true;  ///< marching cubes of every pair's φ (the gallery); false: ranking only
+  /// Score every pair by its synthesis from the input too (core/infer/pair_search.h, about a second):
+  /// RankedHead::synthesis_bits, shown beside the BCE; rank == Synthesis orders the gallery by it.
+  bool synthesis = true;
 };
 
 /// The ranked pairs of one model and their surfaces.

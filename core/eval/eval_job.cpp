@@ -185,6 +185,7 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   }
   const ReconstructTimings& t = r->timings;
   rec.timings_ms["network"] = t.network_ms;
+  rec.timings_ms["search"] = t.search_ms;
   rec.timings_ms["loops"] = t.loops_ms;
   rec.timings_ms["retrieval"] = t.retrieval_ms;
   rec.timings_ms["fit"] = t.fit_ms;

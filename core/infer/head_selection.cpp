@@ -26,7 +26,8 @@ Expected<OrientationSet> parse_orientation_set(const std::string& s) {
 Expected<RankCriterion> parse_rank_criterion(const std::string& s) {
   if (s == "bce") return RankCriterion::Bce;
   if (s == "iou") return RankCriterion::Iou;
-  return Error(ErrorKind::InvalidValue, "ranking criterion '" + s + "' is not bce or iou");
+  if (s == "synthesis") return RankCriterion::Synthesis;
+  return Error(ErrorKind::InvalidValue, "ranking criterion '" + s + "' is not bce, iou or synthesis");
 }
 
 double iou_rank_score(const HeadResult& r) {

@@ -32,12 +32,15 @@ enum class RankCriterion : int {
   /// IoU of φ < 0 with the input's occupancy less kExtrusionPenalty per extrusion beyond the first,
   /// highest first (BCE breaks ties): an extrusion more must earn its IoU.
   Iou = 1,
+  /// Reconstruction only (core/infer/pair_search.h): the pairs are ordered by the description length
+  /// of their synthesis from the input, the network's BCE breaking ties. rank_heads orders by BCE.
+  Synthesis = 2,
 };
 /// What RankCriterion::Iou charges for each extrusion of a recipe beyond the first.
 constexpr double kExtrusionPenalty = 0.01;
 /// The RankCriterion::Iou score of a pair (higher is better).
 double iou_rank_score(const HeadResult& r);
-/// "bce" or "iou"; error names the text.
+/// "bce", "iou" or "synthesis"; error names the text.
 Expected<RankCriterion> parse_rank_criterion(const std::string& s);
 
 struct HeadSelectionOptions {
@@ -51,6 +54,12 @@ struct HeadSelectionOptions {
 struct RankedHead {
   HeadResult result;          ///< φ, profiles, envelopes, BCE, IoU (recipe frame)
   int orientation_index = 0;  ///< index into all_orientations()
+  /// RankCriterion::Synthesis (core/infer/pair_search.h): the description length of the pair's
+  /// synthesis from the input, bits (-1: not scored).
+  double synthesis_bits = -1;
+  /// A pair the synthesis added: its envelopes are the synthesis's planes, it has no φ or profile
+  /// images, and its BCE is the network's for the same pair when that was evaluated (else -1).
+  bool synthesized = false;
 };
 
 struct HeadRanking {

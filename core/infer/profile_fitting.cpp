@@ -288,5 +288,32 @@ Expected<std::vector<LoopResult>> fit_single(const Reconstructor::Impl& im, cons
   return fitted_loops;
 }
 
+Expected<std::vector<LoopResult>> fit_synthesized(const Reconstructor::Impl& im, const RankedHead& pair, const MaskFit& fit,
+                                                  const Grid3f& canonical_sdf, const ReconstructOptions& opt, ReconstructTimings& t) {
+  const Recipe& recipe = recipe_at(pair.result.recipe);
+  const Grid3f recipe_sdf = to_recipe_frame(canonical_sdf, pair.result.orient);
+  const ProfileLoopOptions lo = input_loop_options(opt);
+  std::vector<LoopResult> loops;
+  for (int e = 0; e < recipe.num_extrusions() && size_t(e) < fit.profiles.size(); ++e) {
+    const std::vector<uint8_t>& mask = fit.profiles[size_t(e)];
+    if (std::none_of(mask.begin(), mask.end(), [](uint8_t v) { return v != 0; })) continue;
+    Grid2f image(64, 64, 1.0f);
+    for (size_t c = 0; c < mask.size(); ++c)
+      if (mask[c]) image.data()[c] = -1.0f;
+    const auto [start, end] = fit.planes[size_t(e)];
+    auto field = extrusion_field(recipe_sdf, recipe.extrusions[size_t(e)].axis, start, end, opt.loop_choice);
+    auto fitted = fit_image_loops(im, image, lo, e, opt, t, field ? &*field : nullptr);
+    if (!fitted) return fitted.error().context(pair_tag(pair) + ": synthesis profile of extrusion " + std::to_string(e));
+    for (auto& l : *fitted) {
+      l.from_input = true;
+      loops.push_back(std::move(l));
+    }
+  }
+  bool base = false;
+  for (const auto& l : loops) base = base || (l.extrusion == 0 && !l.hole);
+  if (!base) loops.clear();
+  return loops;
+}
+
 }  // namespace reconstruct_stages
 }  // namespace prismcad

@@ -3,6 +3,7 @@
 #include "core/infer/reconstruct.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/infer/reconstruct_stages.h"
 #include "core/infer/compose_sketch.h"
@@ -97,6 +98,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     int pair = 0;
     std::vector<LoopResult> loops;
     PreparedModel prep;  ///< quick preparation (planes searched, sketches as fitted): the ranking key
+    double bits = 0;     ///< synthesis: fitted_bits of prep.model (the ranking key there)
   };
   std::vector<bool> tried(res.ranking.pairs.size(), false);
   auto fit_trial = [&](int index, std::vector<Trial>& pool) -> Expected<bool> {
@@ -146,9 +148,103 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     return {};
   };
 
+  // Builds the pool's pairs in order until one gives a valid solid (repair.cpp build_with_swaps). The
+  // first pair's result is kept when none is valid; the first valid one is the answer.
+  bool have = false;
+  auto build_pool = [&](std::vector<Trial>& pool) -> Status {
+    if (progress) progress->report(0.85, "CAD");
+      for (Trial& t : pool) {
+        ReconstructResult trial;
+        trial.transform = transform;
+        trial.input = res.input;
+        trial.fine = res.fine;
+        trial.pair = t.pair;
+        trial.loops = std::move(t.loops);
+        std::swap(trial.ranking, res.ranking);
+        trial.repairs = std::move(res.repairs);
+        trial.timings = res.timings;
+        const Status built = build_with_swaps(trial, opt, opt.max_candidate_swaps);
+        std::swap(trial.ranking, res.ranking);
+        res.repairs = std::move(trial.repairs);
+        res.timings = trial.timings;
+        if (!built) return built.error();
+        if (!trial.model.extrusions.empty()) {
+          auto iou = model_input_iou(trial.model, canonical_sdf);
+          trial.model_iou = iou ? *iou : 0.0;
+        }
+        const std::string tag = pair_tag(res.ranking.pairs[size_t(t.pair)]);
+        // The first pair's result is kept when none is valid; the first valid one is the answer.
+        if (!have || trial.valid) {
+          res.pair = trial.pair;
+          res.loops = std::move(trial.loops);
+          res.model = std::move(trial.model);
+          res.solid = trial.solid;
+          res.valid = trial.valid;
+          res.model_iou = trial.model_iou;
+          res.refine = trial.refine;
+          have = true;
+        }
+        if (trial.valid) {
+          if (pool.size() > 1) res.repairs.push_back(tag + ": kept (model IoU " + std::to_string(trial.model_iou) + ")");
+          break;
+        }
+        res.repairs.push_back(tag + ": no valid solid; trying the next pair");
+      }
+    return {};
+  };
+
+  // Synthesis (RankCriterion::Synthesis, pair_search.h): the best-scored pairs with their loops fitted
+  // from the synthesis's profiles, built in the order of their fitted models' description length.
+  if (opt.rank == RankCriterion::Synthesis && opt.head < 0) {
+    if (progress) progress->report(0.15, "pair search");
+    auto ts = Clock::now();
+    auto synth = synthesis_pairs(canonical_sdf, opt, res.ranking);
+    if (!synth) return synth.error();
+    res.timings.search_ms = ms_since(ts);
+    tried.resize(res.ranking.pairs.size(), false);
+    std::vector<Trial> pool;
+    for (const SynthesizedPair& sp : *synth) {
+      if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
+      tried[size_t(sp.pair)] = true;
+      const RankedHead& pair = res.ranking.pairs[size_t(sp.pair)];
+      const std::string tag = pair_tag(pair);
+      auto loops = fit_synthesized(im, pair, sp.fit, canonical_sdf, opt, res.timings);
+      if (!loops) return loops.error();
+      if (loops->empty()) {
+        res.repairs.push_back(tag + ": the synthesis profile of the base gives no loop");
+        continue;
+      }
+      Trial t;
+      t.pair = sp.pair;
+      t.loops = std::move(*loops);
+      auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick_options(opt), res.timings);
+      if (!prep) {
+        res.repairs.push_back(tag + ": " + prep.error().message);
+        continue;
+      }
+      t.prep = std::move(*prep);
+      auto vox = ModelVoxelizer::create(t.prep.model, canonical_sdf);
+      if (!vox) return vox.error();
+      const auto [inter, uni] = vox->counts();
+      t.bits = fitted_bits(t.prep.model, uni - inter, opt.synthesis);
+      pool.push_back(std::move(t));
+    }
+    std::stable_sort(pool.begin(), pool.end(), [&](const Trial& a, const Trial& b) {
+      if (a.bits != b.bits) return a.bits < b.bits;
+      const double ba = res.ranking.pairs[size_t(a.pair)].result.bce, bb = res.ranking.pairs[size_t(b.pair)].result.bce;
+      return (ba < 0 ? 1e300 : ba) < (bb < 0 ? 1e300 : bb);
+    });
+    std::string line = "pairs by fitted bits (synthesis):";
+    for (const Trial& t : pool)
+      line += " " + pair_tag(res.ranking.pairs[size_t(t.pair)]).substr(5) + " " + std::to_string(long(std::lround(t.bits))) +
+              " (IoU " + std::to_string(t.prep.iou).substr(0, 5) + ")";
+    res.repairs.push_back(line);
+    if (Status st = build_pool(pool); !st) return st.error();
+  }
+
   size_t next = 0;
   int fitted = 0;
-  bool have = false, first_round = true;
+  bool first_round = true;
   while (!res.valid) {
     std::vector<Trial> pool;
     const int target = first_round ? std::max(1, opt.compare_pairs) : fitted + 1;
@@ -180,44 +276,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
         line += " " + pair_tag(res.ranking.pairs[size_t(t.pair)]).substr(5) + " " + std::to_string(t.prep.iou).substr(0, 5);
       res.repairs.push_back(line);
     }
-    if (progress) progress->report(0.85, "CAD");
-    for (Trial& t : pool) {
-      ReconstructResult trial;
-      trial.transform = transform;
-      trial.input = res.input;
-      trial.fine = res.fine;
-      trial.pair = t.pair;
-      trial.loops = std::move(t.loops);
-      std::swap(trial.ranking, res.ranking);
-      trial.repairs = std::move(res.repairs);
-      trial.timings = res.timings;
-      const Status built = build_with_swaps(trial, opt, opt.max_candidate_swaps);
-      std::swap(trial.ranking, res.ranking);
-      res.repairs = std::move(trial.repairs);
-      res.timings = trial.timings;
-      if (!built) return built.error();
-      if (!trial.model.extrusions.empty()) {
-        auto iou = model_input_iou(trial.model, canonical_sdf);
-        trial.model_iou = iou ? *iou : 0.0;
-      }
-      const std::string tag = pair_tag(res.ranking.pairs[size_t(t.pair)]);
-      // The first pair's result is kept when none is valid; the first valid one is the answer.
-      if (!have || trial.valid) {
-        res.pair = trial.pair;
-        res.loops = std::move(trial.loops);
-        res.model = std::move(trial.model);
-        res.solid = trial.solid;
-        res.valid = trial.valid;
-        res.model_iou = trial.model_iou;
-        res.refine = trial.refine;
-        have = true;
-      }
-      if (trial.valid) {
-        if (pool.size() > 1) res.repairs.push_back(tag + ": kept (model IoU " + std::to_string(trial.model_iou) + ")");
-        break;
-      }
-      res.repairs.push_back(tag + ": no valid solid; trying the next pair");
-    }
+    if (Status st = build_pool(pool); !st) return st.error();
     if (fitted >= std::max(1, opt.max_pairs) || next >= order.size()) break;
   }
   if (!have) res.pair = order.empty() ? 0 : order.front();

@@ -25,6 +25,7 @@
 #include "core/infer/fit_sketch.h"
 #include "core/infer/head_selection.h"
 #include "core/infer/loop_choice.h"
+#include "core/infer/pair_search.h"
 #include "core/infer/profile_loops.h"
 #include "core/infer/refine_model.h"
 #include "core/voxel/fine_occupancy.h"
@@ -57,6 +58,12 @@ struct ReconstructOptions {
   /// either way) for twice the network time.
   OrientationSet orientations = OrientationSet::Paper3;
   RankCriterion rank = RankCriterion::Bce;  ///< what orders the pairs (core/infer/head_selection.h)
+  /// rank == Synthesis (pair_search.h): every (recipe, orientation) pair is scored by its synthesis
+  /// from the input; the synthesis_pairs best get their loops fitted from the input's profiles, and
+  /// are built in the order of the description length of their fitted models (fitted_bits, BCE
+  /// breaking ties). When none of them gives a valid solid, the network's pairs follow as with Bce.
+  SynthesisOptions synthesis;
+  int synthesis_pairs = 3;
   int head = -1;          ///< >= 0: use this recipe index instead of the best-ranked head
   int orientation = -1;   ///< >= 0: with `head`, this index into all_orientations() (else the head's best)
   int retrieval_k = 10;   ///< nearest variations retrieved per loop
@@ -138,7 +145,7 @@ struct LoopResult {
 };
 
 struct ReconstructTimings {
-  double network_ms = 0, loops_ms = 0, retrieval_ms = 0, fit_ms = 0, refine_ms = 0, cad_ms = 0, total_ms = 0;
+  double network_ms = 0, search_ms = 0, loops_ms = 0, retrieval_ms = 0, fit_ms = 0, refine_ms = 0, cad_ms = 0, total_ms = 0;
 };
 
 struct ReconstructResult {

@@ -13,7 +13,9 @@ nlohmann::json pair_json(const RankedHead& p) {
           {"orientation", p.orientation_index},
           {"orientation_name", p.result.orient.name()},
           {"bce", p.result.bce},
-          {"iou", p.result.iou}};
+          {"iou", p.result.iou},
+          {"synthesis_bits", p.synthesis_bits},
+          {"synthesized", p.synthesized}};
 }
 
 }  // namespace
@@ -66,7 +68,7 @@ std::string ReconstructResult::report_json() const {
                   {"volume", solid.volume()},
                   {"bounds", {b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z}}};
   }
-  j["timings_ms"] = {{"network", timings.network_ms}, {"loops", timings.loops_ms}, {"retrieval", timings.retrieval_ms},
+  j["timings_ms"] = {{"network", timings.network_ms}, {"search", timings.search_ms}, {"loops", timings.loops_ms}, {"retrieval", timings.retrieval_ms},
                      {"fit", timings.fit_ms},         {"refine", timings.refine_ms}, {"cad", timings.cad_ms},     {"total", timings.total_ms}};
   return j.dump(2) + "\n";
 }

@@ -63,6 +63,22 @@ Expected<std::vector<int>> pair_order(const Reconstructor::Impl& im, const Grid3
 /// The best-ranked recipe A pair whose recipe z is input axis `axis`, or -1.
 int best_single_extrusion_pair(const HeadRanking& ranking, int axis);
 
+/// A pair the synthesis chose: its index in the ranking (appended, RankedHead::synthesized) and the
+/// planes and profiles it was scored with.
+struct SynthesizedPair {
+  int pair = 0;
+  MaskFit fit;
+  long errors = 0;
+  int extrusions = 0, loops = 0;
+};
+/// RankCriterion::Synthesis: every pair scored (synthesize_pairs, the network's BCE as the tie-break);
+/// each of the ranking's pairs gets its class's synthesis_bits, and the opt.synthesis_pairs best
+/// classes are appended to the ranking as synthesized pairs (envelopes from their planes), best first;
+/// a class that scores exactly as one taken (errors, extrusions, loops) is the same explanation and
+/// is skipped.
+Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_sdf, const ReconstructOptions& opt,
+                                                       HeadRanking& ranking);
+
 // ---- profile fitting (profile_fitting.cpp) ----
 
 struct PairAttempt {
@@ -96,6 +112,12 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
 /// majority of each column), fitted like a decoded profile. Empty when the profile gives no outer loop.
 Expected<std::vector<LoopResult>> fit_single(const Reconstructor::Impl& im, const RankedHead& pair, const Grid3f& canonical_sdf,
                                              const CanonicalTransform& tr, const ReconstructOptions& opt, ReconstructTimings& t);
+
+/// The loops of a synthesized pair: each extrusion's synthesis profile split into loops and fitted
+/// (fit_image_loops, chosen by the input's surface between its planes). Empty when the base has no
+/// outer loop.
+Expected<std::vector<LoopResult>> fit_synthesized(const Reconstructor::Impl& im, const RankedHead& pair, const MaskFit& fit,
+                                                  const Grid3f& canonical_sdf, const ReconstructOptions& opt, ReconstructTimings& t);
 
 // ---- intent (intent.cpp) ----
 

@@ -81,6 +81,30 @@ TEST(DocumentHeads, OpenRanksEveryPairBestFirstWithSurfacesAndProfiles) {
   }
 }
 
+TEST(DocumentHeads, EveryPairCarriesItsSynthesisScoreAndSynthesisRankingOrdersByIt) {
+  if (!have_weights()) GTEST_SKIP() << "no " << kWeights;
+  for (RankCriterion rank : {RankCriterion::Bce, RankCriterion::Synthesis}) {
+    DocumentOptions o = net_options();
+    o.heads.rank = rank;
+    Document d(o);
+    open_and_wait(d, kSample);
+    ASSERT_FALSE(d.error()) << d.error()->message;
+    const HeadGallery* g = d.head_gallery();
+    ASSERT_NE(g, nullptr);
+    ASSERT_EQ(g->ranking.pairs.size(), size_t(recipe_count() * 3));
+    for (size_t i = 0; i < g->ranking.pairs.size(); ++i) {
+      const RankedHead& p = g->ranking.pairs[i];
+      EXPECT_GT(p.synthesis_bits, 0.0);
+      if (i == 0) continue;
+      const RankedHead& q = g->ranking.pairs[i - 1];
+      if (rank == RankCriterion::Bce) EXPECT_LE(q.result.bce, p.result.bce);
+      else EXPECT_LE(q.synthesis_bits, p.synthesis_bits);
+    }
+    // The bracket is a plate with a boss: under synthesis no single extrusion comes first.
+    if (rank == RankCriterion::Synthesis) EXPECT_GT(recipe_at(g->ranking.pairs[0].result.recipe).num_extrusions(), 1);
+  }
+}
+
 TEST(DocumentHeads, SelectHeadOverridesRecomputesProfilesAndUndoRestores) {
   if (!have_weights()) GTEST_SKIP() << "no " << kWeights;
   Document d(net_options());

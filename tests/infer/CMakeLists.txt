@@ -1,5 +1,8 @@
 if(TARGET pc_infer)
   prismcad_add_test(test_infer SOURCES test_head_selection.cpp test_retrieval.cpp LIBS pc_infer)
+  prismcad_add_test(test_pair_search SOURCES test_pair_search.cpp LIBS pc_infer pc_input)
+  # The bundled samples come back as designed (assets/samples/README.md), pairs ranked by synthesis.
+  prismcad_add_test(test_sample_designs SOURCES test_sample_designs.cpp LIBS pc_infer pc_input)
   # End to end with the shipped weights and index (core/infer/reconstruct.h).
   prismcad_add_test(test_reconstruct SOURCES test_reconstruct.cpp LIBS pc_infer pc_input pc_mesh nlohmann_json::nlohmann_json)
   # Parts in any pose: rotated (19-45°) and scan-like copies of OCCT-built parts through load_input's

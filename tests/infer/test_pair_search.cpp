@@ -1,0 +1,117 @@
+// Pair search by synthesis (core/infer/pair_search.h) on built parts and the bundled samples: the
+// symmetry classes, the loop count of a mask, and the description length choosing the recipe a part
+// was designed as.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "core/infer/pair_search.h"
+#include "core/input/load_input.h"
+#include "core/recipe/recipe.h"
+#include "core/voxel/normalize.h"
+
+namespace prismcad {
+namespace {
+
+namespace {
+std::string asset(const std::string& rel) { return std::string(PRISMCAD_ASSETS_DIR) + "/" + rel; }
+
+}  // namespace
+Grid3f canonical_sample(const std::string& name) {
+  auto in = load_input(asset(name));
+  EXPECT_TRUE(in) << name;
+  auto c = to_canonical(in->sdf);
+  EXPECT_TRUE(c) << name;
+  return c ? c->sdf : Grid3f();
+}
+
+}  // namespace
+int id(char c) { return *recipe_index(std::string(1, c)); }
+
+namespace {
+TEST(PairSearch, SymmetryClassesAreTheHeadersCount) {
+  std::set<std::string> keys;
+  std::map<int, std::set<std::string>> per_recipe;
+  for (int r = 0; r < recipe_count(); ++r)
+    for (const Orientation& o : all_orientations()) {
+      keys.insert(pair_symmetry_key(r, o));
+      per_recipe[r].insert(pair_symmetry_key(r, o));
+    }
+  EXPECT_EQ(keys.size(), 100u);
+  EXPECT_EQ(per_recipe[id('A')].size(), 3u);   // the axis only
+  EXPECT_EQ(per_recipe[id('B')].size(), 3u);   // the axis: a boss on a plate is a plate on a boss
+  EXPECT_EQ(per_recipe[id('D')].size(), 6u);   // the axis and which way the common start faces
+  EXPECT_EQ(per_recipe[id('E')].size(), 6u);   // the base's axis and the cut's
+  EXPECT_EQ(per_recipe[id('F')].size(), 3u);   // two joined: the pair of axes
+  EXPECT_EQ(per_recipe[id('N')].size(), 1u);   // three orthogonal joins
+  EXPECT_EQ(per_recipe[id('J')].size(), 3u);   // the base's axis; the two cuts commute
+  EXPECT_EQ(per_recipe[id('M')].size(), 12u);
+}
+
+TEST(PairSearch, MaskLoopsCountOutersAndHolesButNotSpecks) {
+  std::vector<uint8_t> m(64 * 64, 0);
+  auto box = [&](int u0, int u1, int v0, int v1, uint8_t val) {
+    for (int u = u0; u < u1; ++u)
+      for (int v = v0; v < v1; ++v) m[size_t(u * 64 + v)] = val;
+  };
+  box(10, 40, 10, 40, 1);  // a plate
+  box(15, 20, 15, 20, 0);  // a hole
+  box(30, 35, 30, 35, 0);  // another
+  box(50, 60, 50, 60, 1);  // a second component
+  box(2, 4, 2, 4, 1);      // a 4-pixel speck
+  EXPECT_EQ(count_mask_loops(m, 8), 4);
+  EXPECT_EQ(count_mask_loops(m, 1), 5);
+}
+
+TEST(PairSearch, TheBracketNeedsTwoExtrusionsAndAChangedSymmetricPairScoresTheSame) {
+  const Grid3f sdf = canonical_sample("samples/bracket.npy");
+  auto t0 = std::chrono::steady_clock::now();
+  auto pairs = synthesize_pairs(sdf);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(pairs) << pairs.error().message;
+  ASSERT_EQ(pairs->size(), 216u);
+  std::printf("synthesis of 216 pairs (100 distinct): %.0f ms\n", ms);
+  size_t distinct = 0;
+  double best_a = 1e300, best_b = 1e300;
+  for (size_t i = 0; i < pairs->size(); ++i) {
+    const PairSynthesis& p = (*pairs)[i];
+    if (p.same_as < 0) {
+      ++distinct;
+      EXPECT_EQ(i + 1, distinct) << "the distinct pairs come first";
+      if (i > 0) EXPECT_GE(p.bits, (*pairs)[i - 1].bits) << "lowest bits first";
+      EXPECT_NEAR(p.bits, synthesis_bits(p.errors, p.extrusions, p.loops, {}), 1e-9);
+    } else {
+      ASSERT_LT(size_t(p.same_as), distinct);
+      EXPECT_EQ(p.bits, (*pairs)[size_t(p.same_as)].bits);
+    }
+    if (recipe_at(p.recipe).id == 'A') best_a = std::min(best_a, p.bits);
+    if (recipe_at(p.recipe).id == 'B') best_b = std::min(best_b, p.bits);
+  }
+  EXPECT_EQ(distinct, 100u);
+  // One extrusion leaves out the boss or the plate: thousands of voxels. The boss on the plate explains
+  // them for 2 planes and 2 loops.
+  EXPECT_LT(best_b + 2000, best_a);
+  EXPECT_GE(pairs->front().extrusions, 2);
+  // Symmetry checked by computing it: B upside down (o2) scores as B (o0), as the classes say.
+  std::vector<double> iou;
+  for (int o : {0, 2}) {
+    auto fit = fit_recipe_masks(id('B'), all_orientations()[size_t(o)], sdf);
+    ASSERT_TRUE(fit);
+    std::printf("B/o%d mask fit IoU %.4f\n", o, fit->iou);
+    iou.push_back(fit->iou);
+  }
+  EXPECT_GT(iou[0], 0.97);
+  EXPECT_NEAR(iou[0], iou[1], 0.002);
+  EXPECT_EQ(pair_symmetry_key(id('B'), all_orientations()[0]), pair_symmetry_key(id('B'), all_orientations()[2]));
+  EXPECT_NE(pair_symmetry_key(id('D'), all_orientations()[0]), pair_symmetry_key(id('D'), all_orientations()[2]));
+}
+
+TEST(PairSearch, ABadGridIsAnError) {
+  EXPECT_FALSE(synthesize_pairs(Grid3f(32, 32, 32, 1.0f)));
+}
+
+}  // namespace
+}  // namespace prismcad
