@@ -97,11 +97,16 @@ TEST(DocumentHeads, EveryPairCarriesItsSynthesisScoreAndSynthesisRankingOrdersBy
       EXPECT_GT(p.synthesis_bits, 0.0);
       if (i == 0) continue;
       const RankedHead& q = g->ranking.pairs[i - 1];
-      if (rank == RankCriterion::Bce) EXPECT_LE(q.result.bce, p.result.bce);
-      else EXPECT_LE(q.synthesis_bits, p.synthesis_bits);
+      if (rank == RankCriterion::Bce) {
+        EXPECT_LE(q.result.bce, p.result.bce);
+      } else {
+        EXPECT_LE(q.synthesis_bits, p.synthesis_bits);
+      }
     }
     // The bracket is a plate with a boss: under synthesis no single extrusion comes first.
-    if (rank == RankCriterion::Synthesis) EXPECT_GT(recipe_at(g->ranking.pairs[0].result.recipe).num_extrusions(), 1);
+    if (rank == RankCriterion::Synthesis) {
+      EXPECT_GT(recipe_at(g->ranking.pairs[0].result.recipe).num_extrusions(), 1);
+    }
   }
 }
 
