@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "core/infer/fit_sketch.h"
+#include "core/infer/loop_choice.h"
 #include "core/sketch/rasterize.h"
 
 namespace prismcad {
@@ -427,7 +428,9 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
   const auto t0 = std::chrono::steady_clock::now();
   if (canonical_sdf && (canonical_sdf->nx() != 64 || canonical_sdf->ny() != 64 || canonical_sdf->nz() != 64))
     return Error(ErrorKind::InvalidValue, "fine refinement: the input SDF must be 64^3");
-  const Grid3f recipe_sdf = canonical_sdf && opt.sdf_planes ? to_recipe_frame(*canonical_sdf, m.orientation) : Grid3f();
+  const Grid3f recipe_sdf =
+      canonical_sdf && (opt.sdf_planes || opt.sdf_sketches) ? to_recipe_frame(*canonical_sdf, m.orientation) : Grid3f();
+  const LoopChoiceOptions lc;
   auto created = FineModelVoxelizer::create(m, fine);
   if (!created) return created.error().context("fine refinement");
   FineModelVoxelizer& vox = *created;
@@ -514,6 +517,11 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         ModelExtrusion& x = m.extrusions[e];
         if (x.sketches.empty()) continue;
         const FineModelVoxelizer::ColumnGains gains = vox.column_gains(int(e));
+        std::optional<Grid2f> field;
+        if (!recipe_sdf.empty() && opt.sdf_sketches) {
+          auto f = extrusion_field(recipe_sdf, x.axis, x.start, x.end, lc);
+          if (f) field = std::move(*f);
+        }
         for (size_t si = 0; si < x.sketches.size(); ++si) {
           const int left = opt.max_sketch_evaluations - sketch_evaluations;
           if (left < 20) break;
@@ -544,6 +552,35 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
                                   x.sketches[si].template_name + "): fine IoU " + fmt(start) + " -> " + fmt(r->iou));
             x.sketches[si] = std::move(r->sketch);
             x.sketches[si].fitted_iou = fitted;
+          }
+          // The cells fix the sketch's edges only to within a fine cell: with the input SDF, the sketch
+          // then moves (Nelder-Mead again) to where its boundary lies closest to the SDF's zero level set
+          // (loop_choice.h's boundary RMS), never losing a cell of fine IoU.
+          if (field) {
+            const double ref = objective(x.sketches[si].placed_profile());
+            const double rms0 = boundary_rms(x.sketches[si].placed_profile(), *field, lc);
+            const PlacedProfileScore polish = [&](const Profile& p, Vec2d t, double sc) {
+              const Profile placed = transform_profile(p, t, sc);
+              const double f = objective(placed);
+              if (f < ref) return f - 1.0;
+              return 1.0 - boundary_rms(placed, *field, lc) / lc.clamp;
+            };
+            FitOptions po = fo;
+            po.max_evaluations = opt.sdf_sketch_evaluations;
+            po.initial_step = std::clamp(0.25 * opt.step_voxels / smallest, 0.001, 0.3);
+            auto q = po.max_evaluations > 0 ? refit_sketch(x.sketches[si], polish, po) : Expected<FitResult>(Error(ErrorKind::InvalidValue, "off"));
+            if (q) {
+              rep.evaluations += q->evaluations;
+              sketch_evaluations += q->evaluations;
+            }
+            if (q && q->iou > 1.0 - rms0 / lc.clamp + 1e-9) {
+              const double fitted = x.sketches[si].fitted_iou;
+              rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" +
+                                    x.sketches[si].template_name + "): boundary RMS to the input SDF " + fmt(rms0) + " -> " +
+                                    fmt((1.0 - q->iou) * lc.clamp));
+              x.sketches[si] = std::move(q->sketch);
+              x.sketches[si].fitted_iou = fitted;
+            }
           }
         }
         vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));

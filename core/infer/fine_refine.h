@@ -14,7 +14,7 @@
 //    boundaries within `plane_range` voxels of its value. The cells fix a plane only to within the
 //    half cells on either side of a boundary: a plane that must move goes to the nearest value in that
 //    range (nearest_consistent), so an earlier stage's sub-voxel estimate is kept where the fine input
-//    allows it.
+//    allows it; with the 64³ input SDF, to the face its zero crossings give (sdf_planes).
 //  * Sketches: each sketch is re-fitted with Nelder-Mead (fit_sketch.h refit_sketch: dimensions and
 //    placement through libslvs, constraints kept, the sketch stays editable) against the fine IoU of the
 //    WHOLE model. One evaluation does not rebuild the model: with the other extrusions and the planes
@@ -22,8 +22,11 @@
 //    so the column's change of intersection and union is computed once per sketch (column_gains) and an
 //    evaluation is a scan conversion of the solved profile summing those gains over per-row prefix sums
 //    (n rows, a few crossings each).
+//  * With the 64³ input SDF, each sketch refit is followed by a second one that, among the placements with
+//    the same fine cells, puts the boundary on the SDF's zero level set (sdf_sketches): the cells say
+//    where an edge is to within a fine cell, the exact SDF of a mesh or STEP input says where in it.
 //  * The two alternate for `rounds` rounds or until a round gains less than `min_gain`; a change is
-//    kept only when it raises the fine IoU.
+//    kept only when it raises the fine IoU (the SDF placements only move within equal fine IoU).
 
 #include <cstdint>
 #include <memory>
@@ -105,6 +108,11 @@ struct FineRefineOptions {
   /// crossings put there (the median over the voxel columns crossing it), also when it does not move
   /// otherwise. Clamped to the range, so the fine IoU is the same.
   bool sdf_planes = true;
+  /// With the input SDF: after each sketch's refit, a second Nelder-Mead moves it to where its boundary
+  /// lies closest to the SDF's zero level set (loop_choice.h boundary_rms over the extrusion's field)
+  /// among the placements that lose no fine cell; at most this many evaluations (0: off).
+  bool sdf_sketches = true;
+  int sdf_sketch_evaluations = 80;
   int sketch_evaluations = 150;  ///< Nelder-Mead evaluations per sketch per round
   int max_sketch_evaluations = 900;  ///< sketch evaluations in all
   double step_voxels = 0.5;      ///< first simplex step, voxels of the sketch's smaller side
