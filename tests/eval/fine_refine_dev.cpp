@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <sys/resource.h>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -29,6 +30,13 @@
 using namespace prismcad;
 
 namespace {
+
+/// Processor time of the whole process (all threads), ms: comparable across runs on a loaded machine.
+double cpu_ms() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return (double(u.ru_utime.tv_sec) + double(u.ru_stime.tv_sec)) * 1e3 + (double(u.ru_utime.tv_usec) + double(u.ru_stime.tv_usec)) * 1e-3;
+}
 
 double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -202,13 +210,16 @@ int main(int argc, char** argv) {
         line["fine_cells"] = fine->count();
         const auto shared = std::make_shared<const FineOccupancy>(std::move(*fine));
         auto t1 = std::chrono::steady_clock::now();
+        const double c0 = cpu_ms();
         auto r0 = rec->run(in->input_sdf, CanonicalTransform{}, opt.reconstruct);
-        const double ms0 = ms_since(t1);
+        const double ms0 = ms_since(t1), cpu0 = cpu_ms() - c0;
         auto t2 = std::chrono::steady_clock::now();
+        const double c1 = cpu_ms();
         auto r1 = rec->run(in->input_sdf, CanonicalTransform{}, opt.reconstruct, nullptr, shared);
-        const double ms1 = ms_since(t2);
+        const double ms1 = ms_since(t2), cpu1 = cpu_ms() - c1;
         if (r0) {
           line["without"] = scored(*r0, *in, opt, ms0);
+          line["without"]["cpu_ms"] = cpu0;
           // The model built without the fine input, scored against it (what the fine stage starts from
           // when the same pair is built).
           auto v = FineModelVoxelizer::create(r0->model, *shared);
@@ -218,6 +229,7 @@ int main(int argc, char** argv) {
         }
         if (r1) {
           line["with"] = scored(*r1, *in, opt, ms1);
+          line["with"]["cpu_ms"] = cpu1;
           auto v = FineModelVoxelizer::create(r1->model, *shared);
           line["with"]["fine_iou_final"] = v ? v->iou() : -1.0;  // after snapping and the build's repairs
           if (std::getenv("FINE_DEBUG")) {

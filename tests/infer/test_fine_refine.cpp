@@ -2,10 +2,12 @@
 // 64³ one at n = 64 in every orientation, the fine input is permuted into the recipe frame as grids
 // are, the column gains predict the IoU, and fine_refine puts a plane, a plate's edges and a hole's
 // diameter that lie between voxel boundaries within one fine cell of where they are, keeping the
-// sketch's constraints. The fine inputs are set cell by cell from analytic shapes.
+// sketch's constraints, and with the input SDF onto its surface within those cells. The fine inputs are set cell by cell from analytic shapes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "core/infer/fine_refine.h"
@@ -279,4 +281,58 @@ TEST(FineRefine, KeepsAModelThatIsAlreadyRight) {
     EXPECT_EQ(m.extrusions[e].start, truth.extrusions[e].start);
     EXPECT_EQ(m.extrusions[e].end, truth.extrusions[e].end);
   }
+}
+
+TEST(FineRefine, WithTheInputSdfPutsFacesAndEdgesOnItsSurfaceWithinTheCells) {
+  // The plate with a hole of FitsAHoleDiameterBetweenVoxels at n = 128 (cells of half a voxel), with
+  // its 64³ SDF (the box's distance, the hole's by max: exact on the faces' level set): the faces and
+  // the hole go to the SDF's zero level set, well inside the half-voxel cells.
+  const double x0 = 12.4, x1 = 52.1, y0 = 17.3, y1 = 46.8, z0 = 10.6, z1 = 20.2, d = 10.7;
+  const double cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  auto sdf_at = [&](double x, double y, double z) {
+    const double q[3] = {std::max(x0 - x, x - x1), std::max(y0 - y, y - y1), std::max(z0 - z, z - z1)};
+    double out2 = 0, in = -1e9;
+    for (double v : q) {
+      if (v > 0) out2 += v * v;
+      in = std::max(in, v);
+    }
+    const double box = out2 > 0 ? std::sqrt(out2) : in;
+    return std::max(box, d / 2 - std::hypot(x - cx, y - cy));
+  };
+  const int n = 128;
+  const FineOccupancy fine = analytic(n, [&](double x, double y, double z) { return sdf_at(x, y, z) < 0; });
+  Grid3f sdf(64, 64, 64, 0.0f);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) sdf(i, j, k) = float(sdf_at(i + 0.5, j + 0.5, k + 0.5));
+  ParametricModel cells_only = fx::plate_with_hole(), with_sdf = cells_only;
+  FineRefineOptions opt;
+  auto a = fine_refine(cells_only, fine, opt);
+  auto b = fine_refine(with_sdf, fine, opt, &sdf);
+  ASSERT_TRUE(a && b);
+  EXPECT_DOUBLE_EQ(b->iou_after, a->iou_after);  // the SDF moves nothing out of its cells
+  auto err = [&](const ParametricModel& m) {
+    const ModelExtrusion& x = m.extrusions[0];
+    const ModelSketch& s = x.sketches[0];
+    const Box2d bb = profile_bounds(s.placed_profile());
+    double hole = 0;
+    for (const auto& [name, value] : s.parameters)
+      if (name == "hole_diameter") hole = value * s.scale;
+    return std::vector<double>{std::abs(x.start - z0), std::abs(x.end - z1), std::abs(bb.lo.x - x0), std::abs(bb.hi.x - x1),
+                               std::abs(bb.lo.y - y0), std::abs(bb.hi.y - y1), std::abs(hole - d)};
+  };
+  const std::vector<double> ea = err(cells_only), eb = err(with_sdf);
+  for (size_t i = 0; i < eb.size(); ++i) {
+    EXPECT_LT(ea[i], 64.0 / n * 2) << i;  // within the cells (a size: two)
+    EXPECT_LT(eb[i], 0.05) << i;          // on the SDF's surface (measured: at most 0.008)
+  }
+  EXPECT_GT(*std::max_element(ea.begin(), ea.end()), 0.1);  // cells alone leave a face 0.1-0.35 off
+  Sketch copy = with_sdf.extrusions[0].sketches[0].sketch;
+  auto solver = SketchSolver::create(copy);
+  ASSERT_TRUE(solver);
+  EXPECT_TRUE(solver->solve(copy).solved());
+  // An SDF of another size is an error, not a crash.
+  ParametricModel m = fx::plate_with_hole();
+  Grid3f small(32, 32, 32, 1.0f);
+  EXPECT_FALSE(fine_refine(m, fine, opt, &small));
 }
