@@ -2,7 +2,8 @@
 // 64³ one at n = 64 in every orientation, the fine input is permuted into the recipe frame as grids
 // are, the column gains predict the IoU, and fine_refine puts a plane, a plate's edges and a hole's
 // diameter that lie between voxel boundaries within one fine cell of where they are, keeping the
-// sketch's constraints, and with the input SDF onto its surface within those cells. The fine inputs are set cell by cell from analytic shapes.
+// sketch's constraints, and with the input SDF onto its surface within those cells. The fine inputs
+// are set cell by cell from analytic shapes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
