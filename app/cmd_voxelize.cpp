@@ -42,6 +42,7 @@ int run_voxelize(const VoxelizeArgs& a) {
   InputOptions opt;
   opt.resolution = a.res;
   opt.margin = a.margin;
+  opt.fine_resolution = 0;  // the voxelization itself: no fine input, no thin-part grid in its place
   if (!a.bounds.empty()) {
     auto b = parse_bounds(a.bounds);
     if (!b) return report_error(b.error());
