@@ -18,8 +18,9 @@ if(TARGET pc_eval_job)
 endif()
 # A measurement tool, not a test (not run by ctest): exact IoU without and with the fine refinement
 # (core/infer/fine_refine.h) on inputs with a solid ground truth, the fine input voxelized from it.
+# Built on request: ninja -C build fine_refine_dev.
 if(TARGET pc_eval_job)
-  add_executable(fine_refine_dev fine_refine_dev.cpp)
+  add_executable(fine_refine_dev EXCLUDE_FROM_ALL fine_refine_dev.cpp)
   target_link_libraries(fine_refine_dev PRIVATE pc_eval_job pc_mesh nlohmann_json::nlohmann_json)
   target_compile_definitions(fine_refine_dev PRIVATE PRISMCAD_ASSETS_DIR="${PRISMCAD_ASSETS_DIR}")
 endif()
