@@ -92,5 +92,19 @@ check "duplicates do not count twice" cmp -s <(quality "$T/dup.md") <(quality "$
 check "missing merge file is an error" test $? -eq 2
 check "bad shard is an error" bash -c "'$BIN' eval '$T/set' --shard 2/2 --out '$T/x.jsonl' >/dev/null 2>&1; test \$? -eq 2"
 
+# --rotate: the lug fixture turned by seed 4, aligned back and scored turned; a sample cannot be turned.
+LUG="$SRC/tests/data/cad_json/deepcad_lug.json"
+ONE="$(ls -d "$T"/set/sample_* | head -n 1)"
+"$BIN" eval "$LUG" --round 0 --out "$T/plain.jsonl" -q >/dev/null 2>&1
+"$BIN" eval "$LUG" "$ONE" --round 0 --rotate 4 --out "$T/turned.jsonl" -q >/dev/null 2>"$T/err"
+check "turned run exits 0" test $? -eq 0
+check "turned lines carry the seed and the rotation" has "$(line_of "$LUG" "$T/turned.jsonl")" '"rotate":4'
+check "turned line has the frame's error" has "$(line_of "$LUG" "$T/turned.jsonl")" '"align_error":[0-9]'
+check "turned lug is scored exactly" has "$(line_of "$LUG" "$T/turned.jsonl")" '"exact_iou":0\.[0-9]'
+check "a turned sample is an input failure" has "$(line_of "$ONE" "$T/turned.jsonl")" '"error":"[^"]*--rotate needs a part with a surface'
+"$BIN" eval --merge "$T/plain.jsonl" "$T/turned.jsonl" > "$T/out" 2>&1
+check "merge pairs turned with unturned" grep -q '^| 4 | 2 | 1 |' "$T/out"
+check "turned and unturned groups" grep -q '| turned (--rotate) |' "$T/out"
+
 echo "eval CLI: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
