@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -69,11 +70,13 @@ TEST(PairSearch, MaskLoopsCountOutersAndHolesButNotSpecks) {
 TEST(PairSearch, TheBracketNeedsTwoExtrusionsAndAChangedSymmetricPairScoresTheSame) {
   const Grid3f sdf = canonical_sample("samples/bracket.npy");
   auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   auto pairs = synthesize_pairs(sdf);
+  const double cpu_ms = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(pairs) << pairs.error().message;
   ASSERT_EQ(pairs->size(), 216u);
-  std::printf("synthesis of 216 pairs (100 distinct): %.0f ms\n", ms);
+  std::printf("synthesis of 216 pairs (100 distinct): %.0f ms wall, %.0f ms CPU\n", ms, cpu_ms);
   size_t distinct = 0;
   double best_a = 1e300, best_b = 1e300;
   for (size_t i = 0; i < pairs->size(); ++i) {
