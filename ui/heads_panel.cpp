@@ -118,7 +118,7 @@ void heads_panel(const Document& doc, UiState& st, float top, float bottom, Comm
                                               3.0f);
         ImGui::Text("#%zu %c  o%d", i + 1, recipe_at(p.result.recipe).id, p.orientation_index);
         ImGui::TextDisabled("BCE %.3f IoU %.0f%%", p.result.bce, 100.0 * p.result.iou);
-        if (p.synthesis_bits >= 0) ImGui::TextDisabled("synthesis %.0f bits", p.synthesis_bits);
+        if (p.synthesis_bits >= 0) ImGui::TextDisabled("%.0f bits", p.synthesis_bits);  // pair_search.h
         ImGui::EndGroup();
       }
     }
