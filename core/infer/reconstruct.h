@@ -1,6 +1,8 @@
 #pragma once
 // End-to-end reconstruction (paper section 4): a canonical 64³ SDF goes through the extrusion network
-// (every head in every orientation, ranked by BCE), the chosen pair's profile images are split into
+// (every head in every orientation, ranked by BCE; or, under RankCriterion::Synthesis, every recipe ×
+// orientation synthesised from the input and ranked by description length, pair_search.h), the
+// chosen pair's profile images are split into
 // loops, each loop is embedded by the 2D autoencoder and matched against the template variations
 // (retrieval.h), the best candidates are fitted with Nelder-Mead and libslvs (fit_sketch.h), holes are
 // merged into their outer loop's sketch (compose_sketch.h), the envelope arrays give the planes
