@@ -129,17 +129,15 @@ Expected<ReferenceSolid> transformed(const ReferenceSolid& solid, const Canonica
   return moved_shape(solid.impl()->shape, to_world);
 }
 
-Expected<ExactIouResult> exact_iou(const ReferenceSolid& a, const ReferenceSolid& b, const ExactIouOptions& opt) {
-  if (a.empty() || b.empty()) return Error(ErrorKind::InvalidValue, "exact IoU: a solid is missing");
-  ExactIouResult r;
-  r.v_a = a.volume();
-  r.v_b = b.volume();
-  if (!(r.v_a > 0) || !(r.v_b > 0))
-    return Error(ErrorKind::Geometry, "exact IoU: a solid has no volume (" + std::to_string(r.v_a) + ", " + std::to_string(r.v_b) + ")");
+namespace {
+
+// One attempt: the Booleans of shapes `sa` and `sb` with the fuzzy value of `opt`, checked for
+// consistency with the solids' own volumes.
+Expected<ExactIouResult> exact_iou_once(const TopoDS_Shape& sa, const TopoDS_Shape& sb, ExactIouResult r, const ExactIouOptions& opt) {
   try {
-    auto c = boolean_volume<BRepAlgoAPI_Common>(a.impl()->shape, b.impl()->shape, "BRepAlgoAPI_Common", opt);
+    auto c = boolean_volume<BRepAlgoAPI_Common>(sa, sb, "BRepAlgoAPI_Common", opt);
     if (!c) return c.error();
-    auto f = boolean_volume<BRepAlgoAPI_Fuse>(a.impl()->shape, b.impl()->shape, "BRepAlgoAPI_Fuse", opt);
+    auto f = boolean_volume<BRepAlgoAPI_Fuse>(sa, sb, "BRepAlgoAPI_Fuse", opt);
     if (!f) return f.error();
     r.v_common = *c;
     r.v_fuse = *f;
@@ -156,6 +154,46 @@ Expected<ExactIouResult> exact_iou(const ReferenceSolid& a, const ReferenceSolid
                                           std::to_string(r.v_b) + ")");
   r.iou = std::min(1.0, std::max(0.0, r.v_common / r.v_fuse));
   return r;
+}
+
+}  // namespace
+
+Expected<ExactIouResult> exact_iou(const ReferenceSolid& a, const ReferenceSolid& b, const ExactIouOptions& opt) {
+  if (a.empty() || b.empty()) return Error(ErrorKind::InvalidValue, "exact IoU: a solid is missing");
+  ExactIouResult r;
+  r.v_a = a.volume();
+  r.v_b = b.volume();
+  if (!(r.v_a > 0) || !(r.v_b > 0))
+    return Error(ErrorKind::Geometry, "exact IoU: a solid has no volume (" + std::to_string(r.v_a) + ", " + std::to_string(r.v_b) + ")");
+  auto first = exact_iou_once(a.impl()->shape, b.impl()->shape, r, opt);
+  if (first || !opt.retry_coincident) return first;
+  // Faces that coincide exactly (a result fitted onto the truth's faces) can defeat the Booleans.
+  // Again with a fuzzy value of 1e-6 of the size, then with `a` shifted by 1e-6, 1e-5, then 1e-4 of the
+  // size along a generic direction (which changes the IoU by about that relative amount).
+  Box3d box = a.bounds();
+  box.add(b.bounds().lo);
+  box.add(b.bounds().hi);
+  const double eps = 1e-6 * std::max(1e-300, norm(box.hi - box.lo));
+  ExactIouOptions fuzzy = opt;
+  fuzzy.fuzzy_value = std::max(opt.fuzzy_value, eps);
+  if (auto second = exact_iou_once(a.impl()->shape, b.impl()->shape, r, fuzzy)) {
+    second->retried = true;
+    return second;
+  }
+  for (double d : {eps, 10 * eps, 100 * eps}) {
+    try {
+      gp_Trsf shift;
+      shift.SetTranslation(gp_Vec(0.5773 * d, 0.5774 * d, 0.5775 * d));
+      BRepBuilderAPI_Transform t(a.impl()->shape, shift, /*copy=*/true);
+      if (t.IsDone())
+        if (auto third = exact_iou_once(t.Shape(), b.impl()->shape, r, opt)) {
+          third->retried = true;
+          return third;
+        }
+    } catch (const Standard_Failure&) {
+    }
+  }
+  return first;
 }
 
 Expected<SolidFeatures> solid_features(const ReferenceSolid& s) {

@@ -60,12 +60,17 @@ struct ExactIouOptions {
   double fuzzy_value = 0.0;             ///< Boolean fuzzy tolerance, absolute units; 0: off
   double consistency_tolerance = 1e-3;  ///< relative; see above
   bool parallel = false;                ///< let the Booleans run in parallel (TBB)
+  /// When the Booleans fail or disagree (faces that coincide exactly, as a result fitted onto the
+  /// truth's faces has), try again with a fuzzy value of 1e-6 of the size, then with the first solid
+  /// shifted by 1e-6, 1e-5, then 1e-4 of the size.
+  bool retry_coincident = true;
 };
 
 struct ExactIouResult {
   double iou = 0;                     ///< v_common / v_fuse, in [0, 1]
   double v_common = 0, v_fuse = 0;    ///< units³
   double v_a = 0, v_b = 0;            ///< the two solids' own volumes, units³
+  bool retried = false;               ///< the first attempt failed; a retry (see retry_coincident) gave this
 };
 
 /// Exact IoU of `a` and `b` (see above). Both must be in the same frame and units.

@@ -55,7 +55,7 @@ struct DesignIntentOptions {
   double edge_tolerance = 0.75;       ///< voxels: edge distances differ by at most this
   double concentric_tolerance = 0.75; ///< voxels: bore centre within this of the boss centre
   double through_tolerance = 0.5;     ///< voxels: centres and radii of a through hole's circles
-  double max_iou_drop = 0.002;        ///< a relation may lower the score (IoU) by at most this
+  double max_iou_drop = 0.001;        ///< a relation may lower the score (IoU) by at most this
 };
 
 struct AppliedRelation {
