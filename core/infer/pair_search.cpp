@@ -177,34 +177,9 @@ Expected<MaskFit> synthesize_masks(int recipe_index, const Orientation& o, const
     for (int g = 0; g < na; ++g) combos *= cand[size_t(array_axis[size_t(g)])].size();
     if (combos <= size_t(std::max(1, opt.max_combinations))) break;
   }
-  auto reprofile = [&] {
-    std::vector<std::vector<uint8_t>> first;
-    double first_iou = -1;
-    for (int order = 0; order < (reorder ? 2 : 1); ++order) {
-      for (int e = 0; e < n; ++e) vox.set_profile(e, neutral[size_t(e)]);
-      std::vector<int> seq;
-      if (order == 1) {  // a full base slab, what cuts it, then the base, then the joins
-        vox.set_profile(0, std::vector<uint8_t>(cells, 1));
-        for (int e = 1; e < n; ++e)
-          if (recipe.extrusions[size_t(e)].op != BoolOp::Join) seq.push_back(e);
-        seq.push_back(0);
-        for (int e = 1; e < n; ++e)
-          if (recipe.extrusions[size_t(e)].op == BoolOp::Join) seq.push_back(e);
-      } else {
-        for (int e = 0; e < n; ++e) seq.push_back(e);
-      }
-      for (int sweep = 0; sweep < (n > 1 ? 2 : 1); ++sweep)
-        for (int e : seq) vox.set_profile(e, vox.optimal_profile(e));
-      const double iou = vox.iou();
-      if (order == 0) {
-        first_iou = iou;
-        for (int e = 0; e < n; ++e) first.push_back(vox.profile(e));
-      } else if (iou < first_iou) {
-        for (int e = 0; e < n; ++e) vox.set_profile(e, first[size_t(e)]);
-      }
-    }
-    return vox.iou();
-  };
+  std::vector<BoolOp> ops;
+  for (int e = 0; e < n; ++e) ops.push_back(recipe.extrusions[size_t(e)].op);
+  auto reprofile = [&] { return vox.set_optimal_profiles(neutral, ops, reorder); };
   MaskFit best;
   best.iou = -1;
   std::vector<size_t> idx(size_t(na), 0);

@@ -146,6 +146,38 @@ void ModelVoxelizer::rebuild(int e) {
   dirty_ = true;
 }
 
+double ModelVoxelizer::set_optimal_profiles(const std::vector<std::vector<uint8_t>>& neutral, const std::vector<BoolOp>& ops,
+                                            bool two_orders) {
+  const int n = int(x_.size());
+  std::vector<std::vector<uint8_t>> first;
+  double first_iou = -1;
+  for (int order = 0; order < (two_orders ? 2 : 1); ++order) {
+    for (int e = 0; e < n; ++e) set_profile(e, neutral[size_t(e)]);
+    std::vector<int> seq;
+    if (order == 1) {  // a full base slab, what cuts it, then the base, then the joins
+      set_profile(0, std::vector<uint8_t>(kCells, 1));
+      for (int e = 1; e < n; ++e)
+        if (ops[size_t(e)] != BoolOp::Join) seq.push_back(e);
+      seq.push_back(0);
+      for (int e = 1; e < n; ++e)
+        if (ops[size_t(e)] == BoolOp::Join) seq.push_back(e);
+    } else {
+      for (int e = 0; e < n; ++e) seq.push_back(e);
+    }
+    // A single extrusion's optimal profile does not depend on its own: one sweep is the fixed point.
+    for (int sweep = 0; sweep < (n > 1 ? 2 : 1); ++sweep)
+      for (int e : seq) set_profile(e, optimal_profile(e));
+    const double v = iou();
+    if (order == 0) {
+      first_iou = v;
+      for (int e = 0; e < n; ++e) first.push_back(profile(e));
+    } else if (v < first_iou) {
+      for (int e = 0; e < n; ++e) set_profile(e, first[size_t(e)]);
+    }
+  }
+  return iou();
+}
+
 std::vector<uint8_t> ModelVoxelizer::optimal_profile(int e) const {
   const Extrusion& xe = x_[size_t(e)];
   // The model with extrusion e's profile full (every column on) and empty.
@@ -497,38 +529,10 @@ Expected<MaskFit> fit_recipe_masks(int recipe_index, const Orientation& orientat
       vox.set_planes(e, x.start, x.end);
     }
   };
-  // Optimal profiles in two orders, the better kept: from neutral (base, then what joins or cuts it),
-  // and from a full base slab (what cuts it first, then the base, then the joins), two sweeps each.
-  // The second order finds cuts across the base that the first cannot: a base that leaves out the
-  // columns a cut would carve gives that cut nothing to gain.
-  auto reprofile_all = [&] {
-    std::vector<std::vector<uint8_t>> first;
-    double first_iou = -1;
-    for (int order = 0; order < (n > 1 ? 2 : 1); ++order) {
-      for (int e = 0; e < n; ++e) vox.set_profile(e, neutral[size_t(e)]);
-      std::vector<int> seq;
-      if (order == 1) {
-        vox.set_profile(0, std::vector<uint8_t>(kCells, 1));
-        for (int e = 1; e < n; ++e)
-          if (m.extrusions[size_t(e)].op != BoolOp::Join) seq.push_back(e);
-        seq.push_back(0);
-        for (int e = 1; e < n; ++e)
-          if (m.extrusions[size_t(e)].op == BoolOp::Join) seq.push_back(e);
-      } else {
-        for (int e = 0; e < n; ++e) seq.push_back(e);
-      }
-      for (int sweep = 0; sweep < 2; ++sweep)
-        for (int e : seq) vox.set_profile(e, vox.optimal_profile(e));
-      const double iou = vox.iou();
-      if (order == 0) {
-        first_iou = iou;
-        for (int e = 0; e < n; ++e) first.push_back(vox.profile(e));
-      } else if (iou < first_iou) {
-        for (int e = 0; e < n; ++e) vox.set_profile(e, first[size_t(e)]);
-      }
-    }
-    return vox.iou();
-  };
+  // Optimal profiles in two orders, the better kept (ModelVoxelizer::set_optimal_profiles).
+  std::vector<BoolOp> ops;
+  for (const ModelExtrusion& x : m.extrusions) ops.push_back(x.op);
+  auto reprofile_all = [&] { return vox.set_optimal_profiles(neutral, ops, n > 1); };
   if (planes.empty() && n > 1) {
     std::array<std::vector<double>, 3> cand;
     std::array<std::vector<std::pair<long, int>>, 3> layer;

@@ -66,6 +66,13 @@ class ModelVoxelizer {
   /// the current IoU times their union gain, until the IoU stops rising). 64² mask as set_profile's;
   /// empty (all 0) when no column helps.
   std::vector<uint8_t> optimal_profile(int e) const;
+  /// Every extrusion's IoU-optimal profile in turn, from `neutral` (one 64² mask per extrusion: an
+  /// intersection full, a join or a cut empty), two sweeps (one for a single extrusion); with
+  /// `two_orders` also from a full base slab (what cuts it first, then the base, then the joins), the
+  /// better of the two kept. The second order finds cuts across the base that the first cannot: a base
+  /// that leaves out the columns a cut would carve gives that cut nothing to gain. `ops` are the
+  /// extrusions' Booleans in recipe order. Returns the IoU the profiles reach.
+  double set_optimal_profiles(const std::vector<std::vector<uint8_t>>& neutral, const std::vector<BoolOp>& ops, bool two_orders);
   /// The input's occupancy (sdf < 0), canonical frame.
   static Grid3u8 input_occupancy(const Grid3f& canonical_sdf);
   /// The current occupancy, recipe frame (for tests and views).
