@@ -1,3 +1,4 @@
+#include "core/common/format.h"
 #include "core/infer/fine_refine.h"
 
 #include <algorithm>
@@ -52,12 +53,6 @@ PC_POPCNT_CLONES void column_deltas(const uint64_t* on, const uint64_t* off, con
     di[c] += a;
     du[c] += b;
   }
-}
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
 }
 
 uint64_t reverse_bits(uint64_t v) {
@@ -508,7 +503,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           std::string name;
           for (const PlaneUse& u : uses)
             name += (name.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");
-          rep.changes.push_back(name + " " + fmt(cur) + " -> " + fmt(keep));
+          rep.changes.push_back(name + " " + format_sig(cur) + " -> " + format_sig(keep));
         }
       }
     }
@@ -549,7 +544,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           if (r && r->iou > start + 1e-12) {
             const double fitted = x.sketches[si].fitted_iou;
             rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" +
-                                  x.sketches[si].template_name + "): fine IoU " + fmt(start) + " -> " + fmt(r->iou));
+                                  x.sketches[si].template_name + "): fine IoU " + format_sig(start) + " -> " + format_sig(r->iou));
             x.sketches[si] = std::move(r->sketch);
             x.sketches[si].fitted_iou = fitted;
           }
@@ -576,8 +571,8 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
             if (q && q->iou > 1.0 - rms0 / lc.clamp + 1e-9) {
               const double fitted = x.sketches[si].fitted_iou;
               rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" +
-                                    x.sketches[si].template_name + "): boundary RMS to the input SDF " + fmt(rms0) + " -> " +
-                                    fmt((1.0 - q->iou) * lc.clamp));
+                                    x.sketches[si].template_name + "): boundary RMS to the input SDF " + format_sig(rms0) + " -> " +
+                                    format_sig((1.0 - q->iou) * lc.clamp));
               x.sketches[si] = std::move(q->sketch);
               x.sketches[si].fitted_iou = fitted;
             }

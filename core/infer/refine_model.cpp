@@ -1,3 +1,4 @@
+#include "core/common/format.h"
 #include "core/infer/refine_model.h"
 
 #include <algorithm>
@@ -26,12 +27,6 @@ uint64_t slab_bits(double start, double end) {
     if (c >= start && c <= end) b |= uint64_t(1) << k;
   }
   return b;
-}
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
 }
 
 }  // namespace
@@ -350,7 +345,7 @@ double search_planes(ParametricModel& m, ModelVoxelizer& vox, const PlaneGroups&
       std::string name;
       for (const PlaneUse& u : uses)
         name += (name.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");
-      changes->push_back(name + " " + fmt(cur) + " -> " + fmt(keep));
+      changes->push_back(name + " " + format_sig(cur, 3) + " -> " + format_sig(keep, 3));
     }
   }
   return best;
@@ -374,8 +369,8 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
     ModelExtrusion& x = m.extrusions[e];
     const double s = std::max(0.0, x.start), t = std::min(double(kN), x.end);
     if ((s != x.start || t != x.end) && t - s >= 1.0) {
-      rep.changes.push_back("extrusion " + std::to_string(e) + " clamped to the grid: [" + fmt(x.start) + ", " + fmt(x.end) + "] -> [" +
-                            fmt(s) + ", " + fmt(t) + "]");
+      rep.changes.push_back("extrusion " + std::to_string(e) + " clamped to the grid: [" + format_sig(x.start, 3) + ", " + format_sig(x.end, 3) + "] -> [" +
+                            format_sig(s, 3) + ", " + format_sig(t, 3) + "]");
       x.start = s;
       x.end = t;
       vox.set_planes(int(e), s, t);
@@ -421,7 +416,7 @@ Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_
           if (r && r->iou > best + 1e-12) {
             const double fitted = x.sketches[si].fitted_iou;
             rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" +
-                                  x.sketches[si].template_name + "): model IoU " + fmt(best) + " -> " + fmt(r->iou));
+                                  x.sketches[si].template_name + "): model IoU " + format_sig(best, 3) + " -> " + format_sig(r->iou, 3));
             best = r->iou;
             x.sketches[si] = std::move(r->sketch);
             x.sketches[si].fitted_iou = fitted;

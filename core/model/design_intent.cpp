@@ -1,5 +1,6 @@
 // Design intent: near relations between loops become constraints. See design_intent.h.
 
+#include "core/common/format.h"
 #include "core/model/design_intent.h"
 
 #include <algorithm>
@@ -27,12 +28,6 @@ std::string DesignIntentReport::describe() const {
 }
 
 namespace {
-
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%.4g", v);
-  return b;
-}
 
 /// A hole loop of a sketch that is one circle.
 struct HoleCircle {
@@ -360,7 +355,7 @@ DesignIntentReport apply_design_intent(ParametricModel& m, const DesignIntentOpt
       rel.score_change = s - current;
       if (!(s >= current - opt.max_iou_drop)) {
         rep.rejected.push_back(rel.rule + ": " + rel.what + ": not applied, the model's IoU with the input would drop by " +
-                               fmt(current - s));
+                               format_sig(current - s));
         return false;
       }
       current = s;
@@ -386,7 +381,7 @@ DesignIntentReport apply_design_intent(ParametricModel& m, const DesignIntentOpt
         if (!swap_in(s, rel, out, removed, moved)) return false;
         ParametricModel trial = m;
         trial.extrusions[e].sketches[k] = std::move(out);
-        AppliedRelation a{rule, where + ": " + what + " (replaces " + removed + "; moved by " + fmt(moved * s.scale) + ")",
+        AppliedRelation a{rule, where + ": " + what + " (replaces " + removed + "; moved by " + format_sig(moved * s.scale) + ")",
                           moved * s.scale, 0.0, detail, {}, edges};
         for (size_t l : loops) a.features.push_back({e, k, l});
         return commit(std::move(trial), std::move(a));
@@ -563,7 +558,7 @@ DesignIntentReport apply_design_intent(ParametricModel& m, const DesignIntentOpt
                                                    : "holes " + std::to_string(ha.loop) + " and " + std::to_string(hb.loop) +
                                                          " at equal distances from edges") +
                                            " (" + s.sketch.entity_name(LineId(x.line)) + ", " + s.sketch.entity_name(LineId(y.line)) +
-                                           "): " + d.name + " " + fmt(d.value) + " drives both";
+                                           "): " + d.name + " " + format_sig(d.value) + " drives both";
                   if (attempt(std::move(rel), "edge_distance", what, "", {ha.loop, hb.loop}, {x.line, y.line})) {
                     found = true;
                     break;
@@ -589,7 +584,7 @@ DesignIntentReport apply_design_intent(ParametricModel& m, const DesignIntentOpt
       rep.rejected.push_back(rule + ": " + what + ": not applied, the sketch cannot carry the move");
       return false;
     }
-    return commit(std::move(trial), {rule, what + " (moved by " + fmt(moved) + (how.empty() ? "" : "; in the sketch: " + how) + ")", moved, 0.0,
+    return commit(std::move(trial), {rule, what + " (moved by " + format_sig(moved) + (how.empty() ? "" : "; in the sketch: " + how) + ")", moved, 0.0,
                                      "", {{c.e, c.k, c.l}, {to.e, to.k, to.l}}, {}});
   };
   auto name_of = [](const ModelCircle& c) {

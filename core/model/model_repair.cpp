@@ -1,5 +1,6 @@
 // Loop repair and cross-loop consistency of a ParametricModel. See model_repair.h.
 
+#include "core/common/format.h"
 #include "core/model/model_repair.h"
 
 #include <algorithm>
@@ -20,12 +21,6 @@ std::string RepairReport::describe() const {
 }
 
 namespace {
-
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%.4g", v);
-  return b;
-}
 
 Box2d loop_bounds(const Loop2& l) {
   Box2d b;
@@ -254,7 +249,7 @@ Expected<std::string> express_loops(ModelSketch& s, const std::vector<size_t>& l
       d.min = std::min(d.min, v1);
       d.max = std::max(d.max, v1);
     }
-    if (std::fabs(v1 - v0) > 1e-7 * size) how += (how.empty() ? "" : ", ") + params[j].name + " " + fmt(v0) + " -> " + fmt(v1);
+    if (std::fabs(v1 - v0) > 1e-7 * size) how += (how.empty() ? "" : ", ") + params[j].name + " " + format_sig(v0) + " -> " + format_sig(v1);
   }
   s.sketch = std::move(cur);
   for (auto& [name, value] : s.parameters) {
@@ -382,7 +377,7 @@ RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const
     const double a = std::fabs(loop_signed_area(loops[l])) * area_scale;
     if (a < opt.min_loop_area) {
       const bool in_sketch = drop_loop(s, l);
-      rep.actions.push_back({where + " loop " + std::to_string(l) + ": degenerate hole dropped (area " + fmt(a) +
+      rep.actions.push_back({where + " loop " + std::to_string(l) + ": degenerate hole dropped (area " + format_sig(a) +
                                  " voxel²" + dropped_note(in_sketch) + ")",
                              std::sqrt(a)});
     }
@@ -429,7 +424,7 @@ RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const
       // the profile alone for now, and the holes shrunk so are tried together at the end (one
       // dimension may drive several of them).
       Expected<std::string> how = express_loop_in_sketch(s, l, shrunk, f);
-      const std::string head = where + " loop " + std::to_string(l) + ": touching hole shrunk to " + fmt(f) +
+      const std::string head = where + " loop " + std::to_string(l) + ": touching hole shrunk to " + format_sig(f) +
                                " of its size about its centre (" + std::to_string(t) + " tries";
       if (how) {
         rep.actions.push_back({head + "; in the sketch: " + *how + ")", half * (1.0 - f)});
@@ -490,12 +485,12 @@ RepairReport snap_planes(ParametricModel& m, const SnapOptions& opt) {
     if (w == v) return;
     const double other = side == 0 ? m.extrusions[i].end : m.extrusions[i].start;
     if (side == 0 ? !(v < other) : !(other < v)) {
-      rep.actions.push_back({"plane " + name(i, side) + ": snap to " + fmt(v) + " (" + why + ") skipped, it would empty extrusion " +
+      rep.actions.push_back({"plane " + name(i, side) + ": snap to " + format_sig(v) + " (" + why + ") skipped, it would empty extrusion " +
                                  std::to_string(i),
                              0.0});
       return;
     }
-    rep.actions.push_back({"plane " + name(i, side) + ": " + fmt(w) + " -> " + fmt(v) + " (" + why + ")", std::fabs(v - w)});
+    rep.actions.push_back({"plane " + name(i, side) + ": " + format_sig(w) + " -> " + format_sig(v) + " (" + why + ")", std::fabs(v - w)});
     w = v;
   };
   // Recipe-shared planes: the first use wins.
@@ -536,7 +531,7 @@ RepairReport snap_planes(ParametricModel& m, const SnapOptions& opt) {
           }
         }
       }
-      if (found) try_set(i, side, v, "within " + fmt(opt.plane_tolerance) + " of " + from);
+      if (found) try_set(i, side, v, "within " + format_sig(opt.plane_tolerance) + " of " + from);
     }
   return rep;
 }
@@ -571,7 +566,7 @@ RepairReport snap_concentric_circles(ParametricModel& m, const SnapOptions& opt)
           if (l == 0) {
             s.translation += shift;
             rep.actions.push_back({where + ": outer circle made concentric with an earlier circle (placement moved by " +
-                                       fmt(norm(shift)) + ")",
+                                       format_sig(norm(shift)) + ")",
                                    norm(shift)});
           } else {
             const Loop2 moved{transform_curve(loop[0], shift / s.scale, 1.0)};
@@ -585,7 +580,7 @@ RepairReport snap_concentric_circles(ParametricModel& m, const SnapOptions& opt)
               s.profile.loops[l] = moved;
             }
             rep.actions.push_back({where + " loop " + std::to_string(l) +
-                                       ": hole circle made concentric with an earlier circle (moved by " + fmt(norm(shift)) + note + ")",
+                                       ": hole circle made concentric with an earlier circle (moved by " + format_sig(norm(shift)) + note + ")",
                                    norm(shift)});
           }
           seen.push_back({e.axis, near->center});
@@ -686,8 +681,8 @@ RepairReport equal_circle_holes(ParametricModel& m, const SnapOptions& opt) {
         s = std::move(trial);
         for (size_t g : group) used[g] = true;
         rep.actions.push_back({"extrusions[" + std::to_string(i) + "].sketches[" + std::to_string(k) + "]: " + std::to_string(group.size()) +
-                                   " holes of nearly one size made equal (" + first.dimension + " " + fmt(mean) + " drives " + names +
-                                   "; radii moved by up to " + fmt(moved) + ")",
+                                   " holes of nearly one size made equal (" + first.dimension + " " + format_sig(mean) + " drives " + names +
+                                   "; radii moved by up to " + format_sig(moved) + ")",
                                moved});
       }
     }
