@@ -1,4 +1,3 @@
-#include "core/common/format.h"
 #include "core/infer/fine_refine.h"
 
 #include <algorithm>
@@ -9,8 +8,10 @@
 #include <map>
 #include <optional>
 
+#include "core/common/format.h"
 #include "core/infer/fit_sketch.h"
 #include "core/infer/loop_choice.h"
+#include "core/infer/refine_model.h"
 #include "core/sketch/rasterize.h"
 
 namespace prismcad {
@@ -442,6 +443,27 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
   }
   double best = rep.iou_before;
   int sketch_evaluations = 0;
+  // The 64³ guard (FineRefineOptions::max_iou64_drop): true when the model as it is now keeps the
+  // 64³ IoU within the allowed drop; a change that fails it is undone.
+  const bool guard = canonical_sdf && opt.max_iou64_drop >= 0;
+  auto iou64 = [&]() -> double {
+    auto v = ModelVoxelizer::create(m, *canonical_sdf);
+    return v ? v->iou() : -1.0;
+  };
+  if (canonical_sdf) rep.iou64_before = iou64();
+  auto guard_ok = [&]() {
+    if (!guard || rep.iou64_before < 0) return true;
+    if (iou64() >= rep.iou64_before - opt.max_iou64_drop) return true;
+    ++rep.guarded;
+    return false;
+  };
+  // A sketch replaced by `trial` when the guard allows it (then `trial` holds the old one).
+  auto guarded_swap = [&](ModelSketch& current, ModelSketch& trial) {
+    std::swap(current, trial);
+    if (guard_ok()) return true;
+    std::swap(current, trial);
+    return false;
+  };
   const int range = std::max(1, int(std::ceil(opt.plane_range / h)));
   for (int round = 0; round < opt.rounds; ++round) {
     const double round_start = best;
@@ -499,6 +521,11 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           }
         }
         apply(keep);
+        if (std::abs(keep - cur) > 1e-9 && !guard_ok()) {
+          apply(cur);
+          keep = cur;
+          best = vox.iou();
+        }
         if (std::abs(keep - cur) > 1e-9) {
           std::string name;
           for (const PlaneUse& u : uses)
@@ -541,12 +568,10 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
             rep.evaluations += r->evaluations;
             sketch_evaluations += r->evaluations;
           }
-          if (r && r->iou > start + 1e-12) {
-            const double fitted = x.sketches[si].fitted_iou;
+          if (r && r->iou > start + 1e-12 && guarded_swap(x.sketches[si], r->sketch)) {
+            x.sketches[si].fitted_iou = r->sketch.fitted_iou;  // the 2D fit's, which the old sketch holds now
             rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" +
                                   x.sketches[si].template_name + "): fine IoU " + format_sig(start) + " -> " + format_sig(r->iou));
-            x.sketches[si] = std::move(r->sketch);
-            x.sketches[si].fitted_iou = fitted;
           }
           // The cells fix the sketch's edges only to within a fine cell: with the input SDF, the sketch
           // then moves (Nelder-Mead again) to where its boundary lies closest to the SDF's zero level set
@@ -568,13 +593,11 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
               rep.evaluations += q->evaluations;
               sketch_evaluations += q->evaluations;
             }
-            if (q && q->iou > 1.0 - rms0 / lc.clamp + 1e-9) {
-              const double fitted = x.sketches[si].fitted_iou;
+            if (q && q->iou > 1.0 - rms0 / lc.clamp + 1e-9 && guarded_swap(x.sketches[si], q->sketch)) {
+              x.sketches[si].fitted_iou = q->sketch.fitted_iou;
               rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" +
                                     x.sketches[si].template_name + "): boundary RMS to the input SDF " + format_sig(rms0) + " -> " +
                                     format_sig((1.0 - q->iou) * lc.clamp));
-              x.sketches[si] = std::move(q->sketch);
-              x.sketches[si].fitted_iou = fitted;
             }
           }
         }
@@ -585,6 +608,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
     if (best - round_start < opt.min_gain) break;
   }
   rep.iou_after = vox.iou();
+  if (canonical_sdf) rep.iou64_after = iou64();
   rep.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }

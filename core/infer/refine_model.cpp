@@ -1,4 +1,3 @@
-#include "core/common/format.h"
 #include "core/infer/refine_model.h"
 
 #include <algorithm>
@@ -7,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/common/format.h"
 #include "core/infer/fit_sketch.h"
 #include "core/recipe/orientation.h"
 #include "core/sketch/geometry.h"

@@ -1,6 +1,5 @@
 // Design intent: near relations between loops become constraints. See design_intent.h.
 
-#include "core/common/format.h"
 #include "core/model/design_intent.h"
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <set>
 #include <tuple>
 
+#include "core/common/format.h"
 #include "core/model/model_repair.h"
 #include "core/sketch/solver.h"
 
@@ -62,12 +62,6 @@ bool solve_exact(Sketch& k, int& dof) {
   if (!r || !r->solved()) return false;
   dof = r->dof;
   return true;
-}
-
-bool uses_point(const Constraint& c, PointId p) {
-  for (const EntityRef& r : c.refs)
-    if (r.kind == EntityKind::Point && r.index == p.v) return true;
-  return false;
 }
 
 int dimension_uses(const Sketch& k, const std::string& name) {

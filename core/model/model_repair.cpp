@@ -1,12 +1,12 @@
 // Loop repair and cross-loop consistency of a ParametricModel. See model_repair.h.
 
-#include "core/common/format.h"
 #include "core/model/model_repair.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
+#include "core/common/format.h"
 #include "core/sketch/intersect.h"
 #include "core/sketch/solver.h"
 

@@ -10,7 +10,6 @@
 
 #include "core/infer/reconstruct.h"
 #include "core/input/load_input.h"
-#include "core/voxel/normalize.h"
 
 namespace prismcad {
 namespace {
@@ -27,14 +26,15 @@ const Reconstructor& reconstructor() {
   return *r;
 }
 
+/// The sample as `prismcad reconstruct --rank synthesis` runs it: the network's 64³ grid and the fine
+/// input (256³, from the grid's SDF) that load_input makes.
 ReconstructResult reconstruct_sample(const std::string& name) {
   auto in = load_input(asset(name));
-  EXPECT_TRUE(in) << name;
-  auto c = to_canonical(in->sdf);
-  EXPECT_TRUE(c) << name;
+  EXPECT_TRUE(in && in->canonical && in->fine) << name;
+  if (!in || !in->canonical) return {};
   ReconstructOptions opt;
   opt.rank = RankCriterion::Synthesis;
-  auto res = reconstructor().run(c->sdf, c->transform, opt);
+  auto res = reconstructor().run(in->canonical->sdf, in->canonical->transform, opt, nullptr, in->fine);
   EXPECT_TRUE(res) << (res ? "" : res.error().message);
   if (!res) return {};
   std::printf("%s: recipe %c, model IoU %.3f, search %.0f ms, total %.0f ms\n", name.c_str(), recipe_at(res->model.recipe).id,
@@ -103,6 +103,12 @@ TEST(SampleDesigns, TheAngleIsTwoOrthogonalPlatesWithARoundHoleInEach) {
   for (const Round& x : rounds(r.model))
     if (x.hole || x.op == BoolOp::Cut) axes.insert(x.input_axis);
   EXPECT_EQ(axes.size(), 2u);
+  // The fine refinement once put the cut's far edge and the base's face each on the input's zero
+  // level set on its own, 0.09 voxel apart: a wall that thin lies between the fine cells' centres, so
+  // the fine IoU did not see it, but the 64³ voxel centres did (model IoU 0.998 -> 0.937). The 64³
+  // guard (FineRefineOptions::max_iou64_drop) undoes such changes.
+  ASSERT_GT(r.refine.fine.n, 0);
+  EXPECT_GE(r.refine.fine.iou64_after, r.refine.fine.iou64_before - ReconstructOptions().fine_refine.max_iou64_drop);
 }
 
 }  // namespace
