@@ -37,6 +37,7 @@ struct EvalArgs {
   int fine = EvalInputOptions().fine_resolution;
   std::string thin_grid = "union";
   bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false, fillets = false;
+  bool no_fine_profiles = false;
 };
 
 int print_table(const std::vector<EvalRecord>& records, const EvalArgs& a) {
@@ -72,6 +73,7 @@ Expected<EvalJobOptions> job_options(const EvalArgs& a) {
   jopt.reconstruct.snap = !a.no_snap;
   jopt.reconstruct.relations = !a.no_relations;
   jopt.reconstruct.input_profiles = !a.no_input_profiles;
+  jopt.reconstruct.fine_profiles = !a.no_fine_profiles;
   jopt.chamfer.samples = a.chamfer_samples;
   jopt.cd.samples = a.cd_samples;
   jopt.timeout_s = a.timeout;
@@ -209,6 +211,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--pairs", args->pairs, "As prismcad reconstruct --pairs")->check(CLI::Range(1, 20))->capture_default_str();
   cmd->add_flag("--no-refine", args->no_refine, "As prismcad reconstruct --no-refine");
   cmd->add_flag("--no-input-profiles", args->no_input_profiles, "As prismcad reconstruct --no-input-profiles");
+  cmd->add_flag("--no-fine-profiles", args->no_fine_profiles, "As prismcad reconstruct --no-fine-profiles");
   cmd->add_flag("--no-snap", args->no_snap, "As prismcad reconstruct --no-snap");
   cmd->add_flag("--no-relations", args->no_relations, "As prismcad reconstruct --no-relations");
   cmd->add_option("--rotate", args->rotate,

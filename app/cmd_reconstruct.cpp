@@ -47,6 +47,7 @@ struct ReconstructArgs {
   int fine = InputOptions().fine_resolution;
   std::string thin_grid = "union";
   bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false, fillets = false;
+  bool no_fine_profiles = false;
   double fillet_radius = 0;
 };
 
@@ -144,6 +145,7 @@ int run_reconstruct(const ReconstructArgs& a) {
   opt.snap = !a.no_snap;
   opt.relations = !a.no_relations;
   opt.input_profiles = !a.no_input_profiles;
+  opt.fine_profiles = !a.no_fine_profiles;
   opt.keep_phi = false;
   std::string last_stage;
   Progress progress([&](double f, const std::string& stage) {
@@ -321,6 +323,8 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, 20))->capture_default_str();
   cmd->add_flag("--no-refine", args->no_refine, "Do not refine planes and sketches against the input (the paper's pipeline)");
   cmd->add_flag("--no-input-profiles", args->no_input_profiles, "Fit sketches to the decoded profile images only, not also to the input's optimal profiles");
+  cmd->add_flag("--no-fine-profiles", args->no_fine_profiles,
+                "Take the input's optimal profiles at 64² and choose loops by the 64³ field, not at the fine input's resolution");
   cmd->add_flag("--no-snap", args->no_snap, "Do not snap nearly coincident planes and nearly concentric circles before building");
   cmd->add_flag("--fillets", args->fillets,
                 "Fillet the convex edges the input shows round, with the rounding radius estimated from the input "

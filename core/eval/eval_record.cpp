@@ -71,7 +71,9 @@ std::string record_to_json_line(const EvalRecord& r) {
                    {"gt_cylinders", s.gt_cylinders},   {"cylinders", s.cylinders},
                    {"gt_extrusions", s.gt_extrusions}, {"extrusions", opt_int(s.extrusions)},
                    {"gt_holes", opt_int(s.gt_holes)},  {"holes", opt_int(s.holes)},
-                   {"gt_equal_pairs", s.gt_equal_pairs}, {"equal_pairs", s.equal_pairs}};
+                   {"gt_equal_pairs", s.gt_equal_pairs}, {"equal_pairs", s.equal_pairs},
+                   {"missed_off", s.missed_off},       {"missed_shape", s.missed_shape},
+                   {"missed_none", s.missed_none}};
   }
   if (r.rotate) j["rotate"] = *r.rotate;
   if (r.rotation) j["rotation"] = *r.rotation;
@@ -142,6 +144,9 @@ Expected<EvalRecord> record_from_json_line(const std::string& line) {
       s.holes = count("holes");
       s.gt_equal_pairs = count("gt_equal_pairs").value_or(0);
       s.equal_pairs = count("equal_pairs").value_or(0);
+      s.missed_off = count("missed_off").value_or(0);
+      s.missed_shape = count("missed_shape").value_or(0);
+      s.missed_none = count("missed_none").value_or(0);
       r.intent = s;
     }
     if (auto t = j.find("rotate"); t != j.end() && t->is_number_unsigned()) r.rotate = t->get<uint64_t>();

@@ -75,6 +75,10 @@ struct IntentScore {
   std::optional<int> extrusions;          ///< the result's extrusions
   std::optional<int> gt_holes, holes;     ///< through holes (genus) of the truth and of the result
   int gt_equal_pairs = 0, equal_pairs = 0;  ///< equal ground-truth circle pairs, kept equal
+  /// Where the missed ground-truth circles went (intent_score.h): a result circle nearby at the wrong
+  /// size or place; a loop of another shape at the circle's place; nothing there. A line without a
+  /// valid solid counts none of them (its misses are gt_circles - circles).
+  int missed_off = 0, missed_shape = 0, missed_none = 0;
 };
 
 struct EvalRecord {

@@ -145,12 +145,23 @@ IntentGeometry model_intent(const ParametricModel& m, const CanonicalTransform& 
     for (const ModelSketch& s : e.sketches) {
       const Profile placed = s.placed_profile();
       has_loop = has_loop || !placed.loops.empty();
-      for (const auto& [c, r] : circular_loops(placed)) {
+      auto to_3d = [&](Vec2d c, double r) {
         const Vec3d centre = model_recipe_to_world(m, profile_point(e.axis, c, e.start));
         const Vec3d along = model_recipe_to_world(m, profile_point(e.axis, c, e.start + 1.0));
         const Vec3d rim = model_recipe_to_world(m, profile_point(e.axis, c + Vec2d{r, 0}, e.start));
         const Vec3d centre_s = to_source.to_world(centre);
-        g.circles.push_back({centre_s, normalized(to_source.to_world(along) - centre_s), norm(to_source.to_world(rim) - centre_s)});
+        return IntentCircle{centre_s, normalized(to_source.to_world(along) - centre_s), norm(to_source.to_world(rim) - centre_s)};
+      };
+      for (const auto& [c, r] : circular_loops(placed)) g.circles.push_back(to_3d(c, r));
+      for (const Loop2& loop : placed.loops) {
+        Profile one;
+        one.loops.push_back(loop);
+        if (!circular_loops(one).empty() || loop.empty()) continue;
+        Box2d box;
+        for (const Curve2& k : loop)
+          for (int q = 0; q <= 16; ++q) box.add(k.at(q / 16.0));
+        if (box.empty()) continue;
+        g.other_loops.push_back(to_3d((box.lo + box.hi) * 0.5, 0.25 * (box.size().x + box.size().y)));
       }
     }
     if (has_loop && e.start < e.end) ++g.extrusions;
@@ -183,6 +194,22 @@ IntentScore score_intent(const IntentTruth& truth, const IntentGeometry* result,
   for (size_t i = 0; i < t.circles.size(); ++i) {
     match[i] = best_match(t.circles[i], result->circles, size, opt);
     s.circles += match[i] >= 0;
+    if (match[i] >= 0) continue;
+    const IntentCircle& tc = t.circles[i];
+    const double near = std::max(3.0 * opt.center_tolerance * size, tc.radius);
+    auto close = [&](const std::vector<IntentCircle>& cs, double radius_share) {
+      for (const IntentCircle& c : cs)
+        if (parallel(tc.normal, c.normal, opt) && line_distance(c.center, tc.center, normalized(tc.normal)) <= near &&
+            std::fabs(c.radius - tc.radius) <= radius_share * tc.radius)
+          return true;
+      return false;
+    };
+    if (close(result->circles, 0.5))
+      ++s.missed_off;
+    else if (close(result->other_loops, 0.3))
+      ++s.missed_shape;
+    else
+      ++s.missed_none;
   }
   for (const SolidCylinder& c : t.cylinders) {
     bool found = false;

@@ -34,6 +34,13 @@
 //    `equal_tolerance` of the larger; kept when both circles are found, by two different result
 //    circles (each truth circle's closest match), whose radii agree within the same tolerance (an
 //    EqualRadius constraint solves to equal radii, so it passes).
+// Each missed circle of a line with a result is put in one class (IntentScore::missed_*): `off`, a
+// result circle on a parallel plane within max(3 · center_tolerance · size, the truth's radius) of the
+// axis line with a radius within 50 % (the circle came back at the wrong size or place); else `shape`,
+// a non-circular result loop on a parallel plane whose box centre lies within that distance and whose
+// mean half side is within 30 % of the radius (a loop was there, another template won, or the circle
+// was lost after the loop choice); else `none` (no loop for it: e.g. a blind hole or an extrusion the
+// result does not have).
 // A line without a valid solid (or whose input did not load but still has a ground truth: it vanished
 // at voxelization or was rounded away) scores every ground-truth item as missed and has no result
 // counts: failures are misses in every share.
@@ -69,6 +76,8 @@ struct IntentCircle {
 /// What a part says about its design intent, in the source's frame (see above).
 struct IntentGeometry {
   std::vector<IntentCircle> circles;       ///< circular loops (merged for the ground truth)
+  /// The result's other loops as circles: box centre, plane normal, mean half side (the miss classes)
+  std::vector<IntentCircle> other_loops;
   std::vector<SolidCylinder> cylinders;    ///< cylindrical faces (merged for the ground truth)
   int extrusions = 0;
   std::optional<int> through_holes;        ///< absent when the B-rep could not be analysed

@@ -201,11 +201,12 @@ std::string intent_table(const std::vector<Group>& groups) {
   if (!any) return {};
   std::string out = "\n#### Design intent\n\n";
   out += "| set | parts scored | circles found | circles, parts with ≤ 8 | cylindrical faces found | extrusion count right | "
-         "multi-extrusion parts multi | through-hole count right | equal pairs kept |\n";
-  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+         "multi-extrusion parts multi | through-hole count right | equal pairs kept | "
+         "circles missed (≤ 8): off / other shape / no loop / no solid |\n";
+  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Group& g : groups) {
     long parts = 0, c = 0, cn = 0, sc = 0, scn = 0, cy = 0, cyn = 0, ex = 0, multi = 0, multi_n = 0, holes = 0, holes_n = 0,
-         eq = 0, eqn = 0;
+         eq = 0, eqn = 0, m_off = 0, m_shape = 0, m_none = 0, m_fail = 0;
     for (const EvalRecord* r : g.lines) {
       if (!r->intent) continue;
       const IntentScore& s = *r->intent;
@@ -215,6 +216,10 @@ std::string intent_table(const std::vector<Group>& groups) {
       if (s.gt_circles <= 8) {
         sc += s.circles;
         scn += s.gt_circles;
+        m_off += s.missed_off;
+        m_shape += s.missed_shape;
+        m_none += s.missed_none;
+        m_fail += s.gt_circles - s.circles - s.missed_off - s.missed_shape - s.missed_none;
       }
       cy += s.cylinders;
       cyn += s.gt_cylinders;
@@ -232,7 +237,9 @@ std::string intent_table(const std::vector<Group>& groups) {
     }
     if (parts == 0) continue;
     out += "| " + g.name + " | " + std::to_string(parts) + " | " + share(c, cn) + " | " + share(sc, scn) + " | " + share(cy, cyn) +
-           " | " + share(ex, parts) + " | " + share(multi, multi_n) + " | " + share(holes, holes_n) + " | " + share(eq, eqn) + " |\n";
+           " | " + share(ex, parts) + " | " + share(multi, multi_n) + " | " + share(holes, holes_n) + " | " + share(eq, eqn) + " | " +
+           std::to_string(m_off) + " / " + std::to_string(m_shape) + " / " + std::to_string(m_none) + " / " + std::to_string(m_fail) +
+           " |\n";
   }
   out += "\nShares over the parts whose ground truth has curves; lines without a valid solid count as misses.\n";
   return out;

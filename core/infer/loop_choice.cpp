@@ -5,6 +5,7 @@
 
 #include "core/infer/fit_sketch.h"
 #include "core/sketch/geometry.h"
+#include "core/voxel/distance_transform.h"
 
 namespace prismcad {
 
@@ -36,9 +37,66 @@ Expected<Grid2f> extrusion_field(const Grid3f& recipe_sdf, Axis axis, double sta
   return field;
 }
 
+Expected<Grid2f> fine_extrusion_field(const FineOccupancy& fine, Axis axis, double start, double end, const LoopChoiceOptions& opt) {
+  const int n = fine.n;
+  if (n <= 0 || n % 64 != 0 || fine.bits.size() != size_t(n) * size_t(n) * size_t(n / 64))
+    return Error(ErrorKind::InvalidValue, "fine extrusion field: no fine input");
+  if (!(end > start)) return Error(ErrorKind::InvalidValue, "fine extrusion field: empty span");
+  const double h = fine.cell();
+  const double trim = std::clamp(opt.trim, 0.0, 0.49) * (end - start);
+  const double lo = (start + trim) / h, hi = (end - trim) / h;  // in cells
+  int k0 = std::max(0, int(std::ceil(lo - 0.5))), k1 = std::min(n - 1, int(std::floor(hi - 0.5)));
+  if (k1 < k0) k0 = k1 = std::clamp(int(std::floor(0.5 * (start + end) / h)), 0, n - 1);
+  const int slices = k1 - k0 + 1;
+  // Inside cells per column, mask layout (u * n + v).
+  std::vector<int> count(size_t(n) * size_t(n), 0);
+  const int W = fine.words_per_column();
+  if (axis == Axis::Z) {
+    for (int u = 0; u < n; ++u)
+      for (int v = 0; v < n; ++v) {
+        const uint64_t* col = fine.bits.data() + fine.word(u, v, 0);
+        int c = 0;
+        for (int w = k0 / 64; w <= k1 / 64 && w < W; ++w) {
+          uint64_t bits = col[w];
+          const int b0 = std::max(k0 - 64 * w, 0), b1 = std::min(k1 - 64 * w, 63);
+          const uint64_t hi_mask = b1 >= 63 ? ~uint64_t(0) : ((uint64_t(1) << (b1 + 1)) - 1);
+          const uint64_t lo_mask = ~((uint64_t(1) << b0) - 1);
+          c += __builtin_popcountll(bits & hi_mask & lo_mask);
+        }
+        count[size_t(u) * size_t(n) + size_t(v)] = c;
+      }
+  } else {
+    // Along x columns are (y, z); along y, (z, x). Each slice's cells are read a z column at a time.
+    for (int k = k0; k <= k1; ++k)
+      for (int a = 0; a < n; ++a) {
+        const int i = axis == Axis::X ? k : a, j = axis == Axis::X ? a : k;  // cell (i, j, z)
+        const uint64_t* col = fine.bits.data() + fine.word(i, j, 0);
+        for (int w = 0; w < W; ++w) {
+          uint64_t bits = col[w];
+          while (bits) {
+            const int z = 64 * w + __builtin_ctzll(bits);
+            bits &= bits - 1;
+            // along x: (u, v) = (y, z) = (a, z); along y: (u, v) = (z, x) = (z, a)
+            const size_t c = axis == Axis::X ? size_t(a) * size_t(n) + size_t(z) : size_t(z) * size_t(n) + size_t(a);
+            ++count[c];
+          }
+        }
+      }
+  }
+  Grid2u8 inside(n, n, 0);
+  for (size_t c = 0; c < count.size(); ++c) inside.data()[c] = 2 * count[c] > slices ? 1 : 0;
+  Grid2f field = signed_distance_from_occupancy(inside);
+  for (size_t c = 0; c < field.size(); ++c) field.data()[c] = float(double(field.data()[c]) * h);
+  field.set_origin({0, 0});
+  field.set_spacing(h);
+  return field;
+}
+
 double sample_field(const Grid2f& f, Vec2d uv) {
   const int nu = f.nu(), nv = f.nv();
-  const double x = std::clamp(uv.x - 0.5, 0.0, double(nu - 1)), y = std::clamp(uv.y - 0.5, 0.0, double(nv - 1));
+  const double sp = f.spacing() > 0 ? f.spacing() : 1.0;
+  const double fx = (uv.x - f.origin().x) / sp, fy = (uv.y - f.origin().y) / sp;
+  const double x = std::clamp(fx - 0.5, 0.0, double(nu - 1)), y = std::clamp(fy - 0.5, 0.0, double(nv - 1));
   const int i = std::min(int(x), nu - 2 < 0 ? 0 : nu - 2), j = std::min(int(y), nv - 2 < 0 ? 0 : nv - 2);
   const int i1 = std::min(i + 1, nu - 1), j1 = std::min(j + 1, nv - 1);
   const double tx = x - i, ty = y - j;

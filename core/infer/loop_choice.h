@@ -27,6 +27,7 @@
 #include "core/common/expected.h"
 #include "core/model/parametric_model.h"
 #include "core/recipe/recipe.h"
+#include "core/voxel/fine_occupancy.h"
 #include "core/voxel/grid.h"
 
 namespace prismcad {
@@ -55,8 +56,19 @@ struct LoopChoiceOptions {
 Expected<Grid2f> extrusion_field(const Grid3f& recipe_sdf, Axis axis, double start, double end,
                                  const LoopChoiceOptions& opt = {});
 
-/// The field read bilinearly at (u, v) (column (i, j) holds the value at (i + 0.5, j + 0.5); clamped
-/// to the grid's edge).
+/// The field of an extrusion from a fine input (core/voxel/fine_occupancy.h) in the recipe frame
+/// (fine_refine.h fine_to_recipe_frame): per fine column (u, v) (the column layout above, n²), inside
+/// when more than half of its cells whose centres lie in the middle of the span (the trim above; at
+/// least the one cell nearest the span's centre) are inside; the field is the 2D signed distance of that
+/// mask (voxel units, negative inside, the level set half way between inside and outside column
+/// centres), with the grid's spacing 64 / n so that sample_field reads it in voxel units. Error
+/// (InvalidValue) for an empty fine input or an empty span.
+Expected<Grid2f> fine_extrusion_field(const FineOccupancy& recipe_fine, Axis axis, double start, double end,
+                                      const LoopChoiceOptions& opt = {});
+
+/// The field read bilinearly at (u, v) in voxel units (column (i, j) holds the value at origin +
+/// (i + 0.5, j + 0.5) * spacing, the grid's own; 64² fields have origin 0, spacing 1; clamped to the
+/// grid's edge).
 double sample_field(const Grid2f& field, Vec2d uv);
 
 /// RMS over the boundary samples of a placed profile (voxel units) of the field, each residual

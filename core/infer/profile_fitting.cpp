@@ -2,7 +2,9 @@
 // decoded profile images and of the input's optimal profiles, embedded, retrieved and fitted.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
+#include "core/infer/fine_refine.h"
 #include "core/infer/planes.h"
 #include "core/infer/reconstruct_stages.h"
 #include "core/infer/refine_model.h"
@@ -190,13 +192,57 @@ ProfileLoopOptions input_loop_options(const ReconstructOptions& opt) {
   return lo;
 }
 
+FineProfileImage fine_profile_image(const std::vector<uint8_t>& mask, const FineOccupancy& recipe_fine, const ModelExtrusion& x,
+                                    const ReconstructOptions& opt) {
+  FineProfileImage out;
+  const int n = recipe_fine.n;
+  const double h = recipe_fine.cell();
+  out.image = Grid2f(n, n, 1.0f);
+  for (size_t c = 0; c < mask.size() && c < out.image.size(); ++c)
+    if (mask[c]) out.image.data()[c] = -1.0f;
+  out.loops = input_loop_options(opt);
+  out.loops.image_spacing = h;  // pixel p covers [p h, (p + 1) h]
+  out.loops.min_pixels = std::max(1, int(std::lround(double(out.loops.min_pixels) / (h * h))));  // the same voxel area
+  if (auto f = fine_extrusion_field(recipe_fine, x.axis, x.start, x.end, opt.loop_choice)) out.field = std::move(*f);
+  return out;
+}
+
+namespace {
+
+/// Whether the input's profiles are taken at the fine resolution (ReconstructOptions::fine_profiles).
+bool use_fine(const FineOccupancy* fine, const ReconstructOptions& opt) {
+  return opt.fine_profiles && fine && !fine->empty() && fine->n % 64 == 0;
+}
+
+/// n² mask of a 64² one (each 64² column covers (n / 64)² fine columns).
+std::vector<uint8_t> upsample_mask(const std::vector<uint8_t>& mask, int n) {
+  const int f = n / 64;
+  std::vector<uint8_t> out(size_t(n) * size_t(n), 0);
+  for (int u = 0; u < n; ++u)
+    for (int v = 0; v < n; ++v) out[size_t(u) * size_t(n) + size_t(v)] = mask[size_t(u / f) * 64 + size_t(v / f)];
+  return out;
+}
+
+/// fit_image_loops on the fine profile `fmask` of extrusion x (fine_profile_image); the loops' extrusion
+/// is tagged e.
+Expected<std::vector<LoopResult>> fit_fine_loops(const Reconstructor::Impl& im, const std::vector<uint8_t>& fmask,
+                                                 const FineOccupancy& recipe_fine, const ModelExtrusion& x, int e,
+                                                 const ReconstructOptions& opt, ReconstructTimings& t) {
+  auto t0 = Clock::now();
+  const FineProfileImage fi = fine_profile_image(fmask, recipe_fine, x, opt);
+  t.loops_ms += ms_since(t0);
+  return fit_image_loops(im, fi.image, fi.loops, e, opt, t, fi.field.empty() ? nullptr : &fi.field);
+}
+
+}  // namespace
+
 /// The input-profile stage (ReconstructOptions::input_profiles): extrusion by extrusion, the loops of
 /// the IoU-optimal profile given the input replace the decoded ones when the model gets closer to the
 /// input. The planes are first searched against the input (refine_model, planes only) so that the
 /// optimal profiles are taken between planes where the part is.
 Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair, std::vector<LoopResult>& loops,
                            const Grid3f& input, const CanonicalTransform& tr, const ReconstructOptions& opt,
-                           ReconstructTimings& t, std::vector<std::string>& notes) {
+                           ReconstructTimings& t, std::vector<std::string>& notes, const FineOccupancy* fine) {
   auto m = assemble(pair, loops, tr, nullptr);
   if (!m) return {};  // the build reports it
   RefineOptions planes_only = opt.refine_options;
@@ -209,6 +255,14 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
   const std::vector<int> keep = kept_extrusions(recipe_at(pair.result.recipe), loops);
   const ProfileLoopOptions lo = input_loop_options(opt);
   const Grid3f recipe_sdf = to_recipe_frame(input, m->orientation);
+  // The fine profiles: the model's fine voxelization (its planes as just searched), whose optimal
+  // profile of an extrusion is the fine one given the others.
+  std::optional<FineModelVoxelizer> fvox;
+  if (use_fine(fine, opt)) {
+    auto tf = Clock::now();
+    if (auto f = FineModelVoxelizer::create(*m, *fine)) fvox = std::move(*f);
+    t.loops_ms += ms_since(tf);
+  }
   for (size_t ke = 0; ke < keep.size(); ++ke) {
     const std::vector<uint8_t> mask = vox->optimal_profile(int(ke));
     // Nothing to gain where the decoded loops already give the optimal profile.
@@ -222,11 +276,22 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
     for (size_t c = 0; c < mask.size(); ++c)
       if (mask[c]) image.data()[c] = -1.0f;
     const ModelExtrusion& xk = m->extrusions[ke];
-    auto field = extrusion_field(recipe_sdf, xk.axis, xk.start, xk.end, opt.loop_choice);
-    auto fitted = fit_image_loops(im, image, lo, keep[ke], opt, t, field ? &*field : nullptr);
-    if (!fitted) return fitted.error().context("input profile of extrusion " + std::to_string(keep[ke]));
+    Expected<std::vector<LoopResult>> fitted = std::vector<LoopResult>();
     bool outer = false;
-    for (const auto& l : *fitted) outer = outer || !l.hole;
+    if (fvox) {
+      auto tf = Clock::now();
+      const std::vector<uint8_t> fmask = fvox->optimal_profile(int(ke));
+      t.loops_ms += ms_since(tf);
+      fitted = fit_fine_loops(im, fmask, fvox->input(), xk, keep[ke], opt, t);
+      if (!fitted) return fitted.error().context("fine input profile of extrusion " + std::to_string(keep[ke]));
+      for (const auto& l : *fitted) outer = outer || !l.hole;
+    }
+    if (!outer) {  // no fine input, or its profile gives no outer loop: the 64² one
+      auto field = extrusion_field(recipe_sdf, xk.axis, xk.start, xk.end, opt.loop_choice);
+      fitted = fit_image_loops(im, image, lo, keep[ke], opt, t, field ? &*field : nullptr);
+      if (!fitted) return fitted.error().context("input profile of extrusion " + std::to_string(keep[ke]));
+      for (const auto& l : *fitted) outer = outer || !l.hole;
+    }
     if (!outer) continue;
     std::vector<LoopResult> trial;
     for (const auto& l : loops)
@@ -252,13 +317,15 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
       *m = std::move(*m2);
       *vox = std::move(*v2);
       current = iou;
+      if (fvox) fvox->set_profile(int(ke), FineModelVoxelizer::extrusion_mask(m->extrusions[ke], fvox->n()));
     }
   }
   return {};
 }
 
 Expected<std::vector<LoopResult>> fit_single(const Reconstructor::Impl& im, const RankedHead& pair, const Grid3f& canonical_sdf,
-                                             const CanonicalTransform& tr, const ReconstructOptions& opt, ReconstructTimings& t) {
+                                             const CanonicalTransform& tr, const ReconstructOptions& opt, ReconstructTimings& t,
+                                             const FineOccupancy* fine) {
   ParametricModel m;
   m.recipe = 0;
   m.orientation = pair.result.orient;
@@ -272,14 +339,30 @@ Expected<std::vector<LoopResult>> fit_single(const Reconstructor::Impl& im, cons
   const OccupancyExtent extent = occupancy_extent(to_recipe_frame(ModelVoxelizer::input_occupancy(canonical_sdf), m.orientation));
   if (extent.empty()) return std::vector<LoopResult>();
   vox->set_planes(0, extent.lo[2], extent.hi[2]);
-  const std::vector<uint8_t> mask = vox->optimal_profile(0);
-  Grid2f image(64, 64, 1.0f);
-  for (size_t c = 0; c < mask.size(); ++c)
-    if (mask[c]) image.data()[c] = -1.0f;
-  auto field = extrusion_field(to_recipe_frame(canonical_sdf, m.orientation), Axis::Z, extent.lo[2], extent.hi[2], opt.loop_choice);
-  auto fitted_loops = fit_image_loops(im, image, input_loop_options(opt), 0, opt, t, field ? &*field : nullptr);
-  if (!fitted_loops) return fitted_loops.error().context(pair_tag(pair) + ": input profile");
+  Expected<std::vector<LoopResult>> fitted_loops = std::vector<LoopResult>();
   bool outer = false;
+  if (use_fine(fine, opt)) {
+    m.extrusions[0].start = extent.lo[2];
+    m.extrusions[0].end = extent.hi[2];
+    auto tf = Clock::now();
+    auto fvox = FineModelVoxelizer::create(m, *fine);
+    if (!fvox) return fvox.error().context(pair_tag(pair) + ": fine input profile");
+    const std::vector<uint8_t> fmask = fvox->optimal_profile(0);
+    t.loops_ms += ms_since(tf);
+    fitted_loops = fit_fine_loops(im, fmask, fvox->input(), m.extrusions[0], 0, opt, t);
+    if (!fitted_loops) return fitted_loops.error().context(pair_tag(pair) + ": fine input profile");
+    for (const auto& l : *fitted_loops) outer = outer || !l.hole;
+  }
+  if (!outer) {  // no fine input, or its profile gives no outer loop: the 64² one
+    const std::vector<uint8_t> mask = vox->optimal_profile(0);
+    Grid2f image(64, 64, 1.0f);
+    for (size_t c = 0; c < mask.size(); ++c)
+      if (mask[c]) image.data()[c] = -1.0f;
+    auto field = extrusion_field(to_recipe_frame(canonical_sdf, m.orientation), Axis::Z, extent.lo[2], extent.hi[2], opt.loop_choice);
+    fitted_loops = fit_image_loops(im, image, input_loop_options(opt), 0, opt, t, field ? &*field : nullptr);
+    if (!fitted_loops) return fitted_loops.error().context(pair_tag(pair) + ": input profile");
+  }
+  outer = false;
   for (auto& l : *fitted_loops) {
     l.from_input = true;
     outer = outer || !l.hole;
@@ -289,21 +372,56 @@ Expected<std::vector<LoopResult>> fit_single(const Reconstructor::Impl& im, cons
 }
 
 Expected<std::vector<LoopResult>> fit_synthesized(const Reconstructor::Impl& im, const RankedHead& pair, const MaskFit& fit,
-                                                  const Grid3f& canonical_sdf, const ReconstructOptions& opt, ReconstructTimings& t) {
+                                                  const Grid3f& canonical_sdf, const ReconstructOptions& opt, ReconstructTimings& t,
+                                                  const FineOccupancy* fine) {
   const Recipe& recipe = recipe_at(pair.result.recipe);
   const Grid3f recipe_sdf = to_recipe_frame(canonical_sdf, pair.result.orient);
   const ProfileLoopOptions lo = input_loop_options(opt);
+  // The fine profiles: the synthesis's planes and (upsampled) profiles at the fine resolution, each
+  // extrusion's fine optimal profile given the others.
+  std::optional<FineModelVoxelizer> fvox;
+  ParametricModel fm;
+  if (use_fine(fine, opt) && int(fit.profiles.size()) == recipe.num_extrusions() && fit.planes.size() == fit.profiles.size()) {
+    auto tf = Clock::now();
+    fm.recipe = pair.result.recipe;
+    fm.orientation = pair.result.orient;
+    for (int e = 0; e < recipe.num_extrusions(); ++e) {
+      ModelExtrusion x;
+      x.axis = recipe.extrusions[size_t(e)].axis;
+      x.op = recipe.extrusions[size_t(e)].op;
+      x.start = fit.planes[size_t(e)].first;
+      x.end = fit.planes[size_t(e)].second;
+      fm.extrusions.push_back(x);
+    }
+    if (auto f = FineModelVoxelizer::create(fm, *fine)) {
+      fvox = std::move(*f);
+      for (int e = 0; e < recipe.num_extrusions(); ++e) fvox->set_profile(e, upsample_mask(fit.profiles[size_t(e)], fvox->n()));
+    }
+    t.loops_ms += ms_since(tf);
+  }
   std::vector<LoopResult> loops;
   for (int e = 0; e < recipe.num_extrusions() && size_t(e) < fit.profiles.size(); ++e) {
     const std::vector<uint8_t>& mask = fit.profiles[size_t(e)];
     if (std::none_of(mask.begin(), mask.end(), [](uint8_t v) { return v != 0; })) continue;
-    Grid2f image(64, 64, 1.0f);
-    for (size_t c = 0; c < mask.size(); ++c)
-      if (mask[c]) image.data()[c] = -1.0f;
-    const auto [start, end] = fit.planes[size_t(e)];
-    auto field = extrusion_field(recipe_sdf, recipe.extrusions[size_t(e)].axis, start, end, opt.loop_choice);
-    auto fitted = fit_image_loops(im, image, lo, e, opt, t, field ? &*field : nullptr);
-    if (!fitted) return fitted.error().context(pair_tag(pair) + ": synthesis profile of extrusion " + std::to_string(e));
+    Expected<std::vector<LoopResult>> fitted = std::vector<LoopResult>();
+    bool any = false;
+    if (fvox && fm.extrusions[size_t(e)].end > fm.extrusions[size_t(e)].start) {
+      auto tf = Clock::now();
+      const std::vector<uint8_t> fmask = fvox->optimal_profile(e);
+      t.loops_ms += ms_since(tf);
+      fitted = fit_fine_loops(im, fmask, fvox->input(), fm.extrusions[size_t(e)], e, opt, t);
+      if (!fitted) return fitted.error().context(pair_tag(pair) + ": fine synthesis profile of extrusion " + std::to_string(e));
+      any = !fitted->empty();
+    }
+    if (!any) {  // no fine input, or its profile gives no loop: the 64² one
+      Grid2f image(64, 64, 1.0f);
+      for (size_t c = 0; c < mask.size(); ++c)
+        if (mask[c]) image.data()[c] = -1.0f;
+      const auto [start, end] = fit.planes[size_t(e)];
+      auto field = extrusion_field(recipe_sdf, recipe.extrusions[size_t(e)].axis, start, end, opt.loop_choice);
+      fitted = fit_image_loops(im, image, lo, e, opt, t, field ? &*field : nullptr);
+      if (!fitted) return fitted.error().context(pair_tag(pair) + ": synthesis profile of extrusion " + std::to_string(e));
+    }
     for (auto& l : *fitted) {
       l.from_input = true;
       loops.push_back(std::move(l));

@@ -115,7 +115,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       auto ti = Clock::now();
       const double counted = res.timings.loops_ms + res.timings.retrieval_ms + res.timings.fit_ms;
       std::vector<std::string> notes;
-      const Status st = input_profile_loops(im, pair, att->loops, canonical_sdf, transform, opt, res.timings, notes);
+      const Status st = input_profile_loops(im, pair, att->loops, canonical_sdf, transform, opt, res.timings, notes, res.fine.get());
       if (!st) return st.error();
       for (auto& n : notes) res.repairs.push_back(tag + ": " + n);
       // The fits of the new loops count as fitting; the searches and optimal profiles as refinement.
@@ -135,7 +135,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
   auto fit_single_trial = [&](int index, std::vector<Trial>& pool) -> Status {
     tried[size_t(index)] = true;
     const RankedHead& pair = res.ranking.pairs[size_t(index)];
-    auto fitted_loops = fit_single(im, pair, canonical_sdf, transform, opt, res.timings);
+    auto fitted_loops = fit_single(im, pair, canonical_sdf, transform, opt, res.timings, res.fine.get());
     if (!fitted_loops) return fitted_loops.error();
     if (fitted_loops->empty()) return {};
     Trial t;
@@ -209,7 +209,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       tried[size_t(sp.pair)] = true;
       const RankedHead& pair = res.ranking.pairs[size_t(sp.pair)];
       const std::string tag = pair_tag(pair);
-      auto loops = fit_synthesized(im, pair, sp.fit, canonical_sdf, opt, res.timings);
+      auto loops = fit_synthesized(im, pair, sp.fit, canonical_sdf, opt, res.timings, res.fine.get());
       if (!loops) return loops.error();
       if (loops->empty()) {
         res.repairs.push_back(tag + ": the synthesis profile of the base gives no loop");

@@ -114,6 +114,14 @@ struct ReconstructOptions {
   /// that extrusion when the model then matches the input better. The network chooses the recipe and
   /// the planes; the input, not the blurred decoded image, gives the profile.
   bool input_profiles = true;
+  /// With a fine input (run()'s `fine`, n³): the input's profiles (input_profiles, the single
+  /// extrusions, the synthesized pairs) are taken at the fine resolution: each extrusion's IoU-optimal
+  /// n² profile given the others (fine_refine.h FineModelVoxelizer::optimal_profile) is split into
+  /// loops, the 128² query image of each cut from that n² mask (a 7-voxel hole is 28 pixels across at
+  /// 256, not 7), and the loop choice reads the fine input's field (loop_choice.h fine_extrusion_field).
+  /// false (or no fine input): the 64² optimal profiles and the 64³ field, as before (prismcad
+  /// --no-fine-profiles).
+  bool fine_profiles = true;
   /// Cross-loop consistency before building (model_repair.h): planes within repair.snap's tolerance
   /// made equal, nearly concentric circles made concentric, hole circles of one sketch of nearly one
   /// size made equal by an EqualRadius constraint (after the refinement).

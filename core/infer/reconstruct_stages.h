@@ -104,20 +104,37 @@ ProfileLoopOptions input_loop_options(const ReconstructOptions& opt);
 /// the IoU-optimal profile given the input replace the decoded ones when the model gets closer to the
 /// input. The planes are first searched against the input (refine_model, planes only) so that the
 /// optimal profiles are taken between planes where the part is.
+/// `fine` (the fine input, when run() has one and opt.fine_profiles): the optimal profiles are taken at
+/// its resolution (fine_profile_image) and the loops chosen by its field.
 Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair, std::vector<LoopResult>& loops,
                            const Grid3f& input, const CanonicalTransform& tr, const ReconstructOptions& opt,
-                           ReconstructTimings& t, std::vector<std::string>& notes);
+                           ReconstructTimings& t, std::vector<std::string>& notes, const FineOccupancy* fine = nullptr);
 /// A single extrusion straight from the input for `pair` (a recipe A pair): its planes span the part
 /// along the pair's recipe z, its profile is the optimal one between them (for one extrusion, the
 /// majority of each column), fitted like a decoded profile. Empty when the profile gives no outer loop.
 Expected<std::vector<LoopResult>> fit_single(const Reconstructor::Impl& im, const RankedHead& pair, const Grid3f& canonical_sdf,
-                                             const CanonicalTransform& tr, const ReconstructOptions& opt, ReconstructTimings& t);
+                                             const CanonicalTransform& tr, const ReconstructOptions& opt, ReconstructTimings& t,
+                                             const FineOccupancy* fine = nullptr);
 
 /// The loops of a synthesized pair: each extrusion's synthesis profile split into loops and fitted
 /// (fit_image_loops, chosen by the input's surface between its planes). Empty when the base has no
 /// outer loop.
 Expected<std::vector<LoopResult>> fit_synthesized(const Reconstructor::Impl& im, const RankedHead& pair, const MaskFit& fit,
-                                                  const Grid3f& canonical_sdf, const ReconstructOptions& opt, ReconstructTimings& t);
+                                                  const Grid3f& canonical_sdf, const ReconstructOptions& opt, ReconstructTimings& t,
+                                                  const FineOccupancy* fine = nullptr);
+
+/// Fine profiles (ReconstructOptions::fine_profiles): an n² profile image of a fine input (-1 inside,
+/// +1 outside), the loop options that read it (one pixel per fine column, 64 / n voxels; specks as
+/// input_loop_options' in voxel area) and the loop choice's field from the fine input.
+struct FineProfileImage {
+  Grid2f image;
+  ProfileLoopOptions loops;
+  Grid2f field;  ///< loop_choice.h fine_extrusion_field; empty when the span gives none
+};
+/// The image of an n² mask (mask[u * n + v], FineModelVoxelizer's layout) and extrusion x's field
+/// between its planes from `recipe_fine` (the fine input in the recipe frame).
+FineProfileImage fine_profile_image(const std::vector<uint8_t>& mask, const FineOccupancy& recipe_fine, const ModelExtrusion& x,
+                                    const ReconstructOptions& opt);
 
 // ---- intent (intent.cpp) ----
 

@@ -14,6 +14,9 @@ if(TARGET pc_infer)
   # A DeepCAD part with tilted sketch planes reconstructs in its own pose as well as axis aligned.
   prismcad_add_test(test_reconstruct_tilted_deepcad SOURCES test_reconstruct_tilted_deepcad.cpp
     LIBS pc_infer pc_input pc_cad pc_data nlohmann_json::nlohmann_json)
+  # Fine profiles (ReconstructOptions::fine_profiles): plates with round and square holes as STL.
+  prismcad_add_test(test_fine_profiles SOURCES test_fine_profiles.cpp
+    LIBS pc_infer pc_input pc_cad pc_mesh TKernel TKMath TKBRep TKPrim TKTopAlgo TKBO TKXSBase TKSTEP)
   # The shipped extrusion network on the first parts of the held-out test stream.
   prismcad_add_test(test_shipped_network SOURCES test_shipped_network.cpp LIBS pc_infer pc_data)
 endif()

@@ -43,6 +43,39 @@ TEST(LoopChoice, FieldAveragesTheMiddleOfTheSpanInTheVoxelizersColumns) {
   EXPECT_FALSE(extrusion_field(Grid3f(64, 64, 32, 0.0f), Axis::Z, 0, 10));
 }
 
+TEST(LoopChoice, FineFieldIsTheSignedDistanceOfTheMajorityColumnsInVoxels) {
+  // 256³: a z-cylinder of radius 3.5 voxels about (20, 30) between z = 8 and 24 voxels; along x a bar.
+  FineOccupancy fine(256);
+  const double h = fine.cell();
+  for (int i = 0; i < 256; ++i)
+    for (int j = 0; j < 256; ++j)
+      for (int k = 0; k < 256; ++k) {
+        const double x = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
+        if (std::hypot(x - 20, y - 30) < 3.5 && z > 8 && z < 24) fine.set(i, j, k);
+      }
+  auto f = fine_extrusion_field(fine, Axis::Z, 8, 24);
+  ASSERT_TRUE(f);
+  ASSERT_EQ(f->nu(), 256);
+  EXPECT_DOUBLE_EQ(f->spacing(), h);
+  // On the circle the field is within a fine cell of 0; inside and outside by the distance, in voxels.
+  for (int a = 0; a < 16; ++a) {
+    const double t = a * 0.3926990817;
+    EXPECT_NEAR(sample_field(*f, {20 + 3.5 * std::cos(t), 30 + 3.5 * std::sin(t)}), 0.0, h);
+  }
+  EXPECT_NEAR(sample_field(*f, {20, 30}), -3.5, 2 * h);
+  EXPECT_NEAR(sample_field(*f, {28.5, 30}), 5.0, 2 * h);
+  // Along x the column (u, v) is (y, z): the cylinder's cells are in a minority over x in [0, 64].
+  auto fx = fine_extrusion_field(fine, Axis::X, 0, 64);
+  ASSERT_TRUE(fx);
+  EXPECT_GT(sample_field(*fx, {30, 16}), 0.0);
+  // Over x in [17, 23] (trimmed to its middle) the column at (y, z) = (30, 16) is inside.
+  auto fx2 = fine_extrusion_field(fine, Axis::X, 17, 23);
+  ASSERT_TRUE(fx2);
+  EXPECT_LT(sample_field(*fx2, {30, 16}), 0.0);
+  EXPECT_FALSE(fine_extrusion_field(FineOccupancy(), Axis::Z, 0, 10));
+  EXPECT_FALSE(fine_extrusion_field(fine, Axis::Z, 5, 5));
+}
+
 /// A 64² field: distance to a disc of radius r about c (negative inside), or to an axis-aligned
 /// square of half side r.
 Grid2f disc_field(Vec2d c, double r, bool square) {

@@ -1,0 +1,167 @@
+// Fine profiles (ReconstructOptions::fine_profiles): with a fine input the input's optimal profiles are
+// taken at its resolution, so a small hole's loop has its real shape. Plates built with OCCT, written as
+// STL (their STEP's tessellation), through load_input (the fine input at 256³) and Reconstructor::run:
+//  * 80 x 50 x 10 with two Ø12 holes: both holes circles, of equal diameter, within 2 % of 12 mm;
+//  * 80 x 50 x 10 with one Ø6.5 hole (about 5 voxels at 64³): a circle;
+//  * 80 x 50 x 10 with a 12 x 12 square hole: no circle, a loop of four lines about 12 mm a side.
+#include <BRepAlgoAPI_Cut.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <STEPControl_Writer.hxx>
+#include <TopoDS_Shape.hxx>
+#include <gp_Ax2.hxx>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/cad/step_read.h"
+#include "core/infer/reconstruct.h"
+#include "core/input/load_input.h"
+#include "core/mesh/mesh_io.h"
+
+namespace prismcad {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string asset(const std::string& rel) { return std::string(PRISMCAD_ASSETS_DIR) + "/" + rel; }
+
+const Reconstructor& reconstructor() {
+  static const Reconstructor* r = [] {
+    ReconstructAssets a{asset("weights/extrusion_net.pt"), asset("weights/profile_ae.pt"), asset("templates/retrieval_index.bin"),
+                        asset("templates")};
+    auto x = Reconstructor::load(a);
+    EXPECT_TRUE(x) << (x ? "" : x.error().message);
+    return x ? new Reconstructor(*x) : nullptr;
+  }();
+  return *r;
+}
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("pc_fineprof_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+const TempDir& temp() {
+  static const TempDir d;
+  return d;
+}
+
+TopoDS_Shape plate() { return BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), gp_Pnt(80, 50, 10)).Shape(); }
+TopoDS_Shape round_hole(const TopoDS_Shape& s, double x, double y, double d) {
+  return BRepAlgoAPI_Cut(s, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, -1), gp_Dir(0, 0, 1)), d / 2, 12).Shape()).Shape();
+}
+
+/// The shape as STL (its STEP's tessellation).
+std::string write_stl(const TopoDS_Shape& s, const std::string& name) {
+  const std::string step = (temp().path / (name + ".step")).string(), stl = (temp().path / (name + ".stl")).string();
+  STEPControl_Writer w;
+  EXPECT_EQ(w.Transfer(s, STEPControl_AsIs), IFSelect_RetDone);
+  EXPECT_EQ(w.Write(step.c_str()), IFSelect_RetDone);
+  auto m = read_step(step);
+  EXPECT_TRUE(m) << (m ? "" : m.error().message);
+  if (!m) return {};
+  EXPECT_TRUE(write_mesh(stl, m->mesh));
+  return stl;
+}
+
+struct Loop {
+  bool circle = false;
+  int curves = 0;
+  double size = 0;  ///< circle: diameter; else the mean side of its box (mm)
+};
+
+/// load_input -> canonical grid -> run with the fine input; the holes (loops of the plate's sketch
+/// beyond its outer one) in mm.
+std::vector<Loop> holes_of(const std::string& stl, bool fine_profiles, bool* valid) {
+  std::vector<Loop> out;
+  *valid = false;
+  auto in = load_input(stl, InputOptions());
+  EXPECT_TRUE(in) << (in ? "" : in.error().message);
+  if (!in) return out;
+  EXPECT_TRUE(in->fine);
+  auto canon = canonical_grid(*in);
+  EXPECT_TRUE(canon);
+  if (!canon) return out;
+  const CanonicalTransform tr = input_transform(*in, canon->transform);
+  ReconstructOptions opt;
+  opt.keep_phi = false;
+  opt.fine_profiles = fine_profiles;
+  auto res = reconstructor().run(canon->sdf, tr, opt, nullptr, in->fine);
+  EXPECT_TRUE(res) << (res ? "" : res.error().message);
+  if (!res) return out;
+  *valid = res->valid;
+  for (const ModelExtrusion& x : res->model.extrusions)
+    for (const ModelSketch& s : x.sketches) {
+      const Profile p = s.placed_profile();
+      for (size_t l = 1; l < p.loops.size(); ++l) {
+        Loop lp;
+        lp.curves = int(p.loops[l].size());
+        lp.circle = lp.curves == 1 && p.loops[l][0].kind == CurveKind::Circle;
+        if (lp.circle) {
+          lp.size = 2 * p.loops[l][0].radius * tr.scale;
+        } else {
+          Box2d b;
+          for (const Curve2& c : p.loops[l])
+            for (int q = 0; q <= 8; ++q) b.add(c.at(q / 8.0));
+          lp.size = 0.5 * (b.size().x + b.size().y) * tr.scale;
+        }
+        out.push_back(lp);
+      }
+    }
+  for (const Loop& l : out)
+    std::printf("%s (fine profiles %s): hole %s, %d curves, %.3f mm\n", fs::path(stl).stem().c_str(), fine_profiles ? "on" : "off",
+                l.circle ? "circle" : "not a circle", l.curves, l.size);
+  return out;
+}
+
+TEST(FineProfiles, TwoTwelveMillimetreHolesAreEqualCircles) {
+  const std::string stl = write_stl(round_hole(round_hole(plate(), 20, 25, 12), 60, 25, 12), "plate_two_holes");
+  ASSERT_FALSE(stl.empty());
+  bool valid = false;
+  const std::vector<Loop> holes = holes_of(stl, true, &valid);
+  ASSERT_TRUE(valid);
+  ASSERT_EQ(holes.size(), 2u);
+  for (const Loop& h : holes) {
+    EXPECT_TRUE(h.circle);
+    EXPECT_NEAR(h.size, 12.0, 0.02 * 12.0);
+  }
+  EXPECT_NEAR(holes[0].size, holes[1].size, 0.02 * 12.0);
+}
+
+TEST(FineProfiles, AFiveVoxelHoleIsACircle) {
+  // 80 mm is 60 voxels: Ø6.5 mm is 4.9 voxels at 64³.
+  const std::string stl = write_stl(round_hole(plate(), 30, 25, 6.5), "plate_small_hole");
+  ASSERT_FALSE(stl.empty());
+  bool valid = false;
+  const std::vector<Loop> holes = holes_of(stl, true, &valid);
+  ASSERT_TRUE(valid);
+  ASSERT_EQ(holes.size(), 1u);
+  EXPECT_TRUE(holes[0].circle);
+  EXPECT_NEAR(holes[0].size, 6.5, 0.1 * 6.5);
+}
+
+TEST(FineProfiles, ASquareHoleStaysARectangle) {
+  const TopoDS_Shape s = BRepAlgoAPI_Cut(plate(), BRepPrimAPI_MakeBox(gp_Pnt(34, 19, -1), gp_Pnt(46, 31, 11)).Shape()).Shape();
+  const std::string stl = write_stl(s, "plate_square_hole");
+  ASSERT_FALSE(stl.empty());
+  bool valid = false;
+  const std::vector<Loop> holes = holes_of(stl, true, &valid);
+  ASSERT_TRUE(valid);
+  ASSERT_EQ(holes.size(), 1u);
+  EXPECT_FALSE(holes[0].circle);
+  EXPECT_EQ(holes[0].curves, 4);
+  EXPECT_NEAR(holes[0].size, 12.0, 0.05 * 12.0);
+}
+
+}  // namespace
+}  // namespace prismcad
