@@ -202,7 +202,7 @@ FineProfileImage fine_profile_image(const std::vector<uint8_t>& mask, const Fine
     if (mask[c]) out.image.data()[c] = -1.0f;
   out.loops = input_loop_options(opt);
   out.loops.image_spacing = h;  // pixel p covers [p h, (p + 1) h]
-  out.loops.min_pixels = std::max(1, int(std::lround(double(out.loops.min_pixels) / (h * h))));  // the same voxel area
+  out.loops.min_pixels = std::max(1, int(std::lround(opt.fine_min_area / (h * h))));
   if (auto f = fine_extrusion_field(recipe_fine, x.axis, x.start, x.end, opt.loop_choice)) out.field = std::move(*f);
   return out;
 }
@@ -265,11 +265,20 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
   }
   for (size_t ke = 0; ke < keep.size(); ++ke) {
     const std::vector<uint8_t> mask = vox->optimal_profile(int(ke));
-    // Nothing to gain where the decoded loops already give the optimal profile.
+    // Nothing to gain where the decoded loops already give the optimal profile (at the fine resolution
+    // with fine profiles: at 64² a hole of a few voxel columns is under the skip's share).
+    std::vector<uint8_t> fmask;
+    if (fvox) {
+      auto tf = Clock::now();
+      fmask = fvox->optimal_profile(int(ke));
+      t.loops_ms += ms_since(tf);
+    }
+    const std::vector<uint8_t>& opt_mask = fvox ? fmask : mask;
+    const std::vector<uint8_t>& cur_mask = fvox ? fvox->profile(int(ke)) : vox->profile(int(ke));
     long same = 0, either = 0;
-    for (size_t c = 0; c < mask.size(); ++c) {
-      same += mask[c] && vox->profile(int(ke))[c];
-      either += mask[c] || vox->profile(int(ke))[c];
+    for (size_t c = 0; c < opt_mask.size() && c < cur_mask.size(); ++c) {
+      same += opt_mask[c] && cur_mask[c];
+      either += opt_mask[c] || cur_mask[c];
     }
     if (either == 0 || double(same) / double(either) >= opt.input_profile_skip_iou) continue;
     Grid2f image(64, 64, 1.0f);
@@ -279,9 +288,6 @@ Status input_profile_loops(const Reconstructor::Impl& im, const RankedHead& pair
     Expected<std::vector<LoopResult>> fitted = std::vector<LoopResult>();
     bool outer = false;
     if (fvox) {
-      auto tf = Clock::now();
-      const std::vector<uint8_t> fmask = fvox->optimal_profile(int(ke));
-      t.loops_ms += ms_since(tf);
       fitted = fit_fine_loops(im, fmask, fvox->input(), xk, keep[ke], opt, t);
       if (!fitted) return fitted.error().context("fine input profile of extrusion " + std::to_string(keep[ke]));
       for (const auto& l : *fitted) outer = outer || !l.hole;

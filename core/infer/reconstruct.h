@@ -122,6 +122,11 @@ struct ReconstructOptions {
   /// false (or no fine input): the 64² optimal profiles and the 64³ field, as before (prismcad
   /// --no-fine-profiles).
   bool fine_profiles = true;
+  /// Fine profiles: loops (components, holes) under this area (voxel²) are dropped as specks. The 64²
+  /// profiles drop loops under 8 voxel columns (input_loop_options), which at r = 0 loses every hole
+  /// under 3.2 voxels across (half the missed circles of the development set); the fine profile sees
+  /// them.
+  double fine_min_area = 1.5;
   /// Cross-loop consistency before building (model_repair.h): planes within repair.snap's tolerance
   /// made equal, nearly concentric circles made concentric, hole circles of one sketch of nearly one
   /// size made equal by an EqualRadius constraint (after the refinement).

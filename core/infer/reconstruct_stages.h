@@ -125,7 +125,7 @@ Expected<std::vector<LoopResult>> fit_synthesized(const Reconstructor::Impl& im,
 
 /// Fine profiles (ReconstructOptions::fine_profiles): an n² profile image of a fine input (-1 inside,
 /// +1 outside), the loop options that read it (one pixel per fine column, 64 / n voxels; specks as
-/// input_loop_options' in voxel area) and the loop choice's field from the fine input.
+/// ReconstructOptions::fine_min_area) and the loop choice's field from the fine input.
 struct FineProfileImage {
   Grid2f image;
   ProfileLoopOptions loops;

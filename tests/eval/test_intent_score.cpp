@@ -133,6 +133,17 @@ TEST(IntentScore, TheRightTemplateFindsEverything) {
   EXPECT_EQ(b.cylinders, 0);
   EXPECT_EQ(b.equal_pairs, 0);
   EXPECT_EQ(b.holes, 2);
+  // Where the misses went: both circles came back at the wrong size.
+  EXPECT_EQ(b.missed_off, 2);
+  EXPECT_EQ(b.missed_shape, 0);
+  EXPECT_EQ(b.missed_none, 0);
+  // A plate without holes: no loop for either circle.
+  ParametricModel bare = m;
+  bare.extrusions[0].sketches[0] = placed(in, "rectangle", {{"width", 70}, {"height", 35}}, {0, 0, 0});
+  const IntentScore n = score(in, bare);
+  EXPECT_EQ(n.circles, 0);
+  EXPECT_EQ(n.missed_none, 2);
+  EXPECT_EQ(n.missed_off + n.missed_shape, 0);
 
   // Through score_reconstruction: the same counts land in the record and survive its JSON line.
   ReconstructResult r;
@@ -177,6 +188,15 @@ TEST(IntentScore, ARectangleForAHoleIsAMiss) {
   EXPECT_EQ(s.holes, 2);
   EXPECT_EQ(s.gt_equal_pairs, 1);
   EXPECT_EQ(s.equal_pairs, 0);
+  // The missed circle had a loop of another shape at its place; the class survives the JSON line.
+  EXPECT_EQ(s.missed_shape, 1);
+  EXPECT_EQ(s.missed_off + s.missed_none, 0);
+  EvalRecord rec;
+  rec.input = "plate";
+  rec.intent = s;
+  auto back = record_from_json_line(record_to_json_line(rec));
+  ASSERT_TRUE(back && back->intent);
+  EXPECT_EQ(back->intent->missed_shape, 1);
 }
 
 TEST(IntentScore, AFailureMissesEverythingAndGridsHaveNoScore) {
