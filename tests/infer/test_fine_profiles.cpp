@@ -177,7 +177,7 @@ TEST(FineProfiles, ASquareHoleStaysARectangle) {
   ASSERT_EQ(holes.size(), 1u);
   EXPECT_FALSE(holes[0].circle);
   EXPECT_EQ(holes[0].curves, 4);
-  EXPECT_NEAR(holes[0].size, 12.0, 0.1 * 12.0);  // 12.7 mm with fine profiles, 13.2 without (see the README)
+  EXPECT_NEAR(holes[0].size, 12.0, 0.1 * 12.0);  // 12.7 mm with fine profiles, 13.2 without: a rectangle hole comes back about half a voxel large
 }
 
 }  // namespace
