@@ -105,8 +105,8 @@ struct ReconstructOptions {
   bool refine = true;
   RefineOptions refine_options;
   /// With a fine input (run()'s `fine`): after the refinement above, the planes and sketches of the
-  /// model built are refined against it (fine_refine.h); fine_refine.enabled = false skips it (the
-  /// results are then those without a fine input). Not run for the quick preparation that ranks pairs.
+  /// model built are refined against it (fine_refine.h); fine_refine.enabled = false skips it (and with
+  /// fine_profiles = false the results are those without a fine input). Not for the quick preparation.
   FineRefineOptions fine_refine;
   /// Profiles from the input (refine_model.h ModelVoxelizer::optimal_profile): after the loops of the
   /// decoded profile images are fitted, each extrusion's IoU-optimal profile given the input and the

@@ -296,9 +296,10 @@ TEST(Reconstruct, AFineInputRefinesTheModelAndWithoutItNothingChanges) {
   ASSERT_TRUE(plain && plain->valid);
   EXPECT_EQ(plain->refine.fine.n, 0);
   EXPECT_EQ(plain->timings.fine_ms, 0.0);
-  // Switched off, the fine input changes nothing.
+  // Switched off (the refinement and the fine profiles), the fine input changes nothing.
   ReconstructOptions off;
   off.fine_refine.enabled = false;
+  off.fine_profiles = false;
   auto same = reconstructor().run(sdf, CanonicalTransform{}, off, nullptr, fine);
   ASSERT_TRUE(same && same->valid);
   EXPECT_EQ(same->refine.fine.n, 0);
