@@ -105,8 +105,8 @@ struct ReconstructOptions {
   bool refine = true;
   RefineOptions refine_options;
   /// With a fine input (run()'s `fine`): after the refinement above, the planes and sketches of the
-  /// model built are refined against it (fine_refine.h); fine_refine.enabled = false skips it (the
-  /// results are then those without a fine input). Not run for the quick preparation that ranks pairs.
+  /// model built are refined against it (fine_refine.h); fine_refine.enabled = false skips it (and with
+  /// fine_profiles = false the results are those without a fine input). Not for the quick preparation.
   FineRefineOptions fine_refine;
   /// Profiles from the input (refine_model.h ModelVoxelizer::optimal_profile): after the loops of the
   /// decoded profile images are fitted, each extrusion's IoU-optimal profile given the input and the
@@ -114,6 +114,19 @@ struct ReconstructOptions {
   /// that extrusion when the model then matches the input better. The network chooses the recipe and
   /// the planes; the input, not the blurred decoded image, gives the profile.
   bool input_profiles = true;
+  /// With a fine input (run()'s `fine`, n³): the input's profiles (input_profiles, the single
+  /// extrusions, the synthesized pairs) are taken at the fine resolution: each extrusion's IoU-optimal
+  /// n² profile given the others (fine_refine.h FineModelVoxelizer::optimal_profile) is split into
+  /// loops, the 128² query image of each cut from that n² mask (a 7-voxel hole is 28 pixels across at
+  /// 256, not 7), and the loop choice reads the fine input's field (loop_choice.h fine_extrusion_field).
+  /// false (or no fine input): the 64² optimal profiles and the 64³ field, as before (prismcad
+  /// --no-fine-profiles).
+  bool fine_profiles = true;
+  /// Fine profiles: loops (components, holes) under this area (voxel²) are dropped as specks. The 64²
+  /// profiles drop loops under 8 voxel columns (input_loop_options), which at r = 0 loses every hole
+  /// under 3.2 voxels across (half the missed circles of the development set); the fine profile sees
+  /// them.
+  double fine_min_area = 1.5;
   /// Cross-loop consistency before building (model_repair.h): planes within repair.snap's tolerance
   /// made equal, nearly concentric circles made concentric, hole circles of one sketch of nearly one
   /// size made equal by an EqualRadius constraint (after the refinement).
