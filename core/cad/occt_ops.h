@@ -23,7 +23,8 @@ inline std::string occt_failure_text(const Standard_Failure& e) {
 
 /// The Boolean `Op` (BRepAlgoAPI_Fuse, _Cut, _Common) of `a` with `b`. Errors (Geometry) read
 /// "<prefix><name> failed: <OCCT's error report>" or "<prefix><name> did not complete". The result may
-/// be an empty shape (the common of disjoint solids); callers decide whether that is an error.
+/// be an empty shape (the common of disjoint solids); callers decide whether that is an error. `a` and
+/// `b` are never modified (non-destructive mode): the same arguments give the same result every time.
 template <typename Op>
 Expected<TopoDS_Shape> occt_boolean(const TopoDS_Shape& a, const TopoDS_Shape& b, const char* name,
                                     const std::string& prefix, bool parallel, double fuzzy_value) {
@@ -34,6 +35,12 @@ Expected<TopoDS_Shape> occt_boolean(const TopoDS_Shape& a, const TopoDS_Shape& b
   op.SetArguments(args);
   op.SetTools(tools);
   op.SetRunParallel(parallel);
+  // Leave the arguments as they were. By default OCCT's Boolean raises the tolerances of the
+  // arguments' vertices and edges in place (and keeps them raised when it then fails), so a shape
+  // given twice is not the same shape the second time: the exact IoU's retries after a failed first
+  // attempt, and every later score of the same ground truth, then ran on other shapes than the ones
+  // given (a turned plate's first score failed, a later one of the same solids succeeded).
+  op.SetNonDestructive(Standard_True);
   if (fuzzy_value > 0) op.SetFuzzyValue(fuzzy_value);
   op.Build();
   if (op.HasErrors()) {

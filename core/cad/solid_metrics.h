@@ -13,6 +13,10 @@
 //     reconstruction runs in the 64³ canonical frame (voxel units) and the transform that took the
 //     ground truth into that frame (canonical -> source) brings the solid back to the source's frame.
 //
+// The Booleans leave both solids as they were (OCCT's non-destructive mode, core/cad/occt_ops.h): the
+// result depends on the two solids alone, not on what they were scored against before, and the
+// retries below run on the solids given.
+//
 // Errors, never exceptions: a Boolean that reports errors, does not complete, or whose volumes
 // disagree (V(A ∪ B) must equal V(A) + V(B) - V(A ∩ B) within `consistency_tolerance` of V(A ∪ B))
 // is an error naming the operation; so is an empty or volumeless solid. A Standard_Failure is caught.

@@ -58,4 +58,4 @@ target_compile_definitions(prismcad-make-freecad-models PRIVATE PRISMCAD_ASSETS_
 # Exact IoU of solids by OCCT Booleans (core/cad/solid_metrics.h) against analytic answers; the test
 # makes its boxes and cylinders with OCCT primitives.
 prismcad_add_test(test_solid_metrics SOURCES test_solid_metrics.cpp
-  LIBS pc_cad pc_model pc_sketch TKernel TKMath TKBRep TKPrim TKTopAlgo)
+  LIBS pc_cad pc_model pc_sketch TKernel TKMath TKBRep TKPrim TKTopAlgo TKBO)
