@@ -1,8 +1,9 @@
 // Parts in any pose, end to end with the shipped weights, index and templates: simple prismatic parts
 // (a plate with two holes, a block with a bored boss, an L bracket with holes) are built here with
 // OCCT primitives, turned by a seeded random rotation of 19-45° about a random axis and written as
-// STEP and as STL (the STEP's tessellation). Each goes through the real pipeline (load_input with
-// AlignMode::Auto, to_canonical, input_transform, Reconstructor::run) and the result, which comes
+// STEP and as STL (the STEP's tessellation). Each goes through the real pipeline as the CLI runs it
+// (load_input with AlignMode::Auto and its default fine input of 256³, canonical_grid, input_transform,
+// Reconstructor::run given the fine input) and the result, which comes
 // back in the input's pose, is scored by exact IoU against the rotated ground truth: it must be
 // within 0.02 of the unrotated part's result. The outputs keep the pose: the STEP written reads back
 // rotated, the model JSON carries the rotation and rebuilds the same solid, and FreeCAD rebuilds the
@@ -258,7 +259,8 @@ struct Outcome {
   double total_ms = 0;
 };
 
-/// load_input -> to_canonical -> input_transform -> Reconstructor::run, scored against `truth`.
+/// load_input -> canonical_grid -> input_transform -> Reconstructor::run with load_input's fine input
+/// (as `prismcad reconstruct` does), scored against `truth`.
 Outcome reconstruct_file(const std::string& path, AlignMode mode, const ReferenceSolid& truth) {
   Outcome o;
   const auto t0 = std::chrono::steady_clock::now();
@@ -267,9 +269,9 @@ Outcome reconstruct_file(const std::string& path, AlignMode mode, const Referenc
   auto in = load_input(path, io);
   if (!in) return o.error = in.error().message, o;
   o.alignment = in->alignment;
-  auto c = to_canonical(in->sdf);
+  auto c = canonical_grid(*in);
   if (!c) return o.error = c.error().message, o;
-  auto res = reconstructor().run(c->sdf, input_transform(*in, c->transform));
+  auto res = reconstructor().run(c->sdf, input_transform(*in, c->transform), {}, nullptr, in->fine);
   if (!res) return o.error = res.error().message, o;
   o.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!res->valid) return o.error = "no valid solid", o;
