@@ -6,6 +6,7 @@
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
+#include <BRepClass3d_SolidClassifier.hxx>
 #include <BRepGProp.hxx>
 #include <Bnd_Box.hxx>
 #include <GProp_GProps.hxx>
@@ -131,6 +132,28 @@ Expected<ReferenceSolid> transformed(const ReferenceSolid& solid, const Canonica
 
 namespace {
 
+/// Whether a point of a 6³ lattice over the bounding box of `sa` (cell centres) lies inside both `sa`
+/// and `sb` (not on a boundary, within `tol`).
+bool solids_share_a_point(const TopoDS_Shape& sa, const TopoDS_Shape& sb, double tol) {
+  Bnd_Box box;
+  BRepBndLib::Add(sa, box);
+  if (box.IsVoid()) return false;
+  double x0, y0, z0, x1, y1, z1;
+  box.Get(x0, y0, z0, x1, y1, z1);
+  constexpr int kN = 6;
+  BRepClass3d_SolidClassifier in_a(sa), in_b(sb);
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j)
+      for (int k = 0; k < kN; ++k) {
+        const gp_Pnt p(x0 + (i + 0.5) / kN * (x1 - x0), y0 + (j + 0.5) / kN * (y1 - y0), z0 + (k + 0.5) / kN * (z1 - z0));
+        in_a.Perform(p, tol);
+        if (in_a.State() != TopAbs_IN) continue;
+        in_b.Perform(p, tol);
+        if (in_b.State() == TopAbs_IN) return true;
+      }
+  return false;
+}
+
 // One attempt: the Booleans of shapes `sa` and `sb` with the fuzzy value of `opt`, checked for
 // consistency with the solids' own volumes.
 Expected<ExactIouResult> exact_iou_once(const TopoDS_Shape& sa, const TopoDS_Shape& sb, ExactIouResult r, const ExactIouOptions& opt) {
@@ -152,6 +175,18 @@ Expected<ExactIouResult> exact_iou_once(const TopoDS_Shape& sa, const TopoDS_Sha
     return Error(ErrorKind::Geometry, "exact IoU: inconsistent Boolean volumes (common " + std::to_string(r.v_common) + ", fuse " +
                                           std::to_string(r.v_fuse) + ", solids " + std::to_string(r.v_a) + " and " +
                                           std::to_string(r.v_b) + ")");
+  // Both Booleans can see coincident solids as disjoint, consistently: a common that is empty where
+  // the solids share a point is not the answer.
+  if (r.v_common <= opt.consistency_tolerance * std::min(r.v_a, r.v_b)) {
+    bool shared = false;
+    try {
+      shared = solids_share_a_point(sa, sb, 1e-7 * std::cbrt(std::max(r.v_a, r.v_b)));
+    } catch (const Standard_Failure&) {
+    }
+    if (shared)
+      return Error(ErrorKind::Geometry, "exact IoU: BRepAlgoAPI_Common is empty (" + std::to_string(r.v_common) +
+                                            ") but the solids share inside points");
+  }
   r.iou = std::min(1.0, std::max(0.0, r.v_common / r.v_fuse));
   return r;
 }

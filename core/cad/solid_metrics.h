@@ -19,7 +19,11 @@
 //
 // Errors, never exceptions: a Boolean that reports errors, does not complete, or whose volumes
 // disagree (V(A ∪ B) must equal V(A) + V(B) - V(A ∩ B) within `consistency_tolerance` of V(A ∪ B))
-// is an error naming the operation; so is an empty or volumeless solid. A Standard_Failure is caught.
+// is an error naming the operation; so is an empty or volumeless solid. So is an empty common of two
+// solids that overlap: coincident faces can make both Booleans treat the solids as disjoint (common 0,
+// fuse V(A) + V(B), consistent), so when the common is under the tolerance, points of a lattice over
+// A's bounding box that lie inside A are classified against B, and one inside both makes it an error
+// (and the retries run). A Standard_Failure is caught.
 
 #include <memory>
 #include <string>
