@@ -3,7 +3,9 @@
 // quarter turns about each of its axes, "snap z to a face" (the next click on the viewer picks the
 // face), back to the frame found (auto) or to the input's pose (none). Every button issues a frame
 // command (turn_frame, snap_frame, set_frame), which the Document applies as an undoable edit; the
-// viewer draws the frame's axes on the part while this panel is open.
+// viewer draws the frame's axes on the part while this panel is open. Below, the input: what the viewer
+// shows (the fine surface, or the network's 64³ grid with the toggle), the fine input's resolution (a
+// change makes the model again: set_fine_resolution) and the 64³ grid toggle (set_network_grid).
 #include <imgui.h>
 
 #include <cstdio>
@@ -16,7 +18,7 @@ void frame_panel(const Document& doc, UiState& st, Commands& out) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x - 340, vp->Pos.y + 60), ImGuiCond_FirstUseEver);
   bool open = true;
-  if (ImGui::Begin("Frame", &open, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (ImGui::Begin("Frame and input###Frame", &open, ImGuiWindowFlags_AlwaysAutoResize)) {
     const Model* m = doc.model();
     if (!m) {
       ImGui::TextDisabled("No model.");
@@ -52,6 +54,30 @@ void frame_panel(const Document& doc, UiState& st, Commands& out) {
       ImGui::SameLine();
       if (ImGui::Button("Input's pose (none)")) out.push_back(cmd::SetFrame{"none"});
     }
+    ImGui::Separator();
+    // The input: the fine surface shown, the fine input's cells per axis, the network's 64³ grid.
+    if (m) {
+      if (doc.state().network_grid)
+        ImGui::Text("shown: the network's 64³ grid");
+      else
+        ImGui::Text("shown: %s", m->surface_label.c_str());
+    }
+    const int values[] = {0, 128, 256, 512};
+    const char* labels[] = {"off (64³ only)", "128³", "256³", "512³"};
+    const int cur = doc.state().fine_resolution;
+    int sel = -1;
+    for (int i = 0; i < 4; ++i)
+      if (values[i] == cur) sel = i;
+    char custom[32];
+    std::snprintf(custom, sizeof custom, "%d³", cur);
+    ImGui::SetNextItemWidth(140);
+    if (ImGui::BeginCombo("Fine input", sel >= 0 ? labels[sel] : custom)) {
+      for (int i = 0; i < 4; ++i)
+        if (ImGui::Selectable(labels[i], i == sel) && i != sel) out.push_back(cmd::SetFineResolution{values[i]});
+      ImGui::EndCombo();
+    }
+    bool network = doc.state().network_grid;
+    if (ImGui::Checkbox("Network grid 64³ (what the network sees)", &network)) out.push_back(cmd::SetNetworkGrid{network});
   }
   ImGui::End();
   if (!open) {

@@ -38,12 +38,23 @@ float main_menu_bar(const Document& doc, UiState& st, Commands& out) {
       out.push_back(cmd::SetWireframe{!doc.state().wireframe});
     if (ImGui::MenuItem("Transparency", "T", doc.state().transparent))
       out.push_back(cmd::SetTransparency{!doc.state().transparent});
+    ImGui::Separator();
+    // The target as the network sees it (its 64³ grid) instead of the fine surface.
+    if (ImGui::MenuItem("Network grid 64³", nullptr, doc.state().network_grid))
+      out.push_back(cmd::SetNetworkGrid{!doc.state().network_grid});
+    if (ImGui::BeginMenu("Fine input")) {
+      const struct { const char* label; int cells; } fine[] = {{"Off (64³ only)", 0}, {"128³", 128}, {"256³", 256}, {"512³", 512}};
+      for (const auto& f : fine)
+        if (ImGui::MenuItem(f.label, nullptr, doc.state().fine_resolution == f.cells) && doc.state().fine_resolution != f.cells)
+          out.push_back(cmd::SetFineResolution{f.cells});
+      ImGui::EndMenu();
+    }
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Pipeline")) {
     const struct { const char* label; PanelId p; } panels[] = {{"Heads", PanelId::Heads}, {"Profiles", PanelId::Profiles},
         {"Sketches", PanelId::Sketches}, {"Parameters", PanelId::Parameters}, {"Export", PanelId::Export},
-        {"Interpolation", PanelId::Interpolation}, {"Frame", PanelId::Frame}};
+        {"Interpolation", PanelId::Interpolation}, {"Frame and input", PanelId::Frame}};
     for (const auto& p : panels)
       if (ImGui::MenuItem(p.label, nullptr, doc.panel_open(p.p))) out.push_back(cmd::Panel{p.p, !doc.panel_open(p.p)});
     ImGui::EndMenu();

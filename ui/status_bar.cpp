@@ -29,8 +29,10 @@ float status_bar(const Document& doc, UiState& st, Commands& out) {
     float info_w = 0;
     const Model* m = doc.model();
     if (m) {
-      std::snprintf(info, sizeof info, "%s  %dx%dx%d  %zu triangles", m->format.c_str(), m->sdf.nx(),
-                    m->sdf.ny(), m->sdf.nz(), m->surface.triangle_count());
+      // The grid and the triangles of the surface shown (the fine one or the network grid's).
+      const TriMesh& shown = doc.state().network_grid ? m->network_surface : m->surface;
+      std::snprintf(info, sizeof info, "%s  %dx%dx%d  %zu triangles", m->format.c_str(), m->sdf.nx(), m->sdf.ny(),
+                    m->sdf.nz(), shown.triangle_count());
       info_w = ImGui::CalcTextSize(info).x;
     }
     // The message gets the room left of the model's size; a longer one is cut with "..." and shown

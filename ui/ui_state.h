@@ -44,6 +44,7 @@ struct ViewerGl {
   render::Framebuffer viewport;  ///< the 3D view is drawn here ...
   render::Texture viewport_image;  ///< ... and copied here, which ImGui::Image shows (render/texture.h)
   uint64_t target_model_id = 0;  ///< what is uploaded
+  bool target_network = false;   ///< ... and whether it is the network grid's surface
   const void* rounded_ptr = nullptr;
   render::MeshRenderer cad;      ///< the CAD preview's surface (vertex colours: deviation)
   const void* cad_ptr = nullptr; ///< the CadPreview uploaded, and with which colouring
@@ -51,7 +52,7 @@ struct ViewerGl {
   /// The target's signed distance as a 3D texture: the deviation overlay colours each pixel of the CAD
   /// surface by it (exact per pixel; vertex colours smeared over the tessellation's big flat triangles).
   render::Texture3D target_sdf;
-  uint64_t sdf_model_id = 0;     ///< the model whose grid target_sdf holds
+  uint64_t sdf_target_key = 0;   ///< Stages::target.key of the DeviationTarget whose display grid target_sdf holds
   /// What the viewport framebuffer shows; the scene is redrawn only when this changes (an idle frame
   /// then costs the UI alone, which matters on a software renderer).
   struct SceneKey {

@@ -1,9 +1,12 @@
-// The 3D viewer: the model's marching-cubes surface (or its rounding preview) drawn into an off-screen
+// The 3D viewer: the model's fine surface (a mesh's own triangles, a fine grid's marching cubes; or the
+// network's 64³ grid with "Network grid 64³", or the rounding preview) drawn into an off-screen
 // framebuffer and shown as an image filling the space between the menu and status bars, with a toolbar
-// (standard views, fit, wireframe, transparency, CAD overlay, rounding radius) and an axes gizmo. The
-// CAD overlay draws the reconstruction's surface opaque with the target see-through around it, in one
-// colour or coloured by its signed distance to the target (deviation), with a colour bar. Mouse: left drag
-// orbits, right or middle drag pans, the wheel zooms.
+// (standard views, fit, wireframe, transparency, CAD overlay, rounding radius) and an axes gizmo; the
+// fine input's resolution and the network grid toggle are in the View menu and the Frame panel. The CAD overlay draws the reconstruction's
+// surface opaque with the target see-through around it, in one colour or coloured by its signed
+// distance to the fine input (deviation, core/document/deviation_target.h), with a colour bar whose
+// legend says what it was measured against. Mouse: left drag orbits, right or middle drag pans, the
+// wheel zooms.
 #include <imgui.h>
 
 #include <algorithm>
@@ -95,9 +98,11 @@ void sync_camera(const Document& doc, UiState& st) {
 void upload(const Document& doc, ViewerGl& gl) {
   const Model* m = doc.model();
   uint64_t id = m ? m->id : 0;
-  if (gl.target_model_id != id) {
-    gl.target.upload(m ? m->surface : TriMesh{});
+  const bool network = doc.state().network_grid;
+  if (gl.target_model_id != id || gl.target_network != network) {
+    gl.target.upload(m ? (network ? m->network_surface : m->surface) : TriMesh{});
     gl.target_model_id = id;
+    gl.target_network = network;
   }
   const RoundedSurface* r = doc.rounded_preview();
   if (gl.rounded_ptr != r) {
@@ -111,9 +116,10 @@ void upload(const Document& doc, ViewerGl& gl) {
     gl.cad_ptr = cad;
     gl.cad_mode = mode;
   }
-  if (cad && doc.state().cad_overlay == CadOverlay::Deviation && m && gl.sdf_model_id != m->id) {
-    gl.target_sdf.upload(m->sdf.data(), m->sdf.nx(), m->sdf.ny(), m->sdf.nz());
-    gl.sdf_model_id = m->id;
+  const DeviationTarget* t = doc.deviation_target();
+  if (cad && doc.state().cad_overlay == CadOverlay::Deviation && t && gl.sdf_target_key != doc.stages().target.key) {
+    gl.target_sdf.upload(t->display.data(), t->display.nx(), t->display.ny(), t->display.nz());
+    gl.sdf_target_key = doc.stages().target.key;
   }
 }
 
@@ -145,10 +151,11 @@ void draw_scene(const Document& doc, UiState& st, int w, int h) {
     cs.color = {0.93f, 0.62f, 0.35f, 1.0f};
     const Model* m = doc.model();
     const CadPreview* cp = doc.cad_preview();
-    if (doc.state().cad_overlay == CadOverlay::Deviation && m && cp && gl.target_sdf.valid()) {
+    const DeviationTarget* t = doc.deviation_target();
+    if (doc.state().cad_overlay == CadOverlay::Deviation && m && cp && t && gl.sdf_target_key == doc.stages().target.key && gl.target_sdf.valid()) {
       // Per pixel: the target's distance sampled where the pixel's surface point is (grid samples
       // sit at voxel centres, which are texel centres).
-      const Grid3f& g = m->sdf;
+      const Grid3f& g = t->display;
       const int n[3] = {g.nx(), g.ny(), g.nz()};
       const double o[3] = {g.origin().x, g.origin().y, g.origin().z}, sp[3] = {g.spacing().x, g.spacing().y, g.spacing().z};
       for (int a = 0; a < 3; ++a) {
@@ -202,6 +209,12 @@ void deviation_bar(const Document& doc, ImVec2 lo, ImVec2 hi) {
   std::snprintf(t, sizeof t, "mean |d| %.2f", cad->mean_abs_deviation);
   dl->AddText(ImVec2(b0.x - 2, b1.y + 8), text, t);
   dl->AddText(ImVec2(b0.x - 2, b1.y + 24), IM_COL32(180, 180, 180, 255), "+ outside target");
+  // What it was measured against: the fine input (exact to a mesh, a fine SDF) or the 64³ grid.
+  if (!cad->deviation_label.empty()) {
+    const ImVec2 ts = ImGui::CalcTextSize(cad->deviation_label.c_str());
+    dl->AddRectFilled(ImVec2(hi.x - 16 - ts.x, b1.y + 46), ImVec2(hi.x - 8, b1.y + 66), IM_COL32(0, 0, 0, 110), 4.0f);
+    dl->AddText(ImVec2(hi.x - 12 - ts.x, b1.y + 49), IM_COL32(180, 180, 180, 255), cad->deviation_label.c_str());
+  }
 }
 
 void axes_overlay(const UiState& st, ImVec2 lo, ImVec2 hi) {
@@ -349,7 +362,7 @@ void viewer_panel(const Document& doc, UiState& st, float top, float bottom, Com
       const Model* m = doc.model();
       auto [eye, dir] = view_ray(st, io.MousePos, lo, hi);
       const double voxel = m->sdf.empty() ? 1.0 : m->sdf.spacing().x;
-      if (auto n = pick_face_normal(m->surface, eye, dir, 2.0 * voxel)) {
+      if (auto n = pick_face_normal(doc.state().network_grid ? m->network_surface : m->surface, eye, dir, 2.0 * voxel)) {
         out.push_back(cmd::SnapFrame{{n->x, n->y, n->z}});
         st.frame_pick = false;
       }

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "core/document/document.h"
+
 namespace prismcad::app {
 
 void add_gui_options(CLI::App& cmd, GuiOptions& o) {
@@ -18,7 +20,21 @@ void add_gui_options(CLI::App& cmd, GuiOptions& o) {
   cmd.add_flag("--bench-full-redraw", o.bench_full_redraw,
                "Headless: the timed frames redraw the whole image even when nothing changed");
   cmd.add_option("--frames", o.max_frames, "Windowed: close after this many frames (smoke tests)");
+  cmd.add_option("--fine", o.fine,
+                 "Cells per axis of the fine input the view and the deviation overlay show (a multiple of 64; "
+                 "0: off, the 64³ grid only, as before)")
+      ->capture_default_str()
+      ->check([](const std::string& v) -> std::string {
+        try {
+          const int n = std::stoi(v);
+          if (n >= 0 && n <= 1024 && n % 64 == 0) return "";
+        } catch (const std::exception&) {
+        }
+        return "--fine " + v + ": expected 0 (off) or a multiple of 64 in [64, 1024]";
+      });
 }
+
+void apply_gui_options(const GuiOptions& opts, DocumentOptions& doc) { doc.fine_resolution = opts.fine; }
 
 bool parse_size(const std::string& s, int& width, int& height) {
   int w = 0, h = 0;

@@ -47,7 +47,9 @@ Expected<HeadlessResult> run_headless(const GuiOptions& opts, const std::vector<
   {
     ui::UiOptions uo;
     uo.headless = true;
-    GuiSession session(uo);
+    DocumentOptions dopts = default_document_options();
+    apply_gui_options(opts, dopts);
+    GuiSession session(uo, dopts);
     if (auto s = session.init(**ctx); !s) return s.error();
     render::Framebuffer fb;
     if (auto s = fb.resize(w, h); !s) return s.error();

@@ -72,7 +72,9 @@ int window_main(const GuiOptions& opts) {
   int rc = 0;
   {
     ui::UiOptions uo;
-    GuiSession session(uo);
+    DocumentOptions dopts = default_document_options();
+    apply_gui_options(opts, dopts);
+    GuiSession session(uo, dopts);
     if (auto s = session.init(**ctx); !s) {
       std::fprintf(stderr, "prismcad gui: %s\n", s.error().message.c_str());
       return 1;

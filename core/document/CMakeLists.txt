@@ -3,6 +3,7 @@
 add_library(pc_document STATIC
   command.cpp
   command_json.cpp
+  deviation_target.cpp
   document.cpp
   head_stage.cpp
   interpolation_stage.cpp

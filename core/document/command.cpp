@@ -26,6 +26,8 @@ CommandKind kind_of(const Command& c) {
     CommandKind operator()(const cmd::TurnFrame&) const { return CommandKind::TurnFrame; }
     CommandKind operator()(const cmd::SnapFrame&) const { return CommandKind::SnapFrame; }
     CommandKind operator()(const cmd::SetFrame&) const { return CommandKind::SetFrame; }
+    CommandKind operator()(const cmd::SetFineResolution&) const { return CommandKind::SetFineResolution; }
+    CommandKind operator()(const cmd::SetNetworkGrid&) const { return CommandKind::SetNetworkGrid; }
   };
   return std::visit(V{}, c);
 }
@@ -54,6 +56,8 @@ const char* command_name(CommandKind k) {
     case CommandKind::TurnFrame: return "turn_frame";
     case CommandKind::SnapFrame: return "snap_frame";
     case CommandKind::SetFrame: return "set_frame";
+    case CommandKind::SetFineResolution: return "fine";
+    case CommandKind::SetNetworkGrid: return "network_grid";
   }
   return "?";
 }

@@ -36,6 +36,8 @@ enum class CommandKind : int {
   TurnFrame = 19,
   SnapFrame = 20,
   SetFrame = 21,
+  SetFineResolution = 22,
+  SetNetworkGrid = 23,
 };
 
 /// Panels the UI can show. Stable values; later stages add theirs.
@@ -146,19 +148,32 @@ struct SnapFrame {
 struct SetFrame {
   std::string align = "auto";
 };
+/// Sets the fine input's cells per axis (0: off, the 64³ grid only, as before the fine input; else a
+/// multiple of 64 in [64, 1024]; the panel offers 128, 256, 512): the open model is made again with it
+/// (a mesh voxelized again in the same frame, a grid read again) and the pipeline reruns; later opens
+/// use it too. Edit (undoable).
+struct SetFineResolution {
+  int cells = 256;
+};
+/// The viewer shows the network's 64³ grid's surface (what the network sees) instead of the fine
+/// surface (core/document/model.h). Display edit (undoable).
+struct SetNetworkGrid {
+  bool on = true;
+};
 }  // namespace cmd
 
 using Command = std::variant<cmd::Open, cmd::Frames, cmd::SetRoundingPreview, cmd::Panel, cmd::View,
                              cmd::SetWireframe, cmd::SetTransparency, cmd::Undo, cmd::Redo, cmd::Cancel,
                              cmd::DismissError, cmd::SelectHead, cmd::SwapSketch, cmd::SetParameter,
                              cmd::SetCadOverlay, cmd::Export, cmd::Interpolate, cmd::PreviewParameter,
-                             cmd::ExportInterpolation, cmd::TurnFrame, cmd::SnapFrame, cmd::SetFrame>;
+                             cmd::ExportInterpolation, cmd::TurnFrame, cmd::SnapFrame, cmd::SetFrame,
+                             cmd::SetFineResolution, cmd::SetNetworkGrid>;
 
 CommandKind kind_of(const Command& c);
 /// Script name of a kind: "open", "frames", "rounding_preview", "panel", "view", "wireframe",
 /// "transparency", "undo", "redo", "cancel", "dismiss_error", "select_head", "swap_sketch", "set_parameter",
 /// "cad_overlay", "export", "interpolate", "preview_parameter", "export_interpolation", "turn_frame",
-/// "snap_frame", "set_frame".
+/// "snap_frame", "set_frame", "fine", "network_grid".
 const char* command_name(CommandKind k);
 /// "file_browser", "help_keys", "viewer", "heads", "profiles", "sketches", "parameters", "export",
 /// "interpolation", "frame".

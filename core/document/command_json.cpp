@@ -189,6 +189,17 @@ Expected<Command> parse_one(const json& e) {
       return s.error();
     return Command{cmd::SetFrame{v.get<std::string>()}};
   }
+  if (key == "fine") {
+    // 0 / "off", or the cells per axis (a multiple of 64); the Document checks the range.
+    if (v.is_string() && v.get<std::string>() == "off") return Command{cmd::SetFineResolution{0}};
+    if (auto s = want(v.is_number_integer(), "0 (\"off\") or cells per axis, a multiple of 64 (128, 256, 512)"); !s)
+      return s.error();
+    return Command{cmd::SetFineResolution{v.get<int>()}};
+  }
+  if (key == "network_grid") {
+    if (auto s = want(v.is_boolean(), "true or false"); !s) return s.error();
+    return Command{cmd::SetNetworkGrid{v.get<bool>()}};
+  }
   if (key == "undo") return Command{cmd::Undo{}};
   if (key == "redo") return Command{cmd::Redo{}};
   if (key == "cancel") return Command{cmd::Cancel{}};
@@ -256,6 +267,8 @@ std::string command_to_json(const Command& c) {
     }
     json operator()(const cmd::SnapFrame& f) const { return json::array({f.normal[0], f.normal[1], f.normal[2]}); }
     json operator()(const cmd::SetFrame& f) const { return f.align; }
+    json operator()(const cmd::SetFineResolution& f) const { return f.cells; }
+    json operator()(const cmd::SetNetworkGrid& g) const { return g.on; }
   };
   j[name] = std::visit(V{}, c);
   return j.dump();

@@ -94,6 +94,7 @@ Document::Document(DocumentOptions opts)
       recon_(std::make_shared<ReconSlot>()),
       ae_(std::make_shared<AeSlot>()) {
   panels_[PanelId::Viewer] = true;
+  state_.fine_resolution = opts_.fine_resolution;
 }
 
 Document::~Document() = default;
@@ -177,9 +178,22 @@ uint64_t Document::recon_key() const {
   return mix(mix(stages_.heads.key, uint64_t(pair) + 1), 0x5245434Full + (state_.head_recipe >= 0 ? 1 : 0));
 }
 
+uint64_t Document::target_key() const {
+  // Made with a model's first CAD preview (once per model): its key follows the reconstruction's want.
+  if (!state_.model || recon_key() == 0) return 0;
+  return mix(state_.model->id, 0x44455654ull);
+}
+
+const DeviationTarget* Document::deviation_target() const {
+  uint64_t k = target_key();
+  if (k == 0 || stages_.target.key != k) return nullptr;
+  return stages_.target.value.get();
+}
+
 uint64_t Document::cad_key() const {
   uint64_t rk = recon_key();
   if (rk == 0 || stages_.recon.key != rk || !stages_.recon.value) return 0;
+  if (!deviation_target()) return 0;
   return draft_ ? mix(rk, 0x44524146ull ^ (draft_->id * 0x9E3779B97F4A7C15ull)) : mix(rk, state_.edits_id + 7);
 }
 
@@ -200,8 +214,33 @@ void Document::refresh_stages() {
   refresh_heads();
   refresh_profiles();
   refresh_recon();
+  refresh_target();
   refresh_cad();
   refresh_interpolation();
+}
+
+void Document::refresh_target() {
+  uint64_t key = target_key();
+  StageResult<DeviationTarget>& st = stages_.target;
+  if (key == st.key) return;
+  if (key == 0 && state_.model && st.value && st.key == mix(state_.model->id, 0x44455654ull)) return;  // kept
+  st = StageResult<DeviationTarget>{};
+  st.key = key;
+  if (key == 0) return;
+  st.pending = true;
+  std::shared_ptr<const Model> model = state_.model;
+  const DeviationTargetOptions o = opts_.deviation;
+  worker_.submit("deviation target", [this, model, o, key](const Progress& pr) -> Worker::Completion {
+    pr.report(0.0, "fine SDF");
+    std::shared_ptr<const DeviationTarget> t = make_deviation_target(*model, o);
+    return [this, key, t] {
+      if (stages_.target.key != key) return;
+      stages_.target.pending = false;
+      stages_.target.value = t;
+      ++revision_;
+      refresh_stages();  // the CAD preview waits for it
+    };
+  });
 }
 
 uint64_t Document::interpolation_key() const {
@@ -340,17 +379,17 @@ void Document::refresh_cad() {
   st.value = shown;
   st.pending = true;
   std::shared_ptr<const ReconstructResult> base = stages_.recon.value;
-  std::shared_ptr<const Model> model = state_.model;
+  std::shared_ptr<const DeviationTarget> target = stages_.target.value;
   SketchEdits edits = shown_edits();
   const ReconstructOptions ro = opts_.reconstruct;
   const uint64_t draft = draft_ ? draft_->id : 0;
   cad_latest_->store(key);
   std::shared_ptr<std::atomic<uint64_t>> latest = cad_latest_;
-  worker_.submit("building CAD", [this, base, model, edits, ro, key, draft, latest](const Progress& pr) -> Worker::Completion {
+  worker_.submit("building CAD", [this, base, target, edits, ro, key, draft, latest](const Progress& pr) -> Worker::Completion {
     // A drag queues a rebuild per frame: one whose key was replaced before it started is skipped.
     if (latest->load() != key) return [] {};
     pr.report(0.0, "CAD");
-    auto r = compute_cad_preview(*base, edits, model->sdf, ro);
+    auto r = compute_cad_preview(*base, edits, *target, ro);
     return [this, key, draft, base, r = std::move(r)] {
       if (stages_.cad.key != key) {
         // The drag moved on while this value was built. Its preview is still newer than the one on
@@ -501,9 +540,11 @@ Status Document::open(const std::string& path) {
   uint64_t id = next_model_id_++;
   opening_ = true;
   const DocumentOptions opts = opts_;
-  worker_.submit("opening " + file_name(path), [this, path, id, opts](const Progress& pr) -> Worker::Completion {
+  const int fine = state_.fine_resolution;
+  worker_.submit("opening " + file_name(path), [this, path, id, opts, fine](const Progress& pr) -> Worker::Completion {
     InputOptions io;
     io.align = opts.align;
+    io.fine_resolution = fine;
     auto loaded = load_model(path, id, pr, io);
     return [this, path, loaded = std::move(loaded)]() mutable {
       opening_ = false;
@@ -548,6 +589,7 @@ Status Document::set_frame(AlignMode mode, const Mat3d& rotation, const std::str
   InputOptions io;
   io.align = mode;
   io.rotation = rotation;
+  io.fine_resolution = state_.fine_resolution;
   worker_.submit("aligning " + file_name(model->path), [this, model, io, id, what](const Progress& pr) -> Worker::Completion {
     auto loaded = realign_model(*model, io, id, pr);
     return [this, what, loaded = std::move(loaded)]() mutable {
@@ -620,6 +662,52 @@ Status Document::snap_frame(const cmd::SnapFrame& c) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "snapped to a face (%.2f deg)", angle * 180.0 / 3.14159265358979323846);
   return set_frame(AlignMode::Given, snap * current_rotation(*state_.model), buf);
+}
+
+Status Document::set_fine(int cells) {
+  if (cells < 0 || cells % 64 != 0 || cells > 1024)
+    return fail(Error(ErrorKind::InvalidValue, "fine resolution " + std::to_string(cells) +
+                                                   ": expected 0 (off) or a multiple of 64 in [64, 1024]"));
+  if (cells == state_.fine_resolution) return {};
+  if (!state_.model) {  // later opens use it
+    push_undo();
+    EditState s = state_;
+    s.fine_resolution = cells;
+    message_ = cells ? "fine input " + std::to_string(cells) + "³" : std::string("fine input off");
+    set_state(std::move(s));
+    return {};
+  }
+  std::shared_ptr<const Model> model = state_.model;
+  uint64_t id = next_model_id_++;
+  opening_ = true;
+  worker_.submit("fine input " + std::to_string(cells) + "³", [this, model, cells, id](const Progress& pr) -> Worker::Completion {
+    auto loaded = refine_model(*model, cells, id, pr);
+    return [this, cells, loaded = std::move(loaded)]() mutable {
+      opening_ = false;
+      if (!loaded) {
+        if (loaded.error().kind == ErrorKind::Cancelled) {
+          message_ = "fine resolution change cancelled";
+          ++revision_;
+        } else {
+          (void)fail(loaded.error());
+        }
+        return;
+      }
+      push_undo();
+      EditState s = state_;
+      s.model = std::move(*loaded);
+      s.fine_resolution = cells;
+      s.sketch_edits = {};  // the loops belong to the previous reconstruction
+      s.edits_id = 0;
+      interp_active_ = false;
+      error_.reset();
+      message_ = cells ? "fine input " + std::to_string(cells) + "³: " + s.model->surface_label : std::string("fine input off: the 64³ grid only");
+      set_state(std::move(s));
+    };
+  });
+  message_ = "fine input " + std::to_string(cells) + "³ ...";
+  ++revision_;
+  return {};
 }
 
 Status Document::set_rounding(double r) {
@@ -911,6 +999,15 @@ Status Document::apply(const Command& c) {
       auto mode = parse_align(f.align, &r);
       if (!mode) return d.fail(mode.error().context("set frame"));
       return d.set_frame(*mode, r, std::string("set to ") + align_mode_name(*mode));
+    }
+    Status operator()(const cmd::SetFineResolution& f) { return d.set_fine(f.cells); }
+    Status operator()(const cmd::SetNetworkGrid& g) {
+      if (g.on == d.state_.network_grid) return {};
+      d.push_undo();
+      EditState s = d.state_;
+      s.network_grid = g.on;
+      d.set_state(std::move(s));
+      return {};
     }
     Status operator()(const cmd::DismissError&) {
       d.error_.reset();

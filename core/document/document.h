@@ -23,7 +23,14 @@
 // (STEP, STL, model JSON, FreeCAD) are turned back into the input's pose. turn_frame, snap_frame and
 // set_frame voxelize the input's surface again in the new frame (a new Model: every stage reruns).
 //
-// Undo: every edit command (open, rounding preview, wireframe, transparency, select head, frame) pushes the EditState it
+// Fine input: models open with EditState::fine_resolution (DocumentOptions::fine_resolution at first);
+// the viewer shows their fine surface (Model::surface) unless EditState::network_grid asks for the 64³
+// grid's (set_network_grid), and the CAD preview's deviation is measured against the fine input
+// (Stages::target, core/document/deviation_target.h). set_fine makes the open model again with another
+// resolution (a new Model: every stage reruns).
+//
+// Undo: every edit command (open, rounding preview, wireframe, transparency, select head, frame, fine,
+// network grid) pushes the EditState it
 // replaces; models are shared, so a snapshot is cheap. A failed command (a file that cannot be read, a
 // value out of range) sets error() and leaves the document as it was.
 
@@ -61,6 +68,11 @@ struct DocumentOptions {
   /// voxelizing, as `prismcad reconstruct` does by default; None keeps the input's pose. Voxel grids
   /// always keep the file's frame. The frame commands (turn_frame, snap_frame, set_frame) change it.
   AlignMode align = AlignMode::Auto;
+  /// The fine input's cells per axis for opens (InputOptions::fine_resolution; 0: off, the 64³ grid
+  /// only, the view and deviation as before the fine input). `prismcad gui --fine N`; the
+  /// SetFineResolution command changes it (EditState::fine_resolution).
+  int fine_resolution = 256;
+  DeviationTargetOptions deviation;  ///< the deviation overlay's fine SDF (core/document/deviation_target.h)
 };
 
 /// Everything an undo restores.
@@ -74,6 +86,8 @@ struct EditState {
   SketchEdits sketch_edits;   ///< swaps and re-solved sketches over the chosen pair's reconstruction
   uint64_t edits_id = 0;      ///< identifies sketch_edits (cache key); 0 = none
   CadOverlay cad_overlay = CadOverlay::Off;
+  int fine_resolution = 256;  ///< the fine input of the open model and of later opens (0: off)
+  bool network_grid = false;  ///< the viewer shows the network's 64³ grid instead of the fine surface
 };
 
 /// A cached result of one stage: valid when `key` matches the current inputs' key.
@@ -97,6 +111,7 @@ struct Stages {
   StageResult<HeadGallery> heads;      ///< every pair ranked, with gallery surfaces
   StageResult<ProfileStage> profiles;  ///< the chosen pair's profiles, envelopes, planes, loops
   StageResult<ReconstructResult> recon;  ///< the chosen pair's reconstruction (no edits)
+  StageResult<DeviationTarget> target; ///< what the deviation is measured against (once per model)
   StageResult<CadPreview> cad;         ///< the reconstruction with the edits, tessellated, deviation
   StageResult<Interpolation> interpolation;  ///< the last interpolate command's shape and sketch
 };
@@ -141,6 +156,9 @@ class Document {
   /// failed, no reconstruction). During a drag, while the next value's rebuild is pending
   /// (stages().cad.pending), the last value's preview stays here.
   const CadPreview* cad_preview() const;
+  /// What the CAD preview's deviation is measured against (the fine input), or null (pending, not
+  /// wanted: it is made with the first CAD preview of a model).
+  const DeviationTarget* deviation_target() const;
   /// The sketch edits the CAD preview shows: a parameter drag's while one is in progress, else the
   /// edit state's.
   const SketchEdits& shown_edits() const { return draft_ ? draft_->edits : state_.sketch_edits; }
@@ -184,6 +202,9 @@ class Document {
   void refresh_profiles();
   void refresh_recon();
   void refresh_cad();
+  void refresh_target();
+  uint64_t target_key() const;
+  Status set_fine(int cells);
   uint64_t recon_key() const;
   uint64_t cad_key() const;
   Status swap_sketch(const cmd::SwapSketch& c);

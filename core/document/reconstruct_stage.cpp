@@ -69,8 +69,15 @@ void keep_user_values(Options& o) {
 
 Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const ReconstructResult& base, const SketchEdits& edits,
                                                                const Grid3f& target_sdf, const ReconstructOptions& opt) {
+  return compute_cad_preview(base, edits, *grid_deviation_target(target_sdf), opt);
+}
+
+Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const ReconstructResult& base, const SketchEdits& edits,
+                                                               const DeviationTarget& target, const ReconstructOptions& opt) {
   auto t0 = std::chrono::steady_clock::now();
   auto out = std::make_shared<CadPreview>();
+  out->deviation_source = target.source;
+  out->deviation_label = target.label;
   if (edits.empty()) {
     out->result = base;
   } else {
@@ -113,7 +120,7 @@ Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const Reconstruc
       out->deviation.resize(out->surface.vertices.size());
       double sum = 0;
       for (size_t i = 0; i < out->surface.vertices.size(); ++i) {
-        double d = sample_extrapolated(target_sdf, out->surface.vertices[i]);
+        double d = target.distance(out->surface.vertices[i]);
         out->deviation[i] = float(d);
         out->max_abs_deviation = std::max(out->max_abs_deviation, std::abs(d));
         sum += std::abs(d);

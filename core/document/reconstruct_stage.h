@@ -8,7 +8,9 @@
 // preview applies them to a copy of the result, reassembles the model and rebuilds the solid
 // (rebuild_with_candidate: no network, no fitting), then tessellates it (core/cad/cad_export.h) and
 // measures its deviation from the target: per vertex of the CAD surface, the target's signed distance
-// there (trilinear in the model's SDF grid; world units, negative inside the target).
+// there (world units, negative inside the target) against the finest input the document has
+// (core/document/deviation_target.h: exact to a mesh's own triangles, the fine SDF of a grid's fine
+// input, or trilinear in the model's grid without a fine input).
 //
 // set_parameter's solve (edit_sketch_parameter) is cheap (libslvs, well under a millisecond for most
 // templates) and runs where the command is applied, so a rejected value is reported at once with the
@@ -21,6 +23,7 @@
 
 #include "core/common/expected.h"
 #include "core/common/progress.h"
+#include "core/document/deviation_target.h"
 #include "core/infer/reconstruct.h"
 #include "core/mesh/tri_mesh.h"
 #include "core/voxel/grid.h"
@@ -52,6 +55,8 @@ struct CadPreview {
   std::vector<float> deviation;    ///< per surface vertex: target's signed distance, world units
   double max_abs_deviation = 0;    ///< over the vertices
   double mean_abs_deviation = 0;
+  DeviationSource deviation_source = DeviationSource::Grid64;  ///< what the deviation was measured against
+  std::string deviation_label;     ///< DeviationTarget::label (the legend's line)
   std::string note;                ///< why there is no surface (no valid solid, tessellation error)
   double rebuild_ms = 0;           ///< edits applied + solid rebuilt + tessellated + deviation
   double solid_ms = 0;             ///< of which the model reassembled and the solid rebuilt
@@ -59,8 +64,12 @@ struct CadPreview {
 };
 
 /// Applies `edits` to `base` (rebuilding the solid only when there are edits), tessellates, measures
-/// the deviation against `target_sdf` (the Model's grid). Errors: edits that name missing loops or
-/// candidates, a failed rebuild.
+/// the deviation against `target` (make_deviation_target of the Model). Errors: edits that name missing
+/// loops or candidates, a failed rebuild.
+Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const ReconstructResult& base, const SketchEdits& edits,
+                                                               const DeviationTarget& target,
+                                                               const ReconstructOptions& opt = {});
+/// The same against the Model's grid alone (grid_deviation_target: the behaviour before the fine input).
 Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const ReconstructResult& base, const SketchEdits& edits,
                                                                const Grid3f& target_sdf,
                                                                const ReconstructOptions& opt = {});

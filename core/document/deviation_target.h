@@ -1,0 +1,72 @@
+#pragma once
+// DeviationTarget: what the CAD preview's deviation overlay measures the CAD surface against — the
+// finest input the document has, in the model's (aligned) frame, world units, negative inside:
+//   - DeviationSource::Mesh: a mesh or STEP input opened with a fine input: the exact distance to its
+//     own (aligned) triangles (core/mesh/triangle_bvh.h closest point), signed by the generalized
+//     winding number near the surface (within two fine cells) and by the fine SDF farther out;
+//   - DeviationSource::FineSdf: a voxel grid with a fine input: the signed distance of the fine
+//     occupancy (core/voxel/distance_transform.h signed_distance_from_occupancy; surface half way
+//     between inside and outside cell centres), trilinear;
+//   - DeviationSource::Grid64: no fine input (fine resolution 0): the Model's grid, trilinear, as
+//     before the fine input existed.
+// `sdf` is also what the viewer's per-pixel colouring samples (a 3D texture): the fine SDF (at most
+// max_resolution cells per axis, over the inside's box plus a margin) in the Mesh and FineSdf cases,
+// the Model's grid for Grid64. The numbers (mean, max) come from distance() at the CAD vertices.
+
+#include <memory>
+#include <string>
+
+#include "core/common/expected.h"
+#include "core/common/vec.h"
+#include "core/mesh/tri_mesh.h"
+#include "core/mesh/triangle_bvh.h"
+#include "core/voxel/canonical_transform.h"
+#include "core/voxel/fine_occupancy.h"
+#include "core/voxel/grid.h"
+
+namespace prismcad {
+
+struct Model;
+
+/// Values are stable (tests, reports): never reuse one.
+enum class DeviationSource : int { Grid64 = 0, FineSdf = 1, Mesh = 2 };
+
+/// "64³ grid", "fine SDF", "exact to the mesh"
+const char* deviation_source_name(DeviationSource s);
+
+struct DeviationTargetOptions {
+  /// The fine SDF's cells per axis at most: a finer fine input is downsampled (a cell inside when at
+  /// least half its fine cells are). 256: a 256³ EDT is ~0.8 s on one core, over the part's box less.
+  int max_resolution = 256;
+  double margin_voxels = 4.0;  ///< canonical voxels around the inside's box that the fine SDF covers
+};
+
+struct DeviationTarget {
+  DeviationSource source = DeviationSource::Grid64;
+  std::string label;    ///< the legend's line, e.g. "exact distance to the mesh (12,404 triangles)"
+  Grid3f sdf;           ///< world units, the model's frame (see above)
+  int resolution = 0;   ///< the fine SDF's cells per canonical 64 voxels (0 for Grid64)
+  std::shared_ptr<const TriMesh> mesh;  ///< Mesh: the aligned triangles (the Model's surface)
+  TriangleBvh bvh;                      ///< Mesh: over `mesh`
+  double sign_band = 0;                 ///< Mesh: winding-number sign within this distance (world)
+  /// `sdf` averaged over 2³ blocks until no side exceeds 160 cells: what the viewer uploads.
+  Grid3f display;
+  double build_ms = 0;
+
+  /// Signed distance of world point `p` to the target (see above).
+  double distance(const Vec3d& p) const;
+};
+
+/// The deviation target of `model` (see above). Never fails: without a fine input, the Model's grid.
+std::shared_ptr<const DeviationTarget> make_deviation_target(const Model& model, const DeviationTargetOptions& options = {});
+
+/// The target made from the Model's grid alone (Grid64): what compute_cad_preview used before.
+std::shared_ptr<const DeviationTarget> grid_deviation_target(const Grid3f& sdf);
+
+/// The fine occupancy's signed distance in world units: cells per axis min(n, max_resolution), over
+/// the inside's box plus `margin_voxels`, mapped by `canonical_to_world` (origin at the covered box's
+/// corner, spacing cell * scale). Empty when the occupancy is empty.
+Grid3f fine_signed_distance(const FineOccupancy& fine, const CanonicalTransform& canonical_to_world,
+                            const DeviationTargetOptions& options = {});
+
+}  // namespace prismcad
