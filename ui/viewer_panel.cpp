@@ -112,12 +112,22 @@ void upload(const Document& doc, ViewerGl& gl) {
   const CadPreview* cad = doc.state().cad_overlay != CadOverlay::Off ? doc.cad_preview() : nullptr;
   const int mode = int(doc.state().cad_overlay);
   if (gl.cad_ptr != cad || gl.cad_mode != mode) {
-    gl.cad.upload(cad ? cad->surface : TriMesh{});
+    // Measured against a mesh: exact distances per vertex of the subdivided surface, as vertex colours.
+    if (cad && mode == int(CadOverlay::Deviation) && cad->deviation_source == DeviationSource::Mesh &&
+        cad->deviation.size() == cad->surface.vertices.size()) {
+      std::vector<std::array<float, 3>> colors(cad->deviation.size());
+      const double range = cad->max_abs_deviation > 0 ? cad->max_abs_deviation : 1.0;
+      for (size_t i = 0; i < colors.size(); ++i) colors[i] = deviation_color(cad->deviation[i], range);
+      gl.cad.upload(cad->surface, &colors);
+    } else {
+      gl.cad.upload(cad ? cad->surface : TriMesh{});
+    }
     gl.cad_ptr = cad;
     gl.cad_mode = mode;
   }
   const DeviationTarget* t = doc.deviation_target();
-  if (cad && doc.state().cad_overlay == CadOverlay::Deviation && t && gl.sdf_target_key != doc.stages().target.key) {
+  if (cad && doc.state().cad_overlay == CadOverlay::Deviation && t && t->source != DeviationSource::Mesh &&
+      gl.sdf_target_key != doc.stages().target.key) {
     gl.target_sdf.upload(t->display.data(), t->display.nx(), t->display.ny(), t->display.nz());
     gl.sdf_target_key = doc.stages().target.key;
   }
@@ -152,7 +162,9 @@ void draw_scene(const Document& doc, UiState& st, int w, int h) {
     const Model* m = doc.model();
     const CadPreview* cp = doc.cad_preview();
     const DeviationTarget* t = doc.deviation_target();
-    if (doc.state().cad_overlay == CadOverlay::Deviation && m && cp && t && gl.sdf_target_key == doc.stages().target.key && gl.target_sdf.valid()) {
+    if (doc.state().cad_overlay == CadOverlay::Deviation && cp && cp->deviation_source == DeviationSource::Mesh) {
+      cs.vertex_colors = true;
+    } else if (doc.state().cad_overlay == CadOverlay::Deviation && m && cp && t && gl.sdf_target_key == doc.stages().target.key && gl.target_sdf.valid()) {
       // Per pixel: the target's distance sampled where the pixel's surface point is (grid samples
       // sit at voxel centres, which are texel centres).
       const Grid3f& g = t->display;
@@ -211,9 +223,10 @@ void deviation_bar(const Document& doc, ImVec2 lo, ImVec2 hi) {
   dl->AddText(ImVec2(b0.x - 2, b1.y + 24), IM_COL32(180, 180, 180, 255), "+ outside target");
   // What it was measured against: the fine input (exact to a mesh, a fine SDF) or the 64³ grid.
   if (!cad->deviation_label.empty()) {
-    const ImVec2 ts = ImGui::CalcTextSize(cad->deviation_label.c_str());
+    const std::string line = "against " + cad->deviation_label;
+    const ImVec2 ts = ImGui::CalcTextSize(line.c_str());
     dl->AddRectFilled(ImVec2(hi.x - 16 - ts.x, b1.y + 46), ImVec2(hi.x - 8, b1.y + 66), IM_COL32(0, 0, 0, 110), 4.0f);
-    dl->AddText(ImVec2(hi.x - 12 - ts.x, b1.y + 49), IM_COL32(180, 180, 180, 255), cad->deviation_label.c_str());
+    dl->AddText(ImVec2(hi.x - 12 - ts.x, b1.y + 49), IM_COL32(180, 180, 180, 255), line.c_str());
   }
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 #include "core/document/model.h"
 #include "core/voxel/distance_transform.h"
@@ -106,13 +107,64 @@ Grid3f fine_signed_distance(const FineOccupancy& fine, const CanonicalTransform&
   return signed_distance_from_occupancy(inside);
 }
 
+TriMesh subdivide_edges(const TriMesh& mesh, double max_edge, size_t max_triangles) {
+  TriMesh cur = mesh;
+  if (!(max_edge > 0)) return cur;
+  const double l2 = max_edge * max_edge;
+  for (int pass = 0; pass < 32; ++pass) {
+    // Per edge (unordered vertex pair): its midpoint's index when it is split.
+    std::unordered_map<uint64_t, int> mid;
+    auto key = [](int a, int b) { return a < b ? (uint64_t(uint32_t(a)) << 32) | uint32_t(b) : (uint64_t(uint32_t(b)) << 32) | uint32_t(a); };
+    TriMesh next;
+    next.vertices = cur.vertices;
+    auto split = [&](int a, int b) -> int {
+      const Vec3d e = cur.vertices[size_t(a)] - cur.vertices[size_t(b)];
+      if (dot(e, e) <= l2) return -1;
+      auto [it, fresh] = mid.try_emplace(key(a, b), int(next.vertices.size()));
+      if (fresh) next.vertices.push_back((cur.vertices[size_t(a)] + cur.vertices[size_t(b)]) * 0.5);
+      return it->second;
+    };
+    bool any = false;
+    for (const auto& t : cur.triangles) {
+      const int v[3] = {t[0], t[1], t[2]};
+      const int m[3] = {split(v[0], v[1]), split(v[1], v[2]), split(v[2], v[0])};  // m[i]: on edge v[i] v[i+1]
+      const int n = (m[0] >= 0) + (m[1] >= 0) + (m[2] >= 0);
+      any = any || n > 0;
+      if (n == 0) {
+        next.triangles.push_back(t);
+      } else if (n == 3) {
+        next.triangles.push_back({v[0], m[0], m[2]});
+        next.triangles.push_back({m[0], v[1], m[1]});
+        next.triangles.push_back({m[2], m[1], v[2]});
+        next.triangles.push_back({m[0], m[1], m[2]});
+      } else if (n == 1) {
+        const int i = m[0] >= 0 ? 0 : m[1] >= 0 ? 1 : 2;  // edge v[i] v[i+1] split
+        const int a = v[i], b = v[(i + 1) % 3], c = v[(i + 2) % 3];
+        next.triangles.push_back({a, m[i], c});
+        next.triangles.push_back({m[i], b, c});
+      } else {
+        const int i = m[0] < 0 ? 0 : m[1] < 0 ? 1 : 2;  // edge v[i] v[i+1] kept
+        const int a = v[i], b = v[(i + 1) % 3], c = v[(i + 2) % 3];
+        const int mb = m[(i + 1) % 3], mc = m[(i + 2) % 3];  // on b c and on c a
+        next.triangles.push_back({mc, mb, c});
+        next.triangles.push_back({a, b, mb});
+        next.triangles.push_back({a, mb, mc});
+      }
+    }
+    if (!any) break;
+    if (next.triangles.size() > max_triangles) break;
+    cur = std::move(next);
+  }
+  return cur;
+}
+
 std::shared_ptr<const DeviationTarget> grid_deviation_target(const Grid3f& sdf) {
   auto out = std::make_shared<DeviationTarget>();
   out->source = DeviationSource::Grid64;
   out->sdf = sdf;
   out->display = sdf;
   char buf[96];
-  std::snprintf(buf, sizeof buf, "against the %dx%dx%d grid", sdf.nx(), sdf.ny(), sdf.nz());
+  std::snprintf(buf, sizeof buf, "the %dx%dx%d grid", sdf.nx(), sdf.ny(), sdf.nz());
   out->label = buf;
   return out;
 }
@@ -120,6 +172,11 @@ std::shared_ptr<const DeviationTarget> grid_deviation_target(const Grid3f& sdf) 
 std::shared_ptr<const DeviationTarget> make_deviation_target(const Model& model, const DeviationTargetOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!model.fine || model.fine->empty() || !model.canonical) return grid_deviation_target(model.sdf);
+  // A grid of at most 64³ has nothing finer to say: its fine input is the trilinear inside of that grid,
+  // whose zero level set rounds every convex corner by about a voxel (measured on the bundled angle: a
+  // CAD corner on the part's corner 0.83 from that surface, 0.55 by the grid's own values).
+  const Grid3f& g = model.sdf;
+  if (model.kind == InputKind::VoxelGrid && g.nx() <= 64 && g.ny() <= 64 && g.nz() <= 64) return grid_deviation_target(g);
   Grid3f sdf = fine_signed_distance(*model.fine, model.canonical->transform, o);
   if (sdf.empty()) return grid_deviation_target(model.sdf);
   auto out = std::make_shared<DeviationTarget>();
@@ -132,10 +189,11 @@ std::shared_ptr<const DeviationTarget> make_deviation_target(const Model& model,
     out->mesh = model.aligned_mesh;
     out->bvh = TriangleBvh(*out->mesh);
     out->sign_band = 2.0 * sdf.spacing().x;
+    out->max_edge = model.canonical->transform.scale;  // one canonical voxel
     std::snprintf(buf, sizeof buf, "exact distance to the mesh (%zu triangles)", out->mesh->triangles.size());
   } else {
     out->source = DeviationSource::FineSdf;
-    std::snprintf(buf, sizeof buf, "against the %d³ fine SDF", m);
+    std::snprintf(buf, sizeof buf, "the %d³ fine SDF", m);
   }
   out->label = buf;
   out->sdf = std::move(sdf);

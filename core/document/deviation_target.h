@@ -4,14 +4,18 @@
 //   - DeviationSource::Mesh: a mesh or STEP input opened with a fine input: the exact distance to its
 //     own (aligned) triangles (core/mesh/triangle_bvh.h closest point), signed by the generalized
 //     winding number near the surface (within two fine cells) and by the fine SDF farther out;
-//   - DeviationSource::FineSdf: a voxel grid with a fine input: the signed distance of the fine
-//     occupancy (core/voxel/distance_transform.h signed_distance_from_occupancy; surface half way
-//     between inside and outside cell centres), trilinear;
-//   - DeviationSource::Grid64: no fine input (fine resolution 0): the Model's grid, trilinear, as
-//     before the fine input existed.
-// `sdf` is also what the viewer's per-pixel colouring samples (a 3D texture): the fine SDF (at most
-// max_resolution cells per axis, over the inside's box plus a margin) in the Mesh and FineSdf cases,
-// the Model's grid for Grid64. The numbers (mean, max) come from distance() at the CAD vertices.
+//   - DeviationSource::FineSdf: a voxel grid above 64³ with a fine input (its own cells resampled):
+//     the signed distance of the fine occupancy (core/voxel/distance_transform.h
+//     signed_distance_from_occupancy; surface half way between inside and outside cell centres),
+//     trilinear;
+//   - DeviationSource::Grid64: no fine input (fine resolution 0), or a voxel grid of at most 64³ (its
+//     fine input is only the trilinear inside of that grid, which rounds convex corners by a voxel):
+//     the Model's grid, trilinear, as before the fine input existed.
+// The numbers (mean, max) come from distance() at the CAD vertices. The viewer colours FineSdf and
+// Grid64 per pixel from `display` (a 3D texture of `sdf`: the fine SDF, at most max_resolution cells
+// per axis over the inside's box plus a margin, or the Model's grid); against a Mesh it colours the
+// CAD per vertex of its surface subdivided to edges of a voxel (subdivide_edges), since the fine SDF's
+// cell-size error would show wherever the CAD is closer to the mesh than a fine cell.
 
 #include <memory>
 #include <string>
@@ -49,6 +53,9 @@ struct DeviationTarget {
   std::shared_ptr<const TriMesh> mesh;  ///< Mesh: the aligned triangles (the Model's surface)
   TriangleBvh bvh;                      ///< Mesh: over `mesh`
   double sign_band = 0;                 ///< Mesh: winding-number sign within this distance (world)
+  /// Mesh: the CAD surface is subdivided to edges of at most this (world; one canonical voxel) and
+  /// coloured per vertex by distance() (exact; the fine SDF's texture would show its cell-size error).
+  double max_edge = 0;
   /// `sdf` averaged over 2³ blocks until no side exceeds 160 cells: what the viewer uploads.
   Grid3f display;
   double build_ms = 0;
@@ -59,6 +66,12 @@ struct DeviationTarget {
 
 /// The deviation target of `model` (see above). Never fails: without a fine input, the Model's grid.
 std::shared_ptr<const DeviationTarget> make_deviation_target(const Model& model, const DeviationTargetOptions& options = {});
+
+/// `mesh` with every edge longer than `max_edge` split at its midpoint, pass after pass, until none is
+/// (conforming: an edge is split for both its triangles, so no T-junction opens a crack). The CAD
+/// preview measured against a mesh is coloured per vertex of this (the exact distance, interpolated
+/// across triangles at most `max_edge` wide). At most `max_triangles` (the passes stop there).
+TriMesh subdivide_edges(const TriMesh& mesh, double max_edge, size_t max_triangles = 400000);
 
 /// The target made from the Model's grid alone (Grid64): what compute_cad_preview used before.
 std::shared_ptr<const DeviationTarget> grid_deviation_target(const Grid3f& sdf);

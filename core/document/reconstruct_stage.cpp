@@ -117,6 +117,9 @@ Expected<std::shared_ptr<const CadPreview>> compute_cad_preview(const Reconstruc
       // Flat faces shade flat and edges stay sharp (smooth normals across a box's edges depend on
       // the tessellation's arbitrary diagonals).
       out->surface = split_creases(*mesh, 30.0);
+      // Against a mesh the preview is coloured per vertex (exact distances): edges a voxel long at most.
+      if (target.source == DeviationSource::Mesh && target.max_edge > 0)
+        out->surface = subdivide_edges(out->surface, target.max_edge);
       out->deviation.resize(out->surface.vertices.size());
       double sum = 0;
       for (size_t i = 0; i < out->surface.vertices.size(); ++i) {

@@ -13,6 +13,8 @@
 #include "core/document/command_json.h"
 #include "core/document/deviation_target.h"
 #include "core/document/document.h"
+#include "core/mesh/marching_cubes.h"
+#include "core/mesh/mesh_io.h"
 #include "core/mesh/triangle_bvh.h"
 #include "core/voxel/normalize.h"
 #include "core/voxel/npy_io.h"
@@ -71,6 +73,27 @@ Grid3f sphere_sdf(int n, Vec3d c, double r) {
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k) g(i, j, k) = float(norm(Vec3d{i + 0.5, j + 0.5, k + 0.5} - c) - r);
   return g;
+}
+
+/// A scan-like STL plate: the marching cubes of a 100 x 60 x 8 plate with four round holes (radius 6)
+/// and one of radius 9, sampled every unit, written to `path`.
+void write_plate_stl(const std::string& path) {
+  const int nx = 108, ny = 68, nz = 16;
+  Grid3f g(nx, ny, nz, 0.0f);
+  const double holes[5][3] = {{16, 16, 6}, {88, 16, 6}, {16, 48, 6}, {88, 48, 6}, {52, 32, 9}};
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) {
+        const Vec3d c{i + 0.5, j + 0.5, k + 0.5};
+        const double dx = std::max(4 - c.x, c.x - 104), dy = std::max(4 - c.y, c.y - 64), dz = std::max(4 - c.z, c.z - 12);
+        const double out = std::sqrt(std::pow(std::max(dx, 0.0), 2) + std::pow(std::max(dy, 0.0), 2) + std::pow(std::max(dz, 0.0), 2));
+        double d = out > 0 ? out : std::max({dx, dy, dz});
+        for (const auto& h : holes) d = std::max(d, h[2] - std::hypot(c.x - h[0], c.y - h[1]));
+        g(i, j, k) = float(d);
+      }
+  auto mesh = marching_cubes(g);
+  ASSERT_TRUE(mesh);
+  ASSERT_TRUE(write_mesh(path, *mesh));
 }
 
 double max_vertex_distance(const TriMesh& from, const TriMesh& to) {
@@ -274,15 +297,19 @@ TEST(DeviationTarget, ExactToTheMeshAndFineSdfOfAGrid) {
 
 TEST(DocumentFine, CadDeviationIsMeasuredAgainstTheFineInput) {
   if (!have_assets()) GTEST_SKIP() << "no reconstruction assets";
-  for (const std::string& path : {kHoledBox, kGrid}) {
+  TempDir dir;
+  const std::string plate = dir.file("plate.stl");
+  write_plate_stl(plate);
+  for (const std::string& path : {kHoledBox, plate, kGrid, kAssets + "samples/angle.npy"}) {
     Document d(pipeline_options());
     open_and_wait(d, path);
     ASSERT_FALSE(d.error()) << d.error()->message;
     const CadPreview* cad = d.cad_preview();
     ASSERT_NE(cad, nullptr) << path;
     ASSERT_NE(d.deviation_target(), nullptr);
-    const bool mesh = path == kHoledBox;
-    EXPECT_EQ(cad->deviation_source, mesh ? DeviationSource::Mesh : DeviationSource::FineSdf) << path;
+    const bool mesh = path == kHoledBox || path == plate;
+    // A 64³ grid's fine input has nothing finer: the grid itself, as before.
+    EXPECT_EQ(cad->deviation_source, mesh ? DeviationSource::Mesh : DeviationSource::Grid64) << path;
     EXPECT_EQ(cad->deviation_label, d.deviation_target()->label);
     if (cad->surface.empty()) continue;
     // Each vertex's deviation is the target's distance there; the 64³ grid's (the measure before)
@@ -297,8 +324,9 @@ TEST(DocumentFine, CadDeviationIsMeasuredAgainstTheFineInput) {
     }
     const double n = double(cad->surface.vertices.size());
     EXPECT_NEAR(cad->mean_abs_deviation, fine_sum / n, 1e-6);
-    std::printf("%s: mean |d| %.4f against %s, %.4f against the 64³ grid (%zu vertices, voxel %.4f)\n",
+    std::printf("%s: mean |d| %.4f against %s, %.4f against the 64³ grid (%zu vertices, voxel %.4f; target %.0f ms, "
+                "preview %.0f ms)\n",
                 fs::path(path).filename().c_str(), fine_sum / n, t.label.c_str(), grid_sum / n,
-                cad->surface.vertices.size(), d.model()->canonical->transform.scale);
+                cad->surface.vertices.size(), d.model()->canonical->transform.scale, t.build_ms, cad->rebuild_ms);
   }
 }
