@@ -21,12 +21,36 @@ const char* deviation_source_name(DeviationSource s) {
   return "?";
 }
 
+bool DeviationTarget::fine_inside(const Vec3d& p) const {
+  if (!fine || fine->empty()) return false;
+  const Vec3d c = canonical_to_world.to_canonical(p) / fine->cell();
+  const double f[3] = {std::floor(c.x), std::floor(c.y), std::floor(c.z)};
+  for (double v : f)
+    if (!(v >= 0 && v < fine->n)) return false;
+  return fine->at(int(f[0]), int(f[1]), int(f[2]));
+}
+
 double DeviationTarget::distance(const Vec3d& p) const {
   if (source != DeviationSource::Mesh || bvh.empty()) return sample_extrapolated(sdf, p);
   const TriangleBvh::Closest c = bvh.closest(p, std::numeric_limits<double>::infinity());
   const double d = std::sqrt(c.distance2);
-  // Near the surface the fine SDF's sign is only right to within a cell: the winding number decides.
-  const bool inside = d < sign_band ? bvh.winding_number(p) > 0.5 : sample_extrapolated(sdf, p) < 0;
+  if (!(d > 0) || c.triangle < 0) return 0.0;
+  // The sign: inside a face's region, that face's side (its outward orientation checked against the
+  // fine input); far from the surface, the fine input's cell; else the generalized winding number.
+  const auto& t = mesh->triangles[size_t(c.triangle)];
+  const Vec3d a = mesh->vertices[size_t(t[0])], b = mesh->vertices[size_t(t[1])], e = mesh->vertices[size_t(t[2])];
+  const Vec3d n = cross(b - a, e - a);
+  const double n2 = dot(n, n);
+  const int o = orientation.empty() ? 0 : orientation[size_t(c.triangle)];
+  if (o != 0 && n2 > 0) {
+    // Barycentric coordinates of the nearest point: all clearly positive = the face's interior.
+    const Vec3d q = c.point;
+    const double u = dot(cross(b - q, e - q), n) / n2, v = dot(cross(e - q, a - q), n) / n2, w = 1.0 - u - v;
+    if (std::min({u, v, w}) > 1e-6) return dot(p - q, n) * o > 0 ? d : -d;
+  }
+  bool inside;
+  if (d > far_band) inside = fine_inside(p);
+  else inside = bvh.winding_number(p) > 0.5;
   return inside ? -d : d;
 }
 
@@ -177,8 +201,6 @@ std::shared_ptr<const DeviationTarget> make_deviation_target(const Model& model,
   // CAD corner on the part's corner 0.83 from that surface, 0.55 by the grid's own values).
   const Grid3f& g = model.sdf;
   if (model.kind == InputKind::VoxelGrid && g.nx() <= 64 && g.ny() <= 64 && g.nz() <= 64) return grid_deviation_target(g);
-  Grid3f sdf = fine_signed_distance(*model.fine, model.canonical->transform, o);
-  if (sdf.empty()) return grid_deviation_target(model.sdf);
   auto out = std::make_shared<DeviationTarget>();
   int m = model.fine->n;
   while (m > std::max(64, o.max_resolution) && m % 2 == 0) m /= 2;
@@ -188,13 +210,33 @@ std::shared_ptr<const DeviationTarget> make_deviation_target(const Model& model,
     out->source = DeviationSource::Mesh;
     out->mesh = model.aligned_mesh;
     out->bvh = TriangleBvh(*out->mesh);
-    out->sign_band = 2.0 * sdf.spacing().x;
-    out->max_edge = model.canonical->transform.scale;  // one canonical voxel
+    out->fine = model.fine;
+    out->canonical_to_world = model.canonical->transform;
+    const double cell = model.fine->cell() * model.canonical->transform.scale;  // world
+    out->far_band = 1.75 * cell;  // beyond a cell's diagonal the cell holding p is on p's side
+    out->max_edge = 2.0 * model.canonical->transform.scale;  // two canonical voxels
+    // Each triangle's outward side: the fine input's cells 1.5 cells out along its normal and in.
+    const TriMesh& m = *out->mesh;
+    out->orientation.assign(m.triangles.size(), 0);
+    for (size_t i = 0; i < m.triangles.size(); ++i) {
+      const auto& t = m.triangles[i];
+      const Vec3d a = m.vertices[size_t(t[0])], b = m.vertices[size_t(t[1])], e = m.vertices[size_t(t[2])];
+      const Vec3d n = cross(b - a, e - a);
+      if (!(dot(n, n) > 0)) continue;
+      const Vec3d c = (a + b + e) / 3.0, step = normalized(n) * (1.5 * cell);
+      const bool out_side = out->fine_inside(c + step), in_side = out->fine_inside(c - step);
+      if (!out_side && in_side) out->orientation[i] = 1;
+      else if (out_side && !in_side) out->orientation[i] = -1;  // wound the other way
+    }
     std::snprintf(buf, sizeof buf, "exact distance to the mesh (%zu triangles)", out->mesh->triangles.size());
-  } else {
-    out->source = DeviationSource::FineSdf;
-    std::snprintf(buf, sizeof buf, "the %d³ fine SDF", m);
+    out->label = buf;
+    out->build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
   }
+  Grid3f sdf = fine_signed_distance(*model.fine, model.canonical->transform, o);
+  if (sdf.empty()) return grid_deviation_target(model.sdf);
+  out->source = DeviationSource::FineSdf;
+  std::snprintf(buf, sizeof buf, "the %d³ fine SDF", m);
   out->label = buf;
   out->sdf = std::move(sdf);
   out->display = display_grid(out->sdf);

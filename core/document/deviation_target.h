@@ -2,8 +2,7 @@
 // DeviationTarget: what the CAD preview's deviation overlay measures the CAD surface against — the
 // finest input the document has, in the model's (aligned) frame, world units, negative inside:
 //   - DeviationSource::Mesh: a mesh or STEP input opened with a fine input: the exact distance to its
-//     own (aligned) triangles (core/mesh/triangle_bvh.h closest point), signed by the generalized
-//     winding number near the surface (within two fine cells) and by the fine SDF farther out;
+//     own (aligned) triangles (core/mesh/triangle_bvh.h closest point), signed as distance() says;
 //   - DeviationSource::FineSdf: a voxel grid above 64³ with a fine input (its own cells resampled):
 //     the signed distance of the fine occupancy (core/voxel/distance_transform.h
 //     signed_distance_from_occupancy; surface half way between inside and outside cell centres),
@@ -52,16 +51,25 @@ struct DeviationTarget {
   int resolution = 0;   ///< the fine SDF's cells per canonical 64 voxels (0 for Grid64)
   std::shared_ptr<const TriMesh> mesh;  ///< Mesh: the aligned triangles (the Model's surface)
   TriangleBvh bvh;                      ///< Mesh: over `mesh`
-  double sign_band = 0;                 ///< Mesh: winding-number sign within this distance (world)
-  /// Mesh: the CAD surface is subdivided to edges of at most this (world; one canonical voxel) and
+  /// Mesh: per triangle +1 when its normal (vertex order) points out of the fine input, -1 when in
+  /// (wound the other way), 0 when the fine input cannot tell (a wall thinner than three cells).
+  std::vector<signed char> orientation;
+  std::shared_ptr<const FineOccupancy> fine;  ///< Mesh: the fine input (signs far from the surface)
+  CanonicalTransform canonical_to_world;      ///< Mesh: the fine input's frame
+  double far_band = 0;  ///< Mesh: beyond this distance (world) the fine input's cell gives the sign
+  /// Mesh: the CAD surface is subdivided to edges of at most this (world; two canonical voxels) and
   /// coloured per vertex by distance() (exact; the fine SDF's texture would show its cell-size error).
   double max_edge = 0;
   /// `sdf` averaged over 2³ blocks until no side exceeds 160 cells: what the viewer uploads.
   Grid3f display;
   double build_ms = 0;
 
-  /// Signed distance of world point `p` to the target (see above).
+  /// Signed distance of world point `p` to the target (see above). Mesh: the exact distance; its sign
+  /// from the nearest face's side when the nearest point is inside a face whose orientation is known,
+  /// else from the fine input's cell beyond far_band, else from the generalized winding number.
   double distance(const Vec3d& p) const;
+  /// Mesh: whether world point `p` lies in an inside cell of the fine input.
+  bool fine_inside(const Vec3d& p) const;
 };
 
 /// The deviation target of `model` (see above). Never fails: without a fine input, the Model's grid.

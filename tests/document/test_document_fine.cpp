@@ -261,10 +261,31 @@ TEST(DeviationTarget, ExactToTheMeshAndFineSdfOfAGrid) {
   EXPECT_NEAR(t->distance({5, 5, 19.9}), -0.1, 1e-9);    // just inside: the winding number's sign
   EXPECT_NEAR(t->distance({20, 15, 10}), 5.0, 1e-9);     // in the hole, 5 from its walls
   EXPECT_NEAR(t->distance({-1, 5, 10}), 1.0, 1e-9);      // just outside the x = 0 face
-  // The fine SDF it shows agrees with the exact distance to within a fine cell or two.
-  const double cell = 40.0 / 60.0 / 4.0;  // the longest side spans 60 canonical voxels, 256 = 4 per voxel
-  for (Vec3d p : {Vec3d{5, 5, 23}, Vec3d{5, 5, 18}, Vec3d{20, 15, 10}, Vec3d{30, 25, 10}})
-    EXPECT_NEAR(sample_extrapolated(t->sdf, p), t->distance(p), 2 * cell) << p.x << " " << p.y << " " << p.z;
+  // Every triangle's outward side is known (the box's walls are 10 or more units thick).
+  for (signed char o : t->orientation) EXPECT_EQ(o, 1);
+
+  // Inconsistent winding (every third triangle reversed): the orientations say so, and the signs agree
+  // with the fine input (ray parity, right however the triangles are wound) on both sides of the faces;
+  // the winding number alone would be wrong next to a reversed triangle.
+  Document f;
+  open_and_wait(f, std::string(PRISMCAD_SOURCE_DIR) + "/tests/data/mesh/flipped_l_bracket.stl");
+  auto tf = make_deviation_target(*f.model());
+  ASSERT_EQ(tf->source, DeviationSource::Mesh);
+  int plus = 0, minus = 0;
+  for (signed char o : tf->orientation) (o > 0 ? plus : o < 0 ? minus : plus) += o != 0;
+  EXPECT_GT(minus, 0);
+  EXPECT_GT(plus, minus);
+  const TriMesh& fm = *tf->mesh;
+  for (size_t i = 0; i < fm.triangles.size(); i += 3) {
+    const auto& tr = fm.triangles[i];
+    const Vec3d a = fm.vertices[size_t(tr[0])], b = fm.vertices[size_t(tr[1])], e = fm.vertices[size_t(tr[2])];
+    const Vec3d c = (a + b + e) / 3.0, n = normalized(cross(b - a, e - a)) * 0.6;
+    for (Vec3d q : {c + n, c - n}) {
+      const double dq = tf->distance(q);
+      EXPECT_LE(std::abs(dq), 0.6 + 1e-9);
+      if (std::abs(dq) > tf->far_band) EXPECT_EQ(dq < 0, tf->fine_inside(q)) << "triangle " << i;
+    }
+  }
 
   // A fine grid: the sphere's fine SDF within a cell of the true distance near its surface.
   TempDir dir;
