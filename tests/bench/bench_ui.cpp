@@ -21,6 +21,10 @@
 //   BM_SetParameterRebuild  parameter edit to updated CAD preview: set_parameter (libslvs re-solve, on
 //                        the calling thread) + the worker's rebuild (reassemble, OCCT build, tessellate,
 //                        deviation), as a slider release does.
+//   BM_OpenMesh/0, /256  opening a 104,624-triangle STL plate (the marching cubes of a 168 x 98 x 24 plate
+//                        with five round holes, written to a temporary file) in a Document without a
+//                        network, --fine 0 and 256 (256: the view shows the mesh's own triangles);
+//   BM_FineSurface       of that, what the fine surface adds: the mesh copied and split at its creases.
 // Each frame ends with glFinish so the GPU (software) work is inside the measurement.
 #include <benchmark/benchmark.h>
 #include <imgui.h>
@@ -30,7 +34,13 @@
 #include <cmath>
 #include <thread>
 
+#include <unistd.h>
+
+#include <filesystem>
+
 #include "app/gui/gui_session.h"
+#include "core/mesh/marching_cubes.h"
+#include "core/mesh/mesh_io.h"
 #include "app/gui/run_headless.h"
 #include "render/gl.h"
 #include "render/gl_context.h"
@@ -280,4 +290,63 @@ BENCHMARK(BM_FrameHeadGalleryHover)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ParameterDrag)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_SetParameterRebuild)->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_RoundingPreview)->Unit(benchmark::kMillisecond)->Iterations(3);
+namespace {
+/// The benchmark's STL plate (see the list above), written once.
+const std::string& plate_stl() {
+  static std::string path;
+  if (!path.empty()) return path;
+  const int nx = 176, ny = 106, nz = 32;
+  Grid3f g(nx, ny, nz, 0.0f);
+  const double holes[5][3] = {{30, 30, 10}, {126, 30, 10}, {30, 76, 10}, {126, 76, 10}, {78, 53, 14}};
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) {
+        const Vec3d c{i + 0.5, j + 0.5, k + 0.5};
+        const double dx = std::max(4 - c.x, c.x - 172), dy = std::max(4 - c.y, c.y - 102), dz = std::max(4 - c.z, c.z - 28);
+        const double out = std::sqrt(std::pow(std::max(dx, 0.0), 2) + std::pow(std::max(dy, 0.0), 2) + std::pow(std::max(dz, 0.0), 2));
+        double d = out > 0 ? out : std::max({dx, dy, dz});
+        for (const auto& h : holes) d = std::max(d, h[2] - std::hypot(c.x - h[0], c.y - h[1]));
+        g(i, j, k) = float(d);
+      }
+  auto mesh = marching_cubes(g);
+  path = (std::filesystem::temp_directory_path() / ("prismcad_bench_plate_" + std::to_string(::getpid()) + ".stl")).string();
+  if (!mesh || !write_mesh(path, *mesh)) path.clear();
+  return path;
+}
+}  // namespace
+
+void BM_OpenMesh(benchmark::State& state) {
+  const std::string& path = plate_stl();
+  if (path.empty()) {
+    state.SkipWithError("could not write the plate");
+    return;
+  }
+  DocumentOptions o;
+  o.fine_resolution = int(state.range(0));
+  for (auto _ : state) {
+    Document doc(o);
+    (void)doc.apply(cmd::Open{path});
+    doc.wait_idle();
+    if (!doc.model()) state.SkipWithError("the plate did not open");
+    else state.counters["triangles"] = double(doc.model()->surface.triangle_count());
+  }
+}
+
+void BM_FineSurface(benchmark::State& state) {
+  const std::string& path = plate_stl();
+  auto mesh = read_mesh(path);
+  if (!mesh) {
+    state.SkipWithError("could not read the plate");
+    return;
+  }
+  for (auto _ : state) {
+    auto copy = std::make_shared<TriMesh>(*mesh);
+    TriMesh shown = split_creases(*copy, 30.0);
+    benchmark::DoNotOptimize(shown.vertices.data());
+  }
+  state.counters["triangles"] = double(mesh->triangles.size());
+}
+
+BENCHMARK(BM_OpenMesh)->Arg(0)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_FineSurface)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_MAIN();
