@@ -152,9 +152,16 @@ Expected<std::shared_ptr<const Model>> refine_model(const Model& model, int fine
   io.rotation = model.alignment.rotation;
   auto out = realign_model(model, io, id, progress);
   if (!out) return out;
-  // The alignment's record (how the frame was found) is the model's: the frame is the same.
+  // The frame is the same (the rotation given, about the same box centre); the record of how it was
+  // found is the model's.
   auto m = std::make_shared<Model>(**out);
-  m->alignment = model.alignment;
+  const InputAlignment& was = model.alignment;
+  m->alignment.mode = was.mode;
+  m->alignment.angle_degrees = was.angle_degrees;
+  m->alignment.agreeing_share = was.agreeing_share;
+  m->alignment.method = was.method;
+  m->alignment.found_axes = was.found_axes;
+  m->alignment.smoothed = was.smoothed;
   return std::shared_ptr<const Model>(std::move(m));
 }
 

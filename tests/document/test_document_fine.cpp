@@ -183,6 +183,8 @@ TEST(DocumentFine, FineResolutionIsAnUndoableScriptedEdit) {
   for (size_t k = 0; k < 9; ++k) EXPECT_NEAR(d.model()->alignment.rotation.m[k], rot.m[k], 1e-12);
   EXPECT_EQ(d.model()->alignment.method, opened->alignment.method);
   EXPECT_EQ(d.model()->surface.triangle_count(), opened->surface.triangle_count());
+  EXPECT_NEAR(norm(d.model()->alignment.centre - opened->alignment.centre), 0.0, 1e-9);
+  EXPECT_EQ(d.model()->surface.vertices, opened->surface.vertices);  // the same aligned triangles
 
   ASSERT_TRUE(d.apply(cmd::SetFineResolution{0}));
   d.wait_idle();
