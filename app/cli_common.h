@@ -24,6 +24,11 @@ inline constexpr const char* kRankOptionHelp =
     "(IoU with it, 0.01 less per extrusion beyond the first) or synthesis (reconstruct and eval: every "
     "recipe x orientation synthesised from the input and ranked by description length, core/infer/pair_search.h)";
 
+/// Help of the --synthesis-band option (core/infer/pair_search.h SynthesisOptions::surface_band).
+inline constexpr const char* kSynthesisBandHelp =
+    "--rank synthesis: a wrong voxel within this many voxels of the input's surface costs |distance| / band "
+    "of a voxel in the description length (it is partly inside; 0: every wrong voxel costs 1, as before the band)";
+
 /// Prints "prismcad: error: <message>" on stderr and returns kExitError.
 inline int report_error(const Error& e) {
   std::cerr << "prismcad: error: " << e.message << "\n";

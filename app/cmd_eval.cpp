@@ -33,6 +33,7 @@ struct EvalArgs {
   int chamfer_samples = 10000;
   int cd_samples = 8192;
   int pairs = ReconstructOptions().compare_pairs;
+  double synthesis_band = SynthesisOptions().surface_band;
   std::optional<uint64_t> rotate;
   int fine = EvalInputOptions().fine_resolution;
   std::string thin_grid = "union";
@@ -67,6 +68,7 @@ Expected<EvalJobOptions> job_options(const EvalArgs& a) {
   jopt.reconstruct.orientations = *set;
   jopt.reconstruct.rank = *rank;
   jopt.reconstruct.compare_pairs = a.pairs;
+  jopt.reconstruct.synthesis.surface_band = a.synthesis_band;
   jopt.reconstruct.max_pairs = std::max(jopt.reconstruct.max_pairs, a.pairs);
   jopt.reconstruct.refine = !a.no_refine;
   jopt.reconstruct.snap = !a.no_snap;
@@ -190,6 +192,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--title", args->title, "Heading of the table")->capture_default_str();
   cmd->add_option("--orientations", args->orientations, "Orientations to try: 3, 6 or 12")->capture_default_str();
   cmd->add_option("--rank", args->rank, kRankOptionHelp)->capture_default_str();
+  cmd->add_option("--synthesis-band", args->synthesis_band, "As prismcad reconstruct --synthesis-band")->check(CLI::Range(0.0, 4.0))->capture_default_str();
   cmd->add_option("--weights", args->weights, "Extrusion network weights (default: assets/weights/extrusion_net.pt)");
   cmd->add_option("--profile-weights", args->profile_weights, "2D autoencoder weights (default: assets/weights/profile_ae.pt)");
   cmd->add_option("--index", args->index, "Retrieval index (default: assets/templates/retrieval_index.bin)");

@@ -44,6 +44,7 @@ struct ReconstructArgs {
   int k = 10;
   int fit_candidates = 1;
   int pairs = ReconstructOptions().compare_pairs;
+  double synthesis_band = SynthesisOptions().surface_band;
   int fine = InputOptions().fine_resolution;
   std::string thin_grid = "union";
   bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false, fillets = false;
@@ -139,6 +140,7 @@ int run_reconstruct(const ReconstructArgs& a) {
   opt.retrieval_k = a.k;
   opt.fit_candidates = a.fit_candidates;
   opt.compare_pairs = a.pairs;
+  opt.synthesis.surface_band = a.synthesis_band;
   opt.max_pairs = std::max(opt.max_pairs, a.pairs);
   opt.refine = !a.no_refine;
   opt.snap = !a.no_snap;
@@ -311,6 +313,7 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--orientation", args->orientation, "With --head: this orientation (0-11)")->check(CLI::Range(0, 11));
   cmd->add_option("--orientations", args->orientations, "Orientations the network tries: 3, 6 or 12")->capture_default_str();
   cmd->add_option("--rank", args->rank, kRankOptionHelp)->capture_default_str();
+  cmd->add_option("--synthesis-band", args->synthesis_band, kSynthesisBandHelp)->check(CLI::Range(0.0, 4.0))->capture_default_str();
   cmd->add_option("-k,--retrieve", args->k, "Templates retrieved per loop")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--fit", args->fit_candidates, "Retrieved templates per loop given the full fit")
       ->check(CLI::Range(1, 100))->capture_default_str();

@@ -83,11 +83,34 @@ int count_mask_loops(const std::vector<uint8_t>& mask, int min_pixels) {
   return loops;
 }
 
-double synthesis_bits(long errors, int extrusions, int loops, const SynthesisOptions& opt) {
+Grid3f surface_weights(const Grid3f& canonical_sdf, double band) {
+  Grid3f w(canonical_sdf.nx(), canonical_sdf.ny(), canonical_sdf.nz(), 1.0f);
+  if (band <= 0) return w;
+  for (size_t i = 0; i < w.size(); ++i) w.data()[i] = float(std::min(1.0, std::abs(double(canonical_sdf.data()[i])) / band));
+  return w;
+}
+
+double soft_errors(const Grid3u8& occupancy, const Grid3u8& input, const Grid3f& weights) {
+  double e = 0;
+  const size_t n = std::min({occupancy.size(), input.size(), weights.size()});
+  for (size_t i = 0; i < n; ++i)
+    if ((occupancy.data()[i] != 0) != (input.data()[i] != 0)) e += double(weights.data()[i]);
+  return e;
+}
+
+double synthesis_bits(double errors, int extrusions, int loops, const SynthesisOptions& opt) {
   return opt.bits_per_voxel * double(errors) + opt.bits_per_plane * 2.0 * extrusions + opt.bits_per_loop * loops;
 }
 
-double fitted_bits(const ParametricModel& m, long errors, const SynthesisOptions& opt) {
+Expected<double> fitted_bits(const ParametricModel& m, const Grid3f& canonical_sdf, const SynthesisOptions& opt) {
+  auto vox = ModelVoxelizer::create(m, canonical_sdf);
+  if (!vox) return vox.error();
+  const Grid3u8 input = to_recipe_frame(ModelVoxelizer::input_occupancy(canonical_sdf), m.orientation);
+  const Grid3f weights = to_recipe_frame(surface_weights(canonical_sdf, opt.surface_band), m.orientation);
+  return fitted_bits(m, soft_errors(vox->occupancy(), input, weights), opt);
+}
+
+double fitted_bits(const ParametricModel& m, double errors, const SynthesisOptions& opt) {
   double bits = opt.bits_per_voxel * double(errors);
   for (const ModelExtrusion& x : m.extrusions) {
     bits += opt.bits_per_plane * 2.0;
@@ -103,6 +126,8 @@ namespace {
 struct FrameLayers {
   OccupancyExtent extent;
   std::array<std::vector<int>, 3> layers;
+  Grid3u8 input;    ///< the input's occupancy, recipe frame
+  Grid3f weights;   ///< surface_weights, recipe frame
 };
 
 FrameLayers frame_layers(const Grid3u8& rec, int keep) {
@@ -232,6 +257,7 @@ Expected<std::vector<PairSynthesis>> synthesize_pairs(const Grid3f& canonical_sd
   std::vector<PairSynthesis> distinct, copies;
   std::map<std::string, size_t> first;
   std::vector<std::unique_ptr<FrameLayers>> layers(orients.size());
+  const Grid3f weights = surface_weights(canonical_sdf, opt.surface_band);
   for (int r = 0; r < recipe_count(); ++r)
     for (size_t oi = 0; oi < orients.size(); ++oi) {
       PairSynthesis p;
@@ -248,6 +274,8 @@ Expected<std::vector<PairSynthesis>> synthesize_pairs(const Grid3f& canonical_sd
       if (!layers[oi]) {
         const Grid3u8 rec = to_recipe_frame(ModelVoxelizer::input_occupancy(canonical_sdf), orients[oi]);
         layers[oi] = std::make_unique<FrameLayers>(frame_layers(rec, opt.layers));
+        layers[oi]->input = rec;
+        layers[oi]->weights = to_recipe_frame(weights, orients[oi]);
       }
       auto fit = synthesize_masks(r, orients[oi], canonical_sdf, *layers[oi], opt);
       if (!fit) return fit.error().context("pair search");
@@ -273,7 +301,8 @@ Expected<std::vector<PairSynthesis>> synthesize_pairs(const Grid3f& canonical_sd
       }
       const auto [inter, uni] = vox->counts();
       p.errors = uni - inter;
-      p.bits = synthesis_bits(p.errors, p.extrusions, p.loops, opt);
+      p.soft = opt.surface_band > 0 ? soft_errors(vox->occupancy(), layers[oi]->input, layers[oi]->weights) : double(p.errors);
+      p.bits = synthesis_bits(p.soft, p.extrusions, p.loops, opt);
       first.emplace(key, distinct.size());
       distinct.push_back(std::move(p));
     }
@@ -300,6 +329,7 @@ Expected<std::vector<PairSynthesis>> synthesize_pairs(const Grid3f& canonical_sd
   for (PairSynthesis& c : copies) {
     const PairSynthesis& d = distinct[size_t(c.same_as)];
     c.errors = d.errors;
+    c.soft = d.soft;
     c.loops = d.loops;
     c.extrusions = d.extrusions;
     c.bits = d.bits;
@@ -366,9 +396,13 @@ Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_s
   for (RankedHead& p : ranking.pairs)
     if (!p.synthesized) p.synthesis_bits = bits_of[pair_symmetry_key(p.result.recipe, p.result.orient)];
   std::vector<SynthesizedPair> out;
+  bool have_single = false;  // a class taken whose profiles make one extrusion
   for (const PairSynthesis& s : *scored) {
-    if (int(out.size()) >= std::max(0, opt.synthesis_pairs)) break;
+    const bool full = int(out.size()) >= std::max(0, opt.synthesis_pairs);
+    if (full && (have_single || !opt.synthesis_single)) break;
     if (s.same_as >= 0) continue;
+    // Past the synthesis_pairs best: only the best single extrusion (ReconstructOptions::synthesis_single).
+    if (full && s.extrusions != 1) continue;
     // A pair that explains the input exactly as well with as many extrusions and loops as one taken
     // already is the same explanation (B and D for a boss that D starts at the base's start): fitted once.
     bool same = false;
@@ -400,6 +434,7 @@ Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_s
     }
     ranking.pairs.push_back(std::move(h));
     out.push_back({int(ranking.pairs.size()) - 1, s.fit, s.errors, s.extrusions, s.loops});
+    have_single = have_single || s.extrusions == 1;
   }
   return out;
 }

@@ -38,6 +38,10 @@ namespace prismcad {
 
 struct SynthesisOptions {
   double bits_per_voxel = 1.0;   ///< a voxel the model gets wrong (they lie on the surface: in or out)
+  /// Half-width in voxels of the surface band where a voxel is only partly inside (input_fractions):
+  /// a wrong voxel costs bits_per_voxel times how clearly it is inside or outside. 0: every wrong voxel
+  /// costs bits_per_voxel (the behaviour before the band).
+  double surface_band = 0.5;
   double bits_per_plane = 6.0;   ///< log2 64: a plane at voxel resolution
   double bits_per_loop = 24.0;   ///< a loop before its sketch is known: 4 values at 6 bits
   double bits_per_parameter = 6.0;  ///< a fitted sketch's dimension or placement value
@@ -53,6 +57,8 @@ struct PairSynthesis {
   int same_as = -1;      ///< index (into the returned list) of the pair it is symmetric to, or -1
   MaskFit fit;           ///< planes and profiles (recipe frame), IoU (empty for a symmetric copy)
   long errors = 0;       ///< voxels the masks get wrong (union - intersection)
+  double soft = 0;       ///< the wrong voxels weighted by how clearly they are in or out (soft_errors);
+                         ///< the bits' voxel term
   int loops = 0;         ///< loops of the profiles (outer and holes, specks left out)
   int extrusions = 0;    ///< extrusions with a non-empty profile
   double bits = 0;       ///< the description length (header)
@@ -66,12 +72,23 @@ std::string pair_symmetry_key(int recipe, const Orientation& o);
 /// components, each of at least `min_pixels`.
 int count_mask_loops(const std::vector<uint8_t>& mask, int min_pixels);
 
+/// What a wrong voxel costs, per voxel of the input (its signed distance in voxel units): min(1,
+/// |sdf| / band). A voxel whose centre lies within `band` of the input's surface is partly inside and
+/// partly outside (band 0.5: the surface passes through the voxel), so calling it in or out is nearly
+/// the same; a voxel clearly inside or outside costs 1. band <= 0: every voxel 1.
+Grid3f surface_weights(const Grid3f& canonical_sdf, double band);
+/// Σ over the voxels where `occupancy` and `input` differ of `weights` (all three in one frame, one
+/// size); with weights all 1 the count of wrong voxels.
+double soft_errors(const Grid3u8& occupancy, const Grid3u8& input, const Grid3f& weights);
+
 /// The description length of a mask fit (header).
-double synthesis_bits(long errors, int extrusions, int loops, const SynthesisOptions& opt);
+double synthesis_bits(double errors, int extrusions, int loops, const SynthesisOptions& opt);
 /// The description length of a fitted model with `errors` wrong voxels: planes as above, every
 /// sketch's parameters (dimensions and the placement: 2 translation values, the scale) at
 /// bits_per_parameter.
-double fitted_bits(const ParametricModel& m, long errors, const SynthesisOptions& opt);
+double fitted_bits(const ParametricModel& m, double errors, const SynthesisOptions& opt);
+/// fitted_bits of a model with its errors measured against the input (soft_errors with opt's band).
+Expected<double> fitted_bits(const ParametricModel& m, const Grid3f& canonical_sdf, const SynthesisOptions& opt);
 
 /// Every distinct (recipe, orientation) pair scored, lowest bits first (BCE, then recipe and
 /// orientation order, break ties; a class of symmetric pairs by the best BCE among them); the

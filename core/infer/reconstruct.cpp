@@ -224,10 +224,9 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
         continue;
       }
       t.prep = std::move(*prep);
-      auto vox = ModelVoxelizer::create(t.prep.model, canonical_sdf);
-      if (!vox) return vox.error();
-      const auto [inter, uni] = vox->counts();
-      t.bits = fitted_bits(t.prep.model, uni - inter, opt.synthesis);
+      auto bits = fitted_bits(t.prep.model, canonical_sdf, opt.synthesis);
+      if (!bits) return bits.error();
+      t.bits = *bits;
       pool.push_back(std::move(t));
     }
     std::stable_sort(pool.begin(), pool.end(), [&](const Trial& a, const Trial& b) {

@@ -67,6 +67,10 @@ struct ReconstructOptions {
   /// breaking ties). When none of them gives a valid solid, the network's pairs follow as with Bce.
   SynthesisOptions synthesis;
   int synthesis_pairs = 3;
+  /// With rank == Synthesis: when none of the synthesis_pairs best classes is a single extrusion
+  /// (recipe A), the best-scored one is fitted besides them, so the fitted description lengths always
+  /// weigh the simplest explanation too (false: only the synthesis_pairs best, as before).
+  bool synthesis_single = true;
   int head = -1;          ///< >= 0: use this recipe index instead of the best-ranked head
   int orientation = -1;   ///< >= 0: with `head`, this index into all_orientations() (else the head's best)
   int retrieval_k = 10;   ///< nearest variations retrieved per loop

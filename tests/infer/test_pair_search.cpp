@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <map>
 #include <set>
 
 #include "core/infer/pair_search.h"
+#include "core/infer/refine_model.h"
 #include "core/input/load_input.h"
 #include "core/recipe/recipe.h"
 #include "core/voxel/normalize.h"
@@ -84,8 +86,10 @@ TEST(PairSearch, TheBracketNeedsTwoExtrusionsAndAChangedSymmetricPairScoresTheSa
     if (p.same_as < 0) {
       ++distinct;
       EXPECT_EQ(i + 1, distinct) << "the distinct pairs come first";
-      if (i > 0) EXPECT_GE(p.bits, (*pairs)[i - 1].bits) << "lowest bits first";
-      EXPECT_NEAR(p.bits, synthesis_bits(p.errors, p.extrusions, p.loops, {}), 1e-9);
+      if (i > 0) {
+        EXPECT_GE(p.bits, (*pairs)[i - 1].bits) << "lowest bits first";
+      }
+      EXPECT_NEAR(p.bits, synthesis_bits(p.soft, p.extrusions, p.loops, {}), 1e-9);
     } else {
       ASSERT_LT(size_t(p.same_as), distinct);
       EXPECT_EQ(p.bits, (*pairs)[size_t(p.same_as)].bits);
@@ -110,6 +114,51 @@ TEST(PairSearch, TheBracketNeedsTwoExtrusionsAndAChangedSymmetricPairScoresTheSa
   EXPECT_NEAR(iou[0], iou[1], 0.002);
   EXPECT_EQ(pair_symmetry_key(id('B'), all_orientations()[0]), pair_symmetry_key(id('B'), all_orientations()[2]));
   EXPECT_NE(pair_symmetry_key(id('D'), all_orientations()[0]), pair_symmetry_key(id('D'), all_orientations()[2]));
+}
+
+TEST(PairSearch, AWrongVoxelCostsHowClearlyItIsInOrOut) {
+  Grid3f sdf(64, 64, 64, 1.0f);
+  sdf(10, 10, 10) = -3.0f;  // clearly inside
+  sdf(11, 10, 10) = -0.2f;  // on the surface
+  sdf(12, 10, 10) = 0.25f;  // half a band out
+  const Grid3f w = surface_weights(sdf, 0.5);
+  EXPECT_FLOAT_EQ(w(10, 10, 10), 1.0f);
+  EXPECT_NEAR(w(11, 10, 10), 0.4, 1e-6);
+  EXPECT_NEAR(w(12, 10, 10), 0.5, 1e-6);
+  EXPECT_FLOAT_EQ(surface_weights(sdf, 0)(11, 10, 10), 1.0f);
+  const Grid3u8 input = ModelVoxelizer::input_occupancy(sdf);
+  Grid3u8 model(64, 64, 64, 0);  // misses the two inside voxels, adds the one outside
+  model(12, 10, 10) = 1;
+  EXPECT_NEAR(soft_errors(model, input, w), 1.0 + 0.4 + 0.5, 1e-6);
+  EXPECT_NEAR(soft_errors(model, input, surface_weights(sdf, 0)), 3.0, 1e-9);
+  EXPECT_NEAR(soft_errors(input, input, w), 0.0, 1e-12);
+}
+
+// A disc whose top face passes through the centres of a voxel layer: which of that layer's voxels are
+// inside is up to the grid's rounding (here the half with x < 32). Counting every wrong voxel, a boss
+// of that half disc one layer high explains them more cheaply than their count; with the surface band
+// they cost nothing, and one extrusion is the best explanation, as designed.
+TEST(PairSearch, ALayerOnTheSurfaceIsNoReasonForASecondExtrusion) {
+  Grid3f sdf(64, 64, 64, 1.0f);
+  const double top = 40.5;  // the centres of layer 40
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const double r = std::hypot(i + 0.5 - 32.0, j + 0.5 - 32.0) - 20.0;
+        const double z = std::max(12.0 - (k + 0.5), (k + 0.5) - top);
+        double d = std::max(r, z);
+        if (k == 40 && r < 0) d = i < 32 ? -0.01 : 0.01;
+        sdf(i, j, k) = float(d);
+      }
+  auto best_extrusions = [&](double band) {
+    SynthesisOptions o;
+    o.surface_band = band;
+    auto pairs = synthesize_pairs(sdf, o);
+    EXPECT_TRUE(pairs);
+    return pairs ? pairs->front().extrusions : -1;
+  };
+  EXPECT_EQ(best_extrusions(0.0), 2);
+  EXPECT_EQ(best_extrusions(0.5), 1);
 }
 
 TEST(PairSearch, ABadGridIsAnError) {
