@@ -45,6 +45,9 @@ struct SynthesisOptions {
   double bits_per_plane = 6.0;   ///< log2 64: a plane at voxel resolution
   double bits_per_loop = 24.0;   ///< a loop before its sketch is known: 4 values at 6 bits
   double bits_per_parameter = 6.0;  ///< a fitted sketch's dimension or placement value
+  /// Fitted models whose bits differ from the best's by less than this are ties, which the network's
+  /// BCE breaks (less than one parameter: below the code's resolution). 0: exact ties only.
+  double tie_bits = 6.0;
   int min_loop_pixels = 8;       ///< mask components smaller than this are specks, not loops
   int layers = 2;                ///< layer boundaries per axis tried as planes, besides the extent's ends
   int max_combinations = 64;     ///< plane assignments tried per pair (fewer layers when there are more)

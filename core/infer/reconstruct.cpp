@@ -229,11 +229,21 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       t.bits = *bits;
       pool.push_back(std::move(t));
     }
+    auto bce_of = [&](const Trial& t) {
+      const double b = res.ranking.pairs[size_t(t.pair)].result.bce;
+      return b < 0 ? 1e300 : b;
+    };
     std::stable_sort(pool.begin(), pool.end(), [&](const Trial& a, const Trial& b) {
       if (a.bits != b.bits) return a.bits < b.bits;
-      const double ba = res.ranking.pairs[size_t(a.pair)].result.bce, bb = res.ranking.pairs[size_t(b.pair)].result.bce;
-      return (ba < 0 ? 1e300 : ba) < (bb < 0 ? 1e300 : bb);
+      return bce_of(a) < bce_of(b);
     });
+    // Models within less than one parameter's bits of the best are the same length at the code's
+    // resolution (SynthesisOptions::tie_bits): the network's BCE orders them.
+    if (!pool.empty()) {
+      size_t ties = 1;
+      while (ties < pool.size() && pool[ties].bits - pool.front().bits < opt.synthesis.tie_bits) ++ties;
+      std::stable_sort(pool.begin(), pool.begin() + long(ties), [&](const Trial& a, const Trial& b) { return bce_of(a) < bce_of(b); });
+    }
     std::string line = "pairs by fitted bits (synthesis):";
     for (const Trial& t : pool)
       line += " " + pair_tag(res.ranking.pairs[size_t(t.pair)]).substr(5) + " " + std::to_string(long(std::lround(t.bits))) +
