@@ -8,9 +8,11 @@
 // descent, for time); the pair's
 // score is a description length in bits:
 //
-//   bits = bits_per_voxel · (voxels the model gets wrong)                   (the input given the model)
+//   bits = bits_per_voxel · Σ wrong voxels min(1, |sdf| / surface_band)   (the input given the model)
 //        + Σ extrusions bits_per_plane · 2 + Σ loops bits_per_loop          (the model)
 //
+// (a wrong voxel within half a voxel of the input's surface is partly inside: which side the 64³ grid
+// puts it on is up to sampling, so it costs little; surface_weights, soft_errors)
 // so an extrusion more must explain more voxels than it costs (an extrusion with a bored profile, two
 // loops, costs 2 · 6 + 2 · 24 = 60 bits: 60 voxels). The network's BCE breaks ties. After the few best
 // pairs' loops are fitted (sketches from the input's profiles), fitted_bits scores them again with the
