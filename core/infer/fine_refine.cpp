@@ -325,6 +325,9 @@ std::vector<uint8_t> FineModelVoxelizer::optimal_profile(int e) const {
     best_iou = lambda = iou;
     best = mask;
   }
+  std::vector<uint8_t> free(cells, 0);
+  for (size_t c = 0; c < cells; ++c) free[c] = g.di[c] == 0 && g.du[c] == 0;
+  simplify_free_columns(best, n_, free);
   return best;
 }
 
@@ -424,8 +427,9 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
   const auto t0 = std::chrono::steady_clock::now();
   if (canonical_sdf && (canonical_sdf->nx() != 64 || canonical_sdf->ny() != 64 || canonical_sdf->nz() != 64))
     return Error(ErrorKind::InvalidValue, "fine refinement: the input SDF must be 64^3");
-  const Grid3f recipe_sdf =
-      canonical_sdf && (opt.sdf_planes || opt.sdf_sketches) ? to_recipe_frame(*canonical_sdf, m.orientation) : Grid3f();
+  const Grid3f recipe_sdf = canonical_sdf && (opt.sdf_planes || opt.sdf_sketches || opt.max_iou64_drop >= 0)
+                                ? to_recipe_frame(*canonical_sdf, m.orientation)
+                                : Grid3f();
   const LoopChoiceOptions lc;
   auto created = FineModelVoxelizer::create(m, fine);
   if (!created) return created.error().context("fine refinement");
@@ -448,7 +452,17 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
   const bool guard = canonical_sdf && opt.max_iou64_drop >= 0;
   auto iou64 = [&]() -> double {
     auto v = ModelVoxelizer::create(m, *canonical_sdf);
-    return v ? v->iou() : -1.0;
+    if (!v) return -1.0;
+    const Grid3u8 occ = v->occupancy();  // recipe frame, as recipe_sdf
+    long inter = 0, uni = 0;
+    for (size_t i = 0; i < occ.size(); ++i) {
+      const float d = recipe_sdf.data()[i];
+      if (std::abs(d) < opt.iou64_band) continue;  // on the surface: the fine cells decide
+      const bool a = occ.data()[i] != 0, b = d < 0;
+      inter += a && b;
+      uni += a || b;
+    }
+    return uni ? double(inter) / double(uni) : 1.0;
   };
   if (canonical_sdf) rep.iou64_before = iou64();
   auto guard_ok = [&]() {

@@ -119,13 +119,16 @@ struct FineRefineOptions {
   bool planes = true;            ///< search the planes
   bool sketches = true;          ///< refit the sketches
   /// With the 64³ input SDF: a change is kept only while the model's IoU with the 64³ input
-  /// (refine_model.h ModelVoxelizer, voxel centres) stays within this of its value before the stage.
+  /// (refine_model.h ModelVoxelizer, voxel centres), over the centres at least `iou64_band` voxels
+  /// from the input's surface (|SDF| >= band), stays within this of its value before the stage.
   /// The fine cells cannot see a feature thinner than a cell that lies between their centres: two
   /// faces of different extrusions that should coincide (a cut's edge on the base's face), each put
   /// on the SDF's zero level set on its own, can leave a sliver there that no fine cell centre is in.
-  /// The 64³ voxel centres lie on the fine cell boundaries (n a multiple of 64), between those centres,
-  /// and the 64³ refinement left the model at its best there. Negative: no guard.
+  /// The 64³ voxel centres lie on the fine cell boundaries (n a multiple of 64), between those centres.
+  /// Centres on the surface are left out: a face that lies on a row of them (a part whose side spans
+  /// a whole number of voxels plus a half) goes to where it is, which flips that row. Negative: no guard.
   double max_iou64_drop = 0.002;
+  double iou64_band = 0.5;
 };
 
 struct FineRefineReport {
@@ -136,7 +139,7 @@ struct FineRefineReport {
   double ms = 0;
   std::vector<std::string> changes;  ///< one line per kept change
   int guarded = 0;               ///< changes undone by the 64³ guard (max_iou64_drop)
-  double iou64_before = -1, iou64_after = -1;  ///< model vs the 64³ input (-1: no SDF given)
+  double iou64_before = -1, iou64_after = -1;  ///< model vs the 64³ input off its surface (-1: no SDF given)
 };
 
 /// Refines `m` in place against `fine` as the header says (recipe, orientation, templates and

@@ -227,7 +227,50 @@ std::vector<uint8_t> ModelVoxelizer::optimal_profile(int e) const {
     best_iou = lambda = iou;
     best = mask;
   }
+  std::vector<uint8_t> free(kCells, 0);
+  for (size_t c = 0; c < kCells; ++c) free[c] = di[c] == 0 && du[c] == 0;
+  simplify_free_columns(best, kN, free);
   return best;
+}
+
+void simplify_free_columns(std::vector<uint8_t>& mask, int n, const std::vector<uint8_t>& free) {
+  const size_t cells = size_t(n) * size_t(n);
+  if (mask.size() != cells || free.size() != cells) return;
+  std::vector<int> seen(cells, 0);
+  std::vector<size_t> stack, comp;
+  // Components of cells whose mask is `value` (8- or 4-connected); `apply` decides each.
+  auto sweep = [&](uint8_t value, bool eight, bool enclosed_only) {
+    std::fill(seen.begin(), seen.end(), 0);
+    for (size_t s0 = 0; s0 < cells; ++s0) {
+      if (seen[s0] || (mask[s0] != 0) != (value != 0)) continue;
+      comp.clear();
+      stack.assign(1, s0);
+      seen[s0] = 1;
+      bool border = false, all_free = true;
+      while (!stack.empty()) {
+        const size_t c = stack.back();
+        stack.pop_back();
+        comp.push_back(c);
+        const int u = int(c / size_t(n)), v = int(c % size_t(n));
+        border = border || u == 0 || v == 0 || u == n - 1 || v == n - 1;
+        all_free = all_free && free[c];
+        for (int du = -1; du <= 1; ++du)
+          for (int dv = -1; dv <= 1; ++dv) {
+            if ((du == 0 && dv == 0) || (!eight && du != 0 && dv != 0)) continue;
+            const int a = u + du, b = v + dv;
+            if (a < 0 || b < 0 || a >= n || b >= n) continue;
+            const size_t q = size_t(a) * size_t(n) + size_t(b);
+            if (seen[q] || (mask[q] != 0) != (value != 0)) continue;
+            seen[q] = 1;
+            stack.push_back(q);
+          }
+      }
+      if (all_free && !(enclosed_only && border))
+        for (size_t c : comp) mask[c] = value ? 0 : 1;
+    }
+  };
+  sweep(0, true, true);    // free holes filled
+  sweep(1, false, false);  // free islands cleared
 }
 
 void ModelVoxelizer::combine() const {

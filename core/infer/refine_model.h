@@ -95,6 +95,14 @@ class ModelVoxelizer {
 };
 
 /// The extent of an occupancy along each of its axes in voxel boundaries: voxels lo[a] .. hi[a] - 1
+/// The simplest of the equally good profiles: in an n² mask (row-major by u), a hole (an enclosed
+/// 8-connected outside component) whose columns are all `free` (columns whose value changes nothing:
+/// the model is the same with them on or off, e.g. a cut's columns where nothing is left to cut) is
+/// filled, then an inside component (4-connected) whose columns are all free is cleared. The IoU
+/// stays the same; the loops the profile asks for do not grow (a cut over a through hole of the base
+/// would otherwise take that hole as a loop of its own).
+void simplify_free_columns(std::vector<uint8_t>& mask, int n, const std::vector<uint8_t>& free);
+
 /// hold all of it along axis a (lo = hi = 0 when it is empty).
 struct OccupancyExtent {
   std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};

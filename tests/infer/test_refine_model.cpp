@@ -278,3 +278,37 @@ TEST(FitRecipeMasks, TellsAnEquivalentRecipeFromAWrongOne) {
   EXPECT_NE(bad.error().message.find("plane pairs"), std::string::npos);
   EXPECT_FALSE(fit_recipe_masks(99, boss.orientation, input_of(boss)));
 }
+
+namespace prismcad {
+namespace {
+
+TEST(SimplifyFreeColumns, FreeHolesAreFilledAndFreeIslandsClearedOthersKept) {
+  const int n = 10;
+  auto at = [&](int u, int v) { return size_t(u) * size_t(n) + size_t(v); };
+  // A ring around a 2x2 hole (free), a ring around a 2x2 hole with one column that matters, and a
+  // free island; the outside (touching the border) is free too.
+  std::vector<uint8_t> mask(size_t(n * n), 0), free(size_t(n * n), 1);
+  for (int u = 0; u < 4; ++u)
+    for (int v = 0; v < 4; ++v) mask[at(u + 1, v + 1)] = !(u >= 1 && u <= 2 && v >= 1 && v <= 2);
+  for (int u = 0; u < 4; ++u)
+    for (int v = 0; v < 4; ++v) mask[at(u + 5, v + 5)] = !(u >= 1 && u <= 2 && v >= 1 && v <= 2);
+  for (size_t c = 0; c < free.size(); ++c) free[c] = 0;  // the rings matter
+  for (int u = 2; u <= 3; ++u)
+    for (int v = 2; v <= 3; ++v) free[at(u, v)] = 1;  // first hole: free
+  for (int u = 6; u <= 7; ++u)
+    for (int v = 6; v <= 7; ++v) free[at(u, v)] = u != 7 || v != 7;  // second hole: one column matters
+  mask[at(8, 1)] = 1;  // an island, free
+  free[at(8, 1)] = 1;
+  free[at(0, 9)] = 1;  // outside, on the border
+  simplify_free_columns(mask, n, free);
+  EXPECT_EQ(mask[at(2, 2)], 1);  // filled
+  EXPECT_EQ(mask[at(3, 3)], 1);
+  EXPECT_EQ(mask[at(6, 6)], 0);  // kept: one of its columns matters
+  EXPECT_EQ(mask[at(8, 1)], 0);  // cleared
+  EXPECT_EQ(mask[at(0, 9)], 0);  // outside stays outside
+  EXPECT_EQ(mask[at(1, 1)], 1);  // the rings stay
+  EXPECT_EQ(mask[at(5, 5)], 1);
+}
+
+}  // namespace
+}  // namespace prismcad
