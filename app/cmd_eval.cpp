@@ -25,7 +25,7 @@ namespace {
 struct EvalArgs {
   std::vector<std::string> inputs, merge;
   std::vector<double> rounds;
-  std::string out, table, shard, weights, profile_weights, index, orientations = "3", rank = "bce", title = "Evaluation";
+  std::string out, table, shard, weights, profile_weights, index, orientations = "3", rank = "synthesis", title = "Evaluation";
   std::string gallery;
   int gallery_n = 12;
   double timeout = 0;

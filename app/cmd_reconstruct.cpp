@@ -37,7 +37,7 @@ ReconstructAssets default_reconstruct_assets(const std::string& extrusion_weight
 namespace {
 
 struct ReconstructArgs {
-  std::string input, step, json, freecad, stl, report, weights, profile_weights, index, orientations = "3", rank = "bce";
+  std::string input, step, json, freecad, stl, report, weights, profile_weights, index, orientations = "3", rank = "synthesis";
   std::string head, align = "auto";
   bool align_given = false;  ///< --align was on the command line (voxel grids are aligned only then)
   int orientation = -1;

@@ -35,7 +35,7 @@ namespace prismcad {
 
 struct HeadStageOptions {
   OrientationSet orientations = OrientationSet::Permutations6;  ///< pairs tried: 18 heads x this set
-  RankCriterion rank = RankCriterion::Bce;                       ///< what orders them
+  RankCriterion rank = RankCriterion::Synthesis;                 ///< what orders them
   bool surfaces = true;  ///< marching cubes of every pair's φ (the gallery); false: ranking only
   /// Score every pair by its synthesis from the input too (core/infer/pair_search.h, about a second):
   /// RankedHead::synthesis_bits, shown beside the BCE; rank == Synthesis orders the gallery by it.

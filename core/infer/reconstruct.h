@@ -60,7 +60,7 @@ struct ReconstructOptions {
   /// taken from the input the 6 permutations give the same CAD IoU (0.899 on 150 held-out parts
   /// either way) for twice the network time.
   OrientationSet orientations = OrientationSet::Paper3;
-  RankCriterion rank = RankCriterion::Bce;  ///< what orders the pairs (core/infer/head_selection.h)
+  RankCriterion rank = RankCriterion::Synthesis;  ///< what orders the pairs (pair_search.h; Bce: the paper's)
   /// rank == Synthesis (pair_search.h): every (recipe, orientation) pair is scored by its synthesis
   /// from the input; the synthesis_pairs best get their loops fitted from the input's profiles, and
   /// are built in the order of the description length of their fitted models (fitted_bits, BCE
