@@ -55,8 +55,11 @@ TEST(DocumentHeads, OpenRanksEveryPairBestFirstWithSurfacesAndProfiles) {
   std::set<std::pair<int, int>> seen;
   for (size_t i = 0; i < g->ranking.pairs.size(); ++i) {
     const RankedHead& p = g->ranking.pairs[i];
-    if (i > 0) {
-      EXPECT_LE(g->ranking.pairs[i - 1].result.bce, p.result.bce);
+    if (i > 0) {  // best first by the criterion in use: synthesis bits (the default), else BCE
+      if (DocumentOptions().heads.rank == RankCriterion::Synthesis)
+        EXPECT_LE(g->ranking.pairs[i - 1].synthesis_bits, p.synthesis_bits);
+      else
+        EXPECT_LE(g->ranking.pairs[i - 1].result.bce, p.result.bce);
     }
     EXPECT_FALSE(p.result.phi.empty());
     seen.insert({p.result.recipe, p.orientation_index});

@@ -259,6 +259,7 @@ TEST(DocumentReconstruct, InterpolationDecodesBetweenTwoLoopsAndFitsASketch) {
   if (!have_assets()) GTEST_SKIP() << "no reconstruction assets";
   DocumentOptions o = options();
   o.reconstruct_on_open = false;  // the interpolation needs the profiles and the networks only
+  o.heads.rank = RankCriterion::Bce;  // the network's pair (O), whose decoded profiles have the plate's loops
   Document d(o);
   ASSERT_TRUE(d.apply(cmd::Open{kSample}));
   d.wait_idle();

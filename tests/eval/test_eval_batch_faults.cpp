@@ -252,7 +252,9 @@ TEST(EvalBooleanFaults, BatchRecordsEachFailureProcessesEveryGoodInputAndResumes
   for (const char* good : {"a_sample", "z_sample", "good_cylinder.json"}) {
     const EvalRecord& r = by_name.at(good);
     EXPECT_NE(r.stage, "input") << good << ": " << r.error;
-    EXPECT_TRUE(r.voxel_iou) << good << ": " << r.error;
+    // The network's voxel IoU exists for a pair it decoded; a pair synthesised from the input (the
+    // default ranking) has no decoded model, and then the CAD IoU is the score.
+    EXPECT_TRUE(r.voxel_iou || r.cad_iou) << good << ": " << r.error;
     EXPECT_FALSE(r.recipe.empty()) << good;
     if (r.valid) {
       EXPECT_TRUE(r.cad_iou) << good;

@@ -144,12 +144,15 @@ int equal_radius_constraints(const ParametricModel& m) {
 }
 
 TEST(Reconstruct, TheBracketsRoundHolesAreCircles) {
-  // The plate's two holes and the bore through it are round; a pixel IoU on their ~50-pixel masks
-  // chose a D shape and an octagon for two of them. By their boundaries' distance to the input's
-  // surface (loop_choice.h) all three are circles, the plate's two of one size (model_repair.h
-  // equal_circle_holes).
-  const Canon c = canonical(asset("samples/bracket.npy"));
-  auto res = reconstructor().run(c.sdf, c.transform);
+  // The plate's two holes and the bore (all of radius 3.5 in the sample's own voxels) are round; a
+  // pixel IoU on their ~50-pixel masks chose a D shape and an octagon for two of them. By their
+  // boundaries' distance to the input's surface (loop_choice.h) every hole is a circle. Ranked by
+  // synthesis (the default) the bracket is a plate (its two holes and the bore through it, one size by
+  // EqualRadius constraints: model_repair.h equal_circle_holes) and a bored round boss. Run as the CLI
+  // runs it, with the fine input.
+  auto in = load_input(asset("samples/bracket.npy"));
+  ASSERT_TRUE(in && in->canonical && in->fine);
+  auto res = reconstructor().run(in->canonical->sdf, in->canonical->transform, ReconstructOptions(), nullptr, in->fine);
   ASSERT_TRUE(res && res->valid);
   int holes = 0;
   for (const auto& l : res->loops) {
@@ -159,15 +162,22 @@ TEST(Reconstruct, TheBracketsRoundHolesAreCircles) {
     EXPECT_GE(l.candidates[size_t(l.chosen)].boundary_rms, 0.0);
     EXPECT_LT(l.candidates[size_t(l.chosen)].boundary_rms, 0.1);  // measured 0.02 voxels
   }
-  EXPECT_EQ(holes, 3);
+  EXPECT_EQ(holes, 4);  // the plate's two, the bore through the plate, the bore through the boss
   const std::vector<double> d = circle_diameters(res->model);
-  ASSERT_EQ(d.size(), 3u);
-  for (double x : d) std::printf("bracket hole diameter %.3f\n", x);
-  // The two plate holes (fitted 7.894 and 7.903) are one size by an EqualRadius constraint, one
-  // dimension driving both; the bore (8.420, 6% larger) keeps its own.
-  EXPECT_NEAR(d[0], d[1], 1e-6 * d[1]);
-  EXPECT_GT(d[2], d[1] * 1.03);
-  EXPECT_EQ(equal_radius_constraints(res->model), 1);
+  ASSERT_EQ(d.size(), 5u);  // and the boss
+  for (double x : d) std::printf("bracket circle diameter %.3f\n", x);
+  // The four holes are one size (7 voxels of the file, 8.08 of the canonical frame): the plate's three
+  // by constraint, one dimension driving them; the boss's bore within 5 % of them.
+  int equal_to_most = 0;
+  for (int i = 0; i < 4; ++i) {
+    int same = 0;
+    for (int j = 0; j < 4; ++j) same += std::abs(d[size_t(i)] - d[size_t(j)]) <= 1e-6 * d[size_t(j)];
+    equal_to_most = std::max(equal_to_most, same);
+    EXPECT_NEAR(d[size_t(i)], d[0], 0.05 * d[0]);
+  }
+  EXPECT_EQ(equal_to_most, 3);
+  EXPECT_GT(d[4], 2 * d[3]);
+  EXPECT_EQ(equal_radius_constraints(res->model), 2);
   // FreeCAD's sketch carries it as an Equal constraint between the two circles.
   auto script = freecad_script(res->model);
   ASSERT_TRUE(script) << script.error().message;
@@ -238,7 +248,9 @@ TEST(Reconstruct, APlatesRoundHolesAreCirclesAndItsSquareHolesRectangles) {
 
 TEST(Reconstruct, RefinementAndInputProfilesBringTheModelCloserToTheInput) {
   const Canon c = canonical(asset("samples/bracket.npy"));
+  // The network's path (--rank bce): decoded loops, then the refinement, then the input's profiles.
   ReconstructOptions paper;
+  paper.rank = RankCriterion::Bce;
   paper.refine = false;
   paper.input_profiles = false;
   paper.snap = false;
@@ -253,7 +265,9 @@ TEST(Reconstruct, RefinementAndInputProfilesBringTheModelCloserToTheInput) {
   EXPECT_GT(refined->refine.evaluations, 0);
   EXPECT_GT(refined->model_iou, base->model_iou + 0.05);  // measured 0.57 -> 0.84 (weights of step 4,170: 0.44 -> 0.69)
   EXPECT_NEAR(refined->refine.iou_after, refined->model_iou, 1e-9);
-  auto full = reconstructor().run(c.sdf, c.transform);  // defaults: input profiles, refinement, snapping
+  ReconstructOptions network = ReconstructOptions();
+  network.rank = RankCriterion::Bce;
+  auto full = reconstructor().run(c.sdf, c.transform, network);  // input profiles, refinement, snapping
   ASSERT_TRUE(full && full->valid);
   EXPECT_GT(full->model_iou, refined->model_iou + 0.05);  // measured 0.91: the plate's holes come from the input
   bool from_input = false;

@@ -271,7 +271,12 @@ Outcome reconstruct_file(const std::string& path, AlignMode mode, const Referenc
   o.alignment = in->alignment;
   auto c = canonical_grid(*in);
   if (!c) return o.error = c.error().message, o;
-  auto res = reconstructor().run(c->sdf, input_transform(*in, c->transform), {}, nullptr, in->fine);
+  // The network's ranking (--rank bce): under the default synthesis the turned block's STL gives a
+  // solid (valid, volume within 0.1 % of the truth's) whose OCCT Booleans with the truth fail at every
+  // retry of exact_iou, so the pose could not be scored on it.
+  ReconstructOptions opt;
+  opt.rank = RankCriterion::Bce;
+  auto res = reconstructor().run(c->sdf, input_transform(*in, c->transform), opt, nullptr, in->fine);
   if (!res) return o.error = res.error().message, o;
   o.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!res->valid) return o.error = "no valid solid", o;
