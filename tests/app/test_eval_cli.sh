@@ -42,7 +42,8 @@ check "batch with broken inputs exits 0" test $? -eq 0
 check "one line per input" test "$(lines "$T/mix.jsonl")" -eq 8
 for s in sample_000000 sample_000001 sample_000002; do
   l="$(line_of "$M/$s" "$T/mix.jsonl")"
-  check "$s reconstructed" has "$l" '"voxel_iou":[0-9]'
+  # scored: the CAD IoU (a pair synthesised from the input, the default, has no decoded voxel model)
+  check "$s reconstructed" has "$l" '"cad_iou":[0-9]'
   check "$s not an input failure" bash -c "! grep -q '\"stage\":\"input\"' <<<'$l'"
 done
 check "truncated npy recorded" has "$(line_of "$M/truncated.npy" "$T/mix.jsonl")" '"error":"[^"]*truncated.npy: truncated data'
