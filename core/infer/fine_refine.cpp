@@ -308,27 +308,7 @@ FineModelVoxelizer::ColumnGains FineModelVoxelizer::column_gains(int e) const {
 
 std::vector<uint8_t> FineModelVoxelizer::optimal_profile(int e) const {
   const ColumnGains g = column_gains(e);
-  const size_t cells = g.di.size();
-  std::vector<uint8_t> mask(cells, 0), best(cells, 0);
-  double lambda = g.uni ? double(g.inter) / double(g.uni) : 0.0, best_iou = lambda;
-  for (int it = 0; it < 30; ++it) {
-    long inter = g.inter, uni = g.uni;
-    for (size_t c = 0; c < cells; ++c) {
-      mask[c] = double(g.di[c]) - lambda * double(g.du[c]) > 0 ? 1 : 0;
-      if (mask[c]) {
-        inter += g.di[c];
-        uni += g.du[c];
-      }
-    }
-    const double iou = uni ? double(inter) / double(uni) : 1.0;
-    if (!(iou > best_iou + 1e-12)) break;
-    best_iou = lambda = iou;
-    best = mask;
-  }
-  std::vector<uint8_t> free(cells, 0);
-  for (size_t c = 0; c < cells; ++c) free[c] = g.di[c] == 0 && g.du[c] == 0;
-  simplify_free_columns(best, n_, free);
-  return best;
+  return optimal_columns(g.di, g.du, g.inter, g.uni, n_);
 }
 
 namespace {

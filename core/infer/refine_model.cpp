@@ -210,12 +210,17 @@ std::vector<uint8_t> ModelVoxelizer::optimal_profile(int e) const {
       du[p] += bu * su;
     }
   }
-  // Dinkelbach's iteration for the ratio: take the columns with di - lambda du > 0, lambda the IoU.
-  std::vector<uint8_t> mask(kCells, 0), best(kCells, 0);
-  double lambda = u_off ? double(i_off) / double(u_off) : 0.0, best_iou = lambda;
+  return optimal_columns(di, du, i_off, u_off, kN);
+}
+
+template <class Gain>
+std::vector<uint8_t> optimal_columns(const std::vector<Gain>& di, const std::vector<Gain>& du, long inter0, long uni0, int n) {
+  const size_t cells = di.size();
+  std::vector<uint8_t> mask(cells, 0), best(cells, 0);
+  double lambda = uni0 ? double(inter0) / double(uni0) : 0.0, best_iou = lambda;
   for (int it = 0; it < 30; ++it) {
-    long inter = i_off, uni = u_off;
-    for (size_t c = 0; c < kCells; ++c) {
+    long inter = inter0, uni = uni0;
+    for (size_t c = 0; c < cells; ++c) {
       mask[c] = double(di[c]) - lambda * double(du[c]) > 0 ? 1 : 0;
       if (mask[c]) {
         inter += di[c];
@@ -227,11 +232,14 @@ std::vector<uint8_t> ModelVoxelizer::optimal_profile(int e) const {
     best_iou = lambda = iou;
     best = mask;
   }
-  std::vector<uint8_t> free(kCells, 0);
-  for (size_t c = 0; c < kCells; ++c) free[c] = di[c] == 0 && du[c] == 0;
-  simplify_free_columns(best, kN, free);
+  std::vector<uint8_t> free(cells, 0);
+  for (size_t c = 0; c < cells; ++c) free[c] = di[c] == 0 && du[c] == 0;
+  simplify_free_columns(best, n, free);
   return best;
 }
+
+template std::vector<uint8_t> optimal_columns<long>(const std::vector<long>&, const std::vector<long>&, long, long, int);
+template std::vector<uint8_t> optimal_columns<int32_t>(const std::vector<int32_t>&, const std::vector<int32_t>&, long, long, int);
 
 void simplify_free_columns(std::vector<uint8_t>& mask, int n, const std::vector<uint8_t>& free) {
   const size_t cells = size_t(n) * size_t(n);

@@ -95,6 +95,15 @@ class ModelVoxelizer {
 };
 
 /// The extent of an occupancy along each of its axes in voxel boundaries: voxels lo[a] .. hi[a] - 1
+/// The IoU-optimal set of profile columns (n², row-major by u) when column c, switched on, changes
+/// the model's intersection with the input by di[c] and its union by du[c], from `inter` and `uni`
+/// with every column off: Dinkelbach's iteration for the ratio (take the columns with di - lambda du
+/// > 0, lambda the IoU), then the simplest of the equally good masks (simplify_free_columns, the
+/// columns with di = du = 0 free). ModelVoxelizer's and FineModelVoxelizer's optimal_profile. Defined
+/// for long and int32_t gains.
+template <class Gain>
+std::vector<uint8_t> optimal_columns(const std::vector<Gain>& di, const std::vector<Gain>& du, long inter, long uni, int n);
+
 /// The simplest of the equally good profiles: in an n² mask (row-major by u), a hole (an enclosed
 /// 8-connected outside component) whose columns are all `free` (columns whose value changes nothing:
 /// the model is the same with them on or off, e.g. a cut's columns where nothing is left to cut) is
