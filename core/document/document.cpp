@@ -578,25 +578,17 @@ Status Document::open(const std::string& path) {
   return {};
 }
 
-Status Document::set_frame(AlignMode mode, const Mat3d& rotation, const std::string& what) {
-  if (!state_.model) return fail(Error(ErrorKind::InvalidValue, "frame: no model is open"));
-  std::shared_ptr<const Model> model = state_.model;
-  if (!model->source)
-    return fail(Error(ErrorKind::InvalidValue, "frame: " + file_name(model->path) +
-                                                   " is a voxel grid, which keeps its file's frame (prismcad reconstruct --align turns grids)"));
-  uint64_t id = next_model_id_++;
+void Document::reload_model(const std::string& task, const std::string& cancelled,
+                            std::function<Expected<std::shared_ptr<const Model>>(const Progress&)> load,
+                            std::function<std::string(EditState&)> apply) {
   opening_ = true;
-  InputOptions io;
-  io.align = mode;
-  io.rotation = rotation;
-  io.fine_resolution = state_.fine_resolution;
-  worker_.submit("aligning " + file_name(model->path), [this, model, io, id, what](const Progress& pr) -> Worker::Completion {
-    auto loaded = realign_model(*model, io, id, pr);
-    return [this, what, loaded = std::move(loaded)]() mutable {
+  worker_.submit(task, [this, cancelled, load = std::move(load), apply = std::move(apply)](const Progress& pr) -> Worker::Completion {
+    auto loaded = load(pr);
+    return [this, cancelled, apply, loaded = std::move(loaded)]() mutable {
       opening_ = false;
       if (!loaded) {
         if (loaded.error().kind == ErrorKind::Cancelled) {
-          message_ = "frame change cancelled";
+          message_ = cancelled;
           ++revision_;
         } else {
           (void)fail(loaded.error());
@@ -606,17 +598,36 @@ Status Document::set_frame(AlignMode mode, const Mat3d& rotation, const std::str
       push_undo();
       EditState s = state_;
       s.model = std::move(*loaded);
-      s.head_recipe = s.head_orientation = -1;  // the pairs and sketches belong to the old frame
-      s.sketch_edits = {};
+      s.sketch_edits = {};  // the loops belong to the previous reconstruction
       s.edits_id = 0;
       interp_active_ = false;
       error_.reset();
-      char buf[96];
-      std::snprintf(buf, sizeof buf, ": %.2f deg from the input's pose", s.model->alignment.rotated ? s.model->alignment.angle_degrees : 0.0);
-      message_ = "frame " + what + buf;
+      message_ = apply(s);
       set_state(std::move(s));
     };
   });
+}
+
+Status Document::set_frame(AlignMode mode, const Mat3d& rotation, const std::string& what) {
+  if (!state_.model) return fail(Error(ErrorKind::InvalidValue, "frame: no model is open"));
+  std::shared_ptr<const Model> model = state_.model;
+  if (!model->source)
+    return fail(Error(ErrorKind::InvalidValue, "frame: " + file_name(model->path) +
+                                                   " is a voxel grid, which keeps its file's frame (prismcad reconstruct --align turns grids)"));
+  uint64_t id = next_model_id_++;
+  InputOptions io;
+  io.align = mode;
+  io.rotation = rotation;
+  io.fine_resolution = state_.fine_resolution;
+  reload_model(
+      "aligning " + file_name(model->path), "frame change cancelled",
+      [model, io, id](const Progress& pr) { return realign_model(*model, io, id, pr); },
+      [what](EditState& s) {
+        s.head_recipe = s.head_orientation = -1;  // the pairs and sketches belong to the old frame
+        char buf[96];
+        std::snprintf(buf, sizeof buf, ": %.2f deg from the input's pose", s.model->alignment.rotated ? s.model->alignment.angle_degrees : 0.0);
+        return "frame " + what + buf;
+      });
   message_ = "aligning: " + what;
   ++revision_;
   return {};
@@ -679,32 +690,13 @@ Status Document::set_fine(int cells) {
   }
   std::shared_ptr<const Model> model = state_.model;
   uint64_t id = next_model_id_++;
-  opening_ = true;
-  worker_.submit("fine input " + std::to_string(cells) + "³", [this, model, cells, id](const Progress& pr) -> Worker::Completion {
-    auto loaded = refine_model(*model, cells, id, pr);
-    return [this, cells, loaded = std::move(loaded)]() mutable {
-      opening_ = false;
-      if (!loaded) {
-        if (loaded.error().kind == ErrorKind::Cancelled) {
-          message_ = "fine resolution change cancelled";
-          ++revision_;
-        } else {
-          (void)fail(loaded.error());
-        }
-        return;
-      }
-      push_undo();
-      EditState s = state_;
-      s.model = std::move(*loaded);
-      s.fine_resolution = cells;
-      s.sketch_edits = {};  // the loops belong to the previous reconstruction
-      s.edits_id = 0;
-      interp_active_ = false;
-      error_.reset();
-      message_ = cells ? "fine input " + std::to_string(cells) + "³: " + s.model->surface_label : std::string("fine input off: the 64³ grid only");
-      set_state(std::move(s));
-    };
-  });
+  reload_model(
+      "fine input " + std::to_string(cells) + "³", "fine resolution change cancelled",
+      [model, cells, id](const Progress& pr) { return refine_model(*model, cells, id, pr); },
+      [cells](EditState& s) {
+        s.fine_resolution = cells;
+        return cells ? "fine input " + std::to_string(cells) + "³: " + s.model->surface_label : std::string("fine input off: the 64³ grid only");
+      });
   message_ = "fine input " + std::to_string(cells) + "³ ...";
   ++revision_;
   return {};

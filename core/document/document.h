@@ -37,6 +37,7 @@
 #include <atomic>
 #include <cstdint>
 #include <map>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -216,6 +217,12 @@ class Document {
   /// The frame edits: realign the open model's surface with `mode` / `rotation` on the worker; the
   /// new model replaces the open one as one undoable edit (`what` words the status line).
   Status set_frame(AlignMode mode, const Mat3d& rotation, const std::string& what);
+  /// Reloads the open model on the worker (`load` makes the new one), then puts it in the state as one
+  /// undoable step, the loops' edits and the interpolation dropped; `apply` edits that state and
+  /// returns the status message. A cancelled load says `cancelled`; a failed one is the error.
+  void reload_model(const std::string& task, const std::string& cancelled,
+                    std::function<Expected<std::shared_ptr<const Model>>(const Progress&)> load,
+                    std::function<std::string(EditState&)> apply);
   Status turn_frame(const cmd::TurnFrame& c);
   Status snap_frame(const cmd::SnapFrame& c);
   void refresh_interpolation();
