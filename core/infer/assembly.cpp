@@ -177,7 +177,11 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
   }
   if (fine && !fine->empty() && opt.fine_refine.enabled) {
     auto tf = Clock::now();
-    auto fr = fine_refine(p.model, *fine, opt.fine_refine, input);
+    // A thin part's 64³ grid was made from the fine cells (FineOccupancy::made_grid): its walls are
+    // thicker than the part's, so it does not guard the fine changes (max_iou64_drop).
+    FineRefineOptions fo = opt.fine_refine;
+    if (fine->made_grid) fo.max_iou64_drop = -1;
+    auto fr = fine_refine(p.model, *fine, fo, input);
     t.fine_ms += ms_since(tf);
     if (fr) {
       p.refine.fine = *fr;

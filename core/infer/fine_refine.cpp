@@ -347,6 +347,20 @@ std::optional<double> sdf_plane(const Grid3f& r, int axis, double value, int min
   return zs[zs.size() / 2];
 }
 
+/// The input's exact faces normal to recipe axis r (FineOccupancy::faces, canonical frame) in the recipe
+/// frame of `o`: input axis src[r], the position and the normal reversed where flip[r].
+std::vector<AxisFace> recipe_faces(const FineOccupancy& fine, const Orientation& o, int r) {
+  std::vector<AxisFace> out = fine.faces[size_t(o.src[size_t(r)])];
+  if (o.flip[size_t(r)]) {
+    for (AxisFace& f : out) {
+      f.at = 64.0 - f.at;
+      f.sign = -f.sign;
+    }
+    std::reverse(out.begin(), out.end());
+  }
+  return out;
+}
+
 /// The fine IoU of extrusion e with one sketch's placed profile added to the fixed mask of its other
 /// sketches, from the column gains (see the header): per-row prefix sums of the gains of the columns
 /// the others leave free.
@@ -557,6 +571,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           fo.xtol_rel = 1e-6;
           fo.ftol_abs = 1e-7;
           fo.stop_iou = 2.0;  // no early stop
+          fo.widen = opt.widen_dimensions;
           auto r = refit_sketch(x.sketches[si], score, fo);
           if (r) {
             rep.evaluations += r->evaluations;
@@ -600,6 +615,54 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
       }
     }
     if (best - round_start < opt.min_gain) break;
+  }
+  // Exact faces (FineOccupancy::faces, a mesh or STEP input): the cells place a plane only to within a
+  // cell, the surface says where the face is. Each plane goes to the largest face within
+  // exact_face_range cells of it whose outward normal is the one the plane's first extrusion gives it
+  // (an added extrusion's end faces +axis, its start -axis; a cut's the other way) and whose area is at
+  // least exact_face_min_area of that extrusion's profile; both faces of a sheet thinner than a cell,
+  // which the cells keep one cell thick, are then where they are.
+  if (opt.exact_face_range > 0) {
+    for (const auto& [array, uses] : planes) {
+      const PlaneUse& u0 = uses.front();
+      const ModelExtrusion& x0 = m.extrusions[size_t(u0.e)];
+      const std::vector<AxisFace> faces = recipe_faces(fine, m.orientation, int(x0.axis));
+      if (faces.empty()) continue;
+      const int sign = (u0.end != (x0.op == BoolOp::Cut)) ? 1 : -1;
+      const double cur = u0.end ? x0.end : x0.start;
+      const std::vector<uint8_t> mask = FineModelVoxelizer::extrusion_mask(x0, n);
+      const double profile_area = double(std::count(mask.begin(), mask.end(), uint8_t(1))) * h * h;
+      const AxisFace* pick = nullptr;
+      for (const AxisFace& f : faces)
+        if (f.sign == sign && std::abs(f.at - cur) <= opt.exact_face_range * h && f.area >= opt.exact_face_min_area * profile_area &&
+            (!pick || f.area > pick->area))
+          pick = &f;
+      if (!pick || std::abs(pick->at - cur) < 1e-9) continue;
+      bool ok = true;
+      for (const PlaneUse& u : uses) {
+        const ModelExtrusion& x = m.extrusions[size_t(u.e)];
+        const double s0 = u.end ? x.start : pick->at, t0 = u.end ? pick->at : x.end;
+        ok = ok && t0 - s0 > opt.exact_min_thickness;
+      }
+      if (!ok) continue;
+      auto set = [&](double value) {
+        for (const PlaneUse& u : uses) {
+          ModelExtrusion& x = m.extrusions[size_t(u.e)];
+          (u.end ? x.end : x.start) = value;
+          vox.set_planes(u.e, x.start, x.end);
+        }
+      };
+      set(pick->at);
+      if (!guard_ok()) {
+        set(cur);
+        continue;
+      }
+      std::string name;
+      for (const PlaneUse& u : uses)
+        name += (name.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");
+      rep.changes.push_back(name + " " + format_sig(cur) + " -> " + format_sig(pick->at) + " (exact face)");
+      ++rep.exact_faces;
+    }
   }
   rep.iou_after = vox.iou();
   if (canonical_sdf) rep.iou64_after = iou64();

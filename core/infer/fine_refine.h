@@ -114,6 +114,9 @@ struct FineRefineOptions {
   bool sdf_sketches = true;
   int sdf_sketch_evaluations = 80;
   int sketch_evaluations = 150;  ///< Nelder-Mead evaluations per sketch per round
+  /// The sketches' length dimensions may leave their template's range by this factor (fit_sketch.h
+  /// FitOptions::widen): a wall a fine cell thick in a part 60 voxels long is beyond a rectangle's 1:100.
+  double widen_dimensions = 16.0;
   int max_sketch_evaluations = 900;  ///< sketch evaluations in all
   double step_voxels = 0.5;      ///< first simplex step, voxels of the sketch's smaller side
   bool planes = true;            ///< search the planes
@@ -129,6 +132,12 @@ struct FineRefineOptions {
   /// a whole number of voxels plus a half) goes to where it is, which flips that row. Negative: no guard.
   double max_iou64_drop = 0.002;
   double iou64_band = 0.5;
+  /// With exact faces (FineOccupancy::faces: a mesh or STEP input), each plane goes last to the face
+  /// within this many fine cells of it (see fine_refine.cpp; 0: off), of at least exact_face_min_area
+  /// times its extrusion's profile area; an extrusion stays thicker than exact_min_thickness voxels.
+  double exact_face_range = 1.0;
+  double exact_face_min_area = 0.25;
+  double exact_min_thickness = 1e-4;
 };
 
 struct FineRefineReport {
@@ -139,6 +148,7 @@ struct FineRefineReport {
   double ms = 0;
   std::vector<std::string> changes;  ///< one line per kept change
   int guarded = 0;               ///< changes undone by the 64³ guard (max_iou64_drop)
+  int exact_faces = 0;           ///< planes put on an exact face (exact_face_range)
   double iou64_before = -1, iou64_after = -1;  ///< model vs the 64³ input off its surface (-1: no SDF given)
 };
 

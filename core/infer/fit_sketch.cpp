@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <nlopt.hpp>
 #include <optional>
 
@@ -348,18 +349,50 @@ Expected<FitResult> fit_sketch(const Sketch& tmpl, const std::vector<std::pair<s
   return drive_fit(st, opt, where, t_begin);
 }
 
+double rescale_for_room(const Sketch& sketch, const std::vector<std::pair<std::string, double>>& values, double room) {
+  double lo = std::numeric_limits<double>::infinity(), hi = lo;  // the least value / min and max / value
+  for (const auto& [name, value] : values) {
+    const DimensionId id = sketch.find_dimension(name);
+    if (!id.valid()) continue;
+    const Dimension& d = sketch.dimensions[size_t(id.v)];
+    if (d.unit != DimensionUnit::Length || !(value > 0) || !(d.max > d.min)) continue;
+    if (d.min > 0) lo = std::min(lo, value / d.min);
+    hi = std::min(hi, d.max / value);
+  }
+  if (!std::isfinite(lo) || !std::isfinite(hi) || std::min(lo, hi) >= room) return 1.0;
+  // value / k has lo / k of room below and hi * k above: k = sqrt(lo / hi) makes them equal.
+  return std::sqrt(lo / hi);
+}
+
 Expected<FitResult> refit_sketch(const ModelSketch& start, const PlacedProfileScore& score, const FitOptions& opt) {
   const auto t_begin = std::chrono::steady_clock::now();
   const std::string where = "refit of sketch '" + start.template_name + "'";
   if (!(start.scale > 0)) return Error{ErrorKind::InvalidValue, where + ": the placement scale must be positive"};
   FitState st;
   std::optional<SketchSolver> solver;
-  if (Status ok = start_fit(st, start.sketch, start.parameters, where, solver); !ok) return ok.error();
+  Sketch tmpl = start.sketch;
+  if (opt.widen > 1.0)
+    for (const auto& [name, value] : start.parameters) {
+      const DimensionId id = tmpl.find_dimension(name);
+      if (!id.valid()) continue;
+      Dimension& d = tmpl.dimensions[size_t(id.v)];
+      if (d.unit != DimensionUnit::Length || !(d.min > 0) || !(value > 0)) continue;
+      d.min = std::min(d.min, value / opt.widen);
+      d.max = std::max(d.max, value * opt.widen);
+    }
+  const double k = rescale_for_room(tmpl, start.parameters);
+  std::vector<std::pair<std::string, double>> initial = start.parameters;
+  if (k != 1.0)
+    for (auto& [name, value] : initial) {
+      const DimensionId id = tmpl.find_dimension(name);
+      if (id.valid() && tmpl.dimensions[size_t(id.v)].unit == DimensionUnit::Length) value /= k;
+    }
+  if (Status ok = start_fit(st, tmpl, initial, where, solver); !ok) return ok.error();
   Expected<Profile> prof0 = sketch_profile(st.sketch);
   if (!prof0) return prof0.error().context(where);
-  const Vec2d size = profile_bounds(*prof0).size() * start.scale;
+  const Vec2d size = profile_bounds(*prof0).size() * start.scale * k;
   if (!(size.x > 0 && size.y > 0)) return Error{ErrorKind::Geometry, where + ": the sketch has an empty bounding box"};
-  st.s0 = start.scale;
+  st.s0 = start.scale * k;
   st.t0 = start.translation;
   st.extent = std::max(size.x, size.y);
   st.score = &score;

@@ -52,6 +52,10 @@ struct FitOptions {
   bool fit_scale = true;       ///< false: keep the bounding-box scale and let the dimensions size the
                                ///< sketch (the scale is redundant with them; always on for pose-only)
   double chord_tolerance = 0.05;  ///< arcs flattened to within this many target pixels for the IoU
+  /// refit_sketch: each length dimension may go a factor `widen` below or above its start value where
+  /// that leaves its range (the sketch returned carries the wider range). A template's range is for its
+  /// variations; a part may be thinner or longer.
+  double widen = 1.0;
 };
 
 struct FitResult {
@@ -80,8 +84,16 @@ using PlacedProfileScore = std::function<double(const Profile& profile, Vec2d tr
 /// Nelder-Mead as fit_sketch, from a placed, solved sketch (its dimension values, translation and scale
 /// are the start) maximising `score` instead of a 2D IoU: the refinement of core/infer/refine_model.h
 /// scores the 3D model the sketch is part of. Translations move in units of the placed sketch's larger
-/// side. FitResult::iou is the best score. Error (Solver) when the start does not solve.
+/// side. FitResult::iou is the best score. Error (Solver) when the start does not solve. A start whose
+/// length dimensions lie within a factor `room` (2) of a bound of their range is first re-scaled
+/// (rescale_for_room: the lengths divided by k, the placement scale times k), so a feature may shrink
+/// or grow past what the bound allowed at the old scale (a wall thinner than the template's least width).
 Expected<FitResult> refit_sketch(const ModelSketch& start, const PlacedProfileScore& score, const FitOptions& opt = {});
+
+/// The factor k of that re-scaling for dimension `values` of `sketch`: 1 when every length dimension
+/// (with a positive value) lies at least `room` times inside both bounds; else the k that leaves the
+/// tightest one equal room below and above (lengths / k).
+double rescale_for_room(const Sketch& sketch, const std::vector<std::pair<std::string, double>>& values, double room = 2.0);
 
 /// The same with the template's own dimension values as the start.
 Expected<FitResult> fit_sketch(const Sketch& tmpl, const Grid2u8& target, const RasterFrame& target_frame,

@@ -249,6 +249,7 @@ Status fine_input(const TriMesh* mesh, const InputOptions& options, LoadedInput&
     auto g = thin_part_grid(canon.sdf, *fine, options.thin);
     if (!g) return g.error().context(out.path);
     canon.sdf = std::move(*g);
+    fine->made_grid = true;
     // `sdf` becomes the same grid in world units (the canonical frame's voxels, origin and spacing).
     out.sdf = canon.sdf;
     for (float& v : out.sdf.values()) v = float(v * canon.transform.scale);

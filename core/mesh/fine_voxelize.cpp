@@ -18,6 +18,56 @@ inline size_t below(const std::vector<double>& xs, double x) {
 
 }  // namespace
 
+std::array<std::vector<AxisFace>, 3> axis_faces(const TriMesh& mesh, double max_tilt_deg, double merge) {
+  std::array<std::vector<AxisFace>, 3> out;
+  struct Tri {
+    double at, area;
+    int sign;
+  };
+  std::array<std::vector<Tri>, 3> tris;
+  double volume6 = 0;  // six times the signed volume: negative for an inside-out mesh
+  const double cos_tilt = std::cos(max_tilt_deg * 3.14159265358979323846 / 180.0);
+  for (const auto& t : mesh.triangles) {
+    const Vec3d& a = mesh.vertices[size_t(t[0])];
+    const Vec3d& b = mesh.vertices[size_t(t[1])];
+    const Vec3d& c = mesh.vertices[size_t(t[2])];
+    volume6 += dot(a, cross(b, c));
+    const Vec3d nrm = cross(b - a, c - a);
+    const double len = norm(nrm);
+    if (!(len > 1e-14)) continue;
+    const Vec3d u = nrm / len;
+    const double comp[3] = {u.x, u.y, u.z};
+    for (int ax = 0; ax < 3; ++ax) {
+      if (std::abs(comp[ax]) < cos_tilt) continue;
+      const double pa[3] = {a.x, a.y, a.z}, pb[3] = {b.x, b.y, b.z}, pc[3] = {c.x, c.y, c.z};
+      tris[size_t(ax)].push_back({(pa[ax] + pb[ax] + pc[ax]) / 3.0, 0.5 * len * std::abs(comp[ax]), comp[ax] > 0 ? 1 : -1});
+    }
+  }
+  const int turn = volume6 < 0 ? -1 : 1;
+  for (int ax = 0; ax < 3; ++ax) {
+    auto& ts = tris[size_t(ax)];
+    for (int sign : {1, -1}) {
+      std::vector<Tri> side;
+      for (const Tri& t : ts)
+        if (t.sign * turn == sign) side.push_back(t);
+      std::sort(side.begin(), side.end(), [](const Tri& p, const Tri& q) { return p.at < q.at; });
+      for (size_t i = 0; i < side.size();) {
+        double area = 0, moment = 0, last = side[i].at;
+        size_t j = i;
+        for (; j < side.size() && side[j].at - last <= merge; ++j) {
+          area += side[j].area;
+          moment += side[j].area * side[j].at;
+          last = side[j].at;
+        }
+        if (area > 0) out[size_t(ax)].push_back({moment / area, sign, area});
+        i = j;
+      }
+    }
+    std::sort(out[size_t(ax)].begin(), out[size_t(ax)].end(), [](const AxisFace& p, const AxisFace& q) { return p.at < q.at; });
+  }
+  return out;
+}
+
 Expected<FineVoxelizeResult> fine_occupancy_from_mesh(const TriMesh& input, const CanonicalTransform& to_world, int n,
                                                       const FineVoxelizeOptions& opt) {
   if (n < 64 || n > 1024 || n % 64 != 0)
@@ -144,6 +194,7 @@ Expected<FineVoxelizeResult> fine_occupancy_from_mesh(const TriMesh& input, cons
   if (res.duplicate_triangles > 0)
     res.warnings.push_back("fine input: " + std::to_string(res.duplicate_triangles) + " repeated triangles ignored");
   if (f.count() == 0) res.warnings.push_back("fine input: no cell is inside the mesh");
+  if (opt.faces) f.faces = axis_faces(mesh);
   return res;
 }
 

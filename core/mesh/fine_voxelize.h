@@ -28,6 +28,7 @@
 namespace prismcad {
 
 struct FineVoxelizeOptions {
+  bool faces = true;             ///< also collect the surface's axis faces (FineOccupancy::faces, axis_faces)
   bool winding_fallback = true;  ///< decide cells no scanline decides by winding number (else: outside)
   double winding_beta = 2.0;     ///< far-field accuracy of the hierarchical winding number
   bool thin_walls = true;        ///< a wall thinner than a cell keeps one cell (see above)
@@ -46,5 +47,13 @@ struct FineVoxelizeResult {
 /// multiple of 64 in [64, 1024], no triangles, an index out of range, a non-finite coordinate.
 Expected<FineVoxelizeResult> fine_occupancy_from_mesh(const TriMesh& mesh, const CanonicalTransform& canonical_to_world, int n,
                                                       const FineVoxelizeOptions& options = {});
+
+/// The planar faces of `canonical_mesh` (canonical voxels) normal to each axis: triangles whose unit
+/// normal is within `max_tilt_deg` of the axis, sorted by their centroid's position along it and
+/// grouped where consecutive ones of one normal direction lie within `merge` voxels; each group's
+/// position is the area-weighted mean of its triangles'. The outward side is the triangles' winding,
+/// turned over for the whole mesh when its signed volume is negative (an inside-out mesh). Degenerate
+/// triangles are skipped.
+std::array<std::vector<AxisFace>, 3> axis_faces(const TriMesh& canonical_mesh, double max_tilt_deg = 1.0, double merge = 0.02);
 
 }  // namespace prismcad

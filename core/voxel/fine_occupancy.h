@@ -9,15 +9,31 @@
 // Bits are packed along z: bit (k % 64) of word ((i * n + j) * (n / 64) + k / 64) is cell (i, j, k),
 // so a z column is n / 64 consecutive words (the layout of the 64³ ModelVoxelizer, n / 64 times).
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace prismcad {
 
+/// A planar face of the input's exact surface normal to a canonical axis (core/mesh/fine_voxelize.h
+/// axis_faces): the triangles of a mesh or STEP tessellation whose normal lies along the axis, grouped
+/// by their position on it.
+struct AxisFace {
+  double at = 0;    ///< position along the axis, canonical voxels (area-weighted over its triangles)
+  int sign = 1;     ///< the outward normal's direction along the axis: +1 or -1
+  double area = 0;  ///< canonical voxels²
+};
+
 struct FineOccupancy {
   int n = 0;                   ///< cells per axis (0: no fine input); a multiple of 64
   std::vector<uint64_t> bits;  ///< n² columns of n / 64 words (see above)
+  /// True when the 64³ grid beside it was made from these cells (a thin part, fine_grid.h
+  /// thin_part_grid): that grid then says nothing the cells do not, and its SDF is not the part's.
+  bool made_grid = false;
+  /// The exact surface's faces normal to canonical axis 0, 1, 2, sorted by position (meshes and STEP;
+  /// empty for grids): where a cell boundary says only "within this cell", they say where the face is.
+  std::array<std::vector<AxisFace>, 3> faces;
 
   FineOccupancy() = default;
   explicit FineOccupancy(int cells) : n(cells), bits(size_t(cells) * size_t(cells) * size_t(cells / 64), 0) {}

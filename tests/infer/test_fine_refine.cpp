@@ -284,6 +284,57 @@ TEST(FineRefine, KeepsAModelThatIsAlreadyRight) {
   }
 }
 
+TEST(FineRefine, PutsBothFacesOfASheetThinnerThanACellOnItsExactFaces) {
+  // A sheet 0.05 voxels thick at recipe z in [31.51, 31.56], a fifth of a 256³ cell: the cells keep it
+  // one cell thick (as fine_voxelize does), the exact faces (FineOccupancy::faces) say where it is. In
+  // the identity orientation and with recipe z along the input's -y (positions and normals reversed).
+  // A face of the right direction but too small (a tenth of the profile) is not taken.
+  const int n = 256;
+  const double h = 64.0 / n;
+  const Vec3d rlo{12.3, 17.2, 31.51}, rhi{51.6, 46.9, 31.56};
+  for (const char* name : {"z=+z x=+x", "z=-y x=+x"}) {
+    auto o = parse_orientation(name);
+    ASSERT_TRUE(o) << name;
+    const Vec3d a = recipe_point_to_input(rlo, *o), b = recipe_point_to_input(rhi, *o);
+    const Vec3d lo{std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}, hi{std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
+    const int thin = o->src[2];  // the input axis of recipe z
+    FineOccupancy fine(n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) {
+          const int c[3] = {i, j, k};
+          bool in = true;
+          for (int ax = 0; ax < 3; ++ax) {
+            const double p = (c[ax] + 0.5) * h;
+            in = in && (ax == thin ? c[ax] == int(0.5 * (lo[ax] + hi[ax]) / h) : p >= lo[ax] && p <= hi[ax]);
+          }
+          if (in) fine.set(i, j, k);
+        }
+    const double area = (rhi.x - rlo.x) * (rhi.y - rlo.y);
+    fine.faces[size_t(thin)] = {{lo[thin] - 0.1, -1, 0.1 * area}, {lo[thin], -1, area}, {hi[thin], 1, area}};
+    ParametricModel m;
+    m.recipe = 0;
+    m.orientation = *o;
+    // Where the cells leave it: one cell thick, on its boundaries.
+    m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 31.5, 31.75, {fx::at_corner(fx::sketch("rectangle", {{"width", 39.25}, {"height", 29.75}}), 12.25, 17.25)}));
+    auto rep = fine_refine(m, fine);
+    ASSERT_TRUE(rep) << rep.error().message;
+    EXPECT_EQ(rep->exact_faces, 2) << name;
+    EXPECT_NEAR(m.extrusions[0].start, rlo.z, 1e-9) << name;
+    EXPECT_NEAR(m.extrusions[0].end, rhi.z, 1e-9) << name;
+    // Without the faces the cells keep the sheet a cell thick.
+    ParametricModel cells = m;
+    cells.extrusions[0].start = 31.5;
+    cells.extrusions[0].end = 31.75;
+    FineOccupancy bare = fine;
+    bare.faces = {};
+    auto rep0 = fine_refine(cells, bare);
+    ASSERT_TRUE(rep0);
+    EXPECT_EQ(rep0->exact_faces, 0);
+    EXPECT_NEAR(cells.extrusions[0].end - cells.extrusions[0].start, h, 1e-9) << name;
+  }
+}
+
 TEST(FineRefine, WithTheInputSdfPutsFacesAndEdgesOnItsSurfaceWithinTheCells) {
   // The plate with a hole of FitsAHoleDiameterBetweenVoxels at n = 128 (cells of half a voxel), with
   // its 64³ SDF (the box's distance, the hole's by max: exact on the faces' level set): the faces and

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "core/infer/fit_sketch.h"
 #include "core/infer/profile_loops.h"
 #include "core/sketch/constraint_eval.h"
+#include "core/sketch/geometry.h"
 #include "core/sketch/solver.h"
 #include "core/sketch/template_library.h"
 #include "tests/model/model_fixtures.h"
@@ -140,6 +142,36 @@ TEST(FitSketch, StartsFromGivenParameters) {
   // Values out of range are clamped into it, not rejected.
   auto clamped = fit_sketch(*tmpl, {{"width", 1e6}}, target, target_frame());
   EXPECT_TRUE(clamped);
+}
+
+TEST(FitSketch, ARefitShrinksAWidthPastItsBoundAtTheOldScale) {
+  // A rectangle at the least width its template allows (2.5) at scale 1.6: 4 x 60 voxels placed. The
+  // part is 1.5 voxels wide. At scale 1.6 the width cannot go below 4 voxels; refit_sketch re-scales the
+  // sketch first (rescale_for_room), so the width follows the part and the placed height stays.
+  ModelSketch start = fixtures::at_corner(fixtures::sketch("rectangle", {{"width", 2.5}, {"height", 37.5}}, {0, 0}, 1.6), 10, 2);
+  const Sketch* tmpl = library().find("rectangle");
+  ASSERT_NE(tmpl, nullptr);
+  EXPECT_NEAR(tmpl->dimensions[size_t(tmpl->find_dimension("width").v)].min, 2.5, 1e-9);
+  const double k = rescale_for_room(start.sketch, start.parameters);
+  EXPECT_LT(k, 1.0);
+  EXPECT_EQ(rescale_for_room(start.sketch, {{"width", 40}, {"height", 37.5}}), 1.0);  // room on both sides
+  const Box2d part{{10, 2}, {11.5, 62}};
+  const PlacedProfileScore score = [&](const Profile& p, Vec2d t, double sc) {
+    const Box2d b = profile_bounds(transform_profile(p, t, sc));
+    const double ix = std::max(0.0, std::min(b.hi.x, part.hi.x) - std::max(b.lo.x, part.lo.x));
+    const double iy = std::max(0.0, std::min(b.hi.y, part.hi.y) - std::max(b.lo.y, part.lo.y));
+    const double inter = ix * iy, uni = b.size().x * b.size().y + part.size().x * part.size().y - inter;
+    return uni > 0 ? inter / uni : 0.0;
+  };
+  FitOptions fo;
+  fo.max_evaluations = 400;
+  auto r = refit_sketch(start, score, fo);
+  ASSERT_TRUE(r) << r.error().message;
+  const Box2d b = profile_bounds(r->sketch.placed_profile());
+  EXPECT_NEAR(b.size().x, 1.5, 0.1);
+  EXPECT_NEAR(b.size().y, 60, 0.5);
+  EXPECT_GT(r->iou, 0.93);
+  EXPECT_LT(max_relative_residual(r->sketch.sketch), 1e-6);
 }
 
 TEST(FitSketch, Errors) {

@@ -13,6 +13,7 @@
 #include "core/infer/fine_refine.h"
 #include "core/infer/reconstruct.h"
 #include "core/input/load_input.h"
+#include "core/mesh/mesh_io.h"
 #include "core/model/model_json.h"
 #include "core/mesh/voxelize.h"
 #include "core/sketch/constraint_eval.h"
@@ -20,6 +21,7 @@
 #include "core/sketch/rasterize.h"
 #include "core/sketch/variations_io.h"
 #include "core/voxel/normalize.h"
+#include "tests/mesh/mesh_fixtures.h"
 
 namespace prismcad {
 namespace {
@@ -415,6 +417,45 @@ TEST(Reconstruct, CancelledProgressStops) {
   auto res = reconstructor().run(c.sdf, c.transform, {}, &p);
   ASSERT_FALSE(res);
   EXPECT_EQ(res.error().kind, ErrorKind::Cancelled);
+}
+
+TEST(Reconstruct, SheetsComeBackAtTheirThicknessFromTheExactFaces) {
+  // Sheets 100 x 60 mm as STL, 0.8 mm thick (0.48 voxels at 64³, two fine cells at 256³) and 0.05 mm
+  // (0.03 voxels, a fifth of a fine cell: the cells keep it one cell thick). The 0.8 mm sheet is
+  // extruded along its thickness and the fine input's exact faces (FineOccupancy::faces) put both
+  // planes where the faces are. The 0.05 mm one is extruded along its length (a tie the BCE breaks), so
+  // its thickness is a sketch's width, which the fine refinement leaves within about a voxel (the
+  // refit's translation steps are in units of the sheet's length; docs/ARCHITECTURE.md).
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "prismcad_test_sheets";
+  std::filesystem::create_directories(dir);
+  for (double t : {0.8, 0.05}) {
+    const TriMesh sheet = test::make_box({0, 0, 0}, {100, 60, t});
+    const std::string path = (dir / ("sheet_" + std::to_string(t) + ".stl")).string();
+    ASSERT_TRUE(write_mesh(path, sheet));
+    auto in = load_input(path);
+    ASSERT_TRUE(in) << in.error().message;
+    ASSERT_TRUE(in->fine);
+    EXPECT_FALSE(in->fine->faces[0].empty());
+    auto canon = canonical_grid(*in);
+    ASSERT_TRUE(canon);
+    auto r = reconstructor().run(canon->sdf, input_transform(*in, canon->transform), ReconstructOptions{}, nullptr, in->fine);
+    ASSERT_TRUE(r) << r.error().message;
+    ASSERT_TRUE(r->valid) << t;
+    const Box3d b = r->solid.bounds();
+    const double thickness = b.hi.z - b.lo.z, cell = canon->transform.scale * 64.0 / in->fine->n;
+    std::printf("sheet %.2f mm: %.4f mm thick, %d exact faces, volume %.1f mm³\n", t, thickness, r->refine.fine.exact_faces, r->solid.volume());
+    if (t > 0.5) {
+      EXPECT_GE(r->refine.fine.exact_faces, 2);
+      // OCCT's bounds carry the shape's tolerance (1e-7) on each side.
+      EXPECT_NEAR(thickness, t, 1e-4);
+      EXPECT_NEAR(b.lo.z, 0.0, 1e-4);
+      EXPECT_NEAR(r->solid.volume(), 100 * 60 * t, 100 * 60 * t * 0.03);
+    } else {
+      EXPECT_GE(thickness, t - 1e-4);
+      EXPECT_LE(thickness, canon->transform.scale + cell);
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

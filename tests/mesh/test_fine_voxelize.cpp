@@ -180,6 +180,41 @@ TEST(FineVoxelize, WallsThinnerThanACellKeepACell) {
   }
 }
 
+TEST(FineVoxelize, AxisFacesAreTheBoxFacesWhereTheyAre) {
+  // A box between voxel boundaries: per axis one face at lo facing -, one at hi facing +, with the
+  // face's area; the same for the box inside out (its signed volume turns the normals) and none for a
+  // box turned by 5 degrees about z along x and y (only z keeps its faces).
+  const Vec3d lo{10.3, 12.2, 14.1}, hi{50.6, 40.4, 30.9};
+  const double area[3] = {(hi.y - lo.y) * (hi.z - lo.z), (hi.x - lo.x) * (hi.z - lo.z), (hi.x - lo.x) * (hi.y - lo.y)};
+  TriMesh box = test::make_box(lo, hi);
+  TriMesh inverted = box;
+  for (auto& t : inverted.triangles) std::swap(t[1], t[2]);
+  for (const TriMesh* m : {&box, &inverted}) {
+    auto r = fine_occupancy_from_mesh(*m, CanonicalTransform{}, 128);
+    ASSERT_TRUE(r) << r.error().message;
+    for (int a = 0; a < 3; ++a) {
+      const auto& f = r->fine.faces[size_t(a)];
+      ASSERT_EQ(f.size(), 2u) << a;
+      EXPECT_NEAR(f[0].at, lo[a], 1e-9);
+      EXPECT_EQ(f[0].sign, -1);
+      EXPECT_NEAR(f[1].at, hi[a], 1e-9);
+      EXPECT_EQ(f[1].sign, 1);
+      EXPECT_NEAR(f[0].area, area[a], 1e-6 * area[a]);
+      EXPECT_NEAR(f[1].area, area[a], 1e-6 * area[a]);
+    }
+  }
+  TriMesh turned = box;
+  const double c = std::cos(5 * M_PI / 180), s = std::sin(5 * M_PI / 180);
+  for (Vec3d& v : turned.vertices) v = Vec3d{32 + c * (v.x - 32) - s * (v.y - 32), 32 + s * (v.x - 32) + c * (v.y - 32), v.z};
+  const auto faces = axis_faces(turned);
+  EXPECT_TRUE(faces[0].empty());
+  EXPECT_TRUE(faces[1].empty());
+  EXPECT_EQ(faces[2].size(), 2u);
+  FineVoxelizeOptions off;
+  off.faces = false;
+  EXPECT_TRUE(fine_occupancy_from_mesh(box, CanonicalTransform{}, 128, off)->fine.faces[2].empty());
+}
+
 TEST(FineVoxelize, Errors) {
   const TriMesh box = test::make_box({1, 1, 1}, {2, 2, 2});
   auto bad_n = fine_occupancy_from_mesh(box, CanonicalTransform{}, 100);
