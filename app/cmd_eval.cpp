@@ -37,6 +37,7 @@ struct EvalArgs {
   std::optional<uint64_t> rotate;
   int fine = EvalInputOptions().fine_resolution;
   std::string thin_grid = "union";
+  std::string align = "auto";
   bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false, fillets = false;
   bool no_fine_profiles = false;
 };
@@ -87,6 +88,8 @@ Expected<EvalJobOptions> job_options(const EvalArgs& a) {
   auto thin_grid = parse_thin_grid(a.thin_grid);
   if (!thin_grid) return thin_grid.error().context("--thin-grid");
   jopt.input.thin.grid = *thin_grid;
+  if (a.align != "auto" && a.align != "none") return Error(ErrorKind::InvalidValue, "--align " + a.align + ": expected auto or none");
+  jopt.input.align = a.align == "auto" ? AlignMode::Auto : AlignMode::None;
   return jopt;
 }
 
@@ -217,6 +220,10 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-fine-profiles", args->no_fine_profiles, "As prismcad reconstruct --no-fine-profiles");
   cmd->add_flag("--no-snap", args->no_snap, "As prismcad reconstruct --no-snap");
   cmd->add_flag("--no-relations", args->no_relations, "As prismcad reconstruct --no-relations");
+  cmd->add_option("--align", args->align,
+                  "CAD JSON, STEP and meshes: turn the part into its own frame before voxelizing (auto, as prismcad "
+                  "reconstruct does) and score the result back in its pose, or keep the file's frame (none)")
+      ->capture_default_str();
   cmd->add_option("--rotate", args->rotate,
                   "Turn each input (CAD JSON, STEP, mesh) by a random rotation from this seed and its file name before "
                   "voxelizing, reconstruct it with --align auto and score it against the equally turned ground truth; "

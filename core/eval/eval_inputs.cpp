@@ -123,6 +123,9 @@ Status finish(EvalInput& out, double radius, const std::string& name, const Eval
         auto g = thin_part_grid(out.target_sdf, *fine, opt.thin);
         if (!g) return g.error().context(name);
         out.target_sdf = std::move(*g);
+        auto marked = std::make_shared<FineOccupancy>(*fine);
+        marked->made_grid = true;
+        fine = std::move(marked);
         out.thin = true;
         out.warnings.push_back("thin part (" + a.reason + "): the 64³ grid is made from the " + std::to_string(fine->n) +
                                "³ fine input (" + thin_grid_name(opt.thin.grid) + ")");
@@ -147,25 +150,33 @@ Status finish(EvalInput& out, double radius, const std::string& name, const Eval
   return {};
 }
 
-// The rotated evaluation (EvalJob::rotate): turns `surface` and `solid` (the ground truth, source
-// units; may be empty for a mesh) by the job's rotation about the surface's box centre, aligns the
-// turned surface (AlignMode::Auto) and voxelizes it into the canonical frame as load_input does.
-// Fills the grids, the ground truth, to_source (canonical -> turned source) and the alignment.
-Status load_turned(const EvalJob& job, const EvalInputOptions& opt, InputKind kind, const std::string& format,
-                   TriMesh surface, const ReferenceSolid& solid, EvalInput& out) {
-  const Mat3d turn = seeded_rotation(*job.rotate, job.input);
-  const Vec3d c = mesh_bounds(surface).center();
-  CanonicalTransform t;
-  t.rotation = turn;
-  t.offset = c - turn * c;
-  for (Vec3d& v : surface.vertices) v = t.to_world(v);
-  out.rotation = turn;
+// A surface evaluated as `prismcad reconstruct` reads a mesh or STEP: aligned into the part's own frame
+// (AlignMode::Auto) and voxelized into the canonical frame as load_input does; the fine input from the
+// surface (fine_voxelize.h, with its exact faces), the thin-part grid and the rounding as for CAD JSON.
+// With a job rotation (EvalJob::rotate) `surface` and `solid` (the ground truth, source units; may be
+// empty for a mesh) are first turned by it about the surface's box centre. Fills the grids, the
+// ground truth, to_source (canonical -> the (turned) source) and the alignment.
+Status load_aligned(const EvalJob& job, const EvalInputOptions& opt, InputKind kind, const std::string& format,
+                    TriMesh surface, const ReferenceSolid& solid, EvalInput& out) {
   out.ground_truth = "mesh";
   if (!solid.empty()) {
-    auto turned = transformed(solid, t);
-    if (!turned) return turned.error().context(job.input + ": turning the ground truth");
-    out.gt_solid = std::move(*turned);
+    out.gt_solid = solid;
     out.ground_truth = "solid";
+  }
+  std::optional<Mat3d> turn;
+  if (job.rotate) {
+    turn = seeded_rotation(*job.rotate, job.input);
+    const Vec3d c = mesh_bounds(surface).center();
+    CanonicalTransform t;
+    t.rotation = *turn;
+    t.offset = c - *turn * c;
+    for (Vec3d& v : surface.vertices) v = t.to_world(v);
+    out.rotation = *turn;
+    if (!solid.empty()) {
+      auto turned = transformed(solid, t);
+      if (!turned) return turned.error().context(job.input + ": turning the ground truth");
+      out.gt_solid = std::move(*turned);
+    }
   }
   LoadedInput li;
   li.path = job.input;
@@ -176,6 +187,8 @@ Status load_turned(const EvalJob& job, const EvalInputOptions& opt, InputKind ki
   io.resolution = opt.resolution;
   io.margin = opt.margin;
   io.align = AlignMode::Auto;
+  io.fine_resolution = 0;  // the fine input is made below, as for CAD JSON (finish)
+  io.keep_empty = opt.fine_resolution > 0;
   if (auto st = voxelize_surface(li, io); !st) {
     if (st.error().message.find("nothing inside") != std::string::npos)
       return Error(ErrorKind::InvalidValue, vanishes_message(job.input, opt.resolution));
@@ -183,7 +196,7 @@ Status load_turned(const EvalJob& job, const EvalInputOptions& opt, InputKind ki
   }
   for (auto& w : li.warnings) out.warnings.push_back(std::move(w));
   out.alignment = li.alignment;
-  out.align_error_degrees = frame_error_degrees(li.alignment.rotation, turn);
+  if (turn) out.align_error_degrees = frame_error_degrees(li.alignment.rotation, *turn);
   Grid3f g = std::move(li.sdf);
   const double scale = g.spacing().x;
   out.to_source = input_transform(li, CanonicalTransform{g.origin(), scale, Mat3d::identity()});
@@ -192,28 +205,39 @@ Status load_turned(const EvalJob& job, const EvalInputOptions& opt, InputKind ki
   g.set_spacing(1.0);
   out.target_sdf = std::move(g);
   out.gt_surface = std::move(li.mesh);
-  return finish(out, job.round, job.input);
+  const CanonicalTransform to_source = out.to_source;
+  FineMaker fine = [&out, to_source, &opt]() -> Expected<std::shared_ptr<const FineOccupancy>> {
+    auto f = fine_occupancy_from_mesh(out.gt_surface, to_source, opt.fine_resolution);
+    if (!f) return f.error();
+    return std::make_shared<const FineOccupancy>(std::move(f->fine));
+  };
+  return finish(out, job.round, job.input, opt, fine);
 }
 
-// --rotate on a STEP file or a mesh: read the surface (and STEP's solid) without voxelizing it.
-Expected<EvalInput> load_other_turned(const EvalJob& job, const EvalInputOptions& opt) {
+Expected<EvalInput> load_other(const EvalJob& job, const EvalInputOptions& opt);
+
+// --rotate or --align auto on a STEP file or a mesh: read the surface (and STEP's solid) without
+// voxelizing it.
+Expected<EvalInput> load_other_aligned(const EvalJob& job, const EvalInputOptions& opt) {
   auto fmt = detect_input_format(job.input);
   if (!fmt) return fmt.error();
   EvalInput out;
-  if (fmt->kind == InputKind::VoxelGrid)
+  if (fmt->kind == InputKind::VoxelGrid) {
+    if (!job.rotate) return load_other(job, opt);  // --align auto: a grid keeps its frame, as in reconstruct
     return Error(ErrorKind::InvalidValue, job.input + ": --rotate needs a part with a surface (CAD JSON, STEP or a mesh); a voxel grid has none to turn");
+  }
   if (fmt->kind == InputKind::Step) {
     auto m = read_step(job.input);
     if (!m) return m.error();
     out.source = "step";
     out.warnings = m->warnings;
-    if (auto st = load_turned(job, opt, InputKind::Step, fmt->name, std::move(m->mesh), m->solid, out); !st) return st.error();
+    if (auto st = load_aligned(job, opt, InputKind::Step, fmt->name, std::move(m->mesh), m->solid, out); !st) return st.error();
     return out;
   }
   auto m = read_mesh(job.input);
   if (!m) return m.error();
   out.source = "mesh";
-  if (auto st = load_turned(job, opt, InputKind::Mesh, fmt->name, std::move(*m), ReferenceSolid{}, out); !st) return st.error();
+  if (auto st = load_aligned(job, opt, InputKind::Mesh, fmt->name, std::move(*m), ReferenceSolid{}, out); !st) return st.error();
   return out;
 }
 
@@ -278,7 +302,7 @@ Expected<EvalInput> load_cad_json(const EvalJob& job, const EvalInputOptions& op
   auto solid = build_sequence(*seq);
   if (!solid) return solid.error();
   if (!solid->valid) return Error(ErrorKind::Geometry, job.input + ": the built solid is not valid: " + solid->failed_check);
-  if (job.rotate) {
+  if (job.rotate || opt.align == AlignMode::Auto) {
     EvalInput out;
     out.source = format == CadJsonFormat::DeepCad ? "deepcad" : "fusion";
     out.gt_extrusions = solid->features_built;
@@ -286,7 +310,14 @@ Expected<EvalInput> load_cad_json(const EvalJob& job, const EvalInputOptions& op
     out.warnings = solid->warnings;
     auto ref = reference_solid(*solid);
     if (!ref) return ref.error().context(job.input);
-    if (auto st = load_turned(job, opt, InputKind::Mesh, out.source, solid->mesh, *ref, out); !st) return st.error();
+    if (auto st = load_aligned(job, opt, InputKind::Mesh, out.source, solid->mesh, *ref, out); !st) return st.error();
+    if (!job.rotate) {  // the result comes back in the part's own pose, where the truth's intent is
+      auto truth = intent_truth(*seq, *solid);
+      if (truth)
+        out.intent_truth = std::move(*truth);
+      else
+        out.warnings.push_back(job.input + ": no design-intent score: " + truth.error().message);
+    }
     return out;
   }
   ImportGridOptions gopt;
@@ -516,7 +547,7 @@ Expected<EvalInput> load_eval_input(const EvalJob& job, const EvalInputOptions& 
     if (fs::is_directory(job.input, ec))
       return Error(ErrorKind::Format, job.input + ": a directory without input.npy is not a sample");
     if (lower(fs::path(job.input).extension().string()) == ".json") return load_cad_json(job, opt);
-    return job.rotate ? load_other_turned(job, opt) : load_other(job, opt);
+    return job.rotate || opt.align == AlignMode::Auto ? load_other_aligned(job, opt) : load_other(job, opt);
   } catch (const std::exception& e) {  // allocation failures and the like: a failed input, not a crash
     return Error(ErrorKind::Generic, job.input + ": " + e.what());
   }

@@ -123,6 +123,11 @@ struct EvalInputOptions {
   int threads = 1;       ///< voxelization threads
   int fine_resolution = 256;  ///< fine input cells per axis (see above); 0: none, the behaviour before it
   ThinPartOptions thin;       ///< when a part is thin and how its 64³ grid is made
+  /// CAD JSON, STEP and meshes: Auto turns the part into its own frame before voxelizing, as
+  /// `prismcad reconstruct` does by default (the result is scored back in the part's pose; the default
+  /// of `prismcad eval --align`); None keeps the file's frame. Rotated jobs are always aligned. Grids
+  /// keep their frame either way.
+  AlignMode align = AlignMode::None;
 };
 
 /// The source of an input that could not be loaded, for its line's label: "synthetic", "step", "mesh",

@@ -178,6 +178,8 @@ EvalRecord evaluate_job(const Reconstructor& reconstructor, const EvalJob& job, 
   if (in->rotation) {
     rec.rotation = in->rotation->m;
     rec.align_error = in->align_error_degrees;
+  }
+  if (in->rotation || in->alignment.mode == AlignMode::Auto) {
     rec.align_angle = in->alignment.angle_degrees;
     rec.align_method = in->alignment.method;
     rec.align_axes = in->alignment.found_axes;

@@ -1,14 +1,17 @@
 // The rotated evaluation's pieces (no network): seeded rotations, the box frame's symmetries and the
 // angular error, a DeepCAD fixture loaded turned (aligned back, ground truth turned alike), the
-// record fields and the table section.
+// record fields and the table section; --align auto on a part whose file frame is not its own (the
+// input made as prismcad reconstruct makes it, the fine input from its surface).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "core/eval/eval_inputs.h"
 #include "core/eval/eval_rotation.h"
 #include "core/eval/summary_table.h"
+#include "core/mesh/mesh_io.h"
 #include "core/voxel/occupancy.h"
 
 using namespace prismcad;
@@ -171,4 +174,49 @@ TEST(EvalRotation, TableComparesTurnedWithUnturnedLines) {
   EXPECT_NE(md.find("| 1 | 4 | 4 | 0.600 | 0.800 | 0.900 | 0.900 | 4 | 1.50° | 3.00° | 50.0% |"), std::string::npos) << md;
   EXPECT_NE(md.find("| turned (--rotate) |"), std::string::npos);
   EXPECT_NE(md.find("| not turned |"), std::string::npos);
+}
+
+TEST(EvalAlign, AutoTurnsAPartIntoItsOwnFrameAndScoresItInItsPose) {
+  // A 40 x 24 x 0.6 mm sheet (0.9 voxels at 64³: a thin part) turned 20 degrees about z in its file.
+  // --align none voxelizes it as it lies (a staircase); --align auto turns it into its own frame, as
+  // prismcad reconstruct does, gives it the fine input of its surface (with the exact faces) and maps
+  // the canonical grid back onto the part's pose.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "prismcad_test_eval_align";
+  std::filesystem::create_directories(dir);
+  TriMesh m;
+  for (int c = 0; c < 8; ++c) m.vertices.push_back({(c & 1) ? 40.0 : 0.0, (c & 2) ? 24.0 : 0.0, (c & 4) ? 0.6 : 0.0});
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (auto& f : q) {
+    m.triangles.push_back({f[0], f[1], f[2]});
+    m.triangles.push_back({f[0], f[2], f[3]});
+  }
+  const Mat3d turn = Mat3d::rotation({0, 0, 1}, 20.0 * 3.14159265358979323846 / 180);
+  for (Vec3d& v : m.vertices) v = turn * v;
+  const std::string path = (dir / "turned_sheet.stl").string();
+  ASSERT_TRUE(write_mesh(path, m));
+  EvalInputOptions none, autoalign;
+  autoalign.align = AlignMode::Auto;
+  auto a = load_eval_input(EvalJob{path, 0, true, std::nullopt}, none);
+  auto b = load_eval_input(EvalJob{path, 0, true, std::nullopt}, autoalign);
+  ASSERT_TRUE(a) << a.error().message;
+  ASSERT_TRUE(b) << b.error().message;
+  EXPECT_FALSE(a->alignment.rotated);
+  EXPECT_TRUE(b->alignment.rotated);
+  EXPECT_NEAR(b->alignment.angle_degrees, 20.0, 0.1);
+  EXPECT_FALSE(b->rotation);  // not a rotated job
+  ASSERT_TRUE(b->fine);
+  EXPECT_TRUE(b->thin);
+  // In its own frame the sheet's faces are axis faces: six of them, two per axis.
+  size_t faces = 0;
+  for (const auto& f : b->fine->faces) faces += f.size();
+  EXPECT_EQ(faces, 6u);
+  // to_source takes the canonical part back onto the turned one.
+  Box3d cb;
+  for (int i = 0; i < b->target.nx(); ++i)
+    for (int j = 0; j < b->target.ny(); ++j)
+      for (int k = 0; k < b->target.nz(); ++k)
+        if (b->target(i, j, k)) cb.add({i + 0.5, j + 0.5, k + 0.5});
+  const Vec3d centre = turn * Vec3d{20, 12, 0.3};
+  EXPECT_LT(norm(b->to_source.to_world(cb.center()) - centre), 0.5);
+  std::filesystem::remove_all(dir);
 }
