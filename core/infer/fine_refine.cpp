@@ -664,6 +664,142 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
       ++rep.exact_faces;
     }
   }
+  // Exact faces for sketch edges: a straight edge of a placed profile along u or v whose outward side
+  // (outer loops are counter-clockwise, holes clockwise: the right-hand side; reversed for a cut) has
+  // an exact face within exact_edge_range voxels, facing that way, of at least exact_face_min_area of
+  // the edge's length times the extrusion's depth, goes onto the nearest such face. The sketch is
+  // refitted (libslvs keeps its constraints) to bring the matched edges onto their faces while every
+  // other line stays on its line and every arc and circle where it is; the refit is kept when the
+  // matched edges end within a tenth of a cell of their faces and nothing else moved more than that.
+  if (opt.exact_edges) {
+    for (size_t e = 0; e < m.extrusions.size(); ++e) {
+      ModelExtrusion& x = m.extrusions[e];
+      const auto [au, av] = profile_axes(x.axis);
+      const std::vector<AxisFace> fu = recipe_faces(fine, m.orientation, int(au));
+      const std::vector<AxisFace> fv = recipe_faces(fine, m.orientation, int(av));
+      if (fu.empty() && fv.empty()) continue;
+      const int turn = x.op == BoolOp::Cut ? -1 : 1;
+      const double depth = x.end - x.start;
+      for (size_t si = 0; si < x.sketches.size(); ++si) {
+        const Profile p0 = x.sketches[si].placed_profile();
+        struct Match {
+          size_t loop, curve;
+          int coord;  // 0: the edge's u, 1: its v
+          double target;
+        };
+        std::vector<Match> matches;
+        for (size_t l = 0; l < p0.loops.size(); ++l)
+          for (size_t c = 0; c < p0.loops[l].size(); ++c) {
+            const Curve2& cv = p0.loops[l][c];
+            if (cv.kind != CurveKind::Line) continue;
+            const Vec2d d = cv.b - cv.a;
+            const double len = norm(d);
+            if (!(len > h)) continue;
+            int coord, sign;
+            if (std::abs(d.y) <= 1e-9 * len) {  // along u: the normal is along v
+              coord = 1;
+              sign = d.x > 0 ? -1 : 1;  // right-hand normal (d.y, -d.x)
+            } else if (std::abs(d.x) <= 1e-9 * len) {
+              coord = 0;
+              sign = d.y > 0 ? 1 : -1;
+            } else {
+              continue;
+            }
+            sign *= turn;
+            const double at = coord == 0 ? cv.a.x : cv.a.y;
+            const AxisFace* pick = nullptr;
+            for (const AxisFace& f : coord == 0 ? fu : fv)
+              if (f.sign == sign && std::abs(f.at - at) <= opt.exact_edge_range && f.area >= opt.exact_face_min_area * len * depth &&
+                  (!pick || std::abs(f.at - at) < std::abs(pick->at - at)))
+                pick = &f;
+            if (pick && std::abs(pick->at - at) > 1e-9) matches.push_back({l, c, coord, pick->at});
+          }
+        if (matches.empty()) continue;
+        std::vector<std::vector<bool>> matched(p0.loops.size());
+        for (size_t l = 0; l < p0.loops.size(); ++l) matched[l].assign(p0.loops[l].size(), false);
+        for (const Match& mt : matches) matched[mt.loop][mt.curve] = true;
+        // Squared distances, voxels²: the matched edges to their faces, the rest from where they were.
+        struct Cost {
+          double edges = 0, rest = 0;  // the largest of each
+          double sum = 0;              // all of them, what the refit minimises (smoother than the largest)
+          bool ok = false;
+        };
+        auto cost = [&](const Profile& q) {
+          Cost out;
+          if (q.loops.size() != p0.loops.size()) return out;
+          for (size_t l = 0; l < q.loops.size(); ++l) {
+            if (q.loops[l].size() != p0.loops[l].size()) return out;
+            for (size_t c = 0; c < q.loops[l].size(); ++c) {
+              const Curve2 &a = q.loops[l][c], &b = p0.loops[l][c];
+              if (a.kind != b.kind) return out;
+              if (matched[l][c]) continue;
+              if (a.kind == CurveKind::Line) {
+                // A line may slide along itself (its ends follow the matched edges), not move off it.
+                const Vec2d d = b.b - b.a;
+                const double len = norm(d);
+                if (!(len > 0)) continue;
+                const Vec2d nrm{-d.y / len, d.x / len};
+                const double da = dot(a.a - b.a, nrm), db = dot(a.b - b.a, nrm);
+                out.rest = std::max({out.rest, da * da, db * db});
+                out.sum += da * da + db * db;
+              } else {
+                const double dc = dot(a.center - b.center, a.center - b.center), dr = (a.radius - b.radius) * (a.radius - b.radius);
+                out.rest = std::max({out.rest, dc, dr});
+                out.sum += dc + dr;
+              }
+            }
+          }
+          for (const Match& mt : matches) {
+            const Curve2& a = q.loops[mt.loop][mt.curve];
+            const double at = mt.coord == 0 ? 0.5 * (a.a.x + a.b.x) : 0.5 * (a.a.y + a.b.y);
+            out.edges = std::max(out.edges, (at - mt.target) * (at - mt.target));
+            out.sum += (at - mt.target) * (at - mt.target);
+          }
+          out.ok = true;
+          return out;
+        };
+        const PlacedProfileScore score = [&](const Profile& prof, Vec2d t, double sc) {
+          const Cost c = cost(transform_profile(prof, t, sc));
+          if (!c.ok) return 0.0;
+          return 1.0 / (1.0 + c.sum / (h * h));
+        };
+        // The first simplex spans the largest move asked for, relative to the sketch's smaller side.
+        const Vec2d size = profile_bounds(p0).size();
+        double reach = 0;
+        for (const Match& mt : matches) {
+          const Curve2& a = p0.loops[mt.loop][mt.curve];
+          reach = std::max(reach, std::abs((mt.coord == 0 ? a.a.x : a.a.y) - mt.target));
+        }
+        FitOptions fo;
+        fo.max_evaluations = 250;
+        fo.restarts = 1;
+        fo.initial_step = std::clamp(reach / std::max(1e-3, std::min(size.x, size.y)), 0.0005, 0.5);
+        fo.fit_scale = false;
+        fo.xtol_rel = 1e-9;
+        fo.ftol_abs = 1e-12;
+        fo.stop_iou = 1.0 / (1.0 + 1e-4);  // done once the moves' RMS is a hundredth of a cell
+        fo.widen = 1e3;  // the faces say where the edges go: the template's range does not
+        auto r = refit_sketch(x.sketches[si], score, fo);
+        if (!r) continue;
+        rep.evaluations += r->evaluations;
+        const Cost c = cost(r->sketch.placed_profile());
+        const double tol = 0.1 * h;
+        if (!c.ok || c.edges > tol * tol || c.rest > tol * tol) continue;
+        ModelSketch trial = r->sketch;
+        trial.fitted_iou = x.sketches[si].fitted_iou;
+        std::swap(x.sketches[si], trial);
+        vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+        if (!guard_ok()) {
+          std::swap(x.sketches[si], trial);
+          vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+          continue;
+        }
+        rep.exact_edges += int(matches.size());
+        rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
+                              "): " + std::to_string(matches.size()) + " edges onto exact faces");
+      }
+    }
+  }
   rep.iou_after = vox.iou();
   if (canonical_sdf) rep.iou64_after = iou64();
   rep.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -138,6 +138,12 @@ struct FineRefineOptions {
   double exact_face_range = 1.0;
   double exact_face_min_area = 0.25;
   double exact_min_thickness = 1e-4;
+  /// With exact faces: straight sketch edges along u or v go onto the nearest face within
+  /// exact_edge_range voxels beside them too (see fine_refine.cpp), the sketch refitted with its
+  /// constraints. The sketch refits leave a thin side up to about a voxel off, so the range is wider
+  /// than the planes' cell.
+  bool exact_edges = true;
+  double exact_edge_range = 1.5;  ///< voxels (as plane_range)
 };
 
 struct FineRefineReport {
@@ -149,6 +155,7 @@ struct FineRefineReport {
   std::vector<std::string> changes;  ///< one line per kept change
   int guarded = 0;               ///< changes undone by the 64³ guard (max_iou64_drop)
   int exact_faces = 0;           ///< planes put on an exact face (exact_face_range)
+  int exact_edges = 0;           ///< sketch edges put on an exact face (exact_edges)
   double iou64_before = -1, iou64_after = -1;  ///< model vs the 64³ input off its surface (-1: no SDF given)
 };
 

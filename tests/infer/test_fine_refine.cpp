@@ -335,6 +335,44 @@ TEST(FineRefine, PutsBothFacesOfASheetThinnerThanACellOnItsExactFaces) {
   }
 }
 
+TEST(FineRefine, PutsASketchsEdgesOnTheExactFacesOfAWallThinnerThanACell) {
+  // A wall along x, 0.05 voxels thick (y in [17.31, 17.36]), z in [10, 20]: the cells keep it one
+  // cell thick, the exact faces say where its sides are. The model extrudes a rectangle 3 cells wide
+  // along z: its long edges go onto the faces, its short ones stay on their lines.
+  const int n = 256;
+  const double h = 64.0 / n;
+  const double x0 = 12.3, x1 = 51.6, y0 = 17.31, y1 = 17.36, z0 = 10.0, z1 = 20.0;
+  FineOccupancy fine(n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) {
+      const double x = (i + 0.5) * h, z = (k + 0.5) * h;
+      if (x >= x0 && x <= x1 && z >= z0 && z <= z1) fine.set(i, int(0.5 * (y0 + y1) / h), k);
+    }
+  const double side = (x1 - x0) * (z1 - z0);
+  fine.faces[1] = {{y0, -1, side}, {y1, 1, side}};
+  fine.faces[2] = {{z0, -1, (x1 - x0) * (y1 - y0)}, {z1, 1, (x1 - x0) * (y1 - y0)}};
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 10, 20, {fx::at_corner(fx::sketch("rectangle", {{"width", 157}, {"height", 3}}, {0, 0}, 0.25), 12.25, 17.0)}));
+  auto rep = fine_refine(m, fine);
+  ASSERT_TRUE(rep) << rep.error().message;
+  EXPECT_EQ(rep->exact_edges, 2);
+  const Box2d b = profile_bounds(m.extrusions[0].sketches[0].placed_profile());
+  EXPECT_NEAR(b.lo.y, y0, 0.1 * h);
+  EXPECT_NEAR(b.hi.y, y1, 0.1 * h);
+  EXPECT_NEAR(b.lo.x, x0, h);  // the short edges: within the cells, no faces to go to
+  EXPECT_NEAR(b.hi.x, x1, h);
+  // Without exact_edges the cells leave the wall a cell thick or more.
+  ParametricModel plain = m;
+  plain.extrusions[0].sketches[0] = fx::at_corner(fx::sketch("rectangle", {{"width", 157}, {"height", 3}}, {0, 0}, 0.25), 12.25, 17.0);
+  FineRefineOptions off;
+  off.exact_edges = false;
+  auto rep0 = fine_refine(plain, fine, off);
+  ASSERT_TRUE(rep0);
+  EXPECT_EQ(rep0->exact_edges, 0);
+  EXPECT_GT(profile_bounds(plain.extrusions[0].sketches[0].placed_profile()).size().y, 0.5 * h);
+}
+
 TEST(FineRefine, WithTheInputSdfPutsFacesAndEdgesOnItsSurfaceWithinTheCells) {
   // The plate with a hole of FitsAHoleDiameterBetweenVoxels at n = 128 (cells of half a voxel), with
   // its 64³ SDF (the box's distance, the hole's by max: exact on the faces' level set): the faces and

@@ -424,8 +424,8 @@ TEST(Reconstruct, SheetsComeBackAtTheirThicknessFromTheExactFaces) {
   // (0.03 voxels, a fifth of a fine cell: the cells keep it one cell thick). The 0.8 mm sheet is
   // extruded along its thickness and the fine input's exact faces (FineOccupancy::faces) put both
   // planes where the faces are. The 0.05 mm one is extruded along its length (a tie the BCE breaks), so
-  // its thickness is a sketch's width, which the fine refinement leaves within about a voxel (the
-  // refit's translation steps are in units of the sheet's length; docs/ARCHITECTURE.md).
+  // its thickness is a sketch's width: the exact faces put the sketch's edges where the faces are
+  // (within a tenth of a fine cell, the refit's tolerance).
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "prismcad_test_sheets";
   std::filesystem::create_directories(dir);
   for (double t : {0.8, 0.05}) {
@@ -451,8 +451,8 @@ TEST(Reconstruct, SheetsComeBackAtTheirThicknessFromTheExactFaces) {
       EXPECT_NEAR(b.lo.z, 0.0, 1e-4);
       EXPECT_NEAR(r->solid.volume(), 100 * 60 * t, 100 * 60 * t * 0.03);
     } else {
-      EXPECT_GE(thickness, t - 1e-4);
-      EXPECT_LE(thickness, canon->transform.scale + cell);
+      EXPECT_GE(r->refine.fine.exact_edges, 2);
+      EXPECT_NEAR(thickness, t, 0.2 * cell);
     }
   }
   std::filesystem::remove_all(dir);
