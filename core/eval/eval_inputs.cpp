@@ -94,6 +94,28 @@ std::string rounded_away_message(const std::string& name, double radius) {
 /// Makes the unrounded fine input, or null when there is none to make; called only when needed.
 using FineMaker = std::function<Expected<std::shared_ptr<const FineOccupancy>>()>;
 
+/// The FineMaker of a surface: its inside at opt.fine_resolution³ (core/mesh/fine_voxelize.h, with its
+/// exact faces), `to_source` mapping the canonical frame onto `mesh`'s. `mesh` must outlive the maker.
+FineMaker mesh_fine_maker(const TriMesh& mesh, const CanonicalTransform& to_source, const EvalInputOptions& opt) {
+  return [&mesh, to_source, n = opt.fine_resolution]() -> Expected<std::shared_ptr<const FineOccupancy>> {
+    auto f = fine_occupancy_from_mesh(mesh, to_source, n);
+    if (!f) return f.error();
+    return std::make_shared<const FineOccupancy>(std::move(f->fine));
+  };
+}
+
+/// A grid load_input voxelized in the canonical frame in world units, in voxel units: its values
+/// divided by the voxel size, origin 0, spacing 1. Returns the canonical -> world map (voxel centre
+/// i + 0.5 is origin + (i + 0.5) * spacing in the source).
+CanonicalTransform to_voxel_units(Grid3f& g) {
+  const double scale = g.spacing().x;
+  const CanonicalTransform to_world{g.origin(), scale, Mat3d::identity()};
+  for (float& v : g.values()) v = float(v / scale);
+  g.set_origin({0, 0, 0});
+  g.set_spacing(1.0);
+  return to_world;
+}
+
 // Rounds the unrounded canonical SDF `out.target_sdf` into out.input_sdf and fills out.target. With a
 // fine input (opt.fine_resolution > 0) `make_fine` gives the unrounded one from the ground truth (a
 // surface or a grid finer than 64³; null: only the 64³ grid, whose trilinear inside is used): a thin
@@ -197,21 +219,10 @@ Status load_aligned(const EvalJob& job, const EvalInputOptions& opt, InputKind k
   for (auto& w : li.warnings) out.warnings.push_back(std::move(w));
   out.alignment = li.alignment;
   if (turn) out.align_error_degrees = frame_error_degrees(li.alignment.rotation, *turn);
-  Grid3f g = std::move(li.sdf);
-  const double scale = g.spacing().x;
-  out.to_source = input_transform(li, CanonicalTransform{g.origin(), scale, Mat3d::identity()});
-  for (float& v : g.values()) v = float(v / scale);
-  g.set_origin({0, 0, 0});
-  g.set_spacing(1.0);
-  out.target_sdf = std::move(g);
+  out.target_sdf = std::move(li.sdf);
+  out.to_source = input_transform(li, to_voxel_units(out.target_sdf));
   out.gt_surface = std::move(li.mesh);
-  const CanonicalTransform to_source = out.to_source;
-  FineMaker fine = [&out, to_source, &opt]() -> Expected<std::shared_ptr<const FineOccupancy>> {
-    auto f = fine_occupancy_from_mesh(out.gt_surface, to_source, opt.fine_resolution);
-    if (!f) return f.error();
-    return std::make_shared<const FineOccupancy>(std::move(f->fine));
-  };
-  return finish(out, job.round, job.input, opt, fine);
+  return finish(out, job.round, job.input, opt, mesh_fine_maker(out.gt_surface, out.to_source, opt));
 }
 
 Expected<EvalInput> load_other(const EvalJob& job, const EvalInputOptions& opt);
@@ -332,13 +343,7 @@ Expected<EvalInput> load_cad_json(const EvalJob& job, const EvalInputOptions& op
   out.gt_axis_aligned = seq->axis_aligned();
   out.warnings = solid->warnings;
   out.target_sdf = std::move(grids->input_sdf);
-  const CanonicalTransform to_source = grids->transform;
-  FineMaker fine = [&]() -> Expected<std::shared_ptr<const FineOccupancy>> {
-    auto f = fine_occupancy_from_mesh(solid->mesh, to_source, opt.fine_resolution);
-    if (!f) return f.error();
-    return std::make_shared<const FineOccupancy>(std::move(f->fine));
-  };
-  if (auto st = finish(out, job.round, job.input, opt, fine); !st) return st.error();
+  if (auto st = finish(out, job.round, job.input, opt, mesh_fine_maker(solid->mesh, grids->transform, opt)); !st) return st.error();
   auto ref = reference_solid(*solid);
   if (!ref) return ref.error().context(job.input);
   out.ground_truth = "solid";
@@ -388,26 +393,15 @@ Expected<EvalInput> load_other(const EvalJob& job, const EvalInputOptions& opt) 
     // load_input voxelized the surface into the canonical frame in world units: the same samples in
     // voxel units are that grid with its values divided by the voxel size.
     out.source = in->kind == InputKind::Step ? "step" : "mesh";
-    Grid3f g = std::move(in->sdf);
-    const double scale = g.spacing().x;
-    // Voxel centre i + 0.5 of the canonical grid is origin + (i + 0.5) * spacing in the source.
-    out.to_source = CanonicalTransform{g.origin(), scale, Mat3d::identity()};
+    out.target_sdf = std::move(in->sdf);
+    out.to_source = to_voxel_units(out.target_sdf);
     out.gt_surface = std::move(in->mesh);
     out.ground_truth = "mesh";
     if (in->kind == InputKind::Step && !in->solid.empty()) {
       out.ground_truth = "solid";
       out.gt_solid = in->solid;
     }
-    for (float& v : g.values()) v = float(v / scale);
-    g.set_origin({0, 0, 0});
-    g.set_spacing(1.0);
-    out.target_sdf = std::move(g);
-    const CanonicalTransform to_source = out.to_source;
-    fine = [&out, to_source, &opt]() -> Expected<std::shared_ptr<const FineOccupancy>> {
-      auto f = fine_occupancy_from_mesh(out.gt_surface, to_source, opt.fine_resolution);
-      if (!f) return f.error();
-      return std::make_shared<const FineOccupancy>(std::move(f->fine));
-    };
+    fine = mesh_fine_maker(out.gt_surface, out.to_source, opt);
   }
   if (auto st = finish(out, job.round, job.input, opt, fine); !st) return st.error();
   return out;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 
@@ -472,6 +473,29 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
     std::swap(current, trial);
     return false;
   };
+  // A plane shared by `uses` set to `value` in each extrusion (and the voxelizer); the least thickness
+  // of those extrusions with it there; its name in the report ("extrusion 0 end=extrusion 1 start").
+  auto set_plane = [&](const std::vector<PlaneUse>& uses, double value) {
+    for (const PlaneUse& u : uses) {
+      ModelExtrusion& x = m.extrusions[size_t(u.e)];
+      (u.end ? x.end : x.start) = value;
+      vox.set_planes(u.e, x.start, x.end);
+    }
+  };
+  auto min_thickness = [&](const std::vector<PlaneUse>& uses, double value) {
+    double least = std::numeric_limits<double>::infinity();
+    for (const PlaneUse& u : uses) {
+      const ModelExtrusion& x = m.extrusions[size_t(u.e)];
+      least = std::min(least, u.end ? value - x.start : x.end - value);
+    }
+    return least;
+  };
+  auto plane_name = [](const std::vector<PlaneUse>& uses) {
+    std::string name;
+    for (const PlaneUse& u : uses)
+      name += (name.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");
+    return name;
+  };
   const int range = std::max(1, int(std::ceil(opt.plane_range / h)));
   for (int round = 0; round < opt.rounds; ++round) {
     const double round_start = best;
@@ -481,21 +505,8 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         const PlaneUse& u0 = uses.front();
         const double cur = u0.end ? m.extrusions[size_t(u0.e)].end : m.extrusions[size_t(u0.e)].start;
         double keep = cur;
-        auto apply = [&](double value) {
-          for (const PlaneUse& u : uses) {
-            ModelExtrusion& x = m.extrusions[size_t(u.e)];
-            (u.end ? x.end : x.start) = value;
-            vox.set_planes(u.e, x.start, x.end);
-          }
-        };
-        auto valid = [&](double value) {
-          for (const PlaneUse& u : uses) {
-            const ModelExtrusion& x = m.extrusions[size_t(u.e)];
-            const double s = u.end ? x.start : value, t = u.end ? value : x.end;
-            if (t - s < h - 1e-9) return false;
-          }
-          return true;
-        };
+        auto apply = [&](double value) { set_plane(uses, value); };
+        auto valid = [&](double value) { return min_thickness(uses, value) >= h - 1e-9; };
         // Only a fine cell centre crossed changes the cells: the boundaries are all the choices.
         const long b0 = std::lround(cur / h);
         for (long b = std::max(0L, b0 - range); b <= std::min(long(n), b0 + range); ++b) {
@@ -534,12 +545,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           keep = cur;
           best = vox.iou();
         }
-        if (std::abs(keep - cur) > 1e-9) {
-          std::string name;
-          for (const PlaneUse& u : uses)
-            name += (name.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");
-          rep.changes.push_back(name + " " + format_sig(cur) + " -> " + format_sig(keep));
-        }
+        if (std::abs(keep - cur) > 1e-9) rep.changes.push_back(plane_name(uses) + " " + format_sig(cur) + " -> " + format_sig(keep));
       }
     }
     if (opt.sketches) {
@@ -637,30 +643,13 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         if (f.sign == sign && std::abs(f.at - cur) <= opt.exact_face_range * h && f.area >= opt.exact_face_min_area * profile_area &&
             (!pick || f.area > pick->area))
           pick = &f;
-      if (!pick || std::abs(pick->at - cur) < 1e-9) continue;
-      bool ok = true;
-      for (const PlaneUse& u : uses) {
-        const ModelExtrusion& x = m.extrusions[size_t(u.e)];
-        const double s0 = u.end ? x.start : pick->at, t0 = u.end ? pick->at : x.end;
-        ok = ok && t0 - s0 > opt.exact_min_thickness;
-      }
-      if (!ok) continue;
-      auto set = [&](double value) {
-        for (const PlaneUse& u : uses) {
-          ModelExtrusion& x = m.extrusions[size_t(u.e)];
-          (u.end ? x.end : x.start) = value;
-          vox.set_planes(u.e, x.start, x.end);
-        }
-      };
-      set(pick->at);
+      if (!pick || std::abs(pick->at - cur) < 1e-9 || !(min_thickness(uses, pick->at) > opt.exact_min_thickness)) continue;
+      set_plane(uses, pick->at);
       if (!guard_ok()) {
-        set(cur);
+        set_plane(uses, cur);
         continue;
       }
-      std::string name;
-      for (const PlaneUse& u : uses)
-        name += (name.empty() ? "" : "=") + std::string("extrusion ") + std::to_string(u.e) + (u.end ? " end" : " start");
-      rep.changes.push_back(name + " " + format_sig(cur) + " -> " + format_sig(pick->at) + " (exact face)");
+      rep.changes.push_back(plane_name(uses) + " " + format_sig(cur) + " -> " + format_sig(pick->at) + " (exact face)");
       ++rep.exact_faces;
     }
   }
@@ -685,7 +674,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         struct Match {
           size_t loop, curve;
           int coord;  // 0: the edge's u, 1: its v
-          double target;
+          double at, target;
         };
         std::vector<Match> matches;
         for (size_t l = 0; l < p0.loops.size(); ++l)
@@ -712,7 +701,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
               if (f.sign == sign && std::abs(f.at - at) <= opt.exact_edge_range && f.area >= opt.exact_face_min_area * len * depth &&
                   (!pick || std::abs(f.at - at) < std::abs(pick->at - at)))
                 pick = &f;
-            if (pick && std::abs(pick->at - at) > 1e-9) matches.push_back({l, c, coord, pick->at});
+            if (pick && std::abs(pick->at - at) > 1e-9) matches.push_back({l, c, coord, at, pick->at});
           }
         if (matches.empty()) continue;
         std::vector<std::vector<bool>> matched(p0.loops.size());
@@ -766,10 +755,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         // The first simplex spans the largest move asked for, relative to the sketch's smaller side.
         const Vec2d size = profile_bounds(p0).size();
         double reach = 0;
-        for (const Match& mt : matches) {
-          const Curve2& a = p0.loops[mt.loop][mt.curve];
-          reach = std::max(reach, std::abs((mt.coord == 0 ? a.a.x : a.a.y) - mt.target));
-        }
+        for (const Match& mt : matches) reach = std::max(reach, std::abs(mt.at - mt.target));
         FitOptions fo;
         fo.max_evaluations = 250;
         fo.restarts = 1;
@@ -785,15 +771,9 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         const Cost c = cost(r->sketch.placed_profile());
         const double tol = 0.1 * h;
         if (!c.ok || c.edges > tol * tol || c.rest > tol * tol) continue;
-        ModelSketch trial = r->sketch;
-        trial.fitted_iou = x.sketches[si].fitted_iou;
-        std::swap(x.sketches[si], trial);
+        r->sketch.fitted_iou = x.sketches[si].fitted_iou;
+        if (!guarded_swap(x.sketches[si], r->sketch)) continue;
         vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-        if (!guard_ok()) {
-          std::swap(x.sketches[si], trial);
-          vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-          continue;
-        }
         rep.exact_edges += int(matches.size());
         rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
                               "): " + std::to_string(matches.size()) + " edges onto exact faces");

@@ -94,7 +94,6 @@ class ModelVoxelizer {
   mutable bool dirty_ = true;
 };
 
-/// The extent of an occupancy along each of its axes in voxel boundaries: voxels lo[a] .. hi[a] - 1
 /// The IoU-optimal set of profile columns (n², row-major by u) when column c, switched on, changes
 /// the model's intersection with the input by di[c] and its union by du[c], from `inter` and `uni`
 /// with every column off: Dinkelbach's iteration for the ratio (take the columns with di - lambda du
@@ -112,6 +111,7 @@ std::vector<uint8_t> optimal_columns(const std::vector<Gain>& di, const std::vec
 /// would otherwise take that hole as a loop of its own).
 void simplify_free_columns(std::vector<uint8_t>& mask, int n, const std::vector<uint8_t>& free);
 
+/// The extent of an occupancy along each of its axes in voxel boundaries: voxels lo[a] .. hi[a] - 1
 /// hold all of it along axis a (lo = hi = 0 when it is empty).
 struct OccupancyExtent {
   std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
