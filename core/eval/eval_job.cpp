@@ -120,6 +120,8 @@ void score_reconstruction(const ReconstructResult& r, const EvalInput& in, const
     }
   }
   rec.valid = r.valid && !r.solid.empty();
+  for (const ModelExtrusion& x : r.model.extrusions)
+    for (const ModelSketch& s : x.sketches) rec.polygons += s.sketch.family == polygon_family();
   score_intent_into(r, in, opt.intent, rec);
   if (!rec.valid) {
     rec.stage = "reconstruct";

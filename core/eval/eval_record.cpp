@@ -52,6 +52,7 @@ std::string record_to_json_line(const EvalRecord& r) {
   if (r.gt_axis_aligned) j["gt_axis_aligned"] = *r.gt_axis_aligned;
   j["subset"] = r.subset;
   if (r.thin) j["thin"] = true;
+  if (r.polygons > 0) j["polygons"] = r.polygons;
   if (!r.stage.empty()) j["stage"] = r.stage;
   if (!r.error.empty()) j["error"] = r.error;
   if (!r.ground_truth.empty()) j["ground_truth"] = r.ground_truth;
@@ -111,6 +112,7 @@ Expected<EvalRecord> record_from_json_line(const std::string& line) {
       for (auto it = t->begin(); it != t->end(); ++it)
         if (it->is_number()) r.timings_ms[it.key()] = it->get<double>();
     r.recipe = j.value("recipe", std::string());
+    r.polygons = j.value("polygons", 0);
     r.orientation = j.value("orientation", -1);
     r.gt_recipe = j.value("gt_recipe", std::string());
     if (auto e = j.find("gt_extrusions"); e != j.end() && e->is_number_integer()) r.gt_extrusions = e->get<int>();

@@ -33,6 +33,8 @@
 //                when the input shows none) and the edges filleted; the scores are of the filleted solid
 //   thin         written only when true: a thin part whose 64³ grid was made from the fine input
 //                (eval_inputs.h)
+//   polygons     written only when some: the result's free-form polygon sketches
+//                (core/infer/polygon_sketch.h)
 //   intent       the design-intent score (core/eval/intent_score.h), only for inputs whose ground truth
 //                has curves (DeepCAD / Fusion JSON): an object of counts, gt_circles / circles (found),
 //                gt_cylinders / cylinders, gt_extrusions / extrusions, gt_holes / holes (through holes),
@@ -91,6 +93,7 @@ struct EvalRecord {
   std::map<std::string, double> timings_ms;  ///< stage name -> milliseconds
   std::string recipe;                        ///< chosen recipe id, empty when none
   int orientation = -1;
+  int polygons = 0;                          ///< polygon sketches in the result
   std::string gt_recipe;
   std::optional<int> gt_extrusions;
   std::optional<bool> gt_axis_aligned;

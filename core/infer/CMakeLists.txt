@@ -19,7 +19,8 @@ endif()
 
 # Geometry side of inference (no LibTorch): profile image -> loops, envelope arrays -> planes, sketch
 # fitting by Nelder-Mead over template dimensions and pose with libslvs re-solves, sketch composition
-# (quarter turns, holes merged into their outer sketch), refinement of an assembled model against the
+# (quarter turns, holes merged into their outer sketch), free-form polygon sketches for loops no
+# template fits (polygon_sketch.h), refinement of an assembled model against the
 # input occupancy (refine_model.h) and against a fine input (fine_refine.h).
 add_library(pc_infer_geom STATIC
   profile_loops.cpp
@@ -29,6 +30,7 @@ add_library(pc_infer_geom STATIC
   refine_model.cpp
   fine_refine.cpp
   loop_choice.cpp
+  polygon_sketch.cpp
 )
 target_link_libraries(pc_infer_geom PUBLIC pc_sketch pc_model pc_recipe pc_voxel pc_common NLopt::nlopt)
 if(TARGET pc_infer)

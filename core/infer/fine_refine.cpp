@@ -12,6 +12,7 @@
 #include "core/common/format.h"
 #include "core/infer/fit_sketch.h"
 #include "core/infer/loop_choice.h"
+#include "core/infer/polygon_sketch.h"
 #include "core/infer/refine_model.h"
 #include "core/sketch/rasterize.h"
 
@@ -704,6 +705,22 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
             if (pick && std::abs(pick->at - at) > 1e-9) matches.push_back({l, c, coord, at, pick->at});
           }
         if (matches.empty()) continue;
+        if (x.sketches[si].sketch.family == polygon_family()) {
+          // A polygon's edges go straight onto their faces (polygon_sketch.h move_polygon_edges).
+          std::vector<PolygonEdgeMove> moves;
+          for (const Match& mt : matches)
+            if (mt.loop == 0) moves.push_back({mt.curve, mt.coord, mt.target});
+          int count = 0;
+          auto r = move_polygon_edges(x.sketches[si], moves, &count);
+          if (!r || count == 0) continue;
+          r->fitted_iou = x.sketches[si].fitted_iou;
+          if (!guarded_swap(x.sketches[si], *r)) continue;
+          vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+          rep.exact_edges += count;
+          rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (polygon): " +
+                                std::to_string(count) + " edges onto exact faces");
+          continue;
+        }
         std::vector<std::vector<bool>> matched(p0.loops.size());
         for (size_t l = 0; l < p0.loops.size(); ++l) matched[l].assign(p0.loops[l].size(), false);
         for (const Match& mt : matches) matched[mt.loop][mt.curve] = true;

@@ -8,6 +8,7 @@
 #include <nlopt.hpp>
 #include <optional>
 
+#include "core/infer/polygon_sketch.h"
 #include "core/sketch/solver.h"
 
 namespace prismcad {
@@ -396,7 +397,11 @@ Expected<FitResult> refit_sketch(const ModelSketch& start, const PlacedProfileSc
   st.t0 = start.translation;
   st.extent = std::max(size.x, size.y);
   st.score = &score;
-  auto r = drive_fit(st, opt, where, t_begin);
+  // A free-form polygon (polygon_sketch.h) is its outline as traced, with a dimension or two per
+  // corner: it keeps its shape and only its placement is refitted (no solve per evaluation).
+  FitOptions o = opt;
+  if (start.sketch.family == polygon_template_name()) o.fit_dimensions = false;
+  auto r = drive_fit(st, o, where, t_begin);
   if (r) r->sketch.template_name = start.template_name;
   return r;
 }

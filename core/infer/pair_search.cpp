@@ -383,7 +383,7 @@ int best_single_extrusion_pair(const HeadRanking& ranking, int axis) {
 }
 
 Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_sdf, const ReconstructOptions& opt,
-                                                       HeadRanking& ranking) {
+                                                       HeadRanking& ranking, const std::vector<SynthesizedPair>& taken) {
   const auto& orients = all_orientations();
   std::vector<std::vector<double>> bce(size_t(recipe_count()), std::vector<double>(orients.size(), -1.0));
   for (const RankedHead& p : ranking.pairs)
@@ -406,8 +406,8 @@ Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_s
     // A pair that explains the input exactly as well with as many extrusions and loops as one taken
     // already is the same explanation (B and D for a boss that D starts at the base's start): fitted once.
     bool same = false;
-    for (const SynthesizedPair& o : out)
-      same = same || (o.errors == s.errors && o.extrusions == s.extrusions && o.loops == s.loops);
+    for (const std::vector<SynthesizedPair>* list : {static_cast<const std::vector<SynthesizedPair>*>(&out), &taken})
+      for (const SynthesizedPair& o : *list) same = same || (o.errors == s.errors && o.extrusions == s.extrusions && o.loops == s.loops);
     if (same) continue;
     RankedHead h;
     for (const RankedHead& p : ranking.pairs)

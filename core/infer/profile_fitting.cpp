@@ -20,7 +20,7 @@ bool better(const LoopCandidate& a, const LoopCandidate& b) {
 
 /// Search and fits of one loop whose embedding is `emb`.
 LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
-                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t) {
+                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf) {
   auto tl = Clock::now();
   LoopResult lr;
   auto hits = nearest_entries(im.index, emb, opt.retrieval_k);
@@ -76,6 +76,39 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
   }
   std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
+  // The mask's extent in voxels (its bounding box's longer side).
+  auto mask_size = [&] {
+    int lo[2] = {mask.nu(), mask.nv()}, hi[2] = {-1, -1};
+    for (int i = 0; i < mask.nu(); ++i)
+      for (int j = 0; j < mask.nv(); ++j)
+        if (mask(i, j)) {
+          lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i);
+          lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
+        }
+    return hi[0] < 0 ? 0.0 : double(std::max(hi[0] - lo[0], hi[1] - lo[1]) + 1) * std::abs(frame.scale);
+  };
+  if (sdf && opt.polygon_below > 0 && (lr.candidates.empty() || lr.candidates.front().fitted_iou < opt.polygon_below) &&
+      mask_size() >= opt.polygon_min_size) {
+    // No template fits the loop well: its own outline as a polygon sketch (polygon_sketch.h), placed
+    // where it was traced (frame coordinates are the placement's).
+    std::vector<std::pair<std::string, double>> values;
+    auto poly = polygon_sketch(*sdf, frame, opt.polygon, &values);
+    auto profile = poly ? sketch_profile(*poly) : Expected<Profile>(poly.error());
+    if (profile) {
+      LoopCandidate c;
+      c.template_name = polygon_template_name();
+      c.retrieved = false;
+      c.fitted = true;
+      c.sketch.template_name = c.template_name;
+      c.sketch.parameters = values;
+      c.sketch.sketch = std::move(*poly);
+      c.sketch.profile = std::move(*profile);
+      c.pose_iou = c.fitted_iou = c.sketch.fitted_iou = mask_iou(rasterize_mask(c.sketch.profile, frame), mask);
+      c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
+      lr.candidates.push_back(std::move(c));
+      std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
+    }
+  }
   t.fit_ms += ms_since(tf);
   lr.seconds = ms_since(tl) / 1000.0;
   return lr;
@@ -126,7 +159,7 @@ Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& 
     if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
     const ProfileLoop& loop = loops[li];
     Reconstructor::LoopTimings lt;
-    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt);
+    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt, &loop.query_sdf);
     t.retrieval_ms += lt.search_ms;
     t.fit_ms += lt.fit_ms;
     lr.extrusion = loop_extrusion[li];
@@ -162,7 +195,7 @@ Expected<std::vector<LoopResult>> fit_image_loops(const Reconstructor::Impl& im,
   for (size_t li = 0; li < pl->loops.size(); ++li) {
     const ProfileLoop& loop = pl->loops[li];
     Reconstructor::LoopTimings lt;
-    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt);
+    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt, &loop.query_sdf);
     t.retrieval_ms += lt.search_ms;
     t.fit_ms += lt.fit_ms;
     if (lr.candidates.empty()) return std::vector<LoopResult>();  // a loop nothing fits: not usable

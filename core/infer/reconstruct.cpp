@@ -198,58 +198,113 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
   // from the synthesis's profiles, built in the order of their fitted models' description length.
   if (opt.rank == RankCriterion::Synthesis && opt.head < 0) {
     if (progress) progress->report(0.15, "pair search");
-    auto ts = Clock::now();
-    auto synth = synthesis_pairs(canonical_sdf, opt, res.ranking);
-    if (!synth) return synth.error();
-    res.timings.search_ms = ms_since(ts);
-    tried.resize(res.ranking.pairs.size(), false);
-    std::vector<Trial> pool;
-    for (const SynthesizedPair& sp : *synth) {
-      if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
-      tried[size_t(sp.pair)] = true;
-      const RankedHead& pair = res.ranking.pairs[size_t(sp.pair)];
-      const std::string tag = pair_tag(pair);
-      auto loops = fit_synthesized(im, pair, sp.fit, canonical_sdf, opt, res.timings, res.fine.get());
-      if (!loops) return loops.error();
-      if (loops->empty()) {
-        res.repairs.push_back(tag + ": the synthesis profile of the base gives no loop");
-        continue;
+    // One round: the classes synthesis_pairs picks under `o` (those of `taken` left out) fitted,
+    // ordered by their fitted bits and built until one is valid.
+    std::vector<SynthesizedPair> taken;
+    auto synthesis_round = [&](const ReconstructOptions& o) -> Status {
+      auto ts = Clock::now();
+      auto synth = synthesis_pairs(canonical_sdf, o, res.ranking, taken);
+      if (!synth) return synth.error();
+      res.timings.search_ms += ms_since(ts);
+      tried.resize(res.ranking.pairs.size(), false);
+      std::vector<Trial> pool;
+      for (const SynthesizedPair& sp : *synth) {
+        if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
+        taken.push_back(sp);
+        tried[size_t(sp.pair)] = true;
+        const RankedHead& pair = res.ranking.pairs[size_t(sp.pair)];
+        const std::string tag = pair_tag(pair);
+        auto loops = fit_synthesized(im, pair, sp.fit, canonical_sdf, o, res.timings, res.fine.get());
+        if (!loops) return loops.error();
+        if (loops->empty()) {
+          res.repairs.push_back(tag + ": the synthesis profile of the base gives no loop");
+          continue;
+        }
+        Trial t;
+        t.pair = sp.pair;
+        t.loops = std::move(*loops);
+        auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick_options(o), res.timings);
+        if (!prep) {
+          res.repairs.push_back(tag + ": " + prep.error().message);
+          continue;
+        }
+        t.prep = std::move(*prep);
+        auto bits = fitted_bits(t.prep.model, canonical_sdf, o.synthesis);
+        if (!bits) return bits.error();
+        t.bits = *bits;
+        pool.push_back(std::move(t));
       }
-      Trial t;
-      t.pair = sp.pair;
-      t.loops = std::move(*loops);
-      auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick_options(opt), res.timings);
-      if (!prep) {
-        res.repairs.push_back(tag + ": " + prep.error().message);
-        continue;
+      auto bce_of = [&](const Trial& t) {
+        const double b = res.ranking.pairs[size_t(t.pair)].result.bce;
+        return b < 0 ? 1e300 : b;
+      };
+      std::stable_sort(pool.begin(), pool.end(), [&](const Trial& a, const Trial& b) {
+        if (a.bits != b.bits) return a.bits < b.bits;
+        return bce_of(a) < bce_of(b);
+      });
+      // Models within less than one parameter's bits of the best are the same length at the code's
+      // resolution (SynthesisOptions::tie_bits): the network's BCE orders them.
+      if (!pool.empty()) {
+        size_t ties = 1;
+        while (ties < pool.size() && pool[ties].bits - pool.front().bits < o.synthesis.tie_bits) ++ties;
+        std::stable_sort(pool.begin(), pool.begin() + long(ties), [&](const Trial& a, const Trial& b) { return bce_of(a) < bce_of(b); });
       }
-      t.prep = std::move(*prep);
-      auto bits = fitted_bits(t.prep.model, canonical_sdf, opt.synthesis);
-      if (!bits) return bits.error();
-      t.bits = *bits;
-      pool.push_back(std::move(t));
-    }
-    auto bce_of = [&](const Trial& t) {
-      const double b = res.ranking.pairs[size_t(t.pair)].result.bce;
-      return b < 0 ? 1e300 : b;
+      std::string line = "pairs by fitted bits (synthesis):";
+      for (const Trial& t : pool)
+        line += " " + pair_tag(res.ranking.pairs[size_t(t.pair)]).substr(5) + " " + std::to_string(long(std::lround(t.bits))) +
+                " (IoU " + std::to_string(t.prep.iou).substr(0, 5) + ")";
+      res.repairs.push_back(line);
+      return build_pool(pool);
     };
-    std::stable_sort(pool.begin(), pool.end(), [&](const Trial& a, const Trial& b) {
-      if (a.bits != b.bits) return a.bits < b.bits;
-      return bce_of(a) < bce_of(b);
-    });
-    // Models within less than one parameter's bits of the best are the same length at the code's
-    // resolution (SynthesisOptions::tie_bits): the network's BCE orders them.
-    if (!pool.empty()) {
-      size_t ties = 1;
-      while (ties < pool.size() && pool[ties].bits - pool.front().bits < opt.synthesis.tie_bits) ++ties;
-      std::stable_sort(pool.begin(), pool.begin() + long(ties), [&](const Trial& a, const Trial& b) { return bce_of(a) < bce_of(b); });
+    if (Status st = synthesis_round(opt); !st) return st.error();
+    // How well a built model explains the input: its IoU with the fine input when there is one (a
+    // thin part's 64³ grid is a voxel thick where the part is thinner), else with the 64³ grid.
+    auto explained = [&](const ParametricModel& m, double grid_iou) -> double {
+      if (!res.fine || res.fine->empty()) return grid_iou;
+      auto fv = FineModelVoxelizer::create(m, *res.fine);
+      return fv ? fv->iou() : grid_iou;
+    };
+    const double first_explained = res.valid ? explained(res.model, res.model_iou) : 1.0;
+    if (res.valid && first_explained < opt.synthesis_retry_below && opt.synthesis_wide_combinations > opt.synthesis.max_combinations) {
+      // The model kept explains the input poorly: search again with more plane assignments per pair
+      // (a join or cut along another axis gets the layer planes too) and keep the model that explains
+      // the input better by a clear margin (synthesis_retry_margin).
+      struct Kept {
+        int pair;
+        std::vector<LoopResult> loops;
+        ParametricModel model;
+        CadSolid solid;
+        double model_iou;
+        RefineReport refine;
+        std::vector<std::string> relations;
+      } first{res.pair, std::move(res.loops), std::move(res.model), res.solid, res.model_iou, res.refine, std::move(res.relations)};
+      ReconstructOptions wide = opt;
+      wide.synthesis.max_combinations = opt.synthesis_wide_combinations;
+      wide.synthesis_single = false;
+      res.repairs.push_back("IoU with the input " + std::to_string(first_explained).substr(0, 5) + " below " +
+                            std::to_string(opt.synthesis_retry_below).substr(0, 4) + ": the pair search again with up to " +
+                            std::to_string(wide.synthesis.max_combinations) + " plane assignments per pair");
+      have = false;
+      res.valid = false;
+      if (Status st = synthesis_round(wide); !st) return st.error();
+      const double wide_explained = res.valid ? explained(res.model, res.model_iou) : 0.0;
+      if (res.valid && wide_explained > first_explained + opt.synthesis_retry_margin) {
+        res.repairs.push_back(pair_tag(res.ranking.pairs[size_t(res.pair)]) + ": kept from the wider search (IoU with the input " +
+                              std::to_string(wide_explained).substr(0, 5) + " against " + std::to_string(first_explained).substr(0, 5) + ")");
+      } else {
+        res.pair = first.pair;
+        res.loops = std::move(first.loops);
+        res.model = std::move(first.model);
+        res.solid = first.solid;
+        res.valid = true;
+        res.model_iou = first.model_iou;
+        res.refine = first.refine;
+        res.relations = std::move(first.relations);
+        have = true;
+        res.repairs.push_back("the wider search explains the input no better (IoU " + std::to_string(wide_explained).substr(0, 5) +
+                              "): the first model kept");
+      }
     }
-    std::string line = "pairs by fitted bits (synthesis):";
-    for (const Trial& t : pool)
-      line += " " + pair_tag(res.ranking.pairs[size_t(t.pair)]).substr(5) + " " + std::to_string(long(std::lround(t.bits))) +
-              " (IoU " + std::to_string(t.prep.iou).substr(0, 5) + ")";
-    res.repairs.push_back(line);
-    if (Status st = build_pool(pool); !st) return st.error();
   }
 
   size_t next = 0;
@@ -304,7 +359,7 @@ Expected<LoopResult> Reconstructor::fit_loop(const Grid2u8& mask, const Grid2f& 
   auto emb = impl_->ae.encode({sdf});
   if (!emb) return emb.error().context("fit loop: embedding");
   t.embed_ms = ms_since(t0);
-  LoopResult lr = fit_one(*impl_, mask, frame, emb->front(), opt, t);
+  LoopResult lr = fit_one(*impl_, mask, frame, emb->front(), opt, t, &sdf);
   if (timings) *timings = t;
   return lr;
 }

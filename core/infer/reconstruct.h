@@ -27,6 +27,7 @@
 #include "core/infer/fit_sketch.h"
 #include "core/infer/head_selection.h"
 #include "core/infer/loop_choice.h"
+#include "core/infer/polygon_sketch.h"
 #include "core/infer/pair_search.h"
 #include "core/infer/profile_loops.h"
 #include "core/infer/refine_model.h"
@@ -71,6 +72,15 @@ struct ReconstructOptions {
   /// (recipe A), the best-scored one is fitted besides them, so the fitted description lengths always
   /// weigh the simplest explanation too (false: only the synthesis_pairs best, as before).
   bool synthesis_single = true;
+  /// With rank == Synthesis: when the model kept explains the input with an IoU below this (with the
+  /// fine input when there is one, else with the 64³ grid), the search runs again wider (plane
+  /// assignments up to synthesis_wide_combinations per pair, so that orthogonal extrusions get the
+  /// layer planes too), the synthesis_pairs best classes not fitted yet are fitted and built, and the
+  /// wider search's model is kept when its IoU is higher by more than synthesis_retry_margin.
+  /// 0: no second search.
+  double synthesis_retry_below = 0.9;
+  int synthesis_wide_combinations = 256;
+  double synthesis_retry_margin = 0.01;
   int head = -1;          ///< >= 0: use this recipe index instead of the best-ranked head
   int orientation = -1;   ///< >= 0: with `head`, this index into all_orientations() (else the head's best)
   int retrieval_k = 10;   ///< nearest variations retrieved per loop
@@ -84,6 +94,15 @@ struct ReconstructOptions {
   /// Candidates are ranked by fitted IoU minus this much per driving dimension, so that of two fits
   /// about as good the simpler sketch wins (a circle over a pentagon fitted to a circle).
   double dimension_penalty = 0.002;
+  /// A loop whose best template fits its mask with an IoU below this also gets a free-form polygon
+  /// candidate (polygon_sketch.h: its outline's corners, edges horizontal or vertical where they are),
+  /// ranked and chosen with the others (its many dimensions cost it dimension_penalty and the loop
+  /// choice's per_dimension each). 0: never.
+  double polygon_below = 0.9;
+  /// ... and whose mask spans at least this many voxels (its bounding box's longer side): a smaller
+  /// loop is a few voxels a template reads better than its traced pixels (a small hole is a circle).
+  double polygon_min_size = 8.0;
+  PolygonSketchOptions polygon;
   /// Loops taken from the input's profile (input_profiles, single_extrusion_pairs) choose between
   /// their candidates by the distance of each boundary to the input's surface (loop_choice.h), not by
   /// pixel IoU alone: the candidates within loop_choice.iou_window of the best are refitted to the

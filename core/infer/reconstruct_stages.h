@@ -75,9 +75,9 @@ struct SynthesizedPair {
 /// each of the ranking's pairs gets its class's synthesis_bits, and the opt.synthesis_pairs best
 /// classes are appended to the ranking as synthesized pairs (envelopes from their planes), best first;
 /// a class that scores exactly as one taken (errors, extrusions, loops) is the same explanation and
-/// is skipped.
+/// is skipped, and so is one that scores as a pair of `taken` (those fitted already).
 Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_sdf, const ReconstructOptions& opt,
-                                                       HeadRanking& ranking);
+                                                       HeadRanking& ranking, const std::vector<SynthesizedPair>& taken = {});
 
 // ---- profile fitting (profile_fitting.cpp) ----
 
@@ -87,9 +87,10 @@ struct PairAttempt {
 };
 
 bool better(const LoopCandidate& a, const LoopCandidate& b);
-/// Search and fits of one loop whose embedding is `emb`.
+/// Search and fits of one loop whose embedding is `emb`; with `sdf` (the loop's query SDF, the mask's
+/// frame) a loop no template fits well also gets a polygon candidate (ReconstructOptions::polygon_below).
 LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
-                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t);
+                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf = nullptr);
 /// Loops, retrieval and fits of one pair's decoded profile images.
 Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& pair, const ReconstructOptions& opt,
                                ReconstructTimings& t, const Progress* progress);

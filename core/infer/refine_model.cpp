@@ -48,6 +48,15 @@ Expected<ModelVoxelizer> ModelVoxelizer::create(const ParametricModel& m, const 
     for (int k = 0; k < kN; ++k) w |= uint64_t(col[k] != 0) << k;
     v.input_[c] = w;
   }
+  // Packed along x (word 64 j + k, bit i) and along y (word 64 k + i, bit j).
+  for (auto& in : v.input_xy_) in.assign(kCells, 0);
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j)
+      for (int k = 0; k < kN; ++k)
+        if (rec(i, j, k)) {
+          v.input_xy_[0][size_t(j) * kN + size_t(k)] |= uint64_t(1) << i;
+          v.input_xy_[1][size_t(k) * kN + size_t(i)] |= uint64_t(1) << j;
+        }
   for (size_t e = 0; e < m.extrusions.size(); ++e) {
     const ModelExtrusion& mx = m.extrusions[e];
     Extrusion x;
@@ -91,29 +100,33 @@ std::vector<uint8_t> ModelVoxelizer::extrusion_mask(const ModelExtrusion& x) {
 
 namespace {
 
-/// Words (bit k of word 64 i + j: voxel (i, j, k)) of one extrusion: profile `p` (64², by u) between
-/// the planes, along `axis`.
-void extrusion_words(int axis, const std::vector<uint8_t>& p, double start, double end, std::vector<uint64_t>& words) {
+/// Words of one extrusion, profile `p` (64², by u) between the planes, along `axis`, packed along
+/// `layout`: bit l of word 64 a + b is the voxel whose coordinate along `layout` is l and whose
+/// coordinates along the next two axes (cyclic: x -> y -> z -> x) are a and b. Layout z is the
+/// voxelizer's own (bit k of word 64 i + j: voxel (i, j, k)). Along its own axis a word is one profile
+/// column (word p = the slab where p is inside); along the others one row or column of the profile.
+void extrusion_words(int axis, const std::vector<uint8_t>& p, double start, double end, std::vector<uint64_t>& words,
+                     int layout = int(Axis::Z)) {
   words.assign(kCells, 0);
   const uint64_t slab = slab_bits(start, end);
   const auto inside = [&](int k) { return (slab >> k) & 1u; };
-  if (axis == int(Axis::Z)) {  // (u, v) = (x, y)
+  if (axis == layout) {
     for (size_t c = 0; c < kCells; ++c)
       if (p[c]) words[c] = slab;
-  } else if (axis == int(Axis::X)) {  // (u, v) = (y, z): a word's bits are one profile row
+  } else if (axis == (layout + 1) % 3) {  // word (a, b): a along the axis, b = the profile's u: row b
+    std::vector<uint64_t> row(kN, 0);
+    for (int u = 0; u < kN; ++u)
+      for (int v = 0; v < kN; ++v) row[size_t(u)] |= uint64_t(p[size_t(u) * kN + size_t(v)] != 0) << v;
+    for (int a = 0; a < kN; ++a)
+      if (inside(a))
+        for (int b = 0; b < kN; ++b) words[size_t(a) * kN + size_t(b)] = row[size_t(b)];
+  } else {  // word (a, b): a = the profile's v, b along the axis: column a
     std::vector<uint64_t> col(kN, 0);
-    for (int j = 0; j < kN; ++j)
-      for (int k = 0; k < kN; ++k) col[size_t(j)] |= uint64_t(p[size_t(j) * kN + size_t(k)] != 0) << k;
-    for (int i = 0; i < kN; ++i)
-      if (inside(i))
-        for (int j = 0; j < kN; ++j) words[size_t(i) * kN + size_t(j)] = col[size_t(j)];
-  } else {  // Y: (u, v) = (z, x)
-    std::vector<uint64_t> col(kN, 0);
-    for (int i = 0; i < kN; ++i)
-      for (int k = 0; k < kN; ++k) col[size_t(i)] |= uint64_t(p[size_t(k) * kN + size_t(i)] != 0) << k;
-    for (int j = 0; j < kN; ++j)
-      if (inside(j))
-        for (int i = 0; i < kN; ++i) words[size_t(i) * kN + size_t(j)] = col[size_t(i)];
+    for (int v = 0; v < kN; ++v)
+      for (int u = 0; u < kN; ++u) col[size_t(v)] |= uint64_t(p[size_t(u) * kN + size_t(v)] != 0) << u;
+    for (int b = 0; b < kN; ++b)
+      if (inside(b))
+        for (int a = 0; a < kN; ++a) words[size_t(a) * kN + size_t(b)] = col[size_t(a)];
   }
 }
 
@@ -138,7 +151,18 @@ void apply_op(int op, const std::vector<uint64_t>& w, std::vector<uint64_t>& m) 
 void ModelVoxelizer::rebuild(int e) {
   Extrusion& x = x_[size_t(e)];
   extrusion_words(x.axis, x.mask, x.start, x.end, x.words);
+  x.along_xy_ok = {false, false};
   dirty_ = true;
+}
+
+const std::vector<uint64_t>& ModelVoxelizer::layout_words(int e, int layout) const {
+  const Extrusion& x = x_[size_t(e)];
+  if (layout == int(Axis::Z)) return x.words;
+  if (!x.along_xy_ok[size_t(layout)]) {
+    extrusion_words(x.axis, x.mask, x.start, x.end, x.along_xy[size_t(layout)], layout);
+    x.along_xy_ok[size_t(layout)] = true;
+  }
+  return x.along_xy[size_t(layout)];
 }
 
 double ModelVoxelizer::set_optimal_profiles(const std::vector<std::vector<uint8_t>>& neutral, const std::vector<BoolOp>& ops,
@@ -175,40 +199,29 @@ double ModelVoxelizer::set_optimal_profiles(const std::vector<std::vector<uint8_
 
 std::vector<uint8_t> ModelVoxelizer::optimal_profile(int e) const {
   const Extrusion& xe = x_[size_t(e)];
-  // The model with extrusion e's profile full (every column on) and empty.
+  // In the words packed along the extrusion's axis, word p is the voxels of profile column p: the
+  // model with extrusion e's profile full (every column on) and empty.
+  const int layout = xe.axis;
+  const std::vector<uint64_t>& input = layout == int(Axis::Z) ? input_ : input_xy_[size_t(layout)];
   std::vector<uint64_t> full, on(kCells, 0), off(kCells, 0);
-  extrusion_words(xe.axis, std::vector<uint8_t>(kCells, 1), xe.start, xe.end, full);
+  extrusion_words(xe.axis, std::vector<uint8_t>(kCells, 1), xe.start, xe.end, full, layout);
   const std::vector<uint64_t> none(kCells, 0);
   for (size_t i = 0; i < x_.size(); ++i) {
-    apply_op(x_[i].op, int(i) == e ? full : x_[i].words, on);
-    apply_op(x_[i].op, int(i) == e ? none : x_[i].words, off);
+    const std::vector<uint64_t>& w = int(i) == e ? full : layout_words(int(i), layout);
+    apply_op(x_[i].op, w, on);
+    apply_op(x_[i].op, int(i) == e ? none : w, off);
   }
   // Per profile column: the change of intersection and union when it is on. Outside the slab both
   // models agree, so whole voxel columns can be summed.
   std::vector<long> di(kCells, 0), du(kCells, 0);
   long i_off = 0, u_off = 0;
   for (size_t c = 0; c < kCells; ++c) {
-    const uint64_t in = input_[c];
-    i_off += __builtin_popcountll(off[c] & in);
-    u_off += __builtin_popcountll(off[c] | in);
-    if (xe.axis == int(Axis::Z)) {
-      di[c] = __builtin_popcountll(on[c] & in) - __builtin_popcountll(off[c] & in);
-      du[c] = __builtin_popcountll(on[c] | in) - __builtin_popcountll(off[c] | in);
-      continue;
-    }
-    const uint64_t ci = (on[c] & in) ^ (off[c] & in), cu = (on[c] | in) ^ (off[c] | in);
-    if (!(ci | cu)) continue;
-    const int i = int(c / kN), j = int(c % kN);
-    for (int k = 0; k < kN; ++k) {
-      const int bi = int((ci >> k) & 1u), bu = int((cu >> k) & 1u);
-      if (!(bi | bu)) continue;
-      // Along x the column is (u, v) = (j, k); along y it is (k, i). "on" only adds voxels for a join
-      // and only removes them for a cut or an intersection: the sign follows from which model has the bit.
-      const size_t p = xe.axis == int(Axis::X) ? size_t(j) * kN + size_t(k) : size_t(k) * kN + size_t(i);
-      const int si = ((on[c] & in) >> k) & 1u ? 1 : -1, su = ((on[c] | in) >> k) & 1u ? 1 : -1;
-      di[p] += bi * si;
-      du[p] += bu * su;
-    }
+    const uint64_t in = input[c];
+    const long oi = __builtin_popcountll(off[c] & in), ou = __builtin_popcountll(off[c] | in);
+    i_off += oi;
+    u_off += ou;
+    di[c] = __builtin_popcountll(on[c] & in) - oi;
+    du[c] = __builtin_popcountll(on[c] | in) - ou;
   }
   return optimal_columns(di, du, i_off, u_off, kN);
 }
@@ -244,39 +257,46 @@ template std::vector<uint8_t> optimal_columns<int32_t>(const std::vector<int32_t
 void simplify_free_columns(std::vector<uint8_t>& mask, int n, const std::vector<uint8_t>& free) {
   const size_t cells = size_t(n) * size_t(n);
   if (mask.size() != cells || free.size() != cells) return;
-  std::vector<int> seen(cells, 0);
+  // A component changes only when all of its cells are free, so the floods start at free cells and
+  // run through free cells only: meeting a cell of the same value that is not free (or the border,
+  // for a hole) rules the whole component out. Cells a flood reached are not started from again.
+  std::vector<uint8_t> seen(cells, 0);
   std::vector<size_t> stack, comp;
-  // Components of cells whose mask is `value` (8- or 4-connected); `apply` decides each.
   auto sweep = [&](uint8_t value, bool eight, bool enclosed_only) {
     std::fill(seen.begin(), seen.end(), 0);
     for (size_t s0 = 0; s0 < cells; ++s0) {
-      if (seen[s0] || (mask[s0] != 0) != (value != 0)) continue;
+      if (!free[s0] || seen[s0] || (mask[s0] != 0) != (value != 0)) continue;
       comp.clear();
       stack.assign(1, s0);
       seen[s0] = 1;
-      bool border = false, all_free = true;
+      bool keep = true;  // every cell of the component free (and, for a hole, off the border)
       while (!stack.empty()) {
         const size_t c = stack.back();
         stack.pop_back();
         comp.push_back(c);
         const int u = int(c / size_t(n)), v = int(c % size_t(n));
-        border = border || u == 0 || v == 0 || u == n - 1 || v == n - 1;
-        all_free = all_free && free[c];
+        if (enclosed_only && (u == 0 || v == 0 || u == n - 1 || v == n - 1)) keep = false;
         for (int du = -1; du <= 1; ++du)
           for (int dv = -1; dv <= 1; ++dv) {
             if ((du == 0 && dv == 0) || (!eight && du != 0 && dv != 0)) continue;
             const int a = u + du, b = v + dv;
             if (a < 0 || b < 0 || a >= n || b >= n) continue;
             const size_t q = size_t(a) * size_t(n) + size_t(b);
-            if (seen[q] || (mask[q] != 0) != (value != 0)) continue;
+            if ((mask[q] != 0) != (value != 0)) continue;
+            if (!free[q]) {
+              keep = false;
+              continue;
+            }
+            if (seen[q]) continue;
             seen[q] = 1;
             stack.push_back(q);
           }
       }
-      if (all_free && !(enclosed_only && border))
+      if (keep)
         for (size_t c : comp) mask[c] = value ? 0 : 1;
     }
   };
+  if (std::none_of(free.begin(), free.end(), [](uint8_t f) { return f != 0; })) return;
   sweep(0, true, true);    // free holes filled
   sweep(1, false, false);  // free islands cleared
 }

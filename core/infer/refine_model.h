@@ -37,6 +37,8 @@ namespace prismcad {
 /// Booleans of "the profile contains the voxel centre in (u, v) and start <= centre <= end along the
 /// axis" say so: the point-sampled voxelization of voxelize_recipe) compared with an input occupancy.
 /// Voxels are packed along recipe-frame z: bit k of word 64 i + j is voxel (i, j, k). 64³ grids only.
+/// The optimal profile of an extrusion along x or y works on the same voxels packed along its axis,
+/// so that each profile column is one word there as it is along z.
 class ModelVoxelizer {
  public:
   /// For model `m` (its recipe, orientation and extrusions) against the input `canonical_sdf` (64³,
@@ -81,15 +83,21 @@ class ModelVoxelizer {
  private:
   void rebuild(int e);
   void combine() const;
+  /// Extrusion e's words packed along `layout` (extrusion_words in the .cpp; layout z is `words`),
+  /// made when first asked for after a change.
+  const std::vector<uint64_t>& layout_words(int e, int layout) const;
   struct Extrusion {
     int axis = 2;
     int op = 0;
     double start = 0, end = 0;
     std::vector<uint8_t> mask;
     std::vector<uint64_t> words;
+    mutable std::array<std::vector<uint64_t>, 2> along_xy;  ///< packed along x and along y
+    mutable std::array<bool, 2> along_xy_ok{false, false};
   };
   std::vector<Extrusion> x_;
   std::vector<uint64_t> input_;
+  std::array<std::vector<uint64_t>, 2> input_xy_;  ///< the input packed along x and along y
   mutable std::vector<uint64_t> model_;
   mutable bool dirty_ = true;
 };

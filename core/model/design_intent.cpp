@@ -128,11 +128,34 @@ bool swap_in_once(const ModelSketch& s, const SketchRelation& rel, ModelSketch& 
       if (loop_point_distance(p.loops[l], p0->loops[l]) > 1e-6 * size) return true;
     return false;
   };
-  // Constraints that position the movable loops and nothing else.
+  // Constraints that position the movable loops and nothing else. One whose points (a line's ends
+  // included) all lie on loops that must stay still cannot change without moving them: not tried
+  // (a polygon's sides, every template's outer dimensions), which saves a solve each.
+  std::vector<uint8_t> still(base.points.size(), 0);
+  auto mark = [&](PointId p) {
+    if (p.valid() && size_t(p.v) < still.size()) still[size_t(p.v)] = 1;
+  };
+  for (size_t l = 0; l < base.loops.size(); ++l) {
+    if (is_movable(l)) continue;
+    for (const EntityRef& r : base.loops[l].curves) {
+      if (r.kind == EntityKind::Line) mark(base.line(LineId(r.index)).a), mark(base.line(LineId(r.index)).b);
+      if (r.kind == EntityKind::Arc) mark(base.arc(ArcId(r.index)).center), mark(base.arc(ArcId(r.index)).start), mark(base.arc(ArcId(r.index)).end);
+      if (r.kind == EntityKind::Circle) mark(base.circle(CircleId(r.index)).center);
+    }
+  }
+  auto only_still = [&](const Constraint& c) {
+    auto is_still = [&](PointId p) { return p.valid() && size_t(p.v) < still.size() && still[size_t(p.v)]; };
+    for (const EntityRef& r : c.refs) {
+      if (r.kind == EntityKind::Point && !is_still(PointId(r.index))) return false;
+      if (r.kind == EntityKind::Line && !(is_still(base.line(LineId(r.index)).a) && is_still(base.line(LineId(r.index)).b))) return false;
+      if (r.kind == EntityKind::Arc || r.kind == EntityKind::Circle) return false;
+    }
+    return true;
+  };
   std::vector<size_t> cands;
   for (size_t ci = 0; ci < base.constraints.size(); ++ci) {
     const Constraint& c = base.constraints[ci];
-    if (c.kind == ConstraintKind::Distance) {
+    if (c.kind == ConstraintKind::Distance && !only_still(c)) {
       if (!c.dimension.empty() && dimension_uses(base, c.dimension) != 1) continue;
       Sketch t = base;
       Constraint& tc = t.constraints[ci];
@@ -256,6 +279,9 @@ std::vector<EdgeDistance> edge_distances(const Sketch& k, const HoleCircle& h) {
     const Vec2d a = k.pos(l.a), b = k.pos(l.b), ab = b - a;
     const double len = norm(ab);
     if (!(len > 0)) continue;
+    // A free-form polygon's slanted edges trace a curve or a chamfer: distances are dimensioned to its
+    // horizontal and vertical edges only.
+    if (k.family == polygon_family() && std::fabs(ab.x) > 1e-9 * len && std::fabs(ab.y) > 1e-9 * len) continue;
     const double t = dot(h.c - a, ab) / (len * len);
     if (t < 0 || t > 1) continue;
     const double d = std::fabs(cross(ab, h.c - a)) / len;

@@ -179,6 +179,10 @@ struct Sketch {
   Status validate() const;
 };
 
+/// The family (and name) of free-form polygon sketches (core/infer/polygon_sketch.h): a loop's traced
+/// corners rather than a template of the library.
+inline const char* polygon_family() { return "polygon"; }
+
 /// Name of a constraint kind ("horizontal"), and the reverse lookup (error for an unknown name).
 const char* constraint_kind_name(ConstraintKind k);
 Expected<ConstraintKind> constraint_kind_from_name(const std::string& name);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "core/cad/cad_export.h"
@@ -417,6 +418,95 @@ TEST(Reconstruct, CancelledProgressStops) {
   auto res = reconstructor().run(c.sdf, c.transform, {}, &p);
   ASSERT_FALSE(res);
   EXPECT_EQ(res.error().kind, ErrorKind::Cancelled);
+}
+
+// SDF of a box [lo, hi] (voxel units, negative inside).
+double box_sdf(const double p[3], const double lo[3], const double hi[3]) {
+  double out = 0, in = -1e9;
+  for (int a = 0; a < 3; ++a) {
+    const double q = std::max(lo[a] - p[a], p[a] - hi[a]);
+    out += std::max(q, 0.0) * std::max(q, 0.0);
+    in = std::max(in, q);
+  }
+  return std::sqrt(out) + std::min(in, 0.0);
+}
+
+TEST(Reconstruct, APlateWithAHoledRibAcrossItIsTwoExtrusions) {
+  // A plate (z 40-46) with a rib hanging below it (y 28-34, z 6-40) through which two round holes run
+  // along y: the plate along z and the holed rib along another axis.
+  Grid3f g(64, 64, 64, 0.0f);
+  const double plo[3] = {4, 4, 40}, phi[3] = {60, 60, 46}, rlo[3] = {6, 28, 6}, rhi[3] = {58, 34, 40};
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const double p[3] = {i + 0.5, j + 0.5, k + 0.5};
+        double rib = box_sdf(p, rlo, rhi);
+        for (double x : {20.0, 44.0}) rib = std::max(rib, -(std::hypot(p[0] - x, p[2] - 22.0) - 5.0));
+        g(i, j, k) = float(std::min(box_sdf(p, plo, phi), rib));
+      }
+  auto c = to_canonical(g);
+  ASSERT_TRUE(c);
+  auto first = reconstructor().run(c->sdf, c->transform);
+  ASSERT_TRUE(first && first->valid);
+  std::printf("recipe %c, model IoU %.4f\n", first->model.recipe_row().id, first->model_iou);
+  EXPECT_GT(first->model_iou, 0.95);
+  std::set<int> axes;
+  for (const ModelExtrusion& x : first->model.extrusions)
+    if (!x.sketches.empty()) axes.insert(int(first->model.orientation.src[size_t(int(x.axis))]));
+  EXPECT_GE(axes.size(), 2u);  // the plate's axis and the rib's
+  // A search told that no model explains the input well enough (synthesis_retry_below above 1) runs
+  // again wider; a model no better than the first by the margin leaves the first in place.
+  ReconstructOptions always;
+  always.synthesis_retry_below = 1.5;
+  auto again = reconstructor().run(c->sdf, c->transform, always);
+  ASSERT_TRUE(again && again->valid);
+  bool searched = false, first_kept = false, wider_kept = false;
+  for (const std::string& r : again->repairs) {
+    searched = searched || r.find("the pair search again with up to 256 plane assignments") != std::string::npos;
+    first_kept = first_kept || r.find("the first model kept") != std::string::npos;
+    wider_kept = wider_kept || r.find("kept from the wider search") != std::string::npos;
+  }
+  EXPECT_TRUE(searched);
+  EXPECT_NE(first_kept, wider_kept);
+  if (first_kept) {
+    EXPECT_EQ(again->model.recipe, first->model.recipe);
+    EXPECT_DOUBLE_EQ(again->model_iou, first->model_iou);
+  } else {
+    EXPECT_GT(again->model_iou, first->model_iou + always.synthesis_retry_margin);
+  }
+}
+
+TEST(Reconstruct, ALoopNoTemplateFitsComesBackAsAPolygonSketch) {
+  // A trough: half an annulus (radii 14 and 18 about (32, 40) in x, z) with a lip on one side, 50
+  // voxels long along y. No template is such a section; its outline is.
+  Grid3f g(64, 64, 64, 0.0f);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const double p[3] = {i + 0.5, j + 0.5, k + 0.5};
+        const double r = std::hypot(p[0] - 32, p[2] - 40);
+        double d = std::max(std::abs(r - 16.0) - 2.0, p[2] - 40.0);  // the lower half annulus
+        const double lip_lo[3] = {46, -100, 40}, lip_hi[3] = {58, 100, 44};
+        d = std::min(d, box_sdf(p, lip_lo, lip_hi));
+        d = std::max(d, std::max(7.0 - p[1], p[1] - 57.0));
+        g(i, j, k) = float(d);
+      }
+  auto c = to_canonical(g);
+  ASSERT_TRUE(c);
+  auto res = reconstructor().run(c->sdf, c->transform);
+  ASSERT_TRUE(res && res->valid);
+  std::printf("recipe %c, model IoU %.4f\n", res->model.recipe_row().id, res->model_iou);
+  EXPECT_GT(res->model_iou, 0.9);
+  int polygons = 0;
+  for (const ModelExtrusion& x : res->model.extrusions)
+    for (const ModelSketch& s : x.sketches) {
+      std::printf("  sketch %s, %zu dimensions\n", s.template_name.c_str(), s.parameters.size());
+      if (s.template_name == polygon_template_name()) {
+        ++polygons;
+        EXPECT_LE(int(s.sketch.lines.size()), ReconstructOptions{}.polygon.max_vertices + 1);
+      }
+    }
+  EXPECT_GE(polygons, 1);
 }
 
 TEST(Reconstruct, SheetsComeBackAtTheirThicknessFromTheExactFaces) {

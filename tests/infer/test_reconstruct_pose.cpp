@@ -261,7 +261,7 @@ struct Outcome {
 
 /// load_input -> canonical_grid -> input_transform -> Reconstructor::run with load_input's fine input
 /// (as `prismcad reconstruct` does), scored against `truth`.
-Outcome reconstruct_file(const std::string& path, AlignMode mode, const ReferenceSolid& truth) {
+Outcome reconstruct_file(const std::string& path, AlignMode mode, const ReferenceSolid& truth, bool polygons = true) {
   Outcome o;
   const auto t0 = std::chrono::steady_clock::now();
   InputOptions io;
@@ -276,6 +276,7 @@ Outcome reconstruct_file(const std::string& path, AlignMode mode, const Referenc
   // retry of exact_iou, so the pose could not be scored on it.
   ReconstructOptions opt;
   opt.rank = RankCriterion::Bce;
+  if (!polygons) opt.polygon_below = 0;
   auto res = reconstructor().run(c->sdf, input_transform(*in, c->transform), opt, nullptr, in->fine);
   if (!res) return o.error = res.error().message, o;
   o.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -429,7 +430,9 @@ TEST_P(PosedPart, RotatedCopyReconstructsAsWellAsTheUnrotatedPartInItsPose) {
   EXPECT_GT(same->iou, 0.9999);
 
   // Scan-like: the rotated tessellation with Gaussian vertex noise (0.5% of the size) and 2% of the
-  // triangles removed comes out within 0.05 exact IoU of the clean result.
+  // triangles removed comes out within 0.05 exact IoU of the clean result made from the templates
+  // alone. (A clean input's outline may also be traced as a polygon sketch, which noise rules out: the
+  // L bracket's clean STL gains 0.82 -> 0.96 from it, the noisy one keeps its template.)
   const TriMesh noisy = scan_like(p.rotated_mesh, kParts[k].seed + 7);
   ASSERT_GT(noisy.triangles.size(), 10 * p.rotated_mesh.triangles.size());
   std::printf("%s noisy: %zu triangles (the tessellation has %zu)\n", name, noisy.triangles.size(), p.rotated_mesh.triangles.size());
@@ -439,7 +442,11 @@ TEST_P(PosedPart, RotatedCopyReconstructsAsWellAsTheUnrotatedPartInItsPose) {
   print_outcome(name, "noisy rotated STL, auto", n, p);
   EXPECT_TRUE(n.alignment.rotated);
   EXPECT_LT(frame_error_degrees(n.alignment.rotation, p.q.transposed()), 1.0);
-  EXPECT_GE(n.iou, stl_auto.iou - 0.05);
+  const Outcome templates = reconstruct_file(p.rotated_stl, AlignMode::Auto, p.truth_rotated, false);
+  ASSERT_TRUE(templates.ok) << templates.error;
+  print_outcome(name, "rotated STL, auto, templates only", templates, p);
+  EXPECT_GE(n.iou, templates.iou - 0.05);
+  EXPECT_GE(stl_auto.iou, templates.iou - 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Parts, PosedPart, ::testing::Values(size_t(0), size_t(1), size_t(2)),

@@ -1,0 +1,706 @@
+#include "core/infer/polygon_sketch.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/sketch/solver.h"
+
+namespace prismcad {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double polygon_area(const std::vector<Vec2d>& p) {
+  double a = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec2d& q = p[i];
+    const Vec2d& r = p[(i + 1) % p.size()];
+    a += q.x * r.y - r.x * q.y;
+  }
+  return 0.5 * a;
+}
+
+double segment_distance(Vec2d q, Vec2d a, Vec2d b) {
+  const Vec2d d = b - a;
+  const double len2 = d.x * d.x + d.y * d.y;
+  double t = len2 > 0 ? ((q.x - a.x) * d.x + (q.y - a.y) * d.y) / len2 : 0.0;
+  t = std::max(0.0, std::min(1.0, t));
+  return norm(q - (a + d * t));
+}
+
+/// Douglas-Peucker of the open chain p[i0..i1] (indices mod n): the kept indices, i1 excluded.
+void simplify_chain(const std::vector<Vec2d>& p, size_t i0, size_t i1, double tol, std::vector<size_t>& out) {
+  const size_t n = p.size();
+  const size_t len = (i1 + n - i0) % n;
+  out.push_back(i0);
+  if (len < 2) return;
+  double worst = -1;
+  size_t at = i0;
+  for (size_t s = 1; s < len; ++s) {
+    const size_t k = (i0 + s) % n;
+    const double d = segment_distance(p[k], p[i0], p[i1]);
+    if (d > worst) {
+      worst = d;
+      at = k;
+    }
+  }
+  if (worst <= tol) return;
+  out.pop_back();
+  simplify_chain(p, i0, at, tol, out);
+  simplify_chain(p, at, i1, tol, out);
+}
+
+/// The corners (indices into p, in order) of a closed polyline after Douglas-Peucker at `tol`, split
+/// at its two farthest points.
+std::vector<size_t> simplify_closed(const std::vector<Vec2d>& p, double tol) {
+  const size_t n = p.size();
+  size_t a = 0, b = 0;
+  double far = -1;
+  for (size_t k = 0; k < n; ++k)
+    if (norm(p[k] - p[0]) > far) far = norm(p[k] - p[0]), a = k;
+  far = -1;
+  for (size_t k = 0; k < n; ++k)
+    if (norm(p[k] - p[a]) > far) far = norm(p[k] - p[a]), b = k;
+  std::vector<size_t> idx;
+  simplify_chain(p, a, b, tol, idx);
+  simplify_chain(p, b, a, tol, idx);
+  return idx;
+}
+
+/// A straight edge: a point on it and its unit direction.
+struct EdgeLine {
+  Vec2d at, dir;
+  double length = 0;  ///< of the chord between its corners
+};
+
+/// The least-squares line through the outline's points strictly between corners i0 and i1 (their
+/// middle 70 %, so that the rounding a traced corner has stays out), the chord when there are too few.
+EdgeLine fit_edge(const std::vector<Vec2d>& p, size_t i0, size_t i1) {
+  const size_t n = p.size();
+  const size_t len = (i1 + n - i0) % n;
+  EdgeLine e;
+  e.length = norm(p[i1] - p[i0]);
+  e.at = (p[i0] + p[i1]) * 0.5;
+  e.dir = e.length > 0 ? (p[i1] - p[i0]) / e.length : Vec2d{1, 0};
+  const size_t trim = len * 15 / 100;
+  if (len < 5) return e;
+  Vec2d c{0, 0};
+  int m = 0;
+  for (size_t s = 1 + trim; s + trim < len; ++s, ++m) c = c + p[(i0 + s) % n];
+  if (m < 3) return e;
+  c = c / double(m);
+  double sxx = 0, sxy = 0, syy = 0;
+  for (size_t s = 1 + trim; s + trim < len; ++s) {
+    const Vec2d d = p[(i0 + s) % n] - c;
+    sxx += d.x * d.x, sxy += d.x * d.y, syy += d.y * d.y;
+  }
+  const double theta = 0.5 * std::atan2(2 * sxy, sxx - syy);
+  Vec2d dir{std::cos(theta), std::sin(theta)};
+  if (dir.x * e.dir.x + dir.y * e.dir.y < 0) dir = dir * -1.0;
+  e.at = c;
+  e.dir = dir;
+  return e;
+}
+
+/// Where two edge lines meet; false when they are nearly parallel.
+bool meet(const EdgeLine& a, const EdgeLine& b, Vec2d* q) {
+  const double den = a.dir.x * b.dir.y - a.dir.y * b.dir.x;
+  if (std::abs(den) < 0.15) return false;
+  const Vec2d d = b.at - a.at;
+  const double t = (d.x * b.dir.y - d.y * b.dir.x) / den;
+  *q = a.at + a.dir * t;
+  return true;
+}
+
+/// The polygon's corners from Douglas-Peucker corners `idx` of outline `p`: each edge a least-squares
+/// line, each corner where its two edges meet (within `reach` of the traced corner, else the traced
+/// corner). An edge shorter than `chamfer` between two that meet is the rounding of a traced corner
+/// (marching squares cuts every sharp corner a little): it is dropped and its neighbours meet.
+std::vector<Vec2d> fitted_corners(const std::vector<Vec2d>& p, std::vector<size_t> idx, double chamfer, double reach,
+                                  std::vector<size_t>* kept = nullptr) {
+  for (bool changed = true; changed && idx.size() > 3;) {
+    changed = false;
+    const size_t m = idx.size();
+    std::vector<EdgeLine> e(m);
+    for (size_t i = 0; i < m; ++i) e[i] = fit_edge(p, idx[i], idx[(i + 1) % m]);
+    for (size_t i = 0; i < m; ++i) {
+      const EdgeLine& prev = e[(i + m - 1) % m];
+      const EdgeLine& next = e[(i + 1) % m];
+      Vec2d q;
+      if (e[i].length < chamfer && prev.length > e[i].length && next.length > e[i].length && meet(prev, next, &q)) {
+        idx.erase(idx.begin() + long((i + 1) % m));
+        changed = true;
+        break;
+      }
+    }
+  }
+  const size_t m = idx.size();
+  std::vector<EdgeLine> e(m);
+  for (size_t i = 0; i < m; ++i) e[i] = fit_edge(p, idx[i], idx[(i + 1) % m]);
+  std::vector<Vec2d> c(m);
+  for (size_t i = 0; i < m; ++i) {
+    Vec2d q;
+    c[i] = meet(e[(i + m - 1) % m], e[i], &q) && norm(q - p[idx[i]]) <= reach ? q : p[idx[i]];
+  }
+  if (kept) *kept = idx;
+  return c;
+}
+
+/// Corners closer than `min_edge` merged (at their midpoint), and corners whose two edges turn by less
+/// than `straight` degrees dropped; `at` (each corner's index into the outline) follows.
+void tidy_corners(std::vector<Vec2d>& c, std::vector<size_t>& at, double min_edge, double straight) {
+  for (bool changed = true; changed && c.size() > 3;) {
+    changed = false;
+    for (size_t i = 0; i < c.size() && c.size() > 3; ++i) {
+      const size_t j = (i + 1) % c.size();
+      if (norm(c[j] - c[i]) < min_edge) {
+        c[i] = (c[i] + c[j]) * 0.5;
+        c.erase(c.begin() + long(j));
+        at.erase(at.begin() + long(j));
+        changed = true;
+        break;
+      }
+      const Vec2d& prev = c[(i + c.size() - 1) % c.size()];
+      const Vec2d d0 = c[i] - prev, d1 = c[j] - c[i];
+      const double turn = std::atan2(d0.x * d1.y - d0.y * d1.x, d0.x * d1.x + d0.y * d1.y) * 180.0 / kPi;
+      if (std::abs(turn) < straight) {
+        c.erase(c.begin() + long(i));
+        at.erase(at.begin() + long(i));
+        changed = true;
+        break;
+      }
+    }
+  }
+}
+
+/// 0 free, 1 horizontal, 2 vertical: the edge's direction within `deg` of an axis.
+int axis_of(Vec2d d, double deg) {
+  const double a = std::atan2(std::abs(d.y), std::abs(d.x)) * 180.0 / kPi;  // 0..90
+  if (a <= deg) return 1;
+  if (a >= 90.0 - deg) return 2;
+  return 0;
+}
+
+double angle_between(Vec2d a, Vec2d b) {
+  const double c = (a.x * b.x + a.y * b.y) / (norm(a) * norm(b));
+  return std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / kPi;
+}
+
+double turn_degrees(Vec2d d0, Vec2d d1) {
+  return std::atan2(d0.x * d1.y - d0.y * d1.x, d0.x * d1.x + d0.y * d1.y) * 180.0 / kPi;
+}
+
+struct Circle {
+  Vec2d c;
+  double r = 0;
+};
+
+/// Least-squares circle (Kasa) through the outline's points from i0 to i1 (indices mod n, inclusive);
+/// `worst` the largest distance of a point from it. False when the points are (nearly) collinear.
+bool fit_circle(const std::vector<Vec2d>& p, size_t i0, size_t i1, Circle* out, double* worst) {
+  const size_t n = p.size();
+  const size_t len = (i1 + n - i0) % n + 1;
+  Vec2d m{0, 0};
+  for (size_t s = 0; s < len; ++s) m = m + p[(i0 + s) % n];
+  m = m / double(len);
+  // Minimise sum (x² + y² + D x + E y + F)² about the centroid: 3 x 3 normal equations.
+  double a[3][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}};
+  for (size_t s = 0; s < len; ++s) {
+    const Vec2d q = p[(i0 + s) % n] - m;
+    const double row[3] = {q.x, q.y, 1.0}, rhs = -(q.x * q.x + q.y * q.y);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) a[r][c] += row[r] * row[c];
+      a[r][3] += row[r] * rhs;
+    }
+  }
+  for (int col = 0; col < 3; ++col) {  // Gauss-Jordan with partial pivoting
+    int piv = col;
+    for (int r = col + 1; r < 3; ++r)
+      if (std::abs(a[r][col]) > std::abs(a[piv][col])) piv = r;
+    if (std::abs(a[piv][col]) < 1e-12) return false;
+    for (int c = 0; c < 4; ++c) std::swap(a[col][c], a[piv][c]);
+    for (int r = 0; r < 3; ++r) {
+      if (r == col) continue;
+      const double f = a[r][col] / a[col][col];
+      for (int c = col; c < 4; ++c) a[r][c] -= f * a[col][c];
+    }
+  }
+  const double D = a[0][3] / a[0][0], E = a[1][3] / a[1][1], F = a[2][3] / a[2][2];
+  const double r2 = 0.25 * (D * D + E * E) - F;
+  if (!(r2 > 0)) return false;
+  out->c = m + Vec2d{-0.5 * D, -0.5 * E};
+  out->r = std::sqrt(r2);
+  double w = 0;
+  for (size_t s = 0; s < len; ++s) w = std::max(w, std::abs(norm(p[(i0 + s) % n] - out->c) - out->r));
+  *worst = w;
+  return true;
+}
+
+/// One side of the outline from its corner to the next: a straight edge or an arc about `c` (turning
+/// left, counter-clockwise, when `left`).
+struct Side {
+  bool arc = false;
+  Vec2d c;
+  bool left = true;
+};
+
+/// Runs of three or more sides of the traced polygon (corners c, outline indices at) that lie on one
+/// circle within `tol` and turn one way by less than 50 degrees at each corner become arcs: the
+/// corners inside a run are dropped. The sides of the result in `sides`.
+void find_arcs(const std::vector<Vec2d>& outline, std::vector<Vec2d>& c, std::vector<size_t>& at, double tol, double min_r,
+               double max_r, std::vector<Side>& sides) {
+  const size_t m = c.size();
+  sides.assign(m, Side{});
+  if (m < 5) return;
+  std::vector<double> turn(m);
+  for (size_t k = 0; k < m; ++k) turn[k] = turn_degrees(c[k] - c[(k + m - 1) % m], c[(k + 1) % m] - c[k]);
+  // Start at the sharpest corner, so that no run wraps around it; a loop without one is no case for arcs.
+  size_t k0 = 0;
+  for (size_t k = 1; k < m; ++k)
+    if (std::abs(turn[k]) > std::abs(turn[k0])) k0 = k;
+  if (std::abs(turn[k0]) < 50) return;
+  std::vector<size_t> order(m);
+  for (size_t k = 0; k < m; ++k) order[k] = (k0 + k) % m;
+  std::vector<char> inside(m, 0);
+  struct Run {
+    size_t first;  // corner index
+    Circle circle;
+    bool left;
+  };
+  std::vector<Run> runs;
+  for (size_t j = 0; j + 3 <= m;) {
+    size_t best = 0;
+    Circle bc;
+    for (size_t e = j + 3; e <= m; ++e) {
+      bool ok = true;
+      const double sign = turn[order[(j + 1) % m]] > 0 ? 1 : -1;
+      for (size_t k = j + 1; k < e && ok; ++k) {
+        const double t = turn[order[k % m]];
+        ok = t * sign > 0.5 && std::abs(t) < 50;
+      }
+      if (!ok) break;
+      Circle cc;
+      double worst = 0;
+      if (!fit_circle(outline, at[order[j]], at[order[e % m]], &cc, &worst) || worst > std::max(tol, 0.02 * cc.r) || cc.r < min_r ||
+          cc.r > max_r)
+        break;
+      best = e;
+      bc = cc;
+    }
+    if (best) {
+      for (size_t k = j + 1; k < best; ++k) inside[order[k % m]] = 1;
+      runs.push_back({order[j], bc, turn[order[(j + 1) % m]] > 0});
+      j = best;
+    } else {
+      ++j;
+    }
+  }
+  if (runs.empty()) return;
+  std::vector<Vec2d> c2;
+  std::vector<size_t> at2;
+  std::vector<size_t> new_index(m, 0);
+  for (size_t k = 0; k < m; ++k) {
+    if (inside[k]) continue;
+    new_index[k] = c2.size();
+    c2.push_back(c[k]);
+    at2.push_back(at[k]);
+  }
+  sides.assign(c2.size(), Side{});
+  std::vector<Circle> circle(c2.size());
+  for (const Run& run : runs) circle[new_index[run.first]] = run.circle;
+  for (const Run& run : runs) sides[new_index[run.first]].arc = true;
+  // An arc's ends where its circle meets the straight edges beside it (the traced corners lie on the
+  // chords the simplification left): the foot of the perpendicular from the centre where the edge
+  // touches the circle (within tol), else the crossing nearest the traced corner.
+  const size_t m2 = c2.size();
+  for (size_t i = 0; i < m2; ++i) {
+    const size_t before = (i + m2 - 1) % m2;
+    const bool arc_in = sides[before].arc, arc_out = sides[i].arc;
+    if (arc_in == arc_out) continue;  // two edges (their corner stays) or two arcs
+    const size_t line_side = arc_in ? i : before;
+    const Circle& cc = circle[arc_in ? before : i];
+    const EdgeLine e = fit_edge(outline, at2[line_side], at2[(line_side + 1) % m2]);
+    const Vec2d foot = e.at + e.dir * dot(cc.c - e.at, e.dir);
+    const double dist = norm(cc.c - foot);
+    if (std::abs(dist - cc.r) <= tol) {
+      c2[i] = foot;
+    } else if (dist < cc.r) {
+      const double h = std::sqrt(cc.r * cc.r - dist * dist);
+      const Vec2d q0 = foot + e.dir * h, q1 = foot - e.dir * h;
+      c2[i] = norm(q0 - c2[i]) < norm(q1 - c2[i]) ? q0 : q1;
+    }
+  }
+  for (size_t r = 0; r < runs.size(); ++r) {
+    const size_t a = new_index[runs[r].first];
+    Side& sd = sides[a];
+    // The centre on the perpendicular bisector of the run's ends nearest the fitted one, so that both
+    // ends lie on the arc exactly.
+    const Vec2d s0 = c2[a], s1 = c2[(a + 1) % c2.size()], mid = (s0 + s1) * 0.5, d = s1 - s0;
+    const double len = norm(d);
+    const Vec2d nrm = len > 0 ? Vec2d{-d.y / len, d.x / len} : Vec2d{0, 0};
+    sd.c = mid + nrm * dot(runs[r].circle.c - mid, nrm);
+    sd.left = runs[r].left;
+  }
+  c = std::move(c2);
+  at = std::move(at2);
+}
+
+}  // namespace
+
+std::vector<Vec2d> outline_polyline(const Grid2f& sdf, const RasterFrame& frame) {
+  const int nu = sdf.nu(), nv = sdf.nv();
+  // Samples at pixel centres, padded by one pixel of outside so that every contour closes.
+  auto at = [&](int i, int j) -> double {
+    if (i < 0 || j < 0 || i >= nu || j >= nv) return 1.0;
+    return double(sdf(i, j));
+  };
+  // Marching squares over the cells between sample (i, j) and (i + 1, j + 1), i, j from -1. An edge
+  // crossing is keyed by its lower sample and direction; each cell links the crossings on its sides.
+  auto key = [&](int i, int j, int dir) { return (long(i + 1) * long(nv + 2) + long(j + 1)) * 2 + dir; };
+  std::map<long, Vec2d> where;
+  std::map<long, std::vector<long>> links;
+  auto crossing = [&](int i, int j, int dir) {
+    const long k = key(i, j, dir);
+    if (!where.count(k)) {
+      const double a = at(i, j), b = dir == 0 ? at(i + 1, j) : at(i, j + 1);
+      const double t = a / (a - b);
+      const Vec2d p{i + 0.5 + (dir == 0 ? t : 0.0), j + 0.5 + (dir == 1 ? t : 0.0)};
+      where[k] = frame.to_sketch(p);
+    }
+    return k;
+  };
+  auto link = [&](long a, long b) {
+    links[a].push_back(b);
+    links[b].push_back(a);
+  };
+  for (int i = -1; i < nu; ++i)
+    for (int j = -1; j < nv; ++j) {
+      const double v00 = at(i, j), v10 = at(i + 1, j), v11 = at(i + 1, j + 1), v01 = at(i, j + 1);
+      const bool in00 = v00 < 0, in10 = v10 < 0, in11 = v11 < 0, in01 = v01 < 0;
+      std::vector<long> e;  // crossings on the sides: bottom, right, top, left
+      if (in00 != in10) e.push_back(crossing(i, j, 0));
+      if (in10 != in11) e.push_back(crossing(i + 1, j, 1));
+      if (in01 != in11) e.push_back(crossing(i, j + 1, 0));
+      if (in00 != in01) e.push_back(crossing(i, j, 1));
+      if (e.size() == 2) {
+        link(e[0], e[1]);
+      } else if (e.size() == 4) {  // a saddle: the centre's sign decides which corners connect
+        const bool centre_in = (v00 + v10 + v11 + v01) < 0;
+        if (centre_in == in00) {
+          link(e[0], e[1]);
+          link(e[2], e[3]);
+        } else {
+          link(e[0], e[3]);
+          link(e[1], e[2]);
+        }
+      }
+    }
+  // Walk the loops; keep the one of largest area.
+  std::map<long, bool> used;
+  std::vector<Vec2d> best;
+  double best_area = 0;
+  for (const auto& [start, nb] : links) {
+    if (used[start]) continue;
+    std::vector<Vec2d> loop;
+    long prev = -1, cur = start;
+    while (true) {
+      used[cur] = true;
+      loop.push_back(where[cur]);
+      const std::vector<long>& n = links[cur];
+      long next = -1;
+      for (long c : n)
+        if (c != prev && !used[c]) {
+          next = c;
+          break;
+        }
+      if (next < 0) break;
+      prev = cur;
+      cur = next;
+    }
+    const double area = std::abs(polygon_area(loop));
+    if (loop.size() >= 3 && area > best_area) {
+      best_area = area;
+      best = std::move(loop);
+    }
+  }
+  if (polygon_area(best) < 0) std::reverse(best.begin(), best.end());
+  return best;
+}
+
+namespace {
+
+/// The sketch of corners `c` and sides `sides` (side i from corner i to i + 1), closed, counter-
+/// clockwise (header). Arcs are dimensioned by a radius `radiusN` and a chord `chordN`, and start
+/// tangent to the side before them where they are within 6 degrees of it (else at an angle `angleN`
+/// between the last straight edge and the line to their centre); a straight edge after an arc that is
+/// tangent to it gets the Tangent constraint instead of a direction.
+Expected<Sketch> build_outline_sketch(std::vector<Vec2d> c, std::vector<Side> sides, const PolygonSketchOptions& opt) {
+  const size_t n = c.size();
+  std::vector<int> axis(n, 0);
+  for (size_t i = 0; i < n; ++i)
+    if (!sides[i].arc) axis[i] = axis_of(c[(i + 1) % n] - c[i], opt.axis_degrees);
+  // Start at a straight edge, horizontal or vertical when there is one, so that it orients the whole;
+  // preferably one after a straight edge, so that the closing side is straight and every arc gets its
+  // start's constraint (a tangent) and its size.
+  size_t first = n;
+  for (int pass = 0; pass < 4 && first == n; ++pass)
+    for (size_t i = 0; i < n && first == n; ++i) {
+      const bool after_edge = !sides[(i + n - 1) % n].arc;
+      if (!sides[i].arc && (pass >= 2 || after_edge) && (pass % 2 == 1 || axis[i])) first = i;
+    }
+  if (first == n) return Error(ErrorKind::InvalidValue, "polygon sketch: the outline has no straight edge");
+  std::rotate(c.begin(), c.begin() + long(first), c.end());
+  std::rotate(axis.begin(), axis.begin() + long(first), axis.end());
+  std::rotate(sides.begin(), sides.begin() + long(first), sides.end());
+  // Snapped edges made exactly horizontal or vertical before the solve (the solver's start); an arc
+  // whose end moved keeps its centre on its ends' bisector.
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if (axis[i] == 1) c[i + 1].y = c[i].y;
+    if (axis[i] == 2) c[i + 1].x = c[i].x;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!sides[i].arc) continue;
+    const Vec2d s0 = c[i], s1 = c[(i + 1) % n], mid = (s0 + s1) * 0.5, d = s1 - s0;
+    const double len = norm(d);
+    if (!(len > 0)) return Error(ErrorKind::InvalidValue, "polygon sketch: an arc of zero chord");
+    const Vec2d nrm{-d.y / len, d.x / len};
+    sides[i].c = mid + nrm * dot(sides[i].c - mid, nrm);
+  }
+  const auto tangent_dir = [&](size_t i, bool at_start) {  // unit direction of travel of arc i at an end
+    const Vec2d q = at_start ? c[i] : c[(i + 1) % n];
+    const Vec2d r = q - sides[i].c;
+    const double len = norm(r);
+    const Vec2d t{-r.y / len, r.x / len};  // counter-clockwise
+    return sides[i].left ? t : t * -1.0;
+  };
+  const auto dir = [&](size_t i) {
+    const Vec2d d = c[(i + 1) % n] - c[i];
+    return d / norm(d);
+  };
+  const double tangent_sin = std::sin(6.0 * kPi / 180.0);
+  // Whether side i meets side i + 1 tangentially (at corner i + 1).
+  std::vector<char> tangent_next(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    if (!sides[i].arc && !sides[j].arc) continue;
+    const Vec2d a = sides[i].arc ? tangent_dir(i, false) : dir(i);
+    const Vec2d b = sides[j].arc ? tangent_dir(j, true) : dir(j);
+    tangent_next[i] = std::abs(a.x * b.y - a.y * b.x) < tangent_sin && dot(a, b) > 0;
+  }
+
+  Sketch s;
+  s.name = s.family = polygon_template_name();
+  s.description = "free-form outline: the loop's corners and arcs, edges horizontal or vertical where they are";
+  s.free_dof = 2;
+  std::vector<PointId> p;
+  for (size_t i = 0; i < n; ++i) p.push_back(s.add_point(c[i], "p" + std::to_string(i + 1)));
+  s.anchor = p[0];
+  std::vector<EntityRef> curve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const PointId b = p[(i + 1) % n];
+    if (sides[i].arc) {
+      const PointId ctr = s.add_point(sides[i].c, "centre" + std::to_string(i + 1));
+      curve[i] = sides[i].left ? EntityRef(s.add_arc(ctr, p[i], b, "arc" + std::to_string(i + 1)))
+                               : EntityRef(s.add_arc(ctr, b, p[i], "arc" + std::to_string(i + 1)));
+    } else {
+      curve[i] = EntityRef(s.add_line(p[i], b, "edge" + std::to_string(i + 1)));
+    }
+  }
+  SketchLoop loop;
+  for (const EntityRef& r : curve) loop.curves.push_back(r);
+  s.loops.push_back(loop);
+  auto dimension = [&](const std::string& name, DimensionUnit unit, double value, double lo, double hi) {
+    Dimension d;
+    d.name = name;
+    d.unit = unit;
+    d.value = value;
+    d.min = lo;
+    d.max = hi;
+    s.dimensions.push_back(d);
+  };
+  auto angle_dim = [&](const std::string& name, LineId a, LineId b, Vec2d da, Vec2d db) {
+    const double v = angle_between(da, db);
+    dimension(name, DimensionUnit::Angle, v, std::min(v, 0.5), std::max(v, 179.5));
+    s.constraints.push_back({ConstraintKind::Angle, {a, b}, name, 0});
+  };
+  // A closing edge that an arc before it touches tangentially is held by that tangent (its direction
+  // would meet the arc where the two only touch: a singular solve); otherwise by its own direction.
+  const bool close_tangent = sides[n - 2].arc && tangent_next[n - 2];
+  const bool close_axis = axis[n - 1] != 0 || close_tangent;
+  LineId last_line;  // the last straight edge (or construction line) before side i: angles refer to it
+  Vec2d last_dir{1, 0};
+  for (size_t i = 0; i < n; ++i) {
+    const std::string k = std::to_string(i + 1);
+    const bool closing = i + 1 == n;
+    const bool drop_size = close_axis && i + 2 == n;  // the closing edge's direction fixes this side's size
+    const bool tangent_in = i > 0 && tangent_next[i - 1];
+    if (!sides[i].arc) {
+      const LineId l(curve[i].index);
+      const Vec2d d = c[(i + 1) % n] - c[i];
+      const double len = norm(d);
+      if (closing) {
+        if (close_tangent)
+          s.constraints.push_back({ConstraintKind::Tangent, {l, curve[i - 1]}, "", 0});
+        else if (close_axis)
+          s.constraints.push_back({axis[i] == 1 ? ConstraintKind::Horizontal : ConstraintKind::Vertical, {l}, "", 0});
+        break;
+      }
+      if (!drop_size) {
+        dimension("side" + k, DimensionUnit::Length, len, len / 16, len * 16);
+        s.constraints.push_back({ConstraintKind::Distance, {l}, "side" + k, 0});
+      }
+      if (axis[i] == 1) {
+        s.constraints.push_back({ConstraintKind::Horizontal, {l}, "", 0});
+      } else if (axis[i] == 2) {
+        s.constraints.push_back({ConstraintKind::Vertical, {l}, "", 0});
+      } else if (tangent_in) {
+        s.constraints.push_back({ConstraintKind::Tangent, {l, curve[i - 1]}, "", 0});  // the line first
+      } else if (!last_line.valid()) {  // the first edge, slanted: its angle to a horizontal line
+        const PointId r = s.add_point(c[0] + Vec2d{len, 0}, "reference");
+        const LineId ref = s.add_line(p[0], r, "horizontal");
+        s.lines.back().construction = true;
+        s.constraints.push_back({ConstraintKind::Horizontal, {ref}, "", 0});
+        s.constraints.push_back({ConstraintKind::Distance, {ref}, "", len});
+        angle_dim("angle" + k, ref, l, Vec2d{1, 0}, d);
+      } else {
+        angle_dim("angle" + k, last_line, l, last_dir, d);
+      }
+      last_line = l;
+      last_dir = d;
+    } else {
+      const ArcId a(curve[i].index);
+      const double r = norm(c[i] - sides[i].c);
+      dimension("radius" + k, DimensionUnit::Length, r, r / 16, r * 16);
+      s.constraints.push_back({ConstraintKind::Radius, {a}, "radius" + k, 0});
+      if (closing) break;
+      if (tangent_in) {
+        s.constraints.push_back({ConstraintKind::Tangent, {curve[i - 1], a}, "", 0});
+      } else {
+        // The direction of its centre from its start, as an angle to the last straight edge.
+        const LineId to_centre = s.add_line(p[i], s.arc(a).center, "to_centre" + k);
+        s.lines.back().construction = true;
+        angle_dim("angle" + k, last_line, to_centre, last_dir, sides[i].c - c[i]);
+      }
+      if (!drop_size) {
+        const double chord = norm(c[(i + 1) % n] - c[i]);
+        dimension("chord" + k, DimensionUnit::Length, chord, chord / 16, chord * 16);
+        s.constraints.push_back({ConstraintKind::Distance, {p[i], p[(i + 1) % n]}, "chord" + k, 0});
+      }
+    }
+  }
+  if (Status st = s.validate(); !st) return st.error();
+  auto solved = solve_sketch(s);
+  if (!solved) return solved.error().context("polygon sketch");
+  if (!solved->solved()) return Error(ErrorKind::Solver, "polygon sketch: the outline does not solve");
+  return s;
+}
+
+}  // namespace
+
+Expected<Sketch> polygon_sketch(const Grid2f& sdf, const RasterFrame& frame, const PolygonSketchOptions& opt,
+                                std::vector<std::pair<std::string, double>>* values) {
+  const std::vector<Vec2d> outline = outline_polyline(sdf, frame);
+  if (outline.size() < 3) return Error(ErrorKind::InvalidValue, "polygon sketch: the loop has no outline");
+  const double px = std::abs(frame.scale);
+  std::vector<Vec2d> c;
+  std::vector<size_t> at;
+  std::vector<Side> sides;
+  Box2d box;
+  for (const Vec2d& q : outline) box.add(q);
+  for (double tol = opt.tolerance_px;; tol *= 1.25) {
+    c = fitted_corners(outline, simplify_closed(outline, tol * px), 2.5 * px, 3.0 * px, &at);
+    tidy_corners(c, at, opt.min_edge_px * px, 2.0);
+    if (opt.arcs) find_arcs(outline, c, at, opt.arc_tolerance_px * px, 2.0 * px, 4.0 * norm(box.size()), sides);
+    else sides.assign(c.size(), Side{});
+    if (int(c.size()) <= std::max(3, opt.max_vertices) || tol > 64) break;
+  }
+  if (c.size() < 3) return Error(ErrorKind::InvalidValue, "polygon sketch: the outline simplifies to fewer than 3 corners");
+  if (polygon_area(c) < 0) return Error(ErrorKind::InvalidValue, "polygon sketch: the outline runs clockwise");
+  auto s = build_outline_sketch(c, sides, opt);
+  bool has_arc = false;
+  for (const Side& sd : sides) has_arc = has_arc || sd.arc;
+  if (!s && has_arc) s = build_outline_sketch(c, std::vector<Side>(c.size()), opt);  // straight edges only
+  if (!s) return s.error();
+  if (values) {
+    values->clear();
+    for (const Dimension& d : s->dimensions) values->emplace_back(d.name, d.value);
+  }
+  return s;
+}
+
+Expected<ModelSketch> move_polygon_edges(const ModelSketch& s, const std::vector<PolygonEdgeMove>& moves, int* moved) {
+  if (moved) *moved = 0;
+  if (s.sketch.family != polygon_family() || s.sketch.loops.empty())
+    return Error(ErrorKind::InvalidValue, "move polygon edges: sketch '" + s.template_name + "' is not a polygon");
+  ModelSketch out = s;
+  Sketch& k = out.sketch;
+  const std::vector<EntityRef>& outline = k.loops[0].curves;
+  const size_t n = outline.size();
+  auto is_line = [&](size_t i) { return outline[i % n].kind == EntityKind::Line; };
+  auto edge = [&](size_t i) -> const SketchLine& { return k.line(LineId(outline[i % n].index)); };
+  int count = 0;
+  for (const PolygonEdgeMove& mv : moves) {
+    if (mv.curve >= n || !(out.scale > 0)) continue;
+    // A straight edge between two straight edges (a corner shared with an arc stays on its arc).
+    if (!is_line(mv.curve) || !is_line(mv.curve + n - 1) || !is_line(mv.curve + 1)) continue;
+    const SketchLine& e = edge(mv.curve);
+    if (k.loops.size() > 1 && (e.a == k.anchor || e.b == k.anchor)) continue;
+    const Vec2d ed = k.pos(e.b) - k.pos(e.a);
+    if (std::abs(mv.coord == 0 ? ed.x : ed.y) > 1e-9 * std::max(1.0, norm(ed))) continue;  // not along the line's direction
+    const double t = (mv.target - (mv.coord == 0 ? out.translation.x : out.translation.y)) / out.scale;
+    // Each corner slides along its other edge onto the line coord = t.
+    auto slide = [&](PointId corner, PointId other) {
+      const Vec2d a = k.pos(other), b = k.pos(corner), d = b - a;
+      const double dc = mv.coord == 0 ? d.x : d.y;
+      if (std::abs(dc) < 1e-12 * std::max(1.0, norm(d))) return false;  // that edge lies along the line
+      const double u = ((mv.coord == 0 ? t - a.x : t - a.y)) / dc;
+      k.pos(corner) = a + d * u;
+      return true;
+    };
+    const SketchLine& prev = edge(mv.curve + n - 1);
+    const SketchLine& next = edge(mv.curve + 1);
+    const Vec2d keep_a = k.pos(e.a), keep_b = k.pos(e.b);
+    if (!slide(e.a, prev.a) || !slide(e.b, next.b)) {
+      k.pos(e.a) = keep_a;
+      k.pos(e.b) = keep_b;
+      continue;
+    }
+    ++count;
+  }
+  // The outline's dimensions measured again: sides (Distance of a line) and angles between edges.
+  for (const Constraint& c : k.constraints) {
+    if (c.dimension.empty()) continue;
+    const DimensionId id = k.find_dimension(c.dimension);
+    if (!id.valid()) continue;
+    Dimension& d = k.dimensions[size_t(id.v)];
+    double v = d.value;
+    if (c.kind == ConstraintKind::Distance && c.refs.size() == 1 && c.refs[0].kind == EntityKind::Line) {
+      const SketchLine& l = k.line(LineId(c.refs[0].index));
+      v = norm(k.pos(l.b) - k.pos(l.a));
+    } else if (c.kind == ConstraintKind::Angle && c.refs.size() == 2) {
+      const SketchLine& l0 = k.line(LineId(c.refs[0].index));
+      const SketchLine& l1 = k.line(LineId(c.refs[1].index));
+      v = angle_between(k.pos(l0.b) - k.pos(l0.a), k.pos(l1.b) - k.pos(l1.a));
+    } else {
+      continue;
+    }
+    if (!(v > 0)) return Error(ErrorKind::InvalidValue, "move polygon edges: dimension '" + d.name + "' would vanish");
+    d.value = v;
+    d.min = std::min(d.min, v);
+    d.max = std::max(d.max, v);
+  }
+  auto solved = solve_sketch(k);
+  if (!solved) return solved.error().context("move polygon edges");
+  if (!solved->solved()) return Error(ErrorKind::Solver, "move polygon edges: the sketch no longer solves");
+  auto prof = sketch_profile(k);
+  if (!prof) return prof.error().context("move polygon edges");
+  out.profile = std::move(*prof);
+  out.parameters.clear();
+  for (const Dimension& d : k.dimensions) out.parameters.emplace_back(d.name, d.value);
+  if (moved) *moved = count;
+  return out;
+}
+
+}  // namespace prismcad

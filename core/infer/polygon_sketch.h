@@ -1,0 +1,73 @@
+#pragma once
+// A free-form sketch for a loop no template fits: the loop's outline as a closed chain of straight
+// edges and arcs, drawn as a designer would draw it by hand in a sketcher. The outline is the zero level
+// set of the loop's signed distance image (marching squares, sub-pixel), simplified by Douglas-Peucker
+// to at most max_vertices corners; each edge is a least-squares line through the middle of its traced
+// points and each corner where its two edges meet; runs of three or more edges that lie on one circle
+// (within arc_tolerance_px) become one arc. A straight edge within axis_degrees of u or v becomes
+// Horizontal or Vertical. The sketch is exactly constrained with translation left free (anchor: the
+// first corner): every side but the last has a size (a straight edge its length sideN, an arc its
+// radius radiusN and chord chordN) and a direction (Horizontal / Vertical, Tangent to the arc before
+// it, or an angle angleN to the last straight edge; the first edge, when it is slanted, to a horizontal
+// construction line; an arc that does not start tangent has the angle of the line to its centre); the
+// last side closes the loop (an arc keeps its radius; when a closing edge is horizontal or vertical
+// itself, that constraint replaces the size of the side before it). The FreeCAD script carries the
+// dimensions as editable Sketcher constraints.
+//
+// Units: the sketch's coordinates are those of `frame` (for a ProfileLoop, the profile plane's (u, v)
+// in voxel units); the image is in pixels of that frame.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/model/parametric_model.h"
+#include "core/sketch/rasterize.h"
+#include "core/sketch/sketch.h"
+#include "core/voxel/grid.h"
+
+namespace prismcad {
+
+struct PolygonSketchOptions {
+  double tolerance_px = 0.75;  ///< Douglas-Peucker tolerance, image pixels (grows until max_vertices)
+  int max_vertices = 24;       ///< corners at most
+  double axis_degrees = 4.0;   ///< edges within this angle of u or v become Horizontal / Vertical
+  double min_edge_px = 1.5;    ///< corners closer than this (pixels) are merged
+  bool arcs = false;           ///< runs of 3+ edges on one circle become arcs (off: see docs/EVALUATION.md)
+  double arc_tolerance_px = 0.6;  ///< ... when the outline lies within this of the circle (or 2 % of its radius)
+};
+
+/// The template name of polygon sketches (ModelSketch::template_name, Sketch::name and family).
+inline const char* polygon_template_name() { return polygon_family(); }
+
+/// The outline of the largest inside region of `sdf` (negative inside, samples at pixel centres, the
+/// image's outside counting as outside) as a closed counter-clockwise polyline in frame coordinates.
+/// Empty when nothing is inside.
+std::vector<Vec2d> outline_polyline(const Grid2f& sdf, const RasterFrame& frame);
+
+/// The polygon sketch of the outline of `sdf` (header), solved, with its dimensions' values in
+/// `values` (the sketch's dimension order); when the sketch with arcs does not solve, the one with
+/// straight edges only. Error (InvalidValue) when the outline has fewer than 3 corners, (Solver) when
+/// the sketch does not solve.
+Expected<Sketch> polygon_sketch(const Grid2f& sdf, const RasterFrame& frame, const PolygonSketchOptions& opt,
+                                std::vector<std::pair<std::string, double>>* values);
+
+/// A straight edge of a polygon sketch's outline to move onto a line of constant u (coord 0) or v
+/// (coord 1) at `target`, placed coordinates (the ModelSketch's (u, v)).
+struct PolygonEdgeMove {
+  size_t curve = 0;  ///< index into the outline's curves (loop 0)
+  int coord = 0;
+  double target = 0;
+};
+
+/// A polygon sketch (family polygon_family()) with the outline edges of `moves` put onto their lines
+/// (straight edges between two straight edges; the others stay): each moved edge's corners slide along
+/// the edges beside them, then every dimension of the outline is
+/// measured again from the corners and the sketch re-solved, so it stays exactly constrained. An edge
+/// at the anchor corner of a sketch with holes stays (the holes are dimensioned from the anchor).
+/// Error (InvalidValue) for a sketch that is not a polygon, (Solver) when it no longer solves.
+/// `moved` receives the number of edges moved.
+Expected<ModelSketch> move_polygon_edges(const ModelSketch& s, const std::vector<PolygonEdgeMove>& moves, int* moved = nullptr);
+
+}  // namespace prismcad

@@ -1,0 +1,256 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/infer/fit_sketch.h"
+#include "core/infer/polygon_sketch.h"
+#include "core/sketch/geometry.h"
+#include "core/sketch/rasterize.h"
+#include "core/sketch/solver.h"
+
+namespace prismcad {
+namespace {
+
+// 128² pixels covering [0, 32]² voxel units, as a ProfileLoop's query frame does.
+RasterFrame frame() {
+  RasterFrame f;
+  f.offset = {0, 0};
+  f.scale = 0.25;
+  return f;
+}
+
+Profile polygon_profile(const std::vector<Vec2d>& c) {
+  Profile p;
+  Loop2 loop;
+  for (size_t i = 0; i < c.size(); ++i) loop.push_back(Curve2::line(c[i], c[(i + 1) % c.size()]));
+  p.loops.push_back(loop);
+  return p;
+}
+
+double nearest_corner(const Sketch& s, Vec2d q) {
+  double best = 1e300;
+  for (const SketchLine& l : s.lines)
+    if (!l.construction) best = std::min(best, norm(s.pos(l.a) - q));
+  return best;
+}
+
+int count(const Sketch& s, ConstraintKind k) {
+  int n = 0;
+  for (const Constraint& c : s.constraints) n += c.kind == k;
+  return n;
+}
+
+// The polygon sketch of `corners`' outline as the pipeline places it (ModelSketch, scale 1, at
+// `translation`), with its dimension values in `values`.
+ModelSketch traced(const std::vector<Vec2d>& corners, std::vector<std::pair<std::string, double>>& values, Vec2d translation = {0, 0}) {
+  auto s = polygon_sketch(rasterize_sdf(polygon_profile(corners), frame()), frame(), {}, &values);
+  EXPECT_TRUE(s) << s.error().message;
+  ModelSketch ms;
+  if (!s) return ms;
+  ms.template_name = polygon_template_name();
+  ms.sketch = *s;
+  ms.parameters = values;
+  ms.translation = translation;
+  ms.scale = 1.0;
+  auto prof = sketch_profile(*s);
+  EXPECT_TRUE(prof);
+  if (prof) ms.profile = *prof;
+  return ms;
+}
+
+double iou_with(const Sketch& s, const Profile& truth) {
+  auto prof = sketch_profile(s);
+  EXPECT_TRUE(prof);
+  if (!prof) return 0;
+  return mask_iou(rasterize_mask(*prof, frame()), rasterize_mask(truth, frame()));
+}
+
+TEST(PolygonSketch, LShapeGivesItsSixCornersHorizontalAndVertical) {
+  const std::vector<Vec2d> corners{{4.3, 5.1}, {27.6, 5.1}, {27.6, 11.2}, {12.4, 11.2}, {12.4, 26.8}, {4.3, 26.8}};
+  const Profile truth = polygon_profile(corners);
+  std::vector<std::pair<std::string, double>> values;
+  auto s = polygon_sketch(rasterize_sdf(truth, frame()), frame(), {}, &values);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->name, polygon_template_name());
+  ASSERT_EQ(s->loops.size(), 1u);
+  EXPECT_EQ(s->loops[0].curves.size(), 6u);
+  for (const Vec2d& c : corners) EXPECT_LT(nearest_corner(*s, c), 0.06) << c.x << " " << c.y;
+  // Every edge is horizontal or vertical; the last edge's constraint replaces one length.
+  EXPECT_EQ(count(*s, ConstraintKind::Horizontal) + count(*s, ConstraintKind::Vertical), 6);
+  EXPECT_EQ(count(*s, ConstraintKind::Angle), 0);
+  EXPECT_EQ(values.size(), 4u);
+  EXPECT_GT(iou_with(*s, truth), 0.98);
+  // Exactly constrained but for the translation, and a dimension drives the shape.
+  Sketch edited = *s;
+  auto r = solve_sketch(edited);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->dof, 0);  // the anchor holds the translation
+  const std::string side = values.front().first;
+  ASSERT_TRUE(edited.set_dimension(side, values.front().second + 3.0));
+  r = solve_sketch(edited);
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->solved());
+  const SketchLine& e1 = edited.lines[0];
+  EXPECT_NEAR(norm(edited.pos(e1.b) - edited.pos(e1.a)), values.front().second + 3.0, 1e-6);
+  EXPECT_NEAR(edited.pos(e1.b).y, edited.pos(e1.a).y, 1e-6);  // still horizontal
+}
+
+TEST(PolygonSketch, TurnedTriangleUsesAnglesToAHorizontalReference) {
+  const std::vector<Vec2d> corners{{6.0, 8.0}, {25.0, 12.5}, {11.0, 26.0}};
+  const Profile truth = polygon_profile(corners);
+  std::vector<std::pair<std::string, double>> values;
+  auto s = polygon_sketch(rasterize_sdf(truth, frame()), frame(), {}, &values);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->loops[0].curves.size(), 3u);
+  for (const Vec2d& c : corners) EXPECT_LT(nearest_corner(*s, c), 0.1) << c.x << " " << c.y;
+  EXPECT_EQ(count(*s, ConstraintKind::Angle), 2);  // the first edge to the reference, the second to the first
+  int construction = 0;
+  for (const SketchLine& l : s->lines) construction += l.construction;
+  EXPECT_EQ(construction, 1);
+  EXPECT_EQ(values.size(), 4u);  // two sides, two angles
+  EXPECT_GT(iou_with(*s, truth), 0.97);
+  Sketch again = *s;
+  auto r = solve_sketch(again);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->dof, 0);
+}
+
+TEST(PolygonSketch, ACurvedTroughIsTwoArcsAndTwoEdges) {
+  // A half annulus (a trough's section): outer radius 12, inner 9, about (16, 20).
+  std::vector<Vec2d> c;
+  for (int k = 0; k <= 64; ++k) {
+    const double a = M_PI + M_PI * k / 64.0;
+    c.push_back({16 + 12 * std::cos(a), 20 + 12 * std::sin(a)});
+  }
+  for (int k = 64; k >= 0; --k) {
+    const double a = M_PI + M_PI * k / 64.0;
+    c.push_back({16 + 9 * std::cos(a), 20 + 9 * std::sin(a)});
+  }
+  const Profile truth = polygon_profile(c);
+  PolygonSketchOptions opt;
+  opt.arcs = true;
+  std::vector<std::pair<std::string, double>> values;
+  auto s = polygon_sketch(rasterize_sdf(truth, frame()), frame(), opt, &values);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->loops[0].curves.size(), 4u);
+  ASSERT_EQ(s->arcs.size(), 2u);
+  std::vector<double> radii;
+  for (const SketchArc& a : s->arcs) {
+    radii.push_back(norm(s->pos(a.start) - s->pos(a.center)));
+    EXPECT_LT(norm(s->pos(a.center) - Vec2d{16, 20}), 0.15);
+  }
+  std::sort(radii.begin(), radii.end());
+  EXPECT_NEAR(radii[0], 9.0, 0.1);
+  EXPECT_NEAR(radii[1], 12.0, 0.1);
+  EXPECT_GT(iou_with(*s, truth), 0.98);
+  Sketch again = *s;
+  auto r = solve_sketch(again);
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->solved());
+  EXPECT_EQ(r->dof, 0);
+  // Without arcs (the default): straight edges within the corner budget.
+  opt.arcs = false;
+  auto flat = polygon_sketch(rasterize_sdf(truth, frame()), frame(), opt, nullptr);
+  ASSERT_TRUE(flat) << flat.error().message;
+  EXPECT_TRUE(flat->arcs.empty());
+  EXPECT_LE(int(flat->loops[0].curves.size()), opt.max_vertices);
+  EXPECT_GE(int(flat->loops[0].curves.size()), 8);
+  EXPECT_GT(iou_with(*flat, truth), 0.9);
+}
+
+TEST(PolygonSketch, ARoundedCornerIsAnArcTangentToItsEdges) {
+  // A rectangle 24 x 14 at (4, 6) whose top right corner is rounded with radius 5.
+  std::vector<Vec2d> c{{4, 6}, {28, 6}, {28, 15}};
+  for (int k = 1; k < 32; ++k) {
+    const double a = 0.5 * M_PI * k / 32.0;
+    c.push_back({23 + 5 * std::cos(a), 15 + 5 * std::sin(a)});
+  }
+  c.push_back({23, 20});
+  c.push_back({4, 20});
+  const Profile truth = polygon_profile(c);
+  PolygonSketchOptions opt;
+  opt.arcs = true;
+  auto s = polygon_sketch(rasterize_sdf(truth, frame()), frame(), opt, nullptr);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_EQ(s->arcs.size(), 1u);
+  EXPECT_EQ(s->loops[0].curves.size(), 5u);
+  const SketchArc& a = s->arcs[0];
+  EXPECT_NEAR(norm(s->pos(a.start) - s->pos(a.center)), 5.0, 0.15);
+  EXPECT_GE(count(*s, ConstraintKind::Tangent), 1);
+  EXPECT_GT(iou_with(*s, truth), 0.98);
+}
+
+TEST(PolygonSketch, NothingInsideIsAnError) {
+  Grid2f empty(128, 128, 1.0f);
+  auto s = polygon_sketch(empty, frame(), {}, nullptr);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("polygon sketch"), std::string::npos);
+}
+
+TEST(PolygonSketch, RefitMovesThePolygonWithoutChangingItsShape) {
+  const std::vector<Vec2d> corners{{4.0, 4.0}, {20.0, 4.0}, {20.0, 9.0}, {9.0, 14.0}, {4.0, 14.0}};
+  std::vector<std::pair<std::string, double>> values;
+  const ModelSketch ms = traced(corners, values);
+  ASSERT_FALSE(ms.sketch.loops.empty());
+  // The score wants the same shape 1.5 units to the right.
+  std::vector<Vec2d> moved;
+  for (const Vec2d& c : corners) moved.push_back(c + Vec2d{1.5, 0});
+  const Grid2u8 target = rasterize_mask(polygon_profile(moved), frame());
+  PlacedProfileScore score = [&](const Profile& p, Vec2d t, double sc) {
+    return mask_iou(rasterize_mask(transform_profile(p, t, sc), frame()), target);
+  };
+  FitOptions fo;
+  fo.max_evaluations = 200;
+  auto r = refit_sketch(ms, score, fo);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_GT(r->iou, 0.95);
+  EXPECT_NEAR(r->sketch.translation.x, 1.5, 0.3);
+  ASSERT_EQ(r->sketch.parameters.size(), values.size());
+  for (size_t i = 0; i < values.size(); ++i) EXPECT_DOUBLE_EQ(r->sketch.parameters[i].second, values[i].second);
+}
+
+TEST(PolygonSketch, EdgesMoveOntoTheirLinesAndTheDimensionsFollow) {
+  // A trapezoid: horizontal bottom and top, slanted sides. The bottom edge goes 0.2 down, the top 0.1
+  // up; the slanted sides' corners slide along them, and the sketch stays exactly constrained.
+  const std::vector<Vec2d> corners{{4.0, 5.2}, {28.0, 5.2}, {22.0, 20.9}, {10.0, 20.9}};
+  std::vector<std::pair<std::string, double>> values;
+  const ModelSketch ms = traced(corners, values, {1.0, 2.0});  // placed coordinates: translation + sketch
+  ASSERT_FALSE(ms.sketch.loops.empty());
+  const Sketch* s = &ms.sketch;
+  // The outline's horizontal edges, by their v.
+  std::vector<PolygonEdgeMove> moves;
+  for (size_t i = 0; i < s->loops[0].curves.size(); ++i) {
+    const SketchLine& l = s->line(LineId(s->loops[0].curves[i].index));
+    const Vec2d a = s->pos(l.a), b = s->pos(l.b);
+    if (std::abs(a.y - b.y) > 1e-9) continue;
+    moves.push_back({i, 1, (a.y < 10 ? 5.0 : 21.0) + 2.0});
+  }
+  ASSERT_EQ(moves.size(), 2u);
+  int moved = 0;
+  auto r = move_polygon_edges(ms, moves, &moved);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(moved, 2);
+  const Sketch& k = r->sketch;
+  for (const PolygonEdgeMove& mv : moves) {
+    const SketchLine& l = k.line(LineId(k.loops[0].curves[mv.curve].index));
+    EXPECT_NEAR(k.pos(l.a).y + 2.0, mv.target, 1e-6);
+    EXPECT_NEAR(k.pos(l.b).y + 2.0, mv.target, 1e-6);
+  }
+  // The sides kept their directions: the bottom corners lie on the original slanted lines.
+  const Vec2d bl = corners[0] + (corners[3] - corners[0]) * ((5.0 - 5.2) / (20.9 - 5.2));
+  EXPECT_LT(nearest_corner(k, bl), 0.1);
+  EXPECT_EQ(r->parameters.size(), values.size());
+  Sketch again = k;
+  auto rep = solve_sketch(again);
+  ASSERT_TRUE(rep);
+  EXPECT_TRUE(rep->solved());
+  EXPECT_EQ(rep->dof, 0);
+  // Not a polygon: an error.
+  ModelSketch other = ms;
+  other.sketch.family = "rectangle";
+  EXPECT_FALSE(move_polygon_edges(other, moves));
+}
+
+}  // namespace
+}  // namespace prismcad
