@@ -25,8 +25,8 @@ target_compile_definitions(test_freecad_export PRIVATE
   PRISMCAD_PYTHON3="${PRISMCAD_PYTHON3}" PRISMCAD_FREECADCMD="${PRISMCAD_FREECADCMD}")
 
 # The FreeCAD round trip: parts reconstructed by `prismcad reconstruct --freecad` (the bundled samples
-# and held-out synthetic parts generated at test time) and models that need the loop repair built by
-# `prismcad build --freecad` (tests/data/freecad), every script run in one freecadcmd process
+# and held-out synthetic parts generated at test time), models that need the loop repair built by
+# `prismcad build --freecad` (tests/data/freecad) and free-form polygon sketches (tests/data/freecad/polygon), every script run in one freecadcmd process
 # (freecad_roundtrip.py): sketches solve, the rebuilt solid's Boolean IoU with the STEP solid >= 0.999,
 # a named dimension edited by +10% recomputes to a valid solid.
 if(TARGET prismcad)

@@ -8,7 +8,9 @@
 #     `prismcad reconstruct IN -o OUT.step --freecad OUT.py` (two at a time);
 #   * the rounded bracket sample again with --fillets (its script ends in a Part::Fillet);
 #   * the models of tests/data/freecad/*.json, which need the loop repair, through
-#     `prismcad build MODEL.json -o OUT.step --freecad OUT.py` (each must report a repair).
+#     `prismcad build MODEL.json -o OUT.step --freecad OUT.py` (each must report a repair);
+#   * the free-form polygon sketches of tests/data/freecad/polygon/*.json (straight edges; arcs),
+#     built the same way with no repair.
 # Then one freecadcmd process runs tests/cad/freecad_roundtrip.py on all of them (sketches solve, IoU
 # with the STEP solid >= 0.999, a named dimension edited by +10% stays valid). Fails on any FreeCAD
 # mismatch, on a build that fails, and when fewer than 30 parts reach FreeCAD.
@@ -60,6 +62,15 @@ for model in "$SRC"/tests/data/freecad/*.json; do
     echo "FAIL: $model was meant to need the loop repair, but built without one"; cat "$T/parts/$name.log"; exit 1
   fi
   grep '^repair: ' "$T/parts/$name.log" | sed "s/^/$name: /"
+  printf '%s\t%s\t%s\n' "$name" "$T/parts/$name.py" "$T/parts/$name.step" >>"$list"
+done
+
+# Free-form polygon sketches (tests/data/freecad/polygon): built as they are, no repair.
+for model in "$SRC"/tests/data/freecad/polygon/*.json; do
+  name="model_$(basename "$model" .json)"
+  if ! "$PRISMCAD" build "$model" -o "$T/parts/$name.step" --freecad "$T/parts/$name.py" >"$T/parts/$name.log" 2>&1; then
+    echo "FAIL: prismcad build $model:"; cat "$T/parts/$name.log"; exit 1
+  fi
   printf '%s\t%s\t%s\n' "$name" "$T/parts/$name.py" "$T/parts/$name.step" >>"$list"
 done
 

@@ -1,14 +1,21 @@
-// Writes the model JSONs of tests/data/freecad: parametric models whose build needs the loop repair
-// (core/cad/build_repair.h), for the FreeCAD round trip (tests/cad/test_freecad_roundtrip.sh). Each
-// unrepaired model gives no valid solid; `prismcad build` repairs it, and the FreeCAD script it writes
-// must rebuild the repaired solid. Run by hand (target prismcad-make-freecad-models, not built by
+// Writes the model JSONs of tests/data/freecad for the FreeCAD round trip
+// (tests/cad/test_freecad_roundtrip.sh): parametric models whose build needs the loop repair
+// (core/cad/build_repair.h; each unrepaired model gives no valid solid, `prismcad build` repairs it, and
+// the FreeCAD script it writes must rebuild the repaired solid), and in polygon/ free-form polygon
+// sketches traced from a trough's section (core/infer/polygon_sketch.h), with straight edges and with
+// arcs, which build as they are. Run by hand (target prismcad-make-freecad-models, not built by
 // default) when a model changes:
 //   ninja -C build prismcad-make-freecad-models && build/bin/prismcad-make-freecad-models tests/data/freecad
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "core/infer/compose_sketch.h"
+#include "core/infer/polygon_sketch.h"
+#include "core/sketch/geometry.h"
+#include "core/sketch/rasterize.h"
 #include "core/model/model_json.h"
 #include "tests/model/model_fixtures.h"
 
@@ -78,6 +85,37 @@ ParametricModel boss_with_touching_hole() {
 
 }  // namespace
 
+// A trough's section (half an annulus, radii 9 and 12 about (24, 30), with a lip on one side) traced as a
+// polygon sketch, extruded 30 voxels.
+ParametricModel traced_trough(bool arcs) {
+  std::vector<Vec2d> c;
+  for (int k = 0; k <= 64; ++k) c.push_back({24 + 12 * std::cos(M_PI + M_PI * k / 64.0), 30 + 12 * std::sin(M_PI + M_PI * k / 64.0)});
+  c.push_back({42, 30});
+  c.push_back({42, 33});
+  c.push_back({33, 33});
+  for (int k = 0; k <= 64; ++k) c.push_back({24 + 9 * std::cos(-M_PI * k / 64.0), 30 + 9 * std::sin(-M_PI * k / 64.0)});
+  Profile p;
+  Loop2 loop;
+  for (size_t i = 0; i < c.size(); ++i) loop.push_back(Curve2::line(c[i], c[(i + 1) % c.size()]));
+  p.loops.push_back(loop);
+  RasterFrame frame;  // 128² pixels over [0, 64]², as a loop's query image
+  frame.scale = 0.5;
+  PolygonSketchOptions opt;
+  opt.arcs = arcs;
+  ModelSketch ms;
+  ms.template_name = polygon_template_name();
+  auto s = polygon_sketch(rasterize_sdf(p, frame), frame, opt, &ms.parameters);
+  if (!s) {
+    std::fprintf(stderr, "prismcad-make-freecad-models: %s\n", s.error().message.c_str());
+    std::exit(2);
+  }
+  ms.sketch = *s;
+  ms.profile = *sketch_profile(*s);
+  return one_extrusion({ms}, 10, 40);
+}
+ParametricModel traced_trough_lines() { return traced_trough(false); }
+ParametricModel traced_trough_arcs() { return traced_trough(true); }
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: prismcad-make-freecad-models DIR\n");
@@ -91,6 +129,8 @@ int main(int argc, char** argv) {
       {"merged_hole_at_edge", merged_hole_at_edge},
       {"two_components", two_components},
       {"boss_with_touching_hole", boss_with_touching_hole},
+      {"polygon/traced_trough", traced_trough_lines},
+      {"polygon/traced_trough_arcs", traced_trough_arcs},
   };
   for (const auto& [name, make] : models) {
     const std::string path = dir + "/" + name + ".json";
