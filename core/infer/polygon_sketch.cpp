@@ -148,6 +148,11 @@ std::vector<Vec2d> fitted_corners(const std::vector<Vec2d>& p, std::vector<size_
   return c;
 }
 
+/// The signed angle (degrees, counter-clockwise positive) by which direction d1 turns from d0.
+double turn_degrees(Vec2d d0, Vec2d d1) {
+  return std::atan2(d0.x * d1.y - d0.y * d1.x, d0.x * d1.x + d0.y * d1.y) * 180.0 / kPi;
+}
+
 /// Corners closer than `min_edge` merged (at their midpoint), and corners whose two edges turn by less
 /// than `straight` degrees dropped; `at` (each corner's index into the outline) follows.
 void tidy_corners(std::vector<Vec2d>& c, std::vector<size_t>& at, double min_edge, double straight) {
@@ -163,9 +168,7 @@ void tidy_corners(std::vector<Vec2d>& c, std::vector<size_t>& at, double min_edg
         break;
       }
       const Vec2d& prev = c[(i + c.size() - 1) % c.size()];
-      const Vec2d d0 = c[i] - prev, d1 = c[j] - c[i];
-      const double turn = std::atan2(d0.x * d1.y - d0.y * d1.x, d0.x * d1.x + d0.y * d1.y) * 180.0 / kPi;
-      if (std::abs(turn) < straight) {
+      if (std::abs(turn_degrees(c[i] - prev, c[j] - c[i])) < straight) {
         c.erase(c.begin() + long(i));
         at.erase(at.begin() + long(i));
         changed = true;
@@ -186,10 +189,6 @@ int axis_of(Vec2d d, double deg) {
 double angle_between(Vec2d a, Vec2d b) {
   const double c = (a.x * b.x + a.y * b.y) / (norm(a) * norm(b));
   return std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / kPi;
-}
-
-double turn_degrees(Vec2d d0, Vec2d d1) {
-  return std::atan2(d0.x * d1.y - d0.y * d1.x, d0.x * d1.x + d0.y * d1.y) * 180.0 / kPi;
 }
 
 struct Circle {
