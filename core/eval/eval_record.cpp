@@ -74,7 +74,7 @@ std::string record_to_json_line(const EvalRecord& r) {
                    {"gt_holes", opt_int(s.gt_holes)},  {"holes", opt_int(s.holes)},
                    {"gt_equal_pairs", s.gt_equal_pairs}, {"equal_pairs", s.equal_pairs},
                    {"missed_off", s.missed_off},       {"missed_shape", s.missed_shape},
-                   {"missed_none", s.missed_none}};
+                   {"missed_none", s.missed_none},     {"missed_axis", s.missed_axis}};
   }
   if (r.rotate) j["rotate"] = *r.rotate;
   if (r.rotation) j["rotation"] = *r.rotation;
@@ -149,6 +149,7 @@ Expected<EvalRecord> record_from_json_line(const std::string& line) {
       s.missed_off = count("missed_off").value_or(0);
       s.missed_shape = count("missed_shape").value_or(0);
       s.missed_none = count("missed_none").value_or(0);
+      s.missed_axis = count("missed_axis").value_or(0);
       r.intent = s;
     }
     if (auto t = j.find("rotate"); t != j.end() && t->is_number_unsigned()) r.rotate = t->get<uint64_t>();

@@ -81,6 +81,10 @@ struct IntentScore {
   /// size or place; a loop of another shape at the circle's place; nothing there. A line without a
   /// valid solid counts none of them (its misses are gt_circles - circles).
   int missed_off = 0, missed_shape = 0, missed_none = 0;
+  /// Of missed_none: the circles along whose normal the result has no extrusion at all (a side hole of
+  /// a part the result extrudes along another axis only); the rest of missed_none lie on a plane the
+  /// result does extrude along (a hole too small for its profile, a blind hole).
+  int missed_axis = 0;
 };
 
 struct EvalRecord {

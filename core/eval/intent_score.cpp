@@ -164,7 +164,12 @@ IntentGeometry model_intent(const ParametricModel& m, const CanonicalTransform& 
         g.other_loops.push_back(to_3d((box.lo + box.hi) * 0.5, 0.25 * (box.size().x + box.size().y)));
       }
     }
-    if (has_loop && e.start < e.end) ++g.extrusions;
+    if (has_loop && e.start < e.end) {
+      ++g.extrusions;
+      const Vec3d a = to_source.to_world(model_recipe_to_world(m, profile_point(e.axis, {0, 0}, e.start)));
+      const Vec3d b = to_source.to_world(model_recipe_to_world(m, profile_point(e.axis, {0, 0}, e.end)));
+      g.extrusion_axes.push_back(normalized(b - a));
+    }
   }
   if (solid && !solid->empty()) {
     auto f = solid_features(*solid);
@@ -208,8 +213,12 @@ IntentScore score_intent(const IntentTruth& truth, const IntentGeometry* result,
       ++s.missed_off;
     else if (close(result->other_loops, 0.3))
       ++s.missed_shape;
-    else
+    else {
       ++s.missed_none;
+      bool along = false;
+      for (const Vec3d& a : result->extrusion_axes) along = along || parallel(tc.normal, a, opt);
+      s.missed_axis += !along;
+    }
   }
   for (const SolidCylinder& c : t.cylinders) {
     bool found = false;

@@ -40,7 +40,9 @@
 // a non-circular result loop on a parallel plane whose box centre lies within that distance and whose
 // mean half side is within 30 % of the radius (a loop was there, another template won, or the circle
 // was lost after the loop choice); else `none` (no loop for it: e.g. a blind hole or an extrusion the
-// result does not have).
+// result does not have). Of those, `axis` counts the circles along whose normal the result has no
+// extrusion at all (IntentGeometry::extrusion_axes): a side hole where the result extrudes along
+// other axes only.
 // A line without a valid solid (or whose input did not load but still has a ground truth: it vanished
 // at voxelization or was rounded away) scores every ground-truth item as missed and has no result
 // counts: failures are misses in every share.
@@ -80,6 +82,7 @@ struct IntentGeometry {
   std::vector<IntentCircle> other_loops;
   std::vector<SolidCylinder> cylinders;    ///< cylindrical faces (merged for the ground truth)
   int extrusions = 0;
+  std::vector<Vec3d> extrusion_axes;       ///< the result's: unit directions of its extrusions with a loop
   std::optional<int> through_holes;        ///< absent when the B-rep could not be analysed
 };
 

@@ -31,6 +31,7 @@ add_library(pc_infer_geom STATIC
   fine_refine.cpp
   loop_choice.cpp
   polygon_sketch.cpp
+  through_holes.cpp
 )
 target_link_libraries(pc_infer_geom PUBLIC pc_sketch pc_model pc_recipe pc_voxel pc_common NLopt::nlopt)
 if(TARGET pc_infer)

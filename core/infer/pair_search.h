@@ -47,6 +47,13 @@ struct SynthesisOptions {
   double bits_per_plane = 6.0;   ///< log2 64: a plane at voxel resolution
   double bits_per_loop = 24.0;   ///< a loop before its sketch is known: 4 values at 6 bits
   double bits_per_parameter = 6.0;  ///< a fitted sketch's dimension or placement value
+  /// With a fine input: a fitted model that fills a round through hole of the input (through_holes.h)
+  /// costs this much more, as two loops. Wrong voxels cannot weigh a small hole (a Ø1.5 hole through a
+  /// 3-voxel plate is 5 voxels, less than its circle's 18 bits), but the input's topology is part of
+  /// what the model must explain, and a through hole is a feature a designer always draws. When the
+  /// best fitted model fills holes along an input axis, the single extrusion along that axis (a plate
+  /// extruded through its thickness, where its holes go) is fitted too. 0: holes are not counted.
+  double bits_per_missed_hole = 48.0;
   /// Fitted models whose bits differ from the best's by less than this are ties, which the network's
   /// BCE breaks (less than one parameter: below the code's resolution). 0: exact ties only.
   double tie_bits = 6.0;

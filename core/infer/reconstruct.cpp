@@ -7,6 +7,7 @@
 
 #include "core/infer/reconstruct_stages.h"
 #include "core/infer/compose_sketch.h"
+#include "core/infer/through_holes.h"
 #include "core/recipe/orientation.h"
 #include "core/sketch/variations_io.h"
 
@@ -98,7 +99,9 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     int pair = 0;
     std::vector<LoopResult> loops;
     PreparedModel prep;  ///< quick preparation (planes searched, sketches as fitted): the ranking key
-    double bits = 0;     ///< synthesis: fitted_bits of prep.model (the ranking key there)
+    double bits = 0;     ///< synthesis: fitted_bits of prep.model (the ranking key there), with the holes it fills
+    int filled = 0;      ///< synthesis with a fine input: round through holes of the input prep.model fills
+    std::vector<int> filled_axes;  ///< ... the input axes they run along
   };
   std::vector<bool> tried(res.ranking.pairs.size(), false);
   auto fit_trial = [&](int index, std::vector<Trial>& pool) -> Expected<bool> {
@@ -132,20 +135,41 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
 
   // A single extrusion straight from the input (profile_fitting.cpp fit_single). No decoded loop is
   // fitted: the decoded profile of a head the network did not rank first is rarely the closer one.
-  auto fit_single_trial = [&](int index, std::vector<Trial>& pool) -> Status {
+  auto fit_single_trial = [&](int index, std::vector<Trial>& pool, const ReconstructOptions& o) -> Status {
     tried[size_t(index)] = true;
     const RankedHead& pair = res.ranking.pairs[size_t(index)];
-    auto fitted_loops = fit_single(im, pair, canonical_sdf, transform, opt, res.timings, res.fine.get());
+    auto fitted_loops = fit_single(im, pair, canonical_sdf, transform, o, res.timings, res.fine.get());
     if (!fitted_loops) return fitted_loops.error();
     if (fitted_loops->empty()) return {};
     Trial t;
     t.pair = index;
     t.loops = std::move(*fitted_loops);
-    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick_options(opt), res.timings);
+    auto prep = prepare_model(pair, t.loops, transform, res.input.get(), quick_options(o), res.timings);
     if (prep) t.prep = std::move(*prep);
     res.repairs.push_back(pair_tag(pair) + ": one extrusion from the input's profile (model IoU " + std::to_string(t.prep.iou) + ")");
     pool.push_back(std::move(t));
     return {};
+  };
+
+  // The input axes of the round through holes of the fine input that `m` fills (through_holes.h).
+  auto filled_hole_axes = [&](const ParametricModel& m) {
+    std::vector<int> axes;
+    if (!res.fine || res.fine->empty() || m.extrusions.empty()) return axes;
+    auto ts = Clock::now();
+    if (auto fv = FineModelVoxelizer::create(m, *res.fine)) {
+      const std::vector<ThroughHole> holes = round_through_holes(fv->input());
+      if (!holes.empty())
+        for (int i : filled_holes(holes, fv->occupancy())) axes.push_back(m.orientation.src[size_t(holes[size_t(i)].axis)]);
+    }
+    res.timings.search_ms += ms_since(ts);
+    return axes;
+  };
+  // A trial's filled holes, in its bits at SynthesisOptions::bits_per_missed_hole each.
+  auto count_filled_holes = [&](Trial& t, const ReconstructOptions& o) {
+    if (o.synthesis.bits_per_missed_hole <= 0) return;
+    t.filled_axes = filled_hole_axes(t.prep.model);
+    t.filled = int(t.filled_axes.size());
+    t.bits += o.synthesis.bits_per_missed_hole * double(t.filled);
   };
 
   // Builds the pool's pairs in order until one gives a valid solid (repair.cpp build_with_swaps). The
@@ -232,7 +256,34 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
         auto bits = fitted_bits(t.prep.model, canonical_sdf, o.synthesis);
         if (!bits) return bits.error();
         t.bits = *bits;
+        count_filled_holes(t, o);
         pool.push_back(std::move(t));
+      }
+      // Through holes (SynthesisOptions::bits_per_missed_hole): when the best model fills holes of
+      // the input, the single extrusion along each of their axes competes too (in the round that
+      // weighs single extrusions: the wider search leaves them out).
+      if (!pool.empty() && o.synthesis.bits_per_missed_hole > 0 && o.synthesis_single) {
+        const Trial* best = &*std::min_element(pool.begin(), pool.end(), [](const Trial& a, const Trial& b) { return a.bits < b.bits; });
+        std::vector<int> axes = best->filled_axes;
+        std::sort(axes.begin(), axes.end());
+        axes.erase(std::unique(axes.begin(), axes.end()), axes.end());
+        for (int axis : axes) {
+          bool have_single = false;
+          for (const Trial& t : pool) {
+            const RankedHead& p = res.ranking.pairs[size_t(t.pair)];
+            have_single = have_single || (p.result.recipe == 0 && p.result.orient.src[2] == axis);
+          }
+          const int single = best_single_extrusion_pair(res.ranking, axis);
+          if (have_single || single < 0) continue;
+          const size_t before = pool.size();
+          if (Status st = fit_single_trial(single, pool, o); !st) return st.error();
+          if (pool.size() == before) continue;
+          Trial& t = pool.back();
+          auto bits = fitted_bits(t.prep.model, canonical_sdf, o.synthesis);
+          if (!bits) return bits.error();
+          t.bits = *bits;
+          count_filled_holes(t, o);
+        }
       }
       auto bce_of = [&](const Trial& t) {
         const double b = res.ranking.pairs[size_t(t.pair)].result.bce;
@@ -252,7 +303,8 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       std::string line = "pairs by fitted bits (synthesis):";
       for (const Trial& t : pool)
         line += " " + pair_tag(res.ranking.pairs[size_t(t.pair)]).substr(5) + " " + std::to_string(long(std::lround(t.bits))) +
-                " (IoU " + std::to_string(t.prep.iou).substr(0, 5) + ")";
+                " (IoU " + std::to_string(t.prep.iou).substr(0, 5) +
+                (t.filled > 0 ? ", fills " + std::to_string(t.filled) + " through hole" + (t.filled > 1 ? "s" : "") : std::string()) + ")";
       res.repairs.push_back(line);
       return build_pool(pool);
     };
@@ -265,7 +317,11 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       return fv ? fv->iou() : grid_iou;
     };
     const double first_explained = res.valid ? explained(res.model, res.model_iou) : 1.0;
-    if (res.valid && first_explained < opt.synthesis_retry_below && opt.synthesis_wide_combinations > opt.synthesis.max_combinations) {
+    // A model that fills round through holes of the input also gets the wider search: a plate's holes
+    // need the plate as an extrusion of its own when a rib or boss stands on it.
+    const int first_filled = res.valid && opt.synthesis.bits_per_missed_hole > 0 ? int(filled_hole_axes(res.model).size()) : 0;
+    if (res.valid && (first_explained < opt.synthesis_retry_below || first_filled > 0) &&
+        opt.synthesis_wide_combinations > opt.synthesis.max_combinations) {
       // The model kept explains the input poorly: search again with more plane assignments per pair
       // (a join or cut along another axis gets the layer planes too) and keep the model that explains
       // the input better by a clear margin (synthesis_retry_margin).
@@ -281,16 +337,27 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       ReconstructOptions wide = opt;
       wide.synthesis.max_combinations = opt.synthesis_wide_combinations;
       wide.synthesis_single = false;
-      res.repairs.push_back("IoU with the input " + std::to_string(first_explained).substr(0, 5) + " below " +
-                            std::to_string(opt.synthesis_retry_below).substr(0, 4) + ": the pair search again with up to " +
-                            std::to_string(wide.synthesis.max_combinations) + " plane assignments per pair");
+      res.repairs.push_back((first_explained < opt.synthesis_retry_below
+                                 ? "IoU with the input " + std::to_string(first_explained).substr(0, 5) + " below " +
+                                       std::to_string(opt.synthesis_retry_below).substr(0, 4)
+                                 : "the model fills " + std::to_string(first_filled) + " round through hole" + (first_filled > 1 ? "s" : "") +
+                                       " of the input") +
+                            ": the pair search again with up to " + std::to_string(wide.synthesis.max_combinations) +
+                            " plane assignments per pair");
       have = false;
       res.valid = false;
       if (Status st = synthesis_round(wide); !st) return st.error();
       const double wide_explained = res.valid ? explained(res.model, res.model_iou) : 0.0;
-      if (res.valid && wide_explained > first_explained + opt.synthesis_retry_margin) {
+      // Kept when it explains the input clearly better, or fills fewer of its through holes and
+      // explains it about as well (synthesis_hole_tolerance).
+      const int wide_filled = res.valid && first_filled > 0 ? int(filled_hole_axes(res.model).size()) : first_filled;
+      const bool better_fit = wide_explained > first_explained + opt.synthesis_retry_margin;
+      const bool fewer_holes = wide_filled < first_filled && wide_explained >= first_explained - opt.synthesis_hole_tolerance;
+      if (res.valid && (better_fit || fewer_holes)) {
         res.repairs.push_back(pair_tag(res.ranking.pairs[size_t(res.pair)]) + ": kept from the wider search (IoU with the input " +
-                              std::to_string(wide_explained).substr(0, 5) + " against " + std::to_string(first_explained).substr(0, 5) + ")");
+                              std::to_string(wide_explained).substr(0, 5) + " against " + std::to_string(first_explained).substr(0, 5) +
+                              (fewer_holes ? "; fills " + std::to_string(wide_filled) + " through holes against " + std::to_string(first_filled)
+                                           : std::string()) + ")");
       } else {
         res.pair = first.pair;
         res.loops = std::move(first.loops);
@@ -329,7 +396,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
         const int best = best_single_extrusion_pair(res.ranking, axis);
         if (best < 0 || tried[size_t(best)]) continue;
         if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
-        if (Status ok = fit_single_trial(best, pool); !ok) return ok.error();
+        if (Status ok = fit_single_trial(best, pool, opt); !ok) return ok.error();
       }
     }
     first_round = false;

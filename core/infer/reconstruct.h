@@ -81,6 +81,10 @@ struct ReconstructOptions {
   double synthesis_retry_below = 0.9;
   int synthesis_wide_combinations = 256;
   double synthesis_retry_margin = 0.01;
+  /// With rank == Synthesis and a fine input: a model kept that fills round through holes of the input
+  /// (through_holes.h, SynthesisOptions::bits_per_missed_hole > 0) also gets the wider search, whose
+  /// model is then kept too when it fills fewer of them and its IoU is at most this much lower.
+  double synthesis_hole_tolerance = 0.005;
   int head = -1;          ///< >= 0: use this recipe index instead of the best-ranked head
   int orientation = -1;   ///< >= 0: with `head`, this index into all_orientations() (else the head's best)
   int retrieval_k = 10;   ///< nearest variations retrieved per loop

@@ -144,6 +144,28 @@ TEST(IntentScore, TheRightTemplateFindsEverything) {
   EXPECT_EQ(n.circles, 0);
   EXPECT_EQ(n.missed_none, 2);
   EXPECT_EQ(n.missed_off + n.missed_shape, 0);
+  EXPECT_EQ(n.missed_axis, 0);  // the plate is extruded along the holes' axis
+  // The same box extruded along x (a 35 x 10 rectangle in y-z): no extrusion along the holes at all.
+  // Recipe z is the input's x (recipe x its y, recipe y its z).
+  ParametricModel side;
+  side.recipe = 0;
+  for (const Orientation& o : all_orientations())
+    if (o.src == std::array<int, 3>{1, 2, 0} && !o.flip[0] && !o.flip[1] && !o.flip[2]) side.orientation = o;
+  ASSERT_EQ(side.orientation.src[2], 0);
+  const Vec3d lo = canonical(in, {0, 0, 0}), hi = canonical(in, {70, 0, 0});
+  side.extrusions.push_back(fixtures::extrusion(
+      Axis::Z, BoolOp::New, lo.x, hi.x,
+      {fixtures::at_corner(fixtures::sketch("rectangle", {{"width", 35}, {"height", 10}}, {0, 0}, 1.0 / in.to_source.scale), lo.y, lo.z)}));
+  const IntentScore x = score(in, side);
+  EXPECT_EQ(x.circles, 0);
+  EXPECT_EQ(x.missed_none, 2);
+  EXPECT_EQ(x.missed_axis, 2);
+  EvalRecord xr;
+  xr.input = "plate along x";
+  xr.intent = x;
+  auto xback = record_from_json_line(record_to_json_line(xr));
+  ASSERT_TRUE(xback && xback->intent);
+  EXPECT_EQ(xback->intent->missed_axis, 2);
 
   // Through score_reconstruction: the same counts land in the record and survive its JSON line.
   ReconstructResult r;

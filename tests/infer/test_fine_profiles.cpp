@@ -5,8 +5,15 @@
 //  * 80 x 50 x 10 with one Ø6.5 hole (about 5 voxels at 64³): a circle;
 //  * 80 x 50 x 10 with one Ø3.5 hole (2.6 voxels, 5.4 voxel²: the 64² profiles drop loops under 8): a
 //    circle;
-//  * 80 x 50 x 10 with a 12 x 12 square hole: no circle, a loop of four lines about 12 mm a side.
+//  * 80 x 50 x 10 with a 12 x 12 square hole: no circle, a loop of four lines about 12 mm a side;
+//  * a 60 x 50 x 4 plate on a tapered rib, two Ø3.2 holes through the plate (through_holes.h): the
+//    section along the rib explains it as one extrusion within a few wrong voxels, but fills the
+//    holes; the model kept is the plate with its holes as circles and the rib along another axis.
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <STEPControl_Writer.hxx>
@@ -178,6 +185,44 @@ TEST(FineProfiles, ASquareHoleStaysARectangle) {
   EXPECT_FALSE(holes[0].circle);
   EXPECT_EQ(holes[0].curves, 4);
   EXPECT_NEAR(holes[0].size, 12.0, 0.1 * 12.0);  // 12.7 mm with fine profiles, 13.2 without: a rectangle hole comes back about half a voxel large
+}
+
+TEST(FineProfiles, PlateHolesBesideARibAreKept) {
+  // The plate z 36..40 over a rib in the x-z plane, 6 thick along y, tapering down to z = 5.
+  TopoDS_Shape s = BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 36), gp_Pnt(60, 50, 40)).Shape();
+  BRepBuilderAPI_MakePolygon outline(gp_Pnt(20, 22, 36), gp_Pnt(60, 22, 36), gp_Pnt(60, 22, 5), gp_Pnt(50, 22, 5), true);
+  const TopoDS_Shape rib = BRepPrimAPI_MakePrism(BRepBuilderAPI_MakeFace(outline.Wire()).Face(), gp_Vec(0, 6, 0)).Shape();
+  s = BRepAlgoAPI_Fuse(s, rib).Shape();
+  for (double y : {14.0, 36.0})
+    s = BRepAlgoAPI_Cut(s, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(12, y, 33), gp_Dir(0, 0, 1)), 1.6, 10).Shape()).Shape();
+  const std::string stl = write_stl(s, "plate_on_rib");
+  ASSERT_FALSE(stl.empty());
+  auto in = load_input(stl, InputOptions());
+  ASSERT_TRUE(in) << in.error().message;
+  auto canon = canonical_grid(*in);
+  ASSERT_TRUE(canon);
+  const CanonicalTransform tr = input_transform(*in, canon->transform);
+  ReconstructOptions opt;
+  opt.keep_phi = false;
+  auto res = reconstructor().run(canon->sdf, tr, opt, nullptr, in->fine);
+  ASSERT_TRUE(res) << res.error().message;
+  ASSERT_TRUE(res->valid);
+  std::vector<double> circles;
+  std::vector<int> axes;
+  for (const ModelExtrusion& x : res->model.extrusions) {
+    axes.push_back(int(x.axis));
+    for (const ModelSketch& sk : x.sketches) {
+      const Profile p = sk.placed_profile();
+      for (size_t l = 1; l < p.loops.size(); ++l)
+        if (p.loops[l].size() == 1 && p.loops[l][0].kind == CurveKind::Circle) circles.push_back(2 * p.loops[l][0].radius * tr.scale);
+    }
+  }
+  for (const std::string& r : res->repairs) std::printf("  %s\n", r.substr(0, 200).c_str());
+  std::sort(axes.begin(), axes.end());
+  EXPECT_GE(std::unique(axes.begin(), axes.end()) - axes.begin(), 2) << "the plate and the rib along two axes";
+  ASSERT_EQ(circles.size(), 2u);
+  for (double d : circles) EXPECT_NEAR(d, 3.2, 0.15 * 3.2);
+  EXPECT_NEAR(circles[0], circles[1], 1e-6);
 }
 
 }  // namespace
