@@ -172,10 +172,20 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     t.bits += o.synthesis.bits_per_missed_hole * double(t.filled);
   };
 
+  // How well a built model explains the input: its IoU with the fine input when there is one (a
+  // thin part's 64³ grid is a voxel thick where the part is thinner), else with the 64³ grid.
+  auto explained = [&](const ParametricModel& m, double grid_iou) -> double {
+    if (!res.fine || res.fine->empty()) return grid_iou;
+    auto fv = FineModelVoxelizer::create(m, *res.fine);
+    return fv ? fv->iou() : grid_iou;
+  };
+
   // Builds the pool's pairs in order until one gives a valid solid (repair.cpp build_with_swaps). The
-  // first pair's result is kept when none is valid; the first valid one is the answer.
+  // first pair's result is kept when none is valid; the first valid one is the answer. With
+  // `best_of`, every pair is built and the valid one that explains the input best is the answer.
   bool have = false;
-  auto build_pool = [&](std::vector<Trial>& pool) -> Status {
+  auto build_pool = [&](std::vector<Trial>& pool, bool best_of = false) -> Status {
+    double best_explained = -1;
     if (progress) progress->report(0.85, "CAD");
       for (Trial& t : pool) {
         ReconstructResult trial;
@@ -197,6 +207,11 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
           trial.model_iou = iou ? *iou : 0.0;
         }
         const std::string tag = pair_tag(res.ranking.pairs[size_t(t.pair)]);
+        const double trial_explained = best_of && trial.valid ? explained(trial.model, trial.model_iou) : -1;
+        if (best_of && trial.valid && best_explained >= 0 && trial_explained <= best_explained) {
+          res.repairs.push_back(tag + ": built (IoU with the input " + std::to_string(trial_explained).substr(0, 5) + "), not kept");
+          continue;
+        }
         // The first pair's result is kept when none is valid; the first valid one is the answer.
         if (!have || trial.valid) {
           res.pair = trial.pair;
@@ -208,6 +223,11 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
           res.refine = trial.refine;
           res.relations = std::move(trial.relations);
           have = true;
+        }
+        if (trial.valid && best_of) {
+          best_explained = trial_explained;
+          res.repairs.push_back(tag + ": built (IoU with the input " + std::to_string(trial_explained).substr(0, 5) + ")");
+          continue;
         }
         if (trial.valid) {
           if (pool.size() > 1) res.repairs.push_back(tag + ": kept (model IoU " + std::to_string(trial.model_iou) + ")");
@@ -223,9 +243,10 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
   if (opt.rank == RankCriterion::Synthesis && opt.head < 0) {
     if (progress) progress->report(0.15, "pair search");
     // One round: the classes synthesis_pairs picks under `o` (those of `taken` left out) fitted,
-    // ordered by their fitted bits and built until one is valid.
+    // ordered by their fitted bits and built until one is valid (the wider round: all built, the one
+    // that explains the input best kept).
     std::vector<SynthesizedPair> taken;
-    auto synthesis_round = [&](const ReconstructOptions& o) -> Status {
+    auto synthesis_round = [&](const ReconstructOptions& o, bool wider) -> Status {
       auto ts = Clock::now();
       auto synth = synthesis_pairs(canonical_sdf, o, res.ranking, taken);
       if (!synth) return synth.error();
@@ -306,16 +327,11 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
                 " (IoU " + std::to_string(t.prep.iou).substr(0, 5) +
                 (t.filled > 0 ? ", fills " + std::to_string(t.filled) + " through hole" + (t.filled > 1 ? "s" : "") : std::string()) + ")";
       res.repairs.push_back(line);
-      return build_pool(pool);
+      // The wider round is judged by how well its model explains the input (its IoU with the
+      // fine input): every pair is built, the best kept.
+      return build_pool(pool, wider);
     };
-    if (Status st = synthesis_round(opt); !st) return st.error();
-    // How well a built model explains the input: its IoU with the fine input when there is one (a
-    // thin part's 64³ grid is a voxel thick where the part is thinner), else with the 64³ grid.
-    auto explained = [&](const ParametricModel& m, double grid_iou) -> double {
-      if (!res.fine || res.fine->empty()) return grid_iou;
-      auto fv = FineModelVoxelizer::create(m, *res.fine);
-      return fv ? fv->iou() : grid_iou;
-    };
+    if (Status st = synthesis_round(opt, false); !st) return st.error();
     const double first_explained = res.valid ? explained(res.model, res.model_iou) : 1.0;
     // A model that fills round through holes of the input also gets the wider search: a plate's holes
     // need the plate as an extrusion of its own when a rib or boss stands on it.
@@ -346,7 +362,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
                             " plane assignments per pair");
       have = false;
       res.valid = false;
-      if (Status st = synthesis_round(wide); !st) return st.error();
+      if (Status st = synthesis_round(wide, true); !st) return st.error();
       const double wide_explained = res.valid ? explained(res.model, res.model_iou) : 0.0;
       // Kept when it explains the input clearly better, or fills fewer of its through holes and
       // explains it about as well (synthesis_hole_tolerance).
