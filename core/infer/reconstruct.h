@@ -152,8 +152,10 @@ struct ReconstructOptions {
   /// Fine profiles: loops (components, holes) under this area (voxel²) are dropped as specks. The 64²
   /// profiles drop loops under 8 voxel columns (input_loop_options), which at r = 0 loses every hole
   /// under 3.2 voxels across (half the missed circles of the development set); the fine profile sees
-  /// them.
-  double fine_min_area = 1.5;
+  /// them. 0.75 keeps a hole of radius 0.5 voxel (holes about 1.2 voxels across are common in real
+  /// parts: a bolt hole in a long strap); 1.5, the value before, dropped them (on the development set
+  /// 0.75 finds 4 circles more, 124 of 161).
+  double fine_min_area = 0.75;
   /// Cross-loop consistency before building (model_repair.h): planes within repair.snap's tolerance
   /// made equal, nearly concentric circles made concentric, hole circles of one sketch of nearly one
   /// size made equal by an EqualRadius constraint (after the refinement).
