@@ -11,6 +11,7 @@
 #include <set>
 
 #include "core/infer/pair_search.h"
+#include "core/infer/reconstruct_stages.h"
 #include "core/infer/refine_model.h"
 #include "core/input/load_input.h"
 #include "core/recipe/recipe.h"
@@ -159,6 +160,30 @@ TEST(PairSearch, ALayerOnTheSurfaceIsNoReasonForASecondExtrusion) {
   };
   EXPECT_EQ(best_extrusions(0.0), 2);
   EXPECT_EQ(best_extrusions(0.5), 1);
+}
+
+TEST(PairSearch, ABoxIsFittedAsOneExtrusionAlongEachOfItsAxes) {
+  // A 40 x 30 x 10 box: one rectangle extruded along any of its axes explains it exactly, with as
+  // many loops and wrong voxels. Those are not the same explanation (only the one through the
+  // plate's thickness is its outline), so the pairs chosen for fitting run along all three axes.
+  Grid3f sdf(64, 64, 64, 1.0f);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const double x = i + 0.5, y = j + 0.5, z = k + 0.5;
+        sdf(i, j, k) = float(std::max({12.0 - x, x - 52.0, 17.0 - y, y - 47.0, 27.0 - z, z - 37.0}));
+      }
+  ReconstructOptions opt;
+  HeadRanking ranking;
+  auto chosen = reconstruct_stages::synthesis_pairs(sdf, opt, ranking);
+  ASSERT_TRUE(chosen) << chosen.error().message;
+  std::set<int> axes;
+  for (const reconstruct_stages::SynthesizedPair& p : *chosen) {
+    EXPECT_EQ(p.extrusions, 1);
+    EXPECT_EQ(p.z_axis, ranking.pairs[size_t(p.pair)].result.orient.src[2]);
+    axes.insert(p.z_axis);
+  }
+  EXPECT_EQ(axes.size(), 3u);
 }
 
 TEST(PairSearch, ABadGridIsAnError) {
