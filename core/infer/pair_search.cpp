@@ -403,15 +403,17 @@ Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_s
     if (s.same_as >= 0) continue;
     // Past the synthesis_pairs best: only the best single extrusion (ReconstructOptions::synthesis_single).
     if (full && s.extrusions != 1) continue;
-    // A pair that explains the input exactly as well with as many extrusions and loops, along the same
-    // input axis, as one taken already is the same explanation (B and D for a boss that D starts at the
-    // base's start): fitted once. Along another axis it is not: a box is one rectangle extruded along
-    // any of its three axes, but only the one through a plate's thickness is the plate's outline.
+    // A pair that explains the input exactly as well with as many extrusions and loops as one taken
+    // already is the same explanation (B and D for a boss that D starts at the base's start): fitted
+    // once. A single extrusion (recipe A) along another input axis is not: a box is one rectangle
+    // extruded along any of its three axes, but only the one through a plate's thickness is the
+    // plate's outline.
     const int z_axis = orients[size_t(s.orientation)].src[2];
     bool same = false;
     for (const std::vector<SynthesizedPair>* list : {static_cast<const std::vector<SynthesizedPair>*>(&out), &taken})
       for (const SynthesizedPair& o : *list)
-        same = same || (o.errors == s.errors && o.extrusions == s.extrusions && o.loops == s.loops && o.z_axis == z_axis);
+        same = same || (o.errors == s.errors && o.extrusions == s.extrusions && o.loops == s.loops &&
+                        (o.z_axis == z_axis || (o.recipe != 0 && s.recipe != 0)));
     if (same) continue;
     RankedHead h;
     for (const RankedHead& p : ranking.pairs)
@@ -437,7 +439,7 @@ Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_s
       h.result.ends.push_back(std::move(b));
     }
     ranking.pairs.push_back(std::move(h));
-    out.push_back({int(ranking.pairs.size()) - 1, s.fit, s.errors, s.extrusions, s.loops, z_axis});
+    out.push_back({int(ranking.pairs.size()) - 1, s.fit, s.errors, s.extrusions, s.loops, z_axis, s.recipe});
     have_single = have_single || s.extrusions == 1;
   }
   return out;

@@ -71,13 +71,14 @@ struct SynthesizedPair {
   long errors = 0;
   int extrusions = 0, loops = 0;
   int z_axis = 2;  ///< the input axis of its recipe z
+  int recipe = 0;
 };
 /// RankCriterion::Synthesis: every pair scored (synthesize_pairs, the network's BCE as the tie-break);
 /// each of the ranking's pairs gets its class's synthesis_bits, and the opt.synthesis_pairs best
 /// classes are appended to the ranking as synthesized pairs (envelopes from their planes), best first;
-/// a class that scores exactly as one taken (errors, extrusions, loops) with its recipe z along the
-/// same input axis is the same explanation and is skipped, and so is one that scores so as a pair of
-/// `taken` (those fitted already).
+/// a class that scores exactly as one taken (errors, extrusions, loops) is the same explanation and
+/// is skipped, unless one of the two is a single extrusion (recipe A) along another input axis; so is
+/// one that scores so as a pair of `taken` (those fitted already).
 Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_sdf, const ReconstructOptions& opt,
                                                        HeadRanking& ranking, const std::vector<SynthesizedPair>& taken = {});
 
