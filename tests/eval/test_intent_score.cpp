@@ -6,6 +6,7 @@
 // the JSON line and the summary table.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 
 #include "core/cad/cad_solid.h"
@@ -48,6 +49,16 @@ IntentScore score(const EvalInput& in, const ParametricModel& m) {
   EXPECT_TRUE(moved);
   const IntentGeometry g = model_intent(m, in.to_source, &*moved);
   return score_intent(*in.intent_truth, &g);
+}
+
+// A score through an eval line's JSON and back (nullopt when the line or its intent does not read).
+std::optional<IntentScore> through_json_line(const IntentScore& s) {
+  EvalRecord rec;
+  rec.input = "plate";
+  rec.intent = s;
+  auto back = record_from_json_line(record_to_json_line(rec));
+  if (!back || !back->intent) return std::nullopt;
+  return back->intent;
 }
 
 TEST(IntentScore, PlateWithHolesTruth) {
@@ -160,12 +171,9 @@ TEST(IntentScore, TheRightTemplateFindsEverything) {
   EXPECT_EQ(x.circles, 0);
   EXPECT_EQ(x.missed_none, 2);
   EXPECT_EQ(x.missed_axis, 2);
-  EvalRecord xr;
-  xr.input = "plate along x";
-  xr.intent = x;
-  auto xback = record_from_json_line(record_to_json_line(xr));
-  ASSERT_TRUE(xback && xback->intent);
-  EXPECT_EQ(xback->intent->missed_axis, 2);
+  const std::optional<IntentScore> xback = through_json_line(x);
+  ASSERT_TRUE(xback);
+  EXPECT_EQ(xback->missed_axis, 2);
 
   // Through score_reconstruction: the same counts land in the record and survive its JSON line.
   ReconstructResult r;
@@ -213,12 +221,9 @@ TEST(IntentScore, ARectangleForAHoleIsAMiss) {
   // The missed circle had a loop of another shape at its place; the class survives the JSON line.
   EXPECT_EQ(s.missed_shape, 1);
   EXPECT_EQ(s.missed_off + s.missed_none, 0);
-  EvalRecord rec;
-  rec.input = "plate";
-  rec.intent = s;
-  auto back = record_from_json_line(record_to_json_line(rec));
-  ASSERT_TRUE(back && back->intent);
-  EXPECT_EQ(back->intent->missed_shape, 1);
+  const std::optional<IntentScore> back = through_json_line(s);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->missed_shape, 1);
 }
 
 TEST(IntentScore, AFailureMissesEverythingAndGridsHaveNoScore) {
