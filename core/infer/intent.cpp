@@ -24,7 +24,9 @@ void choose_by_boundary(LoopResult& lr, const Grid2f& field, const LoopChoiceOpt
   std::set<std::string> seen;
   for (size_t i = 0; i < lr.candidates.size() && int(pick.size()) < opt.max_candidates; ++i) {
     const LoopCandidate& c = lr.candidates[i];
-    if (c.fitted_iou < best_iou - opt.iou_window || !seen.insert(c.template_name).second) continue;
+    // A polygon with arcs and one of straight edges are two shapes: both are compared.
+    const std::string key = c.template_name + (c.sketch.sketch.arcs.empty() ? "" : " with arcs");
+    if (c.fitted_iou < best_iou - opt.iou_window || !seen.insert(key).second) continue;
     pick.push_back(i);
   }
   std::vector<BoundaryScore> scores;

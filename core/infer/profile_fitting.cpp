@@ -90,24 +90,33 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
   if (sdf && opt.polygon_below > 0 && (lr.candidates.empty() || lr.candidates.front().fitted_iou < opt.polygon_below) &&
       mask_size() >= opt.polygon_min_size) {
     // No template fits the loop well: its own outline as a polygon sketch (polygon_sketch.h), placed
-    // where it was traced (frame coordinates are the placement's).
-    std::vector<std::pair<std::string, double>> values;
-    auto poly = polygon_sketch(*sdf, frame, opt.polygon, &values);
-    auto profile = poly ? sketch_profile(*poly) : Expected<Profile>(poly.error());
-    if (profile) {
-      LoopCandidate c;
-      c.template_name = polygon_template_name();
-      c.retrieved = false;
-      c.fitted = true;
-      c.sketch.template_name = c.template_name;
-      c.sketch.parameters = values;
-      c.sketch.sketch = std::move(*poly);
-      c.sketch.profile = std::move(*profile);
-      c.pose_iou = c.fitted_iou = c.sketch.fitted_iou = mask_iou(rasterize_mask(c.sketch.profile, frame), mask);
-      c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
-      lr.candidates.push_back(std::move(c));
-      std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
-    }
+    // where it was traced (frame coordinates are the placement's). With arcs, the outline of straight
+    // edges competes too (the loop choice compares the two), so an arc fit that misses the outline
+    // does not replace the edges that follow it.
+    auto add_polygon = [&](const PolygonSketchOptions& po) {
+      std::vector<std::pair<std::string, double>> values;
+      auto poly = polygon_sketch(*sdf, frame, po, &values);
+      auto profile = poly ? sketch_profile(*poly) : Expected<Profile>(poly.error());
+      if (profile && po.arcs && poly->arcs.empty()) return;  // no arc found: the straight outline already competes
+      if (profile) {
+        LoopCandidate c;
+        c.template_name = polygon_template_name();
+        c.retrieved = false;
+        c.fitted = true;
+        c.sketch.template_name = c.template_name;
+        c.sketch.parameters = values;
+        c.sketch.sketch = std::move(*poly);
+        c.sketch.profile = std::move(*profile);
+        c.pose_iou = c.fitted_iou = c.sketch.fitted_iou = mask_iou(rasterize_mask(c.sketch.profile, frame), mask);
+        c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
+        lr.candidates.push_back(std::move(c));
+        std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
+      }
+    };
+    PolygonSketchOptions straight = opt.polygon;
+    straight.arcs = false;
+    add_polygon(straight);
+    if (opt.polygon.arcs) add_polygon(opt.polygon);
   }
   t.fit_ms += ms_since(tf);
   lr.seconds = ms_since(tl) / 1000.0;
