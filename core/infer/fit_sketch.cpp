@@ -8,7 +8,6 @@
 #include <nlopt.hpp>
 #include <optional>
 
-#include "core/infer/polygon_sketch.h"
 #include "core/sketch/solver.h"
 
 namespace prismcad {
@@ -400,7 +399,7 @@ Expected<FitResult> refit_sketch(const ModelSketch& start, const PlacedProfileSc
   // A free-form polygon (polygon_sketch.h) is its outline as traced, with a dimension or two per
   // corner: it keeps its shape and only its placement is refitted (no solve per evaluation).
   FitOptions o = opt;
-  if (start.sketch.family == polygon_template_name()) o.fit_dimensions = false;
+  if (start.sketch.family == polygon_family()) o.fit_dimensions = false;
   auto r = drive_fit(st, o, where, t_begin);
   if (r) r->sketch.template_name = start.template_name;
   return r;

@@ -100,8 +100,9 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     std::vector<LoopResult> loops;
     PreparedModel prep;  ///< quick preparation (planes searched, sketches as fitted): the ranking key
     double bits = 0;     ///< synthesis: fitted_bits of prep.model (the ranking key there), with the holes it fills
-    int filled = 0;      ///< synthesis with a fine input: round through holes of the input prep.model fills
-    std::vector<int> filled_axes;  ///< ... the input axes they run along
+    /// synthesis with a fine input: the input axes of the round through holes of the input that
+    /// prep.model fills, one entry per hole
+    std::vector<int> filled_axes;
   };
   std::vector<bool> tried(res.ranking.pairs.size(), false);
   auto fit_trial = [&](int index, std::vector<Trial>& pool) -> Expected<bool> {
@@ -151,33 +152,38 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     return {};
   };
 
-  // The input axes of the round through holes of the fine input that `m` fills (through_holes.h).
-  auto filled_hole_axes = [&](const ParametricModel& m) {
-    std::vector<int> axes;
-    if (!res.fine || res.fine->empty() || m.extrusions.empty()) return axes;
+  // A model against the fine input, voxelized there once: how well it explains the input, its IoU
+  // with the fine input (a thin part's 64³ grid is a voxel thick where the part is thinner; without a
+  // fine input, `grid_iou`, its IoU with the 64³ grid), and with `holes` the input axes of the round
+  // through holes of the fine input that it fills (through_holes.h), one entry per hole.
+  struct FineCheck {
+    double iou = 0;
+    std::vector<int> filled_axes;
+  };
+  auto fine_check = [&](const ParametricModel& m, double grid_iou, bool holes) {
+    FineCheck fc{grid_iou, {}};
+    if (!res.fine || res.fine->empty() || m.extrusions.empty()) return fc;
     auto ts = Clock::now();
     if (auto fv = FineModelVoxelizer::create(m, *res.fine)) {
-      const std::vector<ThroughHole> holes = round_through_holes(fv->input());
-      if (!holes.empty())
-        for (int i : filled_holes(holes, fv->occupancy())) axes.push_back(m.orientation.src[size_t(holes[size_t(i)].axis)]);
+      fc.iou = fv->iou();
+      const std::vector<ThroughHole> th = holes ? round_through_holes(fv->input()) : std::vector<ThroughHole>();
+      if (!th.empty())
+        for (int i : filled_holes(th, fv->occupancy())) fc.filled_axes.push_back(m.orientation.src[size_t(th[size_t(i)].axis)]);
     }
-    res.timings.search_ms += ms_since(ts);
-    return axes;
+    if (holes) res.timings.search_ms += ms_since(ts);
+    return fc;
   };
-  // A trial's filled holes, in its bits at SynthesisOptions::bits_per_missed_hole each.
-  auto count_filled_holes = [&](Trial& t, const ReconstructOptions& o) {
-    if (o.synthesis.bits_per_missed_hole <= 0) return;
-    t.filled_axes = filled_hole_axes(t.prep.model);
-    t.filled = int(t.filled_axes.size());
-    t.bits += o.synthesis.bits_per_missed_hole * double(t.filled);
-  };
-
-  // How well a built model explains the input: its IoU with the fine input when there is one (a
-  // thin part's 64³ grid is a voxel thick where the part is thinner), else with the 64³ grid.
-  auto explained = [&](const ParametricModel& m, double grid_iou) -> double {
-    if (!res.fine || res.fine->empty()) return grid_iou;
-    auto fv = FineModelVoxelizer::create(m, *res.fine);
-    return fv ? fv->iou() : grid_iou;
+  auto explained = [&](const ParametricModel& m, double grid_iou) { return fine_check(m, grid_iou, false).iou; };
+  // A pool trial's description length: fitted_bits of its model, with SynthesisOptions::
+  // bits_per_missed_hole for each through hole it fills.
+  auto score_trial = [&](Trial& t, const ReconstructOptions& o) -> Status {
+    auto bits = fitted_bits(t.prep.model, canonical_sdf, o.synthesis);
+    if (!bits) return bits.error();
+    t.bits = *bits;
+    if (o.synthesis.bits_per_missed_hole <= 0) return {};
+    t.filled_axes = fine_check(t.prep.model, 0.0, true).filled_axes;
+    t.bits += o.synthesis.bits_per_missed_hole * double(t.filled_axes.size());
+    return {};
   };
 
   // Builds the pool's pairs in order until one gives a valid solid (repair.cpp build_with_swaps). The
@@ -274,10 +280,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
           continue;
         }
         t.prep = std::move(*prep);
-        auto bits = fitted_bits(t.prep.model, canonical_sdf, o.synthesis);
-        if (!bits) return bits.error();
-        t.bits = *bits;
-        count_filled_holes(t, o);
+        if (Status st = score_trial(t, o); !st) return st.error();
         pool.push_back(std::move(t));
       }
       // Through holes (SynthesisOptions::bits_per_missed_hole): when the best model fills holes of
@@ -299,11 +302,7 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
           const size_t before = pool.size();
           if (Status st = fit_single_trial(single, pool, o); !st) return st.error();
           if (pool.size() == before) continue;
-          Trial& t = pool.back();
-          auto bits = fitted_bits(t.prep.model, canonical_sdf, o.synthesis);
-          if (!bits) return bits.error();
-          t.bits = *bits;
-          count_filled_holes(t, o);
+          if (Status st = score_trial(pool.back(), o); !st) return st.error();
         }
       }
       auto bce_of = [&](const Trial& t) {
@@ -325,17 +324,22 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       for (const Trial& t : pool)
         line += " " + pair_tag(res.ranking.pairs[size_t(t.pair)]).substr(5) + " " + std::to_string(long(std::lround(t.bits))) +
                 " (IoU " + std::to_string(t.prep.iou).substr(0, 5) +
-                (t.filled > 0 ? ", fills " + std::to_string(t.filled) + " through hole" + (t.filled > 1 ? "s" : "") : std::string()) + ")";
+                (t.filled_axes.empty() ? std::string()
+                                       : ", fills " + std::to_string(t.filled_axes.size()) + " through hole" +
+                                             (t.filled_axes.size() > 1 ? "s" : "")) +
+                ")";
       res.repairs.push_back(line);
       // The wider round is judged by how well its model explains the input (its IoU with the
       // fine input): every pair is built, the best kept.
       return build_pool(pool, wider);
     };
     if (Status st = synthesis_round(opt, false); !st) return st.error();
-    const double first_explained = res.valid ? explained(res.model, res.model_iou) : 1.0;
     // A model that fills round through holes of the input also gets the wider search: a plate's holes
     // need the plate as an extrusion of its own when a rib or boss stands on it.
-    const int first_filled = res.valid && opt.synthesis.bits_per_missed_hole > 0 ? int(filled_hole_axes(res.model).size()) : 0;
+    const bool count_holes = opt.synthesis.bits_per_missed_hole > 0;
+    const FineCheck first_check = res.valid ? fine_check(res.model, res.model_iou, count_holes) : FineCheck{1.0, {}};
+    const double first_explained = first_check.iou;
+    const int first_filled = int(first_check.filled_axes.size());
     if (res.valid && (first_explained < opt.synthesis_retry_below || first_filled > 0) &&
         opt.synthesis_wide_combinations > opt.synthesis.max_combinations) {
       // The model kept explains the input poorly: search again with more plane assignments per pair
@@ -363,10 +367,11 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       have = false;
       res.valid = false;
       if (Status st = synthesis_round(wide, true); !st) return st.error();
-      const double wide_explained = res.valid ? explained(res.model, res.model_iou) : 0.0;
+      const FineCheck wide_check = res.valid ? fine_check(res.model, res.model_iou, first_filled > 0) : FineCheck{0.0, {}};
+      const double wide_explained = wide_check.iou;
       // Kept when it explains the input clearly better, or fills fewer of its through holes and
       // explains it about as well (synthesis_hole_tolerance).
-      const int wide_filled = res.valid && first_filled > 0 ? int(filled_hole_axes(res.model).size()) : first_filled;
+      const int wide_filled = res.valid && first_filled > 0 ? int(wide_check.filled_axes.size()) : first_filled;
       const bool better_fit = wide_explained > first_explained + opt.synthesis_retry_margin;
       const bool fewer_holes = wide_filled < first_filled && wide_explained >= first_explained - opt.synthesis_hole_tolerance;
       if (res.valid && (better_fit || fewer_holes)) {
