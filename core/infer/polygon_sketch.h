@@ -31,7 +31,9 @@ namespace prismcad {
 
 struct PolygonSketchOptions {
   double tolerance_px = 0.75;  ///< Douglas-Peucker tolerance, image pixels (grows until max_vertices)
-  int max_vertices = 24;       ///< corners at most
+  /// Corners at most. With 24, the outline of a strap with notches along its edges lost them, and the
+  /// search took the strap as a box with the outline's complement cut from it in pieces of 24 each.
+  int max_vertices = 40;
   double axis_degrees = 4.0;   ///< edges within this angle of u or v become Horizontal / Vertical
   double min_edge_px = 1.5;    ///< corners closer than this (pixels) are merged
   bool arcs = false;           ///< runs of 3+ edges on one circle become arcs (off: see docs/EVALUATION.md)

@@ -20,7 +20,7 @@ bool better(const LoopCandidate& a, const LoopCandidate& b) {
 
 /// Search and fits of one loop whose embedding is `emb`.
 LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
-                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf) {
+                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf, bool hole) {
   auto tl = Clock::now();
   LoopResult lr;
   auto hits = nearest_entries(im.index, emb, opt.retrieval_k);
@@ -87,7 +87,8 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
         }
     return hi[0] < 0 ? 0.0 : double(std::max(hi[0] - lo[0], hi[1] - lo[1]) + 1) * std::abs(frame.scale);
   };
-  if (sdf && opt.polygon_below > 0 && (lr.candidates.empty() || lr.candidates.front().fitted_iou < opt.polygon_below) &&
+  const double polygon_below = hole ? opt.polygon_below_hole : opt.polygon_below;
+  if (sdf && polygon_below > 0 && (lr.candidates.empty() || lr.candidates.front().fitted_iou < polygon_below) &&
       mask_size() >= opt.polygon_min_size) {
     // No template fits the loop well: its own outline as a polygon sketch (polygon_sketch.h), placed
     // where it was traced (frame coordinates are the placement's). With arcs, the outline of straight
@@ -168,7 +169,7 @@ Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& 
     if (progress && progress->cancelled()) return Error(ErrorKind::Cancelled, "reconstruct: cancelled");
     const ProfileLoop& loop = loops[li];
     Reconstructor::LoopTimings lt;
-    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt, &loop.query_sdf);
+    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt, &loop.query_sdf, loop.hole);
     t.retrieval_ms += lt.search_ms;
     t.fit_ms += lt.fit_ms;
     lr.extrusion = loop_extrusion[li];
@@ -204,7 +205,7 @@ Expected<std::vector<LoopResult>> fit_image_loops(const Reconstructor::Impl& im,
   for (size_t li = 0; li < pl->loops.size(); ++li) {
     const ProfileLoop& loop = pl->loops[li];
     Reconstructor::LoopTimings lt;
-    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt, &loop.query_sdf);
+    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt, &loop.query_sdf, loop.hole);
     t.retrieval_ms += lt.search_ms;
     t.fit_ms += lt.fit_ms;
     if (lr.candidates.empty()) return std::vector<LoopResult>();  // a loop nothing fits: not usable

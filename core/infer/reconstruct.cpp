@@ -286,9 +286,11 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
       // Through holes (SynthesisOptions::bits_per_missed_hole): when the best model fills holes of
       // the input, the single extrusion along each of their axes competes too (in the round that
       // weighs single extrusions: the wider search leaves them out).
+      auto shortest = [&pool]() -> const Trial& {
+        return *std::min_element(pool.begin(), pool.end(), [](const Trial& a, const Trial& b) { return a.bits < b.bits; });
+      };
       if (!pool.empty() && o.synthesis.bits_per_missed_hole > 0 && o.synthesis_single) {
-        const Trial* best = &*std::min_element(pool.begin(), pool.end(), [](const Trial& a, const Trial& b) { return a.bits < b.bits; });
-        std::vector<int> axes = best->filled_axes;
+        std::vector<int> axes = shortest().filled_axes;
         std::sort(axes.begin(), axes.end());
         axes.erase(std::unique(axes.begin(), axes.end()), axes.end());
         for (int axis : axes) {
@@ -303,6 +305,25 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
           if (Status st = fit_single_trial(single, pool, o); !st) return st.error();
           if (pool.size() == before) continue;
           if (Status st = score_trial(pool.back(), o); !st) return st.error();
+        }
+      }
+      // A model with fewer extrusions than the best carries the part's shape in fewer sketches with
+      // more sides each, and as fitted (before refinement) their placement is the furthest off: its
+      // preparation is refined like the one that is built, and scored again.
+      if (!pool.empty() && o.synthesis_refine_simpler) {
+        const size_t best_extrusions = shortest().prep.model.extrusions.size();
+        for (Trial& t : pool) {
+          if (t.prep.model.extrusions.empty() || t.prep.model.extrusions.size() >= best_extrusions) continue;
+          const RankedHead& pair = res.ranking.pairs[size_t(t.pair)];
+          auto refined = prepare_model(pair, t.loops, transform, res.input.get(), o, res.timings);
+          if (!refined) continue;
+          Trial r;
+          r.prep = std::move(*refined);
+          if (Status st = score_trial(r, o); !st) return st.error();
+          if (r.bits >= t.bits) continue;
+          t.prep = std::move(r.prep);
+          t.bits = r.bits;
+          t.filled_axes = std::move(r.filled_axes);
         }
       }
       auto bce_of = [&](const Trial& t) {

@@ -72,6 +72,11 @@ struct ReconstructOptions {
   /// (recipe A), the best-scored one is fitted besides them, so the fitted description lengths always
   /// weigh the simplest explanation too (false: only the synthesis_pairs best, as before).
   bool synthesis_single = true;
+  /// With rank == Synthesis: a fitted model with fewer extrusions than the best-scored one is
+  /// prepared again with its sketches refined against the input (as the model that is built is) and
+  /// scored again, so that fewer sketches with more sides each are not judged by their first placement
+  /// (false: every model scored as fitted, as before).
+  bool synthesis_refine_simpler = true;
   /// With rank == Synthesis: when the model kept explains the input with an IoU below this (with the
   /// fine input when there is one, else with the 64³ grid), the search runs again wider (plane
   /// assignments up to synthesis_wide_combinations per pair, so that orthogonal extrusions get the
@@ -101,8 +106,14 @@ struct ReconstructOptions {
   /// A loop whose best template fits its mask with an IoU below this also gets a free-form polygon
   /// candidate (polygon_sketch.h: its outline's corners, edges horizontal or vertical where they are),
   /// ranked and chosen with the others (its many dimensions cost it dimension_penalty and the loop
-  /// choice's per_dimension each). 0: never.
-  double polygon_below = 0.9;
+  /// choice's per_dimension each). 0: never. At 0.9 a plate's outline with a notch on one edge,
+  /// which a rectangle covers with IoU 0.93, had no polygon, and the plate came back as a box with an
+  /// orthogonal cut.
+  double polygon_below = 0.95;
+  /// ... for a hole (an inner loop): holes are mostly the library's shapes (circles, slots,
+  /// rectangles), and on a small hole's mask the circle's pose-only fit can be 0.89 while a polygon
+  /// traces the mask at 1.0 and the loop choice's window, measured from it, leaves the circle out.
+  double polygon_below_hole = 0.9;
   /// ... and whose mask spans at least this many voxels (its bounding box's longer side): a smaller
   /// loop is a few voxels a template reads better than its traced pixels (a small hole is a circle).
   double polygon_min_size = 8.0;

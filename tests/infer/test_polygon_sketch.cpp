@@ -96,6 +96,25 @@ TEST(PolygonSketch, LShapeGivesItsSixCornersHorizontalAndVertical) {
   EXPECT_NEAR(edited.pos(e1.b).y, edited.pos(e1.a).y, 1e-6);  // still horizontal
 }
 
+TEST(PolygonSketch, AStrapWithSevenNotchesKeepsItsThirtyTwoCorners) {
+  // A strap 24 x 8 with seven notches 1.5 wide and 2 deep along its top edge: 32 corners, more than
+  // the 24 the outline was once simplified to (it then lost notches).
+  std::vector<Vec2d> corners{{4, 12}, {28, 12}, {28, 20}};
+  for (int n = 6; n >= 0; --n) {
+    const double x0 = 6.0 + 3.0 * n, x1 = x0 + 1.5;
+    for (const Vec2d& c : {Vec2d{x1, 20}, Vec2d{x1, 18}, Vec2d{x0, 18}, Vec2d{x0, 20}}) corners.push_back(c);
+  }
+  corners.push_back({4, 20});
+  ASSERT_EQ(corners.size(), 32u);
+  const Profile truth = polygon_profile(corners);
+  auto s = polygon_sketch(rasterize_sdf(truth, frame()), frame(), {}, nullptr);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_EQ(s->loops.size(), 1u);
+  EXPECT_EQ(s->loops[0].curves.size(), 32u);
+  for (const Vec2d& c : corners) EXPECT_LT(nearest_corner(*s, c), 0.1) << c.x << " " << c.y;
+  EXPECT_GT(iou_with(*s, truth), 0.98);
+}
+
 TEST(PolygonSketch, TurnedTriangleUsesAnglesToAHorizontalReference) {
   const std::vector<Vec2d> corners{{6.0, 8.0}, {25.0, 12.5}, {11.0, 26.0}};
   const Profile truth = polygon_profile(corners);

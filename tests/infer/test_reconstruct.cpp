@@ -476,6 +476,36 @@ TEST(Reconstruct, APlateWithAHoledRibAcrossItIsTwoExtrusions) {
   }
 }
 
+/// Input axes of the model's extrusions that have a sketch, one entry per extrusion.
+std::vector<int> extrusion_axes(const ParametricModel& m) {
+  std::vector<int> axes;
+  for (const ModelExtrusion& x : m.extrusions)
+    if (!x.sketches.empty()) axes.push_back(int(m.orientation.src[size_t(int(x.axis))]));
+  return axes;
+}
+
+TEST(Reconstruct, APlateWithANotchInOneEdgeIsOneExtrusion) {
+  // A 56 x 44 x 8 plate with a 14 deep, 16 wide notch in one edge: its outline, an 8-sided polygon,
+  // extruded through the thickness. A rectangle covers that outline with IoU 0.91; without the
+  // polygon candidate the plate came back as a box with a cut.
+  Grid3f g(64, 64, 64, 0.0f);
+  const double lo[3] = {4, 10, 28}, hi[3] = {60, 54, 36}, notch_lo[3] = {-100, 24, -100}, notch_hi[3] = {18, 40, 100};
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const double p[3] = {i + 0.5, j + 0.5, k + 0.5};
+        g(i, j, k) = float(std::max(box_sdf(p, lo, hi), -box_sdf(p, notch_lo, notch_hi)));
+      }
+  auto c = to_canonical(g);
+  ASSERT_TRUE(c);
+  auto res = reconstructor().run(c->sdf, c->transform);
+  ASSERT_TRUE(res && res->valid);
+  std::printf("recipe %c, model IoU %.4f\n", res->model.recipe_row().id, res->model_iou);
+  for (const std::string& r : res->repairs) std::printf("  %s\n", r.c_str());
+  EXPECT_GT(res->model_iou, 0.97);
+  EXPECT_EQ(extrusion_axes(res->model), std::vector<int>{2});
+}
+
 TEST(Reconstruct, ALoopNoTemplateFitsComesBackAsAPolygonSketch) {
   // A trough: half an annulus (radii 14 and 18 about (32, 40) in x, z) with a lip on one side, 50
   // voxels long along y. No template is such a section; its outline is.
