@@ -23,6 +23,7 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
                    const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf, bool hole) {
   auto tl = Clock::now();
   LoopResult lr;
+  lr.hole = hole;
   auto hits = nearest_entries(im.index, emb, opt.retrieval_k);
   const size_t retrieved_count = hits.size();
   for (const std::string& name : opt.always_try) {
@@ -174,7 +175,6 @@ Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& 
     t.fit_ms += lt.fit_ms;
     lr.extrusion = loop_extrusion[li];
     lr.component = loop.component;
-    lr.hole = loop.hole;
     lr.pixels = loop.pixels;
     if (lr.candidates.empty()) {
       out.failure = "extrusion " + std::to_string(lr.extrusion) + ": no retrieved template fits a loop";
@@ -216,7 +216,6 @@ Expected<std::vector<LoopResult>> fit_image_loops(const Reconstructor::Impl& im,
     }
     lr.extrusion = e;
     lr.component = loop.component;
-    lr.hole = loop.hole;
     lr.pixels = loop.pixels;
     out.push_back(std::move(lr));
   }

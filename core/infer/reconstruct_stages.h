@@ -92,7 +92,7 @@ struct PairAttempt {
 bool better(const LoopCandidate& a, const LoopCandidate& b);
 /// Search and fits of one loop whose embedding is `emb`; with `sdf` (the loop's query SDF, the mask's
 /// frame) a loop no template fits well also gets a polygon candidate (ReconstructOptions::polygon_below,
-/// polygon_below_hole when `hole`).
+/// polygon_below_hole when `hole`, which the result carries as LoopResult::hole).
 LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
                    const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf = nullptr,
                    bool hole = false);

@@ -431,6 +431,14 @@ double box_sdf(const double p[3], const double lo[3], const double hi[3]) {
   return std::sqrt(out) + std::min(in, 0.0);
 }
 
+/// Input axes of the model's extrusions that have a sketch, one entry per extrusion.
+std::vector<int> extrusion_axes(const ParametricModel& m) {
+  std::vector<int> axes;
+  for (const ModelExtrusion& x : m.extrusions)
+    if (!x.sketches.empty()) axes.push_back(int(m.orientation.src[size_t(int(x.axis))]));
+  return axes;
+}
+
 TEST(Reconstruct, APlateWithAHoledRibAcrossItIsTwoExtrusions) {
   // A plate (z 40-46) with a rib hanging below it (y 28-34, z 6-40) through which two round holes run
   // along y: the plate along z and the holed rib along another axis.
@@ -450,10 +458,8 @@ TEST(Reconstruct, APlateWithAHoledRibAcrossItIsTwoExtrusions) {
   ASSERT_TRUE(first && first->valid);
   std::printf("recipe %c, model IoU %.4f\n", first->model.recipe_row().id, first->model_iou);
   EXPECT_GT(first->model_iou, 0.95);
-  std::set<int> axes;
-  for (const ModelExtrusion& x : first->model.extrusions)
-    if (!x.sketches.empty()) axes.insert(int(first->model.orientation.src[size_t(int(x.axis))]));
-  EXPECT_GE(axes.size(), 2u);  // the plate's axis and the rib's
+  const std::vector<int> along = extrusion_axes(first->model);
+  EXPECT_GE(std::set<int>(along.begin(), along.end()).size(), 2u);  // the plate's axis and the rib's
   // A search told that no model explains the input well enough (synthesis_retry_below above 1) runs
   // again wider; a model no better than the first by the margin leaves the first in place.
   ReconstructOptions always;
@@ -474,14 +480,6 @@ TEST(Reconstruct, APlateWithAHoledRibAcrossItIsTwoExtrusions) {
   } else {
     EXPECT_GT(again->model_iou, first->model_iou + always.synthesis_retry_margin);
   }
-}
-
-/// Input axes of the model's extrusions that have a sketch, one entry per extrusion.
-std::vector<int> extrusion_axes(const ParametricModel& m) {
-  std::vector<int> axes;
-  for (const ModelExtrusion& x : m.extrusions)
-    if (!x.sketches.empty()) axes.push_back(int(m.orientation.src[size_t(int(x.axis))]));
-  return axes;
 }
 
 TEST(Reconstruct, APlateWithANotchInOneEdgeIsOneExtrusion) {
