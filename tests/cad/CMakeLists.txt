@@ -59,3 +59,8 @@ target_compile_definitions(prismcad-make-freecad-models PRIVATE PRISMCAD_ASSETS_
 # makes its boxes and cylinders with OCCT primitives.
 prismcad_add_test(test_solid_metrics SOURCES test_solid_metrics.cpp
   LIBS pc_cad pc_model pc_sketch TKernel TKMath TKBRep TKPrim TKTopAlgo TKBO)
+
+# Triangulation of solids with faces below the deflection (core/cad/cad_export.h tessellate); the test
+# makes its shape with OCCT.
+prismcad_add_test(test_tessellate SOURCES test_tessellate.cpp
+  LIBS pc_cad pc_mesh TKernel TKMath TKG3d TKGeomBase TKBRep TKPrim TKTopAlgo TKBO)
