@@ -19,7 +19,10 @@ struct ShapeMesh {
 };
 
 /// Triangulates `shape` with an absolute linear deflection and an angular deflection (radians), then
-/// welds vertices closer than `weld_tolerance`. Error (Geometry) when BRepMesh fails or no face got a
+/// welds vertices closer than `weld_tolerance`. Faces BRepMesh leaves without triangles (a sliver far
+/// below the deflection) make it mesh the whole shape again, up to three times, at a twentieth of the
+/// smallest such face's size (no finer than a thousandth of the deflection); those still left are
+/// counted in `untriangulated`. Error (Geometry) when BRepMesh fails or no face got a
 /// triangle. May throw Standard_Failure: callers catch it at their entry point.
 Expected<ShapeMesh> mesh_shape(const TopoDS_Shape& shape, double linear_deflection, double angular_deflection,
                                bool parallel, double weld_tolerance);

@@ -14,7 +14,9 @@
 #include "core/infer/loop_choice.h"
 #include "core/infer/polygon_sketch.h"
 #include "core/infer/refine_model.h"
+#include "core/infer/through_holes.h"
 #include "core/sketch/rasterize.h"
+#include "core/sketch/solver.h"
 
 namespace prismcad {
 
@@ -416,6 +418,53 @@ class SketchObjective {
   std::vector<double> xs_;
 };
 
+/// FineRefineOptions::hole_radius_share for one sketch of an extrusion along `axis`: each circle with a
+/// driving Diameter or Radius dimension whose placed centre lies inside a round through hole of `holes`
+/// along that axis, with a radius within a factor 2 of the hole's and off it by more than the share,
+/// is given the hole's radius (the sketch solved again) when `objective` (the fine IoU with the placed
+/// profile) does not drop and `swap` (the 64³ guard) allows it. Returns the number of circles changed.
+template <typename Swap>
+int circles_onto_holes(ModelSketch& sk, Axis axis, const std::vector<ThroughHole>& holes, SketchObjective& objective,
+                       const FineRefineOptions& opt, Swap& swap) {
+  if (!(sk.scale > 0) || holes.empty()) return 0;
+  const auto [au, av] = profile_axes(axis);
+  int changed = 0;
+  for (size_t ci = 0; ci < sk.sketch.circles.size(); ++ci) {
+    std::string name;
+    bool radius_dim = false;
+    for (const Constraint& c : sk.sketch.constraints)
+      if ((c.kind == ConstraintKind::Diameter || c.kind == ConstraintKind::Radius) && !c.dimension.empty() &&
+          c.refs.size() == 1 && c.refs[0].kind == EntityKind::Circle && c.refs[0].index == int(ci)) {
+        name = c.dimension;
+        radius_dim = c.kind == ConstraintKind::Radius;
+      }
+    const SketchCircle& circle = sk.sketch.circles[ci];
+    if (name.empty() || circle.construction) continue;
+    const Vec2d centre = sk.translation + sk.sketch.pos(circle.center) * sk.scale;
+    const double r = circle.radius * sk.scale;
+    for (const ThroughHole& h : holes) {
+      if (h.axis != int(axis)) continue;
+      // The hole's centre in (u, v): its (a, b) are the two other axes in increasing order.
+      const Vec2d hc = int(au) < int(av) ? h.centre : Vec2d{h.centre.y, h.centre.x};
+      if (!(norm(centre - hc) < h.radius) || !(r < 2 * h.radius && r > 0.5 * h.radius)) continue;
+      if (!(std::abs(r - h.radius) > opt.hole_radius_share * h.radius)) break;
+      const DimensionId id = sk.sketch.find_dimension(name);
+      if (!id.valid()) break;
+      const double value = (radius_dim ? 1.0 : 2.0) * h.radius / sk.scale;
+      std::vector<std::pair<std::string, double>> values;
+      for (const Dimension& d : sk.sketch.dimensions) values.emplace_back(d.name, d.name == name ? value : d.value);
+      auto solved = instantiate_template(sk.sketch, values);
+      if (!solved) break;
+      auto trial = make_model_sketch(*solved, sk.translation, sk.scale, sk.fitted_iou);
+      if (!trial) break;
+      trial->template_name = sk.template_name;
+      if (objective(trial->placed_profile()) >= objective(sk.placed_profile()) && swap(sk, *trial)) ++changed;
+      break;
+    }
+  }
+  return changed;
+}
+
 }  // namespace
 
 Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& fine, const FineRefineOptions& opt,
@@ -794,6 +843,32 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         rep.exact_edges += int(matches.size());
         rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
                               "): " + std::to_string(matches.size()) + " edges onto exact faces");
+      }
+    }
+  }
+  // Circles onto the fine input's round through holes (FineRefineOptions::hole_radius_share).
+  if (opt.sketches && opt.hole_radius_share > 0) {
+    const std::vector<ThroughHole> holes = round_through_holes(vox.input());
+    for (size_t e = 0; e < m.extrusions.size() && !holes.empty(); ++e) {
+      ModelExtrusion& x = m.extrusions[e];
+      if (x.sketches.empty()) continue;
+      const FineModelVoxelizer::ColumnGains gains = vox.column_gains(int(e));
+      int changed = 0;
+      for (size_t si = 0; si < x.sketches.size(); ++si) {
+        std::vector<uint8_t> others(size_t(n) * size_t(n), 0);
+        for (size_t o = 0; o < x.sketches.size(); ++o)
+          if (o != si) FineModelVoxelizer::add_profile(x.sketches[o].placed_profile(), n, others);
+        SketchObjective objective(gains, others, n);
+        const int c = circles_onto_holes(x.sketches[si], x.axis, holes, objective, opt, guarded_swap);
+        if (c > 0)
+          rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
+                                "): " + std::to_string(c) + " circle(s) given the radius of the through hole they stand on");
+        changed += c;
+      }
+      rep.hole_radii += changed;
+      if (changed > 0) {
+        vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+        best = vox.iou();
       }
     }
   }

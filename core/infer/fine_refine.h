@@ -27,6 +27,8 @@
 //    where an edge is to within a fine cell, the exact SDF of a mesh or STEP input says where in it.
 //  * The two alternate for `rounds` rounds or until a round gains less than `min_gain`; a change is
 //    kept only when it raises the fine IoU (the SDF placements only move within equal fine IoU).
+//  * Last, circles standing on a round through hole of the fine input (through_holes.h) take the
+//    hole's radius when theirs is off by more than `hole_radius_share` and the fine IoU does not drop.
 
 #include <cstdint>
 #include <memory>
@@ -119,6 +121,13 @@ struct FineRefineOptions {
   double widen_dimensions = 16.0;
   int max_sketch_evaluations = 900;  ///< sketch evaluations in all
   double step_voxels = 0.5;      ///< first simplex step, voxels of the sketch's smaller side
+  /// Last of all (after the rounds and the exact faces): a circle of a sketch that stands on a round
+  /// through hole of the fine input along its extrusion's axis (through_holes.h: its centre within the
+  /// hole, its radius within a factor 2) and whose radius differs from the hole's (the disc of the
+  /// hole's footprint area) by more than this share takes the hole's radius, kept when the fine IoU
+  /// does not drop. A hole one or two voxels across covers too few cells to move the sketch refit's
+  /// objective much, and came back 45 % too wide. 0: off.
+  double hole_radius_share = 0.1;
   bool planes = true;            ///< search the planes
   bool sketches = true;          ///< refit the sketches
   /// With the 64³ input SDF: a change is kept only while the model's IoU with the 64³ input
@@ -156,6 +165,7 @@ struct FineRefineReport {
   int guarded = 0;               ///< changes undone by the 64³ guard (max_iou64_drop)
   int exact_faces = 0;           ///< planes put on an exact face (exact_face_range)
   int exact_edges = 0;           ///< sketch edges put on an exact face (exact_edges)
+  int hole_radii = 0;            ///< circles given their through hole's radius (hole_radius_share)
   double iou64_before = -1, iou64_after = -1;  ///< model vs the 64³ input off its surface (-1: no SDF given)
 };
 

@@ -108,8 +108,9 @@ struct ReconstructOptions {
   /// ranked and chosen with the others (its many dimensions cost it dimension_penalty and the loop
   /// choice's per_dimension each). 0: never. At 0.9 a plate's outline with a notch on one edge,
   /// which a rectangle covers with IoU 0.93, had no polygon, and the plate came back as a box with an
-  /// orthogonal cut.
-  double polygon_below = 0.95;
+  /// orthogonal cut; at 0.95 a block with a slanted groove (a 7-sided section that a template covers
+  /// at 0.95 to 0.99) came back as that template or as two extrusions.
+  double polygon_below = 0.99;
   /// ... for a hole (an inner loop): holes are mostly the library's shapes (circles, slots,
   /// rectangles), and on a small hole's mask the circle's pose-only fit can be 0.89 while a polygon
   /// traces the mask at 1.0 and the loop choice's window, measured from it, leaves the circle out.

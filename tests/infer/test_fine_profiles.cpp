@@ -8,7 +8,10 @@
 //  * 80 x 50 x 10 with a 12 x 12 square hole: no circle, a loop of four lines about 12 mm a side;
 //  * a 60 x 50 x 4 plate on a tapered rib, two Ø3.2 holes through the plate (through_holes.h): the
 //    section along the rib explains it as one extrusion within a few wrong voxels, but fills the
-//    holes; the model kept is the plate with its holes as circles and the rib along another axis.
+//    holes; the model kept is the plate with its holes as circles and the rib along another axis;
+//  * a strip under a voxel thick with a hole under two voxels across: the hole's circle within 15 %
+//    of its size (the fine input's through hole gives it);
+//  * a block with a slanted groove in its top (a 7-sided section): one extrusion of a polygon.
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -26,6 +29,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,24 +93,33 @@ struct Loop {
   double size = 0;  ///< circle: diameter; else the mean side of its box (mm)
 };
 
-/// load_input -> canonical grid -> run with the fine input; the holes (loops of the plate's sketch
-/// beyond its outer one) in mm.
-std::vector<Loop> holes_of(const std::string& stl, bool fine_profiles, bool* valid) {
-  std::vector<Loop> out;
-  *valid = false;
+/// load_input -> canonical grid -> Reconstructor::run with the fine input (default options, keep_phi
+/// off, fine_profiles as given); `tr` gets the input's transform. nullopt, with a test failure, when a
+/// step fails.
+std::optional<ReconstructResult> reconstruct_stl(const std::string& stl, CanonicalTransform& tr, bool fine_profiles = true) {
   auto in = load_input(stl, InputOptions());
   EXPECT_TRUE(in) << (in ? "" : in.error().message);
-  if (!in) return out;
+  if (!in) return std::nullopt;
   EXPECT_TRUE(in->fine);
   auto canon = canonical_grid(*in);
   EXPECT_TRUE(canon);
-  if (!canon) return out;
-  const CanonicalTransform tr = input_transform(*in, canon->transform);
+  if (!canon) return std::nullopt;
+  tr = input_transform(*in, canon->transform);
   ReconstructOptions opt;
   opt.keep_phi = false;
   opt.fine_profiles = fine_profiles;
   auto res = reconstructor().run(canon->sdf, tr, opt, nullptr, in->fine);
   EXPECT_TRUE(res) << (res ? "" : res.error().message);
+  if (!res) return std::nullopt;
+  return std::move(*res);
+}
+
+/// reconstruct_stl; the holes (loops of the plate's sketch beyond its outer one) in mm.
+std::vector<Loop> holes_of(const std::string& stl, bool fine_profiles, bool* valid) {
+  std::vector<Loop> out;
+  *valid = false;
+  CanonicalTransform tr;
+  const std::optional<ReconstructResult> res = reconstruct_stl(stl, tr, fine_profiles);
   if (!res) return out;
   *valid = res->valid;
   for (const ModelExtrusion& x : res->model.extrusions)
@@ -197,15 +210,9 @@ TEST(FineProfiles, PlateHolesBesideARibAreKept) {
     s = BRepAlgoAPI_Cut(s, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(12, y, 33), gp_Dir(0, 0, 1)), 1.6, 10).Shape()).Shape();
   const std::string stl = write_stl(s, "plate_on_rib");
   ASSERT_FALSE(stl.empty());
-  auto in = load_input(stl, InputOptions());
-  ASSERT_TRUE(in) << in.error().message;
-  auto canon = canonical_grid(*in);
-  ASSERT_TRUE(canon);
-  const CanonicalTransform tr = input_transform(*in, canon->transform);
-  ReconstructOptions opt;
-  opt.keep_phi = false;
-  auto res = reconstructor().run(canon->sdf, tr, opt, nullptr, in->fine);
-  ASSERT_TRUE(res) << res.error().message;
+  CanonicalTransform tr;
+  const std::optional<ReconstructResult> res = reconstruct_stl(stl, tr);
+  ASSERT_TRUE(res);
   ASSERT_TRUE(res->valid);
   std::vector<double> circles;
   std::vector<int> axes;
@@ -223,6 +230,53 @@ TEST(FineProfiles, PlateHolesBesideARibAreKept) {
   ASSERT_EQ(circles.size(), 2u);
   for (double d : circles) EXPECT_NEAR(d, 3.2, 0.15 * 3.2);
   EXPECT_NEAR(circles[0], circles[1], 1e-6);
+}
+
+TEST(FineProfiles, ASmallHoleInALongStripKeepsItsSize) {
+  // A strip 406 x 38 x 5.3 mm (6.35 mm voxels: under a voxel thick) with two Ø31.75 holes and one
+  // Ø12 hole, under two voxels across. The sketch refit left the small hole 45 % too wide (its few fine
+  // cells barely move the whole model's fine IoU); the through hole the fine input shows there gives
+  // the circle its size.
+  TopoDS_Shape s = BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), gp_Pnt(406.4, 38.1, 5.334)).Shape();
+  for (const auto& [x, d] : std::vector<std::pair<double, double>>{{88.9, 12.065}, {146.05, 31.75}, {260.35, 31.75}})
+    s = BRepAlgoAPI_Cut(s, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, 19.05, -1), gp_Dir(0, 0, 1)), d / 2, 8).Shape()).Shape();
+  const std::string stl = write_stl(s, "strip_small_hole");
+  ASSERT_FALSE(stl.empty());
+  bool valid = false;
+  const std::vector<Loop> holes = holes_of(stl, true, &valid);
+  ASSERT_TRUE(valid);
+  ASSERT_EQ(holes.size(), 3u);
+  std::vector<double> sizes;
+  for (const Loop& h : holes) {
+    EXPECT_TRUE(h.circle);
+    sizes.push_back(h.size);
+  }
+  std::sort(sizes.begin(), sizes.end());
+  EXPECT_NEAR(sizes[0], 12.065, 0.15 * 12.065);
+  EXPECT_NEAR(sizes[1], 31.75, 0.15 * 31.75);
+  EXPECT_NEAR(sizes[2], 31.75, 0.15 * 31.75);
+}
+
+TEST(FineProfiles, ABlockWithASlantedGrooveIsOneExtrusion) {
+  // A block 25 wide and 32 high (x, z), 22 long along y, with a groove in its top, one side vertical
+  // and one slanted: a 7-sided section extruded once. A template covers that section at between 0.95
+  // and 0.99 in pixels; with a polygon only below 0.95 this block came back as one extrusion of that
+  // template (IoU 0.92 with the input), and as DeepCAD JSON as an orthogonal join of two (exact IoU 0.964).
+  BRepBuilderAPI_MakePolygon section;
+  for (const auto& [x, z] : std::vector<std::pair<double, double>>{{0, 0}, {25, 0}, {25, 32}, {19, 32}, {8, 26}, {8, 32}, {0, 32}})
+    section.Add(gp_Pnt(x, 0, z));
+  section.Close();
+  const TopoDS_Shape s = BRepPrimAPI_MakePrism(BRepBuilderAPI_MakeFace(section.Wire()).Face(), gp_Vec(0, 22, 0)).Shape();
+  const std::string stl = write_stl(s, "groove_block");
+  ASSERT_FALSE(stl.empty());
+  CanonicalTransform tr;
+  const std::optional<ReconstructResult> res = reconstruct_stl(stl, tr);
+  ASSERT_TRUE(res);
+  ASSERT_TRUE(res->valid);
+  int extrusions = 0;
+  for (const ModelExtrusion& x : res->model.extrusions) extrusions += !x.sketches.empty();
+  EXPECT_EQ(extrusions, 1) << "recipe " << res->model.recipe_row().id;
+  EXPECT_GT(res->model_iou, 0.97);
 }
 
 }  // namespace
