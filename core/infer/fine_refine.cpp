@@ -512,7 +512,8 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
   if (canonical_sdf) rep.iou64_before = iou64();
   auto guard_ok = [&]() {
     if (!guard || rep.iou64_before < 0) return true;
-    if (iou64() >= rep.iou64_before - opt.max_iou64_drop) return true;
+    const double gain = std::max(0.0, vox.iou() - rep.iou_before);  // in fine IoU since the stage began
+    if (iou64() >= rep.iou64_before - std::max(opt.max_iou64_drop, opt.iou64_drop_per_fine_gain * gain)) return true;
     ++rep.guarded;
     return false;
   };

@@ -141,6 +141,10 @@ struct FineRefineOptions {
   /// a whole number of voxels plus a half) goes to where it is, which flips that row. Negative: no guard.
   double max_iou64_drop = 0.002;
   double iou64_band = 0.5;
+  /// ... or within this share of what the stage has gained in fine IoU so far: a sliver the fine cells
+  /// do not see gains them nothing, while a face moved onto the part's face can gain a tenth of fine
+  /// IoU and flip a few 64³ centres off the surface band.
+  double iou64_drop_per_fine_gain = 0.1;
   /// With exact faces (FineOccupancy::faces: a mesh or STEP input), each plane goes last to the face
   /// within this many fine cells of it (see fine_refine.cpp; 0: off), of at least exact_face_min_area
   /// times its extrusion's profile area; an extrusion stays thicker than exact_min_thickness voxels.

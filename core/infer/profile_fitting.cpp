@@ -118,7 +118,22 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     PolygonSketchOptions straight = opt.polygon;
     straight.arcs = false;
     add_polygon(straight);
-    if (opt.polygon.arcs) add_polygon(opt.polygon);
+    if (opt.polygon.arcs) {
+      // The outline with arcs competes only when it traces the mask about as well as the straight one
+      // (polygon_arc_max_loss): it has fewer dimensions, so the loop choice's cost per dimension
+      // prefers it, also where an arc spans a bend it does not follow.
+      double straight_iou = -1;
+      for (const LoopCandidate& c : lr.candidates)
+        if (c.template_name == polygon_template_name()) straight_iou = std::max(straight_iou, c.fitted_iou);
+      add_polygon(opt.polygon);
+      if (straight_iou >= 0)
+        lr.candidates.erase(std::remove_if(lr.candidates.begin(), lr.candidates.end(),
+                                           [&](const LoopCandidate& c) {
+                                             return c.template_name == polygon_template_name() && !c.sketch.sketch.arcs.empty() &&
+                                                    c.fitted_iou < straight_iou - opt.polygon_arc_max_loss;
+                                           }),
+                            lr.candidates.end());
+    }
   }
   t.fit_ms += ms_since(tf);
   lr.seconds = ms_since(tl) / 1000.0;

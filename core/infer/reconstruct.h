@@ -118,6 +118,10 @@ struct ReconstructOptions {
   /// ... and whose mask spans at least this many voxels (its bounding box's longer side): a smaller
   /// loop is a few voxels a template reads better than its traced pixels (a small hole is a circle).
   double polygon_min_size = 8.0;
+  /// With arcs (PolygonSketchOptions::arcs): the outline with arcs is dropped when its IoU with the
+  /// loop's mask is more than this below the straight outline's. A heart-shaped section's arcs traced
+  /// it at 0.899 against 0.992 and won by their fewer dimensions (exact IoU 0.991 → 0.934).
+  double polygon_arc_max_loss = 0.005;
   PolygonSketchOptions polygon;
   /// Loops taken from the input's profile (input_profiles, single_extrusion_pairs) choose between
   /// their candidates by the distance of each boundary to the input's surface (loop_choice.h), not by
