@@ -46,7 +46,7 @@ Expected<ShapeMesh> mesh_shape(const TopoDS_Shape& shape, double linear_deflecti
   // A face much smaller than the deflection (a sliver between an edge and a nearly coincident arc) can
   // be left without triangles: its curved edge is discretized by its end points alone. The whole shape
   // is meshed again at a deflection of that face's size, so shared edges stay shared and a closed solid
-  // still gives a closed mesh; at most a thousandth of the requested deflection.
+  // still gives a closed mesh; no finer than a thousandth of the requested deflection.
   double deflection = linear_deflection, smallest = 0;
   for (int retry = 0; retry < 3 && untriangulated_faces(shape, smallest) > 0 && std::isfinite(smallest); ++retry) {
     const double finer = std::max(linear_deflection * 1e-3, std::min(deflection, smallest) / 20);
