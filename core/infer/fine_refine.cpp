@@ -418,6 +418,14 @@ class SketchObjective {
   std::vector<double> xs_;
 };
 
+/// The n² mask of extrusion x's sketches other than `si` (what SketchObjective holds fixed).
+std::vector<uint8_t> other_sketches_mask(const ModelExtrusion& x, size_t si, int n) {
+  std::vector<uint8_t> others(size_t(n) * size_t(n), 0);
+  for (size_t o = 0; o < x.sketches.size(); ++o)
+    if (o != si) FineModelVoxelizer::add_profile(x.sketches[o].placed_profile(), n, others);
+  return others;
+}
+
 /// FineRefineOptions::hole_radius_share for one sketch of an extrusion along `axis`: each circle with a
 /// driving Diameter or Radius dimension whose placed centre lies inside a round through hole of `holes`
 /// along that axis, with a radius within a factor 2 of the hole's and off it by more than the share,
@@ -448,12 +456,9 @@ int circles_onto_holes(ModelSketch& sk, Axis axis, const std::vector<ThroughHole
       const Vec2d hc = int(au) < int(av) ? h.centre : Vec2d{h.centre.y, h.centre.x};
       if (!(norm(centre - hc) < h.radius) || !(r < 2 * h.radius && r > 0.5 * h.radius)) continue;
       if (!(std::abs(r - h.radius) > opt.hole_radius_share * h.radius)) break;
-      const DimensionId id = sk.sketch.find_dimension(name);
-      if (!id.valid()) break;
-      const double value = (radius_dim ? 1.0 : 2.0) * h.radius / sk.scale;
-      std::vector<std::pair<std::string, double>> values;
-      for (const Dimension& d : sk.sketch.dimensions) values.emplace_back(d.name, d.name == name ? value : d.value);
-      auto solved = instantiate_template(sk.sketch, values);
+      // The other dimensions keep their values (instantiate_template starts from the sketch itself;
+      // an unknown name fails there).
+      auto solved = instantiate_template(sk.sketch, {{name, (radius_dim ? 1.0 : 2.0) * h.radius / sk.scale}});
       if (!solved) break;
       auto trial = make_model_sketch(*solved, sk.translation, sk.scale, sk.fitted_iou);
       if (!trial) break;
@@ -612,10 +617,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         for (size_t si = 0; si < x.sketches.size(); ++si) {
           const int left = opt.max_sketch_evaluations - sketch_evaluations;
           if (left < 20) break;
-          std::vector<uint8_t> others(size_t(n) * size_t(n), 0);
-          for (size_t o = 0; o < x.sketches.size(); ++o)
-            if (o != si) FineModelVoxelizer::add_profile(x.sketches[o].placed_profile(), n, others);
-          SketchObjective objective(gains, others, n);
+          SketchObjective objective(gains, other_sketches_mask(x, si, n), n);
           const double start = objective(x.sketches[si].placed_profile());
           const PlacedProfileScore score = [&](const Profile& p, Vec2d t, double s) { return objective(transform_profile(p, t, s)); };
           const Vec2d size = profile_bounds(x.sketches[si].placed_profile()).size();
@@ -856,10 +858,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
       const FineModelVoxelizer::ColumnGains gains = vox.column_gains(int(e));
       int changed = 0;
       for (size_t si = 0; si < x.sketches.size(); ++si) {
-        std::vector<uint8_t> others(size_t(n) * size_t(n), 0);
-        for (size_t o = 0; o < x.sketches.size(); ++o)
-          if (o != si) FineModelVoxelizer::add_profile(x.sketches[o].placed_profile(), n, others);
-        SketchObjective objective(gains, others, n);
+        SketchObjective objective(gains, other_sketches_mask(x, si, n), n);
         const int c = circles_onto_holes(x.sketches[si], x.axis, holes, objective, opt, guarded_swap);
         if (c > 0)
           rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +

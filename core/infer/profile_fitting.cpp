@@ -94,46 +94,37 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     // No template fits the loop well: its own outline as a polygon sketch (polygon_sketch.h), placed
     // where it was traced (frame coordinates are the placement's). With arcs, the outline of straight
     // edges competes too (the loop choice compares the two), so an arc fit that misses the outline
-    // does not replace the edges that follow it.
-    auto add_polygon = [&](const PolygonSketchOptions& po) {
+    // does not replace the edges that follow it. A candidate whose IoU with the mask is below
+    // `min_iou` is left out; returns the IoU of the one added, -1 when none is.
+    auto add_polygon = [&](const PolygonSketchOptions& po, double min_iou) -> double {
       std::vector<std::pair<std::string, double>> values;
       auto poly = polygon_sketch(*sdf, frame, po, &values);
       auto profile = poly ? sketch_profile(*poly) : Expected<Profile>(poly.error());
-      if (profile && po.arcs && poly->arcs.empty()) return;  // no arc found: the straight outline already competes
-      if (profile) {
-        LoopCandidate c;
-        c.template_name = polygon_template_name();
-        c.retrieved = false;
-        c.fitted = true;
-        c.sketch.template_name = c.template_name;
-        c.sketch.parameters = values;
-        c.sketch.sketch = std::move(*poly);
-        c.sketch.profile = std::move(*profile);
-        c.pose_iou = c.fitted_iou = c.sketch.fitted_iou = mask_iou(rasterize_mask(c.sketch.profile, frame), mask);
-        c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
-        lr.candidates.push_back(std::move(c));
-        std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
-      }
+      if (profile && po.arcs && poly->arcs.empty()) return -1;  // no arc found: the straight outline already competes
+      if (!profile) return -1;
+      LoopCandidate c;
+      c.template_name = polygon_template_name();
+      c.retrieved = false;
+      c.fitted = true;
+      c.sketch.template_name = c.template_name;
+      c.sketch.parameters = values;
+      c.sketch.sketch = std::move(*poly);
+      c.sketch.profile = std::move(*profile);
+      c.pose_iou = c.fitted_iou = c.sketch.fitted_iou = mask_iou(rasterize_mask(c.sketch.profile, frame), mask);
+      if (c.fitted_iou < min_iou) return -1;
+      const double iou = c.fitted_iou;
+      c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
+      lr.candidates.push_back(std::move(c));
+      std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
+      return iou;
     };
     PolygonSketchOptions straight = opt.polygon;
     straight.arcs = false;
-    add_polygon(straight);
-    if (opt.polygon.arcs) {
-      // The outline with arcs competes only when it traces the mask about as well as the straight one
-      // (polygon_arc_max_loss): it has fewer dimensions, so the loop choice's cost per dimension
-      // prefers it, also where an arc spans a bend it does not follow.
-      double straight_iou = -1;
-      for (const LoopCandidate& c : lr.candidates)
-        if (c.template_name == polygon_template_name()) straight_iou = std::max(straight_iou, c.fitted_iou);
-      add_polygon(opt.polygon);
-      if (straight_iou >= 0)
-        lr.candidates.erase(std::remove_if(lr.candidates.begin(), lr.candidates.end(),
-                                           [&](const LoopCandidate& c) {
-                                             return c.template_name == polygon_template_name() && !c.sketch.sketch.arcs.empty() &&
-                                                    c.fitted_iou < straight_iou - opt.polygon_arc_max_loss;
-                                           }),
-                            lr.candidates.end());
-    }
+    const double straight_iou = add_polygon(straight, -1);
+    // The outline with arcs competes only when it traces the mask about as well as the straight one
+    // (polygon_arc_max_loss): it has fewer dimensions, so the loop choice's cost per dimension prefers
+    // it, also where an arc spans a bend it does not follow.
+    if (opt.polygon.arcs) add_polygon(opt.polygon, straight_iou >= 0 ? straight_iou - opt.polygon_arc_max_loss : -1);
   }
   t.fit_ms += ms_since(tf);
   lr.seconds = ms_since(tl) / 1000.0;
