@@ -29,6 +29,7 @@ add_library(pc_infer_geom STATIC
   compose_sketch.cpp
   refine_model.cpp
   fine_refine.cpp
+  edge_moves.cpp
   loop_choice.cpp
   polygon_sketch.cpp
   through_holes.cpp

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "core/infer/compose_sketch.h"
+#include "core/infer/edge_moves.h"
 #include "core/infer/planes.h"
 #include "core/infer/reconstruct_stages.h"
 #include "core/infer/refine_model.h"
@@ -191,6 +192,17 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
     } else {
       p.notes.push_back("fine refinement skipped: " + fr.error().message);
     }
+  }
+  // Cuts the fitting left narrower than a cell, or a cell short of the body's faces (reconstruct.h).
+  const double cell = fine && !fine->empty() ? fine->cell() : 1.0;
+  if (opt.sliver_cut_cells > 0)
+    for (const RepairAction& a : drop_sliver_cuts(p.model, opt.sliver_cut_cells * cell).actions) p.notes.push_back("cleanup: " + a.what);
+  if (opt.faces_meet_cells > 0) {
+    SnapOptions so = opt.repair.snap;
+    so.plane_tolerance = opt.faces_meet_cells * cell;
+    so.cut_through = cell;
+    for (const RepairAction& a : snap_planes_to_faces(p.model, so).actions) p.notes.push_back("cleanup: " + a.what);
+    for (const std::string& a : extend_cuts_to_faces(p.model, so.plane_tolerance, cell)) p.notes.push_back("cleanup: " + a);
   }
   apply_design_intent(p.model, opt, p.notes);
   if (opt.relations) p.relations = relations_for(p.model, input, opt.relation_options, p.notes);

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "core/common/format.h"
+#include "core/infer/edge_moves.h"
 #include "core/infer/fit_sketch.h"
 #include "core/infer/loop_choice.h"
 #include "core/infer/polygon_sketch.h"
@@ -724,31 +725,15 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
       const double depth = x.end - x.start;
       for (size_t si = 0; si < x.sketches.size(); ++si) {
         const Profile p0 = x.sketches[si].placed_profile();
-        struct Match {
-          size_t loop, curve;
-          int coord;  // 0: the edge's u, 1: its v
-          double at, target;
-        };
-        std::vector<Match> matches;
+        std::vector<SketchEdgeMove> matches;
         for (size_t l = 0; l < p0.loops.size(); ++l)
           for (size_t c = 0; c < p0.loops[l].size(); ++c) {
             const Curve2& cv = p0.loops[l][c];
-            if (cv.kind != CurveKind::Line) continue;
-            const Vec2d d = cv.b - cv.a;
-            const double len = norm(d);
-            if (!(len > h)) continue;
             int coord, sign;
-            if (std::abs(d.y) <= 1e-9 * len) {  // along u: the normal is along v
-              coord = 1;
-              sign = d.x > 0 ? -1 : 1;  // right-hand normal (d.y, -d.x)
-            } else if (std::abs(d.x) <= 1e-9 * len) {
-              coord = 0;
-              sign = d.y > 0 ? 1 : -1;
-            } else {
-              continue;
-            }
+            double at;
+            if (!axis_edge(cv, h, coord, sign, at)) continue;
             sign *= turn;
-            const double at = coord == 0 ? cv.a.x : cv.a.y;
+            const double len = cv.length();
             const AxisFace* pick = nullptr;
             for (const AxisFace& f : coord == 0 ? fu : fv)
               if (f.sign == sign && std::abs(f.at - at) <= opt.exact_edge_range && f.area >= opt.exact_face_min_area * len * depth &&
@@ -757,95 +742,13 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
             if (pick && std::abs(pick->at - at) > 1e-9) matches.push_back({l, c, coord, at, pick->at});
           }
         if (matches.empty()) continue;
-        if (x.sketches[si].sketch.family == polygon_family()) {
-          // A polygon's edges go straight onto their faces (polygon_sketch.h move_polygon_edges).
-          std::vector<PolygonEdgeMove> moves;
-          for (const Match& mt : matches)
-            if (mt.loop == 0) moves.push_back({mt.curve, mt.coord, mt.target});
-          int count = 0;
-          auto r = move_polygon_edges(x.sketches[si], moves, &count);
-          if (!r || count == 0) continue;
-          r->fitted_iou = x.sketches[si].fitted_iou;
-          if (!guarded_swap(x.sketches[si], *r)) continue;
-          vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-          rep.exact_edges += count;
-          rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (polygon): " +
-                                std::to_string(count) + " edges onto exact faces");
-          continue;
-        }
-        std::vector<std::vector<bool>> matched(p0.loops.size());
-        for (size_t l = 0; l < p0.loops.size(); ++l) matched[l].assign(p0.loops[l].size(), false);
-        for (const Match& mt : matches) matched[mt.loop][mt.curve] = true;
-        // Squared distances, voxels²: the matched edges to their faces, the rest from where they were.
-        struct Cost {
-          double edges = 0, rest = 0;  // the largest of each
-          double sum = 0;              // all of them, what the refit minimises (smoother than the largest)
-          bool ok = false;
-        };
-        auto cost = [&](const Profile& q) {
-          Cost out;
-          if (q.loops.size() != p0.loops.size()) return out;
-          for (size_t l = 0; l < q.loops.size(); ++l) {
-            if (q.loops[l].size() != p0.loops[l].size()) return out;
-            for (size_t c = 0; c < q.loops[l].size(); ++c) {
-              const Curve2 &a = q.loops[l][c], &b = p0.loops[l][c];
-              if (a.kind != b.kind) return out;
-              if (matched[l][c]) continue;
-              if (a.kind == CurveKind::Line) {
-                // A line may slide along itself (its ends follow the matched edges), not move off it.
-                const Vec2d d = b.b - b.a;
-                const double len = norm(d);
-                if (!(len > 0)) continue;
-                const Vec2d nrm{-d.y / len, d.x / len};
-                const double da = dot(a.a - b.a, nrm), db = dot(a.b - b.a, nrm);
-                out.rest = std::max({out.rest, da * da, db * db});
-                out.sum += da * da + db * db;
-              } else {
-                const double dc = dot(a.center - b.center, a.center - b.center), dr = (a.radius - b.radius) * (a.radius - b.radius);
-                out.rest = std::max({out.rest, dc, dr});
-                out.sum += dc + dr;
-              }
-            }
-          }
-          for (const Match& mt : matches) {
-            const Curve2& a = q.loops[mt.loop][mt.curve];
-            const double at = mt.coord == 0 ? 0.5 * (a.a.x + a.b.x) : 0.5 * (a.a.y + a.b.y);
-            out.edges = std::max(out.edges, (at - mt.target) * (at - mt.target));
-            out.sum += (at - mt.target) * (at - mt.target);
-          }
-          out.ok = true;
-          return out;
-        };
-        const PlacedProfileScore score = [&](const Profile& prof, Vec2d t, double sc) {
-          const Cost c = cost(transform_profile(prof, t, sc));
-          if (!c.ok) return 0.0;
-          return 1.0 / (1.0 + c.sum / (h * h));
-        };
-        // The first simplex spans the largest move asked for, relative to the sketch's smaller side.
-        const Vec2d size = profile_bounds(p0).size();
-        double reach = 0;
-        for (const Match& mt : matches) reach = std::max(reach, std::abs(mt.at - mt.target));
-        FitOptions fo;
-        fo.max_evaluations = 250;
-        fo.restarts = 1;
-        fo.initial_step = std::clamp(reach / std::max(1e-3, std::min(size.x, size.y)), 0.0005, 0.5);
-        fo.fit_scale = false;
-        fo.xtol_rel = 1e-9;
-        fo.ftol_abs = 1e-12;
-        fo.stop_iou = 1.0 / (1.0 + 1e-4);  // done once the moves' RMS is a hundredth of a cell
-        fo.widen = 1e3;  // the faces say where the edges go: the template's range does not
-        auto r = refit_sketch(x.sketches[si], score, fo);
-        if (!r) continue;
-        rep.evaluations += r->evaluations;
-        const Cost c = cost(r->sketch.placed_profile());
-        const double tol = 0.1 * h;
-        if (!c.ok || c.edges > tol * tol || c.rest > tol * tol) continue;
-        r->sketch.fitted_iou = x.sketches[si].fitted_iou;
-        if (!guarded_swap(x.sketches[si], r->sketch)) continue;
+        int moved = 0;
+        auto r = move_sketch_edges(x.sketches[si], matches, h, &moved, &rep.evaluations);
+        if (!r || !guarded_swap(x.sketches[si], *r)) continue;
         vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-        rep.exact_edges += int(matches.size());
+        rep.exact_edges += moved;
         rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
-                              "): " + std::to_string(matches.size()) + " edges onto exact faces");
+                              "): " + std::to_string(moved) + " edges onto exact faces");
       }
     }
   }

@@ -172,6 +172,15 @@ struct ReconstructOptions {
   /// parts: a bolt hole in a long strap); 1.5, the value before, dropped them (on the development set
   /// 0.75 finds 4 circles more, 124 of 161).
   double fine_min_area = 0.75;
+  /// After the refinement: sketches of cut extrusions narrower on average than this many cells of the
+  /// finest grid the input was read at (the fine input's, else the 64³ grid's) are dropped
+  /// (model_repair.h drop_sliver_cuts). 0: off.
+  double sliver_cut_cells = 1.0;
+  /// Then the planes and the outline edges of cuts that end within this many cells of a face of the
+  /// body before them (beyond it or short of it: edges only short of it) go onto it (model_repair.h
+  /// snap_planes_to_faces, edge_moves.h extend_cuts_to_faces): a cut a hundredth of a voxel short of a
+  /// plate's face left a skin over every hole it made, and one a tenth short of a side face a fin. 0: off.
+  double faces_meet_cells = 1.0;
   /// Cross-loop consistency before building (model_repair.h): planes within repair.snap's tolerance
   /// made equal, nearly concentric circles made concentric, hole circles of one sketch of nearly one
   /// size made equal by an EqualRadius constraint (after the refinement).

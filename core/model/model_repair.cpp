@@ -536,6 +536,109 @@ RepairReport snap_planes(ParametricModel& m, const SnapOptions& opt) {
   return rep;
 }
 
+RepairReport snap_planes_to_faces(ParametricModel& m, const SnapOptions& opt) {
+  RepairReport rep;
+  if (m.recipe < 0 || m.recipe >= recipe_count() || m.extrusions.size() != size_t(recipe_at(m.recipe).num_extrusions()))
+    return rep;
+  const Recipe& r = recipe_at(m.recipe);
+  // The side faces of extrusion j: each straight edge of its placed profile that runs along one profile
+  // axis is a face at a constant value of the other (voxel units of the recipe frame). lo, hi: the
+  // extent of the material added so far along each axis.
+  struct Face {
+    Axis axis;
+    double w;
+    size_t extrusion;
+  };
+  std::vector<Face> faces;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  auto add_faces = [&](size_t j) {
+    const ModelExtrusion& e = m.extrusions[j];
+    const auto [au, av] = profile_axes(e.axis);
+    const bool material = e.op == BoolOp::New || e.op == BoolOp::Join;
+    if (material) {
+      lo[int(e.axis)] = std::min(lo[int(e.axis)], e.start);
+      hi[int(e.axis)] = std::max(hi[int(e.axis)], e.end);
+    }
+    for (const ModelSketch& s : e.sketches) {
+      const Profile p = s.placed_profile();
+      if (material && !p.loops.empty()) {
+        const Box2d b = profile_bounds(p);
+        lo[int(au)] = std::min(lo[int(au)], b.lo.x), hi[int(au)] = std::max(hi[int(au)], b.hi.x);
+        lo[int(av)] = std::min(lo[int(av)], b.lo.y), hi[int(av)] = std::max(hi[int(av)], b.hi.y);
+      }
+      for (const Loop2& loop : p.loops)
+        for (const Curve2& c : loop) {
+          if (c.kind != CurveKind::Line) continue;
+          const Vec2d d = c.b - c.a;
+          const double len = norm(d);
+          if (!(len >= opt.face_min_length)) continue;
+          if (std::fabs(d.x) <= 1e-9 * len) faces.push_back({au, c.a.x, j});  // constant u
+          if (std::fabs(d.y) <= 1e-9 * len) faces.push_back({av, c.a.y, j});  // constant v
+        }
+    }
+  };
+  auto shared = [&](size_t i, int side) {
+    const PlaneRef& ref = side == 0 ? r.extrusions[i].start : r.extrusions[i].end;
+    for (size_t k = 0; k < r.extrusions.size(); ++k)
+      for (int sk = 0; sk < 2; ++sk)
+        if ((k != i || sk != side) && (sk == 0 ? r.extrusions[k].start : r.extrusions[k].end).array == ref.array) return true;
+    return false;
+  };
+  for (size_t i = 0; i < m.extrusions.size(); ++i) {
+    ModelExtrusion& e = m.extrusions[i];
+    for (int side = 0; side < 2 && i > 0; ++side) {
+      double& w = side == 0 ? e.start : e.end;
+      const Face* best = nullptr;
+      double bd = opt.plane_tolerance;
+      for (const Face& f : faces) {
+        const double d = std::fabs(f.w - w);
+        if (f.axis == e.axis && d <= bd && (!best || d < bd)) bd = d, best = &f;
+      }
+      if (!best) continue;
+      const std::string name = std::string(side == 0 ? "S" : "E") + std::to_string(i);
+      std::string why = "within " + format_sig(opt.plane_tolerance) + " of a side face of extrusion " + std::to_string(best->extrusion);
+      // A cut that meets the outermost face of the material goes through it (cut_through beyond).
+      double v = best->w;
+      const int a = int(e.axis);
+      if (e.op == BoolOp::Cut && opt.cut_through > 0 && (side == 0 ? best->w <= lo[a] : best->w >= hi[a])) {
+        v += side == 0 ? -opt.cut_through : opt.cut_through;
+        why += ", the part's outermost: through it";
+      }
+      if (v == w) continue;
+      if (shared(i, side)) {
+        rep.actions.push_back({"plane " + name + ": snap to " + format_sig(v) + " (" + why + ") skipped, the recipe shares it", 0.0});
+        continue;
+      }
+      if (side == 0 ? !(v < e.end) : !(e.start < v)) continue;
+      rep.actions.push_back({"plane " + name + ": " + format_sig(w) + " -> " + format_sig(v) + " (" + why + ")", std::fabs(v - w)});
+      w = v;
+    }
+    add_faces(i);
+  }
+  return rep;
+}
+
+RepairReport drop_sliver_cuts(ParametricModel& m, double min_width) {
+  RepairReport rep;
+  for (size_t i = 0; i < m.extrusions.size(); ++i) {
+    ModelExtrusion& e = m.extrusions[i];
+    if (e.op != BoolOp::Cut) continue;
+    for (size_t k = e.sketches.size(); k-- > 0 && e.sketches.size() > 1;) {
+      const Profile p = e.sketches[k].placed_profile();
+      if (p.loops.empty() || (p.loops[0].size() == 1 && p.loops[0][0].kind == CurveKind::Circle)) continue;
+      double perimeter = 0;
+      for (const Curve2& c : p.loops[0]) perimeter += c.length();
+      const double width = perimeter > 0 ? 2.0 * profile_area(p) / perimeter : 0.0;
+      if (width >= min_width) continue;
+      rep.actions.push_back({"extrusions[" + std::to_string(i) + "].sketches[" + std::to_string(k) + "] (" + e.sketches[k].template_name +
+                                 "): a cut " + format_sig(width) + " voxel wide, under " + format_sig(min_width) + ", dropped",
+                             width});
+      e.sketches.erase(e.sketches.begin() + long(k));
+    }
+  }
+  return rep;
+}
+
 RepairReport snap_concentric_circles(ParametricModel& m, const SnapOptions& opt) {
   RepairReport rep;
   struct Ref {

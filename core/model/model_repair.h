@@ -99,12 +99,33 @@ struct SnapOptions {
   double center_tolerance = 0.75;  ///< voxel units: circle centres closer than this are made equal
   double equal_tolerance = 0.03;   ///< hole circles of one sketch whose diameters differ by at most
                                    ///< this fraction of the larger are made equal (equal_circle_holes)
+  double face_min_length = 0.5;    ///< voxel units: shorter straight edges make no side face (snap_planes_to_faces)
+  /// snap_planes_to_faces: a cut's plane that meets the material's outermost face along its axis goes
+  /// this far beyond it (voxel units), so the Boolean does not leave a skin of rounding error there
+  /// (0: onto the face).
+  double cut_through = 0;
 };
 
 /// Planes the recipe shares take the value of their first use (always, any distance: the recipe says
 /// they are one plane); other planes along the same axis within plane_tolerance of an earlier plane
 /// take its value. A snap that would make an extrusion empty (start >= end) is skipped.
 RepairReport snap_planes(ParametricModel& m, const SnapOptions& opt = {});
+
+/// Planes that end an extrusion next to a side face of an earlier extrusion along another axis take
+/// the face's value when within plane_tolerance: the side faces are the straight edges of a profile
+/// that run along one of its axes (at least face_min_length long). A cut that the fitting left a
+/// hundredth of a voxel short of a plate's face would leave a skin over every hole and outline it
+/// cuts; a boss short of a face, a gap. A cut's plane that meets the outermost face of the material
+/// along its axis goes cut_through beyond it. Planes the recipe shares with another extrusion are left
+/// (the report says so), and so is a snap that would make an extrusion empty.
+RepairReport snap_planes_to_faces(ParametricModel& m, const SnapOptions& opt = {});
+
+/// Sketches of a cut extrusion narrower than `min_width` (voxel units) on average (twice their area over
+/// the outer loop's length) are dropped: slits that no grid the input was read at can show. A fit to a
+/// speck of the profile image that the refinement shrank to a sliver cuts no volume but leaves two faces
+/// through the part. Circles are kept (a small hole is a feature whatever its size), and so is an
+/// extrusion's last sketch.
+RepairReport drop_sliver_cuts(ParametricModel& m, double min_width);
 
 /// Circles (full-circle loops) of extrusions along the same axis whose centres, in the profile plane,
 /// are within center_tolerance of an earlier circle's centre are moved onto it: an outer circle by

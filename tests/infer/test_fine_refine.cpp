@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <random>
 
+#include "core/infer/edge_moves.h"
 #include "core/infer/fine_refine.h"
 #include "core/infer/refine_model.h"
 #include "core/recipe/orientation.h"
@@ -426,3 +427,27 @@ TEST(FineRefine, WithTheInputSdfPutsFacesAndEdgesOnItsSurfaceWithinTheCells) {
   Grid3f small(32, 32, 32, 1.0f);
   EXPECT_FALSE(fine_refine(m, fine, opt, &small));
 }
+
+TEST(ExtendCutsToFaces, ACutShortOfThePlatesTopGoesThroughItAndNothingElseMoves) {
+  // A window cut along x through the plate (z 10..30, y 17..47): its top edge a tenth of a voxel under
+  // the plate's top would leave a fin there. It goes a cell through the top; its other edges stay.
+  ParametricModel m = fx::orthogonal_cut();
+  m.extrusions[1].sketches[0] = fx::at_corner(fx::sketch("rectangle", {{"width", 10}, {"height", 7.8}}), 25, 22.1);
+  const double cell = 0.25;
+  const std::vector<std::string> notes = extend_cuts_to_faces(m, cell, cell);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("1 cut edges onto the body's faces"), std::string::npos) << notes[0];
+  const ModelSketch& s = m.extrusions[1].sketches[0];
+  EXPECT_EQ(s.template_name, "rectangle");
+  const Box2d b = profile_bounds(s.placed_profile());
+  EXPECT_NEAR(b.hi.y, 30 + cell, 0.1 * cell);
+  EXPECT_NEAR(b.lo.y, 22.1, 0.1 * cell);
+  EXPECT_NEAR(b.lo.x, 25, 0.1 * cell);
+  EXPECT_NEAR(b.hi.x, 35, 0.1 * cell);
+  EXPECT_TRUE(validate_model(m));
+  // Through already: nothing more to do. Half a voxel short is more than the tolerance: a wall stays.
+  EXPECT_TRUE(extend_cuts_to_faces(m, cell, cell).empty());
+  m.extrusions[1].sketches[0] = fx::at_corner(fx::sketch("rectangle", {{"width", 10}, {"height", 7.4}}), 25, 22.1);
+  EXPECT_TRUE(extend_cuts_to_faces(m, cell, cell).empty());
+}
+

@@ -355,6 +355,36 @@ TEST(ModelRepair, SnapsPlanes) {
   EXPECT_TRUE(snap_planes(m).actions.empty());
 }
 
+TEST(ModelRepair, SnapsACutOntoTheFacesItStopsShortOf) {
+  // A hole cut along x through a plate whose x faces are its sketch's edges (x = 12 and 52): ending a
+  // hundredth of a voxel inside them, it would leave a skin over each end of the hole.
+  ParametricModel m = fixtures::orthogonal_cut();
+  m.extrusions[1].start = 12.01;
+  m.extrusions[1].end = 51.99;
+  RepairReport rep = snap_planes_to_faces(m);
+  ASSERT_EQ(rep.actions.size(), 2u) << rep.describe();
+  EXPECT_EQ(m.extrusions[1].start, 12.0);
+  EXPECT_EQ(m.extrusions[1].end, 52.0);
+  EXPECT_NEAR(rep.actions[0].magnitude, 0.01, 1e-9);
+  EXPECT_NE(rep.actions[0].what.find("side face of extrusion 0"), std::string::npos) << rep.describe();
+  EXPECT_TRUE(validate_model(m));
+  EXPECT_TRUE(snap_planes_to_faces(m).actions.empty());
+  // With cut_through, a cut that meets the outermost faces goes that far through them.
+  SnapOptions through;
+  through.cut_through = 0.25;
+  m.extrusions[1].start = 12.01;
+  m.extrusions[1].end = 52.0;
+  rep = snap_planes_to_faces(m, through);
+  ASSERT_EQ(rep.actions.size(), 2u) << rep.describe();
+  EXPECT_EQ(m.extrusions[1].start, 11.75);
+  EXPECT_EQ(m.extrusions[1].end, 52.25);
+  // A blind cut, a voxel short of the face, stays blind; a plane on no face's value stays.
+  m.extrusions[1].start = 13;
+  m.extrusions[1].end = 40;
+  EXPECT_TRUE(snap_planes_to_faces(m).actions.empty());
+  EXPECT_EQ(m.extrusions[1].start, 13.0);
+}
+
 TEST(ModelRepair, MakesCirclesConcentric) {
   ParametricModel m = fixtures::boss_on_base();
   // Base: plate with a hole centred at (32, 32); boss circle off by (0.3, -0.4).
