@@ -39,7 +39,7 @@ struct EvalArgs {
   std::string thin_grid = "union";
   std::string align = "auto";
   bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false, fillets = false;
-  bool polygon_arcs = false;
+  bool polygon_arcs = true;
   bool no_fine_profiles = false;
 };
 
@@ -222,7 +222,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-fine-profiles", args->no_fine_profiles, "As prismcad reconstruct --no-fine-profiles");
   cmd->add_flag("--no-snap", args->no_snap, "As prismcad reconstruct --no-snap");
   cmd->add_flag("--no-relations", args->no_relations, "As prismcad reconstruct --no-relations");
-  cmd->add_flag("--polygon-arcs", args->polygon_arcs, "As prismcad reconstruct --polygon-arcs");
+  cmd->add_flag("--polygon-arcs,!--no-polygon-arcs", args->polygon_arcs, "As prismcad reconstruct --no-polygon-arcs");
   cmd->add_option("--align", args->align,
                   "CAD JSON, STEP and meshes: turn the part into its own frame before voxelizing (auto, as prismcad "
                   "reconstruct does) and score the result back in its pose, or keep the file's frame (none)")

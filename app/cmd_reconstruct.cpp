@@ -48,7 +48,7 @@ struct ReconstructArgs {
   int fine = InputOptions().fine_resolution;
   std::string thin_grid = "union";
   bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false, fillets = false;
-  bool polygon_arcs = false;
+  bool polygon_arcs = true;
   bool no_fine_profiles = false;
   double fillet_radius = 0;
 };
@@ -339,9 +339,9 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-relations", args->no_relations,
                 "Do not turn design intent (symmetric, aligned, equally edge-distant holes; bores concentric with bosses; "
                 "through holes) into constraints");
-  cmd->add_flag("--polygon-arcs", args->polygon_arcs,
+  cmd->add_flag("--polygon-arcs,!--no-polygon-arcs", args->polygon_arcs,
                 "Free-form polygon sketches (loops no template fits) get arcs where their outline runs on a circle "
-                "(off by default: on the development set they cost exact IoU; docs/EVALUATION.md)");
+                "(the default; --no-polygon-arcs: straight edges only)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or repair lines on stderr");
   cmd->callback([args, &exit_code] { exit_code = run_reconstruct(*args); });
 }

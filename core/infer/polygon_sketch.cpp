@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/sketch/intersect.h"
 #include "core/sketch/solver.h"
 
 namespace prismcad {
@@ -620,7 +621,15 @@ Expected<Sketch> polygon_sketch(const Grid2f& sdf, const RasterFrame& frame, con
   auto s = build_outline_sketch(c, sides, opt);
   bool has_arc = false;
   for (const Side& sd : sides) has_arc = has_arc || sd.arc;
+  // An outline that crosses or touches itself makes no face: arcs whose circles cut into an edge
+  // beside them, or corners of a strip thinner than the simplification's tolerance.
+  auto crosses = [&](const Sketch& k) {
+    auto prof = sketch_profile(k);
+    return !prof || prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-3 * px);
+  };
+  if (s && has_arc && crosses(*s)) s = Error(ErrorKind::Geometry, "polygon sketch: the outline with arcs crosses itself");
   if (!s && has_arc) s = build_outline_sketch(c, std::vector<Side>(c.size()), opt);  // straight edges only
+  if (s && crosses(*s)) return Error(ErrorKind::Geometry, "polygon sketch: the outline crosses itself");
   if (!s) return s.error();
   if (values) {
     values->clear();

@@ -36,7 +36,7 @@ struct PolygonSketchOptions {
   int max_vertices = 40;
   double axis_degrees = 4.0;   ///< edges within this angle of u or v become Horizontal / Vertical
   double min_edge_px = 1.5;    ///< corners closer than this (pixels) are merged
-  bool arcs = false;           ///< runs of 3+ edges on one circle become arcs (off: see docs/EVALUATION.md)
+  bool arcs = true;            ///< runs of 3+ edges on one circle become arcs (prismcad --no-polygon-arcs: off)
   double arc_tolerance_px = 0.6;  ///< ... when the outline lies within this of the circle (or 2 % of its radius)
 };
 

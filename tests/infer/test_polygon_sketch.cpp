@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "core/infer/fit_sketch.h"
 #include "core/infer/polygon_sketch.h"
 #include "core/sketch/geometry.h"
+#include "core/sketch/intersect.h"
 #include "core/sketch/rasterize.h"
 #include "core/sketch/solver.h"
 
@@ -198,6 +200,72 @@ TEST(PolygonSketch, ARoundedCornerIsAnArcTangentToItsEdges) {
   EXPECT_NEAR(norm(s->pos(a.start) - s->pos(a.center)), 5.0, 0.15);
   EXPECT_GE(count(*s, ConstraintKind::Tangent), 1);
   EXPECT_GT(iou_with(*s, truth), 0.98);
+}
+
+// The signed distance of the region `sdf` < 0 opened by a disc of radius r (the paper's rounding: every
+// convex corner becomes an arc of radius r), at the pixel centres of frame(): the distance to the
+// nearest pixel at least r inside, less r.
+Grid2f opened_sdf(const Grid2f& sdf, double r) {
+  const double px = frame().scale;
+  const int w = int(std::ceil(r / px)) + 2;
+  Grid2f out(sdf.nu(), sdf.nv(), float(r));
+  for (int i = 0; i < sdf.nu(); ++i)
+    for (int j = 0; j < sdf.nv(); ++j) {
+      double best = 1e300;
+      for (int a = std::max(0, i - w); a <= std::min(sdf.nu() - 1, i + w); ++a)
+        for (int b = std::max(0, j - w); b <= std::min(sdf.nv() - 1, j + w); ++b)
+          if (sdf(a, b) <= -r) best = std::min(best, std::hypot(a - i, b - j) * px);
+      out(i, j) = float(std::min(best, 2 * r + w * px) - r);
+    }
+  return out;
+}
+
+TEST(PolygonSketch, WithArcsARoundedOutlineNeverCrossesItself) {
+  // Staircase outlines (unions of rectangles) with a bore cut from them, opened by 1.6 voxels: arcs at
+  // every convex corner, strips between the bore and an edge a few voxels wide. An arc whose circle
+  // cuts into an edge beside it, or the corners of a strip thinner than the simplification's
+  // tolerance, make a loop that crosses itself, which no face can be built on: the outline keeps
+  // straight edges, or when those cross too, there is no polygon sketch.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pos(3, 29), size(3, 14);
+  int with_arcs = 0;
+  for (int shape = 0; shape < 400; ++shape) {
+    std::vector<Box2d> boxes;
+    const int nb = 1 + shape % 3;
+    for (int k = 0; k < nb; ++k) {
+      Box2d b;
+      const Vec2d lo{pos(rng), pos(rng)};
+      b.add(lo);
+      b.add({std::min(30.0, lo.x + size(rng)), std::min(30.0, lo.y + size(rng))});
+      boxes.push_back(b);
+    }
+    // The union as an occupancy: each box's rectangle loop rasterized and or-ed into one SDF sign,
+    // then a bore cut from it (a disc of radius 5 to 12 about a random point).
+    Grid2f sdf;
+    for (const Box2d& b : boxes) {
+      const Grid2f one = rasterize_sdf(polygon_profile({b.lo, {b.hi.x, b.lo.y}, b.hi, {b.lo.x, b.hi.y}}), frame());
+      if (sdf.empty()) sdf = one;
+      else
+        for (int i = 0; i < sdf.nu(); ++i)
+          for (int j = 0; j < sdf.nv(); ++j) sdf(i, j) = std::min(sdf(i, j), one(i, j));
+    }
+    const Vec2d bc{pos(rng), pos(rng)};
+    const double br = 5 + 7 * std::uniform_real_distribution<double>(0, 1)(rng);
+    for (int i = 0; i < sdf.nu(); ++i)
+      for (int j = 0; j < sdf.nv(); ++j) {
+        const Vec2d q{(i + 0.5) * frame().scale, (j + 0.5) * frame().scale};
+        sdf(i, j) = std::max(sdf(i, j), float(br - norm(q - bc)));
+      }
+    PolygonSketchOptions opt;
+    opt.arcs = true;
+    auto s = polygon_sketch(opened_sdf(sdf, 1.6), frame(), opt, nullptr);
+    if (!s) continue;  // nothing inside after the opening, too few corners, or an outline that crosses itself
+    with_arcs += !s->arcs.empty();
+    auto prof = sketch_profile(*s);
+    ASSERT_TRUE(prof) << "shape " << shape;
+    EXPECT_FALSE(loop_self_intersects(prof->loops[0], 1e-6)) << "shape " << shape << ": " << s->arcs.size() << " arcs";
+  }
+  EXPECT_GE(with_arcs, 20);  // most outlines keep their arcs
 }
 
 TEST(PolygonSketch, NothingInsideIsAnError) {
