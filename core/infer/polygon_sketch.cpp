@@ -704,6 +704,9 @@ Expected<ModelSketch> move_polygon_edges(const ModelSketch& s, const std::vector
   if (!solved->solved()) return Error(ErrorKind::Solver, "move polygon edges: the sketch no longer solves");
   auto prof = sketch_profile(k);
   if (!prof) return prof.error().context("move polygon edges");
+  // Corners slid along their edges can carry one edge across another (a spike between two teeth).
+  if (prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-4 / out.scale))
+    return Error(ErrorKind::Geometry, "move polygon edges: the outline would cross itself");
   out.profile = std::move(*prof);
   out.parameters.clear();
   for (const Dimension& d : k.dimensions) out.parameters.emplace_back(d.name, d.value);

@@ -68,7 +68,8 @@ struct PolygonEdgeMove {
 /// the edges beside them, then every dimension of the outline is
 /// measured again from the corners and the sketch re-solved, so it stays exactly constrained. An edge
 /// at the anchor corner of a sketch with holes stays (the holes are dimensioned from the anchor).
-/// Error (InvalidValue) for a sketch that is not a polygon, (Solver) when it no longer solves.
+/// Error (InvalidValue) for a sketch that is not a polygon, (Solver) when it no longer solves,
+/// (Geometry) when the moved outline would cross or touch itself.
 /// `moved` receives the number of edges moved.
 Expected<ModelSketch> move_polygon_edges(const ModelSketch& s, const std::vector<PolygonEdgeMove>& moves, int* moved = nullptr);
 

@@ -339,5 +339,29 @@ TEST(PolygonSketch, EdgesMoveOntoTheirLinesAndTheDimensionsFollow) {
   EXPECT_FALSE(move_polygon_edges(other, moves));
 }
 
+TEST(PolygonSketch, AnEdgeMovedAcrossAnotherIsRefused) {
+  // A U: a slot 4 wide (x 14..18) down to y = 10. Its right wall moved to x = 12 would cross the left
+  // wall: no face can be built on that outline, so the move is refused; to x = 17 it is made.
+  const std::vector<Vec2d> corners{{4, 4}, {28, 4}, {28, 28}, {18, 28}, {18, 10}, {14, 10}, {14, 28}, {4, 28}};
+  std::vector<std::pair<std::string, double>> values;
+  const ModelSketch ms = traced(corners, values);
+  ASSERT_FALSE(ms.sketch.loops.empty());
+  const Sketch& s = ms.sketch;
+  size_t wall = s.loops[0].curves.size();
+  for (size_t i = 0; i < s.loops[0].curves.size(); ++i) {
+    const SketchLine& l = s.line(LineId(s.loops[0].curves[i].index));
+    const Vec2d a = s.pos(l.a), b = s.pos(l.b);
+    if (std::abs(a.x - b.x) < 1e-9 && std::abs(a.x - 18) < 0.3) wall = i;
+  }
+  ASSERT_LT(wall, s.loops[0].curves.size());
+  auto across = move_polygon_edges(ms, {{wall, 0, 12.0}});
+  ASSERT_FALSE(across);
+  EXPECT_NE(across.error().message.find("cross itself"), std::string::npos) << across.error().message;
+  int moved = 0;
+  auto within = move_polygon_edges(ms, {{wall, 0, 17.0}}, &moved);
+  ASSERT_TRUE(within) << within.error().message;
+  EXPECT_EQ(moved, 1);
+}
+
 }  // namespace
 }  // namespace prismcad
