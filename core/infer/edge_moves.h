@@ -1,7 +1,7 @@
 #pragma once
 // Straight sketch edges moved onto given lines, the sketch's constraints kept: the exact-face step of
 // the fine refinement (fine_refine.h) puts edges on the input's faces, and the cuts' extension
-// (extend_cuts_to_faces, reconstruct_stages.h) puts a cut's edges on the body's faces it stops short of.
+// (extend_cuts_to_faces, below) puts a cut's edges on the body's faces it stops short of.
 
 #include <string>
 #include <vector>

@@ -49,9 +49,10 @@ inline const char* polygon_template_name() { return polygon_family(); }
 std::vector<Vec2d> outline_polyline(const Grid2f& sdf, const RasterFrame& frame);
 
 /// The polygon sketch of the outline of `sdf` (header), solved, with its dimensions' values in
-/// `values` (the sketch's dimension order); when the sketch with arcs does not solve, the one with
-/// straight edges only. Error (InvalidValue) when the outline has fewer than 3 corners, (Solver) when
-/// the sketch does not solve.
+/// `values` (the sketch's dimension order); when the sketch with arcs does not solve or its outline
+/// crosses or touches itself, the one with straight edges only. Error (InvalidValue) when the outline has
+/// fewer than 3 corners, (Solver) when the sketch does not solve, (Geometry) when the outline of straight
+/// edges crosses itself (no face can be built on it).
 Expected<Sketch> polygon_sketch(const Grid2f& sdf, const RasterFrame& frame, const PolygonSketchOptions& opt,
                                 std::vector<std::pair<std::string, double>>* values);
 

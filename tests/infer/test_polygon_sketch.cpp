@@ -170,7 +170,7 @@ TEST(PolygonSketch, ACurvedTroughIsTwoArcsAndTwoEdges) {
   ASSERT_TRUE(r);
   EXPECT_TRUE(r->solved());
   EXPECT_EQ(r->dof, 0);
-  // Without arcs (the default): straight edges within the corner budget.
+  // Without arcs (--no-polygon-arcs): straight edges within the corner budget.
   opt.arcs = false;
   auto flat = polygon_sketch(rasterize_sdf(truth, frame()), frame(), opt, nullptr);
   ASSERT_TRUE(flat) << flat.error().message;
