@@ -8,6 +8,7 @@
 
 #include "core/infer/fit_sketch.h"
 #include "core/infer/polygon_sketch.h"
+#include "core/model/model_repair.h"
 
 namespace prismcad {
 
@@ -130,7 +131,7 @@ std::vector<std::string> extend_cuts_to_faces(ParametricModel& m, double tol, do
     double at;
   };
   std::vector<Face> faces;  // of the body so far
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};  // its extent along each axis
+  MaterialExtent extent;    // its extent along each axis
   for (size_t i = 0; i < m.extrusions.size(); ++i) {
     ModelExtrusion& x = m.extrusions[i];
     const auto [au, av] = profile_axes(x.axis);
@@ -154,7 +155,7 @@ std::vector<std::string> extend_cuts_to_faces(ParametricModel& m, double tol, do
           if (!pick) continue;
           // The outermost face of the material that way: the cut goes a cell through it, so that the
           // Boolean leaves no skin of rounding error on it (also when the edge lies on it already).
-          const bool outermost = sign > 0 ? pick->at >= hi[pick->axis] - 1e-9 : pick->at <= lo[pick->axis] + 1e-9;
+          const bool outermost = sign > 0 ? pick->at >= extent.hi[pick->axis] - 1e-9 : pick->at <= extent.lo[pick->axis] + 1e-9;
           if (!outermost && double(sign) * (pick->at - at) <= 1e-9) continue;
           moves.push_back({0, c, coord, at, pick->at + (outermost ? double(sign) * cell : 0.0)});
         }
@@ -173,13 +174,10 @@ std::vector<std::string> extend_cuts_to_faces(ParametricModel& m, double tol, do
     if (x.op != BoolOp::New && x.op != BoolOp::Join) continue;
     faces.push_back({int(x.axis), -1, x.start});
     faces.push_back({int(x.axis), 1, x.end});
-    lo[int(x.axis)] = std::min(lo[int(x.axis)], x.start), hi[int(x.axis)] = std::max(hi[int(x.axis)], x.end);
+    extent.add_planes(x);
     for (const ModelSketch& s : x.sketches) {
       const Profile p = s.placed_profile();
-      if (p.loops.empty()) continue;
-      const Box2d b = profile_bounds(p);
-      lo[axes[0]] = std::min(lo[axes[0]], b.lo.x), hi[axes[0]] = std::max(hi[axes[0]], b.hi.x);
-      lo[axes[1]] = std::min(lo[axes[1]], b.lo.y), hi[axes[1]] = std::max(hi[axes[1]], b.hi.y);
+      extent.add_profile(x, p);
       for (const Loop2& loop : p.loops)
         for (const Curve2& cv : loop) {
           int coord, sign;

@@ -536,36 +536,42 @@ RepairReport snap_planes(ParametricModel& m, const SnapOptions& opt) {
   return rep;
 }
 
+void MaterialExtent::add_planes(const ModelExtrusion& e) {
+  if (e.op != BoolOp::New && e.op != BoolOp::Join) return;
+  lo[int(e.axis)] = std::min(lo[int(e.axis)], e.start);
+  hi[int(e.axis)] = std::max(hi[int(e.axis)], e.end);
+}
+
+void MaterialExtent::add_profile(const ModelExtrusion& e, const Profile& placed) {
+  if ((e.op != BoolOp::New && e.op != BoolOp::Join) || placed.loops.empty()) return;
+  const auto [au, av] = profile_axes(e.axis);
+  const Box2d b = profile_bounds(placed);
+  lo[int(au)] = std::min(lo[int(au)], b.lo.x), hi[int(au)] = std::max(hi[int(au)], b.hi.x);
+  lo[int(av)] = std::min(lo[int(av)], b.lo.y), hi[int(av)] = std::max(hi[int(av)], b.hi.y);
+}
+
 RepairReport snap_planes_to_faces(ParametricModel& m, const SnapOptions& opt) {
   RepairReport rep;
   if (m.recipe < 0 || m.recipe >= recipe_count() || m.extrusions.size() != size_t(recipe_at(m.recipe).num_extrusions()))
     return rep;
   const Recipe& r = recipe_at(m.recipe);
   // The side faces of extrusion j: each straight edge of its placed profile that runs along one profile
-  // axis is a face at a constant value of the other (voxel units of the recipe frame). lo, hi: the
-  // extent of the material added so far along each axis.
+  // axis is a face at a constant value of the other (voxel units of the recipe frame); `extent`, the
+  // material added so far.
   struct Face {
     Axis axis;
     double w;
     size_t extrusion;
   };
   std::vector<Face> faces;
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  MaterialExtent extent;
   auto add_faces = [&](size_t j) {
     const ModelExtrusion& e = m.extrusions[j];
     const auto [au, av] = profile_axes(e.axis);
-    const bool material = e.op == BoolOp::New || e.op == BoolOp::Join;
-    if (material) {
-      lo[int(e.axis)] = std::min(lo[int(e.axis)], e.start);
-      hi[int(e.axis)] = std::max(hi[int(e.axis)], e.end);
-    }
+    extent.add_planes(e);
     for (const ModelSketch& s : e.sketches) {
       const Profile p = s.placed_profile();
-      if (material && !p.loops.empty()) {
-        const Box2d b = profile_bounds(p);
-        lo[int(au)] = std::min(lo[int(au)], b.lo.x), hi[int(au)] = std::max(hi[int(au)], b.hi.x);
-        lo[int(av)] = std::min(lo[int(av)], b.lo.y), hi[int(av)] = std::max(hi[int(av)], b.hi.y);
-      }
+      extent.add_profile(e, p);
       for (const Loop2& loop : p.loops)
         for (const Curve2& c : loop) {
           if (c.kind != CurveKind::Line) continue;
@@ -600,7 +606,7 @@ RepairReport snap_planes_to_faces(ParametricModel& m, const SnapOptions& opt) {
       // A cut that meets the outermost face of the material goes through it (cut_through beyond).
       double v = best->w;
       const int a = int(e.axis);
-      if (e.op == BoolOp::Cut && opt.cut_through > 0 && (side == 0 ? best->w <= lo[a] : best->w >= hi[a])) {
+      if (e.op == BoolOp::Cut && opt.cut_through > 0 && (side == 0 ? best->w <= extent.lo[a] : best->w >= extent.hi[a])) {
         v += side == 0 ? -opt.cut_through : opt.cut_through;
         why += ", the part's outermost: through it";
       }

@@ -111,6 +111,14 @@ struct SnapOptions {
 /// take its value. A snap that would make an extrusion empty (start >= end) is skipped.
 RepairReport snap_planes(ParametricModel& m, const SnapOptions& opt = {});
 
+/// The extent along each recipe axis (voxel units) of the material that new and joined extrusions add;
+/// cuts and intersections add none. Empty (lo > hi) until something is added.
+struct MaterialExtent {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  void add_planes(const ModelExtrusion& e);                          ///< its start and end along its axis
+  void add_profile(const ModelExtrusion& e, const Profile& placed);  ///< one of its sketches' placed profile
+};
+
 /// Planes that end an extrusion next to a side face of an earlier extrusion along another axis take
 /// the face's value when within plane_tolerance: the side faces are the straight edges of a profile
 /// that run along one of its axes (at least face_min_length long). A cut that the fitting left a
