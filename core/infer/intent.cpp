@@ -5,8 +5,10 @@
 // equally edge-distant holes, bores concentric with bosses, through holes as one feature).
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <set>
 
+#include "core/infer/polygon_sketch.h"
 #include "core/infer/reconstruct_stages.h"
 #include "core/model/model_repair.h"
 
@@ -38,8 +40,45 @@ void choose_by_boundary(LoopResult& lr, const Grid2f& field, const LoopChoiceOpt
     c.boundary_rms = scores.back().rms;
     c.boundary_cost = scores.back().cost;
   }
+  // An outline with arcs that traces the mask worse than the straight one (needs_surface) stays only
+  // where the surface shows the straight outline's boundary (its RMS below half the clamp) and the arcs
+  // lie about as close to the surface as it does (polygon_arcs_rms), both ways: the arcs' boundary to
+  // the surface, and the straight outline, which follows the surface, to the arcs (a notch the arcs
+  // cut across is far from them, though their own boundary is near the surface everywhere); else it
+  // is dropped.
+  std::vector<char> drop(lr.candidates.size(), 0);
+  for (size_t a = 0; a < pick.size(); ++a) {
+    if (!lr.candidates[pick[a]].needs_surface) continue;
+    bool keep = false;
+    for (size_t b = 0; b < pick.size(); ++b) {
+      const LoopCandidate& cb = lr.candidates[pick[b]];
+      if (cb.template_name == polygon_template_name() && cb.sketch.sketch.arcs.empty())
+        keep = scores[b].rms < 0.5 * opt.clamp && scores[a].rms <= scores[b].rms + opt.polygon_arcs_rms &&
+               boundary_gap_rms(cb.sketch.placed_profile(), lr.candidates[pick[a]].sketch.placed_profile(), opt) <=
+                   scores[b].rms + opt.polygon_arcs_rms;
+    }
+    if (!keep) {
+      scores[a].cost = std::numeric_limits<double>::infinity();
+      drop[pick[a]] = 1;
+    }
+  }
   const int k = choose_boundary(scores);
-  if (k < 0) return;
+  for (size_t i = 0; i < lr.candidates.size(); ++i)
+    if (lr.candidates[i].needs_surface && std::find(pick.begin(), pick.end(), i) == pick.end()) drop[i] = 1;
+  auto remove_dropped = [&] {
+    size_t out = 0;
+    for (size_t i = 0; i < lr.candidates.size(); ++i) {
+      if (drop[i]) continue;
+      if (out != i) lr.candidates[out] = std::move(lr.candidates[i]);
+      ++out;
+    }
+    lr.candidates.resize(out);
+  };
+  if (k < 0 || drop[pick[size_t(k)]]) {
+    for (size_t q = 0; q < pick.size(); ++q) lr.candidates[pick[q]].sketch = std::move(pixel_fits[q]);
+    remove_dropped();
+    return;
+  }
   // The winner keeps its boundary refit when that explains the surface closely (RMS at most
   // opt.place_rms: a sub-voxel placement, e.g. a hole's true diameter); the others, and a winner whose
   // boundary stays far from the surface (a rounded input the template does not describe), keep their
@@ -48,6 +87,8 @@ void choose_by_boundary(LoopResult& lr, const Grid2f& field, const LoopChoiceOpt
     if (int(q) != k || scores[q].rms > opt.place_rms) lr.candidates[pick[q]].sketch = std::move(pixel_fits[q]);
   const size_t w = pick[size_t(k)];
   std::rotate(lr.candidates.begin(), lr.candidates.begin() + long(w), lr.candidates.begin() + long(w) + 1);
+  std::rotate(drop.begin(), drop.begin() + long(w), drop.begin() + long(w) + 1);
+  remove_dropped();
   lr.chosen = 0;
 }
 

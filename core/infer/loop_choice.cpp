@@ -123,6 +123,26 @@ double boundary_rms(const Profile& placed, const Grid2f& field, const LoopChoice
   return count ? std::sqrt(sum / double(count)) : opt.clamp;
 }
 
+double boundary_gap_rms(const Profile& from, const Profile& to, const LoopChoiceOptions& opt) {
+  double length = 0;
+  for (const Loop2& l : from.loops)
+    for (const Curve2& c : l) length += c.length();
+  if (!(length > 0) || to.loops.empty()) return opt.clamp;
+  const double step = std::max(opt.spacing, length / double(std::max(1, opt.max_samples)));
+  double sum = 0;
+  long count = 0;
+  for (const Loop2& l : from.loops)
+    for (const Curve2& c : l) {
+      const int m = std::max(1, int(std::ceil(c.length() / step)));
+      for (int s = 0; s < m; ++s) {
+        const double d = std::min(opt.clamp, profile_distance(to, c.at((s + 0.5) / m)));
+        sum += d * d;
+        ++count;
+      }
+    }
+  return count ? std::sqrt(sum / double(count)) : opt.clamp;
+}
+
 SketchComplexity sketch_complexity(const ModelSketch& s) {
   SketchComplexity c;
   c.dimensions = int(s.parameters.size());

@@ -46,6 +46,10 @@ struct LoopChoiceOptions {
   double refit_step = 0.05;     ///< its relative initial step (fit_sketch.h)
   double place_rms = 0.15;      ///< the winner is placed by its boundary refit when that comes this
                                 ///< close (RMS, voxels); else it keeps its pixel fit
+  /// A free-form outline with arcs competes only when its boundary (refitted) lies within this of the
+  /// surface's RMS of the straight outline's (voxels): it has far fewer dimensions, so the cost per
+  /// dimension would prefer it also where its arcs cut across a bend they do not follow.
+  double polygon_arcs_rms = 0.15;
 };
 
 /// The field of an extrusion along `axis` (recipe frame) between planes start < end: per profile
@@ -74,6 +78,11 @@ double sample_field(const Grid2f& field, Vec2d uv);
 /// RMS over the boundary samples of a placed profile (voxel units) of the field, each residual
 /// clamped at opt.clamp. 0 samples (an empty profile): opt.clamp.
 double boundary_rms(const Profile& placed, const Grid2f& field, const LoopChoiceOptions& opt = {});
+
+/// RMS over the boundary samples of `from` (placed, voxel units) of their distance to the boundary of
+/// `to`, each clamped at opt.clamp: how far `to` strays from `from` where `from` goes (a notch in
+/// `from` that `to` cuts across costs what the notch is deep). 0 samples: opt.clamp.
+double boundary_gap_rms(const Profile& from, const Profile& to, const LoopChoiceOptions& opt = {});
 
 /// The template's complexity as the cost counts it: driving dimensions and curves of its loops.
 struct SketchComplexity {

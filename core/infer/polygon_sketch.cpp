@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "core/sketch/intersect.h"
@@ -238,6 +239,36 @@ bool fit_circle(const std::vector<Vec2d>& p, size_t i0, size_t i1, Circle* out, 
   return true;
 }
 
+/// How badly one side fits the outline's points from i0 to i1 (indices mod n, inclusive): the sum of
+/// their squared distances from the least-squares circle through them (`arc`) or line; infinite when
+/// there are too few points or no circle fits.
+double side_residual(const std::vector<Vec2d>& p, size_t i0, size_t i1, bool arc) {
+  const size_t n = p.size();
+  const size_t len = (i1 + n - i0) % n + 1;
+  if (len < 3) return std::numeric_limits<double>::infinity();
+  if (arc) {
+    Circle cc;
+    double worst = 0;
+    if (!fit_circle(p, i0, i1, &cc, &worst)) return std::numeric_limits<double>::infinity();
+    double sum = 0;
+    for (size_t s = 0; s < len; ++s) {
+      const double d = norm(p[(i0 + s) % n] - cc.c) - cc.r;
+      sum += d * d;
+    }
+    return sum;
+  }
+  Vec2d m{0, 0};
+  for (size_t s = 0; s < len; ++s) m = m + p[(i0 + s) % n];
+  m = m / double(len);
+  double sxx = 0, sxy = 0, syy = 0;
+  for (size_t s = 0; s < len; ++s) {
+    const Vec2d d = p[(i0 + s) % n] - m;
+    sxx += d.x * d.x, sxy += d.x * d.y, syy += d.y * d.y;
+  }
+  const double h = 0.5 * (sxx - syy);
+  return std::max(0.0, 0.5 * (sxx + syy) - std::sqrt(h * h + sxy * sxy));  // the smaller eigenvalue
+}
+
 /// One side of the outline from its corner to the next: a straight edge or an arc about `c` (turning
 /// left, counter-clockwise, when `left`).
 struct Side {
@@ -260,7 +291,11 @@ void find_arcs(const std::vector<Vec2d>& outline, std::vector<Vec2d>& c, std::ve
   size_t k0 = 0;
   for (size_t k = 1; k < m; ++k)
     if (std::abs(turn[k]) > std::abs(turn[k0])) k0 = k;
-  if (std::abs(turn[k0]) < 50) return;
+  if (std::abs(turn[k0]) < 50) {
+    // A smooth outline (a cam: arcs joined tangentially by edges): start on its flattest part instead.
+    for (size_t k = 0; k < m; ++k)
+      if (std::abs(turn[k]) < std::abs(turn[k0])) k0 = k;
+  }
   std::vector<size_t> order(m);
   for (size_t k = 0; k < m; ++k) order[k] = (k0 + k) % m;
   std::vector<char> inside(m, 0);
@@ -310,7 +345,101 @@ void find_arcs(const std::vector<Vec2d>& outline, std::vector<Vec2d>& c, std::ve
   sides.assign(c2.size(), Side{});
   std::vector<Circle> circle(c2.size());
   for (const Run& run : runs) circle[new_index[run.first]] = run.circle;
-  for (const Run& run : runs) sides[new_index[run.first]].arc = true;
+  for (const Run& run : runs) {
+    sides[new_index[run.first]].arc = true;
+    sides[new_index[run.first]].left = run.left;
+  }
+  // The runs end at corners of the simplification, which on a tangent join of an arc and an edge (or of
+  // two arcs) lie a few points off the join: the first run takes in part of the next and both circles
+  // come out wrong, or one arc is split in two where its run stopped at such a point. Each end of an
+  // arc moves along the outline to where the two sides beside it fit their points best (least
+  // squares); two arcs in a row that then lie on one circle become one; the arcs are fitted again on
+  // their new points.
+  const size_t n = outline.size();
+  auto refine_joins = [&] {
+    const size_t m2 = c2.size();
+    for (size_t i = 0; i < m2; ++i) {
+      const size_t before = (i + m2 - 1) % m2, after = (i + 1) % m2;
+      if (!sides[before].arc && !sides[i].arc) continue;
+      const size_t a0 = at2[before], a1 = at2[i], a2 = at2[after];
+      const long l1 = long((a1 + n - a0) % n), l2 = long((a2 + n - a1) % n);
+      if (l1 < 4 || l2 < 4) continue;
+      size_t best = a1;
+      double best_cost = side_residual(outline, a0, a1, sides[before].arc) + side_residual(outline, a1, a2, sides[i].arc);
+      for (long off = -(l1 - 3); off <= l2 - 3; ++off) {
+        if (off == 0) continue;
+        const size_t t = size_t((long(a1) + off + long(n)) % long(n));
+        const double cost = side_residual(outline, a0, t, sides[before].arc) + side_residual(outline, t, a2, sides[i].arc);
+        if (cost < best_cost) best_cost = cost, best = t;
+      }
+      if (best == a1) continue;
+      at2[i] = best;
+      c2[i] = outline[best];
+    }
+  };
+  auto merge_arcs = [&] {
+    bool merged = false;
+    for (size_t i = 0; c2.size() > 2 && i < c2.size();) {
+      const size_t m2 = c2.size(), before = (i + m2 - 1) % m2;
+      Circle cc;
+      double worst = 0;
+      if (sides[before].arc && sides[i].arc && sides[before].left == sides[i].left &&
+          fit_circle(outline, at2[before], at2[(i + 1) % m2], &cc, &worst) && worst <= std::max(tol, 0.02 * cc.r) &&
+          cc.r >= min_r && cc.r <= max_r) {
+        circle[before] = cc;
+        c2.erase(c2.begin() + long(i));
+        at2.erase(at2.begin() + long(i));
+        sides.erase(sides.begin() + long(i));
+        circle.erase(circle.begin() + long(i));
+        merged = true;
+        continue;
+      }
+      ++i;
+    }
+    return merged;
+  };
+  // An arc whose points a straight line fits about as well (a long edge between two tangent joins,
+  // taken in by a run of a large radius) is an edge.
+  auto demote_flat_arcs = [&] {
+    const size_t m2 = c2.size();
+    for (size_t i = 0; i < m2; ++i) {
+      if (!sides[i].arc) continue;
+      const size_t i0 = at2[i], i1 = at2[(i + 1) % m2];
+      const double len = double((i1 + n - i0) % n + 1);
+      const double rc = std::sqrt(side_residual(outline, i0, i1, true) / len);
+      const double rl = std::sqrt(side_residual(outline, i0, i1, false) / len);
+      if (rl <= std::max(0.5 * tol, 1.5 * rc)) sides[i].arc = false;
+    }
+  };
+  if (c2.size() >= 2) {
+    refine_joins();
+    demote_flat_arcs();
+    refine_joins();
+    if (merge_arcs()) refine_joins();
+    refine_joins();
+    const size_t m2 = c2.size();
+    for (size_t i = 0; i < m2; ++i) {
+      if (!sides[i].arc) continue;
+      Circle cc;
+      double worst = 0;
+      if (fit_circle(outline, at2[i], at2[(i + 1) % m2], &cc, &worst) && cc.r >= min_r && cc.r <= max_r) circle[i] = cc;
+    }
+    // Where two arcs meet at a corner (not tangentially), the corner is where their circles cross
+    // nearest the traced point (the tracing rounds a sharp corner off).
+    for (size_t i = 0; i < m2; ++i) {
+      const size_t before = (i + m2 - 1) % m2;
+      if (!sides[before].arc || !sides[i].arc) continue;
+      const Circle &ca = circle[before], &cb = circle[i];
+      const Vec2d d = cb.c - ca.c;
+      const double dd = norm(d);
+      if (!(dd > 0) || dd > ca.r + cb.r || dd < std::abs(ca.r - cb.r)) continue;
+      const double x = (dd * dd + ca.r * ca.r - cb.r * cb.r) / (2 * dd), y = std::sqrt(std::max(0.0, ca.r * ca.r - x * x));
+      const Vec2d u = d / dd, v{-u.y, u.x};
+      const Vec2d q0 = ca.c + u * x + v * y, q1 = ca.c + u * x - v * y;
+      const Vec2d q = norm(q0 - c2[i]) < norm(q1 - c2[i]) ? q0 : q1;
+      if (norm(q - c2[i]) <= 4 * tol) c2[i] = q;
+    }
+  }
   // An arc's ends where its circle meets the straight edges beside it (the traced corners lie on the
   // chords the simplification left): the foot of the perpendicular from the centre where the edge
   // touches the circle (within tol), else the crossing nearest the traced corner.
@@ -332,16 +461,15 @@ void find_arcs(const std::vector<Vec2d>& outline, std::vector<Vec2d>& c, std::ve
       c2[i] = norm(q0 - c2[i]) < norm(q1 - c2[i]) ? q0 : q1;
     }
   }
-  for (size_t r = 0; r < runs.size(); ++r) {
-    const size_t a = new_index[runs[r].first];
+  for (size_t a = 0; a < m2; ++a) {
+    if (!sides[a].arc) continue;
     Side& sd = sides[a];
-    // The centre on the perpendicular bisector of the run's ends nearest the fitted one, so that both
+    // The centre on the perpendicular bisector of the arc's ends nearest the fitted one, so that both
     // ends lie on the arc exactly.
-    const Vec2d s0 = c2[a], s1 = c2[(a + 1) % c2.size()], mid = (s0 + s1) * 0.5, d = s1 - s0;
+    const Vec2d s0 = c2[a], s1 = c2[(a + 1) % m2], mid = (s0 + s1) * 0.5, d = s1 - s0;
     const double len = norm(d);
     const Vec2d nrm = len > 0 ? Vec2d{-d.y / len, d.x / len} : Vec2d{0, 0};
-    sd.c = mid + nrm * dot(runs[r].circle.c - mid, nrm);
-    sd.left = runs[r].left;
+    sd.c = mid + nrm * dot(circle[a].c - mid, nrm);
   }
   c = std::move(c2);
   at = std::move(at2);
@@ -450,7 +578,25 @@ Expected<Sketch> build_outline_sketch(std::vector<Vec2d> c, std::vector<Side> si
       const bool after_edge = !sides[(i + n - 1) % n].arc;
       if (!sides[i].arc && (pass >= 2 || after_edge) && (pass % 2 == 1 || axis[i])) first = i;
     }
-  if (first == n) return Error(ErrorKind::InvalidValue, "polygon sketch: the outline has no straight edge");
+  if (first == n) {
+    // Arcs only (a lobe, a shield): start at the arc after the sharpest corner, so that the tangents
+    // chain from it; a horizontal construction line at its start orients the whole.
+    double sharpest = -1;
+    for (size_t i = 0; i < n; ++i) {
+      const size_t h = (i + n - 1) % n;
+      const Vec2d rin = c[i] - sides[h].c, rout = c[i] - sides[i].c;
+      const Vec2d tin = sides[h].left ? Vec2d{-rin.y, rin.x} : Vec2d{rin.y, -rin.x};
+      const Vec2d tout = sides[i].left ? Vec2d{-rout.y, rout.x} : Vec2d{rout.y, -rout.x};
+      const double ni = norm(tin), no = norm(tout);
+      if (!(ni > 0) || !(no > 0)) continue;
+      const double turn = std::acos(std::clamp(dot(tin, tout) / (ni * no), -1.0, 1.0));
+      if (turn > sharpest) {
+        sharpest = turn;
+        first = i;
+      }
+    }
+    if (first == n) return Error(ErrorKind::InvalidValue, "polygon sketch: the outline has no corner to start from");
+  }
   std::rotate(c.begin(), c.begin() + long(first), c.end());
   std::rotate(axis.begin(), axis.begin() + long(first), axis.end());
   std::rotate(sides.begin(), sides.begin() + long(first), sides.end());
@@ -527,7 +673,7 @@ Expected<Sketch> build_outline_sketch(std::vector<Vec2d> c, std::vector<Side> si
   };
   // A closing edge that an arc before it touches tangentially is held by that tangent (its direction
   // would meet the arc where the two only touch: a singular solve); otherwise by its own direction.
-  const bool close_tangent = sides[n - 2].arc && tangent_next[n - 2];
+  const bool close_tangent = !sides[n - 1].arc && sides[n - 2].arc && tangent_next[n - 2];
   const bool close_axis = axis[n - 1] != 0 || close_tangent;
   LineId last_line;  // the last straight edge (or construction line) before side i: angles refer to it
   Vec2d last_dir{1, 0};
@@ -578,7 +724,17 @@ Expected<Sketch> build_outline_sketch(std::vector<Vec2d> c, std::vector<Side> si
       if (tangent_in) {
         s.constraints.push_back({ConstraintKind::Tangent, {curve[i - 1], a}, "", 0});
       } else {
-        // The direction of its centre from its start, as an angle to the last straight edge.
+        // The direction of its centre from its start, as an angle to the last straight edge (the first
+        // side of an outline of arcs only: to a horizontal construction line at its start).
+        if (!last_line.valid()) {
+          const double len = std::max(r, 1e-3);
+          const PointId rp = s.add_point(c[i] + Vec2d{len, 0}, "reference");
+          last_line = s.add_line(p[i], rp, "horizontal");
+          s.lines.back().construction = true;
+          s.constraints.push_back({ConstraintKind::Horizontal, {last_line}, "", 0});
+          s.constraints.push_back({ConstraintKind::Distance, {last_line}, "", len});
+          last_dir = Vec2d{1, 0};
+        }
         const LineId to_centre = s.add_line(p[i], s.arc(a).center, "to_centre" + k);
         s.lines.back().construction = true;
         angle_dim("angle" + k, last_line, to_centre, last_dir, sides[i].c - c[i]);
@@ -616,7 +772,9 @@ Expected<Sketch> polygon_sketch(const Grid2f& sdf, const RasterFrame& frame, con
     else sides.assign(c.size(), Side{});
     if (int(c.size()) <= std::max(3, opt.max_vertices) || tol > 64) break;
   }
-  if (c.size() < 3) return Error(ErrorKind::InvalidValue, "polygon sketch: the outline simplifies to fewer than 3 corners");
+  const bool two_arcs = c.size() == 2 && sides.size() == 2 && sides[0].arc && sides[1].arc;  // a lens
+  if (c.size() < 3 && !two_arcs)
+    return Error(ErrorKind::InvalidValue, "polygon sketch: the outline simplifies to fewer than 3 corners");
   if (polygon_area(c) < 0) return Error(ErrorKind::InvalidValue, "polygon sketch: the outline runs clockwise");
   auto s = build_outline_sketch(c, sides, opt);
   bool has_arc = false;

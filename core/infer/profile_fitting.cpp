@@ -20,7 +20,7 @@ bool better(const LoopCandidate& a, const LoopCandidate& b) {
 
 /// Search and fits of one loop whose embedding is `emb`.
 LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
-                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf, bool hole) {
+                   const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf, bool hole, bool surface) {
   auto tl = Clock::now();
   LoopResult lr;
   lr.hole = hole;
@@ -96,7 +96,7 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     // edges competes too (the loop choice compares the two), so an arc fit that misses the outline
     // does not replace the edges that follow it. A candidate whose IoU with the mask is below
     // `min_iou` is left out; returns the IoU of the one added, -1 when none is.
-    auto add_polygon = [&](const PolygonSketchOptions& po, double min_iou) -> double {
+    auto add_polygon = [&](const PolygonSketchOptions& po, double min_iou, double strict_iou) -> double {
       std::vector<std::pair<std::string, double>> values;
       auto poly = polygon_sketch(*sdf, frame, po, &values);
       auto profile = poly ? sketch_profile(*poly) : Expected<Profile>(poly.error());
@@ -112,6 +112,7 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
       c.sketch.profile = std::move(*profile);
       c.pose_iou = c.fitted_iou = c.sketch.fitted_iou = mask_iou(rasterize_mask(c.sketch.profile, frame), mask);
       if (c.fitted_iou < min_iou) return -1;
+      c.needs_surface = c.fitted_iou < strict_iou;
       const double iou = c.fitted_iou;
       c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
       lr.candidates.push_back(std::move(c));
@@ -120,11 +121,16 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     };
     PolygonSketchOptions straight = opt.polygon;
     straight.arcs = false;
-    const double straight_iou = add_polygon(straight, -1);
+    const double straight_iou = add_polygon(straight, -1, -1);
     // The outline with arcs competes only when it traces the mask about as well as the straight one
     // (polygon_arc_max_loss): it has fewer dimensions, so the loop choice's cost per dimension prefers
-    // it, also where an arc spans a bend it does not follow.
-    if (opt.polygon.arcs) add_polygon(opt.polygon, straight_iou >= 0 ? straight_iou - opt.polygon_arc_max_loss : -1);
+    // it, also where an arc spans a bend it does not follow. Where the loop choice judges by the input's
+    // surface, it competes within the choice's IoU window, and the surface decides (needs_surface).
+    if (opt.polygon.arcs) {
+      const double strict = straight_iou >= 0 ? straight_iou - opt.polygon_arc_max_loss : -1;
+      const double loose = straight_iou >= 0 && surface ? straight_iou - opt.loop_choice.iou_window : strict;
+      add_polygon(opt.polygon, loose, strict);
+    }
   }
   t.fit_ms += ms_since(tf);
   lr.seconds = ms_since(tl) / 1000.0;
@@ -211,7 +217,8 @@ Expected<std::vector<LoopResult>> fit_image_loops(const Reconstructor::Impl& im,
   for (size_t li = 0; li < pl->loops.size(); ++li) {
     const ProfileLoop& loop = pl->loops[li];
     Reconstructor::LoopTimings lt;
-    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt, &loop.query_sdf, loop.hole);
+    LoopResult lr = fit_one(im, loop.query_mask, loop.frame, (*emb)[li], opt, lt, &loop.query_sdf, loop.hole,
+                            field != nullptr && opt.loop_choice.enabled);
     t.retrieval_ms += lt.search_ms;
     t.fit_ms += lt.fit_ms;
     if (lr.candidates.empty()) return std::vector<LoopResult>();  // a loop nothing fits: not usable

@@ -120,7 +120,9 @@ struct ReconstructOptions {
   double polygon_min_size = 8.0;
   /// With arcs (PolygonSketchOptions::arcs): the outline with arcs is dropped when its IoU with the
   /// loop's mask is more than this below the straight outline's. A heart-shaped section's arcs traced
-  /// it at 0.899 against 0.992 and won by their fewer dimensions (exact IoU 0.991 → 0.934).
+  /// it at 0.899 against 0.992 and won by their fewer dimensions (exact IoU 0.991 → 0.934). Where the
+  /// loop choice judges the loop by the input's surface (loop_choice), an outline with arcs within its
+  /// iou_window competes too, marked needs_surface: the surface, not the mask's pixels, decides.
   double polygon_arc_max_loss = 0.005;
   PolygonSketchOptions polygon;
   /// Loops taken from the input's profile (input_profiles, single_extrusion_pairs) choose between
@@ -208,6 +210,10 @@ struct LoopCandidate {
   double boundary_rms = -1;       ///< loop_choice.h: RMS distance of the boundary to the input's surface,
                                   ///< voxels, after the boundary refit (-1: not compared)
   double boundary_cost = -1;      ///< and its cost (the choice's key; -1: not compared)
+  /// A polygon with arcs that traces the mask worse than the straight polygon by more than
+  /// ReconstructOptions::polygon_arc_max_loss: it stays only where the loop choice finds its boundary
+  /// on the input's surface about as close as the straight one's (LoopChoiceOptions::polygon_arcs_rms).
+  bool needs_surface = false;
   ModelSketch sketch;             ///< placed in the profile plane's (u, v), voxel units
 };
 

@@ -92,10 +92,12 @@ struct PairAttempt {
 bool better(const LoopCandidate& a, const LoopCandidate& b);
 /// Search and fits of one loop whose embedding is `emb`; with `sdf` (the loop's query SDF, the mask's
 /// frame) a loop no template fits well also gets a polygon candidate (ReconstructOptions::polygon_below,
-/// polygon_below_hole when `hole`, which the result carries as LoopResult::hole).
+/// polygon_below_hole when `hole`, which the result carries as LoopResult::hole). `surface`: the loop
+/// choice will judge the candidates by the input's surface (an outline with arcs then competes within
+/// its IoU window, LoopCandidate::needs_surface).
 LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
                    const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf = nullptr,
-                   bool hole = false);
+                   bool hole = false, bool surface = false);
 /// Loops, retrieval and fits of one pair's decoded profile images.
 Expected<PairAttempt> fit_pair(const Reconstructor::Impl& im, const RankedHead& pair, const ReconstructOptions& opt,
                                ReconstructTimings& t, const Progress* progress);

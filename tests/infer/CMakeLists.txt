@@ -1,5 +1,5 @@
 if(TARGET pc_infer)
-  prismcad_add_test(test_infer SOURCES test_head_selection.cpp test_retrieval.cpp LIBS pc_infer)
+  prismcad_add_test(test_infer SOURCES test_head_selection.cpp test_retrieval.cpp test_arc_choice.cpp LIBS pc_infer)
   prismcad_add_test(test_pair_search SOURCES test_pair_search.cpp LIBS pc_infer pc_input)
   # The bundled samples come back as designed (assets/samples/README.md), pairs ranked by synthesis.
   prismcad_add_test(test_sample_designs SOURCES test_sample_designs.cpp LIBS pc_infer pc_input)

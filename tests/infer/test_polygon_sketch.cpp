@@ -202,6 +202,60 @@ TEST(PolygonSketch, ARoundedCornerIsAnArcTangentToItsEdges) {
   EXPECT_GT(iou_with(*s, truth), 0.98);
 }
 
+TEST(PolygonSketch, AnOutlineOfArcsOnlyStartsAtItsSharpestCorner) {
+  // A lens: the common part of two discs of radius 10 whose centres are 12 apart; no straight edge.
+  std::vector<Vec2d> c;
+  const double half = std::acos(0.6);  // the tips: angle from each centre to them
+  for (int k = 0; k < 48; ++k) {       // the arc of the disc about (10, 16), from the lower tip up
+    const double a = -half + 2 * half * k / 48.0;
+    c.push_back({10 + 10 * std::cos(a), 16 + 10 * std::sin(a)});
+  }
+  for (int k = 0; k < 48; ++k) {  // the arc of the disc about (22, 16), from the upper tip down
+    const double a = M_PI - half + 2 * half * k / 48.0;
+    c.push_back({22 + 10 * std::cos(a), 16 + 10 * std::sin(a)});
+  }
+  const Profile truth = polygon_profile(c);
+  auto s = polygon_sketch(rasterize_sdf(truth, frame()), frame(), {}, nullptr);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_EQ(s->arcs.size(), 2u);
+  EXPECT_EQ(s->loops[0].curves.size(), 2u);
+  for (const SketchArc& a : s->arcs) EXPECT_NEAR(norm(s->pos(a.start) - s->pos(a.center)), 10.0, 0.3);
+  EXPECT_GT(iou_with(*s, truth), 0.98);
+  Sketch again = *s;
+  auto r = solve_sketch(again);
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->solved());
+  EXPECT_EQ(r->dof, 0);
+}
+
+TEST(PolygonSketch, ArcsEndWhereTheyMeetTheirEdgesTangentially) {
+  // A cam: the hull of a disc of radius 8 about (10, 16) and one of radius 4 about (24, 16), two arcs
+  // joined by two tangent edges. The simplification's corners fall a few points off the tangent joins;
+  // fitted on their own points the arcs keep their radii.
+  const Vec2d c1{10, 16}, c2{24, 16};
+  const double r1 = 8, r2 = 4, d = 14, beta = std::acos((r1 - r2) / d);  // tangent points at +-beta
+  std::vector<Vec2d> c;
+  for (int k = 0; k <= 64; ++k) {  // the big arc, from beta round the left to -beta
+    const double a = beta + (2 * M_PI - 2 * beta) * k / 64.0;
+    c.push_back(c1 + Vec2d{r1 * std::cos(a), r1 * std::sin(a)});
+  }
+  for (int k = 0; k <= 32; ++k) {  // the small arc, from -beta round the right to beta
+    const double a = -beta + 2 * beta * k / 32.0;
+    c.push_back(c2 + Vec2d{r2 * std::cos(a), r2 * std::sin(a)});
+  }
+  const Profile truth = polygon_profile(c);
+  auto s = polygon_sketch(rasterize_sdf(truth, frame()), frame(), {}, nullptr);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_EQ(s->arcs.size(), 2u);
+  EXPECT_EQ(s->loops[0].curves.size(), 4u);
+  std::vector<double> radii;
+  for (const SketchArc& a : s->arcs) radii.push_back(norm(s->pos(a.start) - s->pos(a.center)));
+  std::sort(radii.begin(), radii.end());
+  EXPECT_NEAR(radii[0], r2, 0.2);
+  EXPECT_NEAR(radii[1], r1, 0.2);
+  EXPECT_GT(iou_with(*s, truth), 0.985);
+}
+
 // The signed distance of the region `sdf` < 0 opened by a disc of radius r (the paper's rounding: every
 // convex corner becomes an arc of radius r), at the pixel centres of frame(): the distance to the
 // nearest pixel at least r inside, less r.
