@@ -103,7 +103,12 @@ double sample_field(const Grid2f& f, Vec2d uv) {
   return (1 - tx) * (1 - ty) * f(i, j) + tx * (1 - ty) * f(i1, j) + (1 - tx) * ty * f(i, j1) + tx * ty * f(i1, j1);
 }
 
-double boundary_rms(const Profile& placed, const Grid2f& field, const LoopChoiceOptions& opt) {
+namespace {
+
+/// RMS over samples every opt.spacing (more widely past opt.max_samples) along `placed`'s curves of
+/// residual(point), each clamped at opt.clamp; opt.clamp for a profile of no length.
+template <class Residual>
+double sampled_rms(const Profile& placed, const LoopChoiceOptions& opt, Residual residual) {
   double length = 0;
   for (const Loop2& l : placed.loops)
     for (const Curve2& c : l) length += c.length();
@@ -115,7 +120,7 @@ double boundary_rms(const Profile& placed, const Grid2f& field, const LoopChoice
     for (const Curve2& c : l) {
       const int m = std::max(1, int(std::ceil(c.length() / step)));
       for (int s = 0; s < m; ++s) {
-        const double d = std::min(opt.clamp, std::abs(sample_field(field, c.at((s + 0.5) / m))));
+        const double d = std::min(opt.clamp, residual(c.at((s + 0.5) / m)));
         sum += d * d;
         ++count;
       }
@@ -123,24 +128,15 @@ double boundary_rms(const Profile& placed, const Grid2f& field, const LoopChoice
   return count ? std::sqrt(sum / double(count)) : opt.clamp;
 }
 
+}  // namespace
+
+double boundary_rms(const Profile& placed, const Grid2f& field, const LoopChoiceOptions& opt) {
+  return sampled_rms(placed, opt, [&](Vec2d q) { return std::abs(sample_field(field, q)); });
+}
+
 double boundary_gap_rms(const Profile& from, const Profile& to, const LoopChoiceOptions& opt) {
-  double length = 0;
-  for (const Loop2& l : from.loops)
-    for (const Curve2& c : l) length += c.length();
-  if (!(length > 0) || to.loops.empty()) return opt.clamp;
-  const double step = std::max(opt.spacing, length / double(std::max(1, opt.max_samples)));
-  double sum = 0;
-  long count = 0;
-  for (const Loop2& l : from.loops)
-    for (const Curve2& c : l) {
-      const int m = std::max(1, int(std::ceil(c.length() / step)));
-      for (int s = 0; s < m; ++s) {
-        const double d = std::min(opt.clamp, profile_distance(to, c.at((s + 0.5) / m)));
-        sum += d * d;
-        ++count;
-      }
-    }
-  return count ? std::sqrt(sum / double(count)) : opt.clamp;
+  if (to.loops.empty()) return opt.clamp;
+  return sampled_rms(from, opt, [&](Vec2d q) { return profile_distance(to, q); });
 }
 
 SketchComplexity sketch_complexity(const ModelSketch& s) {
