@@ -353,8 +353,9 @@ void find_arcs(const std::vector<Vec2d>& outline, std::vector<Vec2d>& c, std::ve
   // two arcs) lie a few points off the join: the first run takes in part of the next and both circles
   // come out wrong, or one arc is split in two where its run stopped at such a point. Each end of an
   // arc moves along the outline to where the two sides beside it fit their points best (least
-  // squares); two arcs in a row that then lie on one circle become one; the arcs are fitted again on
-  // their new points.
+  // squares); an arc a line fits about as well becomes an edge and the joins move again; two arcs in a
+  // row that then lie on one circle become one (and the joins move twice more); the arcs are fitted
+  // again on their new points.
   const size_t n = outline.size();
   auto refine_joins = [&] {
     const size_t m2 = c2.size();

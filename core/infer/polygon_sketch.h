@@ -4,15 +4,18 @@
 // set of the loop's signed distance image (marching squares, sub-pixel), simplified by Douglas-Peucker
 // to at most max_vertices corners; each edge is a least-squares line through the middle of its traced
 // points and each corner where its two edges meet; runs of three or more edges that lie on one circle
-// (within arc_tolerance_px) become one arc. A straight edge within axis_degrees of u or v becomes
-// Horizontal or Vertical. The sketch is exactly constrained with translation left free (anchor: the
-// first corner): every side but the last has a size (a straight edge its length sideN, an arc its
-// radius radiusN and chord chordN) and a direction (Horizontal / Vertical, Tangent to the arc before
-// it, or an angle angleN to the last straight edge; the first edge, when it is slanted, to a horizontal
-// construction line; an arc that does not start tangent has the angle of the line to its centre); the
-// last side closes the loop (an arc keeps its radius; when a closing edge is horizontal or vertical
-// itself, that constraint replaces the size of the side before it). The FreeCAD script carries the
-// dimensions as editable Sketcher constraints.
+// (within arc_tolerance_px) become one arc, its ends moved along the traced points to where the sides
+// beside it fit best (arcs on one circle then merge; an arc a line fits as well is an edge); a smooth
+// outline and an outline of arcs only (a lens) get arcs too. A straight edge within axis_degrees of u or
+// v becomes Horizontal or Vertical. The sketch is exactly constrained with translation left free
+// (anchor: the first corner; in an outline of arcs only, the start of the arc after its sharpest corner,
+// oriented by a horizontal construction line): every side but the last has a size (a straight edge its
+// length sideN, an arc its radius radiusN and chord chordN) and a direction (Horizontal / Vertical,
+// Tangent to the arc before it, or an angle angleN to the last straight edge; the first edge, when it is
+// slanted, to a horizontal construction line; an arc that does not start tangent has the angle of the
+// line to its centre); the last side closes the loop (an arc keeps its radius; when a closing edge is
+// horizontal or vertical itself, that constraint replaces the size of the side before it). The FreeCAD
+// script carries the dimensions as editable Sketcher constraints.
 //
 // Units: the sketch's coordinates are those of `frame` (for a ProfileLoop, the profile plane's (u, v)
 // in voxel units); the image is in pixels of that frame.
