@@ -68,6 +68,15 @@ double iou_with(const Sketch& s, const Profile& truth) {
   return mask_iou(rasterize_mask(*prof, frame()), rasterize_mask(truth, frame()));
 }
 
+// The sketch solves as it stands, with no degree of freedom left (translation is the anchor's).
+void expect_exactly_constrained(const Sketch& s) {
+  Sketch again = s;
+  auto r = solve_sketch(again);
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->solved());
+  EXPECT_EQ(r->dof, 0);
+}
+
 TEST(PolygonSketch, LShapeGivesItsSixCornersHorizontalAndVertical) {
   const std::vector<Vec2d> corners{{4.3, 5.1}, {27.6, 5.1}, {27.6, 11.2}, {12.4, 11.2}, {12.4, 26.8}, {4.3, 26.8}};
   const Profile truth = polygon_profile(corners);
@@ -165,11 +174,7 @@ TEST(PolygonSketch, ACurvedTroughIsTwoArcsAndTwoEdges) {
   EXPECT_NEAR(radii[0], 9.0, 0.1);
   EXPECT_NEAR(radii[1], 12.0, 0.1);
   EXPECT_GT(iou_with(*s, truth), 0.98);
-  Sketch again = *s;
-  auto r = solve_sketch(again);
-  ASSERT_TRUE(r);
-  EXPECT_TRUE(r->solved());
-  EXPECT_EQ(r->dof, 0);
+  expect_exactly_constrained(*s);
   // Without arcs (--no-polygon-arcs): straight edges within the corner budget.
   opt.arcs = false;
   auto flat = polygon_sketch(rasterize_sdf(truth, frame()), frame(), opt, nullptr);
@@ -221,11 +226,7 @@ TEST(PolygonSketch, AnOutlineOfArcsOnlyStartsAtItsSharpestCorner) {
   EXPECT_EQ(s->loops[0].curves.size(), 2u);
   for (const SketchArc& a : s->arcs) EXPECT_NEAR(norm(s->pos(a.start) - s->pos(a.center)), 10.0, 0.3);
   EXPECT_GT(iou_with(*s, truth), 0.98);
-  Sketch again = *s;
-  auto r = solve_sketch(again);
-  ASSERT_TRUE(r);
-  EXPECT_TRUE(r->solved());
-  EXPECT_EQ(r->dof, 0);
+  expect_exactly_constrained(*s);
 }
 
 TEST(PolygonSketch, ArcsEndWhereTheyMeetTheirEdgesTangentially) {
