@@ -163,7 +163,13 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
   p.model = std::move(*m);
   if (opt.refine && input) {
     auto tr0 = Clock::now();
-    auto rr = refine_model(p.model, *input, opt.refine_options);
+    // A thin part's 64³ grid was made from the fine cells (FineOccupancy::made_grid): its walls are
+    // thicker than the part's, so its sketches are not refitted to it where the fine refinement below
+    // refits them to the fine cells (ReconstructOptions::thin_sketches_64).
+    RefineOptions ro = opt.refine_options;
+    if (fine && fine->made_grid && !fine->empty() && opt.fine_refine.enabled && opt.fine_refine.sketches && !opt.thin_sketches_64)
+      ro.sketches = false;
+    auto rr = refine_model(p.model, *input, ro);
     t.refine_ms += ms_since(tr0);
     if (rr) {
       p.refine = *rr;

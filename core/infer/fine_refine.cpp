@@ -714,6 +714,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
   // refitted (libslvs keeps its constraints) to bring the matched edges onto their faces while every
   // other line stays on its line and every arc and circle where it is; the refit is kept when the
   // matched edges end within a tenth of a cell of their faces and nothing else moved more than that.
+  // Where the refit of all of a sketch's matched edges is refused, each loop's are tried on their own.
   if (opt.exact_edges) {
     for (size_t e = 0; e < m.extrusions.size(); ++e) {
       ModelExtrusion& x = m.extrusions[e];
@@ -724,31 +725,53 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
       const int turn = x.op == BoolOp::Cut ? -1 : 1;
       const double depth = x.end - x.start;
       for (size_t si = 0; si < x.sketches.size(); ++si) {
-        const Profile p0 = x.sketches[si].placed_profile();
-        std::vector<SketchEdgeMove> matches;
-        for (size_t l = 0; l < p0.loops.size(); ++l)
-          for (size_t c = 0; c < p0.loops[l].size(); ++c) {
-            const Curve2& cv = p0.loops[l][c];
-            int coord, sign;
-            double at;
-            if (!axis_edge(cv, h, coord, sign, at)) continue;
-            sign *= turn;
-            const double len = cv.length();
-            const AxisFace* pick = nullptr;
-            for (const AxisFace& f : coord == 0 ? fu : fv)
-              if (f.sign == sign && std::abs(f.at - at) <= opt.exact_edge_range && f.area >= opt.exact_face_min_area * len * depth &&
-                  (!pick || std::abs(f.at - at) < std::abs(pick->at - at)))
-                pick = &f;
-            if (pick && std::abs(pick->at - at) > 1e-9) matches.push_back({l, c, coord, at, pick->at});
-          }
+        // The matched edges of the sketch as it is, of loop `only` (all loops: -1).
+        auto find_matches = [&](long only) {
+          const Profile p0 = x.sketches[si].placed_profile();
+          std::vector<SketchEdgeMove> matches;
+          for (size_t l = 0; l < p0.loops.size(); ++l)
+            for (size_t c = 0; c < p0.loops[l].size(); ++c) {
+              if (only >= 0 && size_t(only) != l) break;
+              const Curve2& cv = p0.loops[l][c];
+              int coord, sign;
+              double at;
+              if (!axis_edge(cv, h, coord, sign, at)) continue;
+              sign *= turn;
+              const double len = cv.length();
+              const AxisFace* pick = nullptr;
+              for (const AxisFace& f : coord == 0 ? fu : fv)
+                if (f.sign == sign && std::abs(f.at - at) <= opt.exact_edge_range && f.area >= opt.exact_face_min_area * len * depth &&
+                    (!pick || std::abs(f.at - at) < std::abs(pick->at - at)))
+                  pick = &f;
+              if (pick && std::abs(pick->at - at) > 1e-9) matches.push_back({l, c, coord, at, pick->at});
+            }
+          return matches;
+        };
+        int moved_all = 0;
+        auto try_moves = [&](const std::vector<SketchEdgeMove>& matches) {
+          int moved = 0;
+          auto r = move_sketch_edges(x.sketches[si], matches, h, &moved, &rep.evaluations);
+          if (!r || !guarded_swap(x.sketches[si], *r)) return false;
+          vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+          moved_all += moved;
+          return true;
+        };
+        const std::vector<SketchEdgeMove> matches = find_matches(-1);
         if (matches.empty()) continue;
-        int moved = 0;
-        auto r = move_sketch_edges(x.sketches[si], matches, h, &moved, &rep.evaluations);
-        if (!r || !guarded_swap(x.sketches[si], *r)) continue;
-        vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-        rep.exact_edges += moved;
+        // All at once; where that refit is refused, each loop's edges on their own, so that a hole
+        // whose arcs would have to move with its edges (a slot's, a rounded rectangle's) does not keep
+        // the outline's edges off their faces.
+        if (!try_moves(matches)) {
+          const size_t loops = x.sketches[si].placed_profile().loops.size();
+          for (size_t l = 0; l < loops; ++l) {
+            const std::vector<SketchEdgeMove> one = find_matches(long(l));
+            if (!one.empty() && one.size() < matches.size()) try_moves(one);
+          }
+        }
+        if (moved_all == 0) continue;
+        rep.exact_edges += moved_all;
         rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
-                              "): " + std::to_string(moved) + " edges onto exact faces");
+                              "): " + std::to_string(moved_all) + " edges onto exact faces");
       }
     }
   }

@@ -153,8 +153,9 @@ struct FineRefineOptions {
   double exact_min_thickness = 1e-4;
   /// With exact faces: straight sketch edges along u or v go onto the nearest face within
   /// exact_edge_range voxels beside them too (see fine_refine.cpp), the sketch refitted with its
-  /// constraints. The sketch refits leave a thin side up to about a voxel off, so the range is wider
-  /// than the planes' cell.
+  /// constraints (all of its matched edges in one refit; where that is refused, each loop's on its own,
+  /// so a hole whose arcs would have to move does not hold the outline's edges back). The sketch refits
+  /// leave a thin side up to about a voxel off, so the range is wider than the planes' cell.
   bool exact_edges = true;
   double exact_edge_range = 1.5;  ///< voxels (as plane_range)
 };

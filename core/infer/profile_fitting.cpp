@@ -18,6 +18,125 @@ bool better(const LoopCandidate& a, const LoopCandidate& b) {
   return a.embedding_distance < b.embedding_distance;
 }
 
+/// Euclidean distance of the index's entry `entry` to the loop's embedding.
+double embedding_distance(const Reconstructor::Impl& im, size_t entry, const std::vector<float>& emb) {
+  double d = 0;
+  const float* e = im.index.embedding(entry);
+  for (int j = 0; j < im.index.dim && size_t(j) < emb.size(); ++j) d += (double(e[j]) - emb[size_t(j)]) * (double(e[j]) - emb[size_t(j)]);
+  return std::sqrt(d);
+}
+
+/// ReconstructOptions::round_corners: a loop whose mask fills its bounding box but for its corners gets
+/// a candidate with round corners where the mask shows them. Each corner's radius is read from the
+/// pixels the mask lacks in a square at that corner of its box (a tangent arc of radius r cuts
+/// (1 - pi/4) r^2 off it); the corners whose radius reaches round_corner_min voxels and half the
+/// largest are round, and their pattern picks the library's template and quarter turn (all four:
+/// rounded_rectangle, or a slot where they round off the shorter side; two beside each other:
+/// ..._two_corners; two opposite: ..._diagonal; one: ..._one_corner; three: all four). It starts from
+/// the box and the corners' mean radius, placed by a pose-only fit, and competes with the others: the
+/// loop choice's boundary refit fits its dimensions to the input's surface and decides, where its extra
+/// dimension and curves cost more than sharp corners are off. Retrieval seldom offers these templates
+/// where the corners are small beside the sides, as their embeddings lie among the rectangles', and at
+/// their default proportions their pose-only fits never rank high enough for the full fit.
+void add_rounded_corners(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
+                         const ReconstructOptions& opt, LoopResult& lr) {
+  if (lr.candidates.empty()) return;
+  // The mask's bounding box in pixels: a rounded rectangle's straight edges reach it.
+  int lo[2] = {mask.nu(), mask.nv()}, hi[2] = {-1, -1};
+  for (int i = 0; i < mask.nu(); ++i)
+    for (int j = 0; j < mask.nv(); ++j)
+      if (mask(i, j)) lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i), lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
+  if (hi[0] < 0) return;
+  const int nu = hi[0] - lo[0] + 1, nv = hi[1] - lo[1] + 1;
+  const double w = nu * std::abs(frame.scale), h = nv * std::abs(frame.scale);
+  // Per corner, the pixels the mask lacks in the square of `side` pixels at that corner of its box: a
+  // tangent arc of radius r cuts (1 - pi/4) r^2 off it. Corners are numbered counter-clockwise from
+  // (lo, lo) in the placement frame; a quarter turn of a template moves its corner k to k + 1.
+  const int side = std::max(1, int(0.3 * std::min(nu, nv)));
+  double radius[4] = {0, 0, 0, 0};
+  const Vec2d centre = frame.to_sketch({lo[0] + 0.5 * nu, lo[1] + 0.5 * nv});
+  long in_corners = 0, in_box = 0;
+  for (int i = lo[0]; i <= hi[0]; ++i)
+    for (int j = lo[1]; j <= hi[1]; ++j) in_box += mask(i, j) ? 1 : 0;
+  for (int cu = 0; cu < 2; ++cu)
+    for (int cv = 0; cv < 2; ++cv) {
+      const int i0 = cu ? hi[0] - side + 1 : lo[0], j0 = cv ? hi[1] - side + 1 : lo[1];
+      int inside = 0;
+      for (int i = i0; i < i0 + side; ++i)
+        for (int j = j0; j < j0 + side; ++j) inside += mask(i, j) ? 1 : 0;
+      in_corners += inside;
+      const Vec2d q = frame.to_sketch({i0 + 0.5 * side, j0 + 0.5 * side});
+      const bool right = q.x > centre.x, top = q.y > centre.y;
+      const int k = top ? (right ? 2 : 3) : (right ? 1 : 0);
+      radius[k] = std::sqrt(double(side * side - inside) / (1.0 - M_PI / 4.0)) * std::abs(frame.scale);
+    }
+  // Only a mask that fills its box but for the corners is a rectangle whose corners may be round.
+  const long away = long(nu) * nv - 4L * side * side;
+  if (away <= 0 || double(in_box - in_corners) < opt.round_corner_fill * double(away)) return;
+  double largest = 0;
+  for (double r : radius) largest = std::max(largest, r);
+  const double min_radius = std::max(opt.round_corner_min, 0.5 * largest);
+  int round = 0, count = 0;
+  double mean = 0;
+  for (int k = 0; k < 4; ++k)
+    if (radius[k] >= min_radius) round |= 1 << k, ++count, mean += radius[k];
+  if (count == 0) return;
+  mean /= count;
+  // The pattern's template and quarter turn: ..._two_corners rounds corners 2 and 3 unturned,
+  // ..._diagonal 0 and 2, ..._one_corner 2.
+  auto turned_mask = [](int m, int q) { return ((m << q) | (m >> (4 - q))) & 15; };
+  std::string name = "rounded_rectangle";
+  int turns = 0;
+  if (count == 2 || count == 1) {
+    const std::pair<const char*, int> patterns[] = {{"rounded_rectangle_two_corners", 0b1100}, {"rounded_rectangle_diagonal", 0b0101},
+                                                    {"rounded_rectangle_one_corner", 0b0100}};
+    bool found = false;
+    for (const auto& [n, m] : patterns)
+      for (int q = 0; q < 4 && !found; ++q)
+        if (turned_mask(m, q) == round) name = n, turns = q, found = true;
+  }
+  // Four corners that round off most of the shorter side (the estimate of a semicircle's radius is
+  // 0.47 of it, of a radius of 0.4 of it 0.395): the ends are semicircles, a slot.
+  const bool slot = count == 4 && mean >= 0.4 * std::min(w, h);
+  if (slot) name = "slot", turns = h > w ? 1 : 0;
+  auto tmpl_it = im.turned.find({name, turns});
+  auto entry_it = im.default_entry.find(name);
+  if (tmpl_it == im.turned.end() || entry_it == im.default_entry.end()) return;
+  const Sketch& tmpl = tmpl_it->second;
+  // The template's own units (its default width along its own x), so that its dimension ranges hold;
+  // a quarter turn swaps what width and height measure.
+  const double tw = turns % 2 ? h : w, th = turns % 2 ? w : h;
+  // A slot's width is its shorter side and its length the distance of its ends' centres.
+  const double sw = std::min(w, h), sl = std::max(w, h) - sw;
+  double unit = 1.0;
+  for (const auto& d : tmpl.dimensions)
+    if (d.name == "width" && d.value > 0) unit = d.value / (slot ? sw : tw);
+  std::vector<std::pair<std::string, double>> values;
+  for (const auto& d : tmpl.dimensions) {
+    if (d.name == "width") values.emplace_back(d.name, (slot ? sw : tw) * unit);
+    else if (d.name == "height" && !slot) values.emplace_back(d.name, th * unit);
+    else if (d.name == "radius" && !slot) values.emplace_back(d.name, mean * unit);
+    else if (d.name == "length" && slot) values.emplace_back(d.name, sl * unit);
+    else return;  // a template this rule does not know how to start
+  }
+  FitOptions pose = opt.fit;
+  pose.fit_dimensions = false;
+  pose.max_evaluations = opt.pose_evaluations;
+  pose.restarts = 1;
+  auto fr = fit_sketch(tmpl, values, mask, frame, pose);
+  if (!fr || lr.candidates.front().fitted_iou - fr->iou > opt.loop_choice.iou_window) return;
+  LoopCandidate c;
+  c.template_name = name;
+  c.quarter_turns = turns;
+  c.embedding_distance = embedding_distance(im, size_t(entry_it->second), emb);
+  c.retrieved = false;
+  c.pose_iou = c.fitted_iou = fr->iou;
+  c.sketch = std::move(fr->sketch);
+  c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
+  lr.candidates.push_back(std::move(c));
+  std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
+}
+
 /// Search and fits of one loop whose embedding is `emb`.
 LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
                    const ReconstructOptions& opt, Reconstructor::LoopTimings& t, const Grid2f* sdf, bool hole, bool surface) {
@@ -33,10 +152,7 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     for (const auto& h : hits)
       present = present || (im.index.entries[size_t(h.entry)].template_name == name && im.index.entries[size_t(h.entry)].quarter_turns == 0);
     if (present) continue;
-    double d = 0;
-    const float* e = im.index.embedding(size_t(it->second));
-    for (int j = 0; j < im.index.dim && size_t(j) < emb.size(); ++j) d += (double(e[j]) - emb[size_t(j)]) * (double(e[j]) - emb[size_t(j)]);
-    hits.push_back({it->second, std::sqrt(d)});
+    hits.push_back({it->second, embedding_distance(im, size_t(it->second), emb)});
   }
   t.search_ms += ms_since(tl);
   auto tf = Clock::now();
@@ -77,6 +193,7 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
   }
   std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
+  if (opt.round_corners) add_rounded_corners(im, mask, frame, emb, opt, lr);
   // The mask's extent in voxels (its bounding box's longer side).
   auto mask_size = [&] {
     int lo[2] = {mask.nu(), mask.nv()}, hi[2] = {-1, -1};

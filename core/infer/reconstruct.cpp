@@ -63,8 +63,13 @@ Expected<Reconstructor> Reconstructor::load(const ReconstructAssets& assets) {
 
 
 Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, const CanonicalTransform& transform,
-                                               const ReconstructOptions& opt, const Progress* progress,
+                                               const ReconstructOptions& given, const Progress* progress,
                                                std::shared_ptr<const FineOccupancy> fine) const {
+  ReconstructOptions opt = given;
+  // A voxel grid's round corners may be its rounding (ReconstructOptions::round_corners): only a
+  // surface's, whose fine input keeps its faces, are drawn as they show.
+  const bool surface = fine && std::any_of(fine->faces.begin(), fine->faces.end(), [](const auto& f) { return !f.empty(); });
+  opt.round_corners = opt.round_corners && surface;
   const Impl& im = *impl_;
   auto t0 = Clock::now();
   ReconstructResult res;

@@ -100,6 +100,17 @@ struct ReconstructOptions {
   /// Templates tried for every loop besides the retrieved ones (their default variation): the two
   /// families that make up two thirds of real profile loops (circles 42%, rectangles 26% in DeepCAD).
   std::vector<std::string> always_try = {"circle", "rectangle"};
+  /// A loop whose mask fills its bounding box but for its corners also gets a candidate with round
+  /// corners where the mask shows them, of at least round_corner_min voxels radius (a rounded
+  /// rectangle, or a slot; profile_fitting.cpp add_rounded_corners): retrieval seldom offers them, and
+  /// rectangular holes and plates with round corners came back with sharp ones. Reconstructor::run
+  /// keeps this only where the input is a surface (a mesh or STEP, whose fine input keeps its faces): a
+  /// voxel grid may be rounded (the paper's inputs are, by r voxels), which rounds every convex corner,
+  /// and a profile taken from the input is what the other extrusions leave, so even its holes' corners
+  /// can be that rounding.
+  bool round_corners = true;
+  double round_corner_min = 0.75;
+  double round_corner_fill = 0.99;  ///< ... where the mask fills this share of its box away from the corners
   /// Candidates are ranked by fitted IoU minus this much per driving dimension, so that of two fits
   /// about as good the simpler sketch wins (a circle over a pentagon fitted to a circle).
   double dimension_penalty = 0.002;
@@ -149,6 +160,10 @@ struct ReconstructOptions {
   /// model that gives no valid solid falls back to the unrefined one.
   bool refine = true;
   RefineOptions refine_options;
+  /// A thin part (its 64³ grid made from the fine input, FineOccupancy::made_grid) has its sketches
+  /// refitted to that grid too (false: its planes only, the fine refinement refits its sketches to the
+  /// fine input; that grid's walls are a voxel or two thick where the part's are thinner).
+  bool thin_sketches_64 = false;
   /// With a fine input (run()'s `fine`): after the refinement above, the planes and sketches of the
   /// model built are refined against it (fine_refine.h); fine_refine.enabled = false skips it (and with
   /// fine_profiles = false the results are those without a fine input). Not for the quick preparation.

@@ -12,6 +12,7 @@
 #include "core/cad/cad_export.h"
 #include "core/cad/freecad_export.h"
 #include "core/infer/fine_refine.h"
+#include "core/infer/polygon_sketch.h"
 #include "core/infer/reconstruct.h"
 #include "core/input/load_input.h"
 #include "core/mesh/mesh_io.h"
@@ -249,6 +250,87 @@ TEST(Reconstruct, APlatesRoundHolesAreCirclesAndItsSquareHolesRectangles) {
   }
 }
 
+// SDF of a box [lo, hi] (voxel units, negative inside).
+double box_sdf(const double p[3], const double lo[3], const double hi[3]) {
+  double out = 0, in = -1e9;
+  for (int a = 0; a < 3; ++a) {
+    const double q = std::max(lo[a] - p[a], p[a] - hi[a]);
+    out += std::max(q, 0.0) * std::max(q, 0.0);
+    in = std::max(in, q);
+  }
+  return std::sqrt(out) + std::min(in, 0.0);
+}
+
+/// The SDF at p (voxel units) of a plate (as plate_with_holes) with two rectangular holes through it
+/// along z, 16 x 12 voxels, with corners of radius 1.5 voxels: all four of the first hole's, the two on
+/// the +y side of the second's (the union of a rounded rectangle and a sharp one over its -y half);
+/// and a slot 36 x 3 voxels below them, its ends of the same radius. Corners this small next to the
+/// hole's size retrieve rectangles only, and so does the slot.
+double plate_with_rounded_holes(const double p[3]) {
+  const double lo[3] = {8, 17, 29}, hi[3] = {56, 47, 35}, r = 1.5, hw = 8, hh = 6, hy = 32;
+  // The SDF of an axis-aligned rectangle centred at c with half sides (a, b) and corners of radius rr.
+  auto rect = [&](Vec2d c, double a, double b, double rr) {
+    const double qx = std::abs(p[0] - c.x) - (a - rr), qy = std::abs(p[1] - c.y) - (b - rr);
+    return std::hypot(std::max(qx, 0.0), std::max(qy, 0.0)) + std::min(std::max(qx, qy), 0.0) - rr;
+  };
+  double d = box_sdf(p, lo, hi);
+  d = std::max(d, -rect({20, hy}, hw, hh, r));
+  d = std::max(d, -rect({32, 21}, 18, r, r));  // the slot
+  return std::max(d, -std::min(rect({44, hy}, hw, hh, r), rect({44, hy - hh / 2}, hw, hh / 2, 0)));
+}
+
+TEST(Reconstruct, RectangularHolesWithRoundCornersKeepThem) {
+  // The part as a mesh or STEP file gives it: its 64³ SDF, its cells at 256³ and its faces. Cell
+  // (i, j, k) of an n³ grid has its centre at ((i, j, k) + 0.5) * 64 / n.
+  const int n = 256;
+  Grid3f sdf(64, 64, 64, 0.0f);
+  auto fine = std::make_shared<FineOccupancy>(n);
+  for (int cells : {64, n})
+    for (int i = 0; i < cells; ++i)
+      for (int j = 0; j < cells; ++j)
+        for (int k = 0; k < cells; ++k) {
+          const double c = 64.0 / cells, p[3] = {(i + 0.5) * c, (j + 0.5) * c, (k + 0.5) * c};
+          const double d = plate_with_rounded_holes(p);
+          if (cells == 64) sdf(i, j, k) = float(d);
+          else if (d < 0) fine->set(i, j, k);
+        }
+  // The plate's faces normal to z, as a mesh's triangles give them: the input is a surface.
+  fine->faces[2] = {{29.0, -1, 48.0 * 30.0}, {35.0, 1, 48.0 * 30.0}};
+  auto res = reconstructor().run(sdf, CanonicalTransform{}, {}, nullptr, fine);
+  ASSERT_TRUE(res && res->valid);
+  std::multiset<std::string> holes;
+  for (const auto& l : res->loops)
+    if (l.hole) {
+      const LoopCandidate& cd = l.candidates[size_t(l.chosen)];
+      holes.insert(cd.template_name);
+      for (const auto& [n, v] : cd.sketch.parameters)
+        std::printf("%s %s %.3f (boundary RMS %.3f)\n", cd.template_name.c_str(), n.c_str(), v * cd.sketch.scale, cd.boundary_rms);
+    }
+  EXPECT_EQ(holes, (std::multiset<std::string>{"rounded_rectangle", "rounded_rectangle_two_corners", "slot"}));
+  // Eight arcs in the model (six corners, two ends), each of the input's radius (voxels, within 15 %);
+  // the plate's own corners stay sharp. Without the rounded candidates
+  // (ReconstructOptions::round_corners) the three holes come back as rectangles.
+  std::vector<double> radii;
+  for (const auto& e : res->model.extrusions)
+    for (const auto& s : e.sketches)
+      for (const Loop2& l : s.placed_profile().loops)
+        for (const Curve2& cv : l)
+          if (cv.kind == CurveKind::Arc) radii.push_back(cv.radius);
+  ASSERT_EQ(radii.size(), 8u);
+  for (double r : radii) EXPECT_NEAR(r, 1.5, 0.225);
+
+  // The same part as a voxel grid gives it (no faces): a grid's round corners may be its rounding, so
+  // no loop gets round corners it was not retrieved with.
+  fine->faces = {};
+  auto grid = reconstructor().run(sdf, CanonicalTransform{}, {}, nullptr, fine);
+  ASSERT_TRUE(grid && grid->valid);
+  const std::vector<std::string> tried = ReconstructOptions{}.always_try;
+  for (const auto& l : grid->loops)
+    for (const auto& cd : l.candidates)
+      EXPECT_TRUE(cd.retrieved || std::count(tried.begin(), tried.end(), cd.template_name) || cd.template_name == polygon_template_name())
+          << cd.template_name;
+}
+
 TEST(Reconstruct, RefinementAndInputProfilesBringTheModelCloserToTheInput) {
   const Canon c = canonical(asset("samples/bracket.npy"));
   // The network's path (--rank bce): decoded loops, then the refinement, then the input's profiles.
@@ -418,17 +500,6 @@ TEST(Reconstruct, CancelledProgressStops) {
   auto res = reconstructor().run(c.sdf, c.transform, {}, &p);
   ASSERT_FALSE(res);
   EXPECT_EQ(res.error().kind, ErrorKind::Cancelled);
-}
-
-// SDF of a box [lo, hi] (voxel units, negative inside).
-double box_sdf(const double p[3], const double lo[3], const double hi[3]) {
-  double out = 0, in = -1e9;
-  for (int a = 0; a < 3; ++a) {
-    const double q = std::max(lo[a] - p[a], p[a] - hi[a]);
-    out += std::max(q, 0.0) * std::max(q, 0.0);
-    in = std::max(in, q);
-  }
-  return std::sqrt(out) + std::min(in, 0.0);
 }
 
 /// Input axes of the model's extrusions that have a sketch, one entry per extrusion.
