@@ -26,6 +26,24 @@ double embedding_distance(const Reconstructor::Impl& im, size_t entry, const std
   return std::sqrt(d);
 }
 
+/// The bounding box of a mask's pixels (indices, inclusive) and how many there are (0: hi < lo).
+struct PixelBox {
+  int lo[2] = {0, 0}, hi[2] = {-1, -1};
+  long count = 0;
+};
+PixelBox pixel_box(const Grid2u8& mask) {
+  PixelBox b;
+  b.lo[0] = mask.nu(), b.lo[1] = mask.nv();
+  for (int i = 0; i < mask.nu(); ++i)
+    for (int j = 0; j < mask.nv(); ++j)
+      if (mask(i, j)) {
+        b.lo[0] = std::min(b.lo[0], i), b.hi[0] = std::max(b.hi[0], i);
+        b.lo[1] = std::min(b.lo[1], j), b.hi[1] = std::max(b.hi[1], j);
+        ++b.count;
+      }
+  return b;
+}
+
 /// ReconstructOptions::round_corners: a loop whose mask fills its bounding box but for its corners gets
 /// a candidate with round corners where the mask shows them. Each corner's radius is read from the
 /// pixels the mask lacks in a square at that corner of its box (a tangent arc of radius r cuts
@@ -38,15 +56,12 @@ double embedding_distance(const Reconstructor::Impl& im, size_t entry, const std
 /// dimension and curves cost more than sharp corners are off. Retrieval seldom offers these templates
 /// where the corners are small beside the sides, as their embeddings lie among the rectangles', and at
 /// their default proportions their pose-only fits never rank high enough for the full fit.
-void add_rounded_corners(const Reconstructor::Impl& im, const Grid2u8& mask, const RasterFrame& frame, const std::vector<float>& emb,
-                         const ReconstructOptions& opt, LoopResult& lr) {
-  if (lr.candidates.empty()) return;
+void add_rounded_corners(const Reconstructor::Impl& im, const Grid2u8& mask, const PixelBox& box, const RasterFrame& frame,
+                         const std::vector<float>& emb, const ReconstructOptions& opt, LoopResult& lr) {
+  if (lr.candidates.empty() || box.count == 0) return;
   // The mask's bounding box in pixels: a rounded rectangle's straight edges reach it.
-  int lo[2] = {mask.nu(), mask.nv()}, hi[2] = {-1, -1};
-  for (int i = 0; i < mask.nu(); ++i)
-    for (int j = 0; j < mask.nv(); ++j)
-      if (mask(i, j)) lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i), lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
-  if (hi[0] < 0) return;
+  const int* lo = box.lo;
+  const int* hi = box.hi;
   const int nu = hi[0] - lo[0] + 1, nv = hi[1] - lo[1] + 1;
   const double w = nu * std::abs(frame.scale), h = nv * std::abs(frame.scale);
   // Per corner, the pixels the mask lacks in the square of `side` pixels at that corner of its box: a
@@ -55,9 +70,7 @@ void add_rounded_corners(const Reconstructor::Impl& im, const Grid2u8& mask, con
   const int side = std::max(1, int(0.3 * std::min(nu, nv)));
   double radius[4] = {0, 0, 0, 0};
   const Vec2d centre = frame.to_sketch({lo[0] + 0.5 * nu, lo[1] + 0.5 * nv});
-  long in_corners = 0, in_box = 0;
-  for (int i = lo[0]; i <= hi[0]; ++i)
-    for (int j = lo[1]; j <= hi[1]; ++j) in_box += mask(i, j) ? 1 : 0;
+  long in_corners = 0;
   for (int cu = 0; cu < 2; ++cu)
     for (int cv = 0; cv < 2; ++cv) {
       const int i0 = cu ? hi[0] - side + 1 : lo[0], j0 = cv ? hi[1] - side + 1 : lo[1];
@@ -72,7 +85,7 @@ void add_rounded_corners(const Reconstructor::Impl& im, const Grid2u8& mask, con
     }
   // Only a mask that fills its box but for the corners is a rectangle whose corners may be round.
   const long away = long(nu) * nv - 4L * side * side;
-  if (away <= 0 || double(in_box - in_corners) < opt.round_corner_fill * double(away)) return;
+  if (away <= 0 || double(box.count - in_corners) < opt.round_corner_fill * double(away)) return;
   double largest = 0;
   for (double r : radius) largest = std::max(largest, r);
   const double min_radius = std::max(opt.round_corner_min, 0.5 * largest);
@@ -193,17 +206,11 @@ LoopResult fit_one(const Reconstructor::Impl& im, const Grid2u8& mask, const Ras
     c.score = c.fitted_iou - opt.dimension_penalty * double(c.sketch.parameters.size());
   }
   std::stable_sort(lr.candidates.begin(), lr.candidates.end(), better);
-  if (opt.round_corners) add_rounded_corners(im, mask, frame, emb, opt, lr);
+  const PixelBox box = pixel_box(mask);
+  if (opt.round_corners) add_rounded_corners(im, mask, box, frame, emb, opt, lr);
   // The mask's extent in voxels (its bounding box's longer side).
   auto mask_size = [&] {
-    int lo[2] = {mask.nu(), mask.nv()}, hi[2] = {-1, -1};
-    for (int i = 0; i < mask.nu(); ++i)
-      for (int j = 0; j < mask.nv(); ++j)
-        if (mask(i, j)) {
-          lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i);
-          lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
-        }
-    return hi[0] < 0 ? 0.0 : double(std::max(hi[0] - lo[0], hi[1] - lo[1]) + 1) * std::abs(frame.scale);
+    return box.count == 0 ? 0.0 : double(std::max(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1]) + 1) * std::abs(frame.scale);
   };
   const double polygon_below = hole ? opt.polygon_below_hole : opt.polygon_below;
   if (sdf && polygon_below > 0 && (lr.candidates.empty() || lr.candidates.front().fitted_iou < polygon_below) &&
