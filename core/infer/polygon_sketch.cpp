@@ -77,6 +77,26 @@ struct EdgeLine {
   double length = 0;  ///< of the chord between its corners
 };
 
+/// The mean of the points p[(i0 + s) % n] for s in [s0, s1), and their scatter about it (sums of the
+/// squared and crossed deviations): what a least-squares line through them needs.
+struct Scatter {
+  Vec2d mean{0, 0};
+  double sxx = 0, sxy = 0, syy = 0;
+  size_t count = 0;
+};
+Scatter scatter_of(const std::vector<Vec2d>& p, size_t i0, size_t s0, size_t s1) {
+  const size_t n = p.size();
+  Scatter sc;
+  for (size_t s = s0; s < s1; ++s, ++sc.count) sc.mean = sc.mean + p[(i0 + s) % n];
+  if (sc.count == 0) return sc;
+  sc.mean = sc.mean / double(sc.count);
+  for (size_t s = s0; s < s1; ++s) {
+    const Vec2d d = p[(i0 + s) % n] - sc.mean;
+    sc.sxx += d.x * d.x, sc.sxy += d.x * d.y, sc.syy += d.y * d.y;
+  }
+  return sc;
+}
+
 /// The least-squares line through the outline's points strictly between corners i0 and i1 (their
 /// middle 70 %, so that the rounding a traced corner has stays out), the chord when there are too few.
 EdgeLine fit_edge(const std::vector<Vec2d>& p, size_t i0, size_t i1) {
@@ -88,20 +108,12 @@ EdgeLine fit_edge(const std::vector<Vec2d>& p, size_t i0, size_t i1) {
   e.dir = e.length > 0 ? (p[i1] - p[i0]) / e.length : Vec2d{1, 0};
   const size_t trim = len * 15 / 100;
   if (len < 5) return e;
-  Vec2d c{0, 0};
-  int m = 0;
-  for (size_t s = 1 + trim; s + trim < len; ++s, ++m) c = c + p[(i0 + s) % n];
-  if (m < 3) return e;
-  c = c / double(m);
-  double sxx = 0, sxy = 0, syy = 0;
-  for (size_t s = 1 + trim; s + trim < len; ++s) {
-    const Vec2d d = p[(i0 + s) % n] - c;
-    sxx += d.x * d.x, sxy += d.x * d.y, syy += d.y * d.y;
-  }
-  const double theta = 0.5 * std::atan2(2 * sxy, sxx - syy);
+  const Scatter sc = scatter_of(p, i0, 1 + trim, len > trim ? len - trim : 0);
+  if (sc.count < 3) return e;
+  const double theta = 0.5 * std::atan2(2 * sc.sxy, sc.sxx - sc.syy);
   Vec2d dir{std::cos(theta), std::sin(theta)};
   if (dir.x * e.dir.x + dir.y * e.dir.y < 0) dir = dir * -1.0;
-  e.at = c;
+  e.at = sc.mean;
   e.dir = dir;
   return e;
 }
@@ -257,16 +269,9 @@ double side_residual(const std::vector<Vec2d>& p, size_t i0, size_t i1, bool arc
     }
     return sum;
   }
-  Vec2d m{0, 0};
-  for (size_t s = 0; s < len; ++s) m = m + p[(i0 + s) % n];
-  m = m / double(len);
-  double sxx = 0, sxy = 0, syy = 0;
-  for (size_t s = 0; s < len; ++s) {
-    const Vec2d d = p[(i0 + s) % n] - m;
-    sxx += d.x * d.x, sxy += d.x * d.y, syy += d.y * d.y;
-  }
-  const double h = 0.5 * (sxx - syy);
-  return std::max(0.0, 0.5 * (sxx + syy) - std::sqrt(h * h + sxy * sxy));  // the smaller eigenvalue
+  const Scatter sc = scatter_of(p, i0, 0, len);
+  const double h = 0.5 * (sc.sxx - sc.syy);
+  return std::max(0.0, 0.5 * (sc.sxx + sc.syy) - std::sqrt(h * h + sc.sxy * sc.sxy));  // the smaller eigenvalue
 }
 
 /// One side of the outline from its corner to the next: a straight edge or an arc about `c` (turning
