@@ -1,7 +1,8 @@
 #pragma once
-// Straight sketch edges moved onto given lines, the sketch's constraints kept: the exact-face step of
-// the fine refinement (fine_refine.h) puts edges on the input's faces, and the cuts' extension
-// (extend_cuts_to_faces, below) puts a cut's edges on the body's faces it stops short of.
+// Straight sketch edges moved onto given lines and arcs onto given circles, the sketch's constraints
+// kept: the exact-face steps of the fine refinement (fine_refine.h) put edges on the input's faces and
+// arcs on its cylinders, and the cuts' extension (extend_cuts_to_faces, below) puts a cut's edges on
+// the body's faces it stops short of.
 
 #include <string>
 #include <vector>
@@ -19,6 +20,14 @@ struct SketchEdgeMove {
   double at = 0, target = 0;
 };
 
+/// An arc or circle of a sketch's placed profile to move onto the circle of `centre` and `radius` (voxel
+/// units, the ModelSketch's (u, v)): an exact cylindrical face of the input.
+struct SketchArcMove {
+  size_t loop = 0, curve = 0;
+  Vec2d centre;
+  double radius = 0;
+};
+
 /// `s` with the edges of `moves` on their lines. A polygon sketch moves its outline's edges directly
 /// (polygon_sketch.h move_polygon_edges; edges of holes stay). Any other sketch is refitted (libslvs keeps
 /// its constraints) to bring the edges onto their lines while every other line stays on its line and
@@ -32,6 +41,17 @@ Expected<ModelSketch> move_sketch_edges(const ModelSketch& s, const std::vector<
 /// True for a straight edge of a placed loop longer than `min_len` along u (`coord` 1: it lies at
 /// constant v = `at`) or v (`coord` 0, at constant u), with the sign of its right-hand normal along that
 /// coordinate (the outward side of a counter-clockwise outer loop, of the material for a clockwise hole).
+/// `s` (not a polygon) with the arcs and circles of `arcs` on their circles: its dimensions that shape
+/// the arcs' loops (and its translation, when every loop has an arc to move) solved for by Gauss-Newton
+/// through libslvs, the constraints kept, while every other arc and circle stays where it is and every
+/// line on its line, but for the lines that meet an arc to move, which follow it (a rounded rectangle's
+/// sides are tangent to its corners). Counts when the arcs end within a tenth of `cell` of their
+/// circles (they are solved for to a ten-thousandth) and nothing else moved more than that; Error
+/// otherwise, and for a sketch of more than 64 dimensions (each costs a solve to test). `evaluations`
+/// (when given) is raised by the sketch solves.
+Expected<ModelSketch> move_sketch_arcs(const ModelSketch& s, const std::vector<SketchArcMove>& arcs, double cell, int* moved,
+                                       int* evaluations = nullptr);
+
 bool axis_edge(const Curve2& cv, double min_len, int& coord, int& sign, double& at);
 
 /// The straight edges of cut sketches' outlines that stop short of a face of the body before them:

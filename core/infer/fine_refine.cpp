@@ -16,6 +16,7 @@
 #include "core/infer/polygon_sketch.h"
 #include "core/infer/refine_model.h"
 #include "core/infer/through_holes.h"
+#include "core/model/model_repair.h"
 #include "core/sketch/rasterize.h"
 #include "core/sketch/solver.h"
 
@@ -362,6 +363,43 @@ std::vector<AxisFace> recipe_faces(const FineOccupancy& fine, const Orientation&
       f.sign = -f.sign;
     }
     std::reverse(out.begin(), out.end());
+  }
+  return out;
+}
+
+/// Loops closer than this (voxels) touch: the clearance the model repair keeps between them
+/// (model_repair.h LoopRepairOptions::clearance).
+constexpr double kContactClearance = 0.05;
+
+/// The moves of a sketch's `loops` loops all at once (`find(-1)`, applied by `apply`, which says
+/// whether it kept them); where that is refused, each loop's (`find(l)`) on its own, when they are not
+/// all of them.
+template <typename Find, typename Apply>
+void all_or_loop_by_loop(size_t loops, const Find& find, const Apply& apply) {
+  const auto all = find(-1);
+  if (all.empty() || apply(all)) return;
+  for (size_t l = 0; l < loops; ++l) {
+    const auto one = find(long(l));
+    if (!one.empty() && one.size() < all.size()) apply(one);
+  }
+}
+
+/// A cylinder of the fine input along recipe axis r of orientation o, in that extrusion's (u, v)
+/// (profile_axes) and along r (lo, hi).
+AxisCylinder recipe_cylinder(const AxisCylinder& c, const Orientation& o, Axis r) {
+  const int src = o.src[size_t(r)];
+  const int i0 = src == 0 ? 1 : 0;  // the canonical axis of c.a (c.b: the other one)
+  auto coord = [&](Axis q) {
+    const double v = o.src[size_t(q)] == i0 ? c.a : c.b;
+    return o.flip[size_t(q)] ? 64.0 - v : v;
+  };
+  const auto [au, av] = profile_axes(r);
+  AxisCylinder out = c;
+  out.a = coord(au);
+  out.b = coord(av);
+  if (o.flip[size_t(r)]) {
+    out.lo = 64.0 - c.hi;
+    out.hi = 64.0 - c.lo;
   }
   return out;
 }
@@ -756,22 +794,79 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           moved_all += moved;
           return true;
         };
-        const std::vector<SketchEdgeMove> matches = find_matches(-1);
-        if (matches.empty()) continue;
         // All at once; where that refit is refused, each loop's edges on their own, so that a hole
         // whose arcs would have to move with its edges (a slot's, a rounded rectangle's) does not keep
         // the outline's edges off their faces.
-        if (!try_moves(matches)) {
-          const size_t loops = x.sketches[si].placed_profile().loops.size();
-          for (size_t l = 0; l < loops; ++l) {
-            const std::vector<SketchEdgeMove> one = find_matches(long(l));
-            if (!one.empty() && one.size() < matches.size()) try_moves(one);
-          }
-        }
+        all_or_loop_by_loop(x.sketches[si].placed_profile().loops.size(), find_matches, try_moves);
         if (moved_all == 0) continue;
         rep.exact_edges += moved_all;
         rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
                               "): " + std::to_string(moved_all) + " edges onto exact faces");
+      }
+    }
+  }
+  // Arcs and circles onto the input's exact cylinders (FineRefineOptions::exact_arcs).
+  if (opt.exact_arcs) {
+    for (size_t e = 0; e < m.extrusions.size(); ++e) {
+      ModelExtrusion& x = m.extrusions[e];
+      std::vector<AxisCylinder> cyls;
+      for (const AxisCylinder& c : fine.cylinders[size_t(m.orientation.src[size_t(x.axis)])])
+        cyls.push_back(recipe_cylinder(c, m.orientation, x.axis));
+      if (cyls.empty()) continue;
+      const int turn = x.op == BoolOp::Cut ? -1 : 1;
+      const double depth = x.end - x.start;
+      for (size_t si = 0; si < x.sketches.size(); ++si) {
+        if (x.sketches[si].sketch.family == polygon_family()) continue;
+        auto find_matches = [&](long only) {
+          const Profile p0 = x.sketches[si].placed_profile();
+          std::vector<SketchArcMove> matches;
+          for (size_t l = 0; l < p0.loops.size(); ++l) {
+            if (only >= 0 && size_t(only) != l) continue;
+            for (size_t c = 0; c < p0.loops[l].size(); ++c) {
+              const Curve2& cv = p0.loops[l][c];
+              if (cv.kind == CurveKind::Line || !(cv.radius > 0)) continue;
+              // Material on the left of the traversal: a counter-clockwise arc bends round it (convex).
+              const int sign = (cv.sweep > 0 ? 1 : -1) * turn;
+              const double sweep = std::min(std::abs(cv.sweep), 2 * M_PI);
+              const AxisCylinder* pick = nullptr;
+              double pick_cost = 0;
+              for (const AxisCylinder& f : cyls) {
+                const double dc = norm(Vec2d{f.a, f.b} - cv.center), dr = std::abs(f.radius - cv.radius);
+                const double overlap = std::min(f.hi, x.end) - std::max(f.lo, x.start);
+                if (f.sign != sign || dc > std::max(0.5, opt.exact_arc_centre * cv.radius) || dr > opt.exact_arc_radius * cv.radius ||
+                    f.turn < opt.exact_arc_turn * sweep || !(overlap > 0.25 * std::min(depth, f.hi - f.lo)))
+                  continue;
+                if (!pick || dc + dr < pick_cost) {
+                  pick = &f;
+                  pick_cost = dc + dr;
+                }
+              }
+              if (pick && pick_cost > 1e-9) matches.push_back({l, c, Vec2d{pick->a, pick->b}, pick->radius});
+            }
+          }
+          return matches;
+        };
+        int moved_all = 0;
+        auto try_moves = [&](const std::vector<SketchArcMove>& matches) {
+          int moved = 0;
+          auto r = move_sketch_arcs(x.sketches[si], matches, h, &moved, &rep.evaluations);
+          // A loop moved onto a cylinder that is another feature's can come to touch the loop beside
+          // it, which the face would not survive: such a move is refused.
+          if (!r || (profile_contact(x.sketches[si].placed_profile(), kContactClearance).empty() &&
+                     !profile_contact(r->placed_profile(), kContactClearance).empty()))
+            return false;
+          if (!guarded_swap(x.sketches[si], *r)) return false;
+          vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+          moved_all += moved;
+          return true;
+        };
+        // All at once; where that is refused, each loop's arcs on their own (a hole whose arcs the
+        // constraints tie to another's that has no cylinder to go to).
+        all_or_loop_by_loop(x.sketches[si].placed_profile().loops.size(), find_matches, try_moves);
+        if (moved_all == 0) continue;
+        rep.exact_arcs += moved_all;
+        rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
+                              "): " + std::to_string(moved_all) + " arcs onto exact cylinders");
       }
     }
   }

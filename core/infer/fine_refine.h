@@ -27,6 +27,8 @@
 //    where an edge is to within a fine cell, the exact SDF of a mesh or STEP input says where in it.
 //  * The two alternate for `rounds` rounds or until a round gains less than `min_gain`; a change is
 //    kept only when it raises the fine IoU (the SDF placements only move within equal fine IoU).
+//  * With a mesh or STEP input, planes, straight edges and then arcs go onto the input's exact faces and
+//    cylinders where they are near them.
 //  * Last, circles standing on a round through hole of the fine input (through_holes.h) take the
 //    hole's radius when theirs is off by more than `hole_radius_share` and the fine IoU does not drop.
 
@@ -158,6 +160,25 @@ struct FineRefineOptions {
   /// leave a thin side up to about a voxel off, so the range is wider than the planes' cell.
   bool exact_edges = true;
   double exact_edge_range = 1.5;  ///< voxels (as plane_range)
+  /// With exact cylinders (FineOccupancy::cylinders: a mesh or STEP input), after the edges: each arc
+  /// and circle of a sketch (not a polygon) goes onto the cylindrical face along its extrusion's axis
+  /// that bends the same way, overlaps the extrusion along the axis, covers at least exact_arc_turn of
+  /// the arc's angle, and whose centre lies within exact_arc_centre of the arc's radius (at least half a
+  /// voxel) and its radius within exact_arc_radius of it; the nearest such face. A face that covers less
+  /// is not the arc's: a template whose arc meets its sides at a tangent (a tab's semicircle) fitted to
+  /// an end arc that meets them at an angle (2.78 of its 3.14 radians) would take the arc's radius and
+  /// come out too wide (exact IoU 0.990 -> 0.984). The sketch's dimensions are solved for with its
+  /// constraints (edge_moves.h move_sketch_arcs: all its matched arcs at once, where that is refused
+  /// each loop's on its own; the lines that meet a moved arc follow it, everything else stays). The
+  /// boundary refits set a round corner's radius to within a voxel or so (a corner of 1.75 voxels came
+  /// back 12 % large); the face says where it is. A move that makes two loops of the sketch touch
+  /// (model_repair.h profile_contact) is refused: a hole moved onto another feature's cylinder had come
+  /// to touch the loop beside it. The fine IoU is no guard: moves onto the exact faces lowered it by up
+  /// to 0.011 where the exact IoU rose to 1.000.
+  bool exact_arcs = true;
+  double exact_arc_centre = 0.3;
+  double exact_arc_radius = 0.3;
+  double exact_arc_turn = 0.95;
 };
 
 struct FineRefineReport {
@@ -170,6 +191,7 @@ struct FineRefineReport {
   int guarded = 0;               ///< changes undone by the 64³ guard (max_iou64_drop)
   int exact_faces = 0;           ///< planes put on an exact face (exact_face_range)
   int exact_edges = 0;           ///< sketch edges put on an exact face (exact_edges)
+  int exact_arcs = 0;            ///< sketch arcs and circles put on an exact cylinder (exact_arcs)
   int hole_radii = 0;            ///< circles given their through hole's radius (hole_radius_share)
   double iou64_before = -1, iou64_after = -1;  ///< model vs the 64³ input off its surface (-1: no SDF given)
 };

@@ -61,7 +61,7 @@ std::string ReconstructResult::report_json() const {
   if (refine.fine.n > 0)
     j["refine"]["fine"] = {{"n", refine.fine.n},           {"iou_before", refine.fine.iou_before}, {"iou_after", refine.fine.iou_after},
                            {"evaluations", refine.fine.evaluations}, {"rounds", refine.fine.rounds}, {"ms", refine.fine.ms},
-                           {"changes", refine.fine.changes},  {"guarded", refine.fine.guarded}, {"exact_faces", refine.fine.exact_faces}, {"exact_edges", refine.fine.exact_edges},
+                           {"changes", refine.fine.changes},  {"guarded", refine.fine.guarded}, {"exact_faces", refine.fine.exact_faces}, {"exact_edges", refine.fine.exact_edges}, {"exact_arcs", refine.fine.exact_arcs},
                            {"hole_radii", refine.fine.hole_radii},
                            {"iou64_before", refine.fine.iou64_before}, {"iou64_after", refine.fine.iou64_after}};
   if (!solid.empty()) {

@@ -10,6 +10,7 @@ add_library(pc_mesh STATIC
   triangle_bvh.cpp
   voxelize.cpp
   scanline_crossings.cpp
+  axis_cylinders.cpp
   fine_voxelize.cpp
 )
 target_link_libraries(pc_mesh PUBLIC pc_common pc_voxel PRIVATE

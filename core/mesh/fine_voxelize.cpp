@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/mesh/axis_cylinders.h"
 #include "core/mesh/scanline_crossings.h"
 #include "core/mesh/triangle_bvh.h"
 
@@ -194,7 +195,10 @@ Expected<FineVoxelizeResult> fine_occupancy_from_mesh(const TriMesh& input, cons
   if (res.duplicate_triangles > 0)
     res.warnings.push_back("fine input: " + std::to_string(res.duplicate_triangles) + " repeated triangles ignored");
   if (f.count() == 0) res.warnings.push_back("fine input: no cell is inside the mesh");
-  if (opt.faces) f.faces = axis_faces(mesh);
+  if (opt.faces) {
+    f.faces = axis_faces(mesh);
+    f.cylinders = axis_cylinders(mesh);
+  }
   return res;
 }
 

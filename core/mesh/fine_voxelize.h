@@ -28,7 +28,7 @@
 namespace prismcad {
 
 struct FineVoxelizeOptions {
-  bool faces = true;             ///< also collect the surface's axis faces (FineOccupancy::faces, axis_faces)
+  bool faces = true;             ///< also collect the surface's axis faces and cylinders (FineOccupancy::faces, cylinders)
   bool winding_fallback = true;  ///< decide cells no scanline decides by winding number (else: outside)
   double winding_beta = 2.0;     ///< far-field accuracy of the hierarchical winding number
   bool thin_walls = true;        ///< a wall thinner than a cell keeps one cell (see above)

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "core/common/format.h"
+#include "core/common/linear_solve.h"
 #include "core/sketch/intersect.h"
 #include "core/sketch/solver.h"
 
@@ -90,31 +91,6 @@ bool solve_loops(SketchSolver& solver, Sketch& k, Profile& out) {
   Expected<Profile> p = sketch_profile(k);
   if (!p) return false;
   out = std::move(*p);
-  return true;
-}
-
-// Solves A x = b (n x n, row-major) by Gaussian elimination with partial pivoting.
-bool solve_linear(std::vector<double> a, std::vector<double> b, std::vector<double>& x) {
-  const size_t n = b.size();
-  for (size_t c = 0; c < n; ++c) {
-    size_t piv = c;
-    for (size_t r = c + 1; r < n; ++r)
-      if (std::fabs(a[r * n + c]) > std::fabs(a[piv * n + c])) piv = r;
-    if (!(std::fabs(a[piv * n + c]) > 1e-300)) return false;
-    for (size_t j = 0; j < n; ++j) std::swap(a[c * n + j], a[piv * n + j]);
-    std::swap(b[c], b[piv]);
-    for (size_t r = c + 1; r < n; ++r) {
-      const double f = a[r * n + c] / a[c * n + c];
-      for (size_t j = c; j < n; ++j) a[r * n + j] -= f * a[c * n + j];
-      b[r] -= f * b[c];
-    }
-  }
-  x.assign(n, 0.0);
-  for (size_t c = n; c-- > 0;) {
-    double v = b[c];
-    for (size_t j = c + 1; j < n; ++j) v -= a[c * n + j] * x[j];
-    x[c] = v / a[c * n + c];
-  }
   return true;
 }
 

@@ -25,6 +25,18 @@ struct AxisFace {
   double area = 0;  ///< canonical voxels²
 };
 
+/// A cylindrical face of the input's exact surface whose axis is a canonical axis (core/mesh/
+/// axis_cylinders.h): the triangles of a mesh or STEP tessellation that run along the axis and whose
+/// edges, seen along it, lie on one circle (a hole, a boss, a round corner).
+struct AxisCylinder {
+  double a = 0, b = 0;  ///< the axis's position: the two other canonical coordinates, in increasing axis order
+  double radius = 0;    ///< canonical voxels
+  int sign = 1;         ///< +1 convex (the outward normals point away from the axis: material inside), -1 concave
+  double lo = 0, hi = 0;  ///< extent along the axis, canonical voxels
+  double turn = 0;      ///< the angle its triangles cover about the axis, radians (2 pi: a full cylinder)
+  double area = 0;      ///< canonical voxels²
+};
+
 struct FineOccupancy {
   int n = 0;                   ///< cells per axis (0: no fine input); a multiple of 64
   std::vector<uint64_t> bits;  ///< n² columns of n / 64 words (see above)
@@ -34,6 +46,9 @@ struct FineOccupancy {
   /// The exact surface's faces normal to canonical axis 0, 1, 2, sorted by position (meshes and STEP;
   /// empty for grids): where a cell boundary says only "within this cell", they say where the face is.
   std::array<std::vector<AxisFace>, 3> faces;
+  /// The exact surface's cylindrical faces along canonical axis 0, 1, 2 (meshes and STEP; empty for
+  /// grids): where the cells say a round edge is within a cell, they give its centre and radius.
+  std::array<std::vector<AxisCylinder>, 3> cylinders;
 
   FineOccupancy() = default;
   explicit FineOccupancy(int cells) : n(cells), bits(size_t(cells) * size_t(cells) * size_t(cells / 64), 0) {}

@@ -10,6 +10,7 @@
 #include <limits>
 #include <unistd.h>
 
+#include "core/mesh/axis_cylinders.h"
 #include "core/mesh/fine_voxelize.h"
 #include "core/mesh/marching_cubes.h"
 #include "core/mesh/mesh_io.h"
@@ -165,5 +166,22 @@ void BM_FineOccupancyCadLike20k256(benchmark::State& st) {
   st.counters["triangles"] = double(m.triangles.size());
 }
 BENCHMARK(BM_FineOccupancyCadLike20k256)->Unit(benchmark::kMillisecond);
+
+/// The cylinders along the axes (axis_cylinders.h, part of fine_occupancy_from_mesh): the plate with
+/// four holes in canonical voxels (0), the 20k-triangle CAD-like mesh (1).
+void BM_AxisCylinders(benchmark::State& st) {
+  TriMesh m = st.range(0) == 0 ? plate_with_holes() : cad_like_mesh();
+  if (st.range(0) == 0)
+    for (Vec3d& v : m.vertices) v = (v - Vec3d(-50, 20, 3)) / 1.7;
+  size_t found = 0;
+  for (auto _ : st) {
+    const auto c = axis_cylinders(m);
+    found = c[0].size() + c[1].size() + c[2].size();
+    benchmark::DoNotOptimize(found);
+  }
+  st.counters["triangles"] = double(m.triangles.size());
+  st.counters["cylinders"] = double(found);
+}
+BENCHMARK(BM_AxisCylinders)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -11,7 +11,9 @@
 //    holes; the model kept is the plate with its holes as circles and the rib along another axis;
 //  * a strip under a voxel thick with a hole under two voxels across: the hole's circle within 15 %
 //    of its size (the fine input's through hole gives it);
-//  * a block with a slanted groove in its top (a 7-sided section): one extrusion of a polygon.
+//  * a block with a slanted groove in its top (a 7-sided section): one extrusion of a polygon;
+//  * 80 x 50 x 10 with a Ø6.5 hole, a Ø3.5 hole and a 24 x 20 hole with corners of radius 2: the
+//    circles and the corners take the radius of the input's cylinders (fine_refine.h exact_arcs).
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -96,7 +98,8 @@ struct Loop {
 /// load_input -> canonical grid -> Reconstructor::run with the fine input (default options, keep_phi
 /// off, fine_profiles as given); `tr` gets the input's transform. nullopt, with a test failure, when a
 /// step fails.
-std::optional<ReconstructResult> reconstruct_stl(const std::string& stl, CanonicalTransform& tr, bool fine_profiles = true) {
+std::optional<ReconstructResult> reconstruct_stl(const std::string& stl, CanonicalTransform& tr, bool fine_profiles = true,
+                                                 bool exact_arcs = true) {
   auto in = load_input(stl, InputOptions());
   EXPECT_TRUE(in) << (in ? "" : in.error().message);
   if (!in) return std::nullopt;
@@ -108,6 +111,7 @@ std::optional<ReconstructResult> reconstruct_stl(const std::string& stl, Canonic
   ReconstructOptions opt;
   opt.keep_phi = false;
   opt.fine_profiles = fine_profiles;
+  opt.fine_refine.exact_arcs = exact_arcs;
   auto res = reconstructor().run(canon->sdf, tr, opt, nullptr, in->fine);
   EXPECT_TRUE(res) << (res ? "" : res.error().message);
   if (!res) return std::nullopt;
@@ -277,6 +281,46 @@ TEST(FineProfiles, ABlockWithASlantedGrooveIsOneExtrusion) {
   for (const ModelExtrusion& x : res->model.extrusions) extrusions += !x.sketches.empty();
   EXPECT_EQ(extrusions, 1) << "recipe " << res->model.recipe_row().id;
   EXPECT_GT(res->model_iou, 0.97);
+}
+
+TEST(FineProfiles, CirclesAndRoundCornersTakeTheRadiusOfTheInputsCylinders) {
+  // 80 mm is 60 voxels: the Ø6.5 hole is 4.9 voxels across, the Ø3.5 one 2.6, the corners 1.5 voxels.
+  TopoDS_Shape s = round_hole(round_hole(plate(), 14, 25, 6.5), 26, 14, 3.5);
+  const double x0 = 40, y0 = 15, x1 = 64, y1 = 35, r = 2;
+  TopoDS_Shape tool = BRepAlgoAPI_Fuse(BRepPrimAPI_MakeBox(gp_Pnt(x0, y0 + r, -1), gp_Pnt(x1, y1 - r, 11)).Shape(),
+                                       BRepPrimAPI_MakeBox(gp_Pnt(x0 + r, y0, -1), gp_Pnt(x1 - r, y1, 11)).Shape())
+                          .Shape();
+  for (double x : {x0 + r, x1 - r})
+    for (double y : {y0 + r, y1 - r})
+      tool = BRepAlgoAPI_Fuse(tool, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, -1), gp_Dir(0, 0, 1)), r, 12).Shape()).Shape();
+  s = BRepAlgoAPI_Cut(s, tool).Shape();
+  const std::string stl = write_stl(s, "plate_exact_arcs");
+  ASSERT_FALSE(stl.empty());
+  // The arcs and circles of the model, radii in mm, with and without the exact cylinders.
+  auto radii = [&](bool exact, std::vector<double>& circles, std::vector<double>& arcs) {
+    CanonicalTransform tr;
+    const std::optional<ReconstructResult> res = reconstruct_stl(stl, tr, true, exact);
+    ASSERT_TRUE(res);
+    ASSERT_TRUE(res->valid);
+    for (const ModelExtrusion& x : res->model.extrusions)
+      for (const ModelSketch& sk : x.sketches)
+        for (const Loop2& loop : sk.placed_profile().loops)
+          for (const Curve2& cv : loop) {
+            if (cv.kind == CurveKind::Circle) circles.push_back(cv.radius * tr.scale);
+            if (cv.kind == CurveKind::Arc) arcs.push_back(cv.radius * tr.scale);
+          }
+    std::sort(circles.begin(), circles.end());
+    for (double v : circles) std::printf("exact arcs %s: circle r %.4f mm\n", exact ? "on" : "off", v);
+    for (double v : arcs) std::printf("exact arcs %s: arc r %.4f mm\n", exact ? "on" : "off", v);
+  };
+  std::vector<double> circles, arcs, circles_off, arcs_off;
+  radii(true, circles, arcs);
+  radii(false, circles_off, arcs_off);
+  ASSERT_EQ(circles.size(), 2u);
+  EXPECT_NEAR(circles[0], 1.75, 1e-4 * 1.75);  // 1.7949 without (2.6 % large)
+  EXPECT_NEAR(circles[1], 3.25, 1e-4 * 3.25);  // 3.3210 without
+  ASSERT_EQ(arcs.size(), 4u) << "the 24 x 20 hole with its four round corners";
+  for (double v : arcs) EXPECT_NEAR(v, 2.0, 1e-4 * 2.0);  // 2.1236 without (6 % large)
 }
 
 }  // namespace

@@ -428,6 +428,46 @@ TEST(FineRefine, WithTheInputSdfPutsFacesAndEdgesOnItsSurfaceWithinTheCells) {
   EXPECT_FALSE(fine_refine(m, fine, opt, &small));
 }
 
+TEST(MoveSketchArcs, PutsARoundedRectanglesCornersOnTheirCirclesAndRefusesWhatItsConstraintsForbid) {
+  // A rounded rectangle 20 x 12 with corners of radius 3 at (10, 10), scale 0.5; the input's corners are
+  // radius 1.25 (voxels) with the box 0.2 larger on every side: its four arcs go there, its sides follow.
+  const ModelSketch s = fx::at_corner(fx::sketch("rounded_rectangle", {{"width", 20}, {"height", 12}, {"radius", 3}}, {0, 0}, 0.5), 10, 10);
+  const Profile p0 = s.placed_profile();
+  ASSERT_EQ(p0.loops.size(), 1u);
+  const double lo_u = 9.8, lo_v = 9.8, hi_u = 20.2, hi_v = 16.2, r = 1.25;
+  std::vector<SketchArcMove> moves;
+  for (size_t c = 0; c < p0.loops[0].size(); ++c) {
+    const Curve2& cv = p0.loops[0][c];
+    if (cv.kind != CurveKind::Arc) continue;
+    const Vec2d centre{cv.center.x < 15 ? lo_u + r : hi_u - r, cv.center.y < 13 ? lo_v + r : hi_v - r};
+    moves.push_back({0, c, centre, r});
+  }
+  ASSERT_EQ(moves.size(), 4u);
+  int moved = 0, evaluations = 0;
+  auto out = move_sketch_arcs(s, moves, 0.25, &moved, &evaluations);
+  ASSERT_TRUE(out) << out.error().message;
+  EXPECT_EQ(moved, 4);
+  EXPECT_GT(evaluations, 0);
+  EXPECT_EQ(out->template_name, "rounded_rectangle");
+  const Profile p1 = out->placed_profile();
+  for (const SketchArcMove& mv : moves) {
+    const Curve2& a = p1.loops[0][mv.curve];
+    EXPECT_NEAR(a.radius, r, 1e-4 * 0.25);
+    EXPECT_NEAR(norm(a.center - mv.centre), 0.0, 1e-4 * 0.25);
+  }
+  const Box2d b = profile_bounds(p1);
+  EXPECT_NEAR(b.lo.x, lo_u, 1e-3);
+  EXPECT_NEAR(b.hi.y, hi_v, 1e-3);
+  // The template's corners share one radius: one corner alone cannot go to another radius.
+  std::vector<SketchArcMove> one{moves[0]};
+  one[0].radius = 2.0;
+  one[0].centre = p0.loops[0][one[0].curve].center;
+  EXPECT_FALSE(move_sketch_arcs(s, one, 0.25, &moved));
+  EXPECT_EQ(moved, 0);
+  // A line is no arc to move.
+  EXPECT_FALSE(move_sketch_arcs(s, {{0, p0.loops[0][0].kind == CurveKind::Line ? 0u : 1u, {0, 0}, 1}}, 0.25, &moved));
+}
+
 TEST(ExtendCutsToFaces, ACutShortOfThePlatesTopGoesThroughItAndNothingElseMoves) {
   // A window cut along x through the plate (z 10..30, y 17..47): its top edge a tenth of a voxel under
   // the plate's top would leave a fin there. It goes a cell through the top; its other edges stay.

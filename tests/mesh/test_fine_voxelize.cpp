@@ -1,10 +1,12 @@
 // The fine input from a mesh (core/mesh/fine_voxelize.h): analytic box and cylinder within a cell,
-// frames that scale, shift and rotate, cracks and repeated triangles, argument errors.
+// frames that scale, shift and rotate, cracks and repeated triangles, argument errors; the mesh's
+// cylinders along the axes (core/mesh/axis_cylinders.h).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "core/mesh/axis_cylinders.h"
 #include "core/mesh/fine_voxelize.h"
 #include "tests/mesh/mesh_fixtures.h"
 
@@ -213,6 +215,83 @@ TEST(FineVoxelize, AxisFacesAreTheBoxFacesWhereTheyAre) {
   FineVoxelizeOptions off;
   off.faces = false;
   EXPECT_TRUE(fine_occupancy_from_mesh(box, CanonicalTransform{}, 128, off)->fine.faces[2].empty());
+}
+
+/// A tube about the z axis through (cx, cy): `segments` sides, outer radius R and inner r (to the
+/// corners), z in [z0, z1]; the inner wall is a hole's.
+TriMesh make_tube(double cx, double cy, double R, double r, double z0, double z1, int segments) {
+  TriMesh m;
+  for (int s = 0; s < segments; ++s) {
+    const double a = 2 * kPi * s / segments;
+    for (double rad : {R, r})
+      for (double z : {z0, z1}) m.vertices.push_back({cx + rad * std::cos(a), cy + rad * std::sin(a), z});
+  }
+  // Vertex 4 s + (0 outer bottom, 1 outer top, 2 inner bottom, 3 inner top).
+  for (int s = 0; s < segments; ++s) {
+    const int a = 4 * s, b = 4 * ((s + 1) % segments);
+    m.triangles.push_back({a, b, b + 1});  // outer wall, facing out
+    m.triangles.push_back({a, b + 1, a + 1});
+    m.triangles.push_back({a + 2, a + 3, b + 3});  // inner wall, facing the axis
+    m.triangles.push_back({a + 2, b + 3, b + 2});
+    m.triangles.push_back({a + 1, b + 1, b + 3});  // top, facing +z
+    m.triangles.push_back({a + 1, b + 3, a + 3});
+    m.triangles.push_back({a, a + 2, b + 2});  // bottom, facing -z
+    m.triangles.push_back({a, b + 2, b});
+  }
+  return m;
+}
+
+TEST(AxisCylinders, ATessellatedCylinderIsFoundExactly) {
+  const TriMesh cyl = make_cylinder(30.3, 20.7, 5.0, 10.0, 20.0, 48);
+  const auto found = axis_cylinders(cyl);
+  EXPECT_TRUE(found[0].empty());
+  EXPECT_TRUE(found[1].empty());
+  ASSERT_EQ(found[2].size(), 1u);
+  const AxisCylinder& c = found[2][0];
+  EXPECT_NEAR(c.a, 30.3, 1e-9);
+  EXPECT_NEAR(c.b, 20.7, 1e-9);
+  EXPECT_NEAR(c.radius, 5.0, 1e-9);  // the corners lie on the cylinder
+  EXPECT_EQ(c.sign, 1);
+  EXPECT_NEAR(c.lo, 10.0, 1e-12);
+  EXPECT_NEAR(c.hi, 20.0, 1e-12);
+  EXPECT_NEAR(c.turn, 2 * kPi, 1e-9);
+  // Inside out, the same (the winding is turned over with the signed volume).
+  TriMesh inside_out = cyl;
+  for (auto& t : inside_out.triangles) std::swap(t[1], t[2]);
+  const auto again = axis_cylinders(inside_out);
+  ASSERT_EQ(again[2].size(), 1u);
+  EXPECT_EQ(again[2][0].sign, 1);
+  // Along x: (a, b) are (y, z).
+  TriMesh along_x = cyl;
+  for (Vec3d& v : along_x.vertices) v = Vec3d{v.z, v.x, v.y};
+  const auto turned = axis_cylinders(along_x);
+  EXPECT_TRUE(turned[1].empty());
+  EXPECT_TRUE(turned[2].empty());
+  ASSERT_EQ(turned[0].size(), 1u);
+  EXPECT_NEAR(turned[0][0].a, 30.3, 1e-9);
+  EXPECT_NEAR(turned[0][0].b, 20.7, 1e-9);
+  // A box has none; a hexagonal or octagonal prism turns 60 or 45 degrees a corner: edges, not a
+  // cylinder (OCCT's tessellations turn at most about 20).
+  for (const auto& axis : axis_cylinders(test::make_box({1, 2, 3}, {9, 8, 7}))) EXPECT_TRUE(axis.empty());
+  EXPECT_TRUE(axis_cylinders(make_cylinder(30, 20, 5, 10, 20, 6))[2].empty());
+  EXPECT_TRUE(axis_cylinders(make_cylinder(30, 20, 5, 10, 20, 8))[2].empty());
+}
+
+TEST(AxisCylinders, ATubeHasABossAndAHole) {
+  const auto found = axis_cylinders(make_tube(32, 32, 12, 4.5, 5, 9, 64));
+  ASSERT_EQ(found[2].size(), 2u);
+  const AxisCylinder& outer = found[2][0].radius > found[2][1].radius ? found[2][0] : found[2][1];
+  const AxisCylinder& inner = found[2][0].radius > found[2][1].radius ? found[2][1] : found[2][0];
+  EXPECT_NEAR(outer.radius, 12.0, 1e-9);
+  EXPECT_EQ(outer.sign, 1);
+  EXPECT_NEAR(inner.radius, 4.5, 1e-9);
+  EXPECT_EQ(inner.sign, -1);
+  EXPECT_NEAR(inner.a, 32.0, 1e-9);
+  EXPECT_NEAR(inner.b, 32.0, 1e-9);
+  // The fine input carries them.
+  auto f = fine_occupancy_from_mesh(make_tube(32, 32, 12, 4.5, 5, 9, 64), CanonicalTransform{}, 128);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->fine.cylinders[2].size(), 2u);
 }
 
 TEST(FineVoxelize, Errors) {
