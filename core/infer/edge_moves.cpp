@@ -186,7 +186,10 @@ Expected<ModelSketch> move_sketch_arcs(const ModelSketch& s, const std::vector<S
     if (shapes) dims.push_back(i);
   }
   const size_t k = dims.size() + (every_loop ? 2 : 0);
-  if (k == 0) return Error(ErrorKind::InvalidValue, "move_sketch_arcs: no dimension shapes the arcs' loops");
+  if (k == 0) {
+    if (evaluations) *evaluations += solves;
+    return Error(ErrorKind::InvalidValue, "move_sketch_arcs: no dimension shapes the arcs' loops");
+  }
   // Residuals, voxels: the arcs to their circles (centre, radius), and every other curve from where it
   // was (a line off its line; an arc or circle off its place), but for the lines that meet an arc to
   // move, which follow it (a rounded rectangle's sides are tangent to its corners).

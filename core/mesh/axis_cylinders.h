@@ -8,8 +8,9 @@
 // angle (`min_turn_deg` to `max_turn_deg`) form a joint with the circle through their three ends;
 // consecutive joints on one circle (centre and radius within `agree` of the radius) are one cylinder,
 // whose circle is then fitted to all its segments' ends (least squares) and kept when every end lies
-// within `max_residual` of the radius (plus 1e-4 voxel) of it. Exact for a STEP tessellation and for a
-// mesh whose vertices lie on its cylinders.
+// within `max_residual` of the radius (plus 1e-4 voxel) of it and it covers at least `min_turn`.
+// Pieces on one circle (a face split by another feature) are merged, their angles added. Exact for a
+// STEP tessellation and for a mesh whose vertices lie on its cylinders.
 
 #include <array>
 #include <vector>
