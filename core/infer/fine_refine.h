@@ -166,7 +166,7 @@ struct FineRefineOptions {
   /// the arc's angle, and whose centre lies within exact_arc_centre of the arc's radius (at least half a
   /// voxel) and its radius within exact_arc_radius of it; the nearest such face. A face that covers less
   /// is not the arc's: a template whose arc meets its sides at a tangent (a tab's semicircle) fitted to
-  /// an end arc that meets them at an angle (2.78 of its 3.14 radians) would take the arc's radius and
+  /// an end arc that meets them at an angle (2.89 of its 3.14 radians) would take the arc's radius and
   /// come out too wide (exact IoU 0.990 -> 0.984). The sketch's dimensions are solved for with its
   /// constraints (edge_moves.h move_sketch_arcs: all its matched arcs at once, where that is refused
   /// each loop's on its own; the lines that meet a moved arc follow it, everything else stays). The
