@@ -797,7 +797,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         // All at once; where that refit is refused, each loop's edges on their own, so that a hole
         // whose arcs would have to move with its edges (a slot's, a rounded rectangle's) does not keep
         // the outline's edges off their faces.
-        all_or_loop_by_loop(x.sketches[si].placed_profile().loops.size(), find_matches, try_moves);
+        all_or_loop_by_loop(x.sketches[si].profile.loops.size(), find_matches, try_moves);
         if (moved_all == 0) continue;
         rep.exact_edges += moved_all;
         rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
@@ -862,7 +862,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         };
         // All at once; where that is refused, each loop's arcs on their own (a hole whose arcs the
         // constraints tie to another's that has no cylinder to go to).
-        all_or_loop_by_loop(x.sketches[si].placed_profile().loops.size(), find_matches, try_moves);
+        all_or_loop_by_loop(x.sketches[si].profile.loops.size(), find_matches, try_moves);
         if (moved_all == 0) continue;
         rep.exact_arcs += moved_all;
         rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
