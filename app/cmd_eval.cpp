@@ -38,7 +38,7 @@ struct EvalArgs {
   int fine = EvalInputOptions().fine_resolution;
   std::string thin_grid = "union";
   std::string align = "auto";
-  bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false, fillets = false;
+  bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_hole_features = false, no_input_profiles = false, fillets = false;
   bool polygon_arcs = true;
   bool no_fine_profiles = false;
 };
@@ -76,6 +76,7 @@ Expected<EvalJobOptions> job_options(const EvalArgs& a) {
   jopt.reconstruct.refine = !a.no_refine;
   jopt.reconstruct.snap = !a.no_snap;
   jopt.reconstruct.relations = !a.no_relations;
+  jopt.reconstruct.hole_features.enabled = !a.no_hole_features;
   jopt.reconstruct.polygon.arcs = a.polygon_arcs;
   jopt.reconstruct.input_profiles = !a.no_input_profiles;
   jopt.reconstruct.fine_profiles = !a.no_fine_profiles;
@@ -222,6 +223,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-fine-profiles", args->no_fine_profiles, "As prismcad reconstruct --no-fine-profiles");
   cmd->add_flag("--no-snap", args->no_snap, "As prismcad reconstruct --no-snap");
   cmd->add_flag("--no-relations", args->no_relations, "As prismcad reconstruct --no-relations");
+  cmd->add_flag("--no-hole-features", args->no_hole_features, "As prismcad reconstruct --no-hole-features");
   cmd->add_flag("--polygon-arcs,!--no-polygon-arcs", args->polygon_arcs, "As prismcad reconstruct --no-polygon-arcs");
   cmd->add_option("--align", args->align,
                   "CAD JSON, STEP and meshes: turn the part into its own frame before voxelizing (auto, as prismcad "

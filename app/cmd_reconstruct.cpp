@@ -47,7 +47,7 @@ struct ReconstructArgs {
   double synthesis_band = SynthesisOptions().surface_band;
   int fine = InputOptions().fine_resolution;
   std::string thin_grid = "union";
-  bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_input_profiles = false, fillets = false;
+  bool quiet = false, no_refine = false, no_snap = false, no_relations = false, no_hole_features = false, no_input_profiles = false, fillets = false;
   bool polygon_arcs = true;
   bool no_fine_profiles = false;
   double fillet_radius = 0;
@@ -147,6 +147,7 @@ int run_reconstruct(const ReconstructArgs& a) {
   opt.refine = !a.no_refine;
   opt.snap = !a.no_snap;
   opt.relations = !a.no_relations;
+  opt.hole_features.enabled = !a.no_hole_features;
   opt.polygon.arcs = a.polygon_arcs;
   opt.input_profiles = !a.no_input_profiles;
   opt.fine_profiles = !a.no_fine_profiles;
@@ -336,6 +337,9 @@ void register_reconstruct_command(CLI::App& app, int& exit_code) {
                 "(STEP, STL and the FreeCAD script; the model JSON stays sharp)");
   cmd->add_option("--fillet-radius", args->fillet_radius, "Fillet with this radius (input units) instead of the estimated one (implies --fillets)")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-hole-features", args->no_hole_features,
+                "Do not add the input's round holes that the recipe's extrusions fill (side holes, counterbores, holes a voxel "
+                "across) as cut extrusions of their own after the recipe's");
   cmd->add_flag("--no-relations", args->no_relations,
                 "Do not turn design intent (symmetric, aligned, equally edge-distant holes; bores concentric with bosses; "
                 "through holes) into constraints");

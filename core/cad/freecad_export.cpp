@@ -581,6 +581,37 @@ std::string cross_bindings(const std::vector<WrittenSketch>& ws) {
          "# edit of the earlier sketch moves the later one.\n" + body;
 }
 
+// Hole features (the extrusions from `first_feature` on, core/infer/hole_features.h): one sketch per
+// hole, so holes of one size in one feature are equal by an expression: the first one's diameter drives
+// the others'.
+std::string equal_hole_bindings(const std::vector<WrittenSketch>& ws, size_t first_feature) {
+  std::ostringstream os;
+  for (size_t i = 0; i < ws.size(); ++i) {
+    const WrittenSketch& X = ws[i];
+    if (X.extrusion < first_feature || X.ms->sketch.circles.size() != 1) continue;
+    const double rx = X.ms->sketch.circles[0].radius * X.k;
+    const int kx = size_constraint(X.ms->sketch, 0);
+    if (kx < 0 || !X.cons_of.count(size_t(kx))) continue;
+    for (size_t j = 0; j < i; ++j) {
+      const WrittenSketch& Y = ws[j];
+      if (Y.extrusion != X.extrusion || Y.ms->sketch.circles.size() != 1) continue;
+      const double ry = Y.ms->sketch.circles[0].radius * Y.k;
+      const int ky = size_constraint(Y.ms->sketch, 0);
+      if (ky < 0 || !Y.cons_of.count(size_t(ky)) || std::fabs(rx - ry) > 1e-6 * std::max(rx, ry)) continue;
+      const Constraint& ckx = X.ms->sketch.constraints[size_t(kx)];
+      const Constraint& cky = Y.ms->sketch.constraints[size_t(ky)];
+      if (cky.dimension.empty() || ckx.kind != cky.kind) break;
+      os << "# " << X.object << "'s hole is " << Y.object << "'s size\n"
+         << X.var << ".setExpression('Constraints[" << X.cons_of.at(size_t(kx)) << "]', "
+         << py_str(Y.object + ".Constraints." + Y.prefix + identifier(cky.dimension)) << ")\n";
+      break;
+    }
+  }
+  const std::string body = os.str();
+  if (body.empty()) return body;
+  return "\n# Hole features: holes of one size in one feature are equal; the first one's diameter drives the others.\n" + body;
+}
+
 }  // namespace
 
 Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExportOptions& opt) {
@@ -591,11 +622,11 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
   bool several_components = false;
   for (const ModelExtrusion& e : m.extrusions) {
     has_intersect |= e.op == BoolOp::Intersect;
-    several_components |= e.sketches.size() > 1;
+    several_components |= e.sketches.size() > 1 && e.op != BoolOp::Cut;
   }
-  // PartDesign bodies hold one solid: an intersection, an extrusion with several (possibly disjoint)
-  // components, or a result of several solids (a join that does not touch the base, a cut that splits
-  // it) goes through Part features instead.
+  // PartDesign bodies hold one solid: an intersection, an extrusion that adds several (possibly
+  // disjoint) components, or a result of several solids (a join that does not touch the base, a cut
+  // that splits it) goes through Part features instead. A cut of several components is a Pocket each.
   const bool part_design = opt.prefer_part_design && !has_intersect && !several_components && opt.solids <= 1;
   std::ostringstream os;
   os << "# FreeCAD (0.20) script written by prismcad: rebuilds a parametric model as an editable part.\n"
@@ -616,7 +647,7 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
     const bool several = e.sketches.size() > 1;
     os << "\n# Extrusion " << i << ": " << op_name(e.op) << " along " << axis_name(e.axis) << " from " << num(e.start)
        << " to " << num(e.end) << " voxels" << (several ? ", " + std::to_string(e.sketches.size()) + " components" : "")
-       << "\n";
+       << (i >= rec.extrusions.size() ? " (a hole feature: a cut of its own after the recipe's)" : "") << "\n";
     // One sketch per component: the components' regions are united (they may overlap, which one
     // sketch's face maker would read as holes), so each is extruded on its own and the prisms fused.
     std::vector<std::string> prisms;
@@ -700,7 +731,7 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
       prev = b;
     }
   }
-  os << cross_bindings(written);
+  os << cross_bindings(written) << equal_hole_bindings(written, rec.extrusions.size());
   os << "\nresult = " << prev << "\n";
   if (opt.fillet_radius > 0 && !opt.fillet_points.empty()) {
     os << "\n# Fillets: the convex edges the rounded input shows round (prismcad --fillets). Edit fillet_r and\n"

@@ -33,6 +33,7 @@ add_library(pc_infer_geom STATIC
   loop_choice.cpp
   polygon_sketch.cpp
   through_holes.cpp
+  hole_features.cpp
 )
 target_link_libraries(pc_infer_geom PUBLIC pc_sketch pc_model pc_recipe pc_voxel pc_common NLopt::nlopt)
 if(TARGET pc_infer)

@@ -212,6 +212,18 @@ Expected<PreparedModel> prepare_model(const RankedHead& pair, const std::vector<
   }
   apply_design_intent(p.model, opt, p.notes);
   if (opt.relations) p.relations = relations_for(p.model, input, opt.relation_options, p.notes);
+  if (fine && !fine->empty() && opt.hole_features.enabled) {
+    auto th = Clock::now();
+    ParametricModel before = p.model;
+    auto hf = add_hole_features(p.model, *fine, opt.hole_features);
+    t.fine_ms += ms_since(th);
+    if (!hf) {
+      p.notes.push_back("hole features skipped: " + hf.error().message);
+    } else if (hf->features > 0) {
+      p.without_holes = std::move(before);
+      for (const std::string& c : hf->changes) p.notes.push_back("hole feature: " + c);
+    }
+  }
   if (input) {
     auto iou = model_input_iou(p.model, *input);
     p.iou = iou ? *iou : 0.0;
@@ -225,6 +237,7 @@ ReconstructOptions quick_options(const ReconstructOptions& opt) {
   ReconstructOptions quick = opt;
   quick.refine_options.sketches = false;
   quick.refine_options.rounds = 1;
+  quick.hole_features.enabled = false;
   return quick;
 }
 

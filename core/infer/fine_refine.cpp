@@ -185,11 +185,7 @@ Expected<FineModelVoxelizer> FineModelVoxelizer::create(const ParametricModel& m
   if (fine.bits.size() != expect)
     return Error(ErrorKind::InvalidValue, "fine voxelization: the fine input holds " + std::to_string(fine.bits.size()) +
                                               " words, not the " + std::to_string(expect) + " of n = " + std::to_string(fine.n));
-  if (m.recipe < 0 || m.recipe >= recipe_count()) return Error(ErrorKind::InvalidValue, "fine voxelization: recipe out of range");
-  const Recipe& recipe = m.recipe_row();
-  if (int(m.extrusions.size()) != recipe.num_extrusions())
-    return Error(ErrorKind::InvalidValue, "fine voxelization: " + std::to_string(m.extrusions.size()) + " extrusions for recipe " +
-                                              recipe.id + " of " + std::to_string(recipe.num_extrusions()));
+  if (Status st = hole_features_follow_recipe(m, "fine voxelization"); !st) return st.error();
   FineModelVoxelizer v;
   v.n_ = fine.n;
   v.input_ = fine_to_recipe_frame(fine, m.orientation);
@@ -384,26 +380,6 @@ void all_or_loop_by_loop(size_t loops, const Find& find, const Apply& apply) {
   }
 }
 
-/// A cylinder of the fine input along recipe axis r of orientation o, in that extrusion's (u, v)
-/// (profile_axes) and along r (lo, hi).
-AxisCylinder recipe_cylinder(const AxisCylinder& c, const Orientation& o, Axis r) {
-  const int src = o.src[size_t(r)];
-  const int i0 = src == 0 ? 1 : 0;  // the canonical axis of c.a (c.b: the other one)
-  auto coord = [&](Axis q) {
-    const double v = o.src[size_t(q)] == i0 ? c.a : c.b;
-    return o.flip[size_t(q)] ? 64.0 - v : v;
-  };
-  const auto [au, av] = profile_axes(r);
-  AxisCylinder out = c;
-  out.a = coord(au);
-  out.b = coord(av);
-  if (o.flip[size_t(r)]) {
-    out.lo = 64.0 - c.hi;
-    out.hi = 64.0 - c.lo;
-  }
-  return out;
-}
-
 /// The fine IoU of extrusion e with one sketch's placed profile added to the fixed mask of its other
 /// sketches, from the column gains (see the header): per-row prefix sums of the gains of the columns
 /// the others leave free.
@@ -511,6 +487,24 @@ int circles_onto_holes(ModelSketch& sk, Axis axis, const std::vector<ThroughHole
 
 }  // namespace
 
+AxisCylinder recipe_cylinder(const AxisCylinder& c, const Orientation& o, Axis r) {
+  const int src = o.src[size_t(r)];
+  const int i0 = src == 0 ? 1 : 0;  // the canonical axis of c.a (c.b: the other one)
+  auto coord = [&](Axis q) {
+    const double v = o.src[size_t(q)] == i0 ? c.a : c.b;
+    return o.flip[size_t(q)] ? 64.0 - v : v;
+  };
+  const auto [au, av] = profile_axes(r);
+  AxisCylinder out = c;
+  out.a = coord(au);
+  out.b = coord(av);
+  if (o.flip[size_t(r)]) {
+    out.lo = 64.0 - c.hi;
+    out.hi = 64.0 - c.lo;
+  }
+  return out;
+}
+
 Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& fine, const FineRefineOptions& opt,
                                        const Grid3f* canonical_sdf) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -520,6 +514,8 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
                                 ? to_recipe_frame(*canonical_sdf, m.orientation)
                                 : Grid3f();
   const LoopChoiceOptions lc;
+  if (m.recipe >= 0 && m.recipe < recipe_count() && m.has_hole_features())
+    return Error(ErrorKind::InvalidValue, "fine refinement: the model has hole features; refine it before they are added");
   auto created = FineModelVoxelizer::create(m, fine);
   if (!created) return created.error().context("fine refinement");
   FineModelVoxelizer& vox = *created;

@@ -196,6 +196,10 @@ struct FineRefineReport {
   double iou64_before = -1, iou64_after = -1;  ///< model vs the 64³ input off its surface (-1: no SDF given)
 };
 
+/// A cylinder of a fine input (canonical frame) along recipe axis r of orientation o: its axis in that
+/// extrusion's (u, v) (profile_axes) and its extent along r (lo, hi).
+AxisCylinder recipe_cylinder(const AxisCylinder& c, const Orientation& o, Axis r);
+
 /// Refines `m` in place against `fine` as the header says (recipe, orientation, templates and
 /// constraints kept; dimension values, placements and plane values change). Error as
 /// FineModelVoxelizer::create.

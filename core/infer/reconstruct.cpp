@@ -165,9 +165,17 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     double iou = 0;
     std::vector<int> filled_axes;
   };
-  auto fine_check = [&](const ParametricModel& m, double grid_iou, bool holes) {
+  // A model's hole features (hole_features.h) are left out: the search judges a recipe by its own
+  // extrusions, and the one kept gets its hole features when it is built.
+  auto fine_check = [&](const ParametricModel& with_holes, double grid_iou, bool holes) {
     FineCheck fc{grid_iou, {}};
-    if (!res.fine || res.fine->empty() || m.extrusions.empty()) return fc;
+    if (!res.fine || res.fine->empty() || with_holes.extrusions.empty()) return fc;
+    ParametricModel recipe_only;
+    if (with_holes.has_hole_features()) {
+      recipe_only = with_holes;
+      recipe_only.extrusions.resize(with_holes.recipe_extrusions());
+    }
+    const ParametricModel& m = with_holes.has_hole_features() ? recipe_only : with_holes;
     auto ts = Clock::now();
     if (auto fv = FineModelVoxelizer::create(m, *res.fine)) {
       fc.iou = fv->iou();

@@ -26,6 +26,7 @@
 #include "core/common/progress.h"
 #include "core/infer/fit_sketch.h"
 #include "core/infer/head_selection.h"
+#include "core/infer/hole_features.h"
 #include "core/infer/loop_choice.h"
 #include "core/infer/polygon_sketch.h"
 #include "core/infer/pair_search.h"
@@ -208,6 +209,11 @@ struct ReconstructOptions {
   /// relation_options.max_iou_drop is not applied. false: the model as before (prismcad --no-relations).
   bool relations = true;
   DesignIntentOptions relation_options;
+  /// With a fine input, after the relations: the round holes of the input the
+  /// model fills (a side hole, a counterbore, a hole the profiles dropped) become cut extrusions of their
+  /// own after the recipe's (hole_features.h). Not for the quick preparation. enabled = false: the
+  /// model as before (prismcad --no-hole-features).
+  HoleFeatureOptions hole_features;
   bool keep_phi = true;       ///< keep φ of every ranked pair (the GUI's head gallery)
 };
 

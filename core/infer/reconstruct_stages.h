@@ -177,6 +177,9 @@ Expected<ParametricModel> assemble(const RankedHead& pair, const std::vector<Loo
 struct PreparedModel {
   ParametricModel model;
   ParametricModel unrefined;
+  /// `model` before its hole features (ReconstructOptions::hole_features), when it has any: built
+  /// when the model with them gives no valid solid.
+  ParametricModel without_holes;
   RefineReport refine;
   bool refined = false;
   double iou = -1;                 ///< model_input_iou of `model`

@@ -34,11 +34,7 @@ uint64_t slab_bits(double start, double end) {
 Expected<ModelVoxelizer> ModelVoxelizer::create(const ParametricModel& m, const Grid3f& canonical_sdf) {
   if (canonical_sdf.nx() != kN || canonical_sdf.ny() != kN || canonical_sdf.nz() != kN)
     return Error(ErrorKind::InvalidValue, "model voxelization: the input grid must be 64^3");
-  if (m.recipe < 0 || m.recipe >= recipe_count()) return Error(ErrorKind::InvalidValue, "model voxelization: recipe out of range");
-  const Recipe& recipe = m.recipe_row();
-  if (int(m.extrusions.size()) != recipe.num_extrusions())
-    return Error(ErrorKind::InvalidValue, "model voxelization: " + std::to_string(m.extrusions.size()) + " extrusions for recipe " +
-                                              recipe.id + " of " + std::to_string(recipe.num_extrusions()));
+  if (Status st = hole_features_follow_recipe(m, "model voxelization"); !st) return st.error();
   ModelVoxelizer v;
   const Grid3u8 rec = to_recipe_frame(input_occupancy(canonical_sdf), m.orientation);
   v.input_.assign(kCells, 0);
@@ -426,6 +422,8 @@ double search_planes(ParametricModel& m, ModelVoxelizer& vox, const PlaneGroups&
 
 Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_sdf, const RefineOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (m.recipe >= 0 && m.recipe < recipe_count() && m.has_hole_features())
+    return Error(ErrorKind::InvalidValue, "refine: the model has hole features; refine it before they are added");
   auto created = ModelVoxelizer::create(m, canonical_sdf);
   if (!created) return created.error().context("refine");
   ModelVoxelizer& vox = *created;

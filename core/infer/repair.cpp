@@ -45,6 +45,11 @@ Status build_with_swaps(ReconstructResult& res, const ReconstructOptions& opt, i
     auto tc = Clock::now();
     auto b = build_solid_repaired(prep->model, opt.repair);
     ParametricModel* built = &prep->model;
+    if (!b && prep->model.has_hole_features()) {
+      res.repairs.push_back(tag + ": the model with its hole features gives no valid solid (" + b.error().message + "); building it without them");
+      prep->model = prep->without_holes;
+      b = build_solid_repaired(prep->model, opt.repair);
+    }
     if (!b && prep->refined) {
       res.repairs.push_back(tag + ": the refined model gives no valid solid (" + b.error().message + "); building the unrefined one");
       built = &prep->unrefined;

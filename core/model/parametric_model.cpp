@@ -36,6 +36,19 @@ bool curve_finite(const Curve2& c) {
 
 }  // namespace
 
+Status hole_features_follow_recipe(const ParametricModel& m, const std::string& source) {
+  if (m.recipe < 0 || m.recipe >= recipe_count()) return Error(ErrorKind::InvalidValue, source + ": recipe out of range");
+  const Recipe& r = m.recipe_row();
+  if (m.extrusions.size() < size_t(r.num_extrusions()))
+    return Error(ErrorKind::InvalidValue, source + ": " + std::to_string(m.extrusions.size()) + " extrusions for recipe " + r.id + " of " +
+                                              std::to_string(r.num_extrusions()));
+  for (size_t i = size_t(r.num_extrusions()); i < m.extrusions.size(); ++i)
+    if (m.extrusions[i].op != BoolOp::Cut)
+      return Error(ErrorKind::InvalidValue, source + ": extrusion " + std::to_string(i) + " follows recipe " + r.id +
+                                                "'s extrusions and is not a cut (a hole feature)");
+  return {};
+}
+
 Status validate_model(const ParametricModel& m, const std::string& source, const ModelValidateOptions& opt) {
   auto fail = [&](const std::string& what) { return Error(ErrorKind::InvalidValue, source + ": " + what); };
   if (m.recipe < 0 || m.recipe >= recipe_count())
@@ -68,19 +81,26 @@ Status validate_model(const ParametricModel& m, const std::string& source, const
     if (worst > 1e-6) return fail("transform.rotation: not orthonormal (|R^T R - I| = " + std::to_string(worst) + ")");
     if (!(q.determinant() > 0)) return fail("transform.rotation: a mirror (determinant -1); only rotations are allowed");
   }
-  if (m.extrusions.size() != size_t(r.num_extrusions()))
+  if (m.extrusions.size() < size_t(r.num_extrusions()))
     return fail(std::string("extrusions: recipe ") + r.id + " has " + std::to_string(r.num_extrusions()) +
                 " extrusions, the model " + std::to_string(m.extrusions.size()));
   for (size_t i = 0; i < m.extrusions.size(); ++i) {
     const ModelExtrusion& e = m.extrusions[i];
-    const ExtrusionSpec& spec = r.extrusions[i];
     const std::string at = "extrusions[" + std::to_string(i) + "]";
-    if (e.axis != spec.axis)
-      return fail(at + ".axis: recipe " + std::string(1, r.id) + " extrudes along " + axis_name(spec.axis) +
-                  ", the model along " + axis_name(e.axis));
-    if (e.op != spec.op)
-      return fail(at + ".op: recipe " + std::string(1, r.id) + " has '" + op_name(spec.op) + "', the model '" +
-                  op_name(e.op) + "'");
+    if (i < r.extrusions.size()) {
+      const ExtrusionSpec& spec = r.extrusions[i];
+      if (e.axis != spec.axis)
+        return fail(at + ".axis: recipe " + std::string(1, r.id) + " extrudes along " + axis_name(spec.axis) +
+                    ", the model along " + axis_name(e.axis));
+      if (e.op != spec.op)
+        return fail(at + ".op: recipe " + std::string(1, r.id) + " has '" + op_name(spec.op) + "', the model '" +
+                    op_name(e.op) + "'");
+    } else {
+      if (int(e.axis) < 0 || int(e.axis) > 2) return fail(at + ".axis: not 0, 1 or 2");
+      if (e.op != BoolOp::Cut)
+        return fail(at + ".op: recipe " + std::string(1, r.id) + " has " + std::to_string(r.num_extrusions()) +
+                    " extrusions; one after them is a hole feature, a cut, not '" + op_name(e.op) + "'");
+    }
     if (!std::isfinite(e.start) || !std::isfinite(e.end) || !(e.start < e.end))
       return fail(at + ": start (" + std::to_string(e.start) + ") must be below end (" + std::to_string(e.end) + ")");
     if (e.sketches.empty()) return fail(at + ".sketches: an extrusion needs at least one sketch");

@@ -68,9 +68,14 @@ struct ParametricModel {
   Orientation orientation;        ///< input canonical frame -> recipe frame (see above)
   double grid_size = 64.0;        ///< n of the canonical grid (voxel units), used by flips
   CanonicalTransform transform;   ///< input canonical frame -> world (input file units)
-  std::vector<ModelExtrusion> extrusions;  ///< as many as the recipe has, in recipe order
+  /// The recipe's extrusions, in recipe order, then its hole features (core/infer/hole_features.h):
+  /// cuts along any axis that no recipe plane binds, applied after the recipe's Booleans.
+  std::vector<ModelExtrusion> extrusions;
 
   const Recipe& recipe_row() const { return recipe_at(recipe); }
+  /// The number of the recipe's own extrusions (recipe in range); the rest are hole features.
+  size_t recipe_extrusions() const { return size_t(recipe_at(recipe).num_extrusions()); }
+  bool has_hole_features() const { return extrusions.size() > recipe_extrusions(); }
 };
 
 /// Options of validate_model.
@@ -80,11 +85,15 @@ struct ModelValidateOptions {
 };
 
 /// Checks a model against its recipe: recipe index in range, one extrusion per recipe row with the
-/// row's axis and op, finite start < end, shared planes equal (within tolerance), a proper orientation,
+/// row's axis and op (then any number of hole features, each a cut), finite start < end, shared planes equal (within tolerance), a proper orientation,
 /// positive transform scale, sketches with positive scale and at least one loop. The error names
 /// `source`, the extrusion and sketch index and the field.
 Status validate_model(const ParametricModel& m, const std::string& source = "parametric model",
                       const ModelValidateOptions& opt = {});
+
+/// The part of validate_model the voxelizers need: at least the recipe's extrusions, and each one
+/// after them a cut (a hole feature). Error (InvalidValue) names `source`.
+Status hole_features_follow_recipe(const ParametricModel& m, const std::string& source);
 
 /// Recipe-frame point -> world point (orientation, then transform).
 Vec3d model_recipe_to_world(const ParametricModel& m, const Vec3d& p_recipe);

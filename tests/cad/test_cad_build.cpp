@@ -41,7 +41,8 @@ std::vector<Case> cases() {
   return {{"plate_with_hole", fixtures::plate_with_hole, box({12, 17, 10}, {52, 47, 20})},
           {"boss_on_base", fixtures::boss_on_base, box({12, 17, 10}, {52, 47, 30})},
           {"cut_from_top", fixtures::cut_from_top, box({12, 17, 10}, {52, 47, 30})},
-          {"orthogonal_cut", fixtures::orthogonal_cut, box({12, 17, 10}, {52, 47, 30})}};
+          {"orthogonal_cut", fixtures::orthogonal_cut, box({12, 17, 10}, {52, 47, 30})},
+          {"side_holes", fixtures::side_holes, box({12, 17, 10}, {52, 47, 20})}};
 }
 
 void expect_box(const Box3d& got, const Box3d& want, double tol) {
@@ -220,7 +221,7 @@ TEST(CadExport, StepRoundTripKeepsVolumeAndBounds) {
     ++files;
     EXPECT_EQ(e.path().extension(), ".step") << e.path();
   }
-  EXPECT_EQ(files, 4);
+  EXPECT_EQ(files, int(cases().size()));
   // An unknown schema is an error and leaves no file.
   Expected<CadSolid> s = build_solid(fixtures::plate_with_hole());
   ASSERT_TRUE(s);

@@ -275,6 +275,7 @@ std::vector<Built> built_models() {
   all.push_back({"edge_distance_plate", edge_distance_plate()});
   all.push_back({"boss_with_bore", boss_with_bore()});
   all.push_back({"through_hole", through_hole()});
+  all.push_back({"side_holes", fixtures::side_holes()});
   std::vector<Built> out;
   for (Named& n : all) {
     Expected<RepairedBuild> b = build_solid_repaired(n.model);
@@ -410,6 +411,24 @@ TEST(FreeCadRebuild, RelationsDriveTheBoundFeatures) {
     EXPECT_NEAR(c["Sketch1"][0][0], c["Sketch0"][0][0], 1e-6);
     EXPECT_NEAR(c["Sketch1"][0][1], c["Sketch0"][0][1], 1e-6);
     EXPECT_NEAR(c["Sketch0"][0][0], 32.0, 1e-6);
+  }
+  {
+    // A hole feature's equal holes: the first one's diameter drives the other's, and the feature's two
+    // circles are a Pocket each in the PartDesign body.
+    double volume = 0;
+    const ParametricModel m = fixtures::side_holes(&volume);
+    Expected<std::string> s = freecad_script(m);
+    ASSERT_TRUE(s) << s.error().message;
+    EXPECT_NE(s->find("PartDesign::Pocket', 'Pocket1_1'"), std::string::npos) << *s;
+    EXPECT_NE(s->find("a hole feature"), std::string::npos);
+    EXPECT_NE(s->find("sk1_1.setExpression('Constraints["), std::string::npos) << *s;
+    double edited = 0;
+    auto c = circles_after(*s, "sk1_0.setDatum('s0_diameter', App.Units.Quantity('6 mm'))\n", &edited);
+    ASSERT_EQ(c["Sketch1_0"].size(), 1u);
+    ASSERT_EQ(c["Sketch1_1"].size(), 1u);
+    EXPECT_NEAR(c["Sketch1_0"][0][2], 3.0, 1e-6);
+    EXPECT_NEAR(c["Sketch1_1"][0][2], 3.0, 1e-6);
+    EXPECT_NEAR(edited, 1200.0 * 10.0 - 2.0 * 9.0 * fixtures::kPi * 10.0, 1e-6 * volume);
   }
 }
 

@@ -15,6 +15,8 @@
 //  * 80 x 50 x 10 with a Ø6.5 hole, a Ø3.5 hole and a 24 x 20 hole with corners of radius 2: the
 //    circles and the corners take the radius of the input's cylinders (fine_refine.h exact_arcs).
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepGProp.hxx>
+#include <GProp_GProps.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
@@ -321,6 +323,65 @@ TEST(FineProfiles, CirclesAndRoundCornersTakeTheRadiusOfTheInputsCylinders) {
   EXPECT_NEAR(circles[1], 3.25, 1e-4 * 3.25);  // 3.3210 without
   ASSERT_EQ(arcs.size(), 4u) << "the 24 x 20 hole with its four round corners";
   for (double v : arcs) EXPECT_NEAR(v, 2.0, 1e-4 * 2.0);  // 2.1236 without (6 % large)
+}
+
+TEST(FineProfiles, SideHolesBecomeHoleFeaturesWithTheInputsRadius) {
+  // An 80 x 50 x 10 plate with two blind Ø4 holes drilled 20 mm into its end face along x, and a
+  // Ø6 hole through it along z. A plate along z has no profile the side holes are in: without hole
+  // features the model fills them.
+  TopoDS_Shape s = round_hole(plate(), 60, 25, 6);
+  for (double y : {15.0, 35.0})
+    s = BRepAlgoAPI_Cut(s, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(-1, y, 5), gp_Dir(1, 0, 0)), 2.0, 21).Shape()).Shape();
+  const std::string stl = write_stl(s, "plate_side_holes");
+  ASSERT_FALSE(stl.empty());
+  GProp_GProps props;
+  BRepGProp::VolumeProperties(s, props);
+  const double volume = props.Mass();
+  CanonicalTransform tr;
+  const std::optional<ReconstructResult> res = reconstruct_stl(stl, tr);
+  ASSERT_TRUE(res);
+  ASSERT_TRUE(res->valid);
+  const ParametricModel& m = res->model;
+  ASSERT_TRUE(m.has_hole_features()) << "recipe " << m.recipe_row().id;
+  ASSERT_EQ(m.extrusions.size(), m.recipe_extrusions() + 1) << "both side holes are one feature";
+  const ModelExtrusion& x = m.extrusions.back();
+  EXPECT_EQ(x.op, BoolOp::Cut);
+  ASSERT_EQ(x.sketches.size(), 2u);
+  const Vec3d a = model_recipe_to_world(m, profile_point(x.axis, {0, 0}, x.start));
+  const Vec3d b = model_recipe_to_world(m, profile_point(x.axis, {0, 0}, x.end));
+  EXPECT_NEAR(std::abs(b.x - a.x), norm(b - a), 1e-9) << "the feature runs along x";
+  EXPECT_NEAR(std::max(a.x, b.x), 20.0, 1e-3) << "the blind end stays at the holes' floor";
+  EXPECT_LT(std::min(a.x, b.x), 0.0) << "the open end goes past the end face";
+  std::vector<double> ys;
+  for (const ModelSketch& sk : x.sketches) {
+    EXPECT_EQ(sk.template_name, "circle");
+    const Profile p = sk.placed_profile();
+    ASSERT_EQ(p.loops.size(), 1u);
+    ASSERT_EQ(p.loops[0].size(), 1u);
+    ASSERT_EQ(p.loops[0][0].kind, CurveKind::Circle);
+    const Vec3d c = model_recipe_to_world(m, profile_point(x.axis, p.loops[0][0].center, x.start));
+    const Vec3d rim = model_recipe_to_world(m, profile_point(x.axis, p.loops[0][0].center + Vec2d{p.loops[0][0].radius, 0}, x.start));
+    std::printf("hole feature: circle at y %.5f z %.5f, radius %.5f mm\n", c.y, c.z, norm(rim - c));
+    EXPECT_NEAR(norm(rim - c), 2.0, 1e-4);
+    EXPECT_NEAR(c.z, 5.0, 1e-4);
+    ys.push_back(c.y);
+  }
+  std::sort(ys.begin(), ys.end());
+  EXPECT_NEAR(ys[0], 15.0, 1e-4);
+  EXPECT_NEAR(ys[1], 35.0, 1e-4);
+  EXPECT_NEAR(res->solid.volume() / volume, 1.0, 0.005);
+
+  // Without them the plate fills the holes.
+  auto in = load_input(stl, InputOptions());
+  ASSERT_TRUE(in);
+  auto canon = canonical_grid(*in);
+  ASSERT_TRUE(canon);
+  ReconstructOptions opt;
+  opt.keep_phi = false;
+  opt.hole_features.enabled = false;
+  auto off = reconstructor().run(canon->sdf, input_transform(*in, canon->transform), opt, nullptr, in->fine);
+  ASSERT_TRUE(off);
+  EXPECT_FALSE(off->model.has_hole_features());
 }
 
 }  // namespace

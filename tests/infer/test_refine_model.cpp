@@ -123,6 +123,36 @@ TEST(ModelVoxelizer, RejectsWrongInputs) {
   EXPECT_NE(v.error().message.find("extrusions"), std::string::npos);
 }
 
+TEST(ModelVoxelizer, HoleFeaturesCutAfterTheRecipe) {
+  // The side holes' voxels are the input's: the model with its hole feature explains it exactly, the
+  // plate alone does not, and refine_model refuses a model that has hole features.
+  ParametricModel m = fx::side_holes();
+  ParametricModel plate = m;
+  plate.extrusions.pop_back();
+  // The plate's voxels less those whose centres lie in a hole (x in [8, 22], (y, z) within 2 of
+  // (25, 15) or (39, 15)); the identity orientation, so canonical is the recipe frame.
+  Grid3f input = input_of(plate);
+  long drilled = 0;
+  for (int i = 8; i < 22; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k)
+        for (double yc : {25.0, 39.0}) {
+          const double dy = j + 0.5 - yc, dz = k + 0.5 - 15.0;
+          if (dy * dy + dz * dz < 4.0 && input(i, j, k) < 0) {
+            input(i, j, k) = 1.0f;
+            ++drilled;
+          }
+        }
+  ASSERT_GT(drilled, 100);
+  auto with = ModelVoxelizer::create(m, input);
+  ASSERT_TRUE(with) << with.error().message;
+  EXPECT_DOUBLE_EQ(with->iou(), 1.0);
+  auto without = ModelVoxelizer::create(plate, input);
+  ASSERT_TRUE(without);
+  EXPECT_LT(without->iou(), 0.999);
+  EXPECT_FALSE(refine_model(m, input));
+}
+
 TEST(ModelVoxelizer, OptimalProfileIsTheTrueProfile) {
   for (const ParametricModel& truth : models()) {
     const Grid3f input = input_of(truth);

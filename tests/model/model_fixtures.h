@@ -116,4 +116,18 @@ inline ParametricModel orthogonal_cut(double* volume = nullptr) {
   return m;
 }
 
+/// Recipe A with a hole feature (core/infer/hole_features.h): the plate z in [10, 20], and after it a
+/// cut along x (profile u = y, v = z) of two diameter-4 blind holes at y = 25 and 39, z = 15, x in
+/// [8, 22] (10 deep from the face x = 12). Volume 1200 * 10 - 2 * 4 pi * 10.
+inline ParametricModel side_holes(double* volume = nullptr) {
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(extrusion(Axis::Z, BoolOp::New, 10, 20, {base_plate()}));
+  m.extrusions.push_back(extrusion(Axis::X, BoolOp::Cut, 8, 22,
+                                   {at_center(sketch("circle", {{"diameter", 8}}, {0, 0}, 0.5), 25, 15),
+                                    at_center(sketch("circle", {{"diameter", 8}}, {0, 0}, 0.5), 39, 15)}));
+  if (volume) *volume = 1200.0 * 10.0 - 2.0 * 4.0 * kPi * 10.0;
+  return m;
+}
+
 }  // namespace prismcad::fixtures

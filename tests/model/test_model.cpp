@@ -28,7 +28,7 @@ std::string temp_dir() {
 
 TEST(Model, FixturesValidate) {
   for (const ParametricModel& m : {fixtures::plate_with_hole(), fixtures::boss_on_base(), fixtures::cut_from_top(),
-                                   fixtures::orthogonal_cut()}) {
+                                   fixtures::orthogonal_cut(), fixtures::side_holes()}) {
     Status s = validate_model(m);
     EXPECT_TRUE(s) << (s ? "" : s.error().message);
   }
@@ -80,6 +80,26 @@ TEST(Model, ValidationNamesTheField) {
 
   m = fixtures::plate_with_hole();
   m.extrusions.push_back(m.extrusions[0]);
+  s = validate_model(m);
+  ASSERT_FALSE(s) << "an extrusion after the recipe's is a hole feature, a cut";
+  EXPECT_NE(s.error().message.find("extrusions[1].op"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("hole feature"), std::string::npos) << s.error().message;
+}
+
+TEST(Model, HoleFeaturesFollowTheRecipe) {
+  ParametricModel m = fixtures::side_holes();
+  EXPECT_EQ(m.recipe_extrusions(), 1u);
+  EXPECT_TRUE(m.has_hole_features());
+  EXPECT_TRUE(hole_features_follow_recipe(m, "side_holes"));
+  EXPECT_FALSE(fixtures::plate_with_hole().has_hole_features());
+  // Any axis, no recipe plane: the feature may start and end anywhere, but it must be a cut.
+  m.extrusions[1].axis = Axis::Y;
+  m.extrusions[1].start = -3.5;
+  EXPECT_TRUE(validate_model(m));
+  m.extrusions[1].op = BoolOp::Join;
+  Status s = hole_features_follow_recipe(m, "side_holes");
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("side_holes"), std::string::npos);
   EXPECT_FALSE(validate_model(m));
 }
 
@@ -95,7 +115,7 @@ ParametricModel rich_model() {
 
 TEST(ModelJson, RoundTripIsExact) {
   for (const ParametricModel& m : {rich_model(), fixtures::plate_with_hole(), fixtures::cut_from_top(),
-                                   fixtures::orthogonal_cut()}) {
+                                   fixtures::orthogonal_cut(), fixtures::side_holes()}) {
     const std::string text = model_to_json_text(m);
     Expected<ParametricModel> back = model_from_json_text(text, "mem.json");
     ASSERT_TRUE(back) << back.error().message;

@@ -1,0 +1,117 @@
+// Hole features (core/infer/hole_features.h) on a fine input made cell by cell: a through hole the
+// recipe's plate cannot carry becomes a cut of its own; a hole the model has already does not.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/infer/fine_refine.h"
+#include "core/infer/hole_features.h"
+#include "tests/model/model_fixtures.h"
+
+namespace prismcad {
+namespace {
+
+namespace fx = fixtures;
+
+// The fixtures' plate ([12, 52] x [17, 47] x [10, 20]) at 256³, less a hole of radius 3 along x
+// through it at (y, z) = (32, 15) when `drilled`.
+FineOccupancy plate_cells(bool drilled) {
+  FineOccupancy occ(256);
+  const double h = occ.cell();
+  for (int i = 0; i < occ.n; ++i)
+    for (int j = 0; j < occ.n; ++j)
+      for (int k = 0; k < occ.n; ++k) {
+        const double x = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
+        if (x < 12 || x > 52 || y < 17 || y > 47 || z < 10 || z > 20) continue;
+        if (drilled && (y - 32) * (y - 32) + (z - 15) * (z - 15) < 9) continue;
+        occ.set(i, j, k);
+      }
+  return occ;
+}
+
+ParametricModel plate_model() {
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 10, 20, {fx::base_plate()}));
+  return m;
+}
+
+TEST(HoleFeatures, AThroughHoleAlongAnotherAxisBecomesACut) {
+  const FineOccupancy fine = plate_cells(true);
+  ParametricModel m = plate_model();
+  auto rep = add_hole_features(m, fine);
+  ASSERT_TRUE(rep) << rep.error().message;
+  EXPECT_EQ(rep->features, 1);
+  EXPECT_EQ(rep->holes, 1);
+  EXPECT_GT(rep->iou_after, rep->iou_before + 0.01);
+  ASSERT_EQ(m.extrusions.size(), 2u);
+  EXPECT_TRUE(validate_model(m));
+  const ModelExtrusion& x = m.extrusions[1];
+  EXPECT_EQ(x.axis, Axis::X);
+  EXPECT_EQ(x.op, BoolOp::Cut);
+  // Through the wall, a voxel past each face.
+  EXPECT_NEAR(x.start, 11.0, 0.3);
+  EXPECT_NEAR(x.end, 53.0, 0.3);
+  ASSERT_EQ(x.sketches.size(), 1u);
+  EXPECT_EQ(x.sketches[0].template_name, "circle");
+  const Profile p = x.sketches[0].placed_profile();
+  ASSERT_EQ(p.loops.size(), 1u);
+  ASSERT_EQ(p.loops[0].size(), 1u);
+  EXPECT_EQ(p.loops[0][0].kind, CurveKind::Circle);
+  // Along x, (u, v) = (y, z); the disc of the footprint's area is within a cell of the hole's.
+  EXPECT_NEAR(p.loops[0][0].center.x, 32.0, 0.05);
+  EXPECT_NEAR(p.loops[0][0].center.y, 15.0, 0.05);
+  EXPECT_NEAR(p.loops[0][0].radius, 3.0, 0.1);
+  // Its IoU with the input is the voxelizer's.
+  auto v = FineModelVoxelizer::create(m, fine);
+  ASSERT_TRUE(v);
+  EXPECT_DOUBLE_EQ(v->iou(), rep->iou_after);
+}
+
+TEST(HoleFeatures, NothingWhereTheModelHasTheHoleOrTheInputHasNone) {
+  {
+    // The model has the hole already (a recipe E cut along x).
+    ParametricModel m;
+    m.recipe = 4;
+    m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 10, 20, {fx::base_plate()}));
+    m.extrusions.push_back(fx::extrusion(Axis::X, BoolOp::Cut, 0, 64, {fx::at_center(fx::sketch("circle", {{"diameter", 6}}), 32, 15)}));
+    auto rep = add_hole_features(m, plate_cells(true));
+    ASSERT_TRUE(rep) << rep.error().message;
+    EXPECT_EQ(rep->features, 0);
+    EXPECT_EQ(m.extrusions.size(), 2u);
+  }
+  {
+    ParametricModel m = plate_model();
+    auto rep = add_hole_features(m, plate_cells(false));
+    ASSERT_TRUE(rep);
+    EXPECT_EQ(rep->features, 0);
+    EXPECT_FALSE(m.has_hole_features());
+  }
+  {
+    // Off: the model as it was.
+    ParametricModel m = plate_model();
+    HoleFeatureOptions off;
+    off.enabled = false;
+    auto rep = add_hole_features(m, plate_cells(true), off);
+    ASSERT_TRUE(rep);
+    EXPECT_EQ(rep->features, 0);
+    EXPECT_FALSE(m.has_hole_features());
+  }
+}
+
+TEST(HoleFeatures, ACircleSketchHasTheLibrarysForm) {
+  auto s = circle_sketch({10, 20}, 2.5);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->template_name, "circle");
+  ASSERT_EQ(s->parameters.size(), 1u);
+  EXPECT_EQ(s->parameters[0].first, "diameter");
+  const Profile p = s->placed_profile();
+  ASSERT_EQ(p.loops.size(), 1u);
+  EXPECT_NEAR(p.loops[0][0].radius, 2.5, 1e-12);
+  EXPECT_NEAR(p.loops[0][0].center.x, 10.0, 1e-12);
+  EXPECT_FALSE(circle_sketch({0, 0}, 0.0));
+  EXPECT_FALSE(circle_sketch({0, std::nan("")}, 1.0));
+}
+
+}  // namespace
+}  // namespace prismcad
