@@ -38,9 +38,6 @@ struct SketchArcMove {
 Expected<ModelSketch> move_sketch_edges(const ModelSketch& s, const std::vector<SketchEdgeMove>& moves, double cell, int* moved,
                                         int* evaluations = nullptr);
 
-/// True for a straight edge of a placed loop longer than `min_len` along u (`coord` 1: it lies at
-/// constant v = `at`) or v (`coord` 0, at constant u), with the sign of its right-hand normal along that
-/// coordinate (the outward side of a counter-clockwise outer loop, of the material for a clockwise hole).
 /// `s` (not a polygon) with the arcs and circles of `arcs` on their circles: its dimensions that shape
 /// the arcs' loops (and its translation, when every loop has an arc to move) solved for by Gauss-Newton
 /// through libslvs, the constraints kept, while every other arc and circle stays where it is and every
@@ -52,6 +49,9 @@ Expected<ModelSketch> move_sketch_edges(const ModelSketch& s, const std::vector<
 Expected<ModelSketch> move_sketch_arcs(const ModelSketch& s, const std::vector<SketchArcMove>& arcs, double cell, int* moved,
                                        int* evaluations = nullptr);
 
+/// True for a straight edge of a placed loop longer than `min_len` along u (`coord` 1: it lies at
+/// constant v = `at`) or v (`coord` 0, at constant u), with the sign of its right-hand normal along that
+/// coordinate (the outward side of a counter-clockwise outer loop, of the material for a clockwise hole).
 bool axis_edge(const Curve2& cv, double min_len, int& coord, int& sign, double& at);
 
 /// The straight edges of cut sketches' outlines that stop short of a face of the body before them:

@@ -5,7 +5,9 @@
 // bit-packed model IoU after a profile change, an optimal profile, and refine_model of a plate with a
 // hole whose planes and sketch are off by a few voxels. The fine refinement (core/infer/fine_refine.h):
 // fine_refine of a plate with a hole whose faces and hole lie between voxel boundaries, at n = 128 and
-// 256, from the model a 64³ refinement leaves (planes and edges on voxel boundaries).
+// 256, from the model a 64³ refinement leaves (planes and edges on voxel boundaries). Hole features
+// (core/infer/hole_features.h): add_hole_features on that plate with a hole of radius 2 drilled
+// through it along x, which the model along z fills (a through hole of the cells: no exact cylinder).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -15,6 +17,7 @@
 
 #include "core/infer/fine_refine.h"
 #include "core/infer/fit_sketch.h"
+#include "core/infer/hole_features.h"
 #include "core/infer/refine_model.h"
 #include "core/sketch/solver.h"
 #include "core/sketch/template_library.h"
@@ -226,12 +229,12 @@ FineOccupancy fine_plate(int n) {
   return f;
 }
 
-void BM_FineRefinePlate(benchmark::State& st) {
-  const int n = int(st.range(0));
-  const FineOccupancy fine = fine_plate(n);
+/// The plate_with_hole model a 64³ refinement leaves: 40 x 30 voxels at [12, 52] x [17, 47], hole 10,
+/// z in [10, 20].
+ParametricModel plate_model() {
   const Sketch* t = library().find("plate_with_hole");
   auto inst = instantiate_template(*t, {{"width", 80}, {"height", 60}, {"hole_diameter", 20}});
-  auto ms = make_model_sketch(*inst, {12, 17}, 0.5, -1);  // 40 x 30 voxels at [12, 52] x [17, 47], hole 10
+  auto ms = make_model_sketch(*inst, {12, 17}, 0.5, -1);
   ParametricModel start;
   start.recipe = 0;
   ModelExtrusion x;
@@ -241,6 +244,13 @@ void BM_FineRefinePlate(benchmark::State& st) {
   x.end = 20;
   x.sketches = {*ms};
   start.extrusions = {x};
+  return start;
+}
+
+void BM_FineRefinePlate(benchmark::State& st) {
+  const int n = int(st.range(0));
+  const FineOccupancy fine = fine_plate(n);
+  const ParametricModel start = plate_model();
   FineRefineReport last;
   for (auto _ : st) {
     ParametricModel m = start;
@@ -252,6 +262,26 @@ void BM_FineRefinePlate(benchmark::State& st) {
   st.counters["evals"] = last.evaluations;
 }
 BENCHMARK(BM_FineRefinePlate)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+
+void BM_HoleFeatures(benchmark::State& st) {
+  FineOccupancy fine = fine_plate(256);
+  const double h = fine.cell();
+  for (int i = 0; i < fine.n; ++i)
+    for (int j = 0; j < fine.n; ++j)
+      for (int k = 0; k < fine.n; ++k)
+        if (std::hypot((j + 0.5) * h - 24.0, (k + 0.5) * h - 15.4) < 2.0) fine.set(i, j, k, false);
+  const ParametricModel start = plate_model();
+  HoleFeatureReport last;
+  for (auto _ : st) {
+    ParametricModel m = start;
+    auto r = add_hole_features(m, fine);
+    if (r) last = *r;
+  }
+  st.counters["features"] = last.features;
+  st.counters["iou_before"] = last.iou_before;
+  st.counters["iou_after"] = last.iou_after;
+}
+BENCHMARK(BM_HoleFeatures)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace prismcad
