@@ -247,16 +247,24 @@ ParametricModel plate_model() {
   return start;
 }
 
+/// Runs `refine` on a fresh copy of `start` each iteration; the last iteration's report.
+template <typename Report, typename Refine>
+Report last_report(benchmark::State& st, const ParametricModel& start, Refine refine) {
+  Report last;
+  for (auto _ : st) {
+    ParametricModel m = start;
+    auto r = refine(m);
+    if (r) last = *r;
+  }
+  return last;
+}
+
 void BM_FineRefinePlate(benchmark::State& st) {
   const int n = int(st.range(0));
   const FineOccupancy fine = fine_plate(n);
   const ParametricModel start = plate_model();
-  FineRefineReport last;
-  for (auto _ : st) {
-    ParametricModel m = start;
-    auto r = fine_refine(m, fine);
-    if (r) last = *r;
-  }
+  const FineRefineReport last =
+      last_report<FineRefineReport>(st, start, [&](ParametricModel& m) { return fine_refine(m, fine); });
   st.counters["iou_before"] = last.iou_before;
   st.counters["iou_after"] = last.iou_after;
   st.counters["evals"] = last.evaluations;
@@ -271,12 +279,8 @@ void BM_HoleFeatures(benchmark::State& st) {
       for (int k = 0; k < fine.n; ++k)
         if (std::hypot((j + 0.5) * h - 24.0, (k + 0.5) * h - 15.4) < 2.0) fine.set(i, j, k, false);
   const ParametricModel start = plate_model();
-  HoleFeatureReport last;
-  for (auto _ : st) {
-    ParametricModel m = start;
-    auto r = add_hole_features(m, fine);
-    if (r) last = *r;
-  }
+  const HoleFeatureReport last =
+      last_report<HoleFeatureReport>(st, start, [&](ParametricModel& m) { return add_hole_features(m, fine); });
   st.counters["features"] = last.features;
   st.counters["iou_before"] = last.iou_before;
   st.counters["iou_after"] = last.iou_after;
