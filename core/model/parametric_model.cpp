@@ -99,7 +99,8 @@ Status validate_model(const ParametricModel& m, const std::string& source, const
       if (int(e.axis) < 0 || int(e.axis) > 2) return fail(at + ".axis: not 0, 1 or 2");
       if (e.op != BoolOp::Cut)
         return fail(at + ".op: recipe " + std::string(1, r.id) + " has " + std::to_string(r.num_extrusions()) +
-                    " extrusions; one after them is a hole feature, a cut, not '" + op_name(e.op) + "'");
+                    (r.num_extrusions() == 1 ? " extrusion" : " extrusions") +
+                    "; an extrusion after the recipe's is a hole feature, a cut, not '" + op_name(e.op) + "'");
     }
     if (!std::isfinite(e.start) || !std::isfinite(e.end) || !(e.start < e.end))
       return fail(at + ": start (" + std::to_string(e.start) + ") must be below end (" + std::to_string(e.end) + ")");
