@@ -209,10 +209,10 @@ struct ReconstructOptions {
   /// relation_options.max_iou_drop is not applied. false: the model as before (prismcad --no-relations).
   bool relations = true;
   DesignIntentOptions relation_options;
-  /// With a fine input, after the relations: the round holes of the input the
-  /// model fills (a side hole, a counterbore, a hole the profiles dropped) become cut extrusions of their
-  /// own after the recipe's (hole_features.h). Not for the quick preparation. enabled = false: the
-  /// model as before (prismcad --no-hole-features).
+  /// With a fine input, after the relations: the input's round holes the model fills (a side hole, a
+  /// counterbore, a hole the profiles dropped) become cut extrusions of their own after the recipe's
+  /// (hole_features.h). Not for the quick preparation; the pair search judges models without them.
+  /// enabled = false: the model as before (prismcad --no-hole-features).
   HoleFeatureOptions hole_features;
   bool keep_phi = true;       ///< keep φ of every ranked pair (the GUI's head gallery)
 };

@@ -10,7 +10,8 @@
 //         |                               surface (choose_by_boundary), cross-loop consistency (snap
 //         |                               planes, concentric circles, equal_circle_holes)
 //   assembly         assembly.cpp         the model of a pair's chosen candidates (assemble), refined
-//         |                               against the input and given its intent (prepare_model)
+//         |                               against the input, given its intent and its hole features
+//         |                               (hole_features.h) (prepare_model)
 //   repair           repair.cpp           the build with build_repair.h's repairs and candidate swaps
 //                                         (build_with_swaps), rebuild_with_candidate
 //
