@@ -5,12 +5,18 @@
 #include <cmath>
 
 #include "core/common/format.h"
+#include "core/infer/compose_sketch.h"
 #include "core/infer/fine_refine.h"
 #include "core/infer/through_holes.h"
+#include "core/model/model_repair.h"
 #include "core/sketch/solver.h"
 
 namespace prismcad {
 namespace {
+
+// Voxels: a merged hole closer than this to another loop of its sketch touches it (as fine_refine's
+// exact moves).
+constexpr double kHoleClearance = 0.05;
 
 // A hole in the recipe frame: its axis, its centre in that axis's (u, v) (profile_axes), its radius and
 // extent along the axis, voxel units.
@@ -20,7 +26,18 @@ struct Hole {
   double radius = 0;
   double lo = 0, hi = 0;
   const char* source = "";
+  double lo0 = 0, hi0 = 0;  // the extent before its open ends were carried past the faces
 };
+
+// A prefix "holeK_" no dimension of `s` starts with (compose_sketch.h merge_hole_sketch).
+std::string free_hole_prefix(const Sketch& s) {
+  for (int k = 1;; ++k) {
+    const std::string prefix = "hole" + std::to_string(k) + "_";
+    bool used = false;
+    for (const Dimension& d : s.dimensions) used = used || d.name.rfind(prefix, 0) == 0;
+    if (!used) return prefix;
+  }
+}
 
 // Cells of one disc, recipe frame: those whose centres lie within `r` of the hole's axis, with their
 // centres along it in [lo, hi].
@@ -169,11 +186,71 @@ Expected<HoleFeatureReport> add_hole_features(ParametricModel& m, const FineOccu
       const DiscCount beyond = cells.disc(hole, inner, a, b);
       return beyond.cells == 0 || double(beyond.input_empty) >= opt.empty_share * double(beyond.cells);
     };
+    hole.lo0 = hole.lo;
+    hole.hi0 = hole.hi;
     if (open(hole.hi, hole.hi + opt.open_end)) hole.hi += opt.open_end;
     if (open(hole.lo - opt.open_end, hole.lo)) hole.lo -= opt.open_end;
     missing.push_back(hole);
   }
   if (missing.empty()) return rep;
+
+  // A hole that runs from one plane of a recipe extrusion along its axis to the other, through a
+  // sketch of it that adds material there, is a hole of that sketch (as the designer drew it, in the
+  // plate's sketch): merged into it (compose_sketch.h), the sketch's holes at once, kept when the fine
+  // IoU rises and no two loops come to touch.
+  if (opt.into_sketches) {
+    const size_t rows = m.recipe_extrusions();
+    std::vector<bool> merged(missing.size(), false);
+    for (size_t e = 0; e < rows; ++e) {
+      ModelExtrusion& x = m.extrusions[e];
+      if (x.op != BoolOp::New && x.op != BoolOp::Join) continue;
+      for (size_t si = 0; si < x.sketches.size(); ++si) {
+        const Profile before = x.sketches[si].placed_profile();
+        std::vector<size_t> mine;
+        for (size_t i = 0; i < missing.size(); ++i) {
+          const Hole& hole = missing[i];
+          if (merged[i] || hole.axis != x.axis || std::abs(hole.lo0 - x.start) > opt.plane_tolerance ||
+              std::abs(hole.hi0 - x.end) > opt.plane_tolerance || !point_in_profile(before, hole.centre))
+            continue;
+          mine.push_back(i);
+        }
+        if (mine.empty()) continue;
+        ModelSketch s = x.sketches[si];
+        bool ok = true;
+        for (size_t i : mine) {
+          auto c = circle_sketch(missing[i].centre, missing[i].radius);
+          if (!c) return c.error().context("hole features");
+          auto ms = merge_hole_sketch(s, *c, free_hole_prefix(s.sketch));
+          if (!ms) {
+            ok = false;
+            break;
+          }
+          s = std::move(*ms);
+        }
+        if (!ok || (profile_contact(before, kHoleClearance).empty() && !profile_contact(s.placed_profile(), kHoleClearance).empty()))
+          continue;
+        ParametricModel trial = m;
+        trial.extrusions[e].sketches[si] = s;
+        auto v = FineModelVoxelizer::create(trial, fine);
+        if (!v) return v.error().context("hole features");
+        const double iou = v->iou();
+        if (!(iou > rep.iou_after)) continue;
+        rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + s.template_name + "): " +
+                              std::to_string(mine.size()) + " hole(s) of " + missing[mine[0]].source + " merged in (diameter " +
+                              format_sig(2 * missing[mine[0]].radius, 4) + " voxels" + (mine.size() > 1 ? " and others" : "") +
+                              "): fine IoU " + format_sig(rep.iou_after, 6) + " -> " + format_sig(iou, 6));
+        m = std::move(trial);
+        rep.iou_after = iou;
+        rep.holes += int(mine.size());
+        rep.merged += int(mine.size());
+        for (size_t i : mine) merged[i] = true;
+      }
+    }
+    std::vector<Hole> rest;
+    for (size_t i = 0; i < missing.size(); ++i)
+      if (!merged[i]) rest.push_back(missing[i]);
+    missing = std::move(rest);
+  }
 
   // One cut per axis and extent, the largest groups first; each kept when the fine IoU rises.
   std::vector<std::vector<Hole>> groups;

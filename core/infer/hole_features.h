@@ -15,8 +15,12 @@
 //  * an end of the hole that opens onto empty input (the part's face, a counterbore's floor seen from
 //    the narrower hole) is carried open_end voxels past it, so the cut leaves no skin; an end with
 //    material beyond (a blind hole's floor) stays where the cylinder ends;
-//  * missing holes along one axis with one extent are one cut extrusion, a "circle" sketch (one
-//    diameter dimension) per hole;
+//  * a missing hole that runs from one plane of a recipe extrusion along its axis to the other, through
+//    a sketch of it that adds material there (a hole a voxel across the profiles dropped as a speck), is
+//    merged into that sketch as a hole loop (compose_sketch.h): the sketch's holes at once, kept when
+//    the fine IoU rises and no two loops come to touch;
+//  * the other missing holes along one axis with one extent are one cut extrusion, a "circle" sketch
+//    (one diameter dimension) per hole;
 //  * a cut is kept when the fine IoU with the input rises.
 
 #include <string>
@@ -35,10 +39,16 @@ struct HoleFeatureOptions {
   double filled_share = 0.5;      ///< the model fills at least this share of the hole's disc cells
   double empty_share = 0.9;       ///< the input leaves at least this share of them empty
   double open_end = 1.0;          ///< voxels: an end that opens onto empty input is carried this far
+  /// A hole that runs from one plane of a recipe extrusion along its axis to the other (each within
+  /// plane_tolerance voxels), through a sketch of it that adds material there, is merged into that
+  /// sketch as a hole loop instead (the designer's plate with its holes).
+  bool into_sketches = true;
+  double plane_tolerance = 0.25;
 };
 
 struct HoleFeatureReport {
   int holes = 0;     ///< circles added
+  int merged = 0;    ///< of them, merged into a sketch of the recipe (into_sketches)
   int features = 0;  ///< cut extrusions added
   double iou_before = 0, iou_after = 0;  ///< fine IoU with the input
   std::vector<std::string> changes;      ///< one line per cut added

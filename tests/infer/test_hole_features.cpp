@@ -68,6 +68,45 @@ TEST(HoleFeatures, AThroughHoleAlongAnotherAxisBecomesACut) {
   EXPECT_DOUBLE_EQ(v->iou(), rep->iou_after);
 }
 
+TEST(HoleFeatures, AHoleThroughThePlateAlongItsAxisGoesIntoItsSketch) {
+  // A hole of radius 1 through the plate along z (the recipe's own axis), which the model lacks (a hole
+  // the profiles dropped as a speck): a hole loop of the plate's sketch, not a feature.
+  FineOccupancy fine = plate_cells(false);
+  const double h = fine.cell();
+  for (int i = 0; i < fine.n; ++i)
+    for (int j = 0; j < fine.n; ++j)
+      if (std::hypot((i + 0.5) * h - 20.0, (j + 0.5) * h - 30.0) < 1.0)
+        for (int k = 0; k < fine.n; ++k) fine.set(i, j, k, false);
+  ParametricModel m = plate_model();
+  auto rep = add_hole_features(m, fine);
+  ASSERT_TRUE(rep) << rep.error().message;
+  EXPECT_EQ(rep->features, 0);
+  EXPECT_EQ(rep->holes, 1);
+  EXPECT_EQ(rep->merged, 1);
+  EXPECT_GT(rep->iou_after, rep->iou_before);
+  ASSERT_EQ(m.extrusions.size(), 1u);
+  EXPECT_TRUE(validate_model(m));
+  const Profile p = m.extrusions[0].sketches[0].placed_profile();
+  ASSERT_EQ(p.loops.size(), 2u);
+  ASSERT_EQ(p.loops[1].size(), 1u);
+  EXPECT_EQ(p.loops[1][0].kind, CurveKind::Circle);
+  EXPECT_NEAR(p.loops[1][0].center.x, 20.0, 0.05);
+  EXPECT_NEAR(p.loops[1][0].center.y, 30.0, 0.05);
+  EXPECT_NEAR(p.loops[1][0].radius, 1.0, 0.1);
+  // Its dimensions are the sketch's, named as a merged hole's.
+  bool named = false;
+  for (const Dimension& d : m.extrusions[0].sketches[0].sketch.dimensions) named = named || d.name == "hole1_diameter";
+  EXPECT_TRUE(named);
+  // Off: a cut of its own.
+  ParametricModel c = plate_model();
+  HoleFeatureOptions apart;
+  apart.into_sketches = false;
+  auto cut = add_hole_features(c, fine, apart);
+  ASSERT_TRUE(cut);
+  EXPECT_EQ(cut->features, 1);
+  EXPECT_EQ(c.extrusions.size(), 2u);
+}
+
 TEST(HoleFeatures, NothingWhereTheModelHasTheHoleOrTheInputHasNone) {
   {
     // The model has the hole already (a recipe E cut along x).
