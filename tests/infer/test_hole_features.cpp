@@ -36,6 +36,16 @@ ParametricModel plate_model() {
   return m;
 }
 
+// `loop` is one circle about `centre` (within 0.05 voxel) of `radius` (within 0.1: the disc of the
+// cells' footprint).
+void expect_circle(const Loop2& loop, Vec2d centre, double radius) {
+  ASSERT_EQ(loop.size(), 1u);
+  EXPECT_EQ(loop[0].kind, CurveKind::Circle);
+  EXPECT_NEAR(loop[0].center.x, centre.x, 0.05);
+  EXPECT_NEAR(loop[0].center.y, centre.y, 0.05);
+  EXPECT_NEAR(loop[0].radius, radius, 0.1);
+}
+
 TEST(HoleFeatures, AThroughHoleAlongAnotherAxisBecomesACut) {
   const FineOccupancy fine = plate_cells(true);
   ParametricModel m = plate_model();
@@ -56,12 +66,8 @@ TEST(HoleFeatures, AThroughHoleAlongAnotherAxisBecomesACut) {
   EXPECT_EQ(x.sketches[0].template_name, "circle");
   const Profile p = x.sketches[0].placed_profile();
   ASSERT_EQ(p.loops.size(), 1u);
-  ASSERT_EQ(p.loops[0].size(), 1u);
-  EXPECT_EQ(p.loops[0][0].kind, CurveKind::Circle);
   // Along x, (u, v) = (y, z); the disc of the footprint's area is within a cell of the hole's.
-  EXPECT_NEAR(p.loops[0][0].center.x, 32.0, 0.05);
-  EXPECT_NEAR(p.loops[0][0].center.y, 15.0, 0.05);
-  EXPECT_NEAR(p.loops[0][0].radius, 3.0, 0.1);
+  expect_circle(p.loops[0], {32.0, 15.0}, 3.0);
   // Its IoU with the input is the voxelizer's.
   auto v = FineModelVoxelizer::create(m, fine);
   ASSERT_TRUE(v);
@@ -88,11 +94,7 @@ TEST(HoleFeatures, AHoleThroughThePlateAlongItsAxisGoesIntoItsSketch) {
   EXPECT_TRUE(validate_model(m));
   const Profile p = m.extrusions[0].sketches[0].placed_profile();
   ASSERT_EQ(p.loops.size(), 2u);
-  ASSERT_EQ(p.loops[1].size(), 1u);
-  EXPECT_EQ(p.loops[1][0].kind, CurveKind::Circle);
-  EXPECT_NEAR(p.loops[1][0].center.x, 20.0, 0.05);
-  EXPECT_NEAR(p.loops[1][0].center.y, 30.0, 0.05);
-  EXPECT_NEAR(p.loops[1][0].radius, 1.0, 0.1);
+  expect_circle(p.loops[1], {20.0, 30.0}, 1.0);
   // Its dimensions are the sketch's, named as a merged hole's.
   bool named = false;
   for (const Dimension& d : m.extrusions[0].sketches[0].sketch.dimensions) named = named || d.name == "hole1_diameter";
