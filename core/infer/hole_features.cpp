@@ -239,7 +239,7 @@ Expected<HoleFeatureReport> add_hole_features(ParametricModel& m, const FineOccu
                               std::to_string(mine.size()) + " hole(s) of " + missing[mine[0]].source + " merged in (diameter " +
                               format_sig(2 * missing[mine[0]].radius, 4) + " voxels" + (mine.size() > 1 ? " and others" : "") +
                               "): fine IoU " + format_sig(rep.iou_after, 6) + " -> " + format_sig(iou, 6));
-        m = std::move(trial);
+        x.sketches[si] = std::move(s);  // in place: `x` refers into m.extrusions
         rep.iou_after = iou;
         rep.holes += int(mine.size());
         rep.merged += int(mine.size());

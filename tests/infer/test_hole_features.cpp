@@ -109,6 +109,37 @@ TEST(HoleFeatures, AHoleThroughThePlateAlongItsAxisGoesIntoItsSketch) {
   EXPECT_EQ(c.extrusions.size(), 2u);
 }
 
+TEST(HoleFeatures, EachSketchOfAnExtrusionTakesItsOwnHole) {
+  // Two plates side by side in one extrusion ([12, 30] and [34, 52] along x), a hole of radius 1
+  // through each along z.
+  FineOccupancy fine(256);
+  const double h = fine.cell();
+  for (int i = 0; i < fine.n; ++i)
+    for (int j = 0; j < fine.n; ++j)
+      for (int k = 0; k < fine.n; ++k) {
+        const double x = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
+        if (y < 17 || y > 47 || z < 10 || z > 20 || !((x > 12 && x < 30) || (x > 34 && x < 52))) continue;
+        if (std::hypot(x - 20, y - 30) < 1.0 || std::hypot(x - 44, y - 30) < 1.0) continue;
+        fine.set(i, j, k);
+      }
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 10, 20,
+                                       {fx::at_corner(fx::sketch("rectangle", {{"width", 18}, {"height", 30}}), 12, 17),
+                                        fx::at_corner(fx::sketch("rectangle", {{"width", 18}, {"height", 30}}), 34, 17)}));
+  auto rep = add_hole_features(m, fine);
+  ASSERT_TRUE(rep) << rep.error().message;
+  EXPECT_EQ(rep->merged, 2);
+  EXPECT_EQ(rep->features, 0);
+  ASSERT_EQ(m.extrusions.size(), 1u);
+  ASSERT_EQ(m.extrusions[0].sketches.size(), 2u);
+  const Profile a = m.extrusions[0].sketches[0].placed_profile(), b = m.extrusions[0].sketches[1].placed_profile();
+  ASSERT_EQ(a.loops.size(), 2u);
+  ASSERT_EQ(b.loops.size(), 2u);
+  expect_circle(a.loops[1], {20.0, 30.0}, 1.0);
+  expect_circle(b.loops[1], {44.0, 30.0}, 1.0);
+}
+
 TEST(HoleFeatures, NothingWhereTheModelHasTheHoleOrTheInputHasNone) {
   {
     // The model has the hole already (a recipe E cut along x).
