@@ -363,10 +363,6 @@ std::vector<AxisFace> recipe_faces(const FineOccupancy& fine, const Orientation&
   return out;
 }
 
-/// Loops closer than this (voxels) touch: the clearance the model repair keeps between them
-/// (model_repair.h LoopRepairOptions::clearance).
-constexpr double kContactClearance = 0.05;
-
 /// The moves of a sketch's `loops` loops all at once (`find(-1)`, applied by `apply`, which says
 /// whether it kept them); where that is refused, each loop's (`find(l)`) on its own, when they are not
 /// all of them.
@@ -514,7 +510,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
                                 ? to_recipe_frame(*canonical_sdf, m.orientation)
                                 : Grid3f();
   const LoopChoiceOptions lc;
-  if (m.recipe >= 0 && m.recipe < recipe_count() && m.has_hole_features())
+  if (m.has_hole_features())
     return Error(ErrorKind::InvalidValue, "fine refinement: the model has hole features; refine it before they are added");
   auto created = FineModelVoxelizer::create(m, fine);
   if (!created) return created.error().context("fine refinement");
@@ -848,9 +844,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           auto r = move_sketch_arcs(x.sketches[si], matches, h, &moved, &rep.evaluations);
           // A loop moved onto a cylinder that is another feature's can come to touch the loop beside
           // it, which the face would not survive: such a move is refused.
-          if (!r || (profile_contact(x.sketches[si].placed_profile(), kContactClearance).empty() &&
-                     !profile_contact(r->placed_profile(), kContactClearance).empty()))
-            return false;
+          if (!r || comes_to_touch(x.sketches[si].placed_profile(), r->placed_profile())) return false;
           if (!guarded_swap(x.sketches[si], *r)) return false;
           vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
           moved_all += moved;

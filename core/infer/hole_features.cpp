@@ -14,10 +14,6 @@
 namespace prismcad {
 namespace {
 
-// Voxels: a merged hole closer than this to another loop of its sketch touches it (as fine_refine's
-// exact moves).
-constexpr double kHoleClearance = 0.05;
-
 // A hole in the recipe frame: its axis, its centre in that axis's (u, v) (profile_axes), its radius and
 // extent along the axis, voxel units.
 struct Hole {
@@ -51,52 +47,30 @@ class Cells {
 
   DiscCount disc(const Hole& hole, double r, double lo, double hi) const {
     DiscCount c;
-    const auto [au, av] = profile_axes(hole.axis);
-    const int a = int(hole.axis);
     const int w0 = std::max(0, int(std::ceil(lo / h_ - 0.5))), w1 = std::min(n_ - 1, int(std::floor(hi / h_ - 0.5)));
-    const int u0 = std::max(0, int(std::floor((hole.centre.x - r) / h_))), u1 = std::min(n_ - 1, int(std::ceil((hole.centre.x + r) / h_)));
-    const int v0 = std::max(0, int(std::floor((hole.centre.y - r) / h_))), v1 = std::min(n_ - 1, int(std::ceil((hole.centre.y + r) / h_)));
-    int q[3] = {0, 0, 0};
-    for (int iu = u0; iu <= u1; ++iu)
-      for (int iv = v0; iv <= v1; ++iv) {
-        const double du = (iu + 0.5) * h_ - hole.centre.x, dv = (iv + 0.5) * h_ - hole.centre.y;
-        if (du * du + dv * dv > r * r) continue;
-        q[int(au)] = iu;
-        q[int(av)] = iv;
-        for (int w = w0; w <= w1; ++w) {
-          q[a] = w;
-          ++c.cells;
-          c.model += model_.at(q[0], q[1], q[2]);
-          c.input_empty += !in_.at(q[0], q[1], q[2]);
-        }
+    columns(hole, 0.0, r, [&](int* q, int a) {
+      for (int w = w0; w <= w1; ++w) {
+        q[a] = w;
+        ++c.cells;
+        c.model += model_.at(q[0], q[1], q[2]);
+        c.input_empty += !in_.at(q[0], q[1], q[2]);
       }
+    });
     return c;
   }
 
   // The extent along the hole's axis of the input's cells in the ring from r to 2 r about it: the
   // wall a through hole runs through. {1, 0} when the ring is empty.
   std::pair<double, double> wall(const Hole& hole) const {
-    const auto [au, av] = profile_axes(hole.axis);
-    const int a = int(hole.axis);
-    const double r = hole.radius, R = 2 * hole.radius + h_;
-    const int u0 = std::max(0, int(std::floor((hole.centre.x - R) / h_))), u1 = std::min(n_ - 1, int(std::ceil((hole.centre.x + R) / h_)));
-    const int v0 = std::max(0, int(std::floor((hole.centre.y - R) / h_))), v1 = std::min(n_ - 1, int(std::ceil((hole.centre.y + R) / h_)));
     int lo = n_, hi = -1;
-    int q[3] = {0, 0, 0};
-    for (int iu = u0; iu <= u1; ++iu)
-      for (int iv = v0; iv <= v1; ++iv) {
-        const double du = (iu + 0.5) * h_ - hole.centre.x, dv = (iv + 0.5) * h_ - hole.centre.y;
-        const double d2 = du * du + dv * dv;
-        if (d2 < r * r || d2 > R * R) continue;
-        q[int(au)] = iu;
-        q[int(av)] = iv;
-        for (int w = 0; w < n_; ++w) {
-          q[a] = w;
-          if (!in_.at(q[0], q[1], q[2])) continue;
-          lo = std::min(lo, w);
-          hi = std::max(hi, w);
-        }
+    columns(hole, hole.radius, 2 * hole.radius + h_, [&](int* q, int a) {
+      for (int w = 0; w < n_; ++w) {
+        q[a] = w;
+        if (!in_.at(q[0], q[1], q[2])) continue;
+        lo = std::min(lo, w);
+        hi = std::max(hi, w);
       }
+    });
     if (hi < lo) return {1, 0};
     return {lo * h_, (hi + 1) * h_};
   }
@@ -104,6 +78,25 @@ class Cells {
   double cell() const { return h_; }
 
  private:
+  // Calls f(q, a) for each column along the hole's axis whose centre lies from r0 to r1 of it: q the
+  // cell's coordinates with the two across the axis set, a the axis (f sets q[a]).
+  template <typename F>
+  void columns(const Hole& hole, double r0, double r1, const F& f) const {
+    const auto [au, av] = profile_axes(hole.axis);
+    const int u0 = std::max(0, int(std::floor((hole.centre.x - r1) / h_))), u1 = std::min(n_ - 1, int(std::ceil((hole.centre.x + r1) / h_)));
+    const int v0 = std::max(0, int(std::floor((hole.centre.y - r1) / h_))), v1 = std::min(n_ - 1, int(std::ceil((hole.centre.y + r1) / h_)));
+    int q[3] = {0, 0, 0};
+    for (int iu = u0; iu <= u1; ++iu)
+      for (int iv = v0; iv <= v1; ++iv) {
+        const double du = (iu + 0.5) * h_ - hole.centre.x, dv = (iv + 0.5) * h_ - hole.centre.y;
+        const double d2 = du * du + dv * dv;
+        if (d2 < r0 * r0 || d2 > r1 * r1) continue;
+        q[int(au)] = iu;
+        q[int(av)] = iv;
+        f(q, int(hole.axis));
+      }
+  }
+
   const FineOccupancy& in_;
   const FineOccupancy& model_;
   int n_;
@@ -227,8 +220,7 @@ Expected<HoleFeatureReport> add_hole_features(ParametricModel& m, const FineOccu
           }
           s = std::move(*ms);
         }
-        if (!ok || (profile_contact(before, kHoleClearance).empty() && !profile_contact(s.placed_profile(), kHoleClearance).empty()))
-          continue;
+        if (!ok || comes_to_touch(before, s.placed_profile())) continue;
         ParametricModel trial = m;
         trial.extrusions[e].sketches[si] = s;
         auto v = FineModelVoxelizer::create(trial, fine);

@@ -422,7 +422,7 @@ double search_planes(ParametricModel& m, ModelVoxelizer& vox, const PlaneGroups&
 
 Expected<RefineReport> refine_model(ParametricModel& m, const Grid3f& canonical_sdf, const RefineOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (m.recipe >= 0 && m.recipe < recipe_count() && m.has_hole_features())
+  if (m.has_hole_features())
     return Error(ErrorKind::InvalidValue, "refine: the model has hole features; refine it before they are added");
   auto created = ModelVoxelizer::create(m, canonical_sdf);
   if (!created) return created.error().context("refine");

@@ -338,6 +338,10 @@ std::string profile_contact(const Profile& p, double tol) {
   return {};
 }
 
+bool comes_to_touch(const Profile& before, const Profile& after, double tol) {
+  return profile_contact(before, tol).empty() && !profile_contact(after, tol).empty();
+}
+
 RepairReport repair_sketch_loops(ModelSketch& s, const std::string& where, const LoopRepairOptions& opt) {
   RepairReport rep;
   std::vector<Loop2>& loops = s.profile.loops;

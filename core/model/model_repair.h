@@ -71,6 +71,11 @@ struct LoopRepairOptions {
   bool drop_uncleared_holes = true;  ///< drop a hole still touching after max_tries (else report, clean=false)
 };
 
+/// True when `after` has a contact problem (profile_contact) that `before` does not: a change of a
+/// sketch (a loop moved onto a cylinder, a hole merged in) that makes two loops touch; `tol` the loop
+/// repair's clearance unless given.
+bool comes_to_touch(const Profile& before, const Profile& after, double tol = LoopRepairOptions().clearance);
+
 /// Changes loop `l` of `s` to `target` through the sketch: the length values (driving dimensions and
 /// fixed lengths) that move loop l and no other loop are solved for (starting from their values times
 /// `scale_guess`), so that the solved loop equals `target` within 1e-7 of the profile's size. On success

@@ -75,7 +75,8 @@ struct ParametricModel {
   const Recipe& recipe_row() const { return recipe_at(recipe); }
   /// The number of the recipe's own extrusions (recipe in range); the rest are hole features.
   size_t recipe_extrusions() const { return size_t(recipe_at(recipe).num_extrusions()); }
-  bool has_hole_features() const { return extrusions.size() > recipe_extrusions(); }
+  /// False for a recipe out of range (validate_model refuses that model).
+  bool has_hole_features() const { return recipe >= 0 && recipe < recipe_count() && extrusions.size() > recipe_extrusions(); }
 };
 
 /// Options of validate_model.
