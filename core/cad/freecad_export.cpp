@@ -496,11 +496,38 @@ std::string plus_mm(double v) {
 // Circles that coincide exactly across extrusions along one axis (design_intent.h: a bore concentric
 // with a boss, a through hole's two circles): the later sketch's anchor follows the earlier circle's
 // centre by expressions, and a through hole's later diameter follows the earlier one.
-std::string cross_bindings(const std::vector<WrittenSketch>& ws) {
+// Binds the size of circle cx of X to that of circle cy of Y: the constraint driving X's diameter (or
+// radius) follows Y's by an expression (2 * or / 2 between a diameter and a radius); Y's constraint is
+// named first when its dimension has none (`referenced` holds the names added, "<object><name>").
+// False, with nothing written, when either size is not a constraint of its own.
+bool bind_size(std::ostream& os, const WrittenSketch& X, size_t cx, const WrittenSketch& Y, size_t cy,
+               std::set<std::string>& referenced) {
+  const int kx = size_constraint(X.ms->sketch, cx), ky = size_constraint(Y.ms->sketch, cy);
+  if (kx < 0 || ky < 0 || !X.cons_of.count(size_t(kx)) || !Y.cons_of.count(size_t(ky))) return false;
+  const Constraint& ckx = X.ms->sketch.constraints[size_t(kx)];
+  const Constraint& cky = Y.ms->sketch.constraints[size_t(ky)];
+  std::string name;
+  if (!cky.dimension.empty()) {
+    name = Y.prefix + identifier(cky.dimension);
+  } else {
+    name = Y.prefix + "diameter_" + identifier(Y.ms->sketch.entity_name(CircleId(int32_t(cy))));
+    if (!referenced.count(Y.object + name)) {
+      referenced.insert(Y.object + name);
+      os << Y.var << ".renameConstraint(" << Y.cons_of.at(size_t(ky)) << ", " << py_str(name) << ")\n";
+    }
+  }
+  const bool xd = ckx.kind == ConstraintKind::Diameter, yd = cky.kind == ConstraintKind::Diameter;
+  std::string expr = Y.object + ".Constraints." + name;
+  if (xd && !yd) expr = "2 * " + expr;
+  if (!xd && yd) expr = expr + " / 2";
+  os << X.var << ".setExpression('Constraints[" << X.cons_of.at(size_t(kx)) << "]', " << py_str(expr) << ")\n";
+  return true;
+}
+
+std::string cross_bindings(const std::vector<WrittenSketch>& ws, std::set<std::string>& referenced) {
   const std::vector<WrittenCircle> cs = written_circles(ws);
   std::ostringstream os;
   std::set<size_t> bound_anchor;
-  std::set<std::string> referenced;
   for (const WrittenCircle& x : cs) {
     const WrittenSketch& X = ws[x.sketch];
     for (const WrittenCircle& y : cs) {
@@ -548,30 +575,8 @@ std::string cross_bindings(const std::vector<WrittenSketch>& ws) {
         }
       }
       // Diameter of a through hole.
-      if (through) {
-        const int kx = size_constraint(X.ms->sketch, x.circle), ky = size_constraint(Y.ms->sketch, y.circle);
-        if (kx < 0 || ky < 0 || !X.cons_of.count(size_t(kx)) || !Y.cons_of.count(size_t(ky))) {
-          os << "#   (the diameter of " << xn << " is not driven by a constraint of its own: not bound)\n";
-        } else {
-          const Constraint& ckx = X.ms->sketch.constraints[size_t(kx)];
-          const Constraint& cky = Y.ms->sketch.constraints[size_t(ky)];
-          std::string name;
-          if (!cky.dimension.empty()) {
-            name = Y.prefix + identifier(cky.dimension);
-          } else {
-            name = Y.prefix + "diameter_" + identifier(yn);
-            if (!referenced.count(Y.object + name)) {
-              referenced.insert(Y.object + name);
-              os << Y.var << ".renameConstraint(" << Y.cons_of.at(size_t(ky)) << ", " << py_str(name) << ")\n";
-            }
-          }
-          const bool xd = ckx.kind == ConstraintKind::Diameter, yd = cky.kind == ConstraintKind::Diameter;
-          std::string expr = Y.object + ".Constraints." + name;
-          if (xd && !yd) expr = "2 * " + expr;
-          if (!xd && yd) expr = expr + " / 2";
-          os << X.var << ".setExpression('Constraints[" << X.cons_of.at(size_t(kx)) << "]', " << py_str(expr) << ")\n";
-        }
-      }
+      if (through && !bind_size(os, X, x.circle, Y, y.circle, referenced))
+        os << "#   (the diameter of " << xn << " is not driven by a constraint of its own: not bound)\n";
       break;  // one source per circle
     }
   }
@@ -584,26 +589,20 @@ std::string cross_bindings(const std::vector<WrittenSketch>& ws) {
 // Hole features (the extrusions from `first_feature` on, core/infer/hole_features.h): one sketch per
 // hole, so holes of one size in one feature are equal by an expression: the first one's diameter drives
 // the others'.
-std::string equal_hole_bindings(const std::vector<WrittenSketch>& ws, size_t first_feature) {
+std::string equal_hole_bindings(const std::vector<WrittenSketch>& ws, size_t first_feature, std::set<std::string>& referenced) {
   std::ostringstream os;
   for (size_t i = 0; i < ws.size(); ++i) {
     const WrittenSketch& X = ws[i];
     if (X.extrusion < first_feature || X.ms->sketch.circles.size() != 1) continue;
     const double rx = X.ms->sketch.circles[0].radius * X.k;
-    const int kx = size_constraint(X.ms->sketch, 0);
-    if (kx < 0 || !X.cons_of.count(size_t(kx))) continue;
     for (size_t j = 0; j < i; ++j) {
       const WrittenSketch& Y = ws[j];
       if (Y.extrusion != X.extrusion || Y.ms->sketch.circles.size() != 1) continue;
       const double ry = Y.ms->sketch.circles[0].radius * Y.k;
-      const int ky = size_constraint(Y.ms->sketch, 0);
-      if (ky < 0 || !Y.cons_of.count(size_t(ky)) || std::fabs(rx - ry) > 1e-6 * std::max(rx, ry)) continue;
-      const Constraint& ckx = X.ms->sketch.constraints[size_t(kx)];
-      const Constraint& cky = Y.ms->sketch.constraints[size_t(ky)];
-      if (cky.dimension.empty() || ckx.kind != cky.kind) break;
-      os << "# " << X.object << "'s hole is " << Y.object << "'s size\n"
-         << X.var << ".setExpression('Constraints[" << X.cons_of.at(size_t(kx)) << "]', "
-         << py_str(Y.object + ".Constraints." + Y.prefix + identifier(cky.dimension)) << ")\n";
+      if (std::fabs(rx - ry) > 1e-6 * std::max(rx, ry)) continue;
+      std::ostringstream bind;
+      if (!bind_size(bind, X, 0, Y, 0, referenced)) continue;
+      os << "# " << X.object << "'s hole is " << Y.object << "'s size\n" << bind.str();
       break;
     }
   }
@@ -731,7 +730,9 @@ Expected<std::string> freecad_script(const ParametricModel& m, const FreeCadExpo
       prev = b;
     }
   }
-  os << cross_bindings(written) << equal_hole_bindings(written, rec.extrusions.size());
+  std::set<std::string> referenced;  // reference constraints and names the bindings add
+  os << cross_bindings(written, referenced);
+  os << equal_hole_bindings(written, rec.extrusions.size(), referenced);
   os << "\nresult = " << prev << "\n";
   if (opt.fillet_radius > 0 && !opt.fillet_points.empty()) {
     os << "\n# Fillets: the convex edges the rounded input shows round (prismcad --fillets). Edit fillet_r and\n"
