@@ -396,13 +396,17 @@ Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_s
   for (RankedHead& p : ranking.pairs)
     if (!p.synthesized) p.synthesis_bits = bits_of[pair_symmetry_key(p.result.recipe, p.result.orient)];
   std::vector<SynthesizedPair> out;
-  bool have_single = false;  // a class taken whose profiles make one extrusion
+  // A single extrusion (recipe A) taken. A class of another recipe whose profiles happen to make one
+  // extrusion (a cut with an empty profile) does not count: fitted, it takes the input's profile for
+  // every extrusion of its recipe (a plate's hole becomes a cut of its own), so it is no single
+  // extrusion once fitted.
+  bool have_single = false;
   for (const PairSynthesis& s : *scored) {
     const bool full = int(out.size()) >= std::max(0, opt.synthesis_pairs);
     if (full && (have_single || !opt.synthesis_single)) break;
     if (s.same_as >= 0) continue;
     // Past the synthesis_pairs best: only the best single extrusion (ReconstructOptions::synthesis_single).
-    if (full && s.extrusions != 1) continue;
+    if (full && s.recipe != 0) continue;
     // A pair that explains the input exactly as well with as many extrusions and loops as one taken
     // already is the same explanation (B and D for a boss that D starts at the base's start): fitted
     // once. A single extrusion (recipe A) along another input axis is not: a box is one rectangle
@@ -440,7 +444,7 @@ Expected<std::vector<SynthesizedPair>> synthesis_pairs(const Grid3f& canonical_s
     }
     ranking.pairs.push_back(std::move(h));
     out.push_back({int(ranking.pairs.size()) - 1, s.fit, s.errors, s.extrusions, s.loops, z_axis, s.recipe});
-    have_single = have_single || s.extrusions == 1;
+    have_single = have_single || s.recipe == 0;
   }
   return out;
 }
