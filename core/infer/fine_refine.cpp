@@ -807,34 +807,78 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
       if (cyls.empty()) continue;
       const int turn = x.op == BoolOp::Cut ? -1 : 1;
       const double depth = x.end - x.start;
+      auto overlaps = [&](const AxisCylinder& f) { return std::min(f.hi, x.end) - std::max(f.lo, x.start) > 0.25 * std::min(depth, f.hi - f.lo); };
+      // The input's face for an arc or circle of a placed profile: the nearest cylinder that bends the
+      // same way, overlaps the extrusion and covers the arc; null when none, or when the arc is on it
+      // already.
+      auto face_of = [&](const Curve2& cv) -> const AxisCylinder* {
+        if (cv.kind == CurveKind::Line || !(cv.radius > 0)) return nullptr;
+        // Material on the left of the traversal: a counter-clockwise arc bends round it (convex).
+        const int sign = (cv.sweep > 0 ? 1 : -1) * turn;
+        const double sweep = std::min(std::abs(cv.sweep), 2 * M_PI);
+        const AxisCylinder* pick = nullptr;
+        double pick_cost = 0;
+        for (const AxisCylinder& f : cyls) {
+          const double dc = norm(Vec2d{f.a, f.b} - cv.center), dr = std::abs(f.radius - cv.radius);
+          if (f.sign != sign || dc > std::max(0.5, opt.exact_arc_centre * cv.radius) || dr > opt.exact_arc_radius * cv.radius ||
+              f.turn < opt.exact_arc_turn * sweep || !overlaps(f))
+            continue;
+          if (!pick || dc + dr < pick_cost) {
+            pick = &f;
+            pick_cost = dc + dr;
+          }
+        }
+        return pick && pick_cost > 1e-9 ? pick : nullptr;
+      };
       for (size_t si = 0; si < x.sketches.size(); ++si) {
-        if (x.sketches[si].sketch.family == polygon_family()) continue;
+        if (x.sketches[si].sketch.family == polygon_family()) {
+          // A polygon's outline (its holes stay): a trial sketch is kept when no two loops come to
+          // touch, the guard allows it and the fine IoU does not fall by more than
+          // polygon_arc_max_loss (an arc on a face of another feature along the axis).
+          auto keep = [&](Expected<ModelSketch>& trial, int count, const std::string& what) {
+            if (!trial || comes_to_touch(x.sketches[si].placed_profile(), trial->placed_profile()) || !guarded_swap(x.sketches[si], *trial))
+              return;
+            const double before = vox.iou();
+            vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+            if (vox.iou() < before - opt.polygon_arc_max_loss) {
+              std::swap(x.sketches[si], *trial);
+              vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+              return;
+            }
+            rep.exact_arcs += count;
+            rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (polygon): " +
+                                  std::to_string(count) + " " + what);
+          };
+          // Runs of its corners that trace a face where the tracing found no arc become arcs of the
+          // face's circle (polygon_sketch.h polygon_arcs_onto_faces).
+          std::vector<PolygonFace> faces;
+          for (const AxisCylinder& f : cyls)
+            if (overlaps(f)) faces.push_back({Vec2d{f.a, f.b}, f.radius, f.turn, f.sign * turn});
+          if (opt.exact_polygon_arcs && !faces.empty()) {
+            int made = 0;
+            auto r = polygon_arcs_onto_faces(x.sketches[si], faces, opt.exact_arc_tangent, PolygonSketchOptions{}, &made);
+            keep(r, made, "runs of corners made arcs of exact cylinders");
+          }
+          // Its arcs go onto the faces that are the fillets of the edges beside them
+          // (polygon_sketch.h move_polygon_arcs).
+          const Profile p0 = x.sketches[si].placed_profile();
+          std::vector<PolygonArcMove> matches;
+          for (size_t c = 0; !p0.loops.empty() && c < p0.loops[0].size(); ++c)
+            if (const AxisCylinder* f = face_of(p0.loops[0][c])) matches.push_back({c, Vec2d{f->a, f->b}, f->radius});
+          if (!matches.empty()) {
+            int moved = 0;
+            auto r = move_polygon_arcs(x.sketches[si], matches, opt.exact_arc_tangent, &moved);
+            keep(r, moved, "outline arcs onto exact cylinders");
+          }
+          continue;
+        }
         auto find_matches = [&](long only) {
           const Profile p0 = x.sketches[si].placed_profile();
           std::vector<SketchArcMove> matches;
           for (size_t l = 0; l < p0.loops.size(); ++l) {
             if (only >= 0 && size_t(only) != l) continue;
-            for (size_t c = 0; c < p0.loops[l].size(); ++c) {
-              const Curve2& cv = p0.loops[l][c];
-              if (cv.kind == CurveKind::Line || !(cv.radius > 0)) continue;
-              // Material on the left of the traversal: a counter-clockwise arc bends round it (convex).
-              const int sign = (cv.sweep > 0 ? 1 : -1) * turn;
-              const double sweep = std::min(std::abs(cv.sweep), 2 * M_PI);
-              const AxisCylinder* pick = nullptr;
-              double pick_cost = 0;
-              for (const AxisCylinder& f : cyls) {
-                const double dc = norm(Vec2d{f.a, f.b} - cv.center), dr = std::abs(f.radius - cv.radius);
-                const double overlap = std::min(f.hi, x.end) - std::max(f.lo, x.start);
-                if (f.sign != sign || dc > std::max(0.5, opt.exact_arc_centre * cv.radius) || dr > opt.exact_arc_radius * cv.radius ||
-                    f.turn < opt.exact_arc_turn * sweep || !(overlap > 0.25 * std::min(depth, f.hi - f.lo)))
-                  continue;
-                if (!pick || dc + dr < pick_cost) {
-                  pick = &f;
-                  pick_cost = dc + dr;
-                }
-              }
-              if (pick && pick_cost > 1e-9) matches.push_back({l, c, Vec2d{pick->a, pick->b}, pick->radius});
-            }
+            for (size_t c = 0; c < p0.loops[l].size(); ++c)
+              if (const AxisCylinder* f = face_of(p0.loops[l][c])) matches.push_back({l, c, Vec2d{f->a, f->b}, f->radius});
           }
           return matches;
         };

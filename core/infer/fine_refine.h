@@ -161,7 +161,8 @@ struct FineRefineOptions {
   bool exact_edges = true;
   double exact_edge_range = 1.5;  ///< voxels (as plane_range)
   /// With exact cylinders (FineOccupancy::cylinders: a mesh or STEP input), after the edges: each arc
-  /// and circle of a sketch (not a polygon) goes onto the cylindrical face along its extrusion's axis
+  /// and circle of a sketch (of a polygon: each arc of its outline, exact_arc_tangent) goes onto the
+  /// cylindrical face along its extrusion's axis
   /// that bends the same way, overlaps the extrusion along the axis, covers at least exact_arc_turn of
   /// the arc's angle, and whose centre lies within exact_arc_centre of the arc's radius (at least half a
   /// voxel) and its radius within exact_arc_radius of it; the nearest such face. A face that covers less
@@ -179,6 +180,17 @@ struct FineRefineOptions {
   double exact_arc_centre = 0.3;
   double exact_arc_radius = 0.3;
   double exact_arc_turn = 0.95;
+  /// A polygon sketch's outline arc goes onto its face when the face's circle touches the lines of the
+  /// straight edges beside the arc within this many voxels (or a tenth of its radius): it is their
+  /// fillet, and the edges' corners slide to its tangent points (polygon_sketch.h move_polygon_arcs).
+  double exact_arc_tangent = 0.25;
+  /// ... and before that, a polygon's outline (one loop) where the tracing found no arc: runs of three
+  /// or more of its corners within 2 · exact_arc_tangent (or 1 % of the radius) of such a face, bending
+  /// round it its way, become one arc of the face's circle, the corners where it meets its neighbours
+  /// where their lines or circles cross or touch (polygon_sketch.h polygon_arcs_onto_faces).
+  bool exact_polygon_arcs = true;
+  /// A polygon's outline changed by either step is kept only when the fine IoU falls by at most this.
+  double polygon_arc_max_loss = 0.001;
 };
 
 struct FineRefineReport {

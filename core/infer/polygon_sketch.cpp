@@ -802,10 +802,67 @@ Expected<Sketch> polygon_sketch(const Grid2f& sdf, const RasterFrame& frame, con
   return s;
 }
 
+namespace {
+
+/// An error naming `what` unless `s` is a polygon sketch with an outline.
+Status require_polygon(const ModelSketch& s, const std::string& what) {
+  if (s.sketch.family != polygon_family() || s.sketch.loops.empty())
+    return Error(ErrorKind::InvalidValue, what + ": sketch '" + s.template_name + "' is not a polygon");
+  return {};
+}
+
+/// Every dimension of a polygon sketch measured again from its points (a side's length, an angle
+/// between two lines, an arc's radius, a chord between two corners), the sketch solved, and its
+/// profile and parameters taken from the solve. Error when a dimension would vanish, the sketch no
+/// longer solves, or its outline crosses or touches itself.
+Status remeasure_and_solve(ModelSketch& out, const std::string& what) {
+  Sketch& k = out.sketch;
+  for (const Constraint& c : k.constraints) {
+    if (c.dimension.empty()) continue;
+    const DimensionId id = k.find_dimension(c.dimension);
+    if (!id.valid()) continue;
+    Dimension& d = k.dimensions[size_t(id.v)];
+    double v = d.value;
+    if (c.kind == ConstraintKind::Distance && c.refs.size() == 1 && c.refs[0].kind == EntityKind::Line) {
+      const SketchLine& l = k.line(LineId(c.refs[0].index));
+      v = norm(k.pos(l.b) - k.pos(l.a));
+    } else if (c.kind == ConstraintKind::Distance && c.refs.size() == 2 && c.refs[0].kind == EntityKind::Point &&
+               c.refs[1].kind == EntityKind::Point) {
+      v = norm(k.pos(PointId(c.refs[1].index)) - k.pos(PointId(c.refs[0].index)));
+    } else if (c.kind == ConstraintKind::Radius && c.refs.size() == 1 && c.refs[0].kind == EntityKind::Arc) {
+      const SketchArc& a = k.arc(ArcId(c.refs[0].index));
+      v = norm(k.pos(a.start) - k.pos(a.center));
+    } else if (c.kind == ConstraintKind::Angle && c.refs.size() == 2) {
+      const SketchLine& l0 = k.line(LineId(c.refs[0].index));
+      const SketchLine& l1 = k.line(LineId(c.refs[1].index));
+      v = angle_between(k.pos(l0.b) - k.pos(l0.a), k.pos(l1.b) - k.pos(l1.a));
+    } else {
+      continue;
+    }
+    if (!(v > 0)) return Error(ErrorKind::InvalidValue, what + ": dimension '" + d.name + "' would vanish");
+    d.value = v;
+    d.min = std::min(d.min, v);
+    d.max = std::max(d.max, v);
+  }
+  auto solved = solve_sketch(k);
+  if (!solved) return solved.error().context(what);
+  if (!solved->solved()) return Error(ErrorKind::Solver, what + ": the sketch no longer solves");
+  auto prof = sketch_profile(k);
+  if (!prof) return prof.error().context(what);
+  // Corners slid along their edges can carry one edge across another (a spike between two teeth).
+  if (prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-4 / out.scale))
+    return Error(ErrorKind::Geometry, what + ": the outline would cross itself");
+  out.profile = std::move(*prof);
+  out.parameters.clear();
+  for (const Dimension& d : k.dimensions) out.parameters.emplace_back(d.name, d.value);
+  return {};
+}
+
+}  // namespace
+
 Expected<ModelSketch> move_polygon_edges(const ModelSketch& s, const std::vector<PolygonEdgeMove>& moves, int* moved) {
   if (moved) *moved = 0;
-  if (s.sketch.family != polygon_family() || s.sketch.loops.empty())
-    return Error(ErrorKind::InvalidValue, "move polygon edges: sketch '" + s.template_name + "' is not a polygon");
+  if (Status st = require_polygon(s, "move polygon edges"); !st) return st.error();
   ModelSketch out = s;
   Sketch& k = out.sketch;
   const std::vector<EntityRef>& outline = k.loops[0].curves;
@@ -841,40 +898,279 @@ Expected<ModelSketch> move_polygon_edges(const ModelSketch& s, const std::vector
     }
     ++count;
   }
-  // The outline's dimensions measured again: sides (Distance of a line) and angles between edges.
-  for (const Constraint& c : k.constraints) {
-    if (c.dimension.empty()) continue;
-    const DimensionId id = k.find_dimension(c.dimension);
-    if (!id.valid()) continue;
-    Dimension& d = k.dimensions[size_t(id.v)];
-    double v = d.value;
-    if (c.kind == ConstraintKind::Distance && c.refs.size() == 1 && c.refs[0].kind == EntityKind::Line) {
-      const SketchLine& l = k.line(LineId(c.refs[0].index));
-      v = norm(k.pos(l.b) - k.pos(l.a));
-    } else if (c.kind == ConstraintKind::Angle && c.refs.size() == 2) {
-      const SketchLine& l0 = k.line(LineId(c.refs[0].index));
-      const SketchLine& l1 = k.line(LineId(c.refs[1].index));
-      v = angle_between(k.pos(l0.b) - k.pos(l0.a), k.pos(l1.b) - k.pos(l1.a));
+  if (Status st = remeasure_and_solve(out, "move polygon edges"); !st) return st.error();
+  if (moved) *moved = count;
+  return out;
+}
+
+Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<PolygonArcMove>& moves, double tolerance, int* moved) {
+  if (moved) *moved = 0;
+  if (Status st = require_polygon(s, "move polygon arcs"); !st) return st.error();
+  if (!(s.scale > 0)) return Error(ErrorKind::InvalidValue, "move polygon arcs: the sketch has no scale");
+  ModelSketch out = s;
+  Sketch& k = out.sketch;
+  const std::vector<EntityRef>& outline = k.loops[0].curves;
+  const size_t n = outline.size();
+  auto is_line = [&](size_t i) { return outline[i % n].kind == EntityKind::Line; };
+  auto edge = [&](size_t i) -> const SketchLine& { return k.line(LineId(outline[i % n].index)); };
+  auto perp = [](Vec2d d) { return Vec2d{-d.y, d.x}; };
+  auto cross2 = [](Vec2d a, Vec2d b) { return a.x * b.y - a.y * b.x; };
+  int count = 0;
+  for (const PolygonArcMove& mv : moves) {
+    if (mv.curve >= n || outline[mv.curve].kind != EntityKind::Arc || !(mv.radius > 0)) continue;
+    // An arc between two straight edges, the corners it shares with them.
+    if (n < 4 || !is_line(mv.curve + n - 1) || !is_line(mv.curve + 1)) continue;
+    const SketchLine& prev = edge(mv.curve + n - 1);
+    const SketchLine& next = edge(mv.curve + 1);
+    const SketchArc& arc = k.arc(ArcId(outline[mv.curve].index));
+    if (k.loops.size() > 1 && (prev.b == k.anchor || next.a == k.anchor)) continue;  // holes are dimensioned from it
+    const Vec2d a0 = k.pos(prev.a), a1 = k.pos(prev.b), b0 = k.pos(next.a), b1 = k.pos(next.b);
+    const double l1 = norm(a1 - a0), l2 = norm(b1 - b0);
+    if (!(l1 > 0) || !(l2 > 0)) continue;
+    const Vec2d d1 = (a1 - a0) / l1, d2 = (b1 - b0) / l2;
+    const Vec2d centre = (mv.centre - out.translation) / out.scale;
+    const double r = mv.radius / out.scale;
+    const double tol = std::max(tolerance, 0.1 * mv.radius) / out.scale;  // sketch units
+    // The side of each edge the arc's centre is on; the circle must touch both edges (it is their
+    // fillet), within the tolerance, for the arc to be that face.
+    const Vec2d o = k.pos(arc.center);
+    const Vec2d n1 = perp(d1) * (cross2(d1, o - a0) >= 0 ? 1.0 : -1.0);
+    const Vec2d n2 = perp(d2) * (cross2(d2, o - b0) >= 0 ? 1.0 : -1.0);
+    const double e1 = dot(centre - a0, n1), e2 = dot(centre - b0, n2);  // distances to the edges' lines
+    if (std::abs(e1 - r) > tol || std::abs(e2 - r) > tol) continue;
+    Vec2d c;
+    double rr = r;
+    if (std::abs(cross2(d1, d2)) > 0.05) {
+      // The centre of the circle of radius r tangent to both lines: where the lines moved r inward meet.
+      const Vec2d p1 = a0 + n1 * r, p2 = b0 + n2 * r;
+      const double t = cross2(p2 - p1, d2) / cross2(d1, d2);
+      c = p1 + d1 * t;
     } else {
+      // Parallel edges (a slot's or a strap's round end): the circle between them, its centre on their
+      // mid-line at the face's place along it.
+      if (dot(d1, d2) > 0) continue;
+      const double gap = dot(b0 - a0, n1);
+      if (!(gap > 0) || std::abs(gap - 2 * r) > 2 * tol) continue;
+      rr = gap / 2;
+      c = centre + n1 * (rr - e1);
+    }
+    if (norm(c - centre) > tol) continue;
+    const Vec2d f1 = c - n1 * rr, f2 = c - n2 * rr;  // the tangent points
+    // The edges keep their direction and a length.
+    if (dot(f1 - a0, d1) < 0.1 * l1 || dot(b1 - f2, d2) < 0.1 * l2) continue;
+    // The arc keeps its sense: a fillet of under half a turn stays one (and one over, over).
+    auto sweep = [&](Vec2d ctr) {
+      const Vec2d u = k.pos(arc.start) - ctr, w = k.pos(arc.end) - ctr;
+      double a = std::atan2(cross2(u, w), dot(u, w));
+      return a < 0 ? a + 2 * kPi : a;
+    };
+    const double before = sweep(o);
+    const Vec2d keep_a = k.pos(prev.b), keep_b = k.pos(next.a);
+    k.pos(prev.b) = f1;
+    k.pos(next.a) = f2;
+    if ((sweep(c) < kPi) != (before < kPi)) {
+      k.pos(prev.b) = keep_a;
+      k.pos(next.a) = keep_b;
       continue;
     }
-    if (!(v > 0)) return Error(ErrorKind::InvalidValue, "move polygon edges: dimension '" + d.name + "' would vanish");
-    d.value = v;
-    d.min = std::min(d.min, v);
-    d.max = std::max(d.max, v);
+    k.pos(arc.center) = c;
+    ++count;
   }
-  auto solved = solve_sketch(k);
-  if (!solved) return solved.error().context("move polygon edges");
-  if (!solved->solved()) return Error(ErrorKind::Solver, "move polygon edges: the sketch no longer solves");
-  auto prof = sketch_profile(k);
-  if (!prof) return prof.error().context("move polygon edges");
-  // Corners slid along their edges can carry one edge across another (a spike between two teeth).
-  if (prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-4 / out.scale))
-    return Error(ErrorKind::Geometry, "move polygon edges: the outline would cross itself");
+  if (count == 0) return Error(ErrorKind::InvalidValue, "move polygon arcs: no arc of the outline meets its circle tangent to the edges beside it");
+  if (Status st = remeasure_and_solve(out, "move polygon arcs"); !st) return st.error();
+  if (moved) *moved = count;
+  return out;
+}
+
+Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::vector<PolygonFace>& faces, double tolerance,
+                                              const PolygonSketchOptions& opt, int* made) {
+  if (made) *made = 0;
+  if (Status st = require_polygon(s, "polygon arcs onto faces"); !st) return st.error();
+  if (s.profile.loops.empty()) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the sketch has no profile");
+  if (s.profile.loops.size() > 1)
+    return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the sketch has holes (dimensioned from its outline)");
+  if (!(s.scale > 0)) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the sketch has no scale");
+  auto cross2 = [](Vec2d a, Vec2d b) { return a.x * b.y - a.y * b.x; };
+  const Loop2& loop = s.profile.loops[0];
+  const size_t n = loop.size();
+  if (n < 3) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the outline has fewer than 3 sides");
+  // The outline as corners and sides (sketch coordinates), and each side's carrier: its line, or its
+  // circle.
+  struct Carrier {
+    bool circle = false;
+    Vec2d a, d;  // a line: a point and its unit direction
+    Vec2d c;     // a circle: centre and radius
+    double r = 0;
+  };
+  std::vector<Vec2d> q(n);
+  std::vector<Side> sides(n);
+  std::vector<Carrier> carrier(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Curve2& cv = loop[i];
+    q[i] = cv.start();
+    if (cv.kind == CurveKind::Line) {
+      const double len = norm(cv.b - cv.a);
+      if (!(len > 0)) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: a side of zero length");
+      carrier[i] = {false, cv.a, (cv.b - cv.a) / len, {}, 0};
+    } else if (cv.kind == CurveKind::Arc) {
+      sides[i] = Side{true, cv.center, cv.sweep > 0};
+      carrier[i] = {true, {}, {}, cv.center, cv.radius};
+    } else {
+      return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the outline is a circle");
+    }
+  }
+  // Runs of three or more corners on a face's circle, the sides between them bending round its centre
+  // the face's way: one arc of that circle.
+  std::vector<char> taken(n, 0);  // side i is replaced
+  std::vector<char> is_new(n, 0);  // side i is a run's arc
+  struct Run {
+    size_t i, j;  // first and last corner
+    Vec2d c;
+    double r;
+    bool left;
+  };
+  std::vector<Run> runs;
+  for (const PolygonFace& f : faces) {
+    const Vec2d c = (f.centre - s.translation) / s.scale;
+    const double r = f.radius / s.scale;
+    const double tol = std::max(2 * tolerance, 0.01 * f.radius) / s.scale;
+    auto on = [&](size_t i) { return std::abs(norm(q[i % n] - c) - r) <= tol; };
+    auto side_ok = [&](size_t i) {
+      i %= n;
+      if (taken[i]) return false;
+      if (sides[i].arc) return norm(sides[i].c - c) <= tol && std::abs(carrier[i].r - r) <= tol && sides[i].left == (f.bend > 0);
+      return cross2(q[(i + 1) % n] - q[i], c - q[i]) * f.bend > 0;
+    };
+    // Start after a corner off the circle, so a run is not cut in two by the loop's start.
+    size_t start = n;
+    for (size_t i = 0; i < n && start == n; ++i)
+      if (!on(i) || !side_ok(i + n - 1)) start = i;
+    if (start == n) continue;  // the whole outline is the circle
+    for (size_t k = 0; k < n;) {
+      const size_t i = (start + k) % n;
+      if (!on(i)) {
+        ++k;
+        continue;
+      }
+      size_t len = 0;  // sides in the run
+      while (k + len + 1 <= n && side_ok(i + len) && on(i + len + 1)) ++len;
+      if (len >= 2) {
+        const size_t j = (i + len) % n;
+        // The arc's turn, the face's way round, within what the face covers.
+        const Vec2d u = q[i] - c, w = q[j] - c;
+        double sweep = std::atan2(cross2(u, w), dot(u, w)) * (f.bend > 0 ? 1.0 : -1.0);
+        if (sweep < 0) sweep += 2 * kPi;
+        if (sweep <= f.turn * 1.05 + 0.05) {
+          for (size_t t = 0; t < len; ++t) taken[(i + t) % n] = 1;
+          runs.push_back({i, j, c, r, f.bend > 0});
+        }
+      }
+      k += std::max<size_t>(len, 1);
+    }
+  }
+  if (runs.empty()) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: no run of corners lies on a face's circle");
+  // The new outline: a run's first side becomes its arc and the corners inside it go; every other side
+  // stays. The corners where a new arc meets the side beside it are placed by `meet` below.
+  for (const Run& run : runs) {
+    sides[run.i] = Side{true, run.c, run.left};
+    carrier[run.i] = {true, {}, {}, run.c, run.r};
+    is_new[run.i] = 1;
+  }
+  std::vector<Vec2d> corners;
+  std::vector<Side> new_sides;
+  std::vector<size_t> old_index;  // of each kept corner
+  for (size_t i = 0; i < n; ++i) {
+    bool inside = false;  // a corner strictly inside a run
+    for (const Run& run : runs) {
+      const size_t len = (run.j + n - run.i) % n;
+      const size_t k = (i + n - run.i) % n;
+      inside = inside || (k > 0 && k < len);
+    }
+    if (inside) continue;
+    corners.push_back(q[i]);
+    new_sides.push_back(sides[i]);
+    old_index.push_back(i);
+  }
+  const size_t m = corners.size();
+  // Side k of the new outline runs from corner k to k + 1; its carrier is that of old side old_index[k].
+  // Where two carriers cross (or touch), nearest `near`: a crossing within `reach` of it; else, where
+  // the two touch (a line tangent to a circle, two circles tangent) and `near` lies on both within
+  // `reach`, the touching point, however far along the smooth join the tracing put its corner (up to
+  // half the smaller radius).
+  auto distance_to = [&](const Carrier& k, Vec2d p) {
+    return k.circle ? std::abs(norm(p - k.c) - k.r) : std::abs(cross2(k.d, p - k.a));
+  };
+  auto meet = [&](const Carrier& a, const Carrier& b, Vec2d near, double reach, Vec2d* out) {
+    std::vector<Vec2d> cross, touch;
+    auto line_circle = [&](const Carrier& l, const Carrier& c) {
+      const Vec2d foot = l.a + l.d * dot(c.c - l.a, l.d);
+      const double h = norm(foot - c.c);
+      if (std::abs(h - c.r) <= reach) touch.push_back(c.c + (foot - c.c) * (c.r / std::max(h, 1e-12)));
+      if (h < c.r) {
+        const double t = std::sqrt(c.r * c.r - h * h);
+        cross.push_back(foot + l.d * t);
+        cross.push_back(foot - l.d * t);
+      }
+    };
+    if (!a.circle && !b.circle) {
+      const double den = cross2(a.d, b.d);
+      if (std::abs(den) < 1e-9) return false;
+      cross.push_back(a.a + a.d * (cross2(b.a - a.a, b.d) / den));
+    } else if (a.circle != b.circle) {
+      line_circle(a.circle ? b : a, a.circle ? a : b);
+    } else {
+      const Vec2d d = b.c - a.c;
+      const double dd = norm(d);
+      if (!(dd > 0)) return false;
+      if (std::abs(dd - (a.r + b.r)) <= reach) touch.push_back(a.c + d / dd * a.r);                      // outside
+      if (std::abs(dd - std::abs(a.r - b.r)) <= reach) touch.push_back(a.c + d / dd * (a.r > b.r ? a.r : -a.r));  // inside
+      if (dd < a.r + b.r && dd > std::abs(a.r - b.r)) {
+        const double x = (dd * dd + a.r * a.r - b.r * b.r) / (2 * dd), y = std::sqrt(std::max(0.0, a.r * a.r - x * x));
+        const Vec2d u = d / dd, v{-u.y, u.x};
+        cross.push_back(a.c + u * x + v * y);
+        cross.push_back(a.c + u * x - v * y);
+      }
+    }
+    auto nearest = [&](const std::vector<Vec2d>& pts, double within) {
+      bool found = false;
+      double best = within;
+      for (const Vec2d& p : pts)
+        if (norm(p - near) <= best) {
+          best = norm(p - near);
+          *out = p;
+          found = true;
+        }
+      return found;
+    };
+    if (nearest(cross, reach)) return true;
+    if (distance_to(a, near) > reach || distance_to(b, near) > reach) return false;
+    double smaller = 1e300;
+    for (const Carrier* k : {&a, &b})
+      if (k->circle) smaller = std::min(smaller, k->r);
+    return nearest(touch, std::max(reach, 0.5 * smaller));
+  };
+  const double reach = std::max(4 * tolerance, 1.0) / s.scale;
+  for (size_t k = 0; k < m; ++k) {
+    const size_t before = old_index[(k + m - 1) % m], after = old_index[k];
+    if (!is_new[before] && !is_new[after]) continue;  // two sides that stay: their corner stays
+    // The side before corner k is the old side that ends there: for a run's arc, the run's first side.
+    Vec2d p;
+    if (!meet(carrier[before], carrier[after], corners[k], reach, &p))
+      return Error(ErrorKind::Geometry, "polygon arcs onto faces: an arc does not meet the side beside it near its corner");
+    corners[k] = p;
+  }
+  auto built = build_outline_sketch(corners, new_sides, opt);
+  if (!built) return built.error().context("polygon arcs onto faces");
+  auto prof = sketch_profile(*built);
+  if (!prof) return prof.error().context("polygon arcs onto faces");
+  if (prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-4 / s.scale))
+    return Error(ErrorKind::Geometry, "polygon arcs onto faces: the outline would cross itself");
+  ModelSketch out = s;
+  out.sketch = std::move(*built);
   out.profile = std::move(*prof);
   out.parameters.clear();
-  for (const Dimension& d : k.dimensions) out.parameters.emplace_back(d.name, d.value);
-  if (moved) *moved = count;
+  for (const Dimension& d : out.sketch.dimensions) out.parameters.emplace_back(d.name, d.value);
+  if (made) *made = int(runs.size());
   return out;
 }
 

@@ -77,4 +77,47 @@ struct PolygonEdgeMove {
 /// `moved` receives the number of edges moved.
 Expected<ModelSketch> move_polygon_edges(const ModelSketch& s, const std::vector<PolygonEdgeMove>& moves, int* moved = nullptr);
 
+/// An arc of a polygon sketch's outline to move onto the circle of `centre` and `radius`, placed
+/// coordinates (an exact cylindrical face of the input).
+struct PolygonArcMove {
+  size_t curve = 0;  ///< index into the outline's curves (loop 0)
+  Vec2d centre;
+  double radius = 0;
+};
+
+/// A polygon sketch with the outline arcs of `moves` on their circles, where the circle is the
+/// fillet of the straight edges beside the arc: it touches the lines of both within `tolerance`
+/// (placed units; at least a tenth of its radius). The arc becomes the circle of that radius tangent
+/// to both lines (between parallel edges, a slot's end: the circle between them, its centre on their
+/// mid-line at the face's), its corners the tangent points, which slide along the edges; nothing else
+/// moves. Every dimension is measured again and the sketch re-solved (move_polygon_edges). Arcs beside
+/// another arc, or whose circle does not touch their edges, stay. Error (InvalidValue) for a sketch
+/// that is not a polygon or when no arc moved, (Solver) when it no longer solves, (Geometry) when the
+/// outline would cross itself. `moved` receives the number of arcs moved.
+Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<PolygonArcMove>& moves, double tolerance,
+                                        int* moved = nullptr);
+
+/// A cylindrical face of the input seen along a polygon sketch's extrusion: its circle (placed
+/// coordinates), the angle it covers (radians) and which way the outline bends round it (+1: counter-
+/// clockwise, the material inside the circle, as on a plate's round corner; -1: clockwise).
+struct PolygonFace {
+  Vec2d centre;
+  double radius = 0;
+  double turn = 0;
+  int bend = 1;
+};
+
+/// A polygon sketch (one loop) rebuilt with the runs of its outline that trace a face as arcs of the
+/// face's circle: three or more consecutive corners within twice `tolerance` (placed units; at least
+/// 1 % of the radius) of the circle, the sides between them bending round its centre the face's way and
+/// turning at most the angle the face covers, become one arc; where it meets the side beside it the
+/// corner is where their lines or circles cross within 4 · `tolerance` (at least 1) of the corner that
+/// was there, or, where the two touch and that corner lies on both, the touching point (within half
+/// the smaller radius). The outline is then built again as polygon_sketch builds it (`opt`:
+/// Horizontal, Vertical, Tangent where they hold), its dimensions named afresh. Error (InvalidValue) for a sketch that is not a
+/// polygon, has holes, or has no such run; (Geometry) when an arc does not meet its neighbour near the
+/// corner or the outline would cross itself; (Solver) when it does not solve. `made` receives the arcs made.
+Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::vector<PolygonFace>& faces, double tolerance,
+                                              const PolygonSketchOptions& opt, int* made = nullptr);
+
 }  // namespace prismcad

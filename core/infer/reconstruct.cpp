@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 #include "core/infer/reconstruct_stages.h"
 #include "core/infer/compose_sketch.h"
@@ -167,6 +168,15 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
   };
   // A model's hole features (hole_features.h) are left out: the search judges a recipe by its own
   // extrusions, and the one kept gets its hole features when it is built.
+  // The fine input's round through holes in a recipe frame, found once per orientation (every trial
+  // the search scores asks for them).
+  std::deque<std::pair<Orientation, std::vector<ThroughHole>>> holes_by_frame;
+  auto input_holes = [&](const Orientation& o, const FineOccupancy& recipe_input) -> const std::vector<ThroughHole>& {
+    for (const auto& [frame, found] : holes_by_frame)
+      if (frame == o) return found;
+    holes_by_frame.emplace_back(o, round_through_holes(recipe_input));
+    return holes_by_frame.back().second;
+  };
   auto fine_check = [&](const ParametricModel& with_holes, double grid_iou, bool holes) {
     FineCheck fc{grid_iou, {}};
     if (!res.fine || res.fine->empty() || with_holes.extrusions.empty()) return fc;
@@ -179,7 +189,8 @@ Expected<ReconstructResult> Reconstructor::run(const Grid3f& canonical_sdf, cons
     auto ts = Clock::now();
     if (auto fv = FineModelVoxelizer::create(m, *res.fine)) {
       fc.iou = fv->iou();
-      const std::vector<ThroughHole> th = holes ? round_through_holes(fv->input()) : std::vector<ThroughHole>();
+      const std::vector<ThroughHole> none;
+      const std::vector<ThroughHole>& th = holes ? input_holes(m.orientation, fv->input()) : none;
       if (!th.empty())
         for (int i : filled_holes(th, fv->occupancy())) fc.filled_axes.push_back(m.orientation.src[size_t(th[size_t(i)].axis)]);
     }

@@ -68,6 +68,18 @@ double iou_with(const Sketch& s, const Profile& truth) {
   return mask_iou(rasterize_mask(*prof, frame()), rasterize_mask(truth, frame()));
 }
 
+// A rectangle 24 x 14 at (4, 6) whose top right corner is rounded with radius 5 (about (23, 15)).
+std::vector<Vec2d> rounded_corner_outline() {
+  std::vector<Vec2d> c{{4, 6}, {28, 6}, {28, 15}};
+  for (int k = 1; k < 32; ++k) {
+    const double a = 0.5 * M_PI * k / 32.0;
+    c.push_back({23 + 5 * std::cos(a), 15 + 5 * std::sin(a)});
+  }
+  c.push_back({23, 20});
+  c.push_back({4, 20});
+  return c;
+}
+
 // The sketch solves as it stands, with no degree of freedom left (translation is the anchor's).
 void expect_exactly_constrained(const Sketch& s) {
   Sketch again = s;
@@ -186,14 +198,7 @@ TEST(PolygonSketch, ACurvedTroughIsTwoArcsAndTwoEdges) {
 }
 
 TEST(PolygonSketch, ARoundedCornerIsAnArcTangentToItsEdges) {
-  // A rectangle 24 x 14 at (4, 6) whose top right corner is rounded with radius 5.
-  std::vector<Vec2d> c{{4, 6}, {28, 6}, {28, 15}};
-  for (int k = 1; k < 32; ++k) {
-    const double a = 0.5 * M_PI * k / 32.0;
-    c.push_back({23 + 5 * std::cos(a), 15 + 5 * std::sin(a)});
-  }
-  c.push_back({23, 20});
-  c.push_back({4, 20});
+  const std::vector<Vec2d> c = rounded_corner_outline();
   const Profile truth = polygon_profile(c);
   PolygonSketchOptions opt;
   opt.arcs = true;
@@ -205,6 +210,107 @@ TEST(PolygonSketch, ARoundedCornerIsAnArcTangentToItsEdges) {
   EXPECT_NEAR(norm(s->pos(a.start) - s->pos(a.center)), 5.0, 0.15);
   EXPECT_GE(count(*s, ConstraintKind::Tangent), 1);
   EXPECT_GT(iou_with(*s, truth), 0.98);
+}
+
+TEST(PolygonSketch, AnArcGoesOntoItsFaceAsTheFilletOfItsEdges) {
+  // The rounded rectangle above, placed at (1, 2): its traced arc (radius within 0.15 of 5) goes onto
+  // the exact circle of radius 5 about (23, 15) (placed (24, 17)): the radius becomes 5, the arc stays
+  // tangent to both edges, and the corners slide along them to the tangent points.
+  const std::vector<Vec2d> c = rounded_corner_outline();
+  std::vector<std::pair<std::string, double>> values;
+  const ModelSketch ms = traced(c, values, {1.0, 2.0});
+  ASSERT_EQ(ms.sketch.arcs.size(), 1u);
+  size_t arc = ms.sketch.loops[0].curves.size();
+  for (size_t i = 0; i < ms.sketch.loops[0].curves.size(); ++i)
+    if (ms.sketch.loops[0].curves[i].kind == EntityKind::Arc) arc = i;
+  ASSERT_LT(arc, ms.sketch.loops[0].curves.size());
+  int moved = 0;
+  auto r = move_polygon_arcs(ms, {{arc, {24, 17}, 5.0}}, 0.25, &moved);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(moved, 1);
+  const Sketch& k = r->sketch;
+  const SketchArc& a = k.arcs[0];
+  EXPECT_NEAR(norm(k.pos(a.start) - k.pos(a.center)), 5.0, 1e-6);
+  EXPECT_NEAR(norm(k.pos(a.end) - k.pos(a.center)), 5.0, 1e-6);
+  EXPECT_LT(norm(k.pos(a.center) - Vec2d{23, 15}), 0.1);
+  // Tangent: each end's radius is square to the edge that meets it there.
+  for (const EntityRef& e : k.loops[0].curves) {
+    if (e.kind != EntityKind::Line) continue;
+    const SketchLine& l = k.line(LineId(e.index));
+    for (PointId end : {a.start, a.end})
+      if (l.a == end || l.b == end) {
+        EXPECT_NEAR(dot(k.pos(l.b) - k.pos(l.a), k.pos(end) - k.pos(a.center)), 0.0, 1e-6);
+      }
+  }
+  EXPECT_EQ(r->parameters.size(), values.size());
+  expect_exactly_constrained(k);
+  // A circle that does not touch the edges (radius 3 about the same centre) is not the arc's fillet.
+  auto off = move_polygon_arcs(ms, {{arc, {24, 17}, 3.0}}, 0.25);
+  EXPECT_FALSE(off);
+}
+
+TEST(PolygonSketch, ATabsRoundEndGoesOntoTheCircleBetweenItsEdges) {
+  // A tab: sides x = 4 and x = 20 from y = 6 up to 18, a round end of radius 8 about (12, 18). The end
+  // goes onto its exact circle: the radius is half the gap between the sides, the centre on their
+  // mid-line at the face's height.
+  std::vector<Vec2d> c{{4, 6}, {20, 6}};
+  for (int k = 0; k <= 48; ++k) {
+    const double t = M_PI * k / 48.0;
+    c.push_back({12 + 8 * std::cos(t), 18 + 8 * std::sin(t)});
+  }
+  std::vector<std::pair<std::string, double>> values;
+  const ModelSketch ms = traced(c, values);
+  ASSERT_EQ(ms.sketch.arcs.size(), 1u);
+  size_t arc = ms.sketch.loops[0].curves.size();
+  for (size_t i = 0; i < ms.sketch.loops[0].curves.size(); ++i)
+    if (ms.sketch.loops[0].curves[i].kind == EntityKind::Arc) arc = i;
+  ASSERT_LT(arc, ms.sketch.loops[0].curves.size());
+  int moved = 0;
+  auto r = move_polygon_arcs(ms, {{arc, {12, 18}, 8.0}}, 0.25, &moved);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(moved, 1);
+  const SketchArc& a = r->sketch.arcs[0];
+  const Vec2d ctr = r->sketch.pos(a.center);
+  EXPECT_NEAR(norm(r->sketch.pos(a.start) - ctr), 8.0, 0.05);
+  EXPECT_NEAR(norm(r->sketch.pos(a.end) - ctr), 8.0, 0.05);
+  EXPECT_NEAR(ctr.x, 12.0, 0.05);
+  EXPECT_NEAR(ctr.y, 18.0, 1e-6);
+  expect_exactly_constrained(r->sketch);
+}
+
+TEST(PolygonSketch, CornersThatTraceAFaceBecomeItsArc) {
+  // The rounded rectangle above traced with straight edges only: its round corner is a run of short
+  // edges. Given the exact face (radius 5 about (23, 15), a quarter turn, the material inside it),
+  // the run becomes one arc of that circle, tangent to the edges beside it, and the outline matches
+  // the truth better than the traced edges did.
+  const std::vector<Vec2d> c = rounded_corner_outline();
+  const Profile truth = polygon_profile(c);
+  PolygonSketchOptions straight;
+  straight.arcs = false;
+  auto traced_edges = polygon_sketch(rasterize_sdf(truth, frame()), frame(), straight, nullptr);
+  ASSERT_TRUE(traced_edges) << traced_edges.error().message;
+  ASSERT_TRUE(traced_edges->arcs.empty());
+  ASSERT_GE(traced_edges->loops[0].curves.size(), 7u);  // the corner took three or more edges
+  ModelSketch ms;
+  ms.template_name = polygon_template_name();
+  ms.sketch = *traced_edges;
+  ms.translation = {1, 2};
+  ms.scale = 1.0;
+  ms.profile = *sketch_profile(*traced_edges);
+  int made = 0;
+  auto r = polygon_arcs_onto_faces(ms, {{{24, 17}, 5.0, 0.5 * M_PI, 1}}, 0.25, {}, &made);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(made, 1);
+  const Sketch& k = r->sketch;
+  ASSERT_EQ(k.arcs.size(), 1u);
+  EXPECT_EQ(k.loops[0].curves.size(), 5u);
+  EXPECT_NEAR(norm(k.pos(k.arcs[0].start) - k.pos(k.arcs[0].center)), 5.0, 0.02);
+  EXPECT_LT(norm(k.pos(k.arcs[0].center) - Vec2d{23, 15}), 0.05);
+  EXPECT_GE(count(k, ConstraintKind::Tangent), 1);
+  EXPECT_GT(iou_with(k, truth), iou_with(*traced_edges, truth));
+  expect_exactly_constrained(k);
+  // A face the outline does not trace (radius 5 about (12, 12)) makes nothing.
+  EXPECT_FALSE(polygon_arcs_onto_faces(ms, {{{13, 14}, 5.0, 0.5 * M_PI, 1}}, 0.25, {}));
 }
 
 TEST(PolygonSketch, AnOutlineOfArcsOnlyStartsAtItsSharpestCorner) {
