@@ -976,7 +976,8 @@ Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<
     k.pos(arc.center) = c;
     ++count;
   }
-  if (count == 0) return Error(ErrorKind::InvalidValue, "move polygon arcs: no arc of the outline meets its circle tangent to the edges beside it");
+  if (count == 0)
+    return Error(ErrorKind::InvalidValue, "move polygon arcs: no arc of the outline meets its circle tangent to the edges beside it");
   if (Status st = remeasure_and_solve(out, "move polygon arcs"); !st) return st.error();
   if (moved) *moved = count;
   return out;

@@ -114,9 +114,10 @@ struct PolygonFace {
 /// corner is where their lines or circles cross within 4 · `tolerance` (at least 1) of the corner that
 /// was there, or, where the two touch and that corner lies on both, the touching point (within half
 /// the smaller radius). The outline is then built again as polygon_sketch builds it (`opt`:
-/// Horizontal, Vertical, Tangent where they hold), its dimensions named afresh. Error (InvalidValue) for a sketch that is not a
-/// polygon, has holes, or has no such run; (Geometry) when an arc does not meet its neighbour near the
-/// corner or the outline would cross itself; (Solver) when it does not solve. `made` receives the arcs made.
+/// Horizontal, Vertical, Tangent where they hold), its dimensions named afresh. Error (InvalidValue)
+/// for a sketch that is not a polygon, has holes, or has no such run; (Geometry) when an arc does not
+/// meet its neighbour near the corner or the outline would cross itself; (Solver) when it does not
+/// solve. `made` receives the arcs made.
 Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::vector<PolygonFace>& faces, double tolerance,
                                               const PolygonSketchOptions& opt, int* made = nullptr);
 
