@@ -184,7 +184,7 @@ struct FineRefineOptions {
   /// straight edges beside the arc within this many voxels (or a tenth of its radius): it is their
   /// fillet, and the edges' corners slide to its tangent points (polygon_sketch.h move_polygon_arcs).
   double exact_arc_tangent = 0.25;
-  /// ... and before that, a polygon's outline (one loop) where the tracing found no arc: runs of three
+  /// ... and before that, a polygon's outline where the tracing found no arc: runs of three
   /// or more of its corners within 2 · exact_arc_tangent (or 1 % of the radius) of such a face, bending
   /// round it its way, become one arc of the face's circle, the corners where it meets its neighbours
   /// where their lines or circles cross or touch (polygon_sketch.h polygon_arcs_onto_faces).

@@ -1,6 +1,7 @@
 #include "core/infer/polygon_sketch.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -983,13 +984,112 @@ Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<
   return out;
 }
 
+namespace {
+
+/// `outline` (a polygon sketch of one loop) with the holes of `old` (a polygon sketch whose holes were
+/// merged into it, their entities named "holeN_...", compose_sketch.h) carried over: their entities,
+/// constraints and dimensions, the ties to the outline's anchor moved to `outline`'s anchor (the
+/// corner of a horizontal-then-vertical tie moved with it, its offsets measured again by the caller).
+/// Error when a hole is tied to the outline otherwise than through its anchor, or is tied to the
+/// anchor directly (Coincident, Horizontal or Vertical) and the anchor moved.
+Expected<Sketch> carry_holes(const Sketch& old, Sketch outline) {
+  auto is_hole_name = [](const std::string& name) {
+    if (name.rfind("hole", 0) != 0) return false;
+    size_t i = 4;
+    while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i]))) ++i;
+    return i > 4 && i < name.size() && name[i] == '_';
+  };
+  const PointId old_anchor = old.anchor.valid() ? old.anchor : PointId(0);
+  const PointId new_anchor = outline.anchor.valid() ? outline.anchor : PointId(0);
+  const bool anchor_moved = norm(old.pos(old_anchor) - outline.pos(new_anchor)) > 1e-9;
+  std::vector<int> pmap(old.points.size(), -1), lmap(old.lines.size(), -1), amap(old.arcs.size(), -1), cmap(old.circles.size(), -1);
+  for (size_t i = 0; i < old.points.size(); ++i)
+    if (is_hole_name(old.points[i].name)) pmap[i] = outline.add_point(old.points[i].p, old.points[i].name).v;
+  pmap[size_t(old_anchor.v)] = new_anchor.v;
+  for (size_t i = 0; i < old.lines.size(); ++i) {
+    const SketchLine& l = old.lines[i];
+    if (pmap[size_t(l.a.v)] < 0 || pmap[size_t(l.b.v)] < 0 || !is_hole_name(l.name.empty() ? old.points[size_t(l.a.v)].name : l.name)) continue;
+    SketchLine c = l;
+    c.a = PointId(pmap[size_t(l.a.v)]);
+    c.b = PointId(pmap[size_t(l.b.v)]);
+    lmap[i] = int(outline.lines.size());
+    outline.lines.push_back(c);
+  }
+  for (size_t i = 0; i < old.arcs.size(); ++i) {
+    const SketchArc& a = old.arcs[i];
+    if (pmap[size_t(a.center.v)] < 0 || pmap[size_t(a.start.v)] < 0 || pmap[size_t(a.end.v)] < 0 || !is_hole_name(old.points[size_t(a.center.v)].name)) continue;
+    SketchArc c = a;
+    c.center = PointId(pmap[size_t(a.center.v)]);
+    c.start = PointId(pmap[size_t(a.start.v)]);
+    c.end = PointId(pmap[size_t(a.end.v)]);
+    amap[i] = int(outline.arcs.size());
+    outline.arcs.push_back(c);
+  }
+  for (size_t i = 0; i < old.circles.size(); ++i) {
+    const SketchCircle& c0 = old.circles[i];
+    if (pmap[size_t(c0.center.v)] < 0 || !is_hole_name(old.points[size_t(c0.center.v)].name)) continue;
+    SketchCircle c = c0;
+    c.center = PointId(pmap[size_t(c0.center.v)]);
+    cmap[i] = int(outline.circles.size());
+    outline.circles.push_back(c);
+  }
+  auto mapped = [&](const EntityRef& e, EntityRef* out) {
+    const std::vector<int>& m = e.kind == EntityKind::Point ? pmap : e.kind == EntityKind::Line ? lmap : e.kind == EntityKind::Arc ? amap : cmap;
+    if (e.index < 0 || size_t(e.index) >= m.size() || m[size_t(e.index)] < 0) return false;
+    *out = EntityRef(e.kind, m[size_t(e.index)]);
+    return true;
+  };
+  auto on_hole = [&](const EntityRef& e) {
+    EntityRef r;
+    return mapped(e, &r) && !(e.kind == EntityKind::Point && e.index == old_anchor.v);
+  };
+  for (const Constraint& c : old.constraints) {
+    bool any_hole = false, all = true;
+    Constraint n = c;
+    for (size_t k = 0; k < c.refs.size(); ++k) {
+      any_hole = any_hole || on_hole(c.refs[k]);
+      all = all && mapped(c.refs[k], &n.refs[k]);
+    }
+    if (!any_hole) continue;  // the outline's own: rebuilt already
+    if (!all) return Error(ErrorKind::InvalidValue, "a hole is tied to the outline's edges");
+    const bool at_anchor = std::any_of(c.refs.begin(), c.refs.end(), [&](const EntityRef& e) { return e.kind == EntityKind::Point && e.index == old_anchor.v; });
+    if (at_anchor && anchor_moved) {
+      // Only the tie to a corner point may follow the anchor: Horizontal from the anchor to the corner.
+      const EntityRef other = c.refs[0].index == old_anchor.v ? n.refs[1] : n.refs[0];
+      if (c.kind == ConstraintKind::Horizontal && c.refs.size() == 2 && other.kind == EntityKind::Point &&
+          outline.points[size_t(other.index)].name.size() > 7 &&
+          outline.points[size_t(other.index)].name.compare(outline.points[size_t(other.index)].name.size() - 7, 7, "_corner") == 0) {
+        outline.pos(PointId(other.index)).y = outline.pos(new_anchor).y;
+      } else if (!(c.kind == ConstraintKind::Distance && c.refs.size() == 2)) {
+        return Error(ErrorKind::InvalidValue, "a hole is tied to the outline's anchor directly, and the anchor moved");
+      }
+    }
+    outline.constraints.push_back(n);
+    if (!c.dimension.empty()) {
+      const DimensionId d = old.find_dimension(c.dimension);
+      if (d.valid() && !outline.find_dimension(c.dimension).valid()) outline.dimensions.push_back(old.dimensions[size_t(d.v)]);
+    }
+  }
+  for (size_t l = 1; l < old.loops.size(); ++l) {
+    SketchLoop loop;
+    for (const EntityRef& e : old.loops[l].curves) {
+      EntityRef r;
+      if (!mapped(e, &r)) return Error(ErrorKind::InvalidValue, "a hole's curve is not the hole's");
+      loop.curves.push_back(r);
+    }
+    outline.loops.push_back(loop);
+  }
+  outline.free_dof = old.free_dof;
+  return outline;
+}
+
+}  // namespace
+
 Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::vector<PolygonFace>& faces, double tolerance,
                                               const PolygonSketchOptions& opt, int* made) {
   if (made) *made = 0;
   if (Status st = require_polygon(s, "polygon arcs onto faces"); !st) return st.error();
   if (s.profile.loops.empty()) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the sketch has no profile");
-  if (s.profile.loops.size() > 1)
-    return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the sketch has holes (dimensioned from its outline)");
   if (!(s.scale > 0)) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the sketch has no scale");
   auto cross2 = [](Vec2d a, Vec2d b) { return a.x * b.y - a.y * b.x; };
   const Loop2& loop = s.profile.loops[0];
@@ -1162,15 +1262,23 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
   }
   auto built = build_outline_sketch(corners, new_sides, opt);
   if (!built) return built.error().context("polygon arcs onto faces");
-  auto prof = sketch_profile(*built);
-  if (!prof) return prof.error().context("polygon arcs onto faces");
-  if (prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-4 / s.scale))
-    return Error(ErrorKind::Geometry, "polygon arcs onto faces: the outline would cross itself");
   ModelSketch out = s;
-  out.sketch = std::move(*built);
-  out.profile = std::move(*prof);
-  out.parameters.clear();
-  for (const Dimension& d : out.sketch.dimensions) out.parameters.emplace_back(d.name, d.value);
+  if (s.sketch.loops.size() > 1) {
+    // The holes come along, tied to the new outline's anchor, their offsets measured again.
+    auto with_holes = carry_holes(s.sketch, std::move(*built));
+    if (!with_holes) return with_holes.error().context("polygon arcs onto faces");
+    out.sketch = std::move(*with_holes);
+    if (Status st = remeasure_and_solve(out, "polygon arcs onto faces"); !st) return st.error();
+  } else {
+    auto prof = sketch_profile(*built);
+    if (!prof) return prof.error().context("polygon arcs onto faces");
+    if (prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-4 / s.scale))
+      return Error(ErrorKind::Geometry, "polygon arcs onto faces: the outline would cross itself");
+    out.sketch = std::move(*built);
+    out.profile = std::move(*prof);
+    out.parameters.clear();
+    for (const Dimension& d : out.sketch.dimensions) out.parameters.emplace_back(d.name, d.value);
+  }
   if (made) *made = int(runs.size());
   return out;
 }

@@ -107,15 +107,17 @@ struct PolygonFace {
   int bend = 1;
 };
 
-/// A polygon sketch (one loop) rebuilt with the runs of its outline that trace a face as arcs of the
+/// A polygon sketch rebuilt with the runs of its outline that trace a face as arcs of the
 /// face's circle: three or more consecutive corners within twice `tolerance` (placed units; at least
 /// 1 % of the radius) of the circle, the sides between them bending round its centre the face's way and
 /// turning at most the angle the face covers, become one arc; where it meets the side beside it the
 /// corner is where their lines or circles cross within 4 · `tolerance` (at least 1) of the corner that
 /// was there, or, where the two touch and that corner lies on both, the touching point (within half
 /// the smaller radius). The outline is then built again as polygon_sketch builds it (`opt`:
-/// Horizontal, Vertical, Tangent where they hold), its dimensions named afresh. Error (InvalidValue)
-/// for a sketch that is not a polygon, has holes, or has no such run; (Geometry) when an arc does not
+/// Horizontal, Vertical, Tangent where they hold), its dimensions named afresh; its holes (merged as
+/// "holeN_", compose_sketch.h) come along where they were, tied to the new outline's anchor. Error
+/// (InvalidValue) for a sketch that is not a polygon, has no such run, or has a hole tied to the
+/// outline otherwise than through its anchor; (Geometry) when an arc does not
 /// meet its neighbour near the corner or the outline would cross itself; (Solver) when it does not
 /// solve. `made` receives the arcs made.
 Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::vector<PolygonFace>& faces, double tolerance,

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <random>
 
+#include "core/infer/compose_sketch.h"
 #include "core/infer/fit_sketch.h"
+#include "core/infer/hole_features.h"
 #include "core/infer/polygon_sketch.h"
 #include "core/sketch/geometry.h"
 #include "core/sketch/intersect.h"
@@ -311,6 +313,23 @@ TEST(PolygonSketch, CornersThatTraceAFaceBecomeItsArc) {
   expect_exactly_constrained(k);
   // A face the outline does not trace (radius 5 about (12, 12)) makes nothing.
   EXPECT_FALSE(polygon_arcs_onto_faces(ms, {{{13, 14}, 5.0, 0.5 * M_PI, 1}}, 0.25, {}));
+
+  // With a hole of radius 2 about (10, 12) merged into the outline (placed (11, 14)): the hole comes
+  // along where it was, tied to the rebuilt outline, and the sketch stays exactly constrained.
+  auto hole = circle_sketch({11, 14}, 2.0);
+  ASSERT_TRUE(hole) << hole.error().message;
+  auto holed = merge_hole_sketch(ms, *hole, "hole1_");
+  ASSERT_TRUE(holed) << holed.error().message;
+  auto rh = polygon_arcs_onto_faces(*holed, {{{24, 17}, 5.0, 0.5 * M_PI, 1}}, 0.25, {}, &made);
+  ASSERT_TRUE(rh) << rh.error().message;
+  EXPECT_EQ(made, 1);
+  const Profile placed = rh->placed_profile();
+  ASSERT_EQ(placed.loops.size(), 2u);
+  ASSERT_EQ(placed.loops[1].size(), 1u);
+  EXPECT_NEAR(placed.loops[1][0].radius, 2.0, 1e-6);
+  EXPECT_LT(norm(placed.loops[1][0].center - Vec2d{11, 14}), 1e-6);
+  EXPECT_EQ(rh->sketch.arcs.size(), 1u);
+  expect_exactly_constrained(rh->sketch);
 }
 
 TEST(PolygonSketch, AnOutlineOfArcsOnlyStartsAtItsSharpestCorner) {
