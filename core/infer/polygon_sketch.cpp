@@ -1008,7 +1008,8 @@ Expected<Sketch> carry_holes(const Sketch& old, Sketch outline) {
   pmap[size_t(old_anchor.v)] = new_anchor.v;
   for (size_t i = 0; i < old.lines.size(); ++i) {
     const SketchLine& l = old.lines[i];
-    if (pmap[size_t(l.a.v)] < 0 || pmap[size_t(l.b.v)] < 0 || !is_hole_name(l.name.empty() ? old.points[size_t(l.a.v)].name : l.name)) continue;
+    if (pmap[size_t(l.a.v)] < 0 || pmap[size_t(l.b.v)] < 0) continue;
+    if (!is_hole_name(l.name.empty() ? old.points[size_t(l.a.v)].name : l.name)) continue;
     SketchLine c = l;
     c.a = PointId(pmap[size_t(l.a.v)]);
     c.b = PointId(pmap[size_t(l.b.v)]);
@@ -1017,7 +1018,8 @@ Expected<Sketch> carry_holes(const Sketch& old, Sketch outline) {
   }
   for (size_t i = 0; i < old.arcs.size(); ++i) {
     const SketchArc& a = old.arcs[i];
-    if (pmap[size_t(a.center.v)] < 0 || pmap[size_t(a.start.v)] < 0 || pmap[size_t(a.end.v)] < 0 || !is_hole_name(old.points[size_t(a.center.v)].name)) continue;
+    if (pmap[size_t(a.center.v)] < 0 || pmap[size_t(a.start.v)] < 0 || pmap[size_t(a.end.v)] < 0) continue;
+    if (!is_hole_name(old.points[size_t(a.center.v)].name)) continue;
     SketchArc c = a;
     c.center = PointId(pmap[size_t(a.center.v)]);
     c.start = PointId(pmap[size_t(a.start.v)]);
@@ -1034,7 +1036,10 @@ Expected<Sketch> carry_holes(const Sketch& old, Sketch outline) {
     outline.circles.push_back(c);
   }
   auto mapped = [&](const EntityRef& e, EntityRef* out) {
-    const std::vector<int>& m = e.kind == EntityKind::Point ? pmap : e.kind == EntityKind::Line ? lmap : e.kind == EntityKind::Arc ? amap : cmap;
+    const std::vector<int>& m = e.kind == EntityKind::Point  ? pmap
+                                : e.kind == EntityKind::Line ? lmap
+                                : e.kind == EntityKind::Arc  ? amap
+                                                             : cmap;
     if (e.index < 0 || size_t(e.index) >= m.size() || m[size_t(e.index)] < 0) return false;
     *out = EntityRef(e.kind, m[size_t(e.index)]);
     return true;
@@ -1052,7 +1057,8 @@ Expected<Sketch> carry_holes(const Sketch& old, Sketch outline) {
     }
     if (!any_hole) continue;  // the outline's own: rebuilt already
     if (!all) return Error(ErrorKind::InvalidValue, "a hole is tied to the outline's edges");
-    const bool at_anchor = std::any_of(c.refs.begin(), c.refs.end(), [&](const EntityRef& e) { return e.kind == EntityKind::Point && e.index == old_anchor.v; });
+    const bool at_anchor = std::any_of(c.refs.begin(), c.refs.end(),
+                                       [&](const EntityRef& e) { return e.kind == EntityKind::Point && e.index == old_anchor.v; });
     if (at_anchor && anchor_moved) {
       // Only the tie to a corner point may follow the anchor: Horizontal from the anchor to the corner.
       const EntityRef other = c.refs[0].index == old_anchor.v ? n.refs[1] : n.refs[0];
