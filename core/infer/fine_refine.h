@@ -203,7 +203,7 @@ struct FineRefineReport {
   int guarded = 0;               ///< changes undone by the 64³ guard (max_iou64_drop)
   int exact_faces = 0;           ///< planes put on an exact face (exact_face_range)
   int exact_edges = 0;           ///< sketch edges put on an exact face (exact_edges)
-  int exact_arcs = 0;            ///< sketch arcs and circles put on an exact cylinder (exact_arcs)
+  int exact_arcs = 0;            ///< sketch arcs and circles put on an exact cylinder, and polygon arcs made from runs of corners (exact_arcs)
   int hole_radii = 0;            ///< circles given their through hole's radius (hole_radius_share)
   double iou64_before = -1, iou64_after = -1;  ///< model vs the 64³ input off its surface (-1: no SDF given)
 };
