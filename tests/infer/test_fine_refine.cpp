@@ -18,6 +18,7 @@
 #include "core/sketch/geometry.h"
 #include "core/sketch/solver.h"
 #include "tests/model/model_fixtures.h"
+#include "tests/infer/fine_cells.h"
 
 using namespace prismcad;
 namespace fx = prismcad::fixtures;
@@ -56,18 +57,6 @@ Inputs inputs_of(const ParametricModel& m) {
       for (int k = 0; k < 64; ++k)
         if (canon(i, j, k)) in.fine.set(i, j, k);
   return in;
-}
-
-/// A fine input (canonical = recipe frame) holding the cells whose centres `inside` accepts.
-template <typename F>
-FineOccupancy analytic(int n, F inside) {
-  FineOccupancy f(n);
-  const double h = 64.0 / n;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k)
-        if (inside((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h)) f.set(i, j, k);
-  return f;
 }
 
 }  // namespace
@@ -197,7 +186,7 @@ TEST(FineRefine, PutsATopFaceBetweenVoxelBoundariesWithinAFineCell) {
   const int n = 256;
   const double h = 64.0 / n;
   const FineOccupancy fine =
-      analytic(n, [&](double x, double y, double z) { return x >= x0 && x <= x1 && y >= y0 && y <= y1 && z >= z0 && z <= z1; });
+      test::fine_cells(n, [&](double x, double y, double z) { return x >= x0 && x <= x1 && y >= y0 && y <= y1 && z >= z0 && z <= z1; });
   ParametricModel m;
   m.recipe = 0;
   m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 10, 40, {fx::at_corner(fx::sketch("rectangle", {{"width", 39}, {"height", 30}}), 12, 17)}));
@@ -228,7 +217,7 @@ TEST(FineRefine, FitsAHoleDiameterBetweenVoxelsAndKeepsTheConstraints) {
   const double cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
   for (int n : {128, 256}) {
     const double h = 64.0 / n;
-    const FineOccupancy fine = analytic(n, [&](double x, double y, double z) {
+    const FineOccupancy fine = test::fine_cells(n, [&](double x, double y, double z) {
       return x >= x0 && x <= x1 && y >= y0 && y <= y1 && z >= z0 && z <= z1 && std::hypot(x - cx, y - cy) > d / 2;
     });
     ParametricModel m = fx::plate_with_hole();
@@ -391,7 +380,7 @@ TEST(FineRefine, WithTheInputSdfPutsFacesAndEdgesOnItsSurfaceWithinTheCells) {
     return std::max(box, d / 2 - std::hypot(x - cx, y - cy));
   };
   const int n = 128;
-  const FineOccupancy fine = analytic(n, [&](double x, double y, double z) { return sdf_at(x, y, z) < 0; });
+  const FineOccupancy fine = test::fine_cells(n, [&](double x, double y, double z) { return sdf_at(x, y, z) < 0; });
   Grid3f sdf(64, 64, 64, 0.0f);
   for (int i = 0; i < 64; ++i)
     for (int j = 0; j < 64; ++j)

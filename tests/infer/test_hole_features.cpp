@@ -7,6 +7,7 @@
 #include "core/infer/fine_refine.h"
 #include "core/infer/hole_features.h"
 #include "tests/model/model_fixtures.h"
+#include "tests/infer/fine_cells.h"
 
 namespace prismcad {
 namespace {
@@ -16,17 +17,10 @@ namespace fx = fixtures;
 // The fixtures' plate ([12, 52] x [17, 47] x [10, 20]) at 256³, less a hole of radius 3 along x
 // through it at (y, z) = (32, 15) when `drilled`.
 FineOccupancy plate_cells(bool drilled) {
-  FineOccupancy occ(256);
-  const double h = occ.cell();
-  for (int i = 0; i < occ.n; ++i)
-    for (int j = 0; j < occ.n; ++j)
-      for (int k = 0; k < occ.n; ++k) {
-        const double x = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
-        if (x < 12 || x > 52 || y < 17 || y > 47 || z < 10 || z > 20) continue;
-        if (drilled && (y - 32) * (y - 32) + (z - 15) * (z - 15) < 9) continue;
-        occ.set(i, j, k);
-      }
-  return occ;
+  return test::fine_cells(256, [&](double x, double y, double z) {
+    if (x < 12 || x > 52 || y < 17 || y > 47 || z < 10 || z > 20) return false;
+    return !(drilled && (y - 32) * (y - 32) + (z - 15) * (z - 15) < 9);
+  });
 }
 
 ParametricModel plate_model() {
@@ -112,16 +106,10 @@ TEST(HoleFeatures, AHoleThroughThePlateAlongItsAxisGoesIntoItsSketch) {
 TEST(HoleFeatures, EachSketchOfAnExtrusionTakesItsOwnHole) {
   // Two plates side by side in one extrusion ([12, 30] and [34, 52] along x), a hole of radius 1
   // through each along z.
-  FineOccupancy fine(256);
-  const double h = fine.cell();
-  for (int i = 0; i < fine.n; ++i)
-    for (int j = 0; j < fine.n; ++j)
-      for (int k = 0; k < fine.n; ++k) {
-        const double x = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
-        if (y < 17 || y > 47 || z < 10 || z > 20 || !((x > 12 && x < 30) || (x > 34 && x < 52))) continue;
-        if (std::hypot(x - 20, y - 30) < 1.0 || std::hypot(x - 44, y - 30) < 1.0) continue;
-        fine.set(i, j, k);
-      }
+  const FineOccupancy fine = test::fine_cells(256, [](double x, double y, double z) {
+    if (y < 17 || y > 47 || z < 10 || z > 20 || !((x > 12 && x < 30) || (x > 34 && x < 52))) return false;
+    return !(std::hypot(x - 20, y - 30) < 1.0 || std::hypot(x - 44, y - 30) < 1.0);
+  });
   ParametricModel m;
   m.recipe = 0;
   m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 10, 20,

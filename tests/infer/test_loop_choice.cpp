@@ -13,6 +13,7 @@
 #include "core/sketch/geometry.h"
 #include "core/sketch/rasterize.h"
 #include "tests/model/model_fixtures.h"
+#include "tests/infer/fine_cells.h"
 
 namespace prismcad {
 namespace {
@@ -45,14 +46,9 @@ TEST(LoopChoice, FieldAveragesTheMiddleOfTheSpanInTheVoxelizersColumns) {
 
 TEST(LoopChoice, FineFieldIsTheSignedDistanceOfTheMajorityColumnsInVoxels) {
   // 256³: a z-cylinder of radius 3.5 voxels about (20, 30) between z = 8 and 24 voxels; along x a bar.
-  FineOccupancy fine(256);
+  const FineOccupancy fine =
+      test::fine_cells(256, [](double x, double y, double z) { return std::hypot(x - 20, y - 30) < 3.5 && z > 8 && z < 24; });
   const double h = fine.cell();
-  for (int i = 0; i < 256; ++i)
-    for (int j = 0; j < 256; ++j)
-      for (int k = 0; k < 256; ++k) {
-        const double x = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
-        if (std::hypot(x - 20, y - 30) < 3.5 && z > 8 && z < 24) fine.set(i, j, k);
-      }
   auto f = fine_extrusion_field(fine, Axis::Z, 8, 24);
   ASSERT_TRUE(f);
   ASSERT_EQ(f->nu(), 256);

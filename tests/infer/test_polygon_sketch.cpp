@@ -46,9 +46,10 @@ int count(const Sketch& s, ConstraintKind k) {
 }
 
 // The polygon sketch of `corners`' outline as the pipeline places it (ModelSketch, scale 1, at
-// `translation`), with its dimension values in `values`.
-ModelSketch traced(const std::vector<Vec2d>& corners, std::vector<std::pair<std::string, double>>& values, Vec2d translation = {0, 0}) {
-  auto s = polygon_sketch(rasterize_sdf(polygon_profile(corners), frame()), frame(), {}, &values);
+// `translation`), traced with `opt`, with its dimension values in `values`.
+ModelSketch traced(const std::vector<Vec2d>& corners, std::vector<std::pair<std::string, double>>& values, Vec2d translation = {0, 0},
+                   const PolygonSketchOptions& opt = {}) {
+  auto s = polygon_sketch(rasterize_sdf(polygon_profile(corners), frame()), frame(), opt, &values);
   EXPECT_TRUE(s) << s.error().message;
   ModelSketch ms;
   if (!s) return ms;
@@ -80,6 +81,14 @@ std::vector<Vec2d> rounded_corner_outline() {
   c.push_back({23, 20});
   c.push_back({4, 20});
   return c;
+}
+
+// The index of the outline's (last) arc among its curves; the number of curves when it has none.
+size_t outline_arc(const Sketch& s) {
+  size_t arc = s.loops[0].curves.size();
+  for (size_t i = 0; i < s.loops[0].curves.size(); ++i)
+    if (s.loops[0].curves[i].kind == EntityKind::Arc) arc = i;
+  return arc;
 }
 
 // The sketch solves as it stands, with no degree of freedom left (translation is the anchor's).
@@ -222,9 +231,7 @@ TEST(PolygonSketch, AnArcGoesOntoItsFaceAsTheFilletOfItsEdges) {
   std::vector<std::pair<std::string, double>> values;
   const ModelSketch ms = traced(c, values, {1.0, 2.0});
   ASSERT_EQ(ms.sketch.arcs.size(), 1u);
-  size_t arc = ms.sketch.loops[0].curves.size();
-  for (size_t i = 0; i < ms.sketch.loops[0].curves.size(); ++i)
-    if (ms.sketch.loops[0].curves[i].kind == EntityKind::Arc) arc = i;
+  const size_t arc = outline_arc(ms.sketch);
   ASSERT_LT(arc, ms.sketch.loops[0].curves.size());
   int moved = 0;
   auto r = move_polygon_arcs(ms, {{arc, {24, 17}, 5.0}}, 0.25, &moved);
@@ -263,9 +270,7 @@ TEST(PolygonSketch, ATabsRoundEndGoesOntoTheCircleBetweenItsEdges) {
   std::vector<std::pair<std::string, double>> values;
   const ModelSketch ms = traced(c, values);
   ASSERT_EQ(ms.sketch.arcs.size(), 1u);
-  size_t arc = ms.sketch.loops[0].curves.size();
-  for (size_t i = 0; i < ms.sketch.loops[0].curves.size(); ++i)
-    if (ms.sketch.loops[0].curves[i].kind == EntityKind::Arc) arc = i;
+  const size_t arc = outline_arc(ms.sketch);
   ASSERT_LT(arc, ms.sketch.loops[0].curves.size());
   int moved = 0;
   auto r = move_polygon_arcs(ms, {{arc, {12, 18}, 8.0}}, 0.25, &moved);
@@ -289,16 +294,11 @@ TEST(PolygonSketch, CornersThatTraceAFaceBecomeItsArc) {
   const Profile truth = polygon_profile(c);
   PolygonSketchOptions straight;
   straight.arcs = false;
-  auto traced_edges = polygon_sketch(rasterize_sdf(truth, frame()), frame(), straight, nullptr);
-  ASSERT_TRUE(traced_edges) << traced_edges.error().message;
-  ASSERT_TRUE(traced_edges->arcs.empty());
-  ASSERT_GE(traced_edges->loops[0].curves.size(), 7u);  // the corner took three or more edges
-  ModelSketch ms;
-  ms.template_name = polygon_template_name();
-  ms.sketch = *traced_edges;
-  ms.translation = {1, 2};
-  ms.scale = 1.0;
-  ms.profile = *sketch_profile(*traced_edges);
+  std::vector<std::pair<std::string, double>> values;
+  const ModelSketch ms = traced(c, values, {1, 2}, straight);
+  ASSERT_FALSE(ms.sketch.loops.empty());
+  ASSERT_TRUE(ms.sketch.arcs.empty());
+  ASSERT_GE(ms.sketch.loops[0].curves.size(), 7u);  // the corner took three or more edges
   int made = 0;
   auto r = polygon_arcs_onto_faces(ms, {{{24, 17}, 5.0, 0.5 * M_PI, 1}}, 0.25, {}, &made);
   ASSERT_TRUE(r) << r.error().message;
@@ -309,7 +309,7 @@ TEST(PolygonSketch, CornersThatTraceAFaceBecomeItsArc) {
   EXPECT_NEAR(norm(k.pos(k.arcs[0].start) - k.pos(k.arcs[0].center)), 5.0, 0.02);
   EXPECT_LT(norm(k.pos(k.arcs[0].center) - Vec2d{23, 15}), 0.05);
   EXPECT_GE(count(k, ConstraintKind::Tangent), 1);
-  EXPECT_GT(iou_with(k, truth), iou_with(*traced_edges, truth));
+  EXPECT_GT(iou_with(k, truth), iou_with(ms.sketch, truth));
   expect_exactly_constrained(k);
   // A face the outline does not trace (radius 5 about (12, 12)) makes nothing.
   EXPECT_FALSE(polygon_arcs_onto_faces(ms, {{{13, 14}, 5.0, 0.5 * M_PI, 1}}, 0.25, {}));
