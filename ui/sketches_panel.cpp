@@ -9,7 +9,7 @@
 // fields. While a slider is dragged each new value is previewed (preview_parameter: re-solved, the CAD
 // rebuilt, stale rebuilds skipped); the release or Enter commits it (set_parameter, one undoable
 // edit); a rejected value shows the solver's reason in the error dialog and the field returns to the
-// last good value.
+// last good value. After the loops, the model's hole features: each cut's axis, depth and holes.
 #include <imgui.h>
 
 #include <algorithm>
@@ -65,6 +65,28 @@ std::string loop_title(const LoopResult& l, int i) {
   std::snprintf(b, sizeof b, "Loop %d: extrusion %d, %s of component %d (%d px)", i, l.extrusion, l.hole ? "hole" : "outer",
                 l.component, l.pixels);
   return b;
+}
+
+/// The model's hole features (core/infer/hole_features.h), after the loops: per cut, its axis (the
+/// input's), its depth, and each hole's diameter and the centre of its start, in the input's units. They are found again
+/// from the input whenever the model is rebuilt, so they have no sliders of their own.
+void hole_features_section(const ParametricModel& m) {
+  if (!m.has_hole_features()) return;
+  const double unit = m.transform.scale;
+  for (size_t e = m.recipe_extrusions(); e < m.extrusions.size(); ++e) {
+    const ModelExtrusion& x = m.extrusions[e];
+    const char axis = "xyz"[m.orientation.src[size_t(int(x.axis))]];
+    char title[160];
+    std::snprintf(title, sizeof title, "Hole feature %zu: %zu hole%s along %c, depth %.3f", e - m.recipe_extrusions() + 1,
+                  x.sketches.size(), x.sketches.size() == 1 ? "" : "s", axis, (x.end - x.start) * unit);
+    if (!ImGui::CollapsingHeader(title, ImGuiTreeNodeFlags_DefaultOpen)) continue;
+    for (size_t si = 0; si < x.sketches.size(); ++si) {
+      const ModelSketch& s = x.sketches[si];
+      const Box2d b = profile_bounds(s.placed_profile());
+      const Vec3d c = model_recipe_to_world(m, profile_point(x.axis, b.center(), x.start));  // where the cut starts
+      ImGui::TextDisabled("hole %zu: diameter %.3f from (%.2f, %.2f, %.2f)", si + 1, b.size().x * unit, c.x, c.y, c.z);
+    }
+  }
 }
 
 }  // namespace
@@ -209,6 +231,7 @@ void parameters_panel(const Document& doc, UiState& st, float top, float bottom,
       }
       ImGui::PopID();
     }
+    hole_features_section(doc.cad_preview() ? doc.cad_preview()->result.model : r.model);
     if (doc.stages().cad.pending) ImGui::TextDisabled("rebuilding the CAD ...");
     else if (const CadPreview* cad = doc.cad_preview())
       if (!st.options.headless) ImGui::TextDisabled("rebuilt in %.1f ms", cad->rebuild_ms);

@@ -32,6 +32,7 @@ add_library(pc_infer_geom STATIC
   edge_moves.cpp
   loop_choice.cpp
   polygon_sketch.cpp
+  corner_fillets.cpp
   through_holes.cpp
   hole_features.cpp
 )

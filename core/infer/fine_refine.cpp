@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "core/common/format.h"
+#include "core/infer/corner_fillets.h"
 #include "core/infer/edge_moves.h"
 #include "core/infer/fit_sketch.h"
 #include "core/infer/loop_choice.h"
@@ -830,34 +831,45 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         }
         return pick && pick_cost > 1e-9 ? pick : nullptr;
       };
+      // The faces seen along the extrusion, for the polygons' runs of corners and the sharp corners.
+      std::vector<PolygonFace> faces;
+      for (const AxisCylinder& f : cyls)
+        if (overlaps(f)) faces.push_back({Vec2d{f.a, f.b}, f.radius, f.turn, f.sign * turn});
+      // A trial outline (a polygon's, or a sketch with corners rounded) is kept when no two loops come
+      // to touch, the guard allows it and the fine IoU does not fall by more than polygon_arc_max_loss
+      // (an arc on a face of another feature along the axis). Returns whether it was kept.
+      auto keep = [&](size_t si, Expected<ModelSketch>& trial, int count, const std::string& what) {
+        if (!trial || comes_to_touch(x.sketches[si].placed_profile(), trial->placed_profile()) || !guarded_swap(x.sketches[si], *trial))
+          return false;
+        const double before = vox.iou();
+        vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+        if (vox.iou() < before - opt.polygon_arc_max_loss) {
+          std::swap(x.sketches[si], *trial);
+          vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+          return false;
+        }
+        rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
+                              "): " + std::to_string(count) + " " + what);
+        return true;
+      };
+      // Sharp corners between two straight edges that a face rounds get its fillet (corner_fillets.h).
+      auto round_corners = [&](size_t si) {
+        if (!opt.exact_corner_fillets || faces.empty()) return;
+        const std::vector<CornerFillet> fillets = corner_fillets_of(x.sketches[si], faces, opt.exact_arc_tangent);
+        if (fillets.empty()) return;
+        int made = 0;
+        auto r = fillet_corners(x.sketches[si], fillets, opt.equal_fillet_tolerance, &made);
+        if (keep(si, r, made, "sharp corners rounded onto exact cylinders")) rep.corner_fillets += made;
+      };
       for (size_t si = 0; si < x.sketches.size(); ++si) {
         if (x.sketches[si].sketch.family == polygon_family()) {
-          // A polygon's outline (its holes stay): a trial sketch is kept when no two loops come to
-          // touch, the guard allows it and the fine IoU does not fall by more than
-          // polygon_arc_max_loss (an arc on a face of another feature along the axis).
-          auto keep = [&](Expected<ModelSketch>& trial, int count, const std::string& what) {
-            if (!trial || comes_to_touch(x.sketches[si].placed_profile(), trial->placed_profile()) || !guarded_swap(x.sketches[si], *trial))
-              return;
-            const double before = vox.iou();
-            vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-            if (vox.iou() < before - opt.polygon_arc_max_loss) {
-              std::swap(x.sketches[si], *trial);
-              vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-              return;
-            }
-            rep.exact_arcs += count;
-            rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (polygon): " +
-                                  std::to_string(count) + " " + what);
-          };
+          // A polygon's outline (its holes stay).
           // Runs of its corners that trace a face where the tracing found no arc become arcs of the
           // face's circle (polygon_sketch.h polygon_arcs_onto_faces).
-          std::vector<PolygonFace> faces;
-          for (const AxisCylinder& f : cyls)
-            if (overlaps(f)) faces.push_back({Vec2d{f.a, f.b}, f.radius, f.turn, f.sign * turn});
           if (opt.exact_polygon_arcs && !faces.empty()) {
             int made = 0;
             auto r = polygon_arcs_onto_faces(x.sketches[si], faces, opt.exact_arc_tangent, PolygonSketchOptions{}, &made);
-            keep(r, made, "runs of corners made arcs of exact cylinders");
+            if (keep(si, r, made, "runs of corners made arcs of exact cylinders")) rep.exact_arcs += made;
           }
           // Its arcs go onto the faces that are the fillets of the edges beside them
           // (polygon_sketch.h move_polygon_arcs).
@@ -868,8 +880,9 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           if (!matches.empty()) {
             int moved = 0;
             auto r = move_polygon_arcs(x.sketches[si], matches, opt.exact_arc_tangent, &moved);
-            keep(r, moved, "outline arcs onto exact cylinders");
+            if (keep(si, r, moved, "outline arcs onto exact cylinders")) rep.exact_arcs += moved;
           }
+          round_corners(si);
           continue;
         }
         auto find_matches = [&](long only) {
@@ -897,10 +910,12 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
         // All at once; where that is refused, each loop's arcs on their own (a hole whose arcs the
         // constraints tie to another's that has no cylinder to go to).
         all_or_loop_by_loop(x.sketches[si].profile.loops.size(), find_matches, try_moves);
-        if (moved_all == 0) continue;
-        rep.exact_arcs += moved_all;
-        rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
-                              "): " + std::to_string(moved_all) + " arcs onto exact cylinders");
+        if (moved_all > 0) {
+          rep.exact_arcs += moved_all;
+          rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
+                                "): " + std::to_string(moved_all) + " arcs onto exact cylinders");
+        }
+        round_corners(si);
       }
     }
   }

@@ -191,6 +191,14 @@ struct FineRefineOptions {
   bool exact_polygon_arcs = true;
   /// A polygon's outline changed by either step is kept only when the fine IoU falls by at most this.
   double polygon_arc_max_loss = 0.001;
+  /// Last, a sharp corner between two straight edges of any sketch gets a fillet where such a face's
+  /// circle touches both edges' lines from inside the turn (within exact_arc_tangent, or a tenth of
+  /// its radius), bends the corner's way and covers its turn (corner_fillets.h): a rectangle fitted to
+  /// a plate whose corners are rounded by a voxel, which the fit cannot tell from the pixels. Fillets
+  /// within equal_fillet_tolerance of one radius share one dimension. Kept as the polygons' steps are
+  /// (polygon_arc_max_loss).
+  bool exact_corner_fillets = true;
+  double equal_fillet_tolerance = 0.02;
 };
 
 struct FineRefineReport {
@@ -204,6 +212,7 @@ struct FineRefineReport {
   int exact_faces = 0;           ///< planes put on an exact face (exact_face_range)
   int exact_edges = 0;           ///< sketch edges put on an exact face (exact_edges)
   int exact_arcs = 0;            ///< sketch arcs and circles put on an exact cylinder, and polygon arcs made from runs of corners (exact_arcs)
+  int corner_fillets = 0;        ///< sharp corners rounded onto an exact cylinder (exact_corner_fillets)
   int hole_radii = 0;            ///< circles given their through hole's radius (hole_radius_share)
   double iou64_before = -1, iou64_after = -1;  ///< model vs the 64³ input off its surface (-1: no SDF given)
 };

@@ -62,7 +62,7 @@ std::string ReconstructResult::report_json() const {
     j["refine"]["fine"] = {{"n", refine.fine.n},           {"iou_before", refine.fine.iou_before}, {"iou_after", refine.fine.iou_after},
                            {"evaluations", refine.fine.evaluations}, {"rounds", refine.fine.rounds}, {"ms", refine.fine.ms},
                            {"changes", refine.fine.changes},  {"guarded", refine.fine.guarded}, {"exact_faces", refine.fine.exact_faces}, {"exact_edges", refine.fine.exact_edges}, {"exact_arcs", refine.fine.exact_arcs},
-                           {"hole_radii", refine.fine.hole_radii},
+                           {"corner_fillets", refine.fine.corner_fillets}, {"hole_radii", refine.fine.hole_radii},
                            {"iou64_before", refine.fine.iou64_before}, {"iou64_after", refine.fine.iou64_after}};
   if (!solid.empty()) {
     const CadValidity& v = solid.validity();

@@ -17,6 +17,7 @@
 #include "core/cad/cad_solid.h"
 #include "core/cad/freecad_export.h"
 #include "core/infer/compose_sketch.h"
+#include "core/infer/corner_fillets.h"
 #include "core/model/design_intent.h"
 #include "tests/model/model_fixtures.h"
 
@@ -328,6 +329,47 @@ TEST(FreeCadRebuild, NamedDimensionIsEditable) {
   EXPECT_TRUE(valid);
   EXPECT_NEAR(v, (1500.0 - 25.0 * fixtures::kPi) * 10.0, 1e-6 * 15000);
   fs::remove_all(dir);
+}
+
+TEST(FreeCadRebuild, RoundedCornersAreFullyConstrainedAndOneRadiusDrivesThem) {
+  // The plate with a hole, its four corners rounded by 2 (corner_fillets.h): FreeCAD's solid is ours,
+  // the sketch is fully constrained, and setting fillet_radius to 3 rounds all four corners to 3.
+  const std::string fc = PRISMCAD_FREECADCMD;
+  ASSERT_TRUE(fs::exists(fc));
+  ParametricModel m = fixtures::plate_with_hole();
+  ModelSketch& s = m.extrusions[0].sketches[0];
+  std::vector<CornerFillet> corners;
+  for (size_t c = 0; c < s.sketch.loops[0].curves.size(); ++c) corners.push_back({0, c, 2.0});
+  int made = 0;
+  auto rounded = fillet_corners(s, corners, 0.02, &made);
+  ASSERT_TRUE(rounded) << rounded.error().message;
+  ASSERT_EQ(made, 4);
+  s = *rounded;
+  auto ours = build_solid_repaired(m);
+  ASSERT_TRUE(ours) << ours.error().message;
+  const double area = 1200.0 - 25.0 * fixtures::kPi;
+  EXPECT_NEAR(ours->solid.volume(), (area - (4 - fixtures::kPi) * 4) * 10, 1e-6 * 12000);
+  Expected<std::string> script = freecad_script(m);
+  ASSERT_TRUE(script) << script.error().message;
+  const std::string dir = temp_dir();
+  const std::string path = dir + "/fillets.py";
+  std::ofstream(path) << *script << "print('prismcad: before %.12g valid %s' % (result.Shape.Volume, result.Shape.isValid()))\n"
+                      << "print('prismcad: fully %s' % sk0.FullyConstrained)\n"
+                      << "sk0.setDatum('fillet_radius', App.Units.Quantity('3 mm'))\n"
+                      << "doc.recompute()\n"
+                      << "print('prismcad: edited %.12g valid %s' % (result.Shape.Volume, result.Shape.isValid()))\n";
+  std::string out;
+  ASSERT_EQ(run("cd '" + dir + "' && '" + fc + "' '" + path + "'", out), 0) << out;
+  fs::remove_all(dir);
+  double v = 0;
+  bool valid = false;
+  ASSERT_TRUE(parse_volume(out, "before", v, valid)) << out;
+  EXPECT_TRUE(valid);
+  EXPECT_NEAR(v, ours->solid.volume(), 1e-6 * v);
+  EXPECT_NE(out.find("prismcad: fully True"), std::string::npos) << out;
+  ASSERT_TRUE(parse_volume(out, "edited", v, valid)) << out;
+  EXPECT_TRUE(valid);
+  EXPECT_NEAR(v, (area - (4 - fixtures::kPi) * 9) * 10, 1e-6 * v);
 }
 
 // Runs `script` with `edit` appended and the circles of every sketch printed (sketch-local

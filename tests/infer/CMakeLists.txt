@@ -23,7 +23,7 @@ endif()
 if(TARGET pc_infer_geom)
   prismcad_add_test(test_infer_geom SOURCES test_profile_loops.cpp test_planes.cpp test_fit_sketch.cpp test_compose_sketch.cpp
                     test_refine_model.cpp test_fine_refine.cpp test_loop_choice.cpp test_polygon_sketch.cpp test_through_holes.cpp
-                    test_hole_features.cpp
+                    test_hole_features.cpp test_corner_fillets.cpp
                     LIBS pc_infer_geom)
 endif()
 if(TARGET pc_infer_geom)
