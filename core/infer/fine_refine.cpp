@@ -868,8 +868,16 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           // face's circle (polygon_sketch.h polygon_arcs_onto_faces).
           if (opt.exact_polygon_arcs && !faces.empty()) {
             int made = 0;
-            auto r = polygon_arcs_onto_faces(x.sketches[si], faces, opt.exact_arc_tangent, PolygonSketchOptions{}, &made);
-            if (keep(si, r, made, "runs of corners made arcs of exact cylinders")) rep.exact_arcs += made;
+            PolygonSketchOptions po;
+            auto r = polygon_arcs_onto_faces(x.sketches[si], faces, opt.exact_arc_tangent, po, &made);
+            bool kept = keep(si, r, made, "runs of corners made arcs of exact cylinders");
+            // A chamfer that is not a round corner can spoil the runs that are: then the runs alone.
+            if (!kept) {
+              po.chamfer_arcs = false;
+              r = polygon_arcs_onto_faces(x.sketches[si], faces, opt.exact_arc_tangent, po, &made);
+              kept = keep(si, r, made, "runs of corners made arcs of exact cylinders");
+            }
+            if (kept) rep.exact_arcs += made;
           }
           // Its arcs go onto the faces that are the fillets of the edges beside them
           // (polygon_sketch.h move_polygon_arcs).

@@ -1161,15 +1161,34 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
       }
       size_t len = 0;  // sides in the run
       while (k + len + 1 <= n && side_ok(i + len) && on(i + len + 1)) ++len;
-      if (len >= 2) {
+      // One side alone is a round corner the tracing cut as a chamfer only between two straight
+      // sides that touch the circle (its fillet's edges); the flat of a D between two stretches of the
+      // circle is no arc.
+      auto tangent_line = [&](size_t side) {
+        side %= n;
+        return !sides[side].arc && !taken[side] && std::abs(std::abs(cross2(carrier[side].d, c - carrier[side].a)) - r) <= tol;
+      };
+      const bool chamfer = opt.chamfer_arcs && len == 1 && n >= 4 && tangent_line(i + n - 1) && tangent_line(i + 1);
+      if (len >= 2 || chamfer) {
         const size_t j = (i + len) % n;
         // The arc's turn, the face's way round, within what the face covers.
         const Vec2d u = q[i] - c, w = q[j] - c;
         double sweep = std::atan2(cross2(u, w), dot(u, w)) * (f.bend > 0 ? 1.0 : -1.0);
         if (sweep < 0) sweep += 2 * kPi;
-        if (sweep <= f.turn * 1.05 + 0.05) {
+        // A chamfer's arc is the fillet of the two sides at the face's radius: its centre where it
+        // touches both their lines, so they stay where they are.
+        Vec2d centre = c;
+        if (chamfer) {
+          const Carrier& a = carrier[(i + n - 1) % n];
+          const Carrier& b = carrier[(i + 1) % n];
+          const Vec2d na{-a.d.y, a.d.x}, nb{-b.d.y, b.d.x};
+          const double ra = dot(a.a, na) + (dot(c - a.a, na) >= 0 ? r : -r), rb = dot(b.a, nb) + (dot(c - b.a, nb) >= 0 ? r : -r);
+          const double det = cross2(na, nb);
+          if (std::abs(det) > 1e-6) centre = Vec2d{(ra * nb.y - na.y * rb) / det, (na.x * rb - ra * nb.x) / det};
+        }
+        if (sweep <= f.turn * 1.05 + 0.05 && norm(centre - c) <= tol) {
           for (size_t t = 0; t < len; ++t) taken[(i + t) % n] = 1;
-          runs.push_back({i, j, c, r, f.bend > 0});
+          runs.push_back({i, j, centre, r, f.bend > 0});
         }
       }
       k += std::max<size_t>(len, 1);

@@ -41,6 +41,9 @@ struct PolygonSketchOptions {
   double min_edge_px = 1.5;    ///< corners closer than this (pixels) are merged
   bool arcs = true;            ///< runs of 3+ edges on one circle become arcs (prismcad --no-polygon-arcs: off)
   double arc_tolerance_px = 0.6;  ///< ... when the outline lies within this of the circle (or 2 % of its radius)
+  /// polygon_arcs_onto_faces: a single side between two straight sides that touch a face's circle (a
+  /// round corner the tracing cut as a chamfer) becomes their fillet at the face's radius.
+  bool chamfer_arcs = true;
 };
 
 /// The template name of polygon sketches (ModelSketch::template_name, Sketch::name and family).
@@ -110,7 +113,9 @@ struct PolygonFace {
 /// A polygon sketch rebuilt with the runs of its outline that trace a face as arcs of the
 /// face's circle: three or more consecutive corners within twice `tolerance` (placed units; at least
 /// 1 % of the radius) of the circle, the sides between them bending round its centre the face's way and
-/// turning at most the angle the face covers, become one arc; where it meets the side beside it the
+/// turning at most the angle the face covers, become one arc (two, with opt.chamfer_arcs, where the
+/// side between them is a chamfer between two straight sides that touch the circle: the arc is then
+/// their fillet at the face's radius, centred where it touches both lines); where it meets the side beside it the
 /// corner is where their lines or circles cross within 4 · `tolerance` (at least 1) of the corner that
 /// was there, or, where the two touch and that corner lies on both, the touching point (within half
 /// the smaller radius). The outline is then built again as polygon_sketch builds it (`opt`:

@@ -332,6 +332,46 @@ TEST(PolygonSketch, CornersThatTraceAFaceBecomeItsArc) {
   expect_exactly_constrained(rh->sketch);
 }
 
+TEST(PolygonSketch, ARoundCornerTracedAsAChamferBecomesTheFilletOfItsSides) {
+  // A rectangle 24 x 14 at (4, 6) whose top right corner is rounded with radius 2.5 about (25.5, 17.5),
+  // traced as one chamfer edge between the fillet's tangent points. Given the face, the chamfer becomes
+  // the fillet of the two sides at the face's radius; the sides stay where they are.
+  const std::vector<Vec2d> c{{4, 6}, {28, 6}, {28, 17.5}, {25.5, 20}, {4, 20}};
+  std::vector<Vec2d> round{{4, 6}, {28, 6}, {28, 17.5}};
+  for (int k = 1; k < 16; ++k) round.push_back({25.5 + 2.5 * std::cos(0.5 * M_PI * k / 16), 17.5 + 2.5 * std::sin(0.5 * M_PI * k / 16)});
+  round.push_back({25.5, 20});
+  round.push_back({4, 20});
+  const Profile truth = polygon_profile(round);
+  PolygonSketchOptions straight;
+  straight.arcs = false;
+  std::vector<std::pair<std::string, double>> values;
+  const ModelSketch ms = traced(c, values, {0, 0}, straight);
+  ASSERT_EQ(ms.sketch.loops[0].curves.size(), 5u);
+  const PolygonFace face{{25.5, 17.5}, 2.5, 0.5 * M_PI, 1};
+  int made = 0;
+  auto r = polygon_arcs_onto_faces(ms, {face}, 0.25, {}, &made);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(made, 1);
+  const Sketch& k = r->sketch;
+  ASSERT_EQ(k.arcs.size(), 1u);
+  EXPECT_NEAR(norm(k.pos(k.arcs[0].start) - k.pos(k.arcs[0].center)), 2.5, 1e-6);
+  EXPECT_LT(norm(k.pos(k.arcs[0].center) - Vec2d{25.5, 17.5}), 0.1);
+  EXPECT_EQ(count(k, ConstraintKind::Tangent), 2);
+  const Box2d b = profile_bounds(r->placed_profile());
+  const Box2d b0 = profile_bounds(ms.placed_profile());
+  EXPECT_NEAR(b.hi.x, b0.hi.x, 1e-6);  // the sides did not move
+  EXPECT_NEAR(b.hi.y, b0.hi.y, 1e-6);
+  EXPECT_GT(iou_with(k, truth), iou_with(ms.sketch, truth));
+  expect_exactly_constrained(k);
+  // Off, a chamfer is no run.
+  PolygonSketchOptions no_chamfers;
+  no_chamfers.chamfer_arcs = false;
+  EXPECT_FALSE(polygon_arcs_onto_faces(ms, {face}, 0.25, no_chamfers));
+  // A circle through both of the chamfer's corners that the sides beside it do not touch (about
+  // (22, 14), radius 6.95: the sides lie 6 from its centre) is no fillet of theirs.
+  EXPECT_FALSE(polygon_arcs_onto_faces(ms, {{{22, 14}, std::hypot(6.0, 3.5), 0.5 * M_PI, 1}}, 0.25, {}));
+}
+
 TEST(PolygonSketch, AnOutlineOfArcsOnlyStartsAtItsSharpestCorner) {
   // A lens: the common part of two discs of radius 10 whose centres are 12 apart; no straight edge.
   std::vector<Vec2d> c;
