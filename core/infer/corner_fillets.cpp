@@ -133,9 +133,11 @@ std::optional<FilletPlace> fillet_place(const Sketch& k, const Corner& c, double
   return f;
 }
 
-std::string unused_name(const Sketch& k, const std::string& stem, bool dimension) {
+/// `stem` followed by the first number (from 1, or none at first when not `numbered`) that names no
+/// dimension (`dimension`) or no entity of `k`.
+std::string unused_name(const Sketch& k, const std::string& stem, bool dimension, bool numbered) {
   for (int i = 1;; ++i) {
-    const std::string name = i == 1 && dimension ? stem : stem + std::to_string(i);
+    const std::string name = i == 1 && !numbered ? stem : stem + std::to_string(i);
     if (dimension ? !k.find_dimension(name).valid() : k.find_entity(name).index < 0) return name;
   }
 }
@@ -190,7 +192,7 @@ Expected<ModelSketch> fillet_corners(const ModelSketch& s, const std::vector<Cor
     if (!r) return r.error().context("fillet corners");
     dof0 = r->dof;
   }
-  // Each edge's corners before any fillet, and the constraints that measure its length.
+  // Each edge's corners before any fillet: a length that measured the edge goes to the line between them.
   std::vector<std::pair<PointId, PointId>> corners(k.lines.size());
   for (size_t i = 0; i < k.lines.size(); ++i) corners[i] = {k.lines[i].a, k.lines[i].b};
   const size_t old_constraints = k.constraints.size();
@@ -199,7 +201,7 @@ Expected<ModelSketch> fillet_corners(const ModelSketch& s, const std::vector<Cor
     auto it = full.find(l.v);
     if (it != full.end()) return it->second;
     const auto [a, b] = corners[size_t(l.v)];
-    const LineId c = k.add_line(a, b, unused_name(k, k.entity_name(l) + "_full", false));
+    const LineId c = k.add_line(a, b, unused_name(k, k.entity_name(l) + "_full", false, false));
     k.lines[size_t(c.v)].construction = true;
     full[l.v] = c;
     return c;
@@ -221,7 +223,7 @@ Expected<ModelSketch> fillet_corners(const ModelSketch& s, const std::vector<Cor
     const double r = f.radius / s.scale;
     const auto place = fillet_place(k, *c, r);
     if (!place) continue;
-    const std::string stem = unused_name(k, "fillet", false);
+    const std::string stem = unused_name(k, "fillet", false, true);
     const PointId pa = k.add_point(place->a, stem + "_start");
     const PointId pb = k.add_point(place->b, stem + "_end");
     const PointId pc = k.add_point(place->centre, stem + "_centre");
@@ -243,7 +245,7 @@ Expected<ModelSketch> fillet_corners(const ModelSketch& s, const std::vector<Cor
       k.constraints.push_back({ConstraintKind::EqualRadius, {arc, same->second}, {}, 0});
     } else {
       Dimension d;
-      d.name = unused_name(k, "fillet_radius", true);
+      d.name = unused_name(k, "fillet_radius", true, false);
       d.unit = DimensionUnit::Length;
       d.value = r;
       d.min = 0.2 * r;

@@ -115,8 +115,8 @@ struct PolygonFace {
 /// 1 % of the radius) of the circle, the sides between them bending round its centre the face's way and
 /// turning at most the angle the face covers, become one arc (two, with opt.chamfer_arcs, where the
 /// side between them is a chamfer between two straight sides that touch the circle: the arc is then
-/// their fillet at the face's radius, centred where it touches both lines); where it meets the side beside it the
-/// corner is where their lines or circles cross within 4 · `tolerance` (at least 1) of the corner that
+/// their fillet at the face's radius, centred where it touches both lines); where it meets the side
+/// beside it the corner is where their lines or circles cross within 4 · `tolerance` (at least 1) of the corner that
 /// was there, or, where the two touch and that corner lies on both, the touching point (within half
 /// the smaller radius). The outline is then built again as polygon_sketch builds it (`opt`:
 /// Horizontal, Vertical, Tangent where they hold), its dimensions named afresh; its holes (merged as
