@@ -878,6 +878,15 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
               kept = keep(si, r, made, "runs of corners made arcs of exact cylinders");
             }
             if (kept) rep.exact_arcs += made;
+            // One arc whose outline does not solve, or that is another feature's, keeps the others
+            // off too: then face by face, each on the outline the ones before left.
+            if (!kept && faces.size() > 1) {
+              po.chamfer_arcs = true;
+              for (const PolygonFace& f : faces) {
+                auto one = polygon_arcs_onto_faces(x.sketches[si], {f}, opt.exact_arc_tangent, po, &made);
+                if (keep(si, one, made, "runs of corners made arcs of exact cylinders")) rep.exact_arcs += made;
+              }
+            }
           }
           // Its arcs go onto the faces that are the fillets of the edges beside them
           // (polygon_sketch.h move_polygon_arcs).

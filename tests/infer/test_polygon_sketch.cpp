@@ -5,6 +5,7 @@
 #include <random>
 
 #include "core/infer/compose_sketch.h"
+#include "core/infer/fine_refine.h"
 #include "core/infer/fit_sketch.h"
 #include "core/infer/hole_features.h"
 #include "core/infer/polygon_sketch.h"
@@ -12,6 +13,7 @@
 #include "core/sketch/intersect.h"
 #include "core/sketch/rasterize.h"
 #include "core/sketch/solver.h"
+#include "tests/infer/fine_cells.h"
 
 namespace prismcad {
 namespace {
@@ -330,6 +332,41 @@ TEST(PolygonSketch, CornersThatTraceAFaceBecomeItsArc) {
   EXPECT_LT(norm(placed.loops[1][0].center - Vec2d{11, 14}), 1e-6);
   EXPECT_EQ(rh->sketch.arcs.size(), 1u);
   expect_exactly_constrained(rh->sketch);
+}
+
+TEST(PolygonSketch, FineRefineTakesTheOutlinesFacesOneByOneWhereTogetherTheyAreRefused) {
+  // The rounded rectangle of CornersThatTraceAFaceBecomeItsArc traced straight, extruded along z in
+  // [10, 20], against its fine input with two cylinders: its round corner (radius 5 about (23, 15)), and
+  // a circle through three of its other corners ((4, 20), (4, 6), (28, 6): radius 13.9 about (16, 13)),
+  // which would make the outline's lower left a half disc. Together the fine IoU falls and both are
+  // refused; one by one the corner's is kept and the other refused.
+  const std::vector<Vec2d> c = rounded_corner_outline();
+  PolygonSketchOptions straight;
+  straight.arcs = false;
+  std::vector<std::pair<std::string, double>> values;
+  ParametricModel m;
+  m.recipe = 0;
+  ModelExtrusion x;
+  x.axis = Axis::Z;
+  x.op = BoolOp::New;
+  x.start = 10;
+  x.end = 20;
+  x.sketches.push_back(traced(c, values, {0, 0}, straight));
+  m.extrusions.push_back(x);
+  FineOccupancy fine = test::fine_cells(128, [&](double px, double py, double pz) {
+    if (pz < 10 || pz > 20 || px < 4 || px > 28 || py < 6 || py > 20) return false;
+    return !(px > 23 && py > 15) || std::hypot(px - 23, py - 15) <= 5;
+  });
+  const double bogus = std::hypot(12.0, 7.0);
+  fine.cylinders[2] = {{23, 15, 5, 1, 10, 20, 0.5 * M_PI, 0.5 * M_PI * 5 * 10}, {16, 13, bogus, 1, 10, 20, M_PI, M_PI * bogus * 10}};
+  auto rep = fine_refine(m, fine);
+  ASSERT_TRUE(rep) << rep.error().message;
+  EXPECT_GE(rep->exact_arcs, 1);
+  const Sketch& k = m.extrusions[0].sketches[0].sketch;
+  ASSERT_EQ(k.arcs.size(), 1u);
+  EXPECT_NEAR(norm(k.pos(k.arcs[0].start) - k.pos(k.arcs[0].center)), 5.0, 0.05);
+  EXPECT_LT(norm(k.pos(k.arcs[0].center) - Vec2d{23, 15}), 0.1);
+  expect_exactly_constrained(k);
 }
 
 TEST(PolygonSketch, ARoundCornerTracedAsAChamferBecomesTheFilletOfItsSides) {
