@@ -871,8 +871,11 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
             PolygonSketchOptions po;
             auto r = polygon_arcs_onto_faces(x.sketches[si], faces, opt.exact_arc_tangent, po, &made);
             bool kept = keep(si, r, made, "runs of corners made arcs of exact cylinders");
+            // InvalidValue: no run on any face, or an outline the step does not take; fewer faces then
+            // give nothing either (what costs is an outline rebuilt and refused).
+            const bool none = !r && r.error().kind == ErrorKind::InvalidValue;
             // A chamfer that is not a round corner can spoil the runs that are: then the runs alone.
-            if (!kept) {
+            if (!kept && !none) {
               po.chamfer_arcs = false;
               r = polygon_arcs_onto_faces(x.sketches[si], faces, opt.exact_arc_tangent, po, &made);
               kept = keep(si, r, made, "runs of corners made arcs of exact cylinders");
@@ -880,7 +883,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
             if (kept) rep.exact_arcs += made;
             // One arc whose outline does not solve, or that is another feature's, keeps the others
             // off too: then face by face, each on the outline the ones before left.
-            if (!kept && faces.size() > 1) {
+            if (!kept && !none && faces.size() > 1) {
               po.chamfer_arcs = true;
               for (const PolygonFace& f : faces) {
                 auto one = polygon_arcs_onto_faces(x.sketches[si], {f}, opt.exact_arc_tangent, po, &made);
