@@ -14,6 +14,7 @@
 #include "core/sketch/rasterize.h"
 #include "core/sketch/solver.h"
 #include "tests/infer/fine_cells.h"
+#include "tests/model/model_fixtures.h"
 
 namespace prismcad {
 namespace {
@@ -346,13 +347,7 @@ TEST(PolygonSketch, FineRefineTakesTheOutlinesFacesOneByOneWhereTogetherTheyAreR
   std::vector<std::pair<std::string, double>> values;
   ParametricModel m;
   m.recipe = 0;
-  ModelExtrusion x;
-  x.axis = Axis::Z;
-  x.op = BoolOp::New;
-  x.start = 10;
-  x.end = 20;
-  x.sketches.push_back(traced(c, values, {0, 0}, straight));
-  m.extrusions.push_back(x);
+  m.extrusions.push_back(fixtures::extrusion(Axis::Z, BoolOp::New, 10, 20, {traced(c, values, {0, 0}, straight)}));
   FineOccupancy fine = test::fine_cells(128, [&](double px, double py, double pz) {
     if (pz < 10 || pz > 20 || px < 4 || px > 28 || py < 6 || py > 20) return false;
     return !(px > 23 && py > 15) || std::hypot(px - 23, py - 15) <= 5;
