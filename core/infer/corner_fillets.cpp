@@ -119,12 +119,9 @@ struct FilletPlace {
 std::optional<FilletPlace> fillet_place(const Sketch& k, const Corner& c, double r) {
   const Vec2d n1 = perp(c.d1) * double(c.side), n2 = perp(c.d2) * double(c.side);
   const Vec2d q1 = k.pos(c.q1), p = k.pos(c.p);
-  // n1 . x = n1 . q1 + r, n2 . x = n2 . p + r
-  const double r1 = dot(n1, q1) + r, r2 = dot(n2, p) + r;
-  const double det = n1.x * n2.y - n1.y * n2.x;
-  if (std::abs(det) < 1e-9) return std::nullopt;
+  if (std::abs(cross(c.d1, c.d2)) < 1e-9) return std::nullopt;
   FilletPlace f;
-  f.centre = Vec2d{(r1 * n2.y - n1.y * r2) / det, (n1.x * r2 - r1 * n2.x) / det};
+  f.centre = circle_touching_lines(q1, c.d1, c.side, p, c.d2, c.side, r);
   f.a = f.centre - n1 * r;
   f.b = f.centre - n2 * r;
   const double t1 = dot(f.a - q1, c.d1), t2 = dot(f.b - p, c.d2);

@@ -904,6 +904,11 @@ Expected<ModelSketch> move_polygon_edges(const ModelSketch& s, const std::vector
   return out;
 }
 
+Vec2d circle_touching_lines(Vec2d a, Vec2d d, int side_a, Vec2d b, Vec2d e, int side_b, double r) {
+  const Vec2d p1 = a + Vec2d{-d.y, d.x} * (side_a * r), p2 = b + Vec2d{-e.y, e.x} * (side_b * r);
+  return p1 + d * (cross(p2 - p1, e) / cross(d, e));
+}
+
 Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<PolygonArcMove>& moves, double tolerance, int* moved) {
   if (moved) *moved = 0;
   if (Status st = require_polygon(s, "move polygon arcs"); !st) return st.error();
@@ -915,7 +920,6 @@ Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<
   auto is_line = [&](size_t i) { return outline[i % n].kind == EntityKind::Line; };
   auto edge = [&](size_t i) -> const SketchLine& { return k.line(LineId(outline[i % n].index)); };
   auto perp = [](Vec2d d) { return Vec2d{-d.y, d.x}; };
-  auto cross2 = [](Vec2d a, Vec2d b) { return a.x * b.y - a.y * b.x; };
   int count = 0;
   for (const PolygonArcMove& mv : moves) {
     if (mv.curve >= n || outline[mv.curve].kind != EntityKind::Arc || !(mv.radius > 0)) continue;
@@ -935,17 +939,14 @@ Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<
     // The side of each edge the arc's centre is on; the circle must touch both edges (it is their
     // fillet), within the tolerance, for the arc to be that face.
     const Vec2d o = k.pos(arc.center);
-    const Vec2d n1 = perp(d1) * (cross2(d1, o - a0) >= 0 ? 1.0 : -1.0);
-    const Vec2d n2 = perp(d2) * (cross2(d2, o - b0) >= 0 ? 1.0 : -1.0);
+    const int s1 = cross(d1, o - a0) >= 0 ? 1 : -1, s2 = cross(d2, o - b0) >= 0 ? 1 : -1;
+    const Vec2d n1 = perp(d1) * double(s1), n2 = perp(d2) * double(s2);
     const double e1 = dot(centre - a0, n1), e2 = dot(centre - b0, n2);  // distances to the edges' lines
     if (std::abs(e1 - r) > tol || std::abs(e2 - r) > tol) continue;
     Vec2d c;
     double rr = r;
-    if (std::abs(cross2(d1, d2)) > 0.05) {
-      // The centre of the circle of radius r tangent to both lines: where the lines moved r inward meet.
-      const Vec2d p1 = a0 + n1 * r, p2 = b0 + n2 * r;
-      const double t = cross2(p2 - p1, d2) / cross2(d1, d2);
-      c = p1 + d1 * t;
+    if (std::abs(cross(d1, d2)) > 0.05) {
+      c = circle_touching_lines(a0, d1, s1, b0, d2, s2, r);  // tangent to both lines
     } else {
       // Parallel edges (a slot's or a strap's round end): the circle between them, its centre on their
       // mid-line at the face's place along it.
@@ -962,7 +963,7 @@ Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<
     // The arc keeps its sense: a fillet of under half a turn stays one (and one over, over).
     auto sweep = [&](Vec2d ctr) {
       const Vec2d u = k.pos(arc.start) - ctr, w = k.pos(arc.end) - ctr;
-      double a = std::atan2(cross2(u, w), dot(u, w));
+      double a = std::atan2(cross(u, w), dot(u, w));
       return a < 0 ? a + 2 * kPi : a;
     };
     const double before = sweep(o);
@@ -1097,7 +1098,6 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
   if (Status st = require_polygon(s, "polygon arcs onto faces"); !st) return st.error();
   if (s.profile.loops.empty()) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the sketch has no profile");
   if (!(s.scale > 0)) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the sketch has no scale");
-  auto cross2 = [](Vec2d a, Vec2d b) { return a.x * b.y - a.y * b.x; };
   const Loop2& loop = s.profile.loops[0];
   const size_t n = loop.size();
   if (n < 3) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the outline has fewer than 3 sides");
@@ -1146,7 +1146,7 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
       i %= n;
       if (taken[i]) return false;
       if (sides[i].arc) return norm(sides[i].c - c) <= tol && std::abs(carrier[i].r - r) <= tol && sides[i].left == (f.bend > 0);
-      return cross2(q[(i + 1) % n] - q[i], c - q[i]) * f.bend > 0;
+      return cross(q[(i + 1) % n] - q[i], c - q[i]) * f.bend > 0;
     };
     // Start after a corner off the circle, so a run is not cut in two by the loop's start.
     size_t start = n;
@@ -1166,14 +1166,14 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
       // circle is no arc.
       auto tangent_line = [&](size_t side) {
         side %= n;
-        return !sides[side].arc && !taken[side] && std::abs(std::abs(cross2(carrier[side].d, c - carrier[side].a)) - r) <= tol;
+        return !sides[side].arc && !taken[side] && std::abs(std::abs(cross(carrier[side].d, c - carrier[side].a)) - r) <= tol;
       };
       const bool chamfer = opt.chamfer_arcs && len == 1 && n >= 4 && tangent_line(i + n - 1) && tangent_line(i + 1);
       if (len >= 2 || chamfer) {
         const size_t j = (i + len) % n;
         // The arc's turn, the face's way round, within what the face covers.
         const Vec2d u = q[i] - c, w = q[j] - c;
-        double sweep = std::atan2(cross2(u, w), dot(u, w)) * (f.bend > 0 ? 1.0 : -1.0);
+        double sweep = std::atan2(cross(u, w), dot(u, w)) * (f.bend > 0 ? 1.0 : -1.0);
         if (sweep < 0) sweep += 2 * kPi;
         // A chamfer's arc is the fillet of the two sides at the face's radius: its centre where it
         // touches both their lines, so they stay where they are.
@@ -1181,10 +1181,8 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
         if (chamfer) {
           const Carrier& a = carrier[(i + n - 1) % n];
           const Carrier& b = carrier[(i + 1) % n];
-          const Vec2d na{-a.d.y, a.d.x}, nb{-b.d.y, b.d.x};
-          const double ra = dot(a.a, na) + (dot(c - a.a, na) >= 0 ? r : -r), rb = dot(b.a, nb) + (dot(c - b.a, nb) >= 0 ? r : -r);
-          const double det = cross2(na, nb);
-          if (std::abs(det) > 1e-6) centre = Vec2d{(ra * nb.y - na.y * rb) / det, (na.x * rb - ra * nb.x) / det};
+          if (std::abs(cross(a.d, b.d)) > 1e-6)
+            centre = circle_touching_lines(a.a, a.d, cross(a.d, c - a.a) >= 0 ? 1 : -1, b.a, b.d, cross(b.d, c - b.a) >= 0 ? 1 : -1, r);
         }
         if (sweep <= f.turn * 1.05 + 0.05 && norm(centre - c) <= tol) {
           for (size_t t = 0; t < len; ++t) taken[(i + t) % n] = 1;
@@ -1224,24 +1222,24 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
   // `reach`, the touching point, however far along the smooth join the tracing put its corner (up to
   // half the smaller radius).
   auto distance_to = [&](const Carrier& k, Vec2d p) {
-    return k.circle ? std::abs(norm(p - k.c) - k.r) : std::abs(cross2(k.d, p - k.a));
+    return k.circle ? std::abs(norm(p - k.c) - k.r) : std::abs(cross(k.d, p - k.a));
   };
   auto meet = [&](const Carrier& a, const Carrier& b, Vec2d near, double reach, Vec2d* out) {
-    std::vector<Vec2d> cross, touch;
+    std::vector<Vec2d> crossings, touch;
     auto line_circle = [&](const Carrier& l, const Carrier& c) {
       const Vec2d foot = l.a + l.d * dot(c.c - l.a, l.d);
       const double h = norm(foot - c.c);
       if (std::abs(h - c.r) <= reach) touch.push_back(c.c + (foot - c.c) * (c.r / std::max(h, 1e-12)));
       if (h < c.r) {
         const double t = std::sqrt(c.r * c.r - h * h);
-        cross.push_back(foot + l.d * t);
-        cross.push_back(foot - l.d * t);
+        crossings.push_back(foot + l.d * t);
+        crossings.push_back(foot - l.d * t);
       }
     };
     if (!a.circle && !b.circle) {
-      const double den = cross2(a.d, b.d);
+      const double den = cross(a.d, b.d);
       if (std::abs(den) < 1e-9) return false;
-      cross.push_back(a.a + a.d * (cross2(b.a - a.a, b.d) / den));
+      crossings.push_back(a.a + a.d * (cross(b.a - a.a, b.d) / den));
     } else if (a.circle != b.circle) {
       line_circle(a.circle ? b : a, a.circle ? a : b);
     } else {
@@ -1253,8 +1251,8 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
       if (dd < a.r + b.r && dd > std::abs(a.r - b.r)) {
         const double x = (dd * dd + a.r * a.r - b.r * b.r) / (2 * dd), y = std::sqrt(std::max(0.0, a.r * a.r - x * x));
         const Vec2d u = d / dd, v{-u.y, u.x};
-        cross.push_back(a.c + u * x + v * y);
-        cross.push_back(a.c + u * x - v * y);
+        crossings.push_back(a.c + u * x + v * y);
+        crossings.push_back(a.c + u * x - v * y);
       }
     }
     auto nearest = [&](const std::vector<Vec2d>& pts, double within) {
@@ -1268,7 +1266,7 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
         }
       return found;
     };
-    if (nearest(cross, reach)) return true;
+    if (nearest(crossings, reach)) return true;
     if (distance_to(a, near) > reach || distance_to(b, near) > reach) return false;
     double smaller = 1e300;
     for (const Carrier* k : {&a, &b})

@@ -100,6 +100,12 @@ struct PolygonArcMove {
 Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<PolygonArcMove>& moves, double tolerance,
                                         int* moved = nullptr);
 
+/// The centre of the circle of radius `r` that touches the line through `a` along the unit direction
+/// `d` on its `side_a` side (+1: left of `d`, -1: right) and the line through `b` along `e` on its
+/// `side_b` side: where the two lines moved r that way meet. The lines must not be parallel (the
+/// callers bound cross(d, e) away from 0 as their cases need).
+Vec2d circle_touching_lines(Vec2d a, Vec2d d, int side_a, Vec2d b, Vec2d e, int side_b, double r);
+
 /// A cylindrical face of the input seen along a polygon sketch's extrusion: its circle (placed
 /// coordinates), the angle it covers (radians) and which way the outline bends round it (+1: counter-
 /// clockwise, the material inside the circle, as on a plate's round corner; -1: clockwise).
