@@ -812,6 +812,20 @@ Status require_polygon(const ModelSketch& s, const std::string& what) {
   return {};
 }
 
+/// `out`'s profile and parameters taken from its (solved) sketch. Error when the outline does not
+/// evaluate, or crosses or touches itself.
+Status take_profile(ModelSketch& out, const std::string& what) {
+  auto prof = sketch_profile(out.sketch);
+  if (!prof) return prof.error().context(what);
+  // Corners slid along their edges can carry one edge across another (a spike between two teeth).
+  if (prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-4 / out.scale))
+    return Error(ErrorKind::Geometry, what + ": the outline would cross itself");
+  out.profile = std::move(*prof);
+  out.parameters.clear();
+  for (const Dimension& d : out.sketch.dimensions) out.parameters.emplace_back(d.name, d.value);
+  return {};
+}
+
 /// Every dimension of a polygon sketch measured again from its points (a side's length, an angle
 /// between two lines, an arc's radius, a chord between two corners), the sketch solved, and its
 /// profile and parameters taken from the solve. Error when a dimension would vanish, the sketch no
@@ -848,15 +862,7 @@ Status remeasure_and_solve(ModelSketch& out, const std::string& what) {
   auto solved = solve_sketch(k);
   if (!solved) return solved.error().context(what);
   if (!solved->solved()) return Error(ErrorKind::Solver, what + ": the sketch no longer solves");
-  auto prof = sketch_profile(k);
-  if (!prof) return prof.error().context(what);
-  // Corners slid along their edges can carry one edge across another (a spike between two teeth).
-  if (prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-4 / out.scale))
-    return Error(ErrorKind::Geometry, what + ": the outline would cross itself");
-  out.profile = std::move(*prof);
-  out.parameters.clear();
-  for (const Dimension& d : k.dimensions) out.parameters.emplace_back(d.name, d.value);
-  return {};
+  return take_profile(out, what);
 }
 
 }  // namespace
@@ -1293,14 +1299,8 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
     out.sketch = std::move(*with_holes);
     if (Status st = remeasure_and_solve(out, "polygon arcs onto faces"); !st) return st.error();
   } else {
-    auto prof = sketch_profile(*built);
-    if (!prof) return prof.error().context("polygon arcs onto faces");
-    if (prof->loops.empty() || loop_self_intersects(prof->loops[0], 1e-4 / s.scale))
-      return Error(ErrorKind::Geometry, "polygon arcs onto faces: the outline would cross itself");
     out.sketch = std::move(*built);
-    out.profile = std::move(*prof);
-    out.parameters.clear();
-    for (const Dimension& d : out.sketch.dimensions) out.parameters.emplace_back(d.name, d.value);
+    if (Status st = take_profile(out, "polygon arcs onto faces"); !st) return st.error();
   }
   if (made) *made = int(runs.size());
   return out;
