@@ -16,16 +16,18 @@ namespace {
 
 Vec2d perp(Vec2d d) { return Vec2d{-d.y, d.x}; }
 
-/// A corner of a loop between two straight edges, in sketch units: `l1` ends at `p` (its other end
-/// `q1`), `l2` starts there (its other end `q2`), both as the loop runs.
+/// A corner of a loop between two curves (straight edges or arcs), in sketch units: `e1` ends at `p`
+/// (its other end `q1`), `e2` starts there (its other end `q2`), both as the loop runs.
 struct Corner {
-  LineId l1, l2;
+  EntityRef e1, e2;
   PointId p, q1, q2;
-  Vec2d d1, d2;       ///< unit directions along the loop
+  Vec2d d1, d2;       ///< unit tangent directions at p, along the loop
   double len1 = 0, len2 = 0;
+  bool ccw1 = true, ccw2 = true;  ///< an arc's: the loop runs along it counter-clockwise
   double turn = 0;    ///< radians, > 0
   int side = 1;       ///< +1: the loop turns left here
   bool convex = true; ///< the sketch's region lies inside the turn
+  bool lines() const { return e1.kind == EntityKind::Line && e2.kind == EntityKind::Line; }
 };
 
 /// The point each curve of loop `li` ends at as the loop runs (curve i's end is shared with curve
@@ -86,47 +88,105 @@ std::optional<LoopRun> loop_run(const Sketch& k, size_t li) {
   return run;
 }
 
-/// The corner after curve `i` of loop `li` (both it and the next curve straight edges), or nullopt.
+/// The angle (radians, in [0, 2 pi)) from `from` to `to` about `centre`, counter-clockwise or not.
+double angle_along(Vec2d centre, Vec2d from, Vec2d to, bool ccw) {
+  const Vec2d u = from - centre, w = to - centre;
+  double a = std::atan2(cross(u, w), dot(u, w)) * (ccw ? 1.0 : -1.0);
+  if (a < 0) a += 2 * M_PI;
+  return a;
+}
+
+/// The corner after curve `i` of loop `li` (each of it and the next curve a straight edge or an arc),
+/// or nullopt.
 std::optional<Corner> corner_at(const Sketch& k, size_t li, size_t i, const LoopRun& run) {
   const auto& refs = k.loops[li].curves;
   const size_t n = refs.size(), j = (i + 1) % n;
-  if (refs[i].kind != EntityKind::Line || refs[j].kind != EntityKind::Line) return std::nullopt;
+  auto straight_or_arc = [](const EntityRef& r) { return r.kind == EntityKind::Line || r.kind == EntityKind::Arc; };
+  if (!straight_or_arc(refs[i]) || !straight_or_arc(refs[j])) return std::nullopt;
   Corner c;
-  c.l1 = LineId(refs[i].index);
-  c.l2 = LineId(refs[j].index);
+  c.e1 = refs[i];
+  c.e2 = refs[j];
   c.p = run.to[i];
   c.q1 = run.from[i];
   c.q2 = run.to[j];
-  const Vec2d p = k.pos(c.p);
-  c.len1 = norm(p - k.pos(c.q1));
-  c.len2 = norm(k.pos(c.q2) - p);
-  if (!(c.len1 > 0) || !(c.len2 > 0)) return std::nullopt;
-  c.d1 = (p - k.pos(c.q1)) / c.len1;
-  c.d2 = (k.pos(c.q2) - p) / c.len2;
+  // Tangent direction along the loop at p, and the curve's length (an arc's: its angle).
+  auto along = [&](const EntityRef& e, PointId from, PointId to, bool ends_at_p, double* len, bool* ccw) {
+    if (e.kind == EntityKind::Line) {
+      const Vec2d d = k.pos(to) - k.pos(from);
+      *len = norm(d);
+      return *len > 0 ? d / *len : Vec2d{0, 0};
+    }
+    const SketchArc& a = k.arc(ArcId(e.index));
+    *ccw = from == a.start;
+    const Vec2d ctr = k.pos(a.center);
+    *len = angle_along(ctr, k.pos(from), k.pos(to), *ccw);
+    const Vec2d r = (ends_at_p ? k.pos(to) : k.pos(from)) - ctr;
+    const double rn = norm(r);
+    if (!(rn > 0)) return Vec2d{0, 0};
+    const Vec2d t = perp(r) / rn;
+    return *ccw ? t : t * -1.0;
+  };
+  c.d1 = along(c.e1, c.q1, c.p, true, &c.len1, &c.ccw1);
+  c.d2 = along(c.e2, c.p, c.q2, false, &c.len2, &c.ccw2);
+  if (!(c.len1 > 0) || !(c.len2 > 0) || !(norm(c.d1) > 0) || !(norm(c.d2) > 0)) return std::nullopt;
   const double cr = cross(c.d1, c.d2);
   c.turn = std::atan2(std::abs(cr), dot(c.d1, c.d2));
-  if (c.turn < 0.05) return std::nullopt;  // (nearly) straight on: nothing to round
+  if (c.turn < 0.05) return std::nullopt;  // (nearly) straight on or tangent: nothing to round
   c.side = cr > 0 ? 1 : -1;
   c.convex = (c.side > 0) == run.region_left;
   return c;
 }
 
-/// The centre of the circle of radius `r` that touches both edges' lines inside the turn, and its two
-/// tangent points; nullopt when a tangent point falls off its edge.
+/// The centre of the circle of radius `r` that touches both curves inside the turn, its two tangent
+/// points, and the angle it covers; nullopt when a tangent point falls off its curve.
 struct FilletPlace {
   Vec2d centre, a, b;
+  double sweep = 0;
 };
 std::optional<FilletPlace> fillet_place(const Sketch& k, const Corner& c, double r) {
   const Vec2d n1 = perp(c.d1) * double(c.side), n2 = perp(c.d2) * double(c.side);
   const Vec2d q1 = k.pos(c.q1), p = k.pos(c.p);
-  if (std::abs(cross(c.d1, c.d2)) < 1e-9) return std::nullopt;
-  FilletPlace f;
-  f.centre = circle_touching_lines(q1, c.d1, c.side, p, c.d2, c.side, r);
-  f.a = f.centre - n1 * r;
-  f.b = f.centre - n2 * r;
-  const double t1 = dot(f.a - q1, c.d1), t2 = dot(f.b - p, c.d2);
   const double margin = 1e-3;
-  if (t1 < margin * c.len1 || t1 > c.len1 || t2 < 0 || t2 > (1 - margin) * c.len2) return std::nullopt;
+  FilletPlace f;
+  if (c.lines()) {
+    if (std::abs(cross(c.d1, c.d2)) < 1e-9) return std::nullopt;
+    f.centre = circle_touching_lines(q1, c.d1, c.side, p, c.d2, c.side, r);
+    f.a = f.centre - n1 * r;
+    f.b = f.centre - n2 * r;
+    const double t1 = dot(f.a - q1, c.d1), t2 = dot(f.b - p, c.d2);
+    if (t1 < margin * c.len1 || t1 > c.len1 || t2 < 0 || t2 > (1 - margin) * c.len2) return std::nullopt;
+    f.sweep = c.turn;
+    return f;
+  }
+  // An arc beside the corner: the fillet touches its circle, from outside or inside, wherever puts
+  // the centre nearer to where two lines along the tangents would put it.
+  auto carrier = [&](const EntityRef& e, Vec2d d) {
+    if (e.kind == EntityKind::Line) return SideCarrier{false, p, d, {}, 0};
+    const SketchArc& a = k.arc(ArcId(e.index));
+    return SideCarrier{true, {}, {}, k.pos(a.center), norm(k.pos(a.start) - k.pos(a.center))};
+  };
+  const SideCarrier k1 = carrier(c.e1, c.d1), k2 = carrier(c.e2, c.d2);
+  const Vec2d bis = n1 + n2;
+  if (!(norm(bis) > 0)) return std::nullopt;
+  const Vec2d near = p + bis / norm(bis) * (r / std::cos(0.5 * c.turn));
+  const auto centre = circle_touching(k1, k2, r, near);
+  if (!centre) return std::nullopt;
+  f.centre = *centre;
+  auto touch = [&](const SideCarrier& kk) {
+    if (!kk.circle) return kk.a + kk.d * dot(f.centre - kk.a, kk.d);
+    const Vec2d u = f.centre - kk.c;
+    return kk.c + u / std::max(norm(u), 1e-12) * kk.r;
+  };
+  f.a = touch(k1);
+  f.b = touch(k2);
+  // Each tangent point on its curve: along it from its far end (q1 -> p, p -> q2).
+  auto on = [&](const EntityRef& e, const SideCarrier& kk, Vec2d from, Vec2d x, double len, bool ccw, double lo, double hi) {
+    const double t = e.kind == EntityKind::Line ? dot(x - from, kk.d) : angle_along(kk.c, from, x, ccw);
+    return t >= lo * len && t <= hi * len;
+  };
+  if (!on(c.e1, k1, q1, f.a, c.len1, c.ccw1, margin, 1) || !on(c.e2, k2, p, f.b, c.len2, c.ccw2, 0, 1 - margin)) return std::nullopt;
+  f.sweep = angle_along(f.centre, f.a, f.b, c.side > 0);
+  if (f.sweep > M_PI) return std::nullopt;  // the far way round: not this corner's fillet
   return f;
 }
 
@@ -158,14 +218,21 @@ std::vector<CornerFillet> corner_fillets_of(const ModelSketch& s, const std::vec
       double pick_cost = 0;
       for (const PolygonFace& f : faces) {
         if ((f.bend > 0) != c->convex || !(f.radius > 0)) continue;
-        if (std::abs(f.turn - c->turn) > turn_tolerance * c->turn + 0.05) continue;
         const Vec2d centre = (f.centre - s.translation) / s.scale;
         const double r = f.radius / s.scale, tol = std::max(tolerance, 0.1 * f.radius) / s.scale;
-        // Signed distances from the edges' lines, positive inside the turn.
-        const double e1 = c->side * cross(c->d1, centre - q1), e2 = c->side * cross(c->d2, centre - p);
-        if (std::abs(e1 - r) > tol || std::abs(e2 - r) > tol) continue;
-        if (!fillet_place(k, *c, r)) continue;
-        const double cost = std::abs(e1 - r) + std::abs(e2 - r);
+        const auto place = fillet_place(k, *c, r);
+        if (!place || std::abs(f.turn - place->sweep) > turn_tolerance * place->sweep + 0.05) continue;
+        double cost = 0;
+        if (c->lines()) {
+          // Signed distances from the edges' lines, positive inside the turn.
+          const double e1 = c->side * cross(c->d1, centre - q1), e2 = c->side * cross(c->d2, centre - p);
+          if (std::abs(e1 - r) > tol || std::abs(e2 - r) > tol) continue;
+          cost = std::abs(e1 - r) + std::abs(e2 - r);
+        } else {
+          // Beside an arc: the face's centre where the fillet touching both curves has it.
+          cost = norm(place->centre - centre);
+          if (cost > tol) continue;
+        }
         if (!pick || cost < pick_cost) {
           pick = &f;
           pick_cost = cost;
@@ -224,19 +291,27 @@ Expected<ModelSketch> fillet_corners(const ModelSketch& s, const std::vector<Cor
     const PointId pa = k.add_point(place->a, stem + "_start");
     const PointId pb = k.add_point(place->b, stem + "_end");
     const PointId pc = k.add_point(place->centre, stem + "_centre");
-    SketchLine& l1 = k.lines[size_t(c->l1.v)];
-    (l1.a == c->p ? l1.a : l1.b) = pa;
-    SketchLine& l2 = k.lines[size_t(c->l2.v)];
-    (l2.a == c->p ? l2.a : l2.b) = pb;
+    // Each curve ends at the fillet now; the corner stays, a construction point on both curves' lines
+    // or circles.
+    auto end_at = [&](const EntityRef& e, PointId to) {
+      if (e.kind == EntityKind::Line) {
+        SketchLine& l = k.lines[size_t(e.index)];
+        (l.a == c->p ? l.a : l.b) = to;
+        k.constraints.push_back({ConstraintKind::PointOnLine, {c->p, e}, {}, 0});
+      } else {
+        SketchArc& a = k.arcs[size_t(e.index)];
+        (a.start == c->p ? a.start : a.end) = to;
+        k.constraints.push_back({ConstraintKind::PointOnCircle, {c->p, e}, {}, 0});
+      }
+    };
+    end_at(c->e1, pa);
+    end_at(c->e2, pb);
     // Counter-clockwise from start to end: along the loop where it turns left, against it otherwise.
     const ArcId arc = c->side > 0 ? k.add_arc(pc, pa, pb, stem) : k.add_arc(pc, pb, pa, stem);
     auto& curves = k.loops[f.loop].curves;
     curves.insert(curves.begin() + long(f.curve) + 1, EntityRef(arc));
-    // The corner stays, a construction point on both edges' lines.
-    k.constraints.push_back({ConstraintKind::PointOnLine, {c->p, c->l1}, {}, 0});
-    k.constraints.push_back({ConstraintKind::PointOnLine, {c->p, c->l2}, {}, 0});
-    k.constraints.push_back({ConstraintKind::Tangent, {c->l1, arc}, {}, 0});
-    k.constraints.push_back({ConstraintKind::Tangent, {c->l2, arc}, {}, 0});
+    k.constraints.push_back({ConstraintKind::Tangent, {c->e1, arc}, {}, 0});
+    k.constraints.push_back({ConstraintKind::Tangent, {c->e2, arc}, {}, 0});
     auto same = std::find_if(radii.begin(), radii.end(), [&](const auto& g) { return std::abs(g.first - r) <= equal_tolerance * std::max(g.first, r); });
     if (same != radii.end()) {
       k.constraints.push_back({ConstraintKind::EqualRadius, {arc, same->second}, {}, 0});
@@ -252,8 +327,8 @@ Expected<ModelSketch> fillet_corners(const ModelSketch& s, const std::vector<Cor
       k.constraints.push_back({ConstraintKind::Radius, {arc}, d.name, 0});
       radii.push_back({r, arc});
     }
-    shortened.push_back(c->l1);
-    shortened.push_back(c->l2);
+    for (const EntityRef& e : {c->e1, c->e2})
+      if (e.kind == EntityKind::Line) shortened.push_back(LineId(e.index));
     ++count;
   }
   if (count == 0) return Error(ErrorKind::InvalidValue, "fillet corners: no corner could be rounded");

@@ -852,7 +852,7 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
                               "): " + std::to_string(count) + " " + what);
         return true;
       };
-      // Sharp corners between two straight edges that a face rounds get its fillet (corner_fillets.h).
+      // Sharp corners between two curves that a face rounds get its fillet (corner_fillets.h).
       auto round_corners = [&](size_t si) {
         if (!opt.exact_corner_fillets || faces.empty()) return;
         const std::vector<CornerFillet> fillets = corner_fillets_of(x.sketches[si], faces, opt.exact_arc_tangent);

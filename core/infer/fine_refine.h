@@ -191,10 +191,11 @@ struct FineRefineOptions {
   bool exact_polygon_arcs = true;
   /// A polygon's outline changed by either step is kept only when the fine IoU falls by at most this.
   double polygon_arc_max_loss = 0.001;
-  /// Last, a sharp corner between two straight edges of any sketch gets a fillet where such a face's
-  /// circle touches both edges' lines from inside the turn (within exact_arc_tangent, or a tenth of
-  /// its radius), bends the corner's way and covers its turn (corner_fillets.h): a rectangle fitted to
-  /// a plate whose corners are rounded by a voxel, which the fit cannot tell from the pixels. Fillets
+  /// Last, a sharp corner between two curves (straight edges or arcs) of any sketch gets a fillet where
+  /// such a face's circle touches both curves' lines or circles from inside the turn (within
+  /// exact_arc_tangent, or a tenth of its radius), bends the corner's way and covers its turn
+  /// (corner_fillets.h): a rectangle fitted to a plate whose corners are rounded by a voxel, which the
+  /// fit cannot tell from the pixels, or a lobe that meets an edge at a sharp corner. Fillets
   /// within equal_fillet_tolerance of one radius share one dimension. Kept as the polygons' steps are
   /// (polygon_arc_max_loss).
   bool exact_corner_fillets = true;

@@ -915,6 +915,40 @@ Vec2d circle_touching_lines(Vec2d a, Vec2d d, int side_a, Vec2d b, Vec2d e, int 
   return p1 + d * (cross(p2 - p1, e) / cross(d, e));
 }
 
+std::optional<Vec2d> circle_touching(const SideCarrier& a, const SideCarrier& b, double r, Vec2d near) {
+  auto side = [&](const SideCarrier& l) { return cross(l.d, near - l.a) >= 0 ? 1 : -1; };
+  if (!a.circle && !b.circle) {
+    if (std::abs(cross(a.d, b.d)) <= 1e-6) return std::nullopt;
+    return circle_touching_lines(a.a, a.d, side(a), b.a, b.d, side(b), r);
+  }
+  // A circle's locus of centres: the circle r further out, or r further in, the nearer to `near`.
+  auto locus = [&](const SideCarrier& k) {
+    const double dn = norm(near - k.c), out = k.r + r, in = std::abs(k.r - r);
+    return std::abs(dn - out) <= std::abs(dn - in) ? out : in;
+  };
+  std::vector<Vec2d> pts;
+  if (a.circle != b.circle) {
+    const SideCarrier& l = a.circle ? b : a;
+    const SideCarrier& c = a.circle ? a : b;
+    const double rc = locus(c);
+    const Vec2d on = l.a + Vec2d{-l.d.y, l.d.x} * (side(l) * r);  // the line moved r towards `near`
+    const Vec2d foot = on + l.d * dot(c.c - on, l.d);
+    const double h = norm(foot - c.c);
+    if (h > rc) return std::nullopt;
+    const double t = std::sqrt(rc * rc - h * h);
+    pts = {foot + l.d * t, foot - l.d * t};
+  } else {
+    const double ra = locus(a), rb = locus(b);
+    const Vec2d d = b.c - a.c;
+    const double dd = norm(d);
+    if (!(dd > 0) || dd > ra + rb || dd < std::abs(ra - rb)) return std::nullopt;
+    const double x = (dd * dd + ra * ra - rb * rb) / (2 * dd), y = std::sqrt(std::max(0.0, ra * ra - x * x));
+    const Vec2d u = d / dd, v{-u.y, u.x};
+    pts = {a.c + u * x + v * y, a.c + u * x - v * y};
+  }
+  return *std::min_element(pts.begin(), pts.end(), [&](Vec2d x, Vec2d y) { return norm(x - near) < norm(y - near); });
+}
+
 Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<PolygonArcMove>& moves, double tolerance, int* moved) {
   if (moved) *moved = 0;
   if (Status st = require_polygon(s, "move polygon arcs"); !st) return st.error();
@@ -1109,12 +1143,7 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
   if (n < 3) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: the outline has fewer than 3 sides");
   // The outline as corners and sides (sketch coordinates), and each side's carrier: its line, or its
   // circle.
-  struct Carrier {
-    bool circle = false;
-    Vec2d a, d;  // a line: a point and its unit direction
-    Vec2d c;     // a circle: centre and radius
-    double r = 0;
-  };
+  using Carrier = SideCarrier;
   std::vector<Vec2d> q(n);
   std::vector<Side> sides(n);
   std::vector<Carrier> carrier(n);
@@ -1143,59 +1172,78 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
     bool left;
   };
   std::vector<Run> runs;
-  for (const PolygonFace& f : faces) {
-    const Vec2d c = (f.centre - s.translation) / s.scale;
-    const double r = f.radius / s.scale;
-    const double tol = std::max(2 * tolerance, 0.01 * f.radius) / s.scale;
-    auto on = [&](size_t i) { return std::abs(norm(q[i % n] - c) - r) <= tol; };
-    auto side_ok = [&](size_t i) {
-      i %= n;
-      if (taken[i]) return false;
-      if (sides[i].arc) return norm(sides[i].c - c) <= tol && std::abs(carrier[i].r - r) <= tol && sides[i].left == (f.bend > 0);
-      return cross(q[(i + 1) % n] - q[i], c - q[i]) * f.bend > 0;
-    };
-    // Start after a corner off the circle, so a run is not cut in two by the loop's start.
-    size_t start = n;
-    for (size_t i = 0; i < n && start == n; ++i)
-      if (!on(i) || !side_ok(i + n - 1)) start = i;
-    if (start == n) continue;  // the whole outline is the circle
-    for (size_t k = 0; k < n;) {
-      const size_t i = (start + k) % n;
-      if (!on(i)) {
-        ++k;
-        continue;
-      }
-      size_t len = 0;  // sides in the run
-      while (k + len + 1 <= n && side_ok(i + len) && on(i + len + 1)) ++len;
-      // One side alone is a round corner the tracing cut as a chamfer only between two straight
-      // sides that touch the circle (its fillet's edges); the flat of a D between two stretches of the
-      // circle is no arc.
-      auto tangent_line = [&](size_t side) {
-        side %= n;
-        return !sides[side].arc && !taken[side] && std::abs(std::abs(cross(carrier[side].d, c - carrier[side].a)) - r) <= tol;
+  std::vector<int> run_of(n, -1);  // the run that replaced side i
+  // The runs of every face first, then the chamfers: a chamfer's neighbour may be an arc a run made.
+  for (int pass = 0; pass < (opt.chamfer_arcs ? 2 : 1); ++pass) {
+    for (const PolygonFace& f : faces) {
+      const Vec2d c = (f.centre - s.translation) / s.scale;
+      const double r = f.radius / s.scale;
+      const double tol = std::max(2 * tolerance, 0.01 * f.radius) / s.scale;
+      auto on = [&](size_t i) { return std::abs(norm(q[i % n] - c) - r) <= tol; };
+      auto side_ok = [&](size_t i) {
+        i %= n;
+        if (taken[i]) return false;
+        if (sides[i].arc) return norm(sides[i].c - c) <= tol && std::abs(carrier[i].r - r) <= tol && sides[i].left == (f.bend > 0);
+        return cross(q[(i + 1) % n] - q[i], c - q[i]) * f.bend > 0;
       };
-      const bool chamfer = opt.chamfer_arcs && len == 1 && n >= 4 && tangent_line(i + n - 1) && tangent_line(i + 1);
-      if (len >= 2 || chamfer) {
-        const size_t j = (i + len) % n;
-        // The arc's turn, the face's way round, within what the face covers.
-        const Vec2d u = q[i] - c, w = q[j] - c;
-        double sweep = std::atan2(cross(u, w), dot(u, w)) * (f.bend > 0 ? 1.0 : -1.0);
-        if (sweep < 0) sweep += 2 * kPi;
-        // A chamfer's arc is the fillet of the two sides at the face's radius: its centre where it
-        // touches both their lines, so they stay where they are.
-        Vec2d centre = c;
-        if (chamfer) {
-          const Carrier& a = carrier[(i + n - 1) % n];
-          const Carrier& b = carrier[(i + 1) % n];
-          if (std::abs(cross(a.d, b.d)) > 1e-6)
-            centre = circle_touching_lines(a.a, a.d, cross(a.d, c - a.a) >= 0 ? 1 : -1, b.a, b.d, cross(b.d, c - b.a) >= 0 ? 1 : -1, r);
+      // Start after a corner off the circle, so a run is not cut in two by the loop's start.
+      size_t start = n;
+      for (size_t i = 0; i < n && start == n; ++i)
+        if (!on(i) || !side_ok(i + n - 1)) start = i;
+      if (start == n) continue;  // the whole outline is the circle
+      for (size_t k = 0; k < n;) {
+        const size_t i = (start + k) % n;
+        if (!on(i)) {
+          ++k;
+          continue;
         }
-        if (sweep <= f.turn * 1.05 + 0.05 && norm(centre - c) <= tol) {
-          for (size_t t = 0; t < len; ++t) taken[(i + t) % n] = 1;
-          runs.push_back({i, j, centre, r, f.bend > 0});
+        size_t len = 0;  // sides in the run
+        while (k + len + 1 <= n && side_ok(i + len) && on(i + len + 1)) ++len;
+        // One straight side alone is a round corner the tracing cut as a chamfer only between two sides
+        // that touch the circle (its fillet's edges): straight sides tangent to it, or arcs (the input's,
+        // or a run's) whose circles touch it from outside or inside. The flat of a D between two
+        // stretches of the circle is no arc.
+        auto touching = [&](size_t side) -> std::optional<Carrier> {
+          side %= n;
+          Carrier k = carrier[side];
+          if (taken[side]) {
+            if (run_of[side] < 0) return std::nullopt;
+            const Run& ru = runs[size_t(run_of[side])];
+            k = Carrier{true, {}, {}, ru.c, ru.r};
+          }
+          if (!k.circle) return std::abs(std::abs(cross(k.d, c - k.a)) - r) <= tol ? std::optional<Carrier>(k) : std::nullopt;
+          const double dc = norm(k.c - c);
+          if (dc <= tol && std::abs(k.r - r) <= tol) return std::nullopt;  // the face's own circle
+          const bool touches = std::abs(dc - (k.r + r)) <= tol || std::abs(dc - std::abs(k.r - r)) <= tol;
+          return touches ? std::optional<Carrier>(k) : std::nullopt;
+        };
+        std::optional<Carrier> before, after;
+        if (pass == 1 && len == 1 && n >= 4 && !sides[i].arc) {
+          before = touching(i + n - 1);
+          if (before) after = touching(i + 1);
         }
+        const bool chamfer = before && after;
+        if ((pass == 0 && len >= 2) || chamfer) {
+          const size_t j = (i + len) % n;
+          // The arc's turn, the face's way round, within what the face covers.
+          const Vec2d u = q[i] - c, w = q[j] - c;
+          double sweep = std::atan2(cross(u, w), dot(u, w)) * (f.bend > 0 ? 1.0 : -1.0);
+          if (sweep < 0) sweep += 2 * kPi;
+          // A chamfer's arc is the fillet of the two sides at the face's radius: its centre where it
+          // touches both their lines, so they stay where they are.
+          Vec2d centre = c;
+          if (chamfer)
+            if (auto t = circle_touching(*before, *after, r, c)) centre = *t;
+          if (sweep <= f.turn * 1.05 + 0.05 && norm(centre - c) <= tol) {
+            for (size_t t = 0; t < len; ++t) {
+              taken[(i + t) % n] = 1;
+              run_of[(i + t) % n] = int(runs.size());
+            }
+            runs.push_back({i, j, centre, r, f.bend > 0});
+          }
+        }
+        k += std::max<size_t>(len, 1);
       }
-      k += std::max<size_t>(len, 1);
     }
   }
   if (runs.empty()) return Error(ErrorKind::InvalidValue, "polygon arcs onto faces: no run of corners lies on a face's circle");

@@ -20,6 +20,7 @@
 // Units: the sketch's coordinates are those of `frame` (for a ProfileLoop, the profile plane's (u, v)
 // in voxel units); the image is in pixels of that frame.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,8 +42,9 @@ struct PolygonSketchOptions {
   double min_edge_px = 1.5;    ///< corners closer than this (pixels) are merged
   bool arcs = true;            ///< runs of 3+ edges on one circle become arcs (prismcad --no-polygon-arcs: off)
   double arc_tolerance_px = 0.6;  ///< ... when the outline lies within this of the circle (or 2 % of its radius)
-  /// polygon_arcs_onto_faces: a single side between two straight sides that touch a face's circle (a
-  /// round corner the tracing cut as a chamfer) becomes their fillet at the face's radius.
+  /// polygon_arcs_onto_faces: a single straight side between two sides that touch a face's circle
+  /// (straight sides tangent to it, arcs whose circles touch it: a round corner the tracing cut as a
+  /// chamfer) becomes their fillet at the face's radius.
   bool chamfer_arcs = true;
 };
 
@@ -106,6 +108,21 @@ Expected<ModelSketch> move_polygon_arcs(const ModelSketch& s, const std::vector<
 /// callers bound cross(d, e) away from 0 as their cases need).
 Vec2d circle_touching_lines(Vec2d a, Vec2d d, int side_a, Vec2d b, Vec2d e, int side_b, double r);
 
+/// The line or circle a side of a sketch's outline lies on: a line through `a` along the unit direction
+/// `d`, or the circle of centre `c` and radius `r`.
+struct SideCarrier {
+  bool circle = false;
+  Vec2d a, d;
+  Vec2d c;
+  double r = 0;
+};
+
+/// The centre of the circle of radius `r` that touches both carriers (a line on the side `near` lies
+/// on; a circle from outside or from inside, whichever puts the centre nearer `near`'s distance from
+/// it), the one nearest `near`; nullopt where no such circle exists (parallel lines, loci that do not
+/// meet). A fillet's centre between two sides of an outline, from where the input's face puts it.
+std::optional<Vec2d> circle_touching(const SideCarrier& a, const SideCarrier& b, double r, Vec2d near);
+
 /// A cylindrical face of the input seen along a polygon sketch's extrusion: its circle (placed
 /// coordinates), the angle it covers (radians) and which way the outline bends round it (+1: counter-
 /// clockwise, the material inside the circle, as on a plate's round corner; -1: clockwise).
@@ -120,8 +137,9 @@ struct PolygonFace {
 /// face's circle: three or more consecutive corners within twice `tolerance` (placed units; at least
 /// 1 % of the radius) of the circle, the sides between them bending round its centre the face's way and
 /// turning at most the angle the face covers, become one arc (two, with opt.chamfer_arcs, where the
-/// side between them is a chamfer between two straight sides that touch the circle: the arc is then
-/// their fillet at the face's radius, centred where it touches both lines); where it meets the side
+/// straight side between them is a chamfer between two sides that touch the circle, straight sides or
+/// arcs, the input's or the runs' of every face: the arc is then their fillet at the face's radius,
+/// centred where it touches both, circle_touching); where it meets the side
 /// beside it the corner is where their lines or circles cross within 4 · `tolerance` (at least 1) of the corner that
 /// was there, or, where the two touch and that corner lies on both, the touching point (within half
 /// the smaller radius). The outline is then built again as polygon_sketch builds it (`opt`:

@@ -331,6 +331,41 @@ TEST(FreeCadRebuild, NamedDimensionIsEditable) {
   fs::remove_all(dir);
 }
 
+// FreeCAD's rebuild of `m` from its script: the solid's volume and validity, whether sketch sk0 is fully
+// constrained, and the solid after setDatum('fillet_radius', 3 mm) on sk0. `ok` is false (with a
+// failure recorded) when the script could not be written or FreeCAD or the parse failed.
+struct FilletRadiusEdit {
+  bool ok = false;
+  double before = 0, edited = 0;
+  bool before_valid = false, edited_valid = false, fully = false;
+  std::string out;
+};
+FilletRadiusEdit fillet_radius_edit(const ParametricModel& m, const std::string& file) {
+  FilletRadiusEdit e;
+  const std::string fc = PRISMCAD_FREECADCMD;
+  Expected<std::string> script = freecad_script(m);
+  if (!script) {
+    ADD_FAILURE() << script.error().message;
+    return e;
+  }
+  const std::string dir = temp_dir();
+  const std::string path = dir + "/" + file;
+  std::ofstream(path) << *script << "print('prismcad: before %.12g valid %s' % (result.Shape.Volume, result.Shape.isValid()))\n"
+                      << "print('prismcad: fully %s' % sk0.FullyConstrained)\n"
+                      << "sk0.setDatum('fillet_radius', App.Units.Quantity('3 mm'))\n"
+                      << "doc.recompute()\n"
+                      << "print('prismcad: edited %.12g valid %s' % (result.Shape.Volume, result.Shape.isValid()))\n";
+  const int rc = run("cd '" + dir + "' && '" + fc + "' '" + path + "'", e.out);
+  fs::remove_all(dir);
+  if (rc != 0 || !parse_volume(e.out, "before", e.before, e.before_valid) || !parse_volume(e.out, "edited", e.edited, e.edited_valid)) {
+    ADD_FAILURE() << "FreeCAD: " << e.out;
+    return e;
+  }
+  e.fully = e.out.find("prismcad: fully True") != std::string::npos;
+  e.ok = true;
+  return e;
+}
+
 TEST(FreeCadRebuild, RoundedCornersAreFullyConstrainedAndOneRadiusDrivesThem) {
   // The plate with a hole, its four corners rounded by 2 (corner_fillets.h): FreeCAD's solid is ours,
   // the sketch is fully constrained, and setting fillet_radius to 3 rounds all four corners to 3.
@@ -349,27 +384,51 @@ TEST(FreeCadRebuild, RoundedCornersAreFullyConstrainedAndOneRadiusDrivesThem) {
   ASSERT_TRUE(ours) << ours.error().message;
   const double area = 1200.0 - 25.0 * fixtures::kPi;
   EXPECT_NEAR(ours->solid.volume(), (area - (4 - fixtures::kPi) * 4) * 10, 1e-6 * 12000);
-  Expected<std::string> script = freecad_script(m);
-  ASSERT_TRUE(script) << script.error().message;
-  const std::string dir = temp_dir();
-  const std::string path = dir + "/fillets.py";
-  std::ofstream(path) << *script << "print('prismcad: before %.12g valid %s' % (result.Shape.Volume, result.Shape.isValid()))\n"
-                      << "print('prismcad: fully %s' % sk0.FullyConstrained)\n"
-                      << "sk0.setDatum('fillet_radius', App.Units.Quantity('3 mm'))\n"
-                      << "doc.recompute()\n"
-                      << "print('prismcad: edited %.12g valid %s' % (result.Shape.Volume, result.Shape.isValid()))\n";
-  std::string out;
-  ASSERT_EQ(run("cd '" + dir + "' && '" + fc + "' '" + path + "'", out), 0) << out;
-  fs::remove_all(dir);
-  double v = 0;
-  bool valid = false;
-  ASSERT_TRUE(parse_volume(out, "before", v, valid)) << out;
-  EXPECT_TRUE(valid);
-  EXPECT_NEAR(v, ours->solid.volume(), 1e-6 * v);
-  EXPECT_NE(out.find("prismcad: fully True"), std::string::npos) << out;
-  ASSERT_TRUE(parse_volume(out, "edited", v, valid)) << out;
-  EXPECT_TRUE(valid);
-  EXPECT_NEAR(v, (area - (4 - fixtures::kPi) * 9) * 10, 1e-6 * v);
+  const FilletRadiusEdit e = fillet_radius_edit(m, "fillets.py");
+  ASSERT_TRUE(e.ok);
+  EXPECT_TRUE(e.before_valid);
+  EXPECT_NEAR(e.before, ours->solid.volume(), 1e-6 * e.before);
+  EXPECT_TRUE(e.fully) << e.out;
+  EXPECT_TRUE(e.edited_valid);
+  EXPECT_NEAR(e.edited, (area - (4 - fixtures::kPi) * 9) * 10, 1e-6 * e.edited);
+}
+
+TEST(FreeCadRebuild, FilletsBetweenAnArcAndAnEdgeAreTangentToBothAndFullyConstrained) {
+  // A half disc of diameter 20 (placed), both corners between its flat and its arc rounded by 2
+  // (corner_fillets.h): FreeCAD's solid is ours, the sketch is fully constrained, and setting
+  // fillet_radius to 3 gives the solid our own fillets of 3 give.
+  const std::string fc = PRISMCAD_FREECADCMD;
+  ASSERT_TRUE(fs::exists(fc));
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fixtures::extrusion(Axis::Z, BoolOp::New, 10, 20,
+                                             {fixtures::at_corner(fixtures::sketch("half_disc", {{"diameter", 40}}, {0, 0}, 0.5), 12, 17)}));
+  const ModelSketch plain = m.extrusions[0].sketches[0];
+  auto rounded_by = [&](double r) {
+    std::vector<CornerFillet> corners;
+    for (size_t c = 0; c < plain.sketch.loops[0].curves.size(); ++c) corners.push_back({0, c, r});
+    int made = 0;
+    auto out = fillet_corners(plain, corners, 0.02, &made);
+    EXPECT_TRUE(out) << out.error().message;
+    EXPECT_EQ(made, 2);
+    ParametricModel mm = m;
+    if (out) mm.extrusions[0].sketches[0] = *out;
+    return mm;
+  };
+  m = rounded_by(2.0);
+  auto ours = build_solid_repaired(m);
+  ASSERT_TRUE(ours) << ours.error().message;
+  auto ours3 = build_solid_repaired(rounded_by(3.0));
+  ASSERT_TRUE(ours3) << ours3.error().message;
+  EXPECT_LT(ours->solid.volume(), 50 * fixtures::kPi * 10);
+  EXPECT_LT(ours3->solid.volume(), ours->solid.volume());
+  const FilletRadiusEdit e = fillet_radius_edit(m, "arc_fillets.py");
+  ASSERT_TRUE(e.ok);
+  EXPECT_TRUE(e.before_valid);
+  EXPECT_NEAR(e.before, ours->solid.volume(), 1e-6 * e.before);
+  EXPECT_TRUE(e.fully) << e.out;
+  EXPECT_TRUE(e.edited_valid);
+  EXPECT_NEAR(e.edited, ours3->solid.volume(), 1e-6 * e.edited);
 }
 
 // Runs `script` with `edit` appended and the circles of every sketch printed (sketch-local

@@ -170,6 +170,85 @@ TEST(CornerFillets, AHolesCornersTakeConcaveFacesAndItsOffsetsStay) {
   EXPECT_NEAR(profile_area(p), 240 - (32 - (4 - M_PI) * 0.5625), 1e-6);
 }
 
+TEST(CornerFillets, CornersBetweenAnArcAndAnEdgeTakeFilletsTangentToBoth) {
+  // A half disc of diameter 20 (sketch units, scale 0.5): its two sharp corners lie between the flat
+  // and the arc. Faces of radius 0.75 (placed) inside both corners, touching the flat and the arc's
+  // circle from inside, are their fillets: each tangent to the flat and to the arc, the arc's centre
+  // and radius as they were, the corner a construction point on the arc's circle.
+  const ModelSketch s = fx::at_corner(fx::sketch("half_disc", {{"diameter", 20}}, {0, 0}, 0.5), 10, 10);
+  const Profile p0 = s.placed_profile();
+  ASSERT_EQ(p0.loops.size(), 1u);
+  Vec2d o, a, b;
+  double big = 0;
+  for (const Curve2& c : p0.loops[0]) {
+    if (c.kind == CurveKind::Arc) o = c.center, big = c.radius;
+    if (c.kind == CurveKind::Line) a = c.a, b = c.b;
+  }
+  ASSERT_NEAR(big, 5.0, 1e-6);
+  const Vec2d t = (b - a) / norm(b - a);
+  // The flat's normal towards the disc: the side of the line the region lies on.
+  const Box2d box = profile_bounds(p0);
+  const Vec2d mid = (box.lo + box.hi) * 0.5;
+  Vec2d in{-t.y, t.x};
+  if (dot(in, mid - a) < 0) in = in * -1.0;
+  const double r = 0.75, along = std::sqrt((big - r) * (big - r) - r * r);
+  std::vector<PolygonFace> faces;
+  for (double sgn : {-1.0, 1.0}) {
+    const Vec2d c = o + in * r + t * (sgn * along);
+    const Vec2d u = (c - o) / norm(c - o);
+    faces.push_back({c, r, std::acos(std::clamp(dot(in * -1.0, u), -1.0, 1.0)), 1});
+  }
+  const std::vector<CornerFillet> f = corner_fillets_of(s, faces, 0.25);
+  ASSERT_EQ(f.size(), 2u);
+  int made = 0;
+  auto out = fillet_corners(s, f, 0.02, &made);
+  ASSERT_TRUE(out) << out.error().message;
+  EXPECT_EQ(made, 2);
+  EXPECT_EQ(dof(out->sketch), dof(s.sketch));
+  EXPECT_EQ(count(out->sketch, ConstraintKind::Tangent), 4);
+  EXPECT_EQ(count(out->sketch, ConstraintKind::PointOnCircle), 2);
+  EXPECT_EQ(count(out->sketch, ConstraintKind::EqualRadius), 1);
+  EXPECT_NEAR(dimension(*out, "fillet_radius"), r / 0.5, 1e-9);
+  EXPECT_NEAR(dimension(*out, "diameter"), 20, 1e-9);
+  const Profile p = out->placed_profile();
+  ASSERT_EQ(p.loops[0].size(), 4u);
+  int fillets = 0;
+  for (const Curve2& c : p.loops[0]) {
+    if (c.kind != CurveKind::Arc) continue;
+    if (std::abs(c.radius - big) < 1e-6) {
+      EXPECT_LT(norm(c.center - o), 1e-6);  // the arc did not move
+      continue;
+    }
+    ++fillets;
+    EXPECT_NEAR(c.radius, r, 1e-6);
+    EXPECT_NEAR(norm(c.center - o), big - r, 1e-6);                // inside the arc's circle, touching it
+    EXPECT_NEAR(std::abs(cross(t, c.center - a)), r, 1e-6);        // r from the flat
+    EXPECT_LT(std::min(norm(c.center - faces[0].centre), norm(c.center - faces[1].centre)), 1e-6);
+  }
+  EXPECT_EQ(fillets, 2);
+  // A designer's edit: a larger diameter keeps both fillets round and tangent.
+  Sketch edited = out->sketch;
+  ASSERT_TRUE(edited.set_dimension("diameter", 24));
+  auto solved = solve_sketch(edited);
+  ASSERT_TRUE(solved && solved->solved());
+  auto pe = sketch_profile(edited);
+  ASSERT_TRUE(pe);
+  double big_e = 0;
+  Vec2d o_e;
+  for (const Curve2& c : pe->loops[0])
+    if (c.kind == CurveKind::Arc && c.radius > big_e) big_e = c.radius, o_e = c.center;
+  EXPECT_NEAR(big_e, 12, 1e-6);
+  for (const Curve2& c : pe->loops[0])
+    if (c.kind == CurveKind::Arc && c.radius < big_e - 1e-6) {
+      EXPECT_NEAR(c.radius, r / 0.5, 1e-6);
+      EXPECT_NEAR(norm(c.center - o_e), big_e - r / 0.5, 1e-6);
+    }
+  // Faces off the arc's circle by a voxel are no fillets of these corners.
+  std::vector<PolygonFace> off = faces;
+  for (PolygonFace& face : off) face.centre = face.centre + in * 1.0;
+  EXPECT_TRUE(corner_fillets_of(s, off, 0.25).empty());
+}
+
 TEST(CornerFillets, FineRefineRoundsAPlatesCornersFromItsExactCylinders) {
   // A plate [12, 52] x [17, 41] x [10, 20] with corners rounded by 1.5 voxels, at n = 128, its exact
   // faces and corner cylinders given as a mesh input gives them; the model is a sharp rectangle there.

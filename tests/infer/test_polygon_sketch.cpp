@@ -404,6 +404,66 @@ TEST(PolygonSketch, ARoundCornerTracedAsAChamferBecomesTheFilletOfItsSides) {
   EXPECT_FALSE(polygon_arcs_onto_faces(ms, {{{22, 14}, std::hypot(6.0, 3.5), 0.5 * M_PI, 1}}, 0.25, {}));
 }
 
+TEST(PolygonSketch, AChamferBetweenAnArcAndASideBecomesTheirFillet) {
+  // A plate 28 x 12 at (2, 4) with a lobe of radius 5 about (16, 16) on its top edge, joined to the
+  // edge by concave fillets of radius 2 (centres (16 +- sqrt(45), 18): 2 above the edge, 7 from the
+  // lobe's centre). Traced, the lobe is a run of corners and each fillet one chamfer between the lobe
+  // and the edge. Given the faces, the lobe becomes an arc and each chamfer the fillet of the lobe's
+  // circle and the edge's line: tangent to both, the edge where it was.
+  const double h = std::sqrt(45.0), a0 = std::atan2(2.0 * 5 / 7, h * 5 / 7);
+  const Vec2d lobe{16, 16}, f1{16 + h, 18}, f2{16 - h, 18};
+  auto on_lobe = [&](double a) { return lobe + Vec2d{5 * std::cos(a), 5 * std::sin(a)}; };
+  std::vector<Vec2d> c{{2, 4}, {30, 4}, {30, 16}, {16 + h, 16}};
+  for (int k = 0; k <= 6; ++k) c.push_back(on_lobe(a0 + (M_PI - 2 * a0) * k / 6));
+  c.push_back({16 - h, 16});
+  c.push_back({2, 16});
+  std::vector<Vec2d> round{{2, 4}, {30, 4}, {30, 16}};
+  const double fa = 0.5 * M_PI - a0;  // the angle each fillet covers
+  for (int k = 0; k <= 16; ++k) round.push_back(f1 + Vec2d{-2 * std::sin(fa * k / 16), -2 * std::cos(fa * k / 16)});
+  for (int k = 1; k < 48; ++k) round.push_back(on_lobe(a0 + (M_PI - 2 * a0) * k / 48));
+  for (int k = 16; k >= 0; --k) round.push_back(f2 + Vec2d{2 * std::sin(fa * k / 16), -2 * std::cos(fa * k / 16)});
+  round.push_back({2, 16});
+  const Profile truth = polygon_profile(round);
+  PolygonSketchOptions straight;
+  straight.arcs = false;
+  std::vector<std::pair<std::string, double>> values;
+  const ModelSketch ms = traced(c, values, {0, 0}, straight);
+  const PolygonFace lobe_face{lobe, 5, M_PI - 2 * a0, 1};
+  const PolygonFace fillet1{f1, 2, fa, -1}, fillet2{f2, 2, fa, -1};
+  int made = 0;
+  auto r = polygon_arcs_onto_faces(ms, {lobe_face, fillet1, fillet2}, 0.25, {}, &made);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(made, 3);
+  const Sketch& k = r->sketch;
+  ASSERT_EQ(k.arcs.size(), 3u);
+  int fillets = 0;
+  for (const SketchArc& arc : k.arcs) {
+    const Vec2d ctr = k.pos(arc.center);
+    const double rad = norm(k.pos(arc.start) - ctr);
+    if (std::abs(rad - 2) > 0.05) continue;
+    ++fillets;
+    EXPECT_LT(std::min(norm(ctr - f1), norm(ctr - f2)), 0.1);
+    EXPECT_NEAR(ctr.y, 18, 0.02);             // it touches the edge at y = 16
+    EXPECT_NEAR(norm(ctr - lobe), 7, 0.02);   // and the lobe's circle from outside
+  }
+  EXPECT_EQ(fillets, 2);
+  // Each fillet tangent to the lobe and to the edge: by constraint, but for the join the outline's
+  // closing leaves to its sizes.
+  EXPECT_GE(count(k, ConstraintKind::Tangent), 3);
+  EXPECT_GT(iou_with(k, truth), iou_with(polygon_arcs_onto_faces(ms, {lobe_face}, 0.25, {})->sketch, truth));
+  expect_exactly_constrained(k);
+  // Off, only the lobe is an arc.
+  PolygonSketchOptions no_chamfers;
+  no_chamfers.chamfer_arcs = false;
+  auto lobe_only = polygon_arcs_onto_faces(ms, {lobe_face, fillet1, fillet2}, 0.25, no_chamfers, &made);
+  ASSERT_TRUE(lobe_only) << lobe_only.error().message;
+  EXPECT_EQ(made, 1);
+  // A fillet face whose circle the lobe's does not touch (1 further from it) makes nothing there.
+  auto apart = polygon_arcs_onto_faces(ms, {lobe_face, {f1 + Vec2d{0.7, 0.7}, 2, fa, -1}}, 0.25, {}, &made);
+  ASSERT_TRUE(apart) << apart.error().message;
+  EXPECT_EQ(made, 1);
+}
+
 TEST(PolygonSketch, AnOutlineOfArcsOnlyStartsAtItsSharpestCorner) {
   // A lens: the common part of two discs of radius 10 whose centres are 12 apart; no straight edge.
   std::vector<Vec2d> c;
