@@ -1,5 +1,6 @@
 add_library(pc_common STATIC
   atomic_file.cpp
+  bit_count.cpp
 )
 target_include_directories(pc_common PUBLIC ${PRISMCAD_SOURCE_DIR})
 target_link_libraries(pc_common PUBLIC Threads::Threads)

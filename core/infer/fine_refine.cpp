@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 
+#include "core/common/bit_count.h"
 #include "core/common/format.h"
 #include "core/infer/corner_fillets.h"
 #include "core/infer/edge_moves.h"
@@ -24,44 +25,6 @@
 namespace prismcad {
 
 namespace {
-
-// The objective is bit counts over n³ / 64 words: without -mpopcnt (the default x86-64 target) each
-// __builtin_popcountll is a library call, three quarters of the time at n = 256. The counting loops
-// are compiled twice and the hardware instruction used where the processor has it.
-#if defined(__x86_64__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
-#define PC_POPCNT_CLONES __attribute__((target_clones("popcnt", "default")))
-#endif
-#endif
-#ifndef PC_POPCNT_CLONES
-#define PC_POPCNT_CLONES
-#endif
-
-/// Intersection and union bit counts of two word arrays.
-PC_POPCNT_CLONES void count_and_or(const uint64_t* a, const uint64_t* b, size_t words, long& inter, long& uni) {
-  long i = 0, u = 0;
-  for (size_t w = 0; w < words; ++w) {
-    i += __builtin_popcountll(a[w] & b[w]);
-    u += __builtin_popcountll(a[w] | b[w]);
-  }
-  inter = i;
-  uni = u;
-}
-
-/// Per column of W words: the change of intersection and union with `in` from `off` to `on`.
-PC_POPCNT_CLONES void column_deltas(const uint64_t* on, const uint64_t* off, const uint64_t* in, size_t cols, size_t W, int32_t* di,
-                                    int32_t* du) {
-  for (size_t c = 0; c < cols; ++c) {
-    int32_t a = 0, b = 0;
-    for (size_t w = 0; w < W; ++w) {
-      const size_t x = c * W + w;
-      a += __builtin_popcountll(on[x] & in[x]) - __builtin_popcountll(off[x] & in[x]);
-      b += __builtin_popcountll(on[x] | in[x]) - __builtin_popcountll(off[x] | in[x]);
-    }
-    di[c] += a;
-    du[c] += b;
-  }
-}
 
 uint64_t reverse_bits(uint64_t v) {
   v = ((v >> 1) & 0x5555555555555555ull) | ((v & 0x5555555555555555ull) << 1);

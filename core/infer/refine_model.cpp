@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/common/bit_count.h"
 #include "core/common/format.h"
 #include "core/infer/fit_sketch.h"
 #include "core/recipe/orientation.h"
@@ -209,16 +210,10 @@ std::vector<uint8_t> ModelVoxelizer::optimal_profile(int e) const {
   }
   // Per profile column: the change of intersection and union when it is on. Outside the slab both
   // models agree, so whole voxel columns can be summed.
-  std::vector<long> di(kCells, 0), du(kCells, 0);
+  std::vector<int32_t> di(kCells, 0), du(kCells, 0);
   long i_off = 0, u_off = 0;
-  for (size_t c = 0; c < kCells; ++c) {
-    const uint64_t in = input[c];
-    const long oi = __builtin_popcountll(off[c] & in), ou = __builtin_popcountll(off[c] | in);
-    i_off += oi;
-    u_off += ou;
-    di[c] = __builtin_popcountll(on[c] & in) - oi;
-    du[c] = __builtin_popcountll(on[c] | in) - ou;
-  }
+  count_and_or(off.data(), input.data(), kCells, i_off, u_off);
+  column_deltas(on.data(), off.data(), input.data(), kCells, 1, di.data(), du.data());
   return optimal_columns(di, du, i_off, u_off, kN);
 }
 
@@ -307,10 +302,7 @@ void ModelVoxelizer::combine() const {
 std::pair<long, long> ModelVoxelizer::counts() const {
   combine();
   long inter = 0, uni = 0;
-  for (size_t c = 0; c < kCells; ++c) {
-    inter += __builtin_popcountll(model_[c] & input_[c]);
-    uni += __builtin_popcountll(model_[c] | input_[c]);
-  }
+  count_and_or(model_.data(), input_.data(), kCells, inter, uni);
   return {inter, uni};
 }
 

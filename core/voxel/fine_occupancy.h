@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/common/bit_count.h"
+
 namespace prismcad {
 
 /// A planar face of the input's exact surface normal to a canonical axis (core/mesh/fine_voxelize.h
@@ -66,11 +68,7 @@ struct FineOccupancy {
       bits[word(i, j, k)] &= ~b;
   }
   /// Cells inside.
-  long count() const {
-    long c = 0;
-    for (uint64_t w : bits) c += long(__builtin_popcountll(w));
-    return c;
-  }
+  long count() const { return count_bits(bits.data(), bits.size()); }
 };
 
 }  // namespace prismcad
