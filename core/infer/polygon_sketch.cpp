@@ -1205,17 +1205,18 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
         // stretches of the circle is no arc.
         auto touching = [&](size_t side) -> std::optional<Carrier> {
           side %= n;
-          Carrier k = carrier[side];
+          Carrier on_side = carrier[side];
           if (taken[side]) {
             if (run_of[side] < 0) return std::nullopt;
             const Run& ru = runs[size_t(run_of[side])];
-            k = Carrier{true, {}, {}, ru.c, ru.r};
+            on_side = Carrier{true, {}, {}, ru.c, ru.r};
           }
-          if (!k.circle) return std::abs(std::abs(cross(k.d, c - k.a)) - r) <= tol ? std::optional<Carrier>(k) : std::nullopt;
-          const double dc = norm(k.c - c);
-          if (dc <= tol && std::abs(k.r - r) <= tol) return std::nullopt;  // the face's own circle
-          const bool touches = std::abs(dc - (k.r + r)) <= tol || std::abs(dc - std::abs(k.r - r)) <= tol;
-          return touches ? std::optional<Carrier>(k) : std::nullopt;
+          if (!on_side.circle)
+            return std::abs(std::abs(cross(on_side.d, c - on_side.a)) - r) <= tol ? std::optional<Carrier>(on_side) : std::nullopt;
+          const double dc = norm(on_side.c - c);
+          if (dc <= tol && std::abs(on_side.r - r) <= tol) return std::nullopt;  // the face's own circle
+          const bool touches = std::abs(dc - (on_side.r + r)) <= tol || std::abs(dc - std::abs(on_side.r - r)) <= tol;
+          return touches ? std::optional<Carrier>(on_side) : std::nullopt;
         };
         std::optional<Carrier> before, after;
         if (pass == 1 && len == 1 && n >= 4 && !sides[i].arc) {
@@ -1230,10 +1231,12 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
           double sweep = std::atan2(cross(u, w), dot(u, w)) * (f.bend > 0 ? 1.0 : -1.0);
           if (sweep < 0) sweep += 2 * kPi;
           // A chamfer's arc is the fillet of the two sides at the face's radius: its centre where it
-          // touches both their lines, so they stay where they are.
+          // touches both their lines or circles, so they stay where they are (the face's own centre
+          // between parallel lines).
           Vec2d centre = c;
-          if (chamfer)
+          if (chamfer) {
             if (auto t = circle_touching(*before, *after, r, c)) centre = *t;
+          }
           if (sweep <= f.turn * 1.05 + 0.05 && norm(centre - c) <= tol) {
             for (size_t t = 0; t < len; ++t) {
               taken[(i + t) % n] = 1;
