@@ -682,6 +682,7 @@ Expected<Sketch> build_outline_sketch(std::vector<Vec2d> c, std::vector<Side> si
   // would meet the arc where the two only touch: a singular solve); otherwise by its own direction.
   const bool close_tangent = !sides[n - 1].arc && sides[n - 2].arc && tangent_next[n - 2];
   const bool close_axis = axis[n - 1] != 0 || close_tangent;
+  std::vector<std::pair<double, ArcId>> radii;  // each dimensioned arc's radius
   LineId last_line;  // the last straight edge (or construction line) before side i: angles refer to it
   Vec2d last_dir{1, 0};
   for (size_t i = 0; i < n; ++i) {
@@ -725,8 +726,18 @@ Expected<Sketch> build_outline_sketch(std::vector<Vec2d> c, std::vector<Side> si
     } else {
       const ArcId a(curve[i].index);
       const double r = norm(c[i] - sides[i].c);
-      dimension("radius" + k, DimensionUnit::Length, r, r / 16, r * 16);
-      s.constraints.push_back({ConstraintKind::Radius, {a}, "radius" + k, 0});
+      // An arc as large as one before it (within opt.equal_arc_radius) is made equal to it: one
+      // dimension drives the equal arcs.
+      auto same = std::find_if(radii.begin(), radii.end(), [&](const std::pair<double, ArcId>& g) {
+        return std::abs(g.first - r) <= opt.equal_arc_radius * std::max(g.first, r);
+      });
+      if (opt.equal_arc_radius > 0 && same != radii.end()) {
+        s.constraints.push_back({ConstraintKind::EqualRadius, {a, same->second}, "", 0});
+      } else {
+        dimension("radius" + k, DimensionUnit::Length, r, r / 16, r * 16);
+        s.constraints.push_back({ConstraintKind::Radius, {a}, "radius" + k, 0});
+        radii.emplace_back(r, a);
+      }
       if (closing) break;
       if (tangent_in) {
         s.constraints.push_back({ConstraintKind::Tangent, {curve[i - 1], a}, "", 0});
@@ -1340,7 +1351,11 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
       return Error(ErrorKind::Geometry, "polygon arcs onto faces: an arc does not meet the side beside it near its corner");
     corners[k] = p;
   }
-  auto built = build_outline_sketch(corners, new_sides, opt);
+  // Arcs on faces of one radius (the input's cylinders, their radii from the tessellation to about
+  // 1e-5) share one dimension.
+  PolygonSketchOptions equal = opt;
+  equal.equal_arc_radius = std::max(opt.equal_arc_radius, 1e-4);
+  auto built = build_outline_sketch(corners, new_sides, equal);
   if (!built) return built.error().context("polygon arcs onto faces");
   ModelSketch out = s;
   if (s.sketch.loops.size() > 1) {

@@ -46,6 +46,10 @@ struct PolygonSketchOptions {
   /// (straight sides tangent to it, arcs whose circles touch it: a round corner the tracing cut as a
   /// chamfer) becomes their fillet at the face's radius.
   bool chamfer_arcs = true;
+  /// An arc whose radius is within this share of an earlier arc's gets EqualRadius to it in place of
+  /// its own radius dimension (0: every arc its own; polygon_arcs_onto_faces uses at least 1e-4: its
+  /// arcs lie on the input's faces, whose radii the tessellation gives to about 1e-5).
+  double equal_arc_radius = 0;
 };
 
 /// The template name of polygon sketches (ModelSketch::template_name, Sketch::name and family).

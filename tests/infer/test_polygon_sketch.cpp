@@ -450,6 +450,9 @@ TEST(PolygonSketch, AChamferBetweenAnArcAndASideBecomesTheirFillet) {
   // Each fillet tangent to the lobe and to the edge: by constraint, but for the join the outline's
   // closing leaves to its sizes.
   EXPECT_GE(count(k, ConstraintKind::Tangent), 3);
+  // The two fillets are on faces of one radius: one dimension drives both.
+  EXPECT_EQ(count(k, ConstraintKind::EqualRadius), 1);
+  EXPECT_EQ(count(k, ConstraintKind::Radius), 2);
   EXPECT_GT(iou_with(k, truth), iou_with(polygon_arcs_onto_faces(ms, {lobe_face}, 0.25, {})->sketch, truth));
   expect_exactly_constrained(k);
   // Off, only the lobe is an arc.
