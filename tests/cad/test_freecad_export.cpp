@@ -366,6 +366,18 @@ FilletRadiusEdit fillet_radius_edit(const ParametricModel& m, const std::string&
   return e;
 }
 
+// FreeCAD rebuilds `m` valid with the volume `before`, sk0 fully constrained, and with fillet_radius set
+// to 3 mm valid with the volume `edited`.
+void expect_fillet_radius_edit(const ParametricModel& m, const std::string& file, double before, double edited) {
+  const FilletRadiusEdit e = fillet_radius_edit(m, file);
+  if (!e.ok) return;  // the failure is recorded
+  EXPECT_TRUE(e.before_valid);
+  EXPECT_NEAR(e.before, before, 1e-6 * e.before);
+  EXPECT_TRUE(e.fully) << e.out;
+  EXPECT_TRUE(e.edited_valid);
+  EXPECT_NEAR(e.edited, edited, 1e-6 * e.edited);
+}
+
 TEST(FreeCadRebuild, RoundedCornersAreFullyConstrainedAndOneRadiusDrivesThem) {
   // The plate with a hole, its four corners rounded by 2 (corner_fillets.h): FreeCAD's solid is ours,
   // the sketch is fully constrained, and setting fillet_radius to 3 rounds all four corners to 3.
@@ -384,13 +396,7 @@ TEST(FreeCadRebuild, RoundedCornersAreFullyConstrainedAndOneRadiusDrivesThem) {
   ASSERT_TRUE(ours) << ours.error().message;
   const double area = 1200.0 - 25.0 * fixtures::kPi;
   EXPECT_NEAR(ours->solid.volume(), (area - (4 - fixtures::kPi) * 4) * 10, 1e-6 * 12000);
-  const FilletRadiusEdit e = fillet_radius_edit(m, "fillets.py");
-  ASSERT_TRUE(e.ok);
-  EXPECT_TRUE(e.before_valid);
-  EXPECT_NEAR(e.before, ours->solid.volume(), 1e-6 * e.before);
-  EXPECT_TRUE(e.fully) << e.out;
-  EXPECT_TRUE(e.edited_valid);
-  EXPECT_NEAR(e.edited, (area - (4 - fixtures::kPi) * 9) * 10, 1e-6 * e.edited);
+  expect_fillet_radius_edit(m, "fillets.py", ours->solid.volume(), (area - (4 - fixtures::kPi) * 9) * 10);
 }
 
 TEST(FreeCadRebuild, FilletsBetweenAnArcAndAnEdgeAreTangentToBothAndFullyConstrained) {
@@ -422,13 +428,7 @@ TEST(FreeCadRebuild, FilletsBetweenAnArcAndAnEdgeAreTangentToBothAndFullyConstra
   ASSERT_TRUE(ours3) << ours3.error().message;
   EXPECT_LT(ours->solid.volume(), 50 * fixtures::kPi * 10);
   EXPECT_LT(ours3->solid.volume(), ours->solid.volume());
-  const FilletRadiusEdit e = fillet_radius_edit(m, "arc_fillets.py");
-  ASSERT_TRUE(e.ok);
-  EXPECT_TRUE(e.before_valid);
-  EXPECT_NEAR(e.before, ours->solid.volume(), 1e-6 * e.before);
-  EXPECT_TRUE(e.fully) << e.out;
-  EXPECT_TRUE(e.edited_valid);
-  EXPECT_NEAR(e.edited, ours3->solid.volume(), 1e-6 * e.edited);
+  expect_fillet_radius_edit(m, "arc_fillets.py", ours->solid.volume(), ours3->solid.volume());
 }
 
 // Runs `script` with `edit` appended and the circles of every sketch printed (sketch-local
