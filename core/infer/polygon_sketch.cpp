@@ -926,6 +926,33 @@ Vec2d circle_touching_lines(Vec2d a, Vec2d d, int side_a, Vec2d b, Vec2d e, int 
   return p1 + d * (cross(p2 - p1, e) / cross(d, e));
 }
 
+namespace {
+
+/// Where the line through `a` along the unit direction `d` meets the circle (c, r): two points, or
+/// none where the line passes it by (or only touches it, unless `touching`).
+std::vector<Vec2d> line_circle_points(Vec2d a, Vec2d d, Vec2d c, double r, bool touching) {
+  const Vec2d foot = a + d * dot(c - a, d);
+  const double h = norm(foot - c);
+  if (touching ? h > r : !(h < r)) return {};
+  const double t = std::sqrt(r * r - h * h);
+  return {foot + d * t, foot - d * t};
+}
+
+/// Where the circles (c1, r1) and (c2, r2) meet: two points, or none where they do not (or only
+/// touch, unless `touching`), or share a centre.
+std::vector<Vec2d> circle_circle_points(Vec2d c1, double r1, Vec2d c2, double r2, bool touching) {
+  const Vec2d d = c2 - c1;
+  const double dd = norm(d);
+  if (!(dd > 0)) return {};
+  const bool meet = touching ? !(dd > r1 + r2 || dd < std::abs(r1 - r2)) : dd < r1 + r2 && dd > std::abs(r1 - r2);
+  if (!meet) return {};
+  const double x = (dd * dd + r1 * r1 - r2 * r2) / (2 * dd), y = std::sqrt(std::max(0.0, r1 * r1 - x * x));
+  const Vec2d u = d / dd, v{-u.y, u.x};
+  return {c1 + u * x + v * y, c1 + u * x - v * y};
+}
+
+}  // namespace
+
 std::optional<Vec2d> circle_touching(const SideCarrier& a, const SideCarrier& b, double r, Vec2d near) {
   auto side = [&](const SideCarrier& l) { return cross(l.d, near - l.a) >= 0 ? 1 : -1; };
   if (!a.circle && !b.circle) {
@@ -941,22 +968,12 @@ std::optional<Vec2d> circle_touching(const SideCarrier& a, const SideCarrier& b,
   if (a.circle != b.circle) {
     const SideCarrier& l = a.circle ? b : a;
     const SideCarrier& c = a.circle ? a : b;
-    const double rc = locus(c);
     const Vec2d on = l.a + Vec2d{-l.d.y, l.d.x} * (side(l) * r);  // the line moved r towards `near`
-    const Vec2d foot = on + l.d * dot(c.c - on, l.d);
-    const double h = norm(foot - c.c);
-    if (h > rc) return std::nullopt;
-    const double t = std::sqrt(rc * rc - h * h);
-    pts = {foot + l.d * t, foot - l.d * t};
+    pts = line_circle_points(on, l.d, c.c, locus(c), true);
   } else {
-    const double ra = locus(a), rb = locus(b);
-    const Vec2d d = b.c - a.c;
-    const double dd = norm(d);
-    if (!(dd > 0) || dd > ra + rb || dd < std::abs(ra - rb)) return std::nullopt;
-    const double x = (dd * dd + ra * ra - rb * rb) / (2 * dd), y = std::sqrt(std::max(0.0, ra * ra - x * x));
-    const Vec2d u = d / dd, v{-u.y, u.x};
-    pts = {a.c + u * x + v * y, a.c + u * x - v * y};
+    pts = circle_circle_points(a.c, locus(a), b.c, locus(b), true);
   }
+  if (pts.empty()) return std::nullopt;
   return *std::min_element(pts.begin(), pts.end(), [&](Vec2d x, Vec2d y) { return norm(x - near) < norm(y - near); });
 }
 
@@ -1298,11 +1315,7 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
       const Vec2d foot = l.a + l.d * dot(c.c - l.a, l.d);
       const double h = norm(foot - c.c);
       if (std::abs(h - c.r) <= reach) touch.push_back(c.c + (foot - c.c) * (c.r / std::max(h, 1e-12)));
-      if (h < c.r) {
-        const double t = std::sqrt(c.r * c.r - h * h);
-        crossings.push_back(foot + l.d * t);
-        crossings.push_back(foot - l.d * t);
-      }
+      crossings = line_circle_points(l.a, l.d, c.c, c.r, false);
     };
     if (!a.circle && !b.circle) {
       const double den = cross(a.d, b.d);
@@ -1316,12 +1329,7 @@ Expected<ModelSketch> polygon_arcs_onto_faces(const ModelSketch& s, const std::v
       if (!(dd > 0)) return false;
       if (std::abs(dd - (a.r + b.r)) <= reach) touch.push_back(a.c + d / dd * a.r);                      // outside
       if (std::abs(dd - std::abs(a.r - b.r)) <= reach) touch.push_back(a.c + d / dd * (a.r > b.r ? a.r : -a.r));  // inside
-      if (dd < a.r + b.r && dd > std::abs(a.r - b.r)) {
-        const double x = (dd * dd + a.r * a.r - b.r * b.r) / (2 * dd), y = std::sqrt(std::max(0.0, a.r * a.r - x * x));
-        const Vec2d u = d / dd, v{-u.y, u.x};
-        crossings.push_back(a.c + u * x + v * y);
-        crossings.push_back(a.c + u * x - v * y);
-      }
+      crossings = circle_circle_points(a.c, a.r, b.c, b.r, false);
     }
     auto nearest = [&](const std::vector<Vec2d>& pts, double within) {
       bool found = false;
