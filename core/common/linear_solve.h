@@ -1,6 +1,6 @@
 #pragma once
 // A small dense linear solve: the Gauss-Newton steps of the sketch repairs and refits (model_repair,
-// edge_moves) and the circle fits of the mesh's cylinders (axis_cylinders).
+// edge_moves) and the circle fits (circle_fit.h).
 
 #include <cmath>
 #include <cstddef>

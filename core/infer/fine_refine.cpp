@@ -863,7 +863,16 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           if (!matches.empty()) {
             int moved = 0;
             auto r = move_polygon_arcs(x.sketches[si], matches, opt.exact_arc_tangent, &moved);
-            if (keep(si, r, moved, "outline arcs onto exact cylinders")) rep.exact_arcs += moved;
+            const double before = vox.iou();
+            if (keep(si, r, moved, "outline arcs onto exact cylinders")) {
+              if (fine.cylinders_measured && vox.iou() < before - 1e-12) {  // as for a template's arcs
+                std::swap(x.sketches[si], *r);
+                vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+                rep.changes.pop_back();
+              } else {
+                rep.exact_arcs += moved;
+              }
+            }
           }
           round_corners(si);
           continue;
@@ -885,8 +894,16 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           // A loop moved onto a cylinder that is another feature's can come to touch the loop beside
           // it, which the face would not survive: such a move is refused.
           if (!r || comes_to_touch(x.sketches[si].placed_profile(), r->placed_profile())) return false;
+          const double before = vox.iou();
           if (!guarded_swap(x.sketches[si], *r)) return false;
           vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+          // Measured cylinders (a grid's) are no truer than the fit the sketch has: a move onto them
+          // is kept only where the fine IoU does not fall.
+          if (fine.cylinders_measured && vox.iou() < before - 1e-12) {
+            std::swap(x.sketches[si], *r);
+            vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+            return false;
+          }
           moved_all += moved;
           return true;
         };

@@ -22,7 +22,7 @@ struct Hole {
   double radius = 0;
   double lo = 0, hi = 0;
   const char* source = "";
-  double lo0 = 0, hi0 = 0;  // the extent before its open ends were carried past the faces
+  double lo0 = 0, hi0 = 0;  // the extent to the faces its open ends reach, before open_end
 };
 
 // A prefix "holeK_" no dimension of `s` starts with (compose_sketch.h merge_hole_sketch).
@@ -175,14 +175,23 @@ Expected<HoleFeatureReport> add_hole_features(ParametricModel& m, const FineOccu
     const DiscCount d = cells.disc(hole, inner, hole.lo, hole.hi);
     if (d.cells < 4 || double(d.model) < opt.filled_share * double(d.cells) || double(d.input_empty) < opt.empty_share * double(d.cells))
       continue;
-    auto open = [&](double a, double b) {
-      const DiscCount beyond = cells.disc(hole, inner, a, b);
-      return beyond.cells == 0 || double(beyond.input_empty) >= opt.empty_share * double(beyond.cells);
+    // An end that opens onto empty input is carried on a voxel at a time while the model still fills
+    // the disc there (filled_share: a grid's measured cylinder stops where the round of its rim
+    // begins), then open_end past it.
+    auto open_end = [&](double& end, double& end0, int dir) {
+      bool opened = false;
+      for (int step = 0; step < 64; ++step) {
+        const DiscCount beyond = dir > 0 ? cells.disc(hole, inner, end, end + 1.0) : cells.disc(hole, inner, end - 1.0, end);
+        if (beyond.cells > 0 && double(beyond.input_empty) < opt.empty_share * double(beyond.cells)) break;
+        opened = true;
+        if (double(beyond.model) < opt.filled_share * double(beyond.cells)) break;  // open there (open_end covers the rest)
+        end += dir;
+      }
+      end0 = end;
+      if (opened) end += dir * opt.open_end;
     };
-    hole.lo0 = hole.lo;
-    hole.hi0 = hole.hi;
-    if (open(hole.hi, hole.hi + opt.open_end)) hole.hi += opt.open_end;
-    if (open(hole.lo - opt.open_end, hole.lo)) hole.lo -= opt.open_end;
+    open_end(hole.hi, hole.hi0, 1);
+    open_end(hole.lo, hole.lo0, -1);
     missing.push_back(hole);
   }
   if (missing.empty()) return rep;

@@ -13,8 +13,11 @@
 //    its disc (the cells whose centres lie well inside the circle, over its extent) and the input
 //    leaves at least empty_share of them empty;
 //  * an end of the hole that opens onto empty input (the part's face, a counterbore's floor seen from
-//    the narrower hole) is carried open_end voxels past it, so the cut leaves no skin; an end with
-//    material beyond (a blind hole's floor) stays where the cylinder ends;
+//    the narrower hole) is carried on, a voxel at a time, while the model fills filled_share of the
+//    disc there (a rounded grid's measured cylinder stops where the round of its rim begins), then
+//    open_end voxels past it,
+//    so the cut leaves no skin; an end with material beyond (a blind hole's floor) stays where the
+//    cylinder ends;
 //  * a missing hole that runs from one plane of a recipe extrusion along its axis to the other, through
 //    a sketch of it that adds material there (a hole a voxel across the profiles dropped as a speck), is
 //    merged into that sketch as a hole loop (compose_sketch.h): the sketch's holes at once, kept when

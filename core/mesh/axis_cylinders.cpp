@@ -8,7 +8,7 @@
 #include <numeric>
 #include <utility>
 
-#include "core/common/linear_solve.h"
+#include "core/common/circle_fit.h"
 
 namespace prismcad {
 namespace {
@@ -21,67 +21,6 @@ struct Segment {
   Vec2d p, q, normal;
   double lo = 0, hi = 0, area = 0;
 };
-
-struct Circle {
-  Vec2d centre;
-  double radius = 0;
-  bool ok = false;
-};
-
-Circle circle_through(Vec2d a, Vec2d b, Vec2d c) {
-  const double d = 2.0 * (a.x * (b.y - c.y) + b.x * (c.y - a.y) + c.x * (a.y - b.y));
-  Circle out;
-  if (!(std::abs(d) > 1e-14)) return out;
-  const double a2 = dot(a, a), b2 = dot(b, b), c2 = dot(c, c);
-  out.centre = {(a2 * (b.y - c.y) + b2 * (c.y - a.y) + c2 * (a.y - b.y)) / d, (a2 * (c.x - b.x) + b2 * (a.x - c.x) + c2 * (b.x - a.x)) / d};
-  out.radius = norm(a - out.centre);
-  out.ok = std::isfinite(out.radius);
-  return out;
-}
-
-// Least squares circle through `pts`: the algebraic fit (x² + y² + D x + E y + F = 0), then a few
-// Gauss-Newton steps on the geometric distances.
-Circle fit_circle(const std::vector<Vec2d>& pts, Circle start) {
-  if (pts.size() < 3) return start;
-  Vec2d m{0, 0};
-  for (const Vec2d& p : pts) m = m + p;
-  m = m / double(pts.size());
-  std::vector<double> A(9, 0.0), rhs(3, 0.0), sol;
-  for (const Vec2d& p0 : pts) {
-    const Vec2d p = p0 - m;
-    const double row[3] = {p.x, p.y, 1.0}, r = -(p.x * p.x + p.y * p.y);
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) A[size_t(3 * i + j)] += row[i] * row[j];
-      rhs[size_t(i)] += row[i] * r;
-    }
-  }
-  if (!solve_linear(A, rhs, sol)) return start;
-  const double D = sol[0], E = sol[1], F = sol[2];
-  Circle c;
-  c.centre = m + Vec2d{-0.5 * D, -0.5 * E};
-  const double r2 = 0.25 * (D * D + E * E) - F;
-  if (!(r2 > 0)) return start;
-  c.radius = std::sqrt(r2);
-  c.ok = true;
-  for (int it = 0; it < 5; ++it) {
-    std::vector<double> J(9, 0.0), g(3, 0.0), step;
-    for (const Vec2d& p : pts) {
-      const Vec2d d = p - c.centre;
-      const double len = norm(d);
-      if (!(len > 0)) continue;
-      const double row[3] = {-d.x / len, -d.y / len, -1.0}, res = len - c.radius;
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) J[size_t(3 * i + j)] += row[i] * row[j];
-        g[size_t(i)] -= row[i] * res;
-      }
-    }
-    if (!solve_linear(J, g, step)) return c;
-    c.centre = c.centre + Vec2d{step[0], step[1]};
-    c.radius += step[2];
-  }
-  c.ok = std::isfinite(c.radius) && c.radius > 0;
-  return c.ok ? c : start;
-}
 
 int find(std::vector<int>& parent, int i) {
   while (parent[size_t(i)] != i) i = parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
@@ -159,7 +98,7 @@ std::array<std::vector<AxisCylinder>, 3> axis_cylinders(const TriMesh& mesh, con
     }
     struct Joint {
       size_t s0, s1;
-      Circle c;
+      FittedCircle c;
       int sign;
     };
     std::vector<Joint> joints;
@@ -172,7 +111,7 @@ std::array<std::vector<AxisCylinder>, 3> axis_cylinders(const TriMesh& mesh, con
       const Vec2d x = key(s0.p) == k ? s0.p : s0.q;
       const Vec2d a = key(s0.p) == k ? s0.q : s0.p;
       const Vec2d b = key(s1.p) == k ? s1.q : s1.p;
-      const Circle c = circle_through(a, x, b);
+      const FittedCircle c = circle_through(a, x, b);
       if (!c.ok) continue;
       const double side0 = dot((s0.p + s0.q) * 0.5 - c.centre, s0.normal), side1 = dot((s1.p + s1.q) * 0.5 - c.centre, s1.normal);
       if ((side0 > 0) != (side1 > 0)) continue;
@@ -202,7 +141,7 @@ std::array<std::vector<AxisCylinder>, 3> axis_cylinders(const TriMesh& mesh, con
       ss.erase(std::unique(ss.begin(), ss.end()), ss.end());
       // A segment belongs when it lies on the joints' circle (a joint's other segment may be a plane
       // that meets the cylinder at a tangent).
-      const Circle guess = joints[size_t(root)].c;
+      const FittedCircle guess = joints[size_t(root)].c;
       std::vector<Vec2d> pts;
       std::vector<size_t> on;
       for (size_t s : ss) {
@@ -213,11 +152,10 @@ std::array<std::vector<AxisCylinder>, 3> axis_cylinders(const TriMesh& mesh, con
         pts.push_back(segs[s].q);
       }
       if (on.size() < 2) continue;
-      const Circle c = fit_circle(pts, guess);
+      const FittedCircle c = fit_circle(pts, guess);
       if (!c.ok) continue;
-      double worst = 0, swept = 0, area = 0, lo = 1e300, hi = -1e300;
-      for (const Vec2d& p : pts) worst = std::max(worst, std::abs(norm(p - c.centre) - c.radius));
-      if (worst > opt.max_residual * c.radius + 1e-4) continue;
+      if (max_circle_residual(pts, c) > opt.max_residual * c.radius + 1e-4) continue;
+      double swept = 0, area = 0, lo = 1e300, hi = -1e300;
       for (size_t s : on) {
         const Vec2d a = segs[s].p - c.centre, b = segs[s].q - c.centre;
         swept += std::abs(std::atan2(a.x * b.y - a.y * b.x, dot(a, b)));

@@ -11,5 +11,6 @@ add_library(pc_voxel STATIC
   axis_permutation.cpp
   occupancy.cpp
   fine_grid.cpp
+  sdf_cylinders.cpp
 )
 target_link_libraries(pc_voxel PUBLIC pc_common PRIVATE nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 
 #include "core/voxel/distance_transform.h"
 #include "core/voxel/normalize.h"
+#include "core/voxel/sdf_cylinders.h"
 
 namespace prismcad {
 namespace {
@@ -92,7 +93,12 @@ Expected<FineOccupancy> fine_from_sdf(const Grid3f& canonical_sdf, int n) {
   Grid3f g = canonical_sdf;
   g.set_origin({0, 0, 0});
   g.set_spacing(1.0);
-  return fine_from_grid(g, CanonicalTransform{}, n);
+  auto f = fine_from_grid(g, CanonicalTransform{}, n);
+  if (f) {
+    f->cylinders = sdf_cylinders(g);
+    f->cylinders_measured = true;
+  }
+  return f;
 }
 
 Grid3u8 downsample_fine(const FineOccupancy& f, double min_share) {

@@ -4,7 +4,8 @@
 // Producers of FineOccupancy (core/voxel/fine_occupancy.h) from a signed distance grid (the mesh
 // producer is core/mesh/fine_voxelize.h):
 //   - fine_from_sdf: a 64³ canonical SDF (a rounded grid, a level set), trilinear at the fine cells'
-//     centres, so the fine input holds the sub-voxel surface the samples imply;
+//     centres, so the fine input holds the sub-voxel surface the samples imply, with the cylinders
+//     its surface shows along the axes (sdf_cylinders.h);
 //   - fine_from_grid: any grid in its own frame (a 128³ or 256³ voxel file) with the canonical ->
 //     grid transform (to_canonical's): each fine cell centre is mapped into the grid and the grid
 //     interpolated there (trilinear between sample centres; beyond them the edge value plus the

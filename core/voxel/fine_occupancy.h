@@ -48,9 +48,15 @@ struct FineOccupancy {
   /// The exact surface's faces normal to canonical axis 0, 1, 2, sorted by position (meshes and STEP;
   /// empty for grids): where a cell boundary says only "within this cell", they say where the face is.
   std::array<std::vector<AxisFace>, 3> faces;
-  /// The exact surface's cylindrical faces along canonical axis 0, 1, 2 (meshes and STEP; empty for
-  /// grids): where the cells say a round edge is within a cell, they give its centre and radius.
+  /// The surface's cylindrical faces along canonical axis 0, 1, 2: exact for meshes and STEP (their
+  /// tessellation), to a few hundredths of a voxel for a 64³ canonical grid (fine_from_sdf,
+  /// sdf_cylinders.h), none for a grid in its own frame: where the cells say a round edge is within a
+  /// cell, they give its centre and radius.
   std::array<std::vector<AxisCylinder>, 3> cylinders;
+  /// True when `cylinders` were measured on a grid's distances (sdf_cylinders.h), not taken from a
+  /// tessellation: a few hundredths of a voxel off, so the fine refinement moves a fitted arc onto one
+  /// only where that does not lower the fine IoU.
+  bool cylinders_measured = false;
 
   FineOccupancy() = default;
   explicit FineOccupancy(int cells) : n(cells), bits(size_t(cells) * size_t(cells) * size_t(cells / 64), 0) {}

@@ -8,6 +8,7 @@
 #include "core/voxel/distance_transform.h"
 #include "core/voxel/normalize.h"
 #include "core/voxel/rounding.h"
+#include "core/voxel/sdf_cylinders.h"
 
 using namespace prismcad;
 
@@ -94,6 +95,21 @@ void BM_Round_64_r3_7(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(round_sdf(g, 3.7));
 }
 BENCHMARK(BM_Round_64_r3_7)->Unit(benchmark::kMillisecond);
+
+/// The cylinders of a 64³ grid (sdf_cylinders.h): a box with a bore of radius 6 along z and the box
+/// rounded by 1.6 (its rounding arcs found and dropped).
+void BM_SdfCylinders_64_BoredBoxRounded(benchmark::State& st) {
+  Grid3f g = box_sdf_64();
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const Vec3d p = g.voxel_center(i, j, k);
+        g(i, j, k) = std::max(g(i, j, k), float(6.0 - std::hypot(p.x - 32.0, p.y - 32.0)));
+      }
+  g = round_sdf(redistance(g), 1.6);
+  for (auto _ : st) benchmark::DoNotOptimize(sdf_cylinders(g));
+}
+BENCHMARK(BM_SdfCylinders_64_BoredBoxRounded)->Unit(benchmark::kMillisecond);
 
 void BM_ToCanonical_64(benchmark::State& st) {
   Grid3f g = box_sdf_64();

@@ -106,9 +106,11 @@ void kill_during_writes(const std::string& mode, const std::string& ext, int tri
   std::mt19937 rng(9 + uint32_t(mode.size()));
   int old_seen = 0, new_seen = 0, killed_mid_write = 0;
   size_t temps_before = 0;  // temporaries in the directory before this trial
-  // At least `trials` kills; more (up to 5x) until one lands inside a write, since a fast machine
-  // finishes a write in a few milliseconds.
-  for (int t = 0; t < trials || (killed_mid_write == 0 && t < 5 * trials); ++t) {
+  // At least `trials` kills; more (up to 20x) until one lands inside a write, since a fast machine
+  // finishes a write in a few milliseconds: the STL child spends most of each round building the
+  // file's bytes, so a kill at a random moment lands in the write's window only now and then (none
+  // in 40 kills happened under a full test run's load).
+  for (int t = 0; t < trials || (killed_mid_write == 0 && t < 20 * trials); ++t) {
     SCOPED_TRACE(mode + " trial " + std::to_string(t));
     Child c = spawn(mode, target);
     ASSERT_GT(c.pid, 0);

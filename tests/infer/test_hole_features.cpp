@@ -2,10 +2,13 @@
 // recipe's plate cannot carry becomes a cut of its own; a hole the model has already does not.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/infer/fine_refine.h"
 #include "core/infer/hole_features.h"
+#include "core/voxel/fine_grid.h"
+#include "core/voxel/rounding.h"
 #include "tests/model/model_fixtures.h"
 #include "tests/infer/fine_cells.h"
 
@@ -66,6 +69,52 @@ TEST(HoleFeatures, AThroughHoleAlongAnotherAxisBecomesACut) {
   auto v = FineModelVoxelizer::create(m, fine);
   ASSERT_TRUE(v);
   EXPECT_DOUBLE_EQ(v->iou(), rep->iou_after);
+}
+
+// A rounded voxel model has no tessellation: its blind side hole is found as a cylinder its distances
+// show (core/voxel/sdf_cylinders.h), and becomes a cut to the hole's floor. The plate [12, 52] x
+// [17, 47] x [8, 22] with a hole of radius 3 along x about (y, z) = (32, 15) from x = 52 to its floor
+// at x = 37, re-initialised and rounded by 1.6 as the paper rounds, fine input from the 64³ grid.
+TEST(HoleFeatures, ARoundedGridsBlindSideHoleBecomesACutToItsFloor) {
+  Grid3f g(64, 64, 64);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      for (int k = 0; k < 64; ++k) {
+        const double x = i + 0.5, y = j + 0.5, z = k + 0.5;
+        const double box = std::max({12 - x, x - 52, 17 - y, y - 47, 8 - z, z - 22});
+        const double hole = std::max(std::hypot(y - 32, z - 15) - 3, 37 - x);
+        g(i, j, k) = float(std::max(box, -hole));
+      }
+  auto fine = fine_from_sdf(round_sdf(redistance(g), 1.6), 256);
+  ASSERT_TRUE(fine) << fine.error().message;
+  ASSERT_TRUE(fine->cylinders_measured);
+  ParametricModel m;
+  m.recipe = 0;
+  m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 8, 22, {fx::base_plate()}));
+  auto rep = add_hole_features(m, *fine);
+  ASSERT_TRUE(rep) << rep.error().message;
+  EXPECT_EQ(rep->features, 1);
+  EXPECT_GT(rep->iou_after, rep->iou_before);
+  ASSERT_EQ(m.extrusions.size(), 2u);
+  const ModelExtrusion& x = m.extrusions[1];
+  EXPECT_EQ(x.axis, Axis::X);
+  EXPECT_EQ(x.op, BoolOp::Cut);
+  // From the floor (the cylinder's straight part ends within a voxel of it) to a voxel past the face.
+  EXPECT_NEAR(x.start, 37.0, 1.0);
+  EXPECT_NEAR(x.end, 53.0, 1.0);
+  ASSERT_EQ(x.sketches.size(), 1u);
+  const Profile p = x.sketches[0].placed_profile();
+  ASSERT_EQ(p.loops.size(), 1u);
+  expect_circle(p.loops[0], {32.0, 15.0}, 3.0);
+  // Without the measured cylinder the grid has no through hole there and nothing is added.
+  FineOccupancy bare = *fine;
+  bare.cylinders = {};
+  ParametricModel m2;
+  m2.recipe = 0;
+  m2.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 8, 22, {fx::base_plate()}));
+  auto rep2 = add_hole_features(m2, bare);
+  ASSERT_TRUE(rep2);
+  EXPECT_EQ(rep2->features, 0);
 }
 
 TEST(HoleFeatures, AHoleThroughThePlateAlongItsAxisGoesIntoItsSketch) {

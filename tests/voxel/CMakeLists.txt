@@ -9,5 +9,6 @@ prismcad_add_test(test_voxel
     test_axis_permutation.cpp
     test_occupancy.cpp
     test_fine_grid.cpp
+    test_sdf_cylinders.cpp
   LIBS pc_voxel)
 prismcad_add_bench(bench_voxel SOURCES ${PRISMCAD_SOURCE_DIR}/tests/bench/bench_voxel.cpp LIBS pc_voxel)
