@@ -8,6 +8,8 @@
 #include <numeric>
 #include <vector>
 
+#include "core/common/angle.h"
+
 namespace prismcad {
 namespace {
 
@@ -186,18 +188,13 @@ Vec3d second_axis(const std::vector<Facet>& f, const Vec3d& a1, const PrincipalF
     double psi;  // doubled angle in (-pi, pi]
     double a;
   };
-  auto wrap = [](double x) {  // to (-pi, pi]
-    while (x > kPi) x -= 2 * kPi;
-    while (x <= -kPi) x += 2 * kPi;
-    return x;
-  };
   std::vector<InPlane> band;
   double band_area = 0;
   for (const Facet& t : f) {
     if (std::abs(dot(t.n, a1)) > sin_band) continue;
     const double x = dot(t.n, u), y = dot(t.n, v);
     if (x == 0 && y == 0) continue;
-    band.push_back({wrap(2.0 * std::atan2(y, x)), t.a});
+    band.push_back({wrapped_angle(2.0 * std::atan2(y, x)), t.a});
     band_area += t.a;
   }
   peak = 0;
@@ -228,13 +225,13 @@ Vec3d second_axis(const std::vector<Facet>& f, const Vec3d& a1, const PrincipalF
   for (int it = 0; it < 30; ++it) {
     double c = 0, s = 0;
     for (const InPlane& p : band)
-      if (std::abs(wrap(p.psi - psi)) <= win) {
+      if (std::abs(wrapped_angle(p.psi - psi)) <= win) {
         c += p.a * std::cos(p.psi);
         s += p.a * std::sin(p.psi);
       }
     if (c == 0 && s == 0) break;
     const double next = std::atan2(s, c);
-    const bool settled = std::abs(wrap(next - psi)) < 1e-13;
+    const bool settled = std::abs(wrapped_angle(next - psi)) < 1e-13;
     psi = next;
     if (settled) break;
   }

@@ -798,22 +798,33 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
       std::vector<PolygonFace> faces;
       for (const AxisCylinder& f : cyls)
         if (overlaps(f)) faces.push_back({Vec2d{f.a, f.b}, f.radius, f.turn, f.sign * turn});
+      // Measured cylinders (a grid's, sdf_cylinders.h) are no truer than the fit a sketch has: a
+      // fitted arc is moved onto one only where the fine IoU does not fall (by more than this).
+      constexpr double kMeasuredLoss = 1e-12;
+      // Puts back the sketch a swap replaced by `trial` (which holds it now).
+      auto undo = [&](size_t si, ModelSketch& trial) {
+        std::swap(x.sketches[si], trial);
+        vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+      };
       // A trial outline (a polygon's, or a sketch with corners rounded) is kept when no two loops come
-      // to touch, the guard allows it and the fine IoU does not fall by more than polygon_arc_max_loss
-      // (an arc on a face of another feature along the axis). Returns whether it was kept.
-      auto keep = [&](size_t si, Expected<ModelSketch>& trial, int count, const std::string& what) {
+      // to touch, the guard allows it and the fine IoU does not fall by more than `max_loss`
+      // (polygon_arc_max_loss: an arc on a face of another feature along the axis). Returns whether it
+      // was kept.
+      auto keep_within = [&](size_t si, Expected<ModelSketch>& trial, int count, const std::string& what, double max_loss) {
         if (!trial || comes_to_touch(x.sketches[si].placed_profile(), trial->placed_profile()) || !guarded_swap(x.sketches[si], *trial))
           return false;
         const double before = vox.iou();
         vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-        if (vox.iou() < before - opt.polygon_arc_max_loss) {
-          std::swap(x.sketches[si], *trial);
-          vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+        if (vox.iou() < before - max_loss) {
+          undo(si, *trial);
           return false;
         }
         rep.changes.push_back("extrusion " + std::to_string(e) + " sketch " + std::to_string(si) + " (" + x.sketches[si].template_name +
                               "): " + std::to_string(count) + " " + what);
         return true;
+      };
+      auto keep = [&](size_t si, Expected<ModelSketch>& trial, int count, const std::string& what) {
+        return keep_within(si, trial, count, what, opt.polygon_arc_max_loss);
       };
       // Sharp corners between two curves that a face rounds get its fillet (corner_fillets.h).
       auto round_corners = [&](size_t si) {
@@ -863,16 +874,8 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           if (!matches.empty()) {
             int moved = 0;
             auto r = move_polygon_arcs(x.sketches[si], matches, opt.exact_arc_tangent, &moved);
-            const double before = vox.iou();
-            if (keep(si, r, moved, "outline arcs onto exact cylinders")) {
-              if (fine.cylinders_measured && vox.iou() < before - 1e-12) {  // as for a template's arcs
-                std::swap(x.sketches[si], *r);
-                vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-                rep.changes.pop_back();
-              } else {
-                rep.exact_arcs += moved;
-              }
-            }
+            if (keep_within(si, r, moved, "outline arcs onto exact cylinders", fine.cylinders_measured ? kMeasuredLoss : opt.polygon_arc_max_loss))
+              rep.exact_arcs += moved;
           }
           round_corners(si);
           continue;
@@ -897,11 +900,8 @@ Expected<FineRefineReport> fine_refine(ParametricModel& m, const FineOccupancy& 
           const double before = vox.iou();
           if (!guarded_swap(x.sketches[si], *r)) return false;
           vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
-          // Measured cylinders (a grid's) are no truer than the fit the sketch has: a move onto them
-          // is kept only where the fine IoU does not fall.
-          if (fine.cylinders_measured && vox.iou() < before - 1e-12) {
-            std::swap(x.sketches[si], *r);
-            vox.set_profile(int(e), FineModelVoxelizer::extrusion_mask(x, n));
+          if (fine.cylinders_measured && vox.iou() < before - kMeasuredLoss) {
+            undo(si, *r);
             return false;
           }
           moved_all += moved;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/common/angle.h"
 #include "core/common/circle_fit.h"
 
 namespace prismcad {
@@ -155,16 +156,10 @@ struct Run {
 
 double angle_of(Vec2d d) { return std::atan2(d.y, d.x); }
 
-double wrapped(double a) {
-  while (a > kPi) a -= 2 * kPi;
-  while (a < -kPi) a += 2 * kPi;
-  return a;
-}
-
 // The signed angle the points sweep about `centre`, point to point.
 double swept(const std::vector<Vec2d>& pts, Vec2d centre) {
   double t = 0;
-  for (size_t i = 1; i < pts.size(); ++i) t += wrapped(angle_of(pts[i] - centre) - angle_of(pts[i - 1] - centre));
+  for (size_t i = 1; i < pts.size(); ++i) t += wrapped_angle(angle_of(pts[i] - centre) - angle_of(pts[i - 1] - centre));
   return t;
 }
 
@@ -353,7 +348,7 @@ std::array<std::vector<AxisCylinder>, 3> sdf_cylinders(const Grid3f& sdf, const 
         const int steps = int(std::ceil(std::abs(r.turn) / (2 * kPi) * kBins));
         for (int t = 0; t <= steps && t < kBins; ++t) {
           const double a = a0 + (r.turn > 0 ? 1 : -1) * (2 * kPi) * t / kBins;
-          int b = int(std::floor((wrapped(a) + kPi) / (2 * kPi) * kBins));
+          int b = int(std::floor((wrapped_angle(a) + kPi) / (2 * kPi) * kBins));
           bin[size_t(std::clamp(b, 0, kBins - 1))] = 1;
         }
       }

@@ -26,10 +26,11 @@ FineOccupancy plate_cells(bool drilled) {
   });
 }
 
-ParametricModel plate_model() {
+// The fixtures' plate sketch extruded along z from `lo` to `hi`.
+ParametricModel plate_model(double lo = 10, double hi = 20) {
   ParametricModel m;
   m.recipe = 0;
-  m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 10, 20, {fx::base_plate()}));
+  m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, lo, hi, {fx::base_plate()}));
   return m;
 }
 
@@ -43,6 +44,20 @@ void expect_circle(const Loop2& loop, Vec2d centre, double radius) {
   EXPECT_NEAR(loop[0].radius, radius, 0.1);
 }
 
+// `x` is a cut along x from `start` to `end` (within `tol`) of one `circle` sketch: radius 3 about
+// (y, z) = (32, 15) (along x, (u, v) = (y, z)).
+void expect_cut_along_x(const ModelExtrusion& x, double start, double end, double tol) {
+  EXPECT_EQ(x.axis, Axis::X);
+  EXPECT_EQ(x.op, BoolOp::Cut);
+  EXPECT_NEAR(x.start, start, tol);
+  EXPECT_NEAR(x.end, end, tol);
+  ASSERT_EQ(x.sketches.size(), 1u);
+  EXPECT_EQ(x.sketches[0].template_name, "circle");
+  const Profile p = x.sketches[0].placed_profile();
+  ASSERT_EQ(p.loops.size(), 1u);
+  expect_circle(p.loops[0], {32.0, 15.0}, 3.0);
+}
+
 TEST(HoleFeatures, AThroughHoleAlongAnotherAxisBecomesACut) {
   const FineOccupancy fine = plate_cells(true);
   ParametricModel m = plate_model();
@@ -53,18 +68,9 @@ TEST(HoleFeatures, AThroughHoleAlongAnotherAxisBecomesACut) {
   EXPECT_GT(rep->iou_after, rep->iou_before + 0.01);
   ASSERT_EQ(m.extrusions.size(), 2u);
   EXPECT_TRUE(validate_model(m));
-  const ModelExtrusion& x = m.extrusions[1];
-  EXPECT_EQ(x.axis, Axis::X);
-  EXPECT_EQ(x.op, BoolOp::Cut);
-  // Through the wall, a voxel past each face.
-  EXPECT_NEAR(x.start, 11.0, 0.3);
-  EXPECT_NEAR(x.end, 53.0, 0.3);
-  ASSERT_EQ(x.sketches.size(), 1u);
-  EXPECT_EQ(x.sketches[0].template_name, "circle");
-  const Profile p = x.sketches[0].placed_profile();
-  ASSERT_EQ(p.loops.size(), 1u);
-  // Along x, (u, v) = (y, z); the disc of the footprint's area is within a cell of the hole's.
-  expect_circle(p.loops[0], {32.0, 15.0}, 3.0);
+  // Through the wall, a voxel past each face; the disc of the footprint's area is within a cell of the
+  // hole's.
+  expect_cut_along_x(m.extrusions[1], 11.0, 53.0, 0.3);
   // Its IoU with the input is the voxelizer's.
   auto v = FineModelVoxelizer::create(m, fine);
   ASSERT_TRUE(v);
@@ -88,30 +94,18 @@ TEST(HoleFeatures, ARoundedGridsBlindSideHoleBecomesACutToItsFloor) {
   auto fine = fine_from_sdf(round_sdf(redistance(g), 1.6), 256);
   ASSERT_TRUE(fine) << fine.error().message;
   ASSERT_TRUE(fine->cylinders_measured);
-  ParametricModel m;
-  m.recipe = 0;
-  m.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 8, 22, {fx::base_plate()}));
+  ParametricModel m = plate_model(8, 22);
   auto rep = add_hole_features(m, *fine);
   ASSERT_TRUE(rep) << rep.error().message;
   EXPECT_EQ(rep->features, 1);
   EXPECT_GT(rep->iou_after, rep->iou_before);
   ASSERT_EQ(m.extrusions.size(), 2u);
-  const ModelExtrusion& x = m.extrusions[1];
-  EXPECT_EQ(x.axis, Axis::X);
-  EXPECT_EQ(x.op, BoolOp::Cut);
   // From the floor (the cylinder's straight part ends within a voxel of it) to a voxel past the face.
-  EXPECT_NEAR(x.start, 37.0, 1.0);
-  EXPECT_NEAR(x.end, 53.0, 1.0);
-  ASSERT_EQ(x.sketches.size(), 1u);
-  const Profile p = x.sketches[0].placed_profile();
-  ASSERT_EQ(p.loops.size(), 1u);
-  expect_circle(p.loops[0], {32.0, 15.0}, 3.0);
+  expect_cut_along_x(m.extrusions[1], 37.0, 53.0, 1.0);
   // Without the measured cylinder the grid has no through hole there and nothing is added.
   FineOccupancy bare = *fine;
   bare.cylinders = {};
-  ParametricModel m2;
-  m2.recipe = 0;
-  m2.extrusions.push_back(fx::extrusion(Axis::Z, BoolOp::New, 8, 22, {fx::base_plate()}));
+  ParametricModel m2 = plate_model(8, 22);
   auto rep2 = add_hole_features(m2, bare);
   ASSERT_TRUE(rep2);
   EXPECT_EQ(rep2->features, 0);
